@@ -1,0 +1,114 @@
+//! The result of a continuation run: accepted points, located special points and the stop reason.
+
+use crate::IterStatus;
+use serde::{Deserialize, Serialize};
+
+/// One accepted point of the branch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Point {
+    /// Continuation parameter λ.
+    pub lambda: f64,
+    /// State x.
+    pub x: Vec<f64>,
+    /// Arclength step that reached this point (0 for the first point).
+    pub ds: f64,
+    /// Corrector iterations spent on it.
+    pub newton_iterations: usize,
+    /// ∞-norm of the bordered residual at the point.
+    pub residual_norm: f64,
+    /// Stability as reported by [`crate::Problem::stability`], if the problem implements it.
+    pub stable: Option<bool>,
+}
+
+/// What kind of special point was located.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SpecialKind {
+    /// Limit point: dλ/ds = 0, J_x singular.
+    Fold,
+    /// Simple branch point: [J_x J_λ] rank-deficient, two branches cross.
+    BranchPoint,
+    /// Zero of the monitor function with this index and name.
+    Event {
+        /// Index k of g_k in [`crate::Problem::monitors`].
+        index: usize,
+        /// [`crate::Problem::monitor_name`] of it.
+        name: String,
+    },
+}
+
+/// A located special point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpecialPoint {
+    /// Its kind.
+    pub kind: SpecialKind,
+    /// λ at the located point.
+    pub lambda: f64,
+    /// x at the located point.
+    pub x: Vec<f64>,
+    /// Unit tangent (x, λ components) of the traced branch at the point.
+    pub tangent: Vec<f64>,
+    /// It lies between `points[after_point]` and `points[after_point + 1]`.
+    pub after_point: usize,
+    /// Estimated bound on the error in λ (last locator update).
+    pub accuracy: f64,
+    /// Why the locator stopped (anything but `Converged` means a detected, poorly located point).
+    pub status: IterStatus,
+    /// Locator iterations.
+    pub iterations: usize,
+}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum StopReason {
+    /// The branch reached this parameter bound; the last point lies on it.
+    ParameterBound(f64),
+    /// [`crate::Settings::max_steps`] accepted steps.
+    MaxSteps,
+    /// The step was halved below [`crate::Settings::ds_min`].
+    MinStep,
+    /// The branch came back to its first point.
+    ClosedLoop,
+}
+
+/// Where and why a run stopped.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Stop {
+    /// Why.
+    pub reason: StopReason,
+    /// λ of the last accepted point.
+    pub lambda: f64,
+    /// x of the last accepted point.
+    pub x: Vec<f64>,
+    /// Residual norm of the last corrector solve (for `MinStep` the failed attempt).
+    pub residual_norm: f64,
+}
+
+/// A traced branch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Branch {
+    /// Accepted points in arclength order.
+    pub points: Vec<Point>,
+    /// Located special points in arclength order.
+    pub special_points: Vec<SpecialPoint>,
+    /// Why and where the run stopped.
+    pub stop: Stop,
+}
+
+impl Branch {
+    /// Located folds.
+    pub fn folds(&self) -> impl Iterator<Item = &SpecialPoint> {
+        self.special_points.iter().filter(|p| p.kind == SpecialKind::Fold)
+    }
+
+    /// Located branch points.
+    pub fn branch_points(&self) -> impl Iterator<Item = &SpecialPoint> {
+        self.special_points.iter().filter(|p| p.kind == SpecialKind::BranchPoint)
+    }
+
+    /// Located events.
+    pub fn events(&self) -> impl Iterator<Item = &SpecialPoint> {
+        self.special_points
+            .iter()
+            .filter(|p| matches!(p.kind, SpecialKind::Event { .. }))
+    }
+}

@@ -1,0 +1,114 @@
+//! Fold (limit point) location.
+//!
+//! Detected by a sign change of the tangent's λ component between accepted points; bracketed on
+//! the arclength by the shared locator ([`crate::events`]) with f = dλ/ds, then polished by Newton
+//! on the Moore–Spence system in y = (x, λ, v):
+//!
+//!   F(x, λ) = 0,   J_x(x, λ) v = 0,   ℓᵀv − 1 = 0,
+//!
+//! with Jacobian [J_x J_λ 0; D_v J_x  D_v J_λ  J_x; 0 0 ℓᵀ], ℓ = v₀ the normalised null vector
+//! estimate. The second derivatives D_v J_x = ∂(J_x v)/∂x (symmetry of second derivatives) and
+//! D_v J_λ are central differences along v: (J(x + hv) − J(x − hv))/2h with
+//! h = `fd_step`·(1 + ‖x‖∞). They only shape the Newton convergence: the converged point solves
+//! F = 0, J_x v = 0 exactly. Newton stops when its update is below `fold_tol`, which bounds |Δλ|.
+
+use crate::branch::{SpecialKind, SpecialPoint};
+use crate::events::{locate_on_arc, Arc};
+use crate::linalg::{norm_inf, DenseLu};
+use crate::newton::{newton, Corrector, IterStatus, NewtonOptions, NewtonSystem};
+use crate::{Problem, Settings};
+use nalgebra::DMatrix;
+
+/// The Moore–Spence system and its buffers.
+struct MooreSpence<'a, P: ?Sized> {
+    problem: &'a P,
+    l: Vec<f64>,
+    fd_step: f64,
+    jx: DMatrix<f64>,
+    jl: Vec<f64>,
+    jx_plus: DMatrix<f64>,
+    jl_plus: Vec<f64>,
+    x_shift: Vec<f64>,
+}
+
+impl<P: Problem + ?Sized> NewtonSystem for MooreSpence<'_, P> {
+    fn eval(&mut self, y: &[f64], r: &mut [f64], jac: &mut DMatrix<f64>) {
+        let n = self.l.len();
+        let (x, lambda, v) = (&y[..n], y[n], &y[n + 1..]);
+        self.problem.residual(x, lambda, &mut r[..n]);
+        self.problem.jacobian(x, lambda, &mut self.jx, &mut self.jl);
+        for i in 0..n {
+            r[n + i] = (0..n).map(|j| self.jx[(i, j)] * v[j]).sum();
+        }
+        r[2 * n] = self.l.iter().zip(v).map(|(a, b)| a * b).sum::<f64>() - 1.0;
+
+        jac.fill(0.0);
+        jac.view_mut((0, 0), (n, n)).copy_from(&self.jx);
+        jac.view_mut((n, n + 1), (n, n)).copy_from(&self.jx);
+        for i in 0..n {
+            jac[(i, n)] = self.jl[i];
+            jac[(2 * n, n + 1 + i)] = self.l[i];
+        }
+        let h = self.fd_step * (1.0 + norm_inf(x)) / norm_inf(v).max(f64::MIN_POSITIVE);
+        for (sign, scale) in [(1.0, 0.5 / h), (-1.0, -0.5 / h)] {
+            for i in 0..n {
+                self.x_shift[i] = x[i] + sign * h * v[i];
+            }
+            self.problem.jacobian(&self.x_shift, lambda, &mut self.jx_plus, &mut self.jl_plus);
+            for j in 0..n {
+                for i in 0..n {
+                    jac[(n + i, j)] += scale * self.jx_plus[(i, j)];
+                }
+            }
+            for i in 0..n {
+                jac[(n + i, n)] += scale * self.jl_plus[i];
+            }
+        }
+    }
+}
+
+/// Locates the fold on `arc` (whose end tangents have dλ/ds of opposite signs); returns its
+/// arclength along the arc and the special point.
+pub(crate) fn locate_fold<P: Problem + ?Sized>(
+    problem: &P,
+    corr: &mut Corrector,
+    arc: &Arc,
+    s: &Settings,
+) -> (f64, SpecialPoint) {
+    let n = arc.y.len() - 1;
+    let bracketed = locate_on_arc(problem, corr, arc, s, s.fold_tol, |tr| tr.tangent[n]);
+    let at = bracketed.s;
+    if bracketed.status != IterStatus::Converged {
+        return (at, bracketed.into_special(SpecialKind::Fold, arc.index));
+    }
+    let tx = &bracketed.tangent[..n];
+    let tx_norm = tx.iter().map(|a| a * a).sum::<f64>().sqrt();
+    let l: Vec<f64> = tx.iter().map(|a| a / tx_norm).collect();
+    let mut y: Vec<f64> = bracketed.y.iter().chain(&l).copied().collect();
+    let mut sys = MooreSpence {
+        problem,
+        l,
+        fd_step: s.fd_step,
+        jx: DMatrix::zeros(n, n),
+        jl: vec![0.0; n],
+        jx_plus: DMatrix::zeros(n, n),
+        jl_plus: vec![0.0; n],
+        x_shift: vec![0.0; n],
+    };
+    let opts = NewtonOptions {
+        max_iter: s.locator_max_iter,
+        step_tol: s.fold_tol,
+        ..NewtonOptions::corrector(s)
+    };
+    let mut r = vec![0.0; 2 * n + 1];
+    let report = newton(&mut sys, &mut y, &mut r, &mut DenseLu::new(2 * n + 1), &opts);
+    if !report.converged() {
+        return (at, bracketed.into_special(SpecialKind::Fold, arc.index));
+    }
+    let mut point = bracketed.into_special(SpecialKind::Fold, arc.index);
+    point.x.copy_from_slice(&y[..n]);
+    point.lambda = y[n];
+    point.accuracy = report.last_step;
+    point.iterations += report.iterations;
+    (at, point)
+}

@@ -1,0 +1,41 @@
+//! The problem trait every continuation problem implements.
+
+use nalgebra::DMatrix;
+
+/// A smooth system F(x, λ) = 0 with state x ∈ Rⁿ and one scalar continuation parameter λ.
+///
+/// Which physical parameter λ stands for is the implementor's business (a frequency, a damping
+/// ratio, a forcing scale): the engine only ever sees a scalar.
+///
+/// Buffers are supplied by the caller and have the right size (`out.len() == dim()`,
+/// `jx` is `dim() × dim()`, `jl.len() == dim()`); implementations overwrite them completely and
+/// must not allocate, since they run inside the corrector loop.
+pub trait Problem: Sync {
+    /// Number of state unknowns n.
+    fn dim(&self) -> usize;
+
+    /// Residual F(x, λ), written to `out`.
+    fn residual(&self, x: &[f64], lambda: f64, out: &mut [f64]);
+
+    /// Jacobians ∂F/∂x (into `jx`, n × n) and ∂F/∂λ (into `jl`) at (x, λ).
+    fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]);
+
+    /// Number of user monitor functions g_k(x, λ) whose zero crossings are located as events.
+    fn monitor_count(&self) -> usize {
+        0
+    }
+
+    /// Values of the monitor functions at (x, λ), written to `out` (length [`Problem::monitor_count`]).
+    fn monitors(&self, _x: &[f64], _lambda: f64, _out: &mut [f64]) {}
+
+    /// Names of the monitor functions, used to label located events.
+    fn monitor_name(&self, k: usize) -> String {
+        format!("monitor{k}")
+    }
+
+    /// Optional stability hook: whether the solution (x, λ) is stable, or `None` when the problem
+    /// does not say. Called once per accepted point, outside the corrector loop.
+    fn stability(&self, _x: &[f64], _lambda: f64) -> Option<bool> {
+        None
+    }
+}

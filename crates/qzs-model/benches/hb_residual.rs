@@ -1,0 +1,30 @@
+//! Cost of one harmonic-balance residual + Jacobian evaluation of the hexapod (H = 1, n = 12).
+//! Goal (issue: foundation): under 1 µs.
+
+use continuation::Problem;
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::DMatrix;
+use qzs_model::harmonics::HarmonicLayout;
+use qzs_model::hb::HarmonicBalance;
+use qzs_model::params::Params;
+use qzs_model::platform::platform;
+use std::hint::black_box;
+
+fn residual_and_jacobian(c: &mut Criterion) {
+    let hb = HarmonicBalance::new(platform(&Params::paper()), HarmonicLayout::FIRST).expect("paper set-up");
+    let n = hb.dim();
+    let u: Vec<f64> = (0..n).map(|i| 0.3 * ((i as f64) * 0.7).sin()).collect();
+    let mut r = vec![0.0; n];
+    let mut jx = DMatrix::zeros(n, n);
+    let mut jl = vec![0.0; n];
+    c.bench_function("hexapod HB H=1 residual + jacobian", |b| {
+        b.iter(|| {
+            hb.residual(black_box(&u), black_box(0.3), &mut r);
+            hb.jacobian(black_box(&u), black_box(0.3), &mut jx, &mut jl);
+            black_box((&r, &jx, &jl));
+        })
+    });
+}
+
+criterion_group!(benches, residual_and_jacobian);
+criterion_main!(benches);

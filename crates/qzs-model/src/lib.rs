@@ -1,0 +1,20 @@
+//! The six-DOF vibration isolation platform on a hexapod of quasi-zero-stiffness struts
+//! (Zhou et al., ASME J. Vib. Acoust. 139, 034502, 2017), with the conventions of MODEL.md.
+//!
+//! - [`strut`]: the magnet strut law (Eqs. 1-5), α_QZS and the cubic fit γ.
+//! - [`hexapod`]: the cubic configuration, strut order and the kinematic Jacobian J.
+//! - [`params`]: Tables 1-2 as a validated parameter set, the excitation from η and e.
+//! - [`system`]: equations of motion ū'' + 2ζū' + D Jᵀ f̄(J ū) = F̄_0 cos Ωt̄ for any strut system.
+//! - [`platform`]: the hexapod platform as such a system.
+//! - [`harmonics`]: harmonic layouts of the balance unknowns.
+//! - [`hb`]: the harmonic-balance residual (Eq. 14) and its analytic Jacobian, as a continuation problem.
+//! - [`transmissibility`]: Eqs. 15-16 and the linear counterpart in closed form.
+
+pub mod harmonics;
+pub mod hb;
+pub mod hexapod;
+pub mod params;
+pub mod platform;
+pub mod strut;
+pub mod system;
+pub mod transmissibility;

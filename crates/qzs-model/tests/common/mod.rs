@@ -1,0 +1,64 @@
+//! Helpers shared by the model's tests: a plain Newton solver (independent of the continuation
+//! engine), a deterministic pseudo-random sequence and central finite differences.
+
+use continuation::Problem;
+use nalgebra::{DMatrix, DVector};
+
+/// Deterministic uniform numbers in [-1, 1) (64-bit LCG, Knuth's constants).
+#[allow(dead_code)]
+pub struct Lcg(pub u64);
+
+#[allow(dead_code)]
+impl Lcg {
+    pub fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    pub fn vector(&mut self, n: usize, scale: f64) -> Vec<f64> {
+        (0..n).map(|_| scale * self.next()).collect()
+    }
+}
+
+/// Plain Newton on F(x, λ) = 0 at fixed λ; panics if it does not converge to |F| < 1e-13·scale.
+#[allow(dead_code)]
+pub fn newton<P: Problem>(problem: &P, mut x: Vec<f64>, lambda: f64) -> Vec<f64> {
+    let n = problem.dim();
+    let mut r = vec![0.0; n];
+    let mut jx = DMatrix::zeros(n, n);
+    let mut jl = vec![0.0; n];
+    for _ in 0..100 {
+        problem.residual(&x, lambda, &mut r);
+        let norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let scale = x.iter().map(|v| v.abs()).fold(1e-6, f64::max);
+        if norm < 1e-15 * scale.max(1e-3) {
+            return x;
+        }
+        problem.jacobian(&x, lambda, &mut jx, &mut jl);
+        let step = jx.clone().lu().solve(&DVector::from_column_slice(&r)).expect("nonsingular Jacobian");
+        for (xi, si) in x.iter_mut().zip(step.iter()) {
+            *xi -= si;
+        }
+        if step.norm() < 1e-14 * scale {
+            return x;
+        }
+    }
+    panic!("Newton did not converge at lambda = {lambda}");
+}
+
+/// Central difference of a vector function along coordinate `k` with step `h`.
+#[allow(dead_code)]
+pub fn central_difference(f: impl Fn(&[f64]) -> Vec<f64>, x: &[f64], k: usize, h: f64) -> Vec<f64> {
+    let mut plus = x.to_vec();
+    let mut minus = x.to_vec();
+    plus[k] += h;
+    minus[k] -= h;
+    f(&plus).iter().zip(f(&minus)).map(|(p, m)| (p - m) / (2.0 * h)).collect()
+}
+
+/// max |a - b| / max(max |b|, floor).
+#[allow(dead_code)]
+pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
+    let scale = b.iter().map(|v| v.abs()).fold(floor, f64::max);
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
+}
