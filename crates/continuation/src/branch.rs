@@ -97,12 +97,16 @@ pub struct Branch {
 impl Branch {
     /// Located folds.
     pub fn folds(&self) -> impl Iterator<Item = &SpecialPoint> {
-        self.special_points.iter().filter(|p| p.kind == SpecialKind::Fold)
+        self.special_points
+            .iter()
+            .filter(|p| p.kind == SpecialKind::Fold)
     }
 
     /// Located branch points.
     pub fn branch_points(&self) -> impl Iterator<Item = &SpecialPoint> {
-        self.special_points.iter().filter(|p| p.kind == SpecialKind::BranchPoint)
+        self.special_points
+            .iter()
+            .filter(|p| p.kind == SpecialKind::BranchPoint)
     }
 
     /// Located events.

@@ -41,7 +41,10 @@ pub(crate) fn locate_branch_point<P: Problem + ?Sized>(
         let r = *reference.get_or_insert(tr.det.log_abs);
         tr.det.sign * (tr.det.log_abs - r).exp()
     });
-    (located.s, located.into_special(SpecialKind::BranchPoint, arc.index))
+    (
+        located.s,
+        located.into_special(SpecialKind::BranchPoint, arc.index),
+    )
 }
 
 /// The unit (W-norm) tangent of the other branch through the branch point `bp`.
@@ -72,8 +75,15 @@ pub(crate) fn second_tangent<P: Problem + ?Sized>(
         v.iter().zip(t).map(|(a, b)| a - c * b).collect()
     };
     let (p0, p1) = (project(order[0]), project(order[1]));
-    let mut phi = if dot_w(&p0, &p0, w) >= dot_w(&p1, &p1, w) { p0 } else { p1 };
-    let largest = phi.iter().copied().fold(0.0_f64, |m, v| if v.abs() > m.abs() { v } else { m });
+    let mut phi = if dot_w(&p0, &p0, w) >= dot_w(&p1, &p1, w) {
+        p0
+    } else {
+        p1
+    };
+    let largest = phi
+        .iter()
+        .copied()
+        .fold(0.0_f64, |m, v| if v.abs() > m.abs() { v } else { m });
     let sign = match side {
         Side::Positive => largest.signum(),
         Side::Negative => -largest.signum(),

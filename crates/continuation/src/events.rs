@@ -73,7 +73,15 @@ fn trial<P: Problem + ?Sized>(
     if !report.converged() {
         return Err(report.status);
     }
-    corr.tangent(t).map_err(|_| IterStatus::Singular)
+    // A singular bordered matrix at a converged point means det = 0: the test is at its zero
+    // (a branch point); the arc's tangent stands in for the undefined one.
+    Ok(corr.tangent(t).unwrap_or_else(|_| {
+        t.copy_from_slice(arc.t);
+        Determinant {
+            sign: 0.0,
+            log_abs: f64::NEG_INFINITY,
+        }
+    }))
 }
 
 /// Solves test(trial(s)) = 0 for s ∈ (0, arc.ds) by Illinois, to |Δs| < `tol`.
@@ -94,16 +102,15 @@ where
     let m = arc.y.len();
     let (mut y, mut t) = (vec![0.0; m], vec![0.0; m]);
     let mut eval = |sv: f64, y: &mut [f64], t: &mut [f64]| {
-        trial(problem, corr, arc, sv, &opts, y, t)
-            .map(|det| test(&Trial { y, tangent: t, det }))
+        trial(problem, corr, arc, sv, &opts, y, t).map(|det| test(&Trial { y, tangent: t, det }))
     };
     let fail = |status, y: Vec<f64>, t: Vec<f64>, iterations| Located {
         status,
         iterations,
-        s: f64::NAN,
+        s: 0.5 * arc.ds,
         y,
         tangent: t,
-        accuracy: f64::INFINITY,
+        accuracy: arc.ds,
     };
     let (mut a, mut b) = (0.0, arc.ds);
     let mut fa = match eval(a, &mut y, &mut t) {
@@ -116,7 +123,11 @@ where
     };
     let mut prev = f64::NAN;
     for it in 1..=s.locator_max_iter {
-        let sv = if fb == fa { 0.5 * (a + b) } else { (a * fb - b * fa) / (fb - fa) };
+        let sv = if fb == fa {
+            0.5 * (a + b)
+        } else {
+            (a * fb - b * fa) / (fb - fa)
+        };
         let fs = match eval(sv, &mut y, &mut t) {
             Ok(v) => v,
             Err(e) => return fail(e, y, t, it),
@@ -125,7 +136,14 @@ where
         if step < tol || fs == 0.0 {
             let accuracy = if fs == 0.0 { 0.0 } else { step };
             let status = IterStatus::Converged;
-            return Located { status, iterations: it, s: sv, y, tangent: t, accuracy };
+            return Located {
+                status,
+                iterations: it,
+                s: sv,
+                y,
+                tangent: t,
+                accuracy,
+            };
         }
         prev = sv;
         if fs * fb < 0.0 {
@@ -139,7 +157,14 @@ where
     }
     let accuracy = (b - a).abs();
     let iterations = s.locator_max_iter;
-    Located { status: IterStatus::MaxIterations, iterations, s: b, y, tangent: t, accuracy }
+    Located {
+        status: IterStatus::MaxIterations,
+        iterations,
+        s: b,
+        y,
+        tangent: t,
+        accuracy,
+    }
 }
 
 /// Locates every monitor g_k whose values `g_a`, `g_b` at the ends of the arc differ in sign.
@@ -160,7 +185,10 @@ pub(crate) fn locate_events<P: Problem + ?Sized>(
                 problem.monitors(&tr.y[..n], tr.y[n], &mut g);
                 g[k]
             });
-            let kind = SpecialKind::Event { index: k, name: problem.monitor_name(k) };
+            let kind = SpecialKind::Event {
+                index: k,
+                name: problem.monitor_name(k),
+            };
             (located.s, located.into_special(kind, arc.index))
         })
         .collect()

@@ -54,7 +54,8 @@ impl<P: Problem + ?Sized> NewtonSystem for MooreSpence<'_, P> {
             for i in 0..n {
                 self.x_shift[i] = x[i] + sign * h * v[i];
             }
-            self.problem.jacobian(&self.x_shift, lambda, &mut self.jx_plus, &mut self.jl_plus);
+            self.problem
+                .jacobian(&self.x_shift, lambda, &mut self.jx_plus, &mut self.jl_plus);
             for j in 0..n {
                 for i in 0..n {
                     jac[(n + i, j)] += scale * self.jx_plus[(i, j)];
@@ -101,7 +102,13 @@ pub(crate) fn locate_fold<P: Problem + ?Sized>(
         ..NewtonOptions::corrector(s)
     };
     let mut r = vec![0.0; 2 * n + 1];
-    let report = newton(&mut sys, &mut y, &mut r, &mut DenseLu::new(2 * n + 1), &opts);
+    let report = newton(
+        &mut sys,
+        &mut y,
+        &mut r,
+        &mut DenseLu::new(2 * n + 1),
+        &opts,
+    );
     if !report.converged() {
         return (at, bracketed.into_special(SpecialKind::Fold, arc.index));
     }

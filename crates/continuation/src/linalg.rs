@@ -1,9 +1,14 @@
 //! Dense LU workspace for the bordered systems  [J_x J_λ; cᵀ] δ = r  (and the larger Moore–Spence
-//! matrix), factorised in place with faer's partial-pivoting LU.
+//! matrix), factorised in place with partial pivoting.
 //!
 //! All storage (matrix, permutations, faer scratch) is allocated once in [`DenseLu::new`]; a
 //! factorisation and a solve allocate nothing. The nalgebra matrix is column-major, so the faer
 //! view over its storage is free.
+//!
+//! Matrices up to [`SMALL`] rows use a plain right-looking kernel: at the bordered size of the
+//! first-harmonic hexapod (13 × 13) faer's recursive blocked LU spends about 9,000 instructions per
+//! factorisation in dispatch and recursion (measured with callgrind), several times the ~900 FMAs
+//! of the elimination itself. Larger matrices go to faer, whose blocking wins there.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
@@ -24,11 +29,16 @@ pub struct Determinant {
     pub log_abs: f64,
 }
 
+/// Largest size factorised by the unblocked kernel instead of faer.
+pub const SMALL: usize = 48;
+
 /// An m × m matrix with its in-place LU factors and preallocated scratch.
 pub struct DenseLu {
     mat: DMatrix<f64>,
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
+    transpositions: usize,
+    work: Vec<f64>,
     mem: MemBuffer,
 }
 
@@ -41,6 +51,8 @@ impl DenseLu {
             mat: DMatrix::zeros(m, m),
             perm: vec![0; m],
             perm_inv: vec![0; m],
+            transpositions: 0,
+            work: vec![0.0; m],
             mem: MemBuffer::new(req),
         }
     }
@@ -50,44 +62,142 @@ impl DenseLu {
         &mut self.mat
     }
 
-    /// Factorises P A = L U in place and returns det A.
-    pub fn factor(&mut self) -> Result<Determinant, Singular> {
+    /// Factorises P A = L U in place; fails on a zero or non-finite pivot.
+    pub fn factor(&mut self) -> Result<(), Singular> {
         let m = self.mat.nrows();
-        let a = MatMut::from_column_major_slice_mut(self.mat.as_mut_slice(), m, m);
-        let (info, _) = factor::lu_in_place(
-            a,
-            &mut self.perm,
-            &mut self.perm_inv,
-            Par::Seq,
-            MemStack::new(&mut self.mem),
-            Default::default(),
+        if m <= SMALL {
+            self.factor_small()?;
+        } else {
+            let a = MatMut::from_column_major_slice_mut(self.mat.as_mut_slice(), m, m);
+            let (info, _) = factor::lu_in_place(
+                a,
+                &mut self.perm,
+                &mut self.perm_inv,
+                Par::Seq,
+                MemStack::new(&mut self.mem),
+                Default::default(),
+            );
+            self.transpositions = info.transposition_count;
+        }
+        match (0..m)
+            .map(|i| self.mat[(i, i)])
+            .all(|u| u != 0.0 && u.is_finite())
+        {
+            true => Ok(()),
+            false => Err(Singular),
+        }
+    }
+
+    /// det A of the last successful [`DenseLu::factor`]: (−1)^(transpositions) Π U_ii.
+    pub fn determinant(&self) -> Determinant {
+        let diagonal = (0..self.mat.nrows()).map(|i| self.mat[(i, i)]);
+        let sign = diagonal.clone().fold(
+            if self.transpositions % 2 == 0 {
+                1.0
+            } else {
+                -1.0
+            },
+            |s, u| s * u.signum(),
         );
-        let mut sign = if info.transposition_count % 2 == 0 { 1.0 } else { -1.0 };
-        let mut log_abs = 0.0;
-        for i in 0..m {
-            let u = self.mat[(i, i)];
-            if u == 0.0 || !u.is_finite() {
+        Determinant {
+            sign,
+            log_abs: diagonal.map(|u| u.abs().ln()).sum(),
+        }
+    }
+
+    /// Right-looking partial-pivoting elimination on the column-major storage; `perm[i]` is the
+    /// original row now at row i.
+    fn factor_small(&mut self) -> Result<(), Singular> {
+        let m = self.mat.nrows();
+        let a = self.mat.as_mut_slice();
+        self.perm.iter_mut().enumerate().for_each(|(i, p)| *p = i);
+        self.transpositions = 0;
+        for k in 0..m {
+            let column = &a[k * m + k..(k + 1) * m];
+            let (offset, _) = column.iter().enumerate().fold((0, -1.0), |best, (i, v)| {
+                if v.abs() > best.1 {
+                    (i, v.abs())
+                } else {
+                    best
+                }
+            });
+            let pivot_row = k + offset;
+            if pivot_row != k {
+                for j in 0..m {
+                    a.swap(j * m + k, j * m + pivot_row);
+                }
+                self.perm.swap(k, pivot_row);
+                self.transpositions += 1;
+            }
+            let pivot = a[k * m + k];
+            if pivot == 0.0 || !pivot.is_finite() {
                 return Err(Singular);
             }
-            sign *= u.signum();
-            log_abs += u.abs().ln();
+            let (left, right) = a.split_at_mut((k + 1) * m);
+            let multipliers = &mut left[k * m + k + 1..(k + 1) * m];
+            multipliers.iter_mut().for_each(|l| *l /= pivot);
+            for column in right.chunks_exact_mut(m) {
+                let factor = column[k];
+                if factor != 0.0 {
+                    for (entry, l) in column[k + 1..].iter_mut().zip(multipliers.iter()) {
+                        *entry -= l * factor;
+                    }
+                }
+            }
         }
-        Ok(Determinant { sign, log_abs })
+        Ok(())
     }
 
     /// Overwrites `rhs` with A⁻¹ rhs, using the factors of the last successful [`DenseLu::factor`].
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
         let m = self.mat.nrows();
+        if m <= SMALL {
+            self.solve_small(rhs);
+            return;
+        }
         let lu = MatRef::from_column_major_slice(self.mat.as_slice(), m, m);
         let perm = PermRef::new_checked(&self.perm, &self.perm_inv, m);
         let b = MatMut::from_column_major_slice_mut(rhs, m, 1);
         solve::solve_in_place(lu, lu, perm, b, Par::Seq, MemStack::new(&mut self.mem));
     }
+
+    /// P b (into the work buffer and back), then L y = P b (unit lower), then U x = y.
+    fn solve_small(&mut self, rhs: &mut [f64]) {
+        let m = self.mat.nrows();
+        let a = self.mat.as_slice();
+        for (w, p) in self.work.iter_mut().zip(&self.perm) {
+            *w = rhs[*p];
+        }
+        rhs.copy_from_slice(&self.work);
+        for k in 0..m {
+            let y = rhs[k];
+            if y != 0.0 {
+                for (r, l) in rhs[k + 1..].iter_mut().zip(&a[k * m + k + 1..(k + 1) * m]) {
+                    *r -= l * y;
+                }
+            }
+        }
+        for k in (0..m).rev() {
+            rhs[k] /= a[k * m + k];
+            let x = rhs[k];
+            if x != 0.0 {
+                for (r, u) in rhs[..k].iter_mut().zip(&a[k * m..k * m + k]) {
+                    *r -= u * x;
+                }
+            }
+        }
+    }
 }
 
 /// ∞-norm of a vector.
 pub fn norm_inf(v: &[f64]) -> f64 {
-    v.iter().fold(0.0, |m, &a| if a.abs() > m || a.is_nan() { a.abs() } else { m })
+    v.iter().fold(0.0, |m, &a| {
+        if a.abs() > m || a.is_nan() {
+            a.abs()
+        } else {
+            m
+        }
+    })
 }
 
 /// Weighted inner product  w·Σ aᵢbᵢ (i < n) + a_n b_n  of two (x, λ) vectors of length n + 1.
@@ -107,7 +217,8 @@ mod tests {
         lu.matrix_mut()
             .copy_from_slice(&[0.0, 1.0, 2.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0]);
         let a = lu.matrix_mut().clone();
-        let det = lu.factor().unwrap();
+        lu.factor().unwrap();
+        let det = lu.determinant();
         let exact = a.determinant();
         assert_eq!(det.sign, exact.signum());
         assert!((det.log_abs - exact.abs().ln()).abs() < 1e-14);
@@ -115,5 +226,44 @@ mod tests {
         lu.solve_in_place(&mut b);
         let r = &a * nalgebra::DVector::from_column_slice(&b);
         assert!((r[0] - 1.0).abs() + (r[1] - 2.0).abs() + (r[2] - 3.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn small_kernel_and_faer_path_solve_random_systems() {
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for m in [1, 2, 13, SMALL, SMALL + 12] {
+            let mut lu = DenseLu::new(m);
+            let a = DMatrix::from_fn(m, m, |_, _| next());
+            lu.matrix_mut().copy_from(&a);
+            lu.factor().unwrap();
+            let exact = a.clone().lu().determinant();
+            let det = lu.determinant();
+            assert_eq!(det.sign, exact.signum(), "m = {m}");
+            assert!((det.log_abs - exact.abs().ln()).abs() < 1e-10, "m = {m}");
+            let b: Vec<f64> = (0..m).map(|_| next()).collect();
+            let mut x = b.clone();
+            lu.solve_in_place(&mut x);
+            let r = &a * nalgebra::DVector::from_column_slice(&x);
+            let error = r
+                .iter()
+                .zip(&b)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            assert!(error < 1e-12, "m = {m}: residual {error:e}");
+        }
+    }
+
+    #[test]
+    fn singular_matrix_is_reported() {
+        let mut lu = DenseLu::new(3);
+        lu.matrix_mut()
+            .copy_from_slice(&[1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 5.0]);
+        assert_eq!(lu.factor(), Err(Singular));
     }
 }

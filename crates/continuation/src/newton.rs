@@ -3,7 +3,7 @@
 //! that serves the natural-parameter start (c = e_λ), the pseudo-arclength step (c = W t_old,
 //! σ = cᵀy_old + ds) and every locator trial on the arclength.
 
-use crate::linalg::{dot_w, norm_inf, Determinant, DenseLu, Singular};
+use crate::linalg::{dot_w, norm_inf, DenseLu, Determinant, Singular};
 use crate::{Problem, Settings};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -59,6 +59,14 @@ impl NewtonOptions {
             divergence_factor: s.divergence_factor,
         }
     }
+
+    /// The corrector's rule with the start's iteration budget.
+    pub fn start(s: &Settings) -> Self {
+        Self {
+            max_iter: s.start_max_iter,
+            ..Self::corrector(s)
+        }
+    }
 }
 
 /// A square system G(y) = 0 with its Jacobian.
@@ -68,7 +76,8 @@ pub(crate) trait NewtonSystem {
 }
 
 /// Newton's method y ← y − DG(y)⁻¹G(y), converged when ‖G‖∞ ≤ residual_tol after an update with
-/// ‖δ‖∞ ≤ step_tol. On convergence `lu`'s matrix holds DG at the returned y, not yet factorised.
+/// ‖δ‖∞ ≤ step_tol (or when ‖G‖∞ ≤ residual_tol and DG is exactly singular). On convergence
+/// `lu`'s matrix holds DG at the returned y (factorised in the singular case).
 pub(crate) fn newton<S: NewtonSystem>(
     sys: &mut S,
     y: &mut [f64],
@@ -81,7 +90,12 @@ pub(crate) fn newton<S: NewtonSystem>(
     for k in 0..=opts.max_iter {
         sys.eval(y, r, lu.matrix_mut());
         let res = norm_inf(r);
-        let report = |status| NewtonReport { status, iterations: k, residual_norm: res, last_step };
+        let report = |status| NewtonReport {
+            status,
+            iterations: k,
+            residual_norm: res,
+            last_step,
+        };
         let r0: f64 = *first.get_or_insert(res);
         if !res.is_finite() || res > opts.divergence_factor * r0.max(opts.residual_tol) {
             return report(IterStatus::Diverged);
@@ -93,7 +107,14 @@ pub(crate) fn newton<S: NewtonSystem>(
             return report(IterStatus::MaxIterations);
         }
         if lu.factor().is_err() {
-            return report(IterStatus::Singular);
+            // A singular Jacobian at a point that already meets the residual tolerance (e.g. exactly
+            // at a branch point) cannot be improved on: accept it.
+            let converged = res <= opts.residual_tol;
+            return report(if converged {
+                IterStatus::Converged
+            } else {
+                IterStatus::Singular
+            });
         }
         lu.solve_in_place(r);
         y.iter_mut().zip(r.iter()).for_each(|(yi, di)| *yi -= di);
@@ -161,8 +182,8 @@ impl Corrector {
     /// along the unit tangent t from y₀ (W = diag(w, …, w, 1)).
     pub fn set_arclength(&mut self, y0: &[f64], t: &[f64], s: f64) {
         let n = self.n;
-        for i in 0..n {
-            self.row[i] = self.w * t[i];
+        for (c, &ti) in self.row.iter_mut().zip(&t[..n]) {
+            *c = self.w * ti;
         }
         self.row[n] = t[n];
         self.sigma = self.row.iter().zip(y0).map(|(c, v)| c * v).sum::<f64>() + s;
@@ -196,7 +217,8 @@ impl Corrector {
     /// (the matrix Newton left behind), solves [J_x J_λ; cᵀ] t = e_{n+1}, normalises t in the
     /// W-norm (cᵀt > 0 keeps the orientation of c) and returns the determinant.
     pub fn tangent(&mut self, t: &mut [f64]) -> Result<Determinant, Singular> {
-        let det = self.lu.factor()?;
+        self.lu.factor()?;
+        let det = self.lu.determinant();
         t.fill(0.0);
         t[self.n] = 1.0;
         self.lu.solve_in_place(t);

@@ -82,7 +82,11 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
     pub fn new(problem: &'a P, settings: Settings) -> Result<Self, ContinuationError> {
         settings.validate()?;
         let corr = Corrector::new(problem.dim(), settings.state_weight);
-        Ok(Self { problem, settings, corr })
+        Ok(Self {
+            problem,
+            settings,
+            corr,
+        })
     }
 
     /// The settings in use.
@@ -92,9 +96,23 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
 
     /// Traces from λ₀ towards λ_end (the direction follows the sign of λ_end − λ₀) and stops on
     /// leaving the interval between them. `x0` is a guess, corrected at fixed λ₀ first.
-    pub fn run(&mut self, x0: &[f64], lambda0: f64, lambda_end: f64) -> Result<Branch, ContinuationError> {
-        let direction = if lambda_end > lambda0 { Direction::Increasing } else { Direction::Decreasing };
-        self.run_bounded(x0, lambda0, direction, (lambda0.min(lambda_end), lambda0.max(lambda_end)))
+    pub fn run(
+        &mut self,
+        x0: &[f64],
+        lambda0: f64,
+        lambda_end: f64,
+    ) -> Result<Branch, ContinuationError> {
+        let direction = if lambda_end > lambda0 {
+            Direction::Increasing
+        } else {
+            Direction::Decreasing
+        };
+        self.run_bounded(
+            x0,
+            lambda0,
+            direction,
+            (lambda0.min(lambda_end), lambda0.max(lambda_end)),
+        )
     }
 
     /// Traces from λ₀ in `direction`, stopping when λ leaves `bounds = (λ_min, λ_max)`.
@@ -108,13 +126,21 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         check_bounds(bounds, lambda0)?;
         let n = self.problem.dim();
         if x0.len() != n {
-            return Err(ContinuationError::Dimension { expected: n, got: x0.len() });
+            return Err(ContinuationError::Dimension {
+                expected: n,
+                got: x0.len(),
+            });
         }
         let mut y: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
         self.corr.set_lambda(lambda0);
-        let report = self.corr.correct(self.problem, &mut y, &NewtonOptions::corrector(&self.settings));
+        let report = self
+            .corr
+            .correct(self.problem, &mut y, &NewtonOptions::start(&self.settings));
         if !report.converged() {
-            return Err(ContinuationError::StartFailed { lambda: lambda0, report });
+            return Err(ContinuationError::StartFailed {
+                lambda: lambda0,
+                report,
+            });
         }
         let mut t = vec![0.0; n + 1];
         let det = self
@@ -127,7 +153,15 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         };
         t.iter_mut().for_each(|v| *v *= orientation);
         let points = vec![self.point(&y, 0.0, &report)];
-        Ok(self.trace(Start { points, y, t, det_sign: orientation * det.sign }, bounds))
+        Ok(self.trace(
+            Start {
+                points,
+                y,
+                t,
+                det_sign: orientation * det.sign,
+            },
+            bounds,
+        ))
     }
 
     /// Starts on the other branch through the branch point `bp` (found by a previous run), along
@@ -141,7 +175,9 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         check_bounds(bounds, bp.lambda)?;
         let n = self.problem.dim();
         if bp.kind != SpecialKind::BranchPoint || bp.x.len() != n || bp.tangent.len() != n + 1 {
-            return Err(ContinuationError::BranchSwitch("not a branch point of this problem"));
+            return Err(ContinuationError::BranchSwitch(
+                "not a branch point of this problem",
+            ));
         }
         let phi = second_tangent(self.problem, bp, self.settings.state_weight, side)
             .ok_or(ContinuationError::BranchSwitch("no second null vector"))?;
@@ -151,7 +187,10 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         let mut y = vec![0.0; n + 1];
         let mut t = vec![0.0; n + 1];
         loop {
-            y.iter_mut().zip(&y_bp).zip(&phi).for_each(|((v, a), b)| *v = a + ds * b);
+            y.iter_mut()
+                .zip(&y_bp)
+                .zip(&phi)
+                .for_each(|((v, a), b)| *v = a + ds * b);
             self.corr.set_arclength(&y_bp, &phi, ds);
             let report = self.corr.correct(self.problem, &mut y, &opts);
             if report.converged() {
@@ -165,11 +204,20 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                         stable: self.problem.stability(&bp.x, bp.lambda),
                     };
                     let points = vec![first, self.point(&y, ds, &report)];
-                    return Ok(self.trace(Start { points, y, t, det_sign: det.sign }, bounds));
+                    return Ok(self.trace(
+                        Start {
+                            points,
+                            y,
+                            t,
+                            det_sign: det.sign,
+                        },
+                        bounds,
+                    ));
                 }
             }
-            ds = step::halved(ds, &self.settings)
-                .ok_or(ContinuationError::BranchSwitch("no converged step off the branch point"))?;
+            ds = step::halved(ds, &self.settings).ok_or(ContinuationError::BranchSwitch(
+                "no converged step off the branch point",
+            ))?;
         }
     }
 
@@ -187,7 +235,12 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
 
     /// The stepping loop.
     fn trace(&mut self, start: Start, (lo, hi): (f64, f64)) -> Branch {
-        let Start { mut points, mut y, mut t, mut det_sign } = start;
+        let Start {
+            mut points,
+            mut y,
+            mut t,
+            mut det_sign,
+        } = start;
         let s = self.settings.clone();
         let problem = self.problem;
         let n = y.len() - 1;
@@ -198,7 +251,11 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         let mut y_new = vec![0.0; n + 1];
         let mut t_new = vec![0.0; n + 1];
         let mut secant = vec![0.0; n + 1];
-        let m = if s.detect_events { problem.monitor_count() } else { 0 };
+        let m = if s.detect_events {
+            problem.monitor_count()
+        } else {
+            0
+        };
         let (mut g, mut g_new) = (vec![0.0; m], vec![0.0; m]);
         if m > 0 {
             problem.monitors(&y[..n], y[n], &mut g);
@@ -209,8 +266,17 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         let mut steps = 0;
         let finish = |points: Vec<Point>, special_points, reason, residual_norm| {
             let last: &Point = points.last().expect("a branch has its start point");
-            let stop = Stop { reason, lambda: last.lambda, x: last.x.clone(), residual_norm };
-            Branch { points, special_points, stop }
+            let stop = Stop {
+                reason,
+                lambda: last.lambda,
+                x: last.x.clone(),
+                residual_norm,
+            };
+            Branch {
+                points,
+                special_points,
+                stop,
+            }
         };
         loop {
             if steps == s.max_steps {
@@ -218,27 +284,48 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                 return finish(points, special_points, StopReason::MaxSteps, res);
             }
             let h = step::capped(ds, &y, &t, &s);
-            y_new.iter_mut().zip(&y).zip(&t).for_each(|((v, a), b)| *v = a + h * b);
+            y_new
+                .iter_mut()
+                .zip(&y)
+                .zip(&t)
+                .for_each(|((v, a), b)| *v = a + h * b);
             self.corr.set_arclength(&y, &t, h);
             let report = self.corr.correct(problem, &mut y_new, &opts);
             let mut angle = 0.0;
-            let det_new = report.converged().then(|| self.corr.tangent(&mut t_new).ok()).flatten();
+            let det_new = report
+                .converged()
+                .then(|| self.corr.tangent(&mut t_new).ok())
+                .flatten();
             let accepted = det_new.is_some() && {
                 angle = step::angle_w(&t, &t_new, w);
-                secant.iter_mut().zip(&y_new).zip(&y).for_each(|((v, a), b)| *v = a - b);
+                secant
+                    .iter_mut()
+                    .zip(&y_new)
+                    .zip(&y)
+                    .for_each(|((v, a), b)| *v = a - b);
                 step::acceptable(angle, step::angle_w(&t, &secant, w), &s)
             };
             let Some(det_new) = det_new.filter(|_| accepted) else {
                 match step::halved(h, &s) {
                     Some(d) => ds = d,
                     None => {
-                        return finish(points, special_points, StopReason::MinStep, report.residual_norm)
+                        return finish(
+                            points,
+                            special_points,
+                            StopReason::MinStep,
+                            report.residual_norm,
+                        )
                     }
                 }
                 continue;
             };
             steps += 1;
-            let arc = Arc { y: &y, t: &t, ds: h, index: points.len() - 1 };
+            let arc = Arc {
+                y: &y,
+                t: &t,
+                ds: h,
+                index: points.len() - 1,
+            };
             let mut found: Vec<(f64, SpecialPoint)> = Vec::new();
             if s.detect_folds && t[n] * t_new[n] < 0.0 {
                 found.push(locate_fold(problem, &mut self.corr, &arc, &s));
@@ -258,7 +345,12 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                 special_points.extend(found.into_iter().filter(|f| f.0 <= at).map(|f| f.1));
                 let res = point.residual_norm;
                 points.push(point);
-                return finish(points, special_points, StopReason::ParameterBound(bound), res);
+                return finish(
+                    points,
+                    special_points,
+                    StopReason::ParameterBound(bound),
+                    res,
+                );
             }
             special_points.extend(found.into_iter().map(|f| f.1));
             points.push(self.point(&y_new, h, &report));
@@ -283,16 +375,25 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
     fn bound_point(&mut self, arc: &Arc, bound: f64) -> (f64, Point) {
         let n = arc.y.len() - 1;
         let s = &self.settings;
-        let located = locate_on_arc(self.problem, &mut self.corr, arc, s, s.step_tol, |tr| tr.y[n] - bound);
+        let located = locate_on_arc(self.problem, &mut self.corr, arc, s, s.step_tol, |tr| {
+            tr.y[n] - bound
+        });
         let mut y = located.y.clone();
         y[n] = bound;
         self.corr.set_lambda(bound);
-        let report = self.corr.correct(self.problem, &mut y, &NewtonOptions::corrector(s));
+        let report = self
+            .corr
+            .correct(self.problem, &mut y, &NewtonOptions::corrector(s));
         if report.converged() {
             y[n] = bound;
             (located.s, self.point(&y, located.s, &report))
         } else {
-            let fallback = NewtonReport { residual_norm: f64::NAN, ..report };
+            let mut r = vec![0.0; n];
+            self.problem.residual(&located.y[..n], located.y[n], &mut r);
+            let fallback = NewtonReport {
+                residual_norm: crate::linalg::norm_inf(&r),
+                ..report
+            };
             (located.s, self.point(&located.y, located.s, &fallback))
         }
     }
@@ -314,7 +415,9 @@ fn check_bounds((lo, hi): (f64, f64), lambda0: f64) -> Result<(), ContinuationEr
         return Err(ContinuationError::InvalidRange("need finite λ_min < λ_max"));
     }
     if !(lo..=hi).contains(&lambda0) {
-        return Err(ContinuationError::InvalidRange("start parameter outside the bounds"));
+        return Err(ContinuationError::InvalidRange(
+            "start parameter outside the bounds",
+        ));
     }
     Ok(())
 }
@@ -322,7 +425,11 @@ fn check_bounds((lo, hi): (f64, f64), lambda0: f64) -> Result<(), ContinuationEr
 /// W-distance ‖a − b‖_W.
 fn dist_w(a: &[f64], b: &[f64], w: f64) -> f64 {
     let n = a.len() - 1;
-    let sx: f64 = a[..n].iter().zip(&b[..n]).map(|(p, q)| (p - q).powi(2)).sum();
+    let sx: f64 = a[..n]
+        .iter()
+        .zip(&b[..n])
+        .map(|(p, q)| (p - q).powi(2))
+        .sum();
     (w * sx + (a[n] - b[n]).powi(2)).sqrt()
 }
 

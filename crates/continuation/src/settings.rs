@@ -31,7 +31,11 @@ pub struct Settings {
     pub state_weight: f64,
     /// Corrector: most Newton iterations before the step is rejected. Default 8.
     pub newton_max_iter: usize,
-    /// Corrector iteration count the step adaptation aims for (fewer → longer steps). Default 3.
+    /// Natural-parameter start: most Newton iterations from the user's guess at λ₀, which may be
+    /// far from the solution (a crude guess converges slowly before it converges fast). Default 50.
+    pub start_max_iter: usize,
+    /// Corrector iteration count the step adaptation aims for (fewer → longer steps). Default 4
+    /// (a well-predicted step takes 3: two quadratic updates and one below `step_tol`).
     pub newton_target_iter: usize,
     /// Convergence: ∞-norm of the (bordered) residual. Default 1e-10.
     pub residual_tol: f64,
@@ -51,7 +55,8 @@ pub struct Settings {
     pub state_floor: f64,
     /// Cap on |δλ| / max(|λ|, `param_floor`) per step. Default 0.2.
     pub max_rel_param_change: f64,
-    /// Floor of the parameter scale in the relative-change cap. Default 1e-3.
+    /// Floor of the parameter scale in the relative-change cap. Default 0.1 (so crossing λ = 0
+    /// costs few steps).
     pub param_floor: f64,
     /// Detect and locate folds (sign change of dλ/ds). Default true.
     pub detect_folds: bool,
@@ -84,7 +89,8 @@ impl Default for Settings {
             max_steps: 10_000,
             state_weight: 1.0,
             newton_max_iter: 8,
-            newton_target_iter: 3,
+            start_max_iter: 50,
+            newton_target_iter: 4,
             residual_tol: 1e-10,
             step_tol: 1e-10,
             divergence_factor: 1e4,
@@ -93,7 +99,7 @@ impl Default for Settings {
             max_rel_state_change: 0.2,
             state_floor: 1e-3,
             max_rel_param_change: 0.2,
-            param_floor: 1e-3,
+            param_floor: 0.1,
             detect_folds: true,
             detect_branch_points: true,
             detect_events: true,
@@ -140,7 +146,10 @@ impl Settings {
         ];
         for (field, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(SettingsError { field, reason: "must be finite and > 0" });
+                return Err(SettingsError {
+                    field,
+                    reason: "must be finite and > 0",
+                });
             }
         }
         let err = |field, reason| Err(SettingsError { field, reason });
@@ -158,7 +167,7 @@ impl Settings {
         {
             return err("max_tangent_angle", "angles must be below π/2");
         }
-        if self.newton_max_iter == 0 || self.newton_target_iter == 0 {
+        if self.newton_max_iter == 0 || self.newton_target_iter == 0 || self.start_max_iter == 0 {
             return err("newton_max_iter", "iteration counts must be ≥ 1");
         }
         if self.locator_max_iter == 0 {

@@ -40,7 +40,11 @@ pub(crate) fn acceptable(tangent_angle: f64, corrector_angle: f64, s: &Settings)
 /// turned the tangent by `angle`.
 pub(crate) fn adapted(ds: f64, iterations: usize, angle: f64, s: &Settings) -> f64 {
     let by_newton = s.newton_target_iter as f64 / iterations.max(1) as f64;
-    let by_angle = if angle > 0.0 { 0.5 * s.max_tangent_angle / angle } else { f64::INFINITY };
+    let by_angle = if angle > 0.0 {
+        0.5 * s.max_tangent_angle / angle
+    } else {
+        f64::INFINITY
+    };
     (ds * s.max_step_growth.min(by_newton).min(by_angle)).clamp(s.ds_min, s.ds_max)
 }
 

@@ -11,7 +11,8 @@ use qzs_model::platform::platform;
 use std::hint::black_box;
 
 fn residual_and_jacobian(c: &mut Criterion) {
-    let hb = HarmonicBalance::new(platform(&Params::paper()), HarmonicLayout::FIRST).expect("paper set-up");
+    let hb = HarmonicBalance::new(platform(&Params::paper()), HarmonicLayout::FIRST)
+        .expect("paper set-up");
     let n = hb.dim();
     let u: Vec<f64> = (0..n).map(|i| 0.3 * ((i as f64) * 0.7).sin()).collect();
     let mut r = vec![0.0; n];

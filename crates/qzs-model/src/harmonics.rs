@@ -38,7 +38,10 @@ pub struct HarmonicLayout {
 
 impl HarmonicLayout {
     /// The paper's first approximation (Eq. 11): ū = Ū₁ cos Ωt̄ + Ū₂ sin Ωt̄.
-    pub const FIRST: HarmonicLayout = HarmonicLayout { max_harmonic: 1, odd_only: true };
+    pub const FIRST: HarmonicLayout = HarmonicLayout {
+        max_harmonic: 1,
+        odd_only: true,
+    };
 
     /// The coefficients held, in storage order: c₀ (unless odd-only), then a_k, b_k for each k.
     pub fn coefficients(&self) -> Vec<Coefficient> {
@@ -55,7 +58,11 @@ impl HarmonicLayout {
 
     /// Number of coefficients per DOF.
     pub fn len(&self) -> usize {
-        let harmonics = if self.odd_only { self.max_harmonic.div_ceil(2) } else { self.max_harmonic };
+        let harmonics = if self.odd_only {
+            self.max_harmonic.div_ceil(2)
+        } else {
+            self.max_harmonic
+        };
         2 * harmonics + usize::from(!self.odd_only)
     }
 

@@ -11,6 +11,7 @@
 //! ∂Γ/∂U = Σ_i D J_iᵀ (∂f_i/∂δ_i) J_i, block by block. More harmonics extend this through another
 //! strut balance (alternating frequency-time), not another residual.
 
+use crate::aft::Aft;
 use crate::harmonics::{Coefficient, HarmonicLayout};
 use crate::strut::StrutLaw;
 use crate::system::StrutSystem;
@@ -22,15 +23,13 @@ use std::cell::RefCell;
 /// Why a harmonic-balance problem cannot be set up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HbError {
-    /// The strut law has no balance for this layout yet.
-    #[error("strut law '{law}' with harmonics up to {max_harmonic} (odd only: {odd_only}) is not available; use the cubic law with the first harmonic, or the linear law")]
-    Unsupported {
-        /// Law name.
-        law: &'static str,
-        /// Highest harmonic asked for.
-        max_harmonic: usize,
-        /// Whether only odd harmonics were asked for.
-        odd_only: bool,
+    /// Too few AFT samples to resolve the layout's harmonics.
+    #[error("samples: {samples} per period is too few; must be >= {minimum} (2H + 1)")]
+    TooFewSamples {
+        /// Samples asked for.
+        samples: usize,
+        /// The least allowed.
+        minimum: usize,
     },
     /// The layout lacks the first harmonic, which carries the excitation.
     #[error("the harmonic layout must hold the first harmonic, which carries the excitation")]
@@ -103,27 +102,66 @@ impl Operating {
 }
 
 /// Fourier coefficients of one strut's force f̄(δ(t̄)) from those of its elongation δ(t̄).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone)]
 pub enum StrutBalance {
     /// f̄ = δ: the coefficients pass through unchanged (any layout).
     Linear,
     /// f̄ = γδ³ with δ = a cos + b sin and the first harmonic only (MODEL.md §5):
     /// f_cos = ¾γ a (a² + b²), f_sin = ¾γ b (a² + b²).
     CubicFirstHarmonic,
+    /// Alternating frequency-time balance of any law over any layout ([`Aft`]); for the cubic law
+    /// its γ is the operating γ.
+    Aft {
+        /// The strut law sampled.
+        law: StrutLaw,
+        /// The sampling.
+        aft: Aft,
+    },
 }
 
 impl StrutBalance {
-    /// The balance for a law and layout, if one exists.
+    /// Samples per period used by default: 4H + 1 (exact) for the cubic law; for the exact magnet
+    /// law, whose harmonics never end, 16H + 1, where the aliasing error of the paper's strut at
+    /// |x̄| ≲ 2 is below 5e-10 of the force (measured 1.5e-10 at H = 1, below 3e-12 for H ≥ 3 against
+    /// 256H + 1 samples; see the AFT tests).
+    pub fn default_samples(law: &StrutLaw, layout: HarmonicLayout) -> usize {
+        match law {
+            StrutLaw::Exact(_) => 16 * layout.max_harmonic + 1,
+            _ => Aft::exact_cubic_samples(layout),
+        }
+    }
+
+    /// The cheapest exact balance for a law and layout: closed forms where they exist
+    /// (linear law; cubic law with the first harmonic only), AFT otherwise.
     pub fn for_law(law: &StrutLaw, layout: HarmonicLayout) -> Result<Self, HbError> {
         match law {
             StrutLaw::Linear => Ok(StrutBalance::Linear),
-            StrutLaw::Cubic { .. } if layout == HarmonicLayout::FIRST => Ok(StrutBalance::CubicFirstHarmonic),
-            _ => Err(HbError::Unsupported {
-                law: law.name(),
-                max_harmonic: layout.max_harmonic,
-                odd_only: layout.odd_only,
-            }),
+            StrutLaw::Cubic { .. } if layout == HarmonicLayout::FIRST => {
+                Ok(StrutBalance::CubicFirstHarmonic)
+            }
+            _ => Self::aft(law, layout, Self::default_samples(law, layout)),
         }
+    }
+
+    /// The AFT balance of `law` over `layout` with `samples` points per period.
+    pub fn aft(law: &StrutLaw, layout: HarmonicLayout, samples: usize) -> Result<Self, HbError> {
+        let aft = Aft::new(layout, samples).ok_or(HbError::TooFewSamples {
+            samples,
+            minimum: 2 * layout.max_harmonic + 1,
+        })?;
+        Ok(StrutBalance::Aft { law: *law, aft })
+    }
+
+    /// Whether the force is γ times a fixed function (the cubic law), so that γ is a parameter.
+    pub fn is_cubic(&self) -> bool {
+        matches!(
+            self,
+            StrutBalance::CubicFirstHarmonic
+                | StrutBalance::Aft {
+                    law: StrutLaw::Cubic { .. },
+                    ..
+                }
+        )
     }
 
     /// Force coefficients `force` and their Jacobian `dforce` (row-major, ∂force_p/∂δ_q at p·m + q)
@@ -149,7 +187,39 @@ impl StrutBalance {
                 dforce[2] = dforce[1];
                 dforce[3] = c * (a * a + 3.0 * b * b);
             }
+            StrutBalance::Aft { law, aft } => {
+                let law = match law {
+                    StrutLaw::Cubic { .. } => StrutLaw::Cubic { gamma },
+                    other => *other,
+                };
+                aft.evaluate(&law, delta, force, dforce);
+            }
         }
+    }
+}
+
+/// A loop length known at compile time ([`Fixed`]) or only at run time ([`Dynamic`]).
+trait Width: Copy {
+    fn get(self) -> usize;
+}
+
+#[derive(Clone, Copy)]
+struct Fixed<const N: usize>;
+
+impl<const N: usize> Width for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Dynamic(usize);
+
+impl Width for Dynamic {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self.0
     }
 }
 
@@ -180,37 +250,48 @@ pub struct HarmonicBalance {
     rows: Vec<f64>,
     /// Rows of (D Jᵀ)ᵀ: entry (i, d) is d_d J_id, the share of strut i's force on DOF d.
     projections: Vec<f64>,
-    /// P_i = D J_iᵀ J_i per strut, n × n column-major, strut after strut.
-    strut_stiffness: Vec<f64>,
     operating: Operating,
     parameter: HbParameter,
 }
 
 impl HarmonicBalance {
-    /// Sets up the balance of `system` over `layout`, continued in Ω from the system's own values.
+    /// Sets up the balance of `system` over `layout` with the cheapest exact strut balance
+    /// ([`StrutBalance::for_law`]), continued in Ω from the system's own values.
     pub fn new(system: StrutSystem, layout: HarmonicLayout) -> Result<Self, HbError> {
+        let balance = StrutBalance::for_law(&system.law, layout)?;
+        Self::with_balance(system, layout, balance)
+    }
+
+    /// Sets up the balance of `system` over `layout` with the given strut balance.
+    pub fn with_balance(
+        system: StrutSystem,
+        layout: HarmonicLayout,
+        balance: StrutBalance,
+    ) -> Result<Self, HbError> {
         let coefficients = layout.coefficients();
         if !coefficients.contains(&Coefficient::Cos(1)) {
             return Err(HbError::NoFundamental);
         }
-        let balance = StrutBalance::for_law(&system.law, layout)?;
         let n = system.dofs();
         let j = &system.elongation;
-        let rows: Vec<f64> = (0..system.struts()).flat_map(|i| (0..n).map(move |d| j[(i, d)])).collect();
-        let projections: Vec<f64> = rows.iter().enumerate().map(|(k, v)| system.scaling[k % n] * v).collect();
-        let mut strut_stiffness = Vec::with_capacity(system.struts() * n * n);
-        for i in 0..system.struts() {
-            for e in 0..n {
-                for d in 0..n {
-                    strut_stiffness.push(system.scaling[d] * j[(i, d)] * j[(i, e)]);
-                }
-            }
-        }
+        let rows: Vec<f64> = (0..system.struts())
+            .flat_map(|i| (0..n).map(move |d| j[(i, d)]))
+            .collect();
+        let projections: Vec<f64> = rows
+            .iter()
+            .enumerate()
+            .map(|(k, v)| system.scaling[k % n] * v)
+            .collect();
         let gamma = match system.law {
             StrutLaw::Cubic { gamma } => gamma,
             _ => 0.0,
         };
-        let operating = Operating { omega: 1.0, zeta: None, eta: system.eta, gamma };
+        let operating = Operating {
+            omega: 1.0,
+            zeta: None,
+            eta: system.eta,
+            gamma,
+        };
         Ok(HarmonicBalance {
             system,
             layout,
@@ -218,15 +299,18 @@ impl HarmonicBalance {
             balance,
             rows,
             projections,
-            strut_stiffness,
             operating,
             parameter: HbParameter::Omega,
         })
     }
 
     /// Chooses the continuation parameter; the others keep the values in `operating`.
-    pub fn with_parameter(mut self, parameter: HbParameter, operating: Operating) -> Result<Self, HbError> {
-        if parameter == HbParameter::Gamma && self.balance != StrutBalance::CubicFirstHarmonic {
+    pub fn with_parameter(
+        mut self,
+        parameter: HbParameter,
+        operating: Operating,
+    ) -> Result<Self, HbError> {
+        if parameter == HbParameter::Gamma && !self.balance.is_cubic() {
             return Err(HbError::NoGamma(self.system.law.name()));
         }
         self.parameter = parameter;
@@ -267,7 +351,9 @@ impl HarmonicBalance {
     /// The coefficient block (n values) `coefficient` of `u`, if the layout holds it.
     pub fn block<'a>(&self, u: &'a [f64], coefficient: Coefficient) -> Option<&'a [f64]> {
         let n = self.dofs();
-        self.layout.index_of(coefficient).map(|j| &u[j * n..(j + 1) * n])
+        self.layout
+            .index_of(coefficient)
+            .map(|j| &u[j * n..(j + 1) * n])
     }
 
     fn zeta(&self, operating: &Operating, dof: usize) -> f64 {
@@ -276,57 +362,48 @@ impl HarmonicBalance {
 
     /// Pairs (index of a_k, k): b_k is stored right after a_k.
     fn harmonic_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        self.coefficients.iter().enumerate().filter_map(|(j, c)| match c {
-            Coefficient::Cos(k) => Some((j, *k)),
-            _ => None,
-        })
+        self.coefficients
+            .iter()
+            .enumerate()
+            .filter_map(|(j, c)| match c {
+                Coefficient::Cos(k) => Some((j, *k)),
+                _ => None,
+            })
     }
 
     /// Residual R(U) (Eq. 14 and its multi-harmonic form) and, when asked, ∂R/∂U, at `operating`.
-    pub fn evaluate(&self, u: &[f64], operating: &Operating, mut residual: Option<&mut [f64]>, mut jacobian: Option<&mut DMatrix<f64>>) {
+    pub fn evaluate(
+        &self,
+        u: &[f64],
+        operating: &Operating,
+        mut residual: Option<&mut [f64]>,
+        mut jacobian: Option<&mut DMatrix<f64>>,
+    ) {
         let n = self.dofs();
         let m = self.coefficients.len();
-        let dim = n * m;
         if let Some(r) = residual.as_deref_mut() {
             r.fill(0.0);
         }
         if let Some(jx) = jacobian.as_deref_mut() {
-            jx.fill(0.0);
+            jx.as_mut_slice().fill(0.0);
         }
-        with_scratch(2 * m + m * m, |scratch| {
-            let (delta, rest) = scratch.split_at_mut(m);
-            let (force, dforce) = rest.split_at_mut(m);
-            let strut_data = self.rows.chunks_exact(n).zip(self.projections.chunks_exact(n)).zip(self.strut_stiffness.chunks_exact(n * n));
-            for ((row, projection), p) in strut_data {
-                for (dj, uj) in delta.iter_mut().zip(u.chunks_exact(n)) {
-                    *dj = row.iter().zip(uj).map(|(jd, ud)| jd * ud).sum();
-                }
-                self.balance.evaluate(operating.gamma, delta, force, dforce);
-                if let Some(r) = residual.as_deref_mut() {
-                    for (rj, fj) in r.chunks_exact_mut(n).zip(force.iter()) {
-                        for (rd, pd) in rj.iter_mut().zip(projection) {
-                            *rd += pd * fj;
-                        }
-                    }
-                }
-                if let Some(jx) = jacobian.as_deref_mut() {
-                    let storage = jx.as_mut_slice();
-                    for j in 0..m {
-                        for q in 0..m {
-                            let c = dforce[j * m + q];
-                            if c == 0.0 {
-                                continue;
-                            }
-                            for e in 0..n {
-                                let column = &mut storage[(q * n + e) * dim + j * n..(q * n + e) * dim + (j + 1) * n];
-                                for (entry, pde) in column.iter_mut().zip(&p[e * n..(e + 1) * n]) {
-                                    *entry += c * pde;
-                                }
-                            }
-                        }
-                    }
-                }
-            }
+        with_scratch(2 * m + m * m, |scratch| match n {
+            6 => self.assemble_struts(
+                Fixed::<6>,
+                u,
+                operating,
+                scratch,
+                residual.as_deref_mut(),
+                jacobian.as_deref_mut(),
+            ),
+            _ => self.assemble_struts(
+                Dynamic(n),
+                u,
+                operating,
+                scratch,
+                residual.as_deref_mut(),
+                jacobian.as_deref_mut(),
+            ),
         });
         for (j, k) in self.harmonic_pairs() {
             let w = k as f64 * operating.omega;
@@ -351,14 +428,75 @@ impl HarmonicBalance {
         }
     }
 
+    /// Adds Γ (the struts' share of Eq. 14) to `residual` and ∂Γ/∂U to `jacobian`, strut by strut.
+    /// `width` is n, known at compile time for the hexapod so the length-n loops unroll.
+    fn assemble_struts<W: Width>(
+        &self,
+        width: W,
+        u: &[f64],
+        operating: &Operating,
+        scratch: &mut [f64],
+        mut residual: Option<&mut [f64]>,
+        mut jacobian: Option<&mut DMatrix<f64>>,
+    ) {
+        let n = width.get();
+        let m = self.coefficients.len();
+        let dim = n * m;
+        let (delta, rest) = scratch.split_at_mut(m);
+        let (force, dforce) = rest.split_at_mut(m);
+        for i in 0..self.system.struts() {
+            let row = &self.rows[i * n..(i + 1) * n];
+            let projection = &self.projections[i * n..(i + 1) * n];
+            for (j, dj) in delta.iter_mut().enumerate() {
+                let uj = &u[j * n..(j + 1) * n];
+                *dj = (0..n).fold(0.0, |sum, d| sum + row[d] * uj[d]);
+            }
+            self.balance.evaluate(operating.gamma, delta, force, dforce);
+            if let Some(r) = residual.as_deref_mut() {
+                for (j, fj) in force.iter().enumerate() {
+                    let rj = &mut r[j * n..(j + 1) * n];
+                    for d in 0..n {
+                        rj[d] += projection[d] * fj;
+                    }
+                }
+            }
+            if let Some(jx) = jacobian.as_deref_mut() {
+                // Block (j, q) gains c·P_i with P_i = (D J_i) J_iᵀ: column e of it is (c J_ie)·D J_i.
+                let storage = jx.as_mut_slice();
+                for (jq, &c) in dforce.iter().enumerate().filter(|(_, c)| **c != 0.0) {
+                    let (j, q) = (jq / m, jq % m);
+                    for (e, row_e) in row.iter().enumerate() {
+                        let start = (q * n + e) * dim + j * n;
+                        let column = &mut storage[start..start + n];
+                        let weight = c * row_e;
+                        for d in 0..n {
+                            column[d] += weight * projection[d];
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// ∂R/∂p for one model parameter p at (U, operating), written to `out`.
-    pub fn parameter_derivative(&self, u: &[f64], operating: &Operating, parameter: HbParameter, out: &mut [f64]) {
+    pub fn parameter_derivative(
+        &self,
+        u: &[f64],
+        operating: &Operating,
+        parameter: HbParameter,
+        out: &mut [f64],
+    ) {
         let n = self.dofs();
         out.fill(0.0);
         if parameter == HbParameter::Gamma {
             // Γ is linear in γ; at Ω = 0 and η = 0 the residual is Γ alone.
-            if self.balance == StrutBalance::CubicFirstHarmonic {
-                let unit_gamma = Operating { gamma: 1.0, eta: 0.0, omega: 0.0, ..*operating };
+            if self.balance.is_cubic() {
+                let unit_gamma = Operating {
+                    gamma: 1.0,
+                    eta: 0.0,
+                    omega: 0.0,
+                    ..*operating
+                };
                 self.evaluate(u, &unit_gamma, Some(out), None);
             }
             return;
@@ -386,47 +524,105 @@ impl HarmonicBalance {
         }
     }
 
-    /// A starting guess at Ω → 0, where inertia and damping vanish and each strut balances a static
-    /// share of the load: the linear law's exact frequency response, or, for the cubic law, the
-    /// first-harmonic amplitude a_i = ∛(4 f_i / (3γ)) of the strut forces f = J⁻ᵀ D⁻¹ F̄_0
-    /// (zeros when J is not square and invertible).
+    /// A starting guess at Ω → 0, where inertia and damping vanish and each strut carries a static
+    /// share f = J⁻ᵀ D⁻¹ F̄_0 of the load: the linear law's exact frequency response; otherwise
+    /// per strut the first-harmonic amplitude a with F_cos,1(a cos θ) = f (for the cubic law
+    /// a = ∛(4f/(3γ))), found by safeguarded Newton on the balance itself; zeros when J is not
+    /// square and invertible.
     pub fn low_frequency_guess(&self, operating: &Operating) -> Vec<f64> {
         let n = self.dofs();
         let mut u = vec![0.0; n * self.coefficients.len()];
         let cos = self.layout.index_of(Coefficient::Cos(1)).unwrap_or(0);
-        let sin = self.layout.index_of(Coefficient::Sin(1)).unwrap_or(cos);
-        match self.balance {
-            StrutBalance::Linear => {
-                let response = crate::transmissibility::linear_response(&self.system, operating.omega, operating.eta, operating.zeta);
-                for (d, z) in response.iter().enumerate() {
-                    u[cos * n + d] = z.re;
-                    u[sin * n + d] = -z.im;
-                }
+        if let StrutBalance::Linear = self.balance {
+            let sin = self.layout.index_of(Coefficient::Sin(1)).unwrap_or(cos);
+            let response = crate::transmissibility::linear_response(
+                &self.system,
+                operating.omega,
+                operating.eta,
+                operating.zeta,
+            );
+            for (d, z) in response.iter().enumerate() {
+                u[cos * n + d] = z.re;
+                u[sin * n + d] = -z.im;
             }
-            StrutBalance::CubicFirstHarmonic => {
-                let j = &self.system.elongation;
-                let load = DVector::from_iterator(n, (0..n).map(|d| operating.eta * self.system.excitation_per_eta[d] / self.system.scaling[d]));
-                if let Some(forces) = j.transpose().lu().solve(&load) {
-                    let amplitudes = forces.map(|f| (4.0 * f / (3.0 * operating.gamma)).cbrt());
-                    if let Some(displacement) = j.clone().lu().solve(&amplitudes) {
-                        u[cos * n..(cos + 1) * n].copy_from_slice(displacement.as_slice());
-                    }
-                }
-            }
+            return u;
+        }
+        let j = &self.system.elongation;
+        let load = DVector::from_iterator(
+            n,
+            (0..n).map(|d| {
+                operating.eta * self.system.excitation_per_eta[d] / self.system.scaling[d]
+            }),
+        );
+        let Some(forces) = j.transpose().lu().solve(&load) else {
+            return u;
+        };
+        let amplitudes = forces.map(|f| self.fundamental_amplitude(f, cos, operating.gamma));
+        if let Some(displacement) = j.clone().lu().solve(&amplitudes) {
+            u[cos * n..(cos + 1) * n].copy_from_slice(displacement.as_slice());
         }
         u
+    }
+
+    /// The amplitude a ≥ 0 (sign of f) with F_cos,1(a cos θ) = f for one strut: bisection-guarded
+    /// Newton on a bracket grown by doubling, 100 iterations at most; relative tolerance 1e-14.
+    fn fundamental_amplitude(&self, target: f64, cos: usize, gamma: f64) -> f64 {
+        let m = self.coefficients.len();
+        let (sign, target) = (target.signum(), target.abs());
+        with_scratch(2 * m + m * m, |scratch| {
+            let (delta, rest) = scratch.split_at_mut(m);
+            let (force, dforce) = rest.split_at_mut(m);
+            let mut balance = |a: f64| {
+                delta.fill(0.0);
+                delta[cos] = a;
+                self.balance.evaluate(gamma, delta, force, dforce);
+                (force[cos] - target, dforce[cos * m + cos])
+            };
+            let (mut lo, mut hi) = (0.0, 1e-3);
+            while balance(hi).0 < 0.0 && hi < 1e6 {
+                (lo, hi) = (hi, 2.0 * hi);
+            }
+            let mut a = 0.5 * (lo + hi);
+            for _ in 0..100 {
+                let (value, slope) = balance(a);
+                if value < 0.0 {
+                    lo = a
+                } else {
+                    hi = a
+                }
+                let newton = a - value / slope;
+                a = if slope > 0.0 && newton > lo && newton < hi {
+                    newton
+                } else {
+                    0.5 * (lo + hi)
+                };
+                if hi - lo <= 1e-14 * hi || value == 0.0 {
+                    break;
+                }
+            }
+            sign * a
+        })
     }
 
     /// Fundamental transmissibility in dB per DOF (Eq. 16) of the solution `u` at `operating`.
     pub fn transmissibility(&self, u: &[f64], operating: &Operating) -> Vec<f64> {
         let cos = self.block(u, Coefficient::Cos(1)).unwrap_or(&[]);
         let sin = self.block(u, Coefficient::Sin(1)).unwrap_or(&[]);
-        crate::transmissibility::fundamental_db(cos, sin, operating.omega, &self.excitation(operating))
+        crate::transmissibility::fundamental_db(
+            cos,
+            sin,
+            operating.omega,
+            &self.excitation(operating),
+        )
     }
 
     /// Excitation amplitudes F̄_0 at `operating`.
     pub fn excitation(&self, operating: &Operating) -> Vec<f64> {
-        self.system.excitation_per_eta.iter().map(|f| f * operating.eta).collect()
+        self.system
+            .excitation_per_eta
+            .iter()
+            .map(|f| f * operating.eta)
+            .collect()
     }
 }
 

@@ -49,7 +49,11 @@ impl Hexapod {
             let a = azimuth_deg.to_radians();
             Vector3::new(radius * a.cos(), radius * a.sin(), z)
         };
-        let mut struts = [Strut { upper: Vector3::zeros(), lower: Vector3::zeros(), direction: Vector3::zeros() }; N];
+        let mut struts = [Strut {
+            upper: Vector3::zeros(),
+            lower: Vector3::zeros(),
+            direction: Vector3::zeros(),
+        }; N];
         let mut jacobian = Matrix6::zeros();
         for (k, upper_azimuth) in [90.0, 210.0, 330.0].into_iter().enumerate() {
             for (j, offset) in [-60.0, 60.0].into_iter().enumerate() {
@@ -62,9 +66,17 @@ impl Hexapod {
                     jacobian[(i, d)] = direction[d];
                     jacobian[(i, d + 3)] = moment_arm[d];
                 }
-                struts[i] = Strut { upper, lower, direction };
+                struts[i] = Strut {
+                    upper,
+                    lower,
+                    direction,
+                };
             }
         }
-        Hexapod { geometry, struts, jacobian }
+        Hexapod {
+            geometry,
+            struts,
+            jacobian,
+        }
     }
 }

@@ -7,9 +7,12 @@
 //! - [`system`]: equations of motion ū'' + 2ζū' + D Jᵀ f̄(J ū) = F̄_0 cos Ωt̄ for any strut system.
 //! - [`platform`]: the hexapod platform as such a system.
 //! - [`harmonics`]: harmonic layouts of the balance unknowns.
+//! - [`aft`]: alternating frequency-time balance of one strut, any law, any layout.
 //! - [`hb`]: the harmonic-balance residual (Eq. 14) and its analytic Jacobian, as a continuation problem.
 //! - [`transmissibility`]: Eqs. 15-16 and the linear counterpart in closed form.
+//! - [`time_domain`]: integration of the equations of motion and frequency sweeps (Eq. 17).
 
+pub mod aft;
 pub mod harmonics;
 pub mod hb;
 pub mod hexapod;
@@ -17,4 +20,5 @@ pub mod params;
 pub mod platform;
 pub mod strut;
 pub mod system;
+pub mod time_domain;
 pub mod transmissibility;

@@ -19,7 +19,10 @@ pub struct ParamError {
 impl ParamError {
     /// An error for `field` with the explanation `message`.
     pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
-        ParamError { field: field.into(), message: message.into() }
+        ParamError {
+            field: field.into(),
+            message: message.into(),
+        }
     }
 }
 
@@ -102,7 +105,10 @@ fn check(field: &str, value: f64, ok: bool, allowed: &str) -> Result<(), ParamEr
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(ParamError::new(field, format!("{value} is not allowed; must be {allowed}")))
+        Err(ParamError::new(
+            field,
+            format!("{value} is not allowed; must be {allowed}"),
+        ))
     }
 }
 
@@ -121,7 +127,11 @@ impl Params {
         let deserializer = &mut serde_json::Deserializer::from_str(text);
         let params: Params = serde_path_to_error::deserialize(deserializer).map_err(|e| {
             let path = e.path().to_string();
-            let field = if path == "." { "parameter file".to_string() } else { path };
+            let field = if path == "." {
+                "parameter file".to_string()
+            } else {
+                path
+            };
             ParamError::new(field, e.into_inner().to_string())
         })?;
         params.validate()?;
@@ -130,8 +140,9 @@ impl Params {
 
     /// Reads, parses and validates a parameter file.
     pub fn from_file(path: &Path) -> Result<Self, ParamError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ParamError::new(path.display().to_string(), format!("cannot read: {e}")))?;
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            ParamError::new(path.display().to_string(), format!("cannot read: {e}"))
+        })?;
         Self::from_json(&text)
     }
 
@@ -149,9 +160,19 @@ impl Params {
         }
         let [lo, hi] = self.strut.gamma_fit_range;
         check("strut.gamma_fit_range[0]", lo, true, "finite")?;
-        check("strut.gamma_fit_range[1]", hi, hi > lo, "finite and > gamma_fit_range[0]")?;
+        check(
+            "strut.gamma_fit_range[1]",
+            hi,
+            hi > lo,
+            "finite and > gamma_fit_range[0]",
+        )?;
         positive("hexapod.edge_length", self.hexapod.edge_length)?;
-        check("hexapod.plate_offset", self.hexapod.plate_offset, true, "finite")?;
+        check(
+            "hexapod.plate_offset",
+            self.hexapod.plate_offset,
+            true,
+            "finite",
+        )?;
         positive("payload.mass_kg", self.payload.mass_kg)?;
         positive("payload.magnet_radius_mm", self.payload.magnet_radius_mm)?;
         for (j, &inertia) in self.payload.inertia.iter().enumerate() {
@@ -159,7 +180,10 @@ impl Params {
         }
         positive("excitation.eta", self.excitation.eta)?;
         positive("excitation.weight", self.excitation.weight)?;
-        positive("excitation.eccentricity_ratio", self.excitation.eccentricity_ratio)?;
+        positive(
+            "excitation.eccentricity_ratio",
+            self.excitation.eccentricity_ratio,
+        )?;
         for (j, &zeta) in self.zeta.iter().enumerate() {
             check(&format!("zeta[{j}]"), zeta, zeta >= 0.0, "finite and >= 0")?;
         }
@@ -175,19 +199,26 @@ impl Params {
     /// The strut with its magnet coefficient (α_QZS of Eq. 3 unless `strut.alpha` is set).
     pub fn magnet_strut(&self) -> MagnetStrut {
         let geometry = self.strut.magnets;
-        MagnetStrut { geometry, alpha: self.strut.alpha.unwrap_or_else(|| geometry.alpha_qzs()) }
+        MagnetStrut {
+            geometry,
+            alpha: self.strut.alpha.unwrap_or_else(|| geometry.alpha_qzs()),
+        }
     }
 
     /// The cubic coefficient γ: the value set, else the least-squares fit (Eq. 5, MODEL.md §1).
     pub fn gamma(&self) -> f64 {
         let [lo, hi] = self.strut.gamma_fit_range;
-        self.strut.gamma.unwrap_or_else(|| self.magnet_strut().gamma_least_squares(lo, hi))
+        self.strut
+            .gamma
+            .unwrap_or_else(|| self.magnet_strut().gamma_least_squares(lo, hi))
     }
 
     /// The strut law the equations of motion use.
     pub fn strut_law(&self) -> StrutLaw {
         match self.strut.law {
-            LawKind::Cubic => StrutLaw::Cubic { gamma: self.gamma() },
+            LawKind::Cubic => StrutLaw::Cubic {
+                gamma: self.gamma(),
+            },
             LawKind::Exact => StrutLaw::Exact(self.magnet_strut()),
             LawKind::Linear => StrutLaw::Linear,
         }

@@ -17,7 +17,11 @@ pub struct MagnetGeometry {
 
 impl MagnetGeometry {
     /// The paper's magnets: ḡ = 1, h̄ = 5, l̄ = 2.
-    pub const PAPER: MagnetGeometry = MagnetGeometry { g: 1.0, h: 5.0, l: 2.0 };
+    pub const PAPER: MagnetGeometry = MagnetGeometry {
+        g: 1.0,
+        h: 5.0,
+        l: 2.0,
+    };
 
     /// A = 2l̄ + ḡ.
     fn a(&self) -> f64 {
@@ -63,7 +67,12 @@ impl MagnetGeometry {
     /// The zero-stiffness magnet coefficient α_QZS of Eq. 3:
     /// 1/α = 4h̄²/(h̄² + B²) + ln[(A² + h̄²)(ḡ² + h̄²)/(A² ḡ²)].
     pub fn alpha_qzs(&self) -> f64 {
-        let (a2, b2, g2, h2) = (self.a().powi(2), self.b().powi(2), self.g * self.g, self.h * self.h);
+        let (a2, b2, g2, h2) = (
+            self.a().powi(2),
+            self.b().powi(2),
+            self.g * self.g,
+            self.h * self.h,
+        );
         1.0 / (4.0 * h2 / (h2 + b2) + ((a2 + h2) * (g2 + h2) / (a2 * g2)).ln())
     }
 }
@@ -80,7 +89,10 @@ pub struct MagnetStrut {
 impl MagnetStrut {
     /// The strut tuned to zero stiffness at x̄ = 0 (Eq. 4: α = α_QZS).
     pub fn qzs(geometry: MagnetGeometry) -> Self {
-        MagnetStrut { geometry, alpha: geometry.alpha_qzs() }
+        MagnetStrut {
+            geometry,
+            alpha: geometry.alpha_qzs(),
+        }
     }
 
     /// Restoring force f̄(x̄), Eq. 1.

@@ -51,12 +51,18 @@ impl StrutSystem {
 
     /// The same system with another strut law (e.g. the linear counterpart).
     pub fn with_law(&self, law: StrutLaw) -> Self {
-        StrutSystem { law, ..self.clone() }
+        StrutSystem {
+            law,
+            ..self.clone()
+        }
     }
 
     /// Excitation amplitudes F̄_0 = η · (F̄_0 per unit η).
     pub fn excitation(&self) -> Vec<f64> {
-        self.excitation_per_eta.iter().map(|f| f * self.eta).collect()
+        self.excitation_per_eta
+            .iter()
+            .map(|f| f * self.eta)
+            .collect()
     }
 
     /// Restoring force F̄_R(ū) = D Jᵀ f̄(J ū).
@@ -80,9 +86,16 @@ impl StrutSystem {
     /// Natural frequencies Ω of the linear counterpart, ascending: √eig(D JᵀJ), computed from the
     /// symmetric D^{1/2} JᵀJ D^{1/2}, which has the same eigenvalues.
     pub fn linear_natural_frequencies(&self) -> Vec<f64> {
-        let root = DMatrix::from_diagonal(&DVector::from_iterator(self.dofs(), self.scaling.iter().map(|d| d.sqrt())));
+        let root = DMatrix::from_diagonal(&DVector::from_iterator(
+            self.dofs(),
+            self.scaling.iter().map(|d| d.sqrt()),
+        ));
         let symmetric = &root * self.elongation.transpose() * &self.elongation * &root;
-        let mut values: Vec<f64> = SymmetricEigen::new(symmetric).eigenvalues.iter().map(|l| l.max(0.0).sqrt()).collect();
+        let mut values: Vec<f64> = SymmetricEigen::new(symmetric)
+            .eigenvalues
+            .iter()
+            .map(|l| l.max(0.0).sqrt())
+            .collect();
         values.sort_by(f64::total_cmp);
         values
     }

@@ -17,7 +17,12 @@ pub fn fundamental_db(cos: &[f64], sin: &[f64], omega: f64, excitation: &[f64]) 
 
 /// Complex amplitudes Û of the linear counterpart (f̄ = x̄), ū = Re(Û e^{iΩt̄}):
 /// (K̄ − Ω² I + 2iΩ diag ζ) Û = η F̄_0/η. `zeta`, when set, replaces every ζ_i.
-pub fn linear_response(system: &StrutSystem, omega: f64, eta: f64, zeta: Option<f64>) -> Vec<Complex<f64>> {
+pub fn linear_response(
+    system: &StrutSystem,
+    omega: f64,
+    eta: f64,
+    zeta: Option<f64>,
+) -> Vec<Complex<f64>> {
     let n = system.dofs();
     let stiffness = system.linear_stiffness();
     let dynamic = DMatrix::from_fn(n, n, |r, c| {
@@ -27,8 +32,18 @@ pub fn linear_response(system: &StrutSystem, omega: f64, eta: f64, zeta: Option<
         }
         entry
     });
-    let load = DVector::from_iterator(n, system.excitation_per_eta.iter().map(|f| Complex::new(f * eta, 0.0)));
-    dynamic.lu().solve(&load).map(|u| u.iter().copied().collect()).unwrap_or_else(|| vec![Complex::new(f64::NAN, f64::NAN); n])
+    let load = DVector::from_iterator(
+        n,
+        system
+            .excitation_per_eta
+            .iter()
+            .map(|f| Complex::new(f * eta, 0.0)),
+    );
+    dynamic
+        .lu()
+        .solve(&load)
+        .map(|u| u.iter().copied().collect())
+        .unwrap_or_else(|| vec![Complex::new(f64::NAN, f64::NAN); n])
 }
 
 /// Transmissibility in dB of the linear counterpart: 20 log10 |F̄_0 + Ω² Û| / F̄_0 per DOF.

@@ -21,15 +21,27 @@ use qzs_model::system::StrutSystem;
 #[test]
 fn single_dof_cubic_residual_is_the_closed_form_amplitude_equation() {
     let (zeta, gamma, force) = (0.01, 1.0, 0.05);
-    let hb = HarmonicBalance::new(StrutSystem::single_dof(zeta, force, StrutLaw::Cubic { gamma }), HarmonicLayout::FIRST).unwrap();
+    let hb = HarmonicBalance::new(
+        StrutSystem::single_dof(zeta, force, StrutLaw::Cubic { gamma }),
+        HarmonicLayout::FIRST,
+    )
+    .unwrap();
     let mut rng = Lcg(11);
     for _ in 0..20 {
         let (a, b, omega) = (rng.next(), rng.next(), 0.1 + 2.0 * rng.next().abs());
         let mut r = [0.0; 2];
         hb.residual(&[a, b], omega, &mut r);
         let r2 = a * a + b * b;
-        assert_abs_diff_eq!(r[0], -omega * omega * a + 2.0 * zeta * omega * b + 0.75 * gamma * a * r2 - force, epsilon = 1e-14);
-        assert_abs_diff_eq!(r[1], -omega * omega * b - 2.0 * zeta * omega * a + 0.75 * gamma * b * r2, epsilon = 1e-14);
+        assert_abs_diff_eq!(
+            r[0],
+            -omega * omega * a + 2.0 * zeta * omega * b + 0.75 * gamma * a * r2 - force,
+            epsilon = 1e-14
+        );
+        assert_abs_diff_eq!(
+            r[1],
+            -omega * omega * b - 2.0 * zeta * omega * a + 0.75 * gamma * b * r2,
+            epsilon = 1e-14
+        );
     }
     // Solutions: choose A, solve the amplitude equation for Ω² (a quadratic), rebuild (a, b).
     for amplitude in [0.05, 0.2, 0.5, 1.0, 2.0] {
@@ -38,17 +50,29 @@ fn single_dof_cubic_residual_is_the_closed_form_amplitude_equation() {
         let p = 2.0 * kappa0 - 4.0 * zeta * zeta;
         let q = kappa0 * kappa0 - (force / amplitude).powi(2);
         let discriminant = p * p - 4.0 * q;
-        for s in [(p + discriminant.sqrt()) / 2.0, (p - discriminant.sqrt()) / 2.0].into_iter().filter(|s| *s > 0.0 && discriminant >= 0.0) {
+        for s in [
+            (p + discriminant.sqrt()) / 2.0,
+            (p - discriminant.sqrt()) / 2.0,
+        ]
+        .into_iter()
+        .filter(|s| *s > 0.0 && discriminant >= 0.0)
+        {
             let omega = s.sqrt();
             let kappa = kappa0 - s;
             let denominator = kappa * kappa + 4.0 * zeta * zeta * s;
-            let (a, b) = (force * kappa / denominator, force * 2.0 * zeta * omega / denominator);
+            let (a, b) = (
+                force * kappa / denominator,
+                force * 2.0 * zeta * omega / denominator,
+            );
             assert_abs_diff_eq!(a.hypot(b), amplitude, epsilon = 1e-12);
             let mut r = [0.0; 2];
             hb.residual(&[a, b], omega, &mut r);
             // Terms are O(max(A³, Ω²A)); the tolerance is a few ulps of them.
             let tolerance = 1e-14 * (0.75 * gamma * amplitude.powi(3) + s * amplitude).max(force);
-            assert!(r[0].abs() < tolerance && r[1].abs() < tolerance, "A = {amplitude}, Ω = {omega}: residual {r:?}");
+            assert!(
+                r[0].abs() < tolerance && r[1].abs() < tolerance,
+                "A = {amplitude}, Ω = {omega}: residual {r:?}"
+            );
         }
     }
 }
@@ -63,7 +87,9 @@ fn modal_response(system: &StrutSystem, omega: f64, eta: f64, zeta: f64) -> Vec<
     let mut u = vec![Complex::new(0.0, 0.0); 6];
     for mode in 0..6 {
         let v = eigen.eigenvectors.column(mode);
-        let participation: f64 = (0..6).map(|d| v[d] * system.excitation_per_eta[d] * eta / root[d]).sum();
+        let participation: f64 = (0..6)
+            .map(|d| v[d] * system.excitation_per_eta[d] * eta / root[d])
+            .sum();
         let denominator = Complex::new(eigen.eigenvalues[mode] - omega * omega, 2.0 * zeta * omega);
         for d in 0..6 {
             u[d] += Complex::new(root[d] * v[d] * participation, 0.0) / denominator;
@@ -81,17 +107,30 @@ fn linear_transmissibility_equals_modal_closed_form_and_the_linear_hb_solution()
         let direct = qzs_model::transmissibility::linear_response(&system, omega, 0.01, None);
         let modal = modal_response(&system, omega, 0.01, 0.1);
         for (x, y) in direct.iter().zip(&modal) {
-            assert!((x - y).norm() < 1e-12 * y.norm().max(1e-6), "Ω = {omega}: {x} vs {y}");
+            assert!(
+                (x - y).norm() < 1e-12 * y.norm().max(1e-6),
+                "Ω = {omega}: {x} vs {y}"
+            );
         }
-        let u: Vec<f64> = direct.iter().map(|z| z.re).chain(direct.iter().map(|z| -z.im)).collect();
+        let u: Vec<f64> = direct
+            .iter()
+            .map(|z| z.re)
+            .chain(direct.iter().map(|z| -z.im))
+            .collect();
         let mut r = vec![0.0; 12];
         hb.residual(&u, omega, &mut r);
-        assert!(r.iter().all(|v| v.abs() < 1e-15), "Ω = {omega}: HB residual {r:?}");
+        assert!(
+            r.iter().all(|v| v.abs() < 1e-15),
+            "Ω = {omega}: HB residual {r:?}"
+        );
         let closed = qzs_model::transmissibility::linear_db(&system, omega, 0.01, None);
         let from_modal: Vec<f64> = modal
             .iter()
             .zip(&system.excitation_per_eta)
-            .map(|(z, f)| 20.0 * ((Complex::new(f * 0.01, 0.0) + omega * omega * z).norm() / (f * 0.01)).log10())
+            .map(|(z, f)| {
+                20.0 * ((Complex::new(f * 0.01, 0.0) + omega * omega * z).norm() / (f * 0.01))
+                    .log10()
+            })
             .collect();
         for (a, b) in closed.iter().zip(&from_modal) {
             assert_abs_diff_eq!(*a, *b, epsilon = 1e-9);
@@ -104,7 +143,10 @@ fn linear_counterpart_resonates_at_its_natural_frequencies() {
     let system = platform(&Params::paper()).with_law(StrutLaw::Linear);
     // T_Fz peaks at Ω = 1 (the vertical mode), where |T| ≈ 1/(2ζ) = 5 → 14 dB.
     let peak = qzs_model::transmissibility::linear_db(&system, 1.0, 0.01, None)[2];
-    assert!((peak - 20.0 * (1.0f64 + 0.04).sqrt().log10() - 20.0 * 5.0f64.log10()).abs() < 0.05, "T_Fz(1) = {peak}");
+    assert!(
+        (peak - 20.0 * (1.0f64 + 0.04).sqrt().log10() - 20.0 * 5.0f64.log10()).abs() < 0.05,
+        "T_Fz(1) = {peak}"
+    );
 }
 
 /// Similarity of the pure cubic law: with v(t̄) = u(t̄/c)/c, v'' + 2(ζ/c)v' + F̄_R(v) = (η/c³)F̄_0 cos(Ωt̄/c)
@@ -118,8 +160,18 @@ fn similarity_law_of_the_pure_cubic_law() {
     let mut rng = Lcg(5);
     for c in [0.5, 2.0, 3.7] {
         let u = rng.vector(12, 0.3);
-        let base = Operating { omega: 0.37, zeta: Some(0.02), eta: 0.01, gamma };
-        let scaled = Operating { omega: 0.37 / c, zeta: Some(0.02 / c), eta: 0.01 / c.powi(3), gamma };
+        let base = Operating {
+            omega: 0.37,
+            zeta: Some(0.02),
+            eta: 0.01,
+            gamma,
+        };
+        let scaled = Operating {
+            omega: 0.37 / c,
+            zeta: Some(0.02 / c),
+            eta: 0.01 / c.powi(3),
+            gamma,
+        };
         let (mut r, mut rs) = (vec![0.0; 12], vec![0.0; 12]);
         hb.evaluate(&u, &base, Some(&mut r), None);
         let us: Vec<f64> = u.iter().map(|x| x / c).collect();
@@ -130,15 +182,27 @@ fn similarity_law_of_the_pure_cubic_law() {
         // A real solution and its image, each found by Newton from independent guesses.
         let solve = |op: Operating| {
             let problem = hb.clone().with_parameter(HbParameter::Omega, op).unwrap();
-            newton(&problem, problem.low_frequency_guess(&op.with(HbParameter::Omega, 1e-3)), op.omega)
+            newton(
+                &problem,
+                problem.low_frequency_guess(&op.with(HbParameter::Omega, 1e-3)),
+                op.omega,
+            )
         };
         let base = Operating { omega: 2.0, ..base };
-        let scaled = Operating { omega: 2.0 / c, ..scaled };
+        let scaled = Operating {
+            omega: 2.0 / c,
+            ..scaled
+        };
         let (solution, image) = (solve(base), solve(scaled));
         for (x, y) in solution.iter().zip(&image) {
-            assert!((x / c - y).abs() < 1e-10 * solution.iter().map(|v| v.abs()).fold(0.0, f64::max));
+            assert!(
+                (x / c - y).abs() < 1e-10 * solution.iter().map(|v| v.abs()).fold(0.0, f64::max)
+            );
         }
-        let (t, ts) = (hb.transmissibility(&solution, &base), hb.transmissibility(&image, &scaled));
+        let (t, ts) = (
+            hb.transmissibility(&solution, &base),
+            hb.transmissibility(&image, &scaled),
+        );
         for (a, b) in t.iter().zip(&ts) {
             assert_abs_diff_eq!(*a, *b, epsilon = 1e-9);
         }

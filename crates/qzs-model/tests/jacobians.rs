@@ -12,7 +12,13 @@ use qzs_model::platform::platform;
 use qzs_model::strut::{MagnetGeometry, MagnetStrut, StrutLaw};
 
 fn laws() -> [StrutLaw; 3] {
-    [StrutLaw::Cubic { gamma: Params::paper().gamma() }, StrutLaw::Linear, StrutLaw::Exact(MagnetStrut::qzs(MagnetGeometry::PAPER))]
+    [
+        StrutLaw::Cubic {
+            gamma: Params::paper().gamma(),
+        },
+        StrutLaw::Linear,
+        StrutLaw::Exact(MagnetStrut::qzs(MagnetGeometry::PAPER)),
+    ]
 }
 
 #[test]
@@ -22,7 +28,12 @@ fn strut_stiffness_equals_finite_difference_of_force() {
             let h = 1e-5;
             let fd = (law.force(x + h) - law.force(x - h)) / (2.0 * h);
             let scale = law.stiffness(x).abs().max(1e-3);
-            assert!((fd - law.stiffness(x)).abs() / scale < 1e-6, "{} at {x}: {fd} vs {}", law.name(), law.stiffness(x));
+            assert!(
+                (fd - law.stiffness(x)).abs() / scale < 1e-6,
+                "{} at {x}: {fd} vs {}",
+                law.name(),
+                law.stiffness(x)
+            );
         }
     }
 }
@@ -36,7 +47,17 @@ fn restoring_force_jacobian_equals_finite_differences() {
             let u = rng.vector(6, 0.05);
             let analytic = system.restoring_jacobian(&DVector::from_column_slice(&u));
             for k in 0..6 {
-                let fd = central_difference(|x| system.restoring_force(&DVector::from_column_slice(x)).as_slice().to_vec(), &u, k, 1e-6);
+                let fd = central_difference(
+                    |x| {
+                        system
+                            .restoring_force(&DVector::from_column_slice(x))
+                            .as_slice()
+                            .to_vec()
+                    },
+                    &u,
+                    k,
+                    1e-6,
+                );
                 let column: Vec<f64> = analytic.column(k).iter().copied().collect();
                 let error = relative_error(&column, &fd, 1e-8);
                 assert!(error < 1e-6, "{}: column {k} error {error}", law.name());
@@ -61,17 +82,33 @@ fn check_hb_jacobians(hb: &HarmonicBalance, u: &[f64], operating: &Operating) {
         let error = relative_error(&column, &fd, 1e-6);
         assert!(error < 1e-6, "dR/dU column {k}: relative error {error}");
     }
-    let parameters = [HbParameter::Omega, HbParameter::Zeta, HbParameter::Eta, HbParameter::Gamma];
-    for parameter in parameters.into_iter().filter(|p| *p != HbParameter::Gamma || operating.gamma > 0.0) {
+    let parameters = [
+        HbParameter::Omega,
+        HbParameter::Zeta,
+        HbParameter::Eta,
+        HbParameter::Gamma,
+    ];
+    for parameter in parameters
+        .into_iter()
+        .filter(|p| *p != HbParameter::Gamma || operating.gamma > 0.0)
+    {
         let value = operating.get(parameter, hb.system());
         let h = 1e-6 * value.abs().max(1e-3);
         let plus = residual(u, &operating.with(parameter, value + h));
         let minus = residual(u, &operating.with(parameter, value - h));
-        let fd: Vec<f64> = plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * h)).collect();
+        let fd: Vec<f64> = plus
+            .iter()
+            .zip(&minus)
+            .map(|(p, m)| (p - m) / (2.0 * h))
+            .collect();
         let mut analytic = vec![0.0; n];
         hb.parameter_derivative(u, operating, parameter, &mut analytic);
         let error = relative_error(&analytic, &fd, 1e-9);
-        assert!(error < 1e-6, "dR/d{}: relative error {error}", parameter.name());
+        assert!(
+            error < 1e-6,
+            "dR/d{}: relative error {error}",
+            parameter.name()
+        );
     }
 }
 
@@ -79,13 +116,28 @@ fn check_hb_jacobians(hb: &HarmonicBalance, u: &[f64], operating: &Operating) {
 fn hexapod_hb_jacobians_equal_finite_differences_for_cubic_and_linear_laws() {
     let mut rng = Lcg(42);
     let params = Params::paper();
-    for law in [StrutLaw::Cubic { gamma: params.gamma() }, StrutLaw::Linear] {
-        let hb = HarmonicBalance::new(platform(&params).with_law(law), HarmonicLayout::FIRST).unwrap();
+    for law in [
+        StrutLaw::Cubic {
+            gamma: params.gamma(),
+        },
+        StrutLaw::Linear,
+    ] {
+        let hb =
+            HarmonicBalance::new(platform(&params).with_law(law), HarmonicLayout::FIRST).unwrap();
         for _ in 0..5 {
             let u = rng.vector(hb.dim(), 0.1);
             let omega = 0.05 + 2.0 * rng.next().abs();
-            let gamma = if law == StrutLaw::Linear { 0.0 } else { params.gamma() };
-            let operating = Operating { omega, zeta: Some(0.03 + 0.1 * rng.next().abs()), eta: 0.01, gamma };
+            let gamma = if law == StrutLaw::Linear {
+                0.0
+            } else {
+                params.gamma()
+            };
+            let operating = Operating {
+                omega,
+                zeta: Some(0.03 + 0.1 * rng.next().abs()),
+                eta: 0.01,
+                gamma,
+            };
             check_hb_jacobians(&hb, &u, &operating);
         }
     }
@@ -94,18 +146,37 @@ fn hexapod_hb_jacobians_equal_finite_differences_for_cubic_and_linear_laws() {
 #[test]
 fn linear_law_hb_jacobians_hold_for_multi_harmonic_layouts() {
     let mut rng = Lcg(3);
-    let layout = HarmonicLayout { max_harmonic: 3, odd_only: false };
-    let hb = HarmonicBalance::new(platform(&Params::paper()).with_law(StrutLaw::Linear), layout).unwrap();
+    let layout = HarmonicLayout {
+        max_harmonic: 3,
+        odd_only: false,
+    };
+    let hb = HarmonicBalance::new(
+        platform(&Params::paper()).with_law(StrutLaw::Linear),
+        layout,
+    )
+    .unwrap();
     assert_eq!(hb.dim(), 6 * 7);
     let u = rng.vector(hb.dim(), 0.1);
-    check_hb_jacobians(&hb, &u, &Operating { omega: 0.8, zeta: None, eta: 0.02, gamma: 0.0 });
+    check_hb_jacobians(
+        &hb,
+        &u,
+        &Operating {
+            omega: 0.8,
+            zeta: None,
+            eta: 0.02,
+            gamma: 0.0,
+        },
+    );
 }
 
 #[test]
 fn problem_trait_jacobian_matches_the_active_parameter() {
     let params = Params::paper();
     let hb = HarmonicBalance::new(platform(&params), HarmonicLayout::FIRST).unwrap();
-    let operating = Operating { omega: 0.4, ..hb.operating() };
+    let operating = Operating {
+        omega: 0.4,
+        ..hb.operating()
+    };
     let hb = hb.with_parameter(HbParameter::Eta, operating).unwrap();
     let u = Lcg(9).vector(hb.dim(), 0.2);
     let n = hb.dim();

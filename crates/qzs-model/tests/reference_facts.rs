@@ -20,7 +20,11 @@ fn alpha_qzs_zeroes_the_stiffness_measured_by_finite_differences() {
     let h = 1e-4;
     let slope = (strut.force(h) - strut.force(-h)) / (2.0 * h);
     assert!(slope.abs() < 1e-8, "f'(0) by central difference = {slope}");
-    assert!(strut.stiffness(0.0).abs() < 1e-13, "analytic f'(0) = {}", strut.stiffness(0.0));
+    assert!(
+        strut.stiffness(0.0).abs() < 1e-13,
+        "analytic f'(0) = {}",
+        strut.stiffness(0.0)
+    );
 }
 
 #[test]
@@ -32,13 +36,21 @@ fn strut_force_is_odd_and_continuous_through_zero() {
     }
     // Continuous through 0 with no 0/0: f̄(x̄) → 0 to the rounding (~1e-16 absolute) of the O(1)
     // values φ(x̄ ± h̄) whose differences cancel.
-    assert!(strut.force(1e-9).abs() < 1e-15, "f(1e-9) = {}", strut.force(1e-9));
+    assert!(
+        strut.force(1e-9).abs() < 1e-15,
+        "f(1e-9) = {}",
+        strut.force(1e-9)
+    );
 }
 
 #[test]
 fn gamma_least_squares_and_taylor_match_model_md() {
     let strut = MagnetStrut::qzs(MagnetGeometry::PAPER);
-    assert_abs_diff_eq!(strut.gamma_least_squares(-1.0, 1.0), 0.067100, epsilon = 5e-7);
+    assert_abs_diff_eq!(
+        strut.gamma_least_squares(-1.0, 1.0),
+        0.067100,
+        epsilon = 5e-7
+    );
     // MODEL.md gives the Taylor value to three significant digits (≈ 0.0764); ours is 0.0764318.
     assert_abs_diff_eq!(strut.gamma_taylor(), 0.0764, epsilon = 5e-5);
 }
@@ -47,7 +59,9 @@ fn gamma_least_squares_and_taylor_match_model_md() {
 fn gamma_taylor_equals_the_third_derivative_by_finite_differences() {
     let strut = MagnetStrut::qzs(MagnetGeometry::PAPER);
     let h = 1e-2;
-    let third = (strut.force(2.0 * h) - 2.0 * strut.force(h) + 2.0 * strut.force(-h) - strut.force(-2.0 * h)) / (2.0 * h.powi(3));
+    let third = (strut.force(2.0 * h) - 2.0 * strut.force(h) + 2.0 * strut.force(-h)
+        - strut.force(-2.0 * h))
+        / (2.0 * h.powi(3));
     assert_abs_diff_eq!(third / 6.0, strut.gamma_taylor(), epsilon = 1e-5);
 }
 
@@ -93,7 +107,9 @@ fn translational_stiffness_block_is_the_identity() {
 #[test]
 fn table_2_is_reproduced_from_eta_and_eccentricity() {
     let amplitudes = Params::paper().excitation_amplitudes();
-    let table_2 = [60.773e-5, 60.773e-5, 60.773e-5, 1.4840e-5, 1.4840e-5, 0.86820e-5];
+    let table_2 = [
+        60.773e-5, 60.773e-5, 60.773e-5, 1.4840e-5, 1.4840e-5, 0.86820e-5,
+    ];
     for (a, t) in amplitudes.iter().zip(table_2) {
         assert!(((a - t) / t).abs() < 1e-4, "{a} vs Table 2 {t}");
     }
@@ -118,7 +134,10 @@ fn high_frequency_asymptote_is_damping_dominated() {
     let expected = 20.0 * (2.0 * 0.1f64 / 10.0).log10();
     assert_abs_diff_eq!(expected, -33.98, epsilon = 0.01);
     for t in hb.transmissibility(&u, &operating) {
-        assert!((t - expected).abs() < 0.05, "T = {t} dB, asymptote {expected} dB");
+        assert!(
+            (t - expected).abs() < 0.05,
+            "T = {t} dB, asymptote {expected} dB"
+        );
     }
 }
 
@@ -130,7 +149,10 @@ fn strut_lengths_equal_the_cube_edge_and_adjacent_struts_are_perpendicular() {
         assert_abs_diff_eq!(s.upper.z, -5.0, epsilon = 1e-12);
     }
     for i in 0..6 {
-        let (a, b) = (hexapod.struts[i].direction, hexapod.struts[(i + 1) % 6].direction);
+        let (a, b) = (
+            hexapod.struts[i].direction,
+            hexapod.struts[(i + 1) % 6].direction,
+        );
         assert_abs_diff_eq!(a.dot(&b), 0.0, epsilon = 1e-12);
     }
 }

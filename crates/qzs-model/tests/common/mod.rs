@@ -11,7 +11,10 @@ pub struct Lcg(pub u64);
 #[allow(dead_code)]
 impl Lcg {
     pub fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
     }
 
@@ -35,7 +38,11 @@ pub fn newton<P: Problem>(problem: &P, mut x: Vec<f64>, lambda: f64) -> Vec<f64>
             return x;
         }
         problem.jacobian(&x, lambda, &mut jx, &mut jl);
-        let step = jx.clone().lu().solve(&DVector::from_column_slice(&r)).expect("nonsingular Jacobian");
+        let step = jx
+            .clone()
+            .lu()
+            .solve(&DVector::from_column_slice(&r))
+            .expect("nonsingular Jacobian");
         for (xi, si) in x.iter_mut().zip(step.iter()) {
             *xi -= si;
         }
@@ -53,12 +60,20 @@ pub fn central_difference(f: impl Fn(&[f64]) -> Vec<f64>, x: &[f64], k: usize, h
     let mut minus = x.to_vec();
     plus[k] += h;
     minus[k] -= h;
-    f(&plus).iter().zip(f(&minus)).map(|(p, m)| (p - m) / (2.0 * h)).collect()
+    f(&plus)
+        .iter()
+        .zip(f(&minus))
+        .map(|(p, m)| (p - m) / (2.0 * h))
+        .collect()
 }
 
 /// max |a - b| / max(max |b|, floor).
 #[allow(dead_code)]
 pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
     let scale = b.iter().map(|v| v.abs()).fold(floor, f64::max);
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
 }

@@ -1,0 +1,153 @@
+//! Alternating frequency-time (AFT) balance of one strut: the Fourier coefficients of f̄(δ(t̄)) and
+//! their Jacobian for any strut law and any [`HarmonicLayout`].
+//!
+//! δ(θ) = c₀ + Σ_k (a_k cos kθ + b_k sin kθ) is sampled at θ_s = 2πs/N; f̄ and f̄' are evaluated there
+//! and analysed by FFT (rustfft). With ⟨·⟩ the mean over the samples, the force coefficients are
+//! F₀ = ⟨f̄⟩, F_cos,j = 2⟨f̄ cos jθ⟩, F_sin,j = 2⟨f̄ sin jθ⟩, and with g = f̄'(δ(θ)), G_c[k] = ⟨g cos kθ⟩,
+//! G_s[k] = ⟨g sin kθ⟩, product-to-sum identities give the Jacobian from the 2H + 1 harmonics of g:
+//!
+//! ∂F_cos,j/∂a_q = G_c[|j−q|] + G_c[j+q],   ∂F_cos,j/∂b_q = G_s[j+q] + sgn(q−j) G_s[|q−j|],
+//! ∂F_sin,j/∂a_q = G_s[j+q] + sgn(j−q) G_s[|j−q|],   ∂F_sin,j/∂b_q = G_c[|j−q|] − G_c[j+q],
+//! ∂F_cos,j/∂c₀ = 2G_c[j], ∂F_sin,j/∂c₀ = 2G_s[j], ∂F₀/∂c₀ = G_c[0], ∂F₀/∂a_q = G_c[q], ∂F₀/∂b_q = G_s[q].
+//!
+//! For the cubic law, f̄ holds harmonics up to 3H and g up to 2H, so N ≥ 4H + 1 samples make the
+//! balance exact (no aliasing); for the exact magnet law the aliasing error falls with N.
+
+use crate::harmonics::{Coefficient, HarmonicLayout};
+use crate::strut::StrutLaw;
+use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlanner};
+use std::cell::RefCell;
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+/// Sampling of the AFT balance.
+#[derive(Clone)]
+pub struct Aft {
+    coefficients: Vec<Coefficient>,
+    samples: usize,
+    /// cos kθ_s and sin kθ_s for k = 0..=H, s = 0..N (row k).
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    fft: Arc<dyn Fft<f64>>,
+}
+
+impl std::fmt::Debug for Aft {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Aft")
+            .field("coefficients", &self.coefficients)
+            .field("samples", &self.samples)
+            .finish()
+    }
+}
+
+/// Per-thread sample buffers: f̄(δ(θ_s)), f̄'(δ(θ_s)) and the FFT's scratch.
+#[derive(Default)]
+struct Buffers {
+    values: Vec<Complex<f64>>,
+    slopes: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+thread_local! {
+    static BUFFERS: RefCell<Buffers> = RefCell::new(Buffers::default());
+}
+
+impl Aft {
+    /// The fewest samples that make the cubic law's balance exact: 4H + 1.
+    pub fn exact_cubic_samples(layout: HarmonicLayout) -> usize {
+        4 * layout.max_harmonic + 1
+    }
+
+    /// AFT over `layout` with `samples` points per period; `None` when `samples < 2H + 1`, too few
+    /// to resolve the layout's own harmonics.
+    pub fn new(layout: HarmonicLayout, samples: usize) -> Option<Self> {
+        let h = layout.max_harmonic;
+        if samples < 2 * h + 1 || layout.is_empty() {
+            return None;
+        }
+        let table = |f: fn(f64) -> f64| -> Vec<f64> {
+            (0..=h)
+                .flat_map(|k| (0..samples).map(move |s| f(TAU * (k * s) as f64 / samples as f64)))
+                .collect()
+        };
+        Some(Aft {
+            coefficients: layout.coefficients(),
+            samples,
+            cos: table(f64::cos),
+            sin: table(f64::sin),
+            fft: FftPlanner::new().plan_fft_forward(samples),
+        })
+    }
+
+    /// Samples per period N.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// Strut force coefficients `force` (layout order) and their Jacobian `dforce` (row-major,
+    /// m × m) for elongation coefficients `delta` under `law`.
+    pub fn evaluate(&self, law: &StrutLaw, delta: &[f64], force: &mut [f64], dforce: &mut [f64]) {
+        let n = self.samples;
+        BUFFERS.with(|cell| {
+            let Buffers { values, slopes, scratch } = &mut *cell.borrow_mut();
+            values.resize(n, Complex::default());
+            slopes.resize(n, Complex::default());
+            scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());
+            for s in 0..n {
+                let x = self.synthesize(delta, s);
+                values[s] = Complex::new(law.force(x), 0.0);
+                slopes[s] = Complex::new(law.stiffness(x), 0.0);
+            }
+            self.fft.process_with_scratch(values, scratch);
+            self.fft.process_with_scratch(slopes, scratch);
+            let scale = 1.0 / n as f64;
+            // ⟨x cos kθ⟩ = Re X_k / N and ⟨x sin kθ⟩ = −Im X_k / N, with X_k aliased as X_{k mod N}.
+            let mean_cos = |spectrum: &[Complex<f64>], k: usize| spectrum[k % n].re * scale;
+            let mean_sin = |spectrum: &[Complex<f64>], k: usize| -spectrum[k % n].im * scale;
+            let m = self.coefficients.len();
+            for (row, c) in self.coefficients.iter().enumerate() {
+                force[row] = match *c {
+                    Coefficient::Constant => mean_cos(values, 0),
+                    Coefficient::Cos(j) => 2.0 * mean_cos(values, j),
+                    Coefficient::Sin(j) => 2.0 * mean_sin(values, j),
+                };
+                for (col, d) in self.coefficients.iter().enumerate() {
+                    let gc = |k: usize| mean_cos(slopes, k);
+                    let gs = |k: isize| k.signum() as f64 * mean_sin(slopes, k.unsigned_abs());
+                    let (j, q) = (c.order(), d.order());
+                    let (jq, diff) = (j + q, q as isize - j as isize);
+                    dforce[row * m + col] = match (*c, *d) {
+                        (Coefficient::Constant, Coefficient::Constant) => gc(0),
+                        (Coefficient::Constant, Coefficient::Cos(_)) => gc(q),
+                        (Coefficient::Constant, Coefficient::Sin(_)) => gs(q as isize),
+                        (Coefficient::Cos(_), Coefficient::Constant) => 2.0 * gc(j),
+                        (Coefficient::Sin(_), Coefficient::Constant) => 2.0 * gs(j as isize),
+                        (Coefficient::Cos(_), Coefficient::Cos(_)) => {
+                            gc(diff.unsigned_abs()) + gc(jq)
+                        }
+                        (Coefficient::Cos(_), Coefficient::Sin(_)) => gs(jq as isize) + gs(diff),
+                        (Coefficient::Sin(_), Coefficient::Cos(_)) => gs(jq as isize) + gs(-diff),
+                        (Coefficient::Sin(_), Coefficient::Sin(_)) => {
+                            gc(diff.unsigned_abs()) - gc(jq)
+                        }
+                    };
+                }
+            }
+        });
+    }
+
+    /// δ(θ_s) from its coefficients.
+    fn synthesize(&self, delta: &[f64], s: usize) -> f64 {
+        let n = self.samples;
+        self.coefficients
+            .iter()
+            .zip(delta)
+            .map(|(c, value)| match *c {
+                Coefficient::Constant => *value,
+                Coefficient::Cos(k) => value * self.cos[k * n + s],
+                Coefficient::Sin(k) => value * self.sin[k * n + s],
+            })
+            .sum()
+    }
+}

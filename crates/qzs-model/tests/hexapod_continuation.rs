@@ -1,0 +1,121 @@
+//! The continuation engine on the hexapod's harmonic balance (H = 1): the paper's ζ = 0.1 branch is
+//! single-valued; the ζ = 0.01 branch folds many times between Ω ≈ 0.06 and 0.17 and must be traced
+//! without jumping between its close segments (checked by step refinement and by the fold
+//! conditions themselves).
+
+mod common;
+
+use continuation::{Branch, Continuation, Problem, Settings, StopReason};
+use nalgebra::DMatrix;
+use qzs_model::harmonics::HarmonicLayout;
+use qzs_model::hb::{HarmonicBalance, HbParameter};
+use qzs_model::params::Params;
+use qzs_model::platform::platform;
+
+fn hexapod(zeta: f64) -> HarmonicBalance {
+    let mut params = Params::paper();
+    params.zeta = [zeta; 6];
+    HarmonicBalance::new(platform(&params), HarmonicLayout::FIRST).unwrap()
+}
+
+fn trace(hb: &HarmonicBalance, settings: Settings) -> Branch {
+    let start = hb.low_frequency_guess(&hb.operating_at(0.01));
+    Continuation::new(hb, settings)
+        .unwrap()
+        .run(&start, 0.01, 10.0)
+        .unwrap()
+}
+
+fn fold_frequencies(branch: &Branch) -> Vec<f64> {
+    branch.folds().map(|f| f.lambda).collect()
+}
+
+#[test]
+fn heavy_damping_branch_is_monotone_in_omega_and_solves_the_balance() {
+    let hb = hexapod(0.1);
+    let branch = trace(&hb, Settings::default());
+    assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
+    assert_eq!(branch.folds().count(), 0);
+    for pair in branch.points.windows(2) {
+        assert!(
+            pair[1].lambda > pair[0].lambda,
+            "Ω not increasing at {}",
+            pair[0].lambda
+        );
+    }
+    // Each point against an independent Newton solve at its Ω (the branch is single-valued).
+    for point in branch.points.iter().step_by(7) {
+        let solution = common::newton(&hb, point.x.clone(), point.lambda);
+        let scale = solution.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        let error = point
+            .x
+            .iter()
+            .zip(&solution)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            error < 1e-8 * scale,
+            "Ω = {}: |x − Newton| = {error:e}",
+            point.lambda
+        );
+    }
+}
+
+#[test]
+fn light_damping_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
+    let hb = hexapod(0.01);
+    let coarse = trace(&hb, Settings::default());
+    let fine = trace(
+        &hb,
+        Settings {
+            ds_max: Settings::default().ds_max / 4.0,
+            ..Settings::default()
+        },
+    );
+    for branch in [&coarse, &fine] {
+        assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
+    }
+    let (a, b) = (fold_frequencies(&coarse), fold_frequencies(&fine));
+    assert!(
+        a.len() >= 4,
+        "expected many folds at ζ = 0.01, found {}: {a:?}",
+        a.len()
+    );
+    assert_eq!(a.len(), b.len(), "fold counts differ: {a:?} vs {b:?}");
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1e-6, "fold Ω {x} vs {y}");
+    }
+    assert!(
+        a.iter().all(|w| (0.05..0.2).contains(w)),
+        "folds outside Ω ∈ [0.05, 0.2]: {a:?}"
+    );
+}
+
+/// At a fold of the Ω-branch, J_x is singular while [J_x J_Ω] is not: the smallest singular value of
+/// J_x, relative to the largest, vanishes (an independent check of the located points).
+#[test]
+fn located_folds_satisfy_the_fold_conditions() {
+    let hb = hexapod(0.01)
+        .with_parameter(HbParameter::Omega, hexapod(0.01).operating())
+        .unwrap();
+    let branch = trace(&hb, Settings::default());
+    let n = hb.dim();
+    for fold in branch.folds() {
+        let mut r = vec![0.0; n];
+        hb.residual(&fold.x, fold.lambda, &mut r);
+        assert!(
+            r.iter().all(|v| v.abs() < 1e-12),
+            "residual at fold Ω = {}: {r:?}",
+            fold.lambda
+        );
+        let (mut jx, mut jl) = (DMatrix::zeros(n, n), vec![0.0; n]);
+        hb.jacobian(&fold.x, fold.lambda, &mut jx, &mut jl);
+        let singular = jx.clone().singular_values();
+        let ratio = singular.min() / singular.max();
+        assert!(
+            ratio < 1e-8,
+            "fold at Ω = {}: σ_min/σ_max = {ratio:e}",
+            fold.lambda
+        );
+    }
+}
