@@ -1,1 +1,146 @@
-fn main() {}
+//! `qzs-cont`: continuation and bifurcation analysis of the 6-DOF QZS hexapod isolation platform.
+//!
+//! This file holds the command-line definitions only; the work is in [`commands`].
+
+mod atomic;
+mod commands;
+mod error;
+mod output;
+mod plot;
+mod problem;
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// Continuation and bifurcation analysis of a 6-DOF vibration-isolation platform on a hexapod of
+/// quasi-zero-stiffness struts (Zhou et al. 2017): frequency responses by harmonic balance and
+/// pseudo-arclength continuation, transmissibility per DOF, folds and jump frequencies.
+#[derive(Debug, Parser)]
+#[command(name = "qzs-cont", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Trace the frequency response in Ω from --from to --to; print a summary, write JSON/CSV/plots.
+    Trace(TraceArgs),
+    /// Redraw the plot of a JSON file written by `trace --out`, without recomputing.
+    Plot(PlotArgs),
+    /// Print the summary of a JSON file written by `trace --out`, without recomputing.
+    Summary(SummaryArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct TraceArgs {
+    /// Start frequency Ω (nondimensional, > 0). Above --to, the trace runs downward.
+    #[arg(long, value_name = "OMEGA", allow_negative_numbers = true)]
+    pub from: f64,
+    /// End frequency Ω (nondimensional, > 0, different from --from).
+    #[arg(long, value_name = "OMEGA", allow_negative_numbers = true)]
+    pub to: f64,
+    /// Parameter file (JSON, the format of data/paper.json); default: the paper's Tables 1-2.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    /// Damping ratio ζ for all six DOFs (finite, >= 0); overrides the parameter set.
+    #[arg(long, value_name = "ZETA", allow_negative_numbers = true)]
+    pub zeta: Option<f64>,
+    /// Forcing level η as a fraction of the payload weight (finite, > 0; 0.01 = 1 %).
+    #[arg(long, value_name = "ETA", allow_negative_numbers = true)]
+    pub eta: Option<f64>,
+    /// Number of harmonics of the balance (only 1, the paper's first approximation, for now).
+    #[arg(
+        long,
+        value_name = "H",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
+    pub harmonics: i64,
+    /// Use the linear counterpart (magnets removed, f̄(x̄) = x̄) instead of the parameter set's law.
+    #[arg(long)]
+    pub linear: bool,
+    /// Also compute the linear counterpart in closed form and overlay it on the plot.
+    #[arg(long)]
+    pub compare_linear: bool,
+    /// Write the branches as JSON (schema: docs/schema.md).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Write a plot; the format follows the extension (.svg or .png).
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
+    pub plot: Option<PathBuf>,
+    /// Write the points as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+    /// DOFs to summarise, plot and export to CSV: any of Fx Fy Fz Mx My Mz (comma-separated or repeated).
+    #[arg(long, value_name = "DOF", value_delimiter = ',')]
+    pub dof: Vec<String>,
+    /// Corrector tolerance: residual and Newton-update ∞-norms (engine: residual_tol, step_tol).
+    #[arg(
+        long,
+        value_name = "TOL",
+        default_value = "1e-10",
+        allow_negative_numbers = true
+    )]
+    pub tol: f64,
+    /// Initial arclength step (engine: ds_initial).
+    #[arg(
+        long,
+        value_name = "DS",
+        default_value = "0.01",
+        allow_negative_numbers = true
+    )]
+    pub ds: f64,
+    /// Smallest arclength step; below it the run stops (engine: ds_min).
+    #[arg(
+        long,
+        value_name = "DS",
+        default_value = "1e-10",
+        allow_negative_numbers = true
+    )]
+    pub ds_min: f64,
+    /// Largest arclength step (engine: ds_max).
+    #[arg(
+        long,
+        value_name = "DS",
+        default_value_t = 0.1,
+        allow_negative_numbers = true
+    )]
+    pub ds_max: f64,
+    /// Most accepted continuation steps (engine: max_steps).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 10_000,
+        allow_negative_numbers = true
+    )]
+    pub max_steps: i64,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// JSON file written by `qzs-cont trace --out`.
+    pub input: PathBuf,
+    /// Output figure; the format follows the extension (.svg or .png).
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
+    pub out: PathBuf,
+    /// DOFs to plot: any of Fx Fy Fz Mx My Mz (comma-separated or repeated); default all.
+    #[arg(long, value_name = "DOF", value_delimiter = ',')]
+    pub dof: Vec<String>,
+    /// Leave out the linear-counterpart overlay even when the file holds one.
+    #[arg(long)]
+    pub no_linear: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SummaryArgs {
+    /// JSON file written by `qzs-cont trace --out`.
+    pub input: PathBuf,
+    /// DOFs to summarise; default all.
+    #[arg(long, value_name = "DOF", value_delimiter = ',')]
+    pub dof: Vec<String>,
+}
+
+fn main() {
+    std::process::exit(commands::main(std::env::args_os()));
+}

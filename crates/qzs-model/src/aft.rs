@@ -90,7 +90,11 @@ impl Aft {
     pub fn evaluate(&self, law: &StrutLaw, delta: &[f64], force: &mut [f64], dforce: &mut [f64]) {
         let n = self.samples;
         BUFFERS.with(|cell| {
-            let Buffers { values, slopes, scratch } = &mut *cell.borrow_mut();
+            let Buffers {
+                values,
+                slopes,
+                scratch,
+            } = &mut *cell.borrow_mut();
             values.resize(n, Complex::default());
             slopes.resize(n, Complex::default());
             scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());

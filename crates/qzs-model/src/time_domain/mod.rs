@@ -9,7 +9,7 @@
 //! there, times λ_max(D JᵀJ), plus damping). Fixed steps make the stroboscopic (once-per-period)
 //! state exact in phase and turn the Fourier integrals of the transmitted force into the trapezoid
 //! rule over whole periods, which is exact for harmonics below N/2. docs/time-domain.md gives the
-//! measured accuracy (below 1e-4 dB against the linear closed form with the defaults).
+//! measured accuracy (4e-6 dB against the linear closed form with the defaults).
 //!
 //! A [`sweep`] visits the frequencies in order, each starting from the last state of the previous
 //! one. At each frequency the transient ends when the stroboscopic state returns to itself after k

@@ -1,0 +1,133 @@
+//! Command dispatch, argument parsing into one-line errors, and helpers shared by the commands.
+
+pub mod plot;
+pub mod summary;
+pub mod trace;
+
+use crate::error::{CliError, USAGE};
+use crate::{Cli, Command};
+use clap::error::ErrorKind;
+use clap::Parser;
+use std::ffi::OsString;
+use std::path::Path;
+
+/// Runs the tool on `args`; returns the exit code. Errors go to stderr as one line.
+pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return if e.use_stderr() { USAGE } else { 0 };
+            }
+            eprintln!("{}", first_paragraph(&e.to_string()));
+            return USAGE;
+        }
+    };
+    let result = match cli.command {
+        Command::Trace(args) => trace::run(args),
+        Command::Plot(args) => plot::run(args),
+        Command::Summary(args) => summary::run(args),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {}", e.message);
+            e.code
+        }
+    }
+}
+
+/// The first paragraph of a clap error on one line (it names the argument; usage and tips follow).
+fn first_paragraph(text: &str) -> String {
+    let lines: Vec<&str> = text
+        .lines()
+        .skip_while(|l| l.trim().is_empty())
+        .take_while(|l| !l.trim().is_empty())
+        .collect();
+    let joined = crate::error::one_line(&lines.join(" "));
+    if joined.is_empty() {
+        "error: invalid arguments".into()
+    } else {
+        joined
+    }
+}
+
+/// Resolves `--dof` names against `names` (case-insensitive, comma-separated or repeated, duplicates
+/// dropped); empty means all.
+pub fn parse_dofs(list: &[String], names: &[String]) -> Result<Vec<usize>, CliError> {
+    if list.is_empty() {
+        return Ok((0..names.len()).collect());
+    }
+    let mut out = Vec::new();
+    for raw in list {
+        let name = raw.trim();
+        let Some(d) = names.iter().position(|n| n.eq_ignore_ascii_case(name)) else {
+            return Err(CliError::arg(
+                "--dof",
+                format!("unknown DOF '{name}'; allowed: {}", names.join(", ")),
+            ));
+        };
+        if !out.contains(&d) {
+            out.push(d);
+        }
+    }
+    Ok(out)
+}
+
+/// Checks that `path` ends in one of `allowed` (lower-case, no dot) and can be written.
+pub fn check_output(arg: &str, path: &Path, allowed: &[&str]) -> Result<(), CliError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if !ext.as_deref().is_some_and(|e| allowed.contains(&e)) {
+        let list: Vec<String> = allowed.iter().map(|a| format!(".{a}")).collect();
+        return Err(CliError::arg(
+            arg,
+            format!(
+                "unknown extension in {}; allowed: {}",
+                path.display(),
+                list.join(", ")
+            ),
+        ));
+    }
+    crate::atomic::check_writable(arg, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dofs_parse() {
+        let names: Vec<String> = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        assert_eq!(parse_dofs(&[], &names).unwrap(), vec![0, 1, 2, 3, 4, 5]);
+        assert_eq!(
+            parse_dofs(&["fz".into(), "Mx".into(), "Fz".into()], &names).unwrap(),
+            vec![2, 3]
+        );
+        let e = parse_dofs(&["Fq".into()], &names).unwrap_err();
+        assert_eq!(
+            e.message,
+            "--dof: unknown DOF 'Fq'; allowed: Fx, Fy, Fz, Mx, My, Mz"
+        );
+    }
+
+    #[test]
+    fn clap_errors_become_one_line() {
+        let text = "error: the following required arguments were not provided:\n  --from <OMEGA>\n\nUsage: x\n";
+        assert_eq!(
+            first_paragraph(text),
+            "error: the following required arguments were not provided: --from <OMEGA>"
+        );
+    }
+}

@@ -1,0 +1,18 @@
+//! `qzs-cont plot FILE.json --out FIG.svg|FIG.png`: redraw from JSON without recomputing.
+
+use crate::atomic::Staged;
+use crate::error::CliError;
+use crate::output::json::Document;
+use crate::PlotArgs;
+
+/// Runs the command.
+pub fn run(args: PlotArgs) -> Result<(), CliError> {
+    let format = crate::plot::format_of("--out", &args.out)?;
+    crate::atomic::check_writable("--out", &args.out)?;
+    let doc = Document::from_file(&format!("FILE {}", args.input.display()), &args.input)?;
+    let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
+    let bytes = crate::plot::render(&doc, &dofs, !args.no_linear, format)?;
+    let mut staged = Staged::default();
+    staged.stage("--out", &args.out, &bytes)?;
+    staged.commit()
+}

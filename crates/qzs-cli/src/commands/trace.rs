@@ -1,0 +1,455 @@
+//! `qzs-cont trace --from Ω₀ --to Ω₁`: continuation of the harmonic-balance frequency response.
+//!
+//! Every argument is checked before anything is computed; every output is rendered in memory,
+//! staged in a temporary file and renamed into place only when all of them are ready.
+
+use crate::atomic::Staged;
+use crate::error::CliError;
+use crate::output::json::{
+    finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, LinearCurve, Overrides,
+    PointDoc, Provenance, SpecialDoc, SpecialType, Stability, StopDoc, StopKind, SCHEMA,
+    SCHEMA_VERSION,
+};
+use crate::problem::{dof_of_monitor, Traced};
+use crate::TraceArgs;
+use continuation::{
+    Branch, Continuation, ContinuationError, IterStatus, Problem, Settings, SpecialKind, StopReason,
+};
+use qzs_model::harmonics::{Coefficient, HarmonicLayout};
+use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
+use qzs_model::params::{LawKind, Params};
+use qzs_model::platform::{platform, DOF_NAMES};
+use qzs_model::transmissibility::linear_db;
+use std::io::IsTerminal;
+
+/// Points of the linear-counterpart overlay (log-spaced).
+const LINEAR_SAMPLES: usize = 400;
+
+fn positive_frequency(arg: &str, v: f64) -> Result<(), CliError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(CliError::arg(
+            arg,
+            format!("{v} is not allowed; Ω must be finite and > 0"),
+        ))
+    }
+}
+
+fn positive(arg: &str, v: f64) -> Result<(), CliError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(CliError::arg(
+            arg,
+            format!("{v} is not allowed; must be finite and > 0"),
+        ))
+    }
+}
+
+/// Engine settings from the options, validated; errors name the option.
+fn settings(args: &TraceArgs) -> Result<Settings, CliError> {
+    positive("--tol", args.tol)?;
+    positive("--ds", args.ds)?;
+    positive("--ds-min", args.ds_min)?;
+    positive("--ds-max", args.ds_max)?;
+    if args.max_steps < 1 {
+        return Err(CliError::arg(
+            "--max-steps",
+            format!("{} is not allowed; must be an integer >= 1", args.max_steps),
+        ));
+    }
+    if !(args.ds_min <= args.ds && args.ds <= args.ds_max) {
+        return Err(CliError::arg(
+            "--ds",
+            format!(
+                "must satisfy --ds-min <= --ds <= --ds-max (got {:e} <= {:e} <= {:e})",
+                args.ds_min, args.ds, args.ds_max
+            ),
+        ));
+    }
+    let s = Settings {
+        residual_tol: args.tol,
+        step_tol: args.tol,
+        ds_initial: args.ds,
+        ds_min: args.ds_min,
+        ds_max: args.ds_max,
+        max_steps: args.max_steps as usize,
+        ..Settings::default()
+    };
+    s.validate().map_err(|e| {
+        let arg = match e.field {
+            "residual_tol" | "step_tol" => "--tol",
+            "ds_initial" => "--ds",
+            "ds_min" => "--ds-min",
+            "ds_max" => "--ds-max",
+            other => other,
+        };
+        CliError::arg(arg, e.reason)
+    })?;
+    Ok(s)
+}
+
+/// The parameter set: file or paper, with the overrides applied and validated.
+fn parameters(args: &TraceArgs) -> Result<(Params, String), CliError> {
+    if let Some(z) = args.zeta {
+        if !(z.is_finite() && z >= 0.0) {
+            return Err(CliError::arg(
+                "--zeta",
+                format!("{z} is not allowed; damping ratio must be finite and >= 0"),
+            ));
+        }
+    }
+    if let Some(eta) = args.eta {
+        if !(eta.is_finite() && eta > 0.0) {
+            return Err(CliError::arg(
+                "--eta",
+                format!("{eta} is not allowed; forcing level must be finite and > 0"),
+            ));
+        }
+    }
+    let (mut params, source) = match &args.params {
+        Some(path) => (
+            Params::from_file(path).map_err(|e| {
+                let whole_file = matches!(e.field.as_str(), "?" | "." | "parameter file");
+                if whole_file {
+                    CliError::arg(
+                        "--params",
+                        format!(
+                            "{}: malformed parameter file: {}",
+                            path.display(),
+                            e.message
+                        ),
+                    )
+                } else {
+                    CliError::arg("--params", e)
+                }
+            })?,
+            path.display().to_string(),
+        ),
+        None => (Params::paper(), "paper".to_string()),
+    };
+    if let Some(z) = args.zeta {
+        params.zeta = [z; 6];
+    }
+    if let Some(eta) = args.eta {
+        params.excitation.eta = eta;
+    }
+    if args.linear {
+        params.strut.law = LawKind::Linear;
+    }
+    params
+        .validate()
+        .map_err(|e| CliError::arg("parameters", e))?;
+    Ok((params, source))
+}
+
+fn coefficient_name(c: Coefficient) -> String {
+    match c {
+        Coefficient::Constant => "const".into(),
+        Coefficient::Cos(k) => format!("cos{k}"),
+        Coefficient::Sin(k) => format!("sin{k}"),
+    }
+}
+
+fn law_name(law: LawKind) -> &'static str {
+    match law {
+        LawKind::Cubic => "cubic",
+        LawKind::Exact => "exact",
+        LawKind::Linear => "linear",
+    }
+}
+
+/// ∞-norm of the residual of `x` at λ.
+fn residual_norm(p: &impl Problem, x: &[f64], lambda: f64) -> f64 {
+    let mut r = vec![0.0; p.dim()];
+    p.residual(x, lambda, &mut r);
+    r.iter().fold(0.0_f64, |m, v| {
+        if v.is_finite() {
+            m.max(v.abs())
+        } else {
+            f64::INFINITY
+        }
+    })
+}
+
+/// Start guesses at Ω₀, the better first: the model's low-frequency guess, and the mass-dominated
+/// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`--from` > `--to`).
+fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
+    let op = hb.operating_at(omega);
+    let low = hb.low_frequency_guess(&op);
+    let mut high = vec![0.0; hb.dim()];
+    let n = hb.dofs();
+    if let Some(cos) = hb.layout().index_of(Coefficient::Cos(1)) {
+        for (d, f) in hb.excitation(&op).iter().enumerate() {
+            high[cos * n + d] = -f / (omega * omega);
+        }
+    }
+    let mut guesses = vec![low, high];
+    guesses.sort_by(|a, b| residual_norm(hb, a, omega).total_cmp(&residual_norm(hb, b, omega)));
+    guesses
+}
+
+fn engine_error(e: ContinuationError, args: &TraceArgs) -> CliError {
+    match e {
+        ContinuationError::StartFailed { lambda, report } => CliError::failure(format!(
+            "--from: Newton did not converge to a periodic solution at Ω = {lambda} ({:?} after {} iterations, residual {:.3e}); try another --from or a looser --tol",
+            report.status, report.iterations, report.residual_norm
+        )),
+        ContinuationError::SingularStart { lambda } => CliError::failure(format!(
+            "--from: the start point Ω = {lambda} is singular (a fold or branch point); move --from slightly"
+        )),
+        ContinuationError::Settings(s) => CliError::arg(s.field, s.reason),
+        ContinuationError::InvalidRange(r) => {
+            CliError::arg("--from/--to", format!("{r} (got {} to {})", args.from, args.to))
+        }
+        other => CliError::failure(other),
+    }
+}
+
+/// Runs the engine from the best start guess, falling back to the other on a failed start.
+fn trace(
+    problem: &Traced,
+    hb: &HarmonicBalance,
+    settings: &Settings,
+    args: &TraceArgs,
+) -> Result<Branch, CliError> {
+    let mut first_error = None;
+    for guess in start_guesses(hb, args.from) {
+        let mut engine =
+            Continuation::new(problem, settings.clone()).map_err(|e| engine_error(e, args))?;
+        match engine.run(&guess, args.from, args.to) {
+            Ok(branch) => return Ok(branch),
+            Err(
+                e @ (ContinuationError::StartFailed { .. }
+                | ContinuationError::SingularStart { .. }),
+            ) => {
+                first_error.get_or_insert(e);
+            }
+            Err(e) => return Err(engine_error(e, args)),
+        }
+    }
+    Err(engine_error(
+        first_error.expect("two guesses were tried"),
+        args,
+    ))
+}
+
+fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
+    x.chunks(n).map(<[f64]>::to_vec).collect()
+}
+
+fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
+    let n = hb.dofs();
+    let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
+    let points = branch
+        .points
+        .iter()
+        .map(|p| PointDoc {
+            omega: p.lambda,
+            state: blocks(&p.x, n),
+            t_db: t(&p.x, p.lambda),
+            stability: match p.stable {
+                Some(true) => Stability::Stable,
+                Some(false) => Stability::Unstable,
+                None => Stability::Unknown,
+            },
+            floquet: None,
+            ds: p.ds,
+            newton_iterations: p.newton_iterations,
+            residual_norm: finite(p.residual_norm),
+        })
+        .collect();
+    let special_points = branch
+        .special_points
+        .iter()
+        .filter(|s| s.lambda.is_finite() && s.lambda > 0.0 && s.x.iter().all(|v| v.is_finite()))
+        .map(|s| {
+            let (kind, dof, name) = match &s.kind {
+                SpecialKind::Fold => (SpecialType::Fold, None, None),
+                SpecialKind::BranchPoint => (SpecialType::BranchPoint, None, None),
+                SpecialKind::Event { name, .. } => match dof_of_monitor(name) {
+                    Some(d) => (
+                        SpecialType::ZeroDbCrossing,
+                        Some(DOF_NAMES[d].to_string()),
+                        None,
+                    ),
+                    None => (SpecialType::Event, None, Some(name.clone())),
+                },
+            };
+            SpecialDoc {
+                kind,
+                dof,
+                name,
+                omega: s.lambda,
+                state: blocks(&s.x, n),
+                t_db: t(&s.x, s.lambda),
+                after_point: s.after_point.min(branch.points.len().saturating_sub(1)),
+                accuracy: finite(s.accuracy),
+                converged: s.status == IterStatus::Converged,
+            }
+        })
+        .collect();
+    let (reason, bound) = match branch.stop.reason {
+        StopReason::ParameterBound(b) => (StopKind::ParameterBound, Some(b)),
+        StopReason::MaxSteps => (StopKind::MaxSteps, None),
+        StopReason::MinStep => (StopKind::MinStep, None),
+        StopReason::ClosedLoop => (StopKind::ClosedLoop, None),
+    };
+    BranchDoc {
+        id: 0,
+        kind: BranchKind::Main,
+        closed: reason == StopKind::ClosedLoop,
+        stop: StopDoc {
+            reason,
+            bound,
+            omega: branch.stop.lambda,
+            residual_norm: finite(branch.stop.residual_norm),
+        },
+        points,
+        special_points,
+    }
+}
+
+fn linear_curve(params: &Params, from: f64, to: f64) -> LinearCurve {
+    let system = platform(params);
+    let (lo, hi) = (from.min(to).ln(), from.max(to).ln());
+    let omega: Vec<f64> = (0..LINEAR_SAMPLES)
+        .map(|i| (lo + (hi - lo) * i as f64 / (LINEAR_SAMPLES - 1) as f64).exp())
+        .collect();
+    let t_db = omega
+        .iter()
+        .map(|&w| linear_db(&system, w, params.excitation.eta, None))
+        .collect();
+    LinearCurve { omega, t_db }
+}
+
+/// Runs the command.
+pub fn run(args: TraceArgs) -> Result<(), CliError> {
+    // 1. Every argument, before any computation.
+    positive_frequency("--from", args.from)?;
+    positive_frequency("--to", args.to)?;
+    if args.from == args.to {
+        return Err(CliError::arg(
+            "--from/--to",
+            format!(
+                "empty range: --from equals --to ({}); give two different frequencies",
+                args.from
+            ),
+        ));
+    }
+    if args.harmonics != 1 {
+        return Err(CliError::arg(
+            "--harmonics",
+            format!("{} is not supported; the model implements the first harmonic only for now (allowed: 1)", args.harmonics),
+        ));
+    }
+    let settings = settings(&args)?;
+    let names: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
+    let dofs = super::parse_dofs(&args.dof, &names)?;
+    if let Some(p) = &args.out {
+        super::check_output("--out", p, &["json"])?;
+    }
+    if let Some(p) = &args.csv {
+        super::check_output("--csv", p, &["csv"])?;
+    }
+    let plot_format = match &args.plot {
+        Some(p) => {
+            let f = crate::plot::format_of("--plot", p)?;
+            crate::atomic::check_writable("--plot", p)?;
+            Some(f)
+        }
+        None => None,
+    };
+    let (params, params_source) = parameters(&args)?;
+    let layout = HarmonicLayout::FIRST;
+    let hb = HarmonicBalance::new(platform(&params), layout)
+        .map_err(|e: HbError| CliError::arg("--harmonics", e))?;
+    let operating = hb.operating().with(HbParameter::Omega, args.from);
+    let hb = hb
+        .with_parameter(HbParameter::Omega, operating)
+        .map_err(CliError::failure)?;
+
+    // 2. The continuation, with a spinner on a terminal.
+    let progress = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new_spinner();
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{spinner} tracing: {pos} points, {msg} ({elapsed})",
+        ) {
+            bar.set_style(style);
+        }
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
+        bar
+    });
+    let problem = Traced {
+        hb: &hb,
+        progress: progress.as_ref(),
+    };
+    let branch = trace(&problem, &hb, &settings, &args);
+    if let Some(bar) = &progress {
+        bar.finish_and_clear();
+    }
+    let branch = branch?;
+
+    // 3. The document and every output, in memory, then staged and committed together.
+    let system = hb.system();
+    let strut = params.magnet_strut();
+    let doc = Document {
+        schema: SCHEMA.into(),
+        schema_version: SCHEMA_VERSION,
+        provenance: Provenance {
+            tool: "qzs-cont".into(),
+            tool_version: env!("CARGO_PKG_VERSION").into(),
+            params_source,
+            overrides: Overrides {
+                zeta: args.zeta,
+                eta: args.eta,
+                linear: args.linear,
+            },
+            derived: Derived {
+                law: law_name(params.strut.law).into(),
+                alpha: strut.alpha,
+                gamma: params.gamma(),
+                gamma_taylor: strut.gamma_taylor(),
+                excitation: params.excitation_amplitudes().to_vec(),
+                linear_natural_frequencies: system.linear_natural_frequencies(),
+            },
+            parameters: params.clone(),
+            continuation: ContinuationInfo {
+                parameter: HbParameter::Omega.name().into(),
+                from: args.from,
+                to: args.to,
+            },
+            harmonics: layout,
+            settings,
+        },
+        dofs: names,
+        coefficients: layout
+            .coefficients()
+            .into_iter()
+            .map(coefficient_name)
+            .collect(),
+        branches: vec![branch_doc(&hb, &branch)],
+        linear_counterpart: args
+            .compare_linear
+            .then(|| linear_curve(&params, args.from, args.to)),
+    };
+    let mut staged = Staged::default();
+    if let Some(p) = &args.out {
+        staged.stage("--out", p, doc.to_json()?.as_bytes())?;
+    }
+    if let Some(p) = &args.csv {
+        staged.stage(
+            "--csv",
+            p,
+            crate::output::csv::render(&doc, &dofs).as_bytes(),
+        )?;
+    }
+    if let (Some(p), Some(format)) = (&args.plot, plot_format) {
+        let bytes = crate::plot::render(&doc, &dofs, args.compare_linear, format)?;
+        staged.stage("--plot", p, &bytes)?;
+    }
+    staged.commit()?;
+    print!("{}", crate::output::summary::render(&doc, &dofs));
+    Ok(())
+}

@@ -1,0 +1,42 @@
+//! CSV export of the points: one row per point of every branch, for the chosen DOFs.
+
+use crate::output::json::{Document, Stability};
+use std::fmt::Write;
+
+fn label(s: Stability) -> &'static str {
+    match s {
+        Stability::Stable => "stable",
+        Stability::Unstable => "unstable",
+        Stability::Marginal => "marginal",
+        Stability::Unknown => "unknown",
+    }
+}
+
+/// Columns `branch,point,omega,stability,T_<dof>_dB…,<coef>_<dof>…`; floats in shortest round-trip form.
+pub fn render(doc: &Document, dofs: &[usize]) -> String {
+    let mut o = String::from("branch,point,omega,stability");
+    for &d in dofs {
+        let _ = write!(o, ",T_{}_dB", doc.dofs[d]);
+    }
+    for c in &doc.coefficients {
+        for &d in dofs {
+            let _ = write!(o, ",{c}_{}", doc.dofs[d]);
+        }
+    }
+    o.push('\n');
+    for b in &doc.branches {
+        for (i, p) in b.points.iter().enumerate() {
+            let _ = write!(o, "{},{i},{},{}", b.id, p.omega, label(p.stability));
+            for &d in dofs {
+                let _ = write!(o, ",{}", p.t_db[d]);
+            }
+            for block in &p.state {
+                for &d in dofs {
+                    let _ = write!(o, ",{}", block[d]);
+                }
+            }
+            o.push('\n');
+        }
+    }
+    o
+}

@@ -1,0 +1,457 @@
+//! The JSON document written by `trace --out` and read by `plot` and `summary` (docs/schema.md).
+//!
+//! Versioned by [`SCHEMA`] and [`SCHEMA_VERSION`]; every struct denies unknown fields so a file of
+//! another version fails with a message naming the field. Output is deterministic: fields in
+//! declaration order, floats in the shortest form that round-trips (serde_json/ryu, and the
+//! `float_roundtrip` parser so reading and writing again gives the same bytes), no timestamps.
+
+use crate::error::CliError;
+use continuation::Settings;
+use qzs_model::harmonics::HarmonicLayout;
+use qzs_model::params::Params;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Identifier of the document type.
+pub const SCHEMA: &str = "qzs-cont/trace";
+/// Version of the schema; bumped on any incompatible change (docs/schema.md).
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// The whole file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Document {
+    /// Always [`SCHEMA`].
+    pub schema: String,
+    /// Always [`SCHEMA_VERSION`] for files this version writes.
+    pub schema_version: u32,
+    /// How the data were made.
+    pub provenance: Provenance,
+    /// DOF names, the order of every per-DOF array.
+    pub dofs: Vec<String>,
+    /// Names of the harmonic-balance coefficient blocks (`cos1`, `sin1`, …), the order of `state`.
+    pub coefficients: Vec<String>,
+    /// Traced branches.
+    pub branches: Vec<BranchDoc>,
+    /// Closed-form response of the linear counterpart, when asked for (`--compare-linear`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_counterpart: Option<LinearCurve>,
+}
+
+/// Tool, parameters, tolerances and harmonics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    /// `qzs-cont`.
+    pub tool: String,
+    /// The tool's version (Cargo package version).
+    pub tool_version: String,
+    /// `paper` for the built-in parameter set, else the `--params` path as given.
+    pub params_source: String,
+    /// Command-line overrides applied on top of the parameter source.
+    pub overrides: Overrides,
+    /// The complete parameter set used, after the overrides (format of data/paper.json).
+    pub parameters: Params,
+    /// Values derived from the parameters.
+    pub derived: Derived,
+    /// The continuation parameter and its range.
+    pub continuation: ContinuationInfo,
+    /// Harmonic layout of the balance.
+    pub harmonics: HarmonicLayout,
+    /// Every tolerance and step bound of the continuation engine.
+    pub settings: Settings,
+}
+
+/// Command-line overrides (`null`/`false` when not given).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Overrides {
+    /// `--zeta`.
+    pub zeta: Option<f64>,
+    /// `--eta`.
+    pub eta: Option<f64>,
+    /// `--linear`.
+    pub linear: bool,
+}
+
+/// Quantities derived from the parameter set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Derived {
+    /// Strut law used: `cubic`, `exact` or `linear`.
+    pub law: String,
+    /// Magnet coefficient α (α_QZS unless set).
+    pub alpha: f64,
+    /// Cubic coefficient γ used by the cubic law.
+    pub gamma: f64,
+    /// Taylor value f̄'''(0)/6 of the exact law, for reference.
+    pub gamma_taylor: f64,
+    /// Excitation amplitudes F̄_0 per DOF.
+    pub excitation: Vec<f64>,
+    /// Natural frequencies Ω of the linear counterpart, ascending.
+    pub linear_natural_frequencies: Vec<f64>,
+}
+
+/// The continuation parameter and its range.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContinuationInfo {
+    /// Always `omega` for `trace`.
+    pub parameter: String,
+    /// `--from`.
+    pub from: f64,
+    /// `--to`.
+    pub to: f64,
+}
+
+/// Kind of a branch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BranchKind {
+    /// Traced from the low-frequency (or start) solution.
+    Main,
+    /// A detached closed branch.
+    Isola,
+}
+
+/// One traced branch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BranchDoc {
+    /// Index in `branches`.
+    pub id: usize,
+    /// `main` or `isola`.
+    pub kind: BranchKind,
+    /// Whether the branch closed on itself.
+    pub closed: bool,
+    /// Why tracing stopped.
+    pub stop: StopDoc,
+    /// Points in arclength order.
+    pub points: Vec<PointDoc>,
+    /// Located special points in arclength order.
+    pub special_points: Vec<SpecialDoc>,
+}
+
+/// Why tracing stopped.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StopDoc {
+    /// `parameter_bound`, `max_steps`, `min_step` or `closed_loop`.
+    pub reason: StopKind,
+    /// The bound reached (for `parameter_bound`).
+    pub bound: Option<f64>,
+    /// Ω of the last point.
+    pub omega: f64,
+    /// Residual norm of the last corrector solve (null if not finite).
+    pub residual_norm: Option<f64>,
+}
+
+/// Stop reasons.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopKind {
+    /// The end of the Ω range was reached.
+    ParameterBound,
+    /// `--max-steps` accepted steps.
+    MaxSteps,
+    /// The step fell below `--ds-min`.
+    MinStep,
+    /// The branch came back to its start.
+    ClosedLoop,
+}
+
+/// Stability label of a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stability {
+    /// All Floquet multipliers inside the unit circle.
+    Stable,
+    /// A multiplier outside the unit circle.
+    Unstable,
+    /// A multiplier on the unit circle (within tolerance).
+    Marginal,
+    /// Not computed.
+    Unknown,
+}
+
+/// Floquet data of a point, when stability was computed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Floquet {
+    /// Multipliers as [re, im] pairs.
+    pub multipliers: Vec<[f64; 2]>,
+}
+
+/// One point of a branch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointDoc {
+    /// Excitation frequency Ω.
+    pub omega: f64,
+    /// HB coefficients: one array per block of `coefficients`, each with one value per DOF of `dofs`.
+    pub state: Vec<Vec<f64>>,
+    /// Transmissibility per DOF in dB (Eq. 16).
+    pub t_db: Vec<f64>,
+    /// Stability label.
+    pub stability: Stability,
+    /// Floquet multipliers, when computed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floquet: Option<Floquet>,
+    /// Arclength step that reached this point (0 for the first).
+    pub ds: f64,
+    /// Corrector iterations.
+    pub newton_iterations: usize,
+    /// ∞-norm of the residual (null if not finite).
+    pub residual_norm: Option<f64>,
+}
+
+/// Type of a special point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpecialType {
+    /// Limit point in Ω (saddle-node): where slow sweeps jump.
+    Fold,
+    /// Branch point (two branches cross).
+    BranchPoint,
+    /// T of one DOF crosses 0 dB.
+    ZeroDbCrossing,
+    /// Another located monitor event.
+    Event,
+}
+
+/// A located special point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecialDoc {
+    /// Its type.
+    #[serde(rename = "type")]
+    pub kind: SpecialType,
+    /// For `zero_db_crossing`: the DOF.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dof: Option<String>,
+    /// For `event`: the monitor's name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Ω at the point.
+    pub omega: f64,
+    /// HB coefficients, as in points.
+    pub state: Vec<Vec<f64>>,
+    /// Transmissibility per DOF in dB.
+    pub t_db: Vec<f64>,
+    /// It lies between `points[after_point]` and `points[after_point + 1]`.
+    pub after_point: usize,
+    /// Error bound on Ω from the locator (null if not finite).
+    pub accuracy: Option<f64>,
+    /// Whether the locator converged.
+    pub converged: bool,
+}
+
+/// Closed-form transmissibility of the linear counterpart on a log-spaced Ω grid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearCurve {
+    /// Grid of Ω.
+    pub omega: Vec<f64>,
+    /// T in dB: one array per grid point, one value per DOF.
+    pub t_db: Vec<Vec<f64>>,
+}
+
+/// `Some(v)` when finite, else `None` (JSON has no NaN or infinity).
+pub fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+impl Document {
+    /// The document as pretty-printed JSON with a trailing newline.
+    pub fn to_json(&self) -> Result<String, CliError> {
+        let mut text = serde_json::to_string_pretty(self)
+            .map_err(|e| CliError::failure(format!("cannot serialise the JSON document: {e}")))?;
+        text.push('\n');
+        Ok(text)
+    }
+
+    /// Parses a document; errors name the JSON field and the argument `arg`.
+    pub fn from_json(arg: &str, text: &str) -> Result<Self, CliError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let doc: Document = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = e.path().to_string();
+            let at = if matches!(path.as_str(), "?" | ".") {
+                String::new()
+            } else {
+                format!(" at `{path}`")
+            };
+            CliError::arg(arg, format!("malformed trace file{at}: {}", e.into_inner()))
+        })?;
+        if doc.schema != SCHEMA || doc.schema_version != SCHEMA_VERSION {
+            return Err(CliError::arg(
+                arg,
+                format!(
+                    "schema {} version {} is not supported; this tool reads {SCHEMA} version {SCHEMA_VERSION}",
+                    doc.schema, doc.schema_version
+                ),
+            ));
+        }
+        doc.check(arg)?;
+        Ok(doc)
+    }
+
+    /// Reads and parses a document file.
+    pub fn from_file(arg: &str, path: &Path) -> Result<Self, CliError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError::arg(arg, format!("cannot read: {e}")))?;
+        Self::from_json(arg, &text)
+    }
+
+    /// Consistency of array lengths and values, so plotting and summaries cannot index out of range.
+    fn check(&self, arg: &str) -> Result<(), CliError> {
+        let n = self.dofs.len();
+        let m = self.coefficients.len();
+        let bad = |what: String| {
+            Err(CliError::arg(
+                arg,
+                format!("inconsistent trace file: {what}"),
+            ))
+        };
+        if n == 0 {
+            return bad("`dofs` is empty".into());
+        }
+        for b in &self.branches {
+            if b.points.is_empty() {
+                return bad(format!("branch {} has no points", b.id));
+            }
+            for (i, p) in b.points.iter().enumerate() {
+                let shape_ok =
+                    p.t_db.len() == n && p.state.len() == m && p.state.iter().all(|s| s.len() == n);
+                if !shape_ok {
+                    return bad(format!("branch {} point {i}: `t_db`/`state` sizes differ from `dofs`/`coefficients`", b.id));
+                }
+                if !(p.omega.is_finite() && p.omega > 0.0) {
+                    return bad(format!(
+                        "branch {} point {i}: omega must be finite and > 0",
+                        b.id
+                    ));
+                }
+            }
+            for (i, s) in b.special_points.iter().enumerate() {
+                if s.t_db.len() != n
+                    || s.after_point >= b.points.len()
+                    || !(s.omega.is_finite() && s.omega > 0.0)
+                {
+                    return bad(format!(
+                        "branch {} special point {i}: bad size, index or omega",
+                        b.id
+                    ));
+                }
+            }
+        }
+        if let Some(l) = &self.linear_counterpart {
+            if l.omega.len() != l.t_db.len() || l.t_db.iter().any(|t| t.len() != n) {
+                return bad("`linear_counterpart` sizes differ".into());
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    pub(crate) fn sample() -> Document {
+        let point = |omega: f64, t: f64| PointDoc {
+            omega,
+            state: vec![vec![0.1, 0.2], vec![-0.3, 1e-17]],
+            t_db: vec![t, t - 1.0],
+            stability: Stability::Unknown,
+            floquet: None,
+            ds: 0.01,
+            newton_iterations: 2,
+            residual_norm: Some(1e-13),
+        };
+        Document {
+            schema: SCHEMA.into(),
+            schema_version: SCHEMA_VERSION,
+            provenance: Provenance {
+                tool: "qzs-cont".into(),
+                tool_version: "0".into(),
+                params_source: "paper".into(),
+                overrides: Overrides {
+                    zeta: None,
+                    eta: Some(0.01),
+                    linear: false,
+                },
+                parameters: Params::paper(),
+                derived: Derived {
+                    law: "cubic".into(),
+                    alpha: 0.1,
+                    gamma: 0.067,
+                    gamma_taylor: 0.076,
+                    excitation: vec![1.0, 2.0],
+                    linear_natural_frequencies: vec![0.7, 1.0],
+                },
+                continuation: ContinuationInfo {
+                    parameter: "omega".into(),
+                    from: 0.01,
+                    to: 10.0,
+                },
+                harmonics: HarmonicLayout::FIRST,
+                settings: Settings::default(),
+            },
+            dofs: vec!["Fx".into(), "Fy".into()],
+            coefficients: vec!["cos1".into(), "sin1".into()],
+            branches: vec![BranchDoc {
+                id: 0,
+                kind: BranchKind::Main,
+                closed: false,
+                stop: StopDoc {
+                    reason: StopKind::ParameterBound,
+                    bound: Some(10.0),
+                    omega: 10.0,
+                    residual_norm: None,
+                },
+                points: vec![point(0.01, 0.3), point(0.1 + 0.2, 3.0), point(10.0, -34.0)],
+                special_points: vec![SpecialDoc {
+                    kind: SpecialType::ZeroDbCrossing,
+                    dof: Some("Fx".into()),
+                    name: None,
+                    omega: 1.25,
+                    state: vec![vec![0.0, 0.0], vec![0.0, 0.0]],
+                    t_db: vec![0.0, -1.0],
+                    after_point: 1,
+                    accuracy: Some(1e-12),
+                    converged: true,
+                }],
+            }],
+            linear_counterpart: Some(LinearCurve {
+                omega: vec![0.01, 10.0],
+                t_db: vec![vec![0.0, 0.0], vec![-30.0, -30.0]],
+            }),
+        }
+    }
+
+    #[test]
+    fn round_trip_is_exact_and_byte_identical() {
+        let doc = sample();
+        let text = doc.to_json().unwrap();
+        let back = Document::from_json("FILE", &text).unwrap();
+        assert_eq!(back, doc);
+        assert_eq!(back.to_json().unwrap(), text);
+    }
+
+    #[test]
+    fn unknown_fields_and_versions_are_rejected() {
+        let text = sample().to_json().unwrap();
+        let extra = text.replacen("\"schema_version\"", "\"bogus\": 1, \"schema_version\"", 1);
+        let e = Document::from_json("FILE", &extra).unwrap_err();
+        assert!(
+            e.message.contains("FILE") && e.message.contains("bogus"),
+            "{}",
+            e.message
+        );
+        let v2 = text.replacen("\"schema_version\": 1", "\"schema_version\": 2", 1);
+        assert!(Document::from_json("FILE", &v2)
+            .unwrap_err()
+            .message
+            .contains("version 2"));
+    }
+}

@@ -1,0 +1,437 @@
+//! The terminal summary, computed from a [`Document`] alone (so `trace` and `summary FILE.json`
+//! print the same text): per DOF the peak transmissibility, the isolation onset, the folds, the
+//! jump frequencies of slow sweeps, and the stop reason of each branch.
+
+use crate::output::json::{BranchDoc, Document, SpecialType, StopKind};
+use std::fmt::Write;
+
+/// Peak of T for one DOF.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// Ω at the peak.
+    pub omega: f64,
+    /// T at the peak, dB.
+    pub t_db: f64,
+}
+
+/// Where T stays below 0 dB.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Onset {
+    /// T < 0 dB for every Ω above this one (the highest 0 dB crossing).
+    At(f64),
+    /// T < 0 dB over the whole traced range.
+    WholeRange,
+    /// T ≥ 0 dB at the top of the traced range: no isolation up to there.
+    NotReached,
+}
+
+/// Which way Ω turns at a fold, along the branch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Turn {
+    /// Ω has a local maximum: an up-sweep jumps here.
+    MaxOmega,
+    /// Ω has a local minimum: a down-sweep jumps here.
+    MinOmega,
+    /// Neighbouring points do not tell.
+    Unclear,
+}
+
+/// A fold with its turn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fold {
+    /// Branch id.
+    pub branch: usize,
+    /// Ω at the fold.
+    pub omega: f64,
+    /// T per DOF at the fold.
+    pub t_db: Vec<f64>,
+    /// Turn of Ω.
+    pub turn: Turn,
+}
+
+/// The rule stated in the summary.
+pub const JUMP_RULE: &str = "a slow sweep follows the main branch from the end where it starts and jumps \
+at the first fold where Ω turns back: where Ω has a local maximum along the branch for an up-sweep, \
+a local minimum for a down-sweep";
+
+/// Quadratic refinement of a discrete maximum at index `i` of values `v` over arclengths `s`:
+/// returns the vertex offset from `s[i]`, clamped to the neighbouring interval, and the value there.
+fn refine_max(s: [f64; 3], v: [f64; 3]) -> Option<(f64, f64, f64)> {
+    let (h1, h2) = (s[1] - s[0], s[2] - s[1]);
+    if !(h1 > 0.0 && h2 > 0.0) {
+        return None;
+    }
+    let c = ((v[2] - v[1]) / h2 + (v[0] - v[1]) / h1) / (h1 + h2);
+    let b = (v[2] - v[1]) / h2 - c * h2;
+    if c.is_nan() || c >= 0.0 {
+        return None;
+    }
+    let d = (-b / (2.0 * c)).clamp(-h1, h2);
+    Some((d, v[1] + b * d + c * d * d, c))
+}
+
+/// Value at offset `d` from `s[1]` of the quadratic through (s, v).
+fn quadratic_at(s: [f64; 3], v: [f64; 3], d: f64) -> f64 {
+    let (h1, h2) = (s[1] - s[0], s[2] - s[1]);
+    let c = ((v[2] - v[1]) / h2 + (v[0] - v[1]) / h1) / (h1 + h2);
+    let b = (v[2] - v[1]) / h2 - c * h2;
+    v[1] + b * d + c * d * d
+}
+
+/// Peak of T_d on one branch: the largest point value, refined by a parabola through it and its
+/// neighbours on the arclength (T and ln Ω both interpolated), or a located special point if higher.
+fn branch_peak(b: &BranchDoc, d: usize) -> Option<Peak> {
+    let pts = &b.points;
+    let (i, best) = pts
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.t_db[d].is_finite())
+        .max_by(|a, b| a.1.t_db[d].total_cmp(&b.1.t_db[d]))?;
+    let mut peak = Peak {
+        omega: best.omega,
+        t_db: best.t_db[d],
+    };
+    if i > 0 && i + 1 < pts.len() {
+        let s = [0.0, pts[i].ds, pts[i].ds + pts[i + 1].ds];
+        let v = [pts[i - 1].t_db[d], pts[i].t_db[d], pts[i + 1].t_db[d]];
+        if let Some((off, t, _)) = refine_max(s, v) {
+            let w = [
+                pts[i - 1].omega.ln(),
+                pts[i].omega.ln(),
+                pts[i + 1].omega.ln(),
+            ];
+            let omega = quadratic_at(s, w, off).exp();
+            if t.is_finite() && omega.is_finite() && t >= peak.t_db {
+                peak = Peak { omega, t_db: t };
+            }
+        }
+    }
+    for sp in &b.special_points {
+        if sp.t_db[d] > peak.t_db {
+            peak = Peak {
+                omega: sp.omega,
+                t_db: sp.t_db[d],
+            };
+        }
+    }
+    Some(peak)
+}
+
+/// Every Ω where T_d crosses 0 dB on a branch: located events where the engine found them, else
+/// linear interpolation in ln Ω between the two points whose T differ in sign.
+fn crossings(b: &BranchDoc, d: usize, dof: &str) -> Vec<f64> {
+    let mut out = Vec::new();
+    let located: Vec<_> = b
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SpecialType::ZeroDbCrossing && s.dof.as_deref() == Some(dof))
+        .collect();
+    out.extend(located.iter().map(|s| s.omega));
+    for (i, w) in b.points.windows(2).enumerate() {
+        let (t0, t1) = (w[0].t_db[d], w[1].t_db[d]);
+        if t0 == 0.0 {
+            out.push(w[0].omega);
+        }
+        if t0 * t1 < 0.0 && !located.iter().any(|s| s.after_point == i) {
+            let f = t0 / (t0 - t1);
+            out.push((w[0].omega.ln() + f * (w[1].omega.ln() - w[0].omega.ln())).exp());
+        }
+    }
+    out
+}
+
+/// Isolation onset of DOF `d` over all branches: the highest Ω at which any part of any branch
+/// has T ≥ 0 dB. On a continuous branch that supremum is a 0 dB crossing or a fold inside the
+/// T ≥ 0 region (where a multi-valued response turns back), so both are candidates, with the
+/// points themselves as a discrete fallback. Stability labels are not consulted.
+fn onset(doc: &Document, d: usize) -> Onset {
+    let dof = &doc.dofs[d];
+    let top = doc
+        .branches
+        .iter()
+        .flat_map(|b| b.points.iter())
+        .max_by(|a, b| a.omega.total_cmp(&b.omega));
+    match top {
+        Some(p) if p.t_db[d] < 0.0 => {
+            let crossing = doc.branches.iter().flat_map(|b| crossings(b, d, dof));
+            let folds = doc
+                .branches
+                .iter()
+                .flat_map(|b| &b.special_points)
+                .filter(|s| s.kind == SpecialType::Fold && s.t_db[d] >= 0.0)
+                .map(|s| s.omega);
+            let points = doc
+                .branches
+                .iter()
+                .flat_map(|b| &b.points)
+                .filter(|p| p.t_db[d] >= 0.0)
+                .map(|p| p.omega);
+            crossing
+                .chain(folds)
+                .chain(points)
+                .max_by(f64::total_cmp)
+                .map_or(Onset::WholeRange, Onset::At)
+        }
+        _ => Onset::NotReached,
+    }
+}
+
+/// The turn of Ω at a fold from the nearest points before and after it that differ in Ω.
+fn turn(b: &BranchDoc, after: usize, omega: f64) -> Turn {
+    let tol = 1e-12 * omega.abs().max(1e-300);
+    let before = b.points[..=after]
+        .iter()
+        .rev()
+        .map(|p| p.omega - omega)
+        .find(|v| v.abs() > tol);
+    let after = b.points[after + 1..]
+        .iter()
+        .map(|p| p.omega - omega)
+        .find(|v| v.abs() > tol);
+    match (before, after) {
+        (Some(a), Some(c)) if a < 0.0 && c < 0.0 => Turn::MaxOmega,
+        (Some(a), Some(c)) if a > 0.0 && c > 0.0 => Turn::MinOmega,
+        _ => Turn::Unclear,
+    }
+}
+
+/// All folds, in branch then arclength order.
+pub fn folds(doc: &Document) -> Vec<Fold> {
+    let mut out = Vec::new();
+    for b in &doc.branches {
+        for s in b
+            .special_points
+            .iter()
+            .filter(|s| s.kind == SpecialType::Fold)
+        {
+            out.push(Fold {
+                branch: b.id,
+                omega: s.omega,
+                t_db: s.t_db.clone(),
+                turn: turn(b, s.after_point, s.omega),
+            });
+        }
+    }
+    out
+}
+
+/// Predicted jump frequencies (up-sweep, down-sweep) by [`JUMP_RULE`], on the first open main branch.
+pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
+    use crate::output::json::BranchKind;
+    let Some(b) = doc
+        .branches
+        .iter()
+        .find(|b| b.kind == BranchKind::Main && !b.closed)
+    else {
+        return (None, None);
+    };
+    let folds: Vec<(f64, Turn)> = b
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SpecialType::Fold)
+        .map(|s| (s.omega, turn(b, s.after_point, s.omega)))
+        .collect();
+    let rising = b.points.first().map(|p| p.omega) <= b.points.last().map(|p| p.omega);
+    let first = |turn_kind: Turn, forward: bool| -> Option<f64> {
+        let mut it: Box<dyn Iterator<Item = &(f64, Turn)>> = if forward {
+            Box::new(folds.iter())
+        } else {
+            Box::new(folds.iter().rev())
+        };
+        it.find(|f| f.1 == turn_kind).map(|f| f.0)
+    };
+    (
+        first(Turn::MaxOmega, rising),
+        first(Turn::MinOmega, !rising),
+    )
+}
+
+/// A parameter value as given: shortest form, at most 6 decimals, trailing zeros dropped.
+pub fn short(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-4 || v.abs() >= 1e6) || !v.is_finite() {
+        return format!("{v:e}");
+    }
+    let s = format!("{v:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// Ω or another quantity with 5 significant digits.
+pub fn sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let e = v.abs().log10().floor() as i32;
+    if (-3..5).contains(&e) {
+        format!("{:.*}", (4 - e).max(0) as usize, v)
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+fn stop_text(b: &BranchDoc) -> String {
+    let at = sig(b.stop.omega);
+    match b.stop.reason {
+        StopKind::ParameterBound => format!("reached the end of the range, Ω = {}", short(b.stop.bound.unwrap_or(b.stop.omega))),
+        StopKind::MaxSteps => format!("step limit (--max-steps) reached at Ω = {at}; raise --max-steps"),
+        StopKind::MinStep => format!(
+            "step fell below --ds-min at Ω = {at}: the branch could not be followed (try a smaller --ds-max or a looser --tol)"
+        ),
+        StopKind::ClosedLoop => format!("closed loop: back at its start, Ω = {at}"),
+    }
+}
+
+fn kind_text(b: &BranchDoc) -> &'static str {
+    use crate::output::json::BranchKind;
+    match (b.kind, b.closed) {
+        (BranchKind::Main, false) => "main, open",
+        (BranchKind::Main, true) => "main, closed",
+        (BranchKind::Isola, false) => "isola, open",
+        (BranchKind::Isola, true) => "isola, closed",
+    }
+}
+
+/// The summary text for the DOFs `dofs` (indices into `doc.dofs`).
+pub fn render(doc: &Document, dofs: &[usize]) -> String {
+    let mut o = String::new();
+    let p = &doc.provenance;
+    let params = &p.parameters;
+    let zeta = if params.zeta.iter().all(|z| *z == params.zeta[0]) {
+        format!("{}", params.zeta[0])
+    } else {
+        format!("{:?}", params.zeta)
+    };
+    let law = match p.derived.law.as_str() {
+        "cubic" => format!("cubic law (γ = {:.6})", p.derived.gamma),
+        other => format!("{other} law"),
+    };
+    let dir = if p.continuation.to > p.continuation.from {
+        "up"
+    } else {
+        "down"
+    };
+    let _ = writeln!(
+        o,
+        "qzs-cont {} · Ω from {} to {} ({dir}) · {law}, ζ = {zeta}, η = {} %, harmonics H = {}",
+        p.tool_version,
+        short(p.continuation.from),
+        short(p.continuation.to),
+        short(params.excitation.eta * 100.0),
+        p.harmonics.max_harmonic
+    );
+    for b in &doc.branches {
+        let nf = b
+            .special_points
+            .iter()
+            .filter(|s| s.kind == SpecialType::Fold)
+            .count();
+        let _ = writeln!(
+            o,
+            "branch {} ({}): {} points, {nf} fold(s); stop: {}",
+            b.id,
+            kind_text(b),
+            b.points.len(),
+            stop_text(b)
+        );
+    }
+    let _ = writeln!(o);
+    let _ = writeln!(
+        o,
+        "DOF   peak T [dB]   at Ω        isolation onset: T < 0 dB for Ω above"
+    );
+    let mut at_end = false;
+    for &d in dofs {
+        let peak = doc
+            .branches
+            .iter()
+            .filter_map(|b| branch_peak(b, d))
+            .max_by(|a, b| a.t_db.total_cmp(&b.t_db));
+        let (lo, hi) = (
+            p.continuation.from.min(p.continuation.to),
+            p.continuation.from.max(p.continuation.to),
+        );
+        let (pt, pw) = peak.map_or(("-".to_string(), "-".to_string()), |pk| {
+            let end = if pk.omega <= lo || pk.omega >= hi {
+                "*"
+            } else {
+                ""
+            };
+            (format!("{:.3}", pk.t_db), format!("{}{end}", sig(pk.omega)))
+        });
+        let on = match onset(doc, d) {
+            Onset::At(w) => sig(w),
+            Onset::WholeRange => "below 0 dB over the whole range".to_string(),
+            Onset::NotReached => "not reached in the range".to_string(),
+        };
+        let _ = writeln!(o, "{:<5} {:>11}   {:<10}  {on}", doc.dofs[d], pt, pw);
+        at_end |= pw.ends_with('*');
+    }
+    if at_end {
+        let _ = writeln!(
+            o,
+            "* at the end of the traced range: the peak may lie outside it"
+        );
+    }
+    let _ = writeln!(o);
+    let folds = folds(doc);
+    if folds.is_empty() {
+        let _ = writeln!(
+            o,
+            "folds: none (single-valued response: slow sweeps do not jump)"
+        );
+    } else {
+        let _ = writeln!(o, "folds (Ω, turn of Ω along the branch, T [dB] per DOF):");
+        for (k, f) in folds.iter().enumerate() {
+            let turn = match f.turn {
+                Turn::MaxOmega => "Ω maximum",
+                Turn::MinOmega => "Ω minimum",
+                Turn::Unclear => "unclear  ",
+            };
+            let ts: Vec<String> = dofs
+                .iter()
+                .map(|&d| format!("{} {:.3}", doc.dofs[d], f.t_db[d]))
+                .collect();
+            let _ = writeln!(
+                o,
+                "  #{} branch {}  Ω = {:<10} {turn}   {}",
+                k + 1,
+                f.branch,
+                sig(f.omega),
+                ts.join("  ")
+            );
+        }
+    }
+    let _ = writeln!(o, "slow-sweep jumps (rule: {JUMP_RULE}):");
+    let (up, down) = jumps(doc);
+    let show = |v: Option<f64>| {
+        v.map_or("none in the traced range".to_string(), |w| {
+            format!("Ω = {}", sig(w))
+        })
+    };
+    let _ = writeln!(o, "  up-sweep (increasing Ω) jumps at:   {}", show(up));
+    let _ = writeln!(o, "  down-sweep (decreasing Ω) jumps at: {}", show(down));
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parabola_vertex_is_found() {
+        // v = 1 − (s − 0.3)², sampled at 0, 0.5, 1.
+        let f = |s: f64| 1.0 - (s - 0.3) * (s - 0.3);
+        let (d, v, _) = refine_max([0.0, 0.5, 1.0], [f(0.0), f(0.5), f(1.0)]).unwrap();
+        assert!((d + 0.2).abs() < 1e-12 && (v - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sig_formats() {
+        assert_eq!(sig(10.0), "10.000");
+        assert_eq!(sig(0.01), "0.010000");
+        assert_eq!(sig(0.7393), "0.73930");
+        assert_eq!(sig(1234.5), "1234.5");
+        assert_eq!(short(0.01), "0.01");
+        assert_eq!(short(0.07 * 100.0), "7");
+        assert_eq!(short(10.0), "10");
+    }
+}

@@ -1,0 +1,127 @@
+//! Figures through plotters, SVG or PNG by the output file's extension.
+
+mod fonts;
+pub mod panels;
+pub mod styles;
+
+use crate::error::CliError;
+use crate::output::json::Document;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Output format of a figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Scalable vector graphics.
+    Svg,
+    /// Portable network graphics (RGB, 8 bit).
+    Png,
+}
+
+/// The format named by the extension of `path`; `arg` names the option, for the error.
+pub fn format_of(arg: &str, path: &Path) -> Result<Format, CliError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("svg") => Ok(Format::Svg),
+        Some("png") => Ok(Format::Png),
+        _ => Err(CliError::arg(
+            arg,
+            format!(
+                "unknown figure extension in {}; allowed: .svg, .png",
+                path.display()
+            ),
+        )),
+    }
+}
+
+/// Panel size in pixels, and the height of the figure title.
+const PANEL: (u32, u32) = (520, 400);
+const TITLE: u32 = 44;
+
+fn size(n: usize) -> (u32, u32) {
+    let (rows, cols) = panels::grid(n);
+    (PANEL.0 * cols as u32, PANEL.1 * rows as u32 + TITLE)
+}
+
+fn title(doc: &Document) -> String {
+    let p = &doc.provenance;
+    let z = &p.parameters.zeta;
+    let zeta = if z.iter().all(|v| *v == z[0]) {
+        format!("{}", z[0])
+    } else {
+        "per DOF".into()
+    };
+    format!(
+        "Force/moment transmissibility · {} law · ζ = {zeta} · η = {} % · H = {}",
+        p.derived.law,
+        crate::output::summary::short(p.parameters.excitation.eta * 100.0),
+        p.harmonics.max_harmonic
+    )
+}
+
+fn draw_all<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    doc: &Document,
+    dofs: &[usize],
+    linear: bool,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let body = root.titled(&title(doc), (fonts::FAMILY, 22)).map_err(e)?;
+    let omega = panels::omega_range(doc, linear);
+    let areas = body.split_evenly(panels::grid(dofs.len()));
+    for (k, (&d, area)) in dofs.iter().zip(&areas).enumerate() {
+        panels::draw(area, doc, d, omega, linear, k == 0).map_err(e)?;
+    }
+    root.present().map_err(e)
+}
+
+/// Renders the figure of `dofs` (indices into `doc.dofs`) to bytes in `format`.
+pub fn render(
+    doc: &Document,
+    dofs: &[usize],
+    linear: bool,
+    format: Format,
+) -> Result<Vec<u8>, CliError> {
+    fonts::ensure()?;
+    let (w, h) = size(dofs.len());
+    let fail = |e: String| CliError::failure(format!("cannot draw the plot: {e}"));
+    match format {
+        Format::Svg => {
+            let mut text = String::new();
+            draw_all(
+                SVGBackend::with_string(&mut text, (w, h)).into_drawing_area(),
+                doc,
+                dofs,
+                linear,
+            )
+            .map_err(fail)?;
+            Ok(text.into_bytes())
+        }
+        Format::Png => {
+            let mut rgb = vec![0u8; (w * h * 3) as usize];
+            draw_all(
+                BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
+                doc,
+                dofs,
+                linear,
+            )
+            .map_err(fail)?;
+            let mut out = Vec::new();
+            let mut encoder = png::Encoder::new(&mut out, w, h);
+            encoder.set_color(png::ColorType::Rgb);
+            encoder.set_depth(png::BitDepth::Eight);
+            let mut writer = encoder.write_header().map_err(|e| fail(e.to_string()))?;
+            writer
+                .write_image_data(&rgb)
+                .map_err(|e| fail(e.to_string()))?;
+            writer.finish().map_err(|e| fail(e.to_string()))?;
+            Ok(out)
+        }
+    }
+}

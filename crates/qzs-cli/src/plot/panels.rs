@@ -1,0 +1,227 @@
+//! One panel per DOF: log Ω axis, dB axis, branches split by stability, folds, legend, overlay.
+
+use super::fonts::FAMILY;
+use super::styles::{self, class_of, LineClass, Vertex};
+use crate::output::json::{Document, SpecialType};
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+
+/// Grid (rows, columns) for `n` panels: 2×3 for six, as the paper's Fig. 3.
+pub fn grid(n: usize) -> (usize, usize) {
+    match n {
+        0 | 1 => (1, 1),
+        2 => (1, 2),
+        3 => (1, 3),
+        4 => (2, 2),
+        _ => (2, 3),
+    }
+}
+
+/// Vertices of branch `b` for DOF `d`: points, with located folds and branch points in between.
+fn vertices(doc: &Document, b: usize, d: usize) -> Vec<Vertex> {
+    let branch = &doc.branches[b];
+    let mut out = Vec::with_capacity(branch.points.len() + branch.special_points.len());
+    for (i, p) in branch.points.iter().enumerate() {
+        out.push(Vertex {
+            x: p.omega,
+            y: p.t_db[d],
+            class: Some(class_of(p.stability)),
+        });
+        for s in branch.special_points.iter().filter(|s| s.after_point == i) {
+            if matches!(s.kind, SpecialType::Fold | SpecialType::BranchPoint) {
+                out.push(Vertex {
+                    x: s.omega,
+                    y: s.t_db[d],
+                    class: None,
+                });
+            }
+        }
+    }
+    out.retain(|v| v.x.is_finite() && v.x > 0.0 && v.y.is_finite());
+    out
+}
+
+/// Ω range of the figure (shared by all panels).
+pub fn omega_range(doc: &Document, linear: bool) -> (f64, f64) {
+    let c = &doc.provenance.continuation;
+    let mut lo = c.from.min(c.to);
+    let mut hi = c.from.max(c.to);
+    for p in doc.branches.iter().flat_map(|b| &b.points) {
+        lo = lo.min(p.omega);
+        hi = hi.max(p.omega);
+    }
+    if linear {
+        if let Some(l) = &doc.linear_counterpart {
+            for &w in &l.omega {
+                lo = lo.min(w);
+                hi = hi.max(w);
+            }
+        }
+    }
+    if !(lo > 0.0 && hi > lo) {
+        (lo.max(1e-3), (lo.max(1e-3)) * 10.0)
+    } else {
+        (lo, hi)
+    }
+}
+
+fn db_range(doc: &Document, d: usize, linear: bool) -> (f64, f64) {
+    let mut lo: f64 = 0.0;
+    let mut hi: f64 = 0.0;
+    let mut take = |v: f64| {
+        if v.is_finite() {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    };
+    doc.branches
+        .iter()
+        .flat_map(|b| &b.points)
+        .for_each(|p| take(p.t_db[d]));
+    if linear {
+        if let Some(l) = &doc.linear_counterpart {
+            l.t_db.iter().for_each(|t| take(t[d]));
+        }
+    }
+    let pad = (0.06 * (hi - lo)).max(1.0);
+    (lo - pad, hi + pad)
+}
+
+/// Draws the panel of DOF `d` into `area`; `legend` adds the legend box.
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    doc: &Document,
+    d: usize,
+    omega: (f64, f64),
+    linear: bool,
+    legend: bool,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (ylo, yhi) = db_range(doc, d, linear);
+    let mut chart = ChartBuilder::on(area)
+        .caption(format!("T({})", doc.dofs[d]), (FAMILY, 20))
+        .margin(10)
+        .x_label_area_size(42)
+        .y_label_area_size(56)
+        .build_cartesian_2d((omega.0..omega.1).log_scale(), ylo..yhi)?;
+    chart
+        .configure_mesh()
+        .x_desc("Ω")
+        .y_desc("T [dB]")
+        .label_style((FAMILY, 13))
+        .axis_desc_style((FAMILY, 15))
+        .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
+        .bold_line_style(RGBColor(0xD8, 0xD8, 0xD8))
+        .draw()?;
+    chart.draw_series(LineSeries::new(
+        [(omega.0, 0.0), (omega.1, 0.0)],
+        styles::REFERENCE_COLOUR.stroke_width(1),
+    ))?;
+
+    if linear {
+        if let Some(l) = &doc.linear_counterpart {
+            let pts: Vec<(f64, f64)> = l
+                .omega
+                .iter()
+                .zip(&l.t_db)
+                .map(|(w, t)| (*w, t[d]))
+                .filter(|p| p.1.is_finite())
+                .collect();
+            let s =
+                chart.draw_series(LineSeries::new(pts, styles::LINEAR_COLOUR.stroke_width(1)))?;
+            if legend {
+                s.label("linear counterpart").legend(|(x, y)| {
+                    PathElement::new([(x, y), (x + 24, y)], styles::LINEAR_COLOUR.stroke_width(1))
+                });
+            }
+        }
+    }
+
+    let mut labelled = [false; 3];
+    for (b, branch) in doc.branches.iter().enumerate() {
+        let colour = styles::BRANCH_COLOURS[b % styles::BRANCH_COLOURS.len()];
+        let style = colour.stroke_width(styles::BRANCH_WIDTH);
+        let name = format!("{:?} {}", branch.kind, branch.id).to_lowercase();
+        for (class, pts) in styles::split(&vertices(doc, b, d)) {
+            if pts.len() < 2 {
+                continue;
+            }
+            let (slot, text) = match class {
+                LineClass::Solid => (0, format!("{name}: stable / not classified")),
+                LineClass::Dashed => (1, format!("{name}: unstable")),
+                LineClass::Dotted => (2, format!("{name}: marginal")),
+            };
+            let series = match class {
+                LineClass::Solid => chart.draw_series(LineSeries::new(pts, style))?,
+                LineClass::Dashed => chart.draw_series(DashedLineSeries::new(
+                    pts,
+                    styles::DASH.0,
+                    styles::DASH.1,
+                    style,
+                ))?,
+                LineClass::Dotted => chart.draw_series(DashedLineSeries::new(
+                    pts,
+                    styles::DOT.0,
+                    styles::DOT.1,
+                    style,
+                ))?,
+            };
+            if legend && b == 0 && !labelled[slot] {
+                labelled[slot] = true;
+                series
+                    .label(text)
+                    .legend(move |(x, y)| -> DynElement<'static, DB, (i32, i32)> {
+                        match class {
+                            LineClass::Solid => {
+                                PathElement::new([(x, y), (x + 24, y)], style).into_dyn()
+                            }
+                            LineClass::Dashed => {
+                                DashedPathElement::new([(x, y), (x + 24, y)], 7, 4, style)
+                                    .into_dyn()
+                            }
+                            LineClass::Dotted => {
+                                DashedPathElement::new([(x, y), (x + 24, y)], 2, 3, style)
+                                    .into_dyn()
+                            }
+                        }
+                    });
+            }
+        }
+    }
+
+    let folds: Vec<(f64, f64)> = doc
+        .branches
+        .iter()
+        .flat_map(|b| &b.special_points)
+        .filter(|s| s.kind == SpecialType::Fold && s.t_db[d].is_finite())
+        .map(|s| (s.omega, s.t_db[d]))
+        .collect();
+    if !folds.is_empty() {
+        let fold_style = styles::FOLD_COLOUR.stroke_width(2);
+        let s = chart.draw_series(folds.iter().map(|&p| Cross::new(p, 6, fold_style)))?;
+        if legend {
+            s.label("fold")
+                .legend(move |(x, y)| Cross::new((x + 12, y), 5, fold_style));
+        }
+    }
+    if legend {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(0x88, 0x88, 0x88))
+            .label_font((FAMILY, 13))
+            .draw()?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn grids() {
+        assert_eq!(super::grid(6), (2, 3));
+        assert_eq!(super::grid(1), (1, 1));
+        assert_eq!(super::grid(4), (2, 2));
+    }
+}

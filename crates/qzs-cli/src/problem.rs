@@ -1,0 +1,81 @@
+//! The continuation problem the CLI traces: the model's harmonic balance, delegated, plus
+//!
+//! * one monitor function per DOF, g_d = T_d(x, Ω) in dB (Eq. 16), so the engine locates every
+//!   0 dB crossing of the transmissibility as an event (the isolation onsets), and
+//! * a progress tick in the engine's per-accepted-point stability hook (the engine has no progress
+//!   callback); the hook itself reports no stability (`None`: labels come from a later issue).
+
+use continuation::Problem;
+use indicatif::ProgressBar;
+use nalgebra::DMatrix;
+use qzs_model::hb::HarmonicBalance;
+use qzs_model::platform::DOF_NAMES;
+
+/// Monitor name of the 0 dB crossing of DOF `d`; [`dof_of_monitor`] inverts it.
+pub fn monitor_name(d: usize) -> String {
+    format!("T_{}=0dB", DOF_NAMES[d])
+}
+
+/// The DOF index of a monitor named by [`monitor_name`].
+pub fn dof_of_monitor(name: &str) -> Option<usize> {
+    (0..DOF_NAMES.len()).find(|&d| monitor_name(d) == name)
+}
+
+/// Harmonic balance with transmissibility monitors and a progress hook.
+pub struct Traced<'a> {
+    /// The model's problem, to which residual and Jacobians are delegated.
+    pub hb: &'a HarmonicBalance,
+    /// Spinner ticked at every accepted point, when stderr is a terminal.
+    pub progress: Option<&'a ProgressBar>,
+}
+
+impl Problem for Traced<'_> {
+    fn dim(&self) -> usize {
+        self.hb.dim()
+    }
+
+    fn residual(&self, x: &[f64], lambda: f64, out: &mut [f64]) {
+        self.hb.residual(x, lambda, out)
+    }
+
+    fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+        self.hb.jacobian(x, lambda, jx, jl)
+    }
+
+    fn monitor_count(&self) -> usize {
+        self.hb.dofs()
+    }
+
+    fn monitors(&self, x: &[f64], lambda: f64, out: &mut [f64]) {
+        let t = self.hb.transmissibility(x, &self.hb.operating_at(lambda));
+        for (o, v) in out.iter_mut().zip(t) {
+            // A non-finite T (zero excitation component) never changes sign.
+            *o = if v.is_finite() { v } else { 1.0 };
+        }
+    }
+
+    fn monitor_name(&self, k: usize) -> String {
+        monitor_name(k)
+    }
+
+    fn stability(&self, _x: &[f64], lambda: f64) -> Option<bool> {
+        if let Some(bar) = self.progress {
+            bar.inc(1);
+            bar.set_message(format!("Ω = {lambda:.5}"));
+        }
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn monitor_names_round_trip() {
+        for d in 0..6 {
+            assert_eq!(dof_of_monitor(&monitor_name(d)), Some(d));
+        }
+        assert_eq!(dof_of_monitor("monitor0"), None);
+    }
+}

@@ -1,0 +1,155 @@
+//! End-to-end: plots are valid SVG/PNG, PNG text renders with the shipped font, branches are solid
+//! where labels are stable/unknown and dashed where unstable (labels set by the test), and `plot`
+//! redraws from JSON without recomputing.
+
+mod common;
+use common::*;
+use serde_json::Value;
+use std::path::Path;
+
+fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().expect("PNG header decodes");
+    let mut buf = vec![0; reader.output_buffer_size().expect("size")];
+    let info = reader.next_frame(&mut buf).expect("PNG decodes");
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+/// Dark pixels (all channels < 80) in rows `rows` of an RGB image.
+fn dark_pixels(width: u32, rgb: &[u8], rows: std::ops::Range<u32>) -> usize {
+    rows.flat_map(|y| (0..width).map(move |x| ((y * width + x) * 3) as usize))
+        .filter(|&i| rgb[i] < 80 && rgb[i + 1] < 80 && rgb[i + 2] < 80)
+        .count()
+}
+
+fn trace_json(dir: &Path) -> Value {
+    ok_in(
+        dir,
+        &[
+            "trace",
+            "--from",
+            "0.01",
+            "--to",
+            "10",
+            "--out",
+            "t.json",
+            "--compare-linear",
+        ],
+    );
+    json(&dir.join("t.json"))
+}
+
+#[test]
+fn svg_and_png_are_valid_and_solid_for_unknown_labels() {
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            "trace",
+            "--from",
+            "0.01",
+            "--to",
+            "10",
+            "--plot",
+            "a.svg",
+            "--compare-linear",
+        ],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("a.svg")).unwrap();
+    let (solid, dashes) = strokes(&svg, BRANCH0);
+    assert!(
+        solid >= 6,
+        "one solid branch per panel expected, got {solid}"
+    );
+    assert_eq!(dashes, 0, "no unstable label, so no dashes");
+    assert!(svg.contains("T(Fx)") && svg.contains("T(Mz)") && svg.contains("linear counterpart"));
+
+    ok_in(
+        dir.path(),
+        &[
+            "trace", "--from", "0.01", "--to", "10", "--plot", "a.png", "--dof", "Fz,Mz",
+        ],
+    );
+    let (w, h, rgb) = decode_png(&dir.path().join("a.png"));
+    assert_eq!((w, h), (1040, 444), "1×2 panels for two DOFs");
+    // The title strip holds only text: with no rendered glyphs it would be blank.
+    assert!(
+        dark_pixels(w, &rgb, 0..40) > 200,
+        "title text did not render"
+    );
+}
+
+#[test]
+fn unstable_labels_are_dashed_and_split_where_the_label_changes() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut doc = trace_json(dir.path());
+    let points = doc["branches"][0]["points"].as_array_mut().unwrap();
+    let n = points.len();
+    for (i, p) in points.iter_mut().enumerate() {
+        let label = if i < n / 3 {
+            "stable"
+        } else if i < 2 * n / 3 {
+            "unstable"
+        } else {
+            "unknown"
+        };
+        p["stability"] = Value::from(label);
+    }
+    std::fs::write(
+        dir.path().join("labelled.json"),
+        serde_json::to_string(&doc).unwrap(),
+    )
+    .unwrap();
+
+    ok_in(
+        dir.path(),
+        &["plot", "labelled.json", "--out", "l.svg", "--dof", "Fz"],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("l.svg")).unwrap();
+    let (solid, dashes) = strokes(&svg, BRANCH0);
+    assert!(solid >= 2, "stable and unknown parts are solid: {solid}");
+    assert!(dashes >= 5, "the unstable part is dashed: {dashes}");
+    assert!(
+        svg.contains("unstable"),
+        "legend entry for the unstable part"
+    );
+    // The solid runs and the dashes meet: the dashed part starts where the first solid run ends.
+    let lines = polylines(&svg, BRANCH0);
+    let solid_runs: Vec<_> = lines.iter().filter(|p| p.len() > 3).collect();
+    let first_end = *solid_runs[0].last().unwrap();
+    let nearest = lines
+        .iter()
+        .filter(|p| p.len() <= 3)
+        .map(|p| (p[0].0 - first_end.0).hypot(p[0].1 - first_end.1))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        nearest < 1.5,
+        "a dash starts at the end of the solid run ({nearest} px away)"
+    );
+
+    ok_in(dir.path(), &["plot", "labelled.json", "--out", "l.png"]);
+    let (w, h, rgb) = decode_png(&dir.path().join("l.png"));
+    assert_eq!((w, h), (1560, 844), "2×3 panels for six DOFs");
+    assert!(
+        dark_pixels(w, &rgb, 0..40) > 200,
+        "title text did not render"
+    );
+}
+
+#[test]
+fn plot_redraws_the_same_figure_as_trace() {
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            "trace", "--from", "0.01", "--to", "10", "--out", "t.json", "--plot", "t.svg",
+        ],
+    );
+    ok_in(dir.path(), &["plot", "t.json", "--out", "p.svg"]);
+    assert_eq!(
+        std::fs::read(dir.path().join("t.svg")).unwrap(),
+        std::fs::read(dir.path().join("p.svg")).unwrap()
+    );
+}

@@ -1,0 +1,171 @@
+//! End-to-end: `qzs-cont trace` writes JSON that parses back into the same branch, CSV, the
+//! summary, byte-identical output on repeated runs, and downward traces.
+
+mod common;
+use common::*;
+use serde_json::Value;
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().expect("a number")
+}
+
+#[test]
+fn default_trace_prints_a_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok_in(dir.path(), &["trace", "--from", "0.01", "--to", "10"]);
+    for dof in ["Fx", "Fy", "Fz", "Mx", "My", "Mz"] {
+        assert!(
+            out.lines().any(|l| l.starts_with(dof)),
+            "no summary line for {dof}:\n{out}"
+        );
+    }
+    assert!(out.contains("isolation onset"), "{out}");
+    assert!(
+        out.contains("stop: reached the end of the range, Ω = 10"),
+        "{out}"
+    );
+    assert!(
+        out.contains("up-sweep") && out.contains("down-sweep"),
+        "{out}"
+    );
+    // Nothing written without --out/--plot/--csv.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn json_parses_back_into_the_same_branch_and_is_byte_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "trace", "--from", "0.01", "--to", "10", "--out", "a.json", "--csv", "a.csv",
+    ];
+    let summary = ok_in(dir.path(), &args);
+    let first = std::fs::read(dir.path().join("a.json")).unwrap();
+    let doc = json(&dir.path().join("a.json"));
+
+    assert_eq!(doc["schema"], "qzs-cont/trace");
+    assert_eq!(doc["schema_version"], 1);
+    let prov = &doc["provenance"];
+    assert_eq!(prov["tool"], "qzs-cont");
+    assert_eq!(prov["parameters"]["zeta"][0], 0.1);
+    assert_eq!(prov["parameters"]["excitation"]["eta"], 0.01);
+    assert_eq!(prov["harmonics"]["max_harmonic"], 1);
+    assert_eq!(prov["settings"]["residual_tol"], 1e-10);
+    assert_eq!(doc["coefficients"], serde_json::json!(["cos1", "sin1"]));
+
+    let branch = &doc["branches"][0];
+    assert_eq!(branch["kind"], "main");
+    assert_eq!(branch["closed"], false);
+    assert_eq!(branch["stop"]["reason"], "parameter_bound");
+    let points = branch["points"].as_array().unwrap();
+    assert!(points.len() > 10);
+    assert_eq!(f(&points[0]["omega"]), 0.01);
+    assert_eq!(f(&points[points.len() - 1]["omega"]), 10.0);
+    // Every point's T is Eq. 16 of its own state: the file is self-consistent.
+    let f0: Vec<f64> = prov["derived"]["excitation"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(f)
+        .collect();
+    for p in points {
+        let w = f(&p["omega"]);
+        assert_eq!(p["stability"], "unknown");
+        for d in 0..6 {
+            let (a, b) = (f(&p["state"][0][d]), f(&p["state"][1][d]));
+            let t = 20.0 * ((f0[d] + w * w * a).hypot(w * w * b) / f0[d]).log10();
+            assert!((t - f(&p["t_db"][d])).abs() < 1e-9, "T mismatch at Ω = {w}");
+        }
+    }
+    // Damping-dominated asymptote at Ω = 10 (MODEL.md §7): 20 log10(2ζ/Ω) ≈ −34 dB.
+    let last = &points[points.len() - 1];
+    assert!((f(&last["t_db"][2]) - 20.0 * (0.02f64).log10()).abs() < 1.0);
+
+    // `summary FILE.json` reads the file back into the same branch: the same summary, digit for digit.
+    assert_eq!(ok_in(dir.path(), &["summary", "a.json"]), summary);
+
+    // CSV: a header and one row per point.
+    let csv = std::fs::read_to_string(dir.path().join("a.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines
+        .next()
+        .unwrap()
+        .starts_with("branch,point,omega,stability,T_Fx_dB"));
+    assert_eq!(lines.count(), points.len());
+
+    // Same input, same bytes.
+    ok_in(dir.path(), &args);
+    assert_eq!(std::fs::read(dir.path().join("a.json")).unwrap(), first);
+}
+
+#[test]
+fn from_above_to_traces_downward() {
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            "trace",
+            "--from",
+            "10",
+            "--to",
+            "0.01",
+            "--out",
+            "down.json",
+            "--dof",
+            "Fz",
+        ],
+    );
+    ok_in(
+        dir.path(),
+        &[
+            "trace", "--from", "0.01", "--to", "10", "--out", "up.json", "--dof", "Fz",
+        ],
+    );
+    let (down, up) = (
+        json(&dir.path().join("down.json")),
+        json(&dir.path().join("up.json")),
+    );
+    let dp = down["branches"][0]["points"].as_array().unwrap();
+    let up_pts = up["branches"][0]["points"].as_array().unwrap();
+    assert_eq!(f(&dp[0]["omega"]), 10.0);
+    assert_eq!(f(&dp[dp.len() - 1]["omega"]), 0.01);
+    assert_eq!(down["branches"][0]["stop"]["bound"], 0.01);
+    // The same solutions at both ends.
+    let t = |p: &Value| f(&p["t_db"][2]);
+    assert!((t(&dp[0]) - t(&up_pts[up_pts.len() - 1])).abs() < 1e-8);
+    assert!((t(&dp[dp.len() - 1]) - t(&up_pts[0])).abs() < 1e-8);
+}
+
+#[test]
+fn linear_counterpart_matches_its_closed_form() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok_in(
+        dir.path(),
+        &[
+            "trace",
+            "--from",
+            "0.05",
+            "--to",
+            "10",
+            "--linear",
+            "--compare-linear",
+            "--out",
+            "l.json",
+        ],
+    );
+    assert!(out.contains("linear law"), "{out}");
+    let doc = json(&dir.path().join("l.json"));
+    assert_eq!(doc["provenance"]["overrides"]["linear"], true);
+    assert_eq!(doc["provenance"]["parameters"]["strut"]["law"], "linear");
+    let lin = &doc["linear_counterpart"];
+    let n = lin["omega"].as_array().unwrap().len();
+    let points = doc["branches"][0]["points"].as_array().unwrap();
+    let (p0, pn) = (&points[0], &points[points.len() - 1]);
+    for d in 0..6 {
+        assert!((f(&lin["t_db"][0][d]) - f(&p0["t_db"][d])).abs() < 1e-6);
+        assert!((f(&lin["t_db"][n - 1][d]) - f(&pn["t_db"][d])).abs() < 1e-6);
+    }
+    // The vertical linear resonance is at Ω = 1 (MODEL.md §3): the Fz peak is there.
+    let line = out.lines().find(|l| l.starts_with("Fz")).unwrap();
+    let peak_omega: f64 = line.split_whitespace().nth(2).unwrap().parse().unwrap();
+    assert!((peak_omega - 1.0).abs() < 0.03, "{line}");
+}
