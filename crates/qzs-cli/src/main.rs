@@ -30,6 +30,68 @@ pub enum Command {
     Plot(PlotArgs),
     /// Print the summary of a JSON file written by `trace --out`, without recomputing.
     Summary(SummaryArgs),
+    /// Time-domain frequency sweeps (Runge-Kutta, paper Eq. 17) to validate the harmonic balance.
+    Sweep(SweepArgs),
+}
+
+/// The model: parameter set and overrides, shared by `trace` and `sweep`.
+#[derive(Debug, Args)]
+pub struct ModelArgs {
+    /// Parameter file (JSON, the format of data/paper.json); default: the paper's Tables 1-2.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    /// Damping ratio ζ for all six DOFs (finite, >= 0); overrides the parameter set.
+    #[arg(long, value_name = "ZETA", allow_negative_numbers = true)]
+    pub zeta: Option<f64>,
+    /// Forcing level η as a fraction of the payload weight (finite, > 0; 0.01 = 1 %).
+    #[arg(long, value_name = "ETA", allow_negative_numbers = true)]
+    pub eta: Option<f64>,
+    /// Use the linear counterpart (magnets removed, f̄(x̄) = x̄) instead of the parameter set's law.
+    #[arg(long)]
+    pub linear: bool,
+}
+
+/// Direction of a time-domain sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SweepDirection {
+    /// Increasing Ω.
+    Up,
+    /// Decreasing Ω.
+    Down,
+    /// Both, in parallel.
+    Both,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// One end of the frequency range (nondimensional Ω, > 0).
+    #[arg(long, value_name = "OMEGA", allow_negative_numbers = true)]
+    pub from: f64,
+    /// The other end of the frequency range (Ω > 0, different from --from).
+    #[arg(long, value_name = "OMEGA", allow_negative_numbers = true)]
+    pub to: f64,
+    /// Number of log-spaced frequencies (>= 2).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 200,
+        allow_negative_numbers = true
+    )]
+    pub points: i64,
+    /// Sweep direction; each frequency starts from the last state of the previous one.
+    #[arg(long, value_enum, default_value_t = SweepDirection::Both)]
+    pub direction: SweepDirection,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Write the sweeps as JSON (the trace schema with `time_domain` set: docs/schema.md).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Write a plot of the swept transmissibility (.svg or .png).
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
+    pub plot: Option<PathBuf>,
+    /// DOFs to summarise and plot: any of Fx Fy Fz Mx My Mz (comma-separated or repeated).
+    #[arg(long, value_name = "DOF", value_delimiter = ',')]
+    pub dof: Vec<String>,
 }
 
 #[derive(Debug, Args)]
@@ -40,15 +102,8 @@ pub struct TraceArgs {
     /// End frequency Ω (nondimensional, > 0, different from --from).
     #[arg(long, value_name = "OMEGA", allow_negative_numbers = true)]
     pub to: f64,
-    /// Parameter file (JSON, the format of data/paper.json); default: the paper's Tables 1-2.
-    #[arg(long, value_name = "FILE")]
-    pub params: Option<PathBuf>,
-    /// Damping ratio ζ for all six DOFs (finite, >= 0); overrides the parameter set.
-    #[arg(long, value_name = "ZETA", allow_negative_numbers = true)]
-    pub zeta: Option<f64>,
-    /// Forcing level η as a fraction of the payload weight (finite, > 0; 0.01 = 1 %).
-    #[arg(long, value_name = "ETA", allow_negative_numbers = true)]
-    pub eta: Option<f64>,
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// Number of harmonics of the balance (only 1, the paper's first approximation, for now).
     #[arg(
         long,
@@ -57,12 +112,13 @@ pub struct TraceArgs {
         allow_negative_numbers = true
     )]
     pub harmonics: i64,
-    /// Use the linear counterpart (magnets removed, f̄(x̄) = x̄) instead of the parameter set's law.
-    #[arg(long)]
-    pub linear: bool,
     /// Also compute the linear counterpart in closed form and overlay it on the plot.
     #[arg(long)]
     pub compare_linear: bool,
+    /// Validate with time-domain up and down sweeps at N log-spaced frequencies over the range
+    /// (paper Eq. 17): hollow circles on the plot, sweeps in the JSON, jumps in the summary.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub validate: Option<i64>,
     /// Write the branches as JSON (schema: docs/schema.md).
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
@@ -119,8 +175,10 @@ pub struct TraceArgs {
 
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// JSON file written by `qzs-cont trace --out`.
-    pub input: PathBuf,
+    /// JSON files written by `qzs-cont trace --out` or `sweep --out`; their branches and sweeps
+    /// are drawn together (e.g. `plot branch.json sweep.json`).
+    #[arg(required = true, num_args = 1..)]
+    pub inputs: Vec<PathBuf>,
     /// Output figure; the format follows the extension (.svg or .png).
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub out: PathBuf,

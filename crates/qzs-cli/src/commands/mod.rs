@@ -2,12 +2,14 @@
 
 pub mod plot;
 pub mod summary;
+pub mod sweep;
 pub mod trace;
 
 use crate::error::{CliError, USAGE};
-use crate::{Cli, Command};
+use crate::{Cli, Command, ModelArgs};
 use clap::error::ErrorKind;
 use clap::Parser;
+use qzs_model::params::{LawKind, Params};
 use std::ffi::OsString;
 use std::path::Path;
 
@@ -33,6 +35,7 @@ pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
         Command::Trace(args) => trace::run(args),
         Command::Plot(args) => plot::run(args),
         Command::Summary(args) => summary::run(args),
+        Command::Sweep(args) => sweep::run(args),
     };
     match result {
         Ok(()) => 0,
@@ -56,6 +59,60 @@ fn first_paragraph(text: &str) -> String {
     } else {
         joined
     }
+}
+
+/// The parameter set: file or paper, with the overrides applied and validated.
+pub fn parameters(args: &ModelArgs) -> Result<(Params, String), CliError> {
+    if let Some(z) = args.zeta {
+        if !(z.is_finite() && z >= 0.0) {
+            return Err(CliError::arg(
+                "--zeta",
+                format!("{z} is not allowed; damping ratio must be finite and >= 0"),
+            ));
+        }
+    }
+    if let Some(eta) = args.eta {
+        if !(eta.is_finite() && eta > 0.0) {
+            return Err(CliError::arg(
+                "--eta",
+                format!("{eta} is not allowed; forcing level must be finite and > 0"),
+            ));
+        }
+    }
+    let (mut params, source) = match &args.params {
+        Some(path) => (
+            Params::from_file(path).map_err(|e| {
+                let whole_file = matches!(e.field.as_str(), "?" | "." | "parameter file");
+                if whole_file {
+                    CliError::arg(
+                        "--params",
+                        format!(
+                            "{}: malformed parameter file: {}",
+                            path.display(),
+                            e.message
+                        ),
+                    )
+                } else {
+                    CliError::arg("--params", e)
+                }
+            })?,
+            path.display().to_string(),
+        ),
+        None => (Params::paper(), "paper".to_string()),
+    };
+    if let Some(z) = args.zeta {
+        params.zeta = [z; 6];
+    }
+    if let Some(eta) = args.eta {
+        params.excitation.eta = eta;
+    }
+    if args.linear {
+        params.strut.law = LawKind::Linear;
+    }
+    params
+        .validate()
+        .map_err(|e| CliError::arg("parameters", e))?;
+    Ok((params, source))
 }
 
 /// Resolves `--dof` names against `names` (case-insensitive, comma-separated or repeated, duplicates

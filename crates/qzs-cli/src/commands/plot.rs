@@ -1,4 +1,5 @@
-//! `qzs-cont plot FILE.json --out FIG.svg|FIG.png`: redraw from JSON without recomputing.
+//! `qzs-cont plot FILE.json [MORE.json …] --out FIG.svg|FIG.png`: redraw from JSON without
+//! recomputing; branches and time-domain sweeps of all files together.
 
 use crate::atomic::Staged;
 use crate::error::CliError;
@@ -9,7 +10,12 @@ use crate::PlotArgs;
 pub fn run(args: PlotArgs) -> Result<(), CliError> {
     let format = crate::plot::format_of("--out", &args.out)?;
     crate::atomic::check_writable("--out", &args.out)?;
-    let doc = Document::from_file(&format!("FILE {}", args.input.display()), &args.input)?;
+    let docs = args
+        .inputs
+        .iter()
+        .map(|path| Document::from_file(&format!("FILE {}", path.display()), path))
+        .collect::<Result<Vec<_>, _>>()?;
+    let doc = Document::merge("FILE", docs)?;
     let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
     let bytes = crate::plot::render(&doc, &dofs, !args.no_linear, format)?;
     let mut staged = Staged::default();

@@ -11,7 +11,7 @@ use crate::output::json::{
     SCHEMA_VERSION,
 };
 use crate::problem::{dof_of_monitor, Traced};
-use crate::TraceArgs;
+use crate::{ModelArgs, TraceArgs};
 use continuation::{
     Branch, Continuation, ContinuationError, IterStatus, Problem, Settings, SpecialKind, StopReason,
 };
@@ -88,60 +88,6 @@ fn settings(args: &TraceArgs) -> Result<Settings, CliError> {
         CliError::arg(arg, e.reason)
     })?;
     Ok(s)
-}
-
-/// The parameter set: file or paper, with the overrides applied and validated.
-fn parameters(args: &TraceArgs) -> Result<(Params, String), CliError> {
-    if let Some(z) = args.zeta {
-        if !(z.is_finite() && z >= 0.0) {
-            return Err(CliError::arg(
-                "--zeta",
-                format!("{z} is not allowed; damping ratio must be finite and >= 0"),
-            ));
-        }
-    }
-    if let Some(eta) = args.eta {
-        if !(eta.is_finite() && eta > 0.0) {
-            return Err(CliError::arg(
-                "--eta",
-                format!("{eta} is not allowed; forcing level must be finite and > 0"),
-            ));
-        }
-    }
-    let (mut params, source) = match &args.params {
-        Some(path) => (
-            Params::from_file(path).map_err(|e| {
-                let whole_file = matches!(e.field.as_str(), "?" | "." | "parameter file");
-                if whole_file {
-                    CliError::arg(
-                        "--params",
-                        format!(
-                            "{}: malformed parameter file: {}",
-                            path.display(),
-                            e.message
-                        ),
-                    )
-                } else {
-                    CliError::arg("--params", e)
-                }
-            })?,
-            path.display().to_string(),
-        ),
-        None => (Params::paper(), "paper".to_string()),
-    };
-    if let Some(z) = args.zeta {
-        params.zeta = [z; 6];
-    }
-    if let Some(eta) = args.eta {
-        params.excitation.eta = eta;
-    }
-    if args.linear {
-        params.strut.law = LawKind::Linear;
-    }
-    params
-        .validate()
-        .map_err(|e| CliError::arg("parameters", e))?;
-    Ok((params, source))
 }
 
 fn coefficient_name(c: Coefficient) -> String {
@@ -324,6 +270,44 @@ fn linear_curve(params: &Params, from: f64, to: f64) -> LinearCurve {
     LinearCurve { omega, t_db }
 }
 
+/// How a document was made: tool, parameters with overrides, the Ω range, harmonics, settings.
+pub fn provenance(
+    params: &Params,
+    params_source: String,
+    model: &ModelArgs,
+    (from, to): (f64, f64),
+    harmonics: HarmonicLayout,
+    settings: Settings,
+) -> Provenance {
+    let strut = params.magnet_strut();
+    Provenance {
+        tool: "qzs-cont".into(),
+        tool_version: env!("CARGO_PKG_VERSION").into(),
+        params_source,
+        overrides: Overrides {
+            zeta: model.zeta,
+            eta: model.eta,
+            linear: model.linear,
+        },
+        derived: Derived {
+            law: law_name(params.strut.law).into(),
+            alpha: strut.alpha,
+            gamma: params.gamma(),
+            gamma_taylor: strut.gamma_taylor(),
+            excitation: params.excitation_amplitudes().to_vec(),
+            linear_natural_frequencies: platform(params).linear_natural_frequencies(),
+        },
+        parameters: params.clone(),
+        continuation: ContinuationInfo {
+            parameter: HbParameter::Omega.name().into(),
+            from,
+            to,
+        },
+        harmonics,
+        settings,
+    }
+}
+
 /// Runs the command.
 pub fn run(args: TraceArgs) -> Result<(), CliError> {
     // 1. Every argument, before any computation.
@@ -345,6 +329,10 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         ));
     }
     let settings = settings(&args)?;
+    let validate = args
+        .validate
+        .map(|n| super::sweep::point_count("--validate", n))
+        .transpose()?;
     let names: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
     let dofs = super::parse_dofs(&args.dof, &names)?;
     if let Some(p) = &args.out {
@@ -361,7 +349,7 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         }
         None => None,
     };
-    let (params, params_source) = parameters(&args)?;
+    let (params, params_source) = super::parameters(&args.model)?;
     let layout = HarmonicLayout::FIRST;
     let hb = HarmonicBalance::new(platform(&params), layout)
         .map_err(|e: HbError| CliError::arg("--harmonics", e))?;
@@ -393,36 +381,17 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
 
     // 3. The document and every output, in memory, then staged and committed together.
     let system = hb.system();
-    let strut = params.magnet_strut();
     let doc = Document {
         schema: SCHEMA.into(),
         schema_version: SCHEMA_VERSION,
-        provenance: Provenance {
-            tool: "qzs-cont".into(),
-            tool_version: env!("CARGO_PKG_VERSION").into(),
+        provenance: provenance(
+            &params,
             params_source,
-            overrides: Overrides {
-                zeta: args.zeta,
-                eta: args.eta,
-                linear: args.linear,
-            },
-            derived: Derived {
-                law: law_name(params.strut.law).into(),
-                alpha: strut.alpha,
-                gamma: params.gamma(),
-                gamma_taylor: strut.gamma_taylor(),
-                excitation: params.excitation_amplitudes().to_vec(),
-                linear_natural_frequencies: system.linear_natural_frequencies(),
-            },
-            parameters: params.clone(),
-            continuation: ContinuationInfo {
-                parameter: HbParameter::Omega.name().into(),
-                from: args.from,
-                to: args.to,
-            },
-            harmonics: layout,
+            &args.model,
+            (args.from, args.to),
+            layout,
             settings,
-        },
+        ),
         dofs: names,
         coefficients: layout
             .coefficients()
@@ -433,6 +402,16 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         linear_counterpart: args
             .compare_linear
             .then(|| linear_curve(&params, args.from, args.to)),
+        time_domain: validate
+            .map(|n| {
+                super::sweep::run_sweeps(
+                    system,
+                    (args.from.min(args.to), args.from.max(args.to)),
+                    n,
+                    crate::SweepDirection::Both,
+                )
+            })
+            .transpose()?,
     };
     let mut staged = Staged::default();
     if let Some(p) = &args.out {

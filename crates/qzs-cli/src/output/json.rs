@@ -9,6 +9,7 @@ use crate::error::CliError;
 use continuation::Settings;
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::params::Params;
+use qzs_model::time_domain::SweepResult;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -36,6 +37,17 @@ pub struct Document {
     /// Closed-form response of the linear counterpart, when asked for (`--compare-linear`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub linear_counterpart: Option<LinearCurve>,
+    /// Time-domain sweeps (paper Eq. 17), from `trace --validate` or `sweep`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_domain: Option<TimeDomain>,
+}
+
+/// Runge-Kutta frequency sweeps of the equations of motion (qzs_model::time_domain).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeDomain {
+    /// One sweep per direction: settings, per-frequency steady states, detected jumps.
+    pub sweeps: Vec<SweepResult>,
 }
 
 /// Tool, parameters, tolerances and harmonics.
@@ -349,7 +361,55 @@ impl Document {
                 return bad("`linear_counterpart` sizes differ".into());
             }
         }
+        for (k, sweep) in self.time_domain.iter().flat_map(|t| &t.sweeps).enumerate() {
+            let sizes_ok = sweep.points.iter().all(|p| {
+                p.t_ns_db.len() == n
+                    && p.fundamental_db.len() == n
+                    && p.omega.is_finite()
+                    && p.omega > 0.0
+            });
+            if !sizes_ok {
+                return bad(format!(
+                    "time_domain sweep {k}: a point's size or omega is bad"
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// Draws several documents as one: the provenance of the first that holds branches, every
+    /// branch (renumbered) and every sweep. The documents must have the same DOFs, and those with
+    /// branches the same coefficients.
+    pub fn merge(arg: &str, mut docs: Vec<Document>) -> Result<Document, CliError> {
+        docs.sort_by_key(|d| d.branches.is_empty());
+        let mut merged = docs.remove(0);
+        for doc in docs {
+            if doc.dofs != merged.dofs {
+                return Err(CliError::arg(arg, "the files have different DOFs"));
+            }
+            if !doc.branches.is_empty() && doc.coefficients != merged.coefficients {
+                return Err(CliError::arg(
+                    arg,
+                    "the files' branches have different harmonics",
+                ));
+            }
+            let first_id = merged.branches.len();
+            merged
+                .branches
+                .extend(doc.branches.into_iter().enumerate().map(|(k, mut b)| {
+                    b.id = first_id + k;
+                    b
+                }));
+            if let Some(t) = doc.time_domain {
+                merged
+                    .time_domain
+                    .get_or_insert(TimeDomain { sweeps: Vec::new() })
+                    .sweeps
+                    .extend(t.sweeps);
+            }
+            merged.linear_counterpart = merged.linear_counterpart.or(doc.linear_counterpart);
+        }
+        Ok(merged)
     }
 }
 
@@ -426,6 +486,7 @@ mod tests {
                 omega: vec![0.01, 10.0],
                 t_db: vec![vec![0.0, 0.0], vec![-30.0, -30.0]],
             }),
+            time_domain: None,
         }
     }
 

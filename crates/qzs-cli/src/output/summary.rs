@@ -2,7 +2,8 @@
 //! print the same text): per DOF the peak transmissibility, the isolation onset, the folds, the
 //! jump frequencies of slow sweeps, and the stop reason of each branch.
 
-use crate::output::json::{BranchDoc, Document, SpecialType, StopKind};
+use crate::output::json::{BranchDoc, Document, SpecialType, StopKind, TimeDomain};
+use qzs_model::time_domain::{match_jumps, Direction, Settle, Status};
 use std::fmt::Write;
 
 /// Peak of T for one DOF.
@@ -290,8 +291,8 @@ fn kind_text(b: &BranchDoc) -> &'static str {
     }
 }
 
-/// The summary text for the DOFs `dofs` (indices into `doc.dofs`).
-pub fn render(doc: &Document, dofs: &[usize]) -> String {
+/// The first line: tool, range, law and parameters (and H when branches were traced).
+fn header(doc: &Document) -> String {
     let mut o = String::new();
     let p = &doc.provenance;
     let params = &p.parameters;
@@ -304,20 +305,33 @@ pub fn render(doc: &Document, dofs: &[usize]) -> String {
         "cubic" => format!("cubic law (γ = {:.6})", p.derived.gamma),
         other => format!("{other} law"),
     };
-    let dir = if p.continuation.to > p.continuation.from {
-        "up"
-    } else {
-        "down"
+    let dir = match (
+        doc.branches.is_empty(),
+        p.continuation.to > p.continuation.from,
+    ) {
+        (true, _) => "",
+        (false, true) => " (up)",
+        (false, false) => " (down)",
     };
     let _ = writeln!(
         o,
-        "qzs-cont {} · Ω from {} to {} ({dir}) · {law}, ζ = {zeta}, η = {} %, harmonics H = {}",
+        "qzs-cont {} · Ω from {} to {}{dir} · {law}, ζ = {zeta}, η = {} %, {}",
         p.tool_version,
         short(p.continuation.from),
         short(p.continuation.to),
         short(params.excitation.eta * 100.0),
-        p.harmonics.max_harmonic
+        if doc.branches.is_empty() {
+            "time domain only".to_string()
+        } else {
+            format!("harmonics H = {}", p.harmonics.max_harmonic)
+        }
     );
+    o
+}
+
+/// Branches, peaks and onsets per DOF, folds and the predicted slow-sweep jumps.
+fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
+    let p = &doc.provenance;
     for b in &doc.branches {
         let nf = b
             .special_points
@@ -409,6 +423,77 @@ pub fn render(doc: &Document, dofs: &[usize]) -> String {
     };
     let _ = writeln!(o, "  up-sweep (increasing Ω) jumps at:   {}", show(up));
     let _ = writeln!(o, "  down-sweep (decreasing Ω) jumps at: {}", show(down));
+}
+
+/// The time-domain part: per sweep its steady states, jumps, and the jumps harmonic balance predicts.
+fn render_time_domain(o: &mut String, doc: &Document, td: &TimeDomain, dofs: &[usize]) {
+    let _ = writeln!(o);
+    let _ = writeln!(o, "time-domain sweeps (RK4, steady state per frequency from the previous one; T_NS of Eq. 17):");
+    let (up, down) = jumps(doc);
+    for sweep in &td.sweeps {
+        let count =
+            |f: &dyn Fn(&Status) -> bool| sweep.points.iter().filter(|p| f(&p.status)).count();
+        let periodic = count(&|s| matches!(s, Status::Periodic));
+        let subharmonic = count(&|s| matches!(s, Status::Subharmonic { .. }));
+        let irregular = count(&|s| matches!(s, Status::NotPeriodic));
+        let capped = sweep
+            .points
+            .iter()
+            .filter(|p| p.settle == Settle::PeriodCap)
+            .count();
+        let (name, predicted) = match sweep.direction {
+            Direction::Up => ("up", up),
+            Direction::Down => ("down", down),
+        };
+        let _ = writeln!(
+            o,
+            "  {name} sweep: {} frequencies: {periodic} periodic, {subharmonic} subharmonic, {irregular} not periodic ({capped} at the period cap); {} periods integrated",
+            sweep.points.len(),
+            sweep.periods_integrated
+        );
+        for jump in &sweep.jumps {
+            let (d, dt) = dofs
+                .iter()
+                .map(|&d| (d, jump.delta_db[d]))
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                .unwrap_or((0, f64::NAN));
+            let _ = writeln!(
+                o,
+                "    jump between Ω = {} and {}: ΔT = {:+.2} dB in {}",
+                sig(jump.omega_before),
+                sig(jump.omega_after),
+                dt,
+                doc.dofs[d]
+            );
+        }
+        if let Some(w) = predicted {
+            let matched = match_jumps(&sweep.jumps, &[w]);
+            let text = match matched.first().and_then(|m| m.nearest.map(|j| (j, m.steps_away))) {
+                Some((j, steps)) => format!(
+                    "nearest time-domain jump between Ω = {} and {} ({steps:.1} frequency steps away)",
+                    sig(sweep.jumps[j].omega_before),
+                    sig(sweep.jumps[j].omega_after)
+                ),
+                None => "no time-domain jump".to_string(),
+            };
+            let _ = writeln!(
+                o,
+                "    harmonic balance predicts the {name}-sweep jump at Ω = {}: {text}",
+                sig(w)
+            );
+        }
+    }
+}
+
+/// The summary text for the DOFs `dofs` (indices into `doc.dofs`).
+pub fn render(doc: &Document, dofs: &[usize]) -> String {
+    let mut o = header(doc);
+    if !doc.branches.is_empty() {
+        render_branches(&mut o, doc, dofs);
+    }
+    if let Some(td) = &doc.time_domain {
+        render_time_domain(&mut o, doc, td, dofs);
+    }
     o
 }
 

@@ -6,6 +6,7 @@ use crate::output::json::{Document, SpecialType};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use qzs_model::time_domain::{Direction, SweepPoint};
 
 /// Grid (rows, columns) for `n` panels: 2×3 for six, as the paper's Fig. 3.
 pub fn grid(n: usize) -> (usize, usize) {
@@ -47,9 +48,10 @@ pub fn omega_range(doc: &Document, linear: bool) -> (f64, f64) {
     let c = &doc.provenance.continuation;
     let mut lo = c.from.min(c.to);
     let mut hi = c.from.max(c.to);
-    for p in doc.branches.iter().flat_map(|b| &b.points) {
-        lo = lo.min(p.omega);
-        hi = hi.max(p.omega);
+    let branch_omegas = doc.branches.iter().flat_map(|b| &b.points).map(|p| p.omega);
+    for w in branch_omegas.chain(sweep_points(doc).map(|p| p.omega)) {
+        lo = lo.min(w);
+        hi = hi.max(w);
     }
     if linear {
         if let Some(l) = &doc.linear_counterpart {
@@ -66,6 +68,14 @@ pub fn omega_range(doc: &Document, linear: bool) -> (f64, f64) {
     }
 }
 
+/// Every time-domain point of the document.
+fn sweep_points(doc: &Document) -> impl Iterator<Item = &SweepPoint> {
+    doc.time_domain
+        .iter()
+        .flat_map(|t| &t.sweeps)
+        .flat_map(|s| &s.points)
+}
+
 fn db_range(doc: &Document, d: usize, linear: bool) -> (f64, f64) {
     let mut lo: f64 = 0.0;
     let mut hi: f64 = 0.0;
@@ -79,6 +89,7 @@ fn db_range(doc: &Document, d: usize, linear: bool) -> (f64, f64) {
         .iter()
         .flat_map(|b| &b.points)
         .for_each(|p| take(p.t_db[d]));
+    sweep_points(doc).for_each(|p| take(p.t_ns_db[d]));
     if linear {
         if let Some(l) = &doc.linear_counterpart {
             l.t_db.iter().for_each(|t| take(t[d]));
@@ -186,6 +197,26 @@ pub fn draw<DB: DrawingBackend>(
                         }
                     });
             }
+        }
+    }
+
+    for (k, sweep) in doc.time_domain.iter().flat_map(|t| &t.sweeps).enumerate() {
+        let colour = styles::SWEEP_COLOURS[k % styles::SWEEP_COLOURS.len()];
+        let marker = colour.stroke_width(1);
+        let circles = sweep
+            .points
+            .iter()
+            .filter(|p| p.t_ns_db[d].is_finite())
+            .map(|p| Circle::new((p.omega, p.t_ns_db[d]), styles::SWEEP_RADIUS, marker));
+        let series = chart.draw_series(circles)?;
+        if legend {
+            let name = match sweep.direction {
+                Direction::Up => "time domain (Eq. 17), up sweep",
+                Direction::Down => "time domain (Eq. 17), down sweep",
+            };
+            series
+                .label(name)
+                .legend(move |(x, y)| Circle::new((x + 12, y), styles::SWEEP_RADIUS, marker));
         }
     }
 

@@ -23,6 +23,11 @@ pub fn class_of(s: Stability) -> LineClass {
     }
 }
 
+/// Hollow-circle colours of time-domain sweeps, in sweep order (up, then down).
+pub const SWEEP_COLOURS: [RGBColor; 2] = [RGBColor(0x00, 0x00, 0x00), RGBColor(0x80, 0x40, 0xA0)];
+/// Radius in pixels of a time-domain marker.
+pub const SWEEP_RADIUS: i32 = 3;
+
 /// Dash length and gap in pixels of the dashed class.
 pub const DASH: (u32, u32) = (9, 6);
 /// Dot length and gap in pixels of the dotted class.

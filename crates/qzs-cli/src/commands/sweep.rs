@@ -1,0 +1,146 @@
+//! `qzs-cont sweep --from Ω₀ --to Ω₁`: time-domain frequency sweeps (paper Eq. 17), and the runner
+//! `trace --validate` shares.
+
+use crate::atomic::Staged;
+use crate::error::CliError;
+use crate::output::json::{Document, TimeDomain, SCHEMA, SCHEMA_VERSION};
+use crate::{SweepArgs, SweepDirection};
+use continuation::Settings;
+use qzs_model::harmonics::HarmonicLayout;
+use qzs_model::platform::{platform, DOF_NAMES};
+use qzs_model::system::StrutSystem;
+use qzs_model::time_domain::{log_spaced, sweep, sweep_both, Direction, SweepError, SweepSettings};
+use std::io::IsTerminal;
+
+/// A frequency count given on the command line: an integer >= 2.
+pub fn point_count(arg: &str, n: i64) -> Result<usize, CliError> {
+    usize::try_from(n)
+        .ok()
+        .filter(|n| *n >= 2)
+        .ok_or_else(|| CliError::arg(arg, format!("{n} is not allowed; must be an integer >= 2")))
+}
+
+fn sweep_error(e: SweepError) -> CliError {
+    match e {
+        SweepError::Invalid { .. } => CliError::arg("sweep", e),
+        other => CliError::failure(other),
+    }
+}
+
+/// Sweeps `system` over `points` log-spaced frequencies in `range` in `direction`, with a
+/// progress bar on stderr when it is a terminal.
+pub fn run_sweeps(
+    system: &StrutSystem,
+    range: (f64, f64),
+    points: usize,
+    direction: SweepDirection,
+) -> Result<TimeDomain, CliError> {
+    let frequencies = log_spaced(range.0, range.1, points).map_err(sweep_error)?;
+    let settings = SweepSettings::default();
+    let sweeps_run = if direction == SweepDirection::Both {
+        2
+    } else {
+        1
+    };
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new((sweeps_run * points) as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} frequencies, time-domain sweep ({elapsed})",
+        ) {
+            bar.set_style(style);
+        }
+        bar
+    });
+    let tick = |_: Direction, _: usize| {
+        if let Some(bar) = &bar {
+            bar.inc(1);
+        }
+    };
+    let sweeps = match direction {
+        SweepDirection::Both => {
+            let both =
+                sweep_both(system, &frequencies, &settings, Some(&tick)).map_err(sweep_error)?;
+            vec![both.up, both.down]
+        }
+        SweepDirection::Up | SweepDirection::Down => {
+            let (dir, ordered) = match direction {
+                SweepDirection::Up => (Direction::Up, frequencies),
+                _ => (Direction::Down, frequencies.into_iter().rev().collect()),
+            };
+            vec![sweep(system, &ordered, dir, &settings, Some(&tick)).map_err(sweep_error)?]
+        }
+    };
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    Ok(TimeDomain { sweeps })
+}
+
+/// Runs the command.
+pub fn run(args: SweepArgs) -> Result<(), CliError> {
+    for (arg, v) in [("--from", args.from), ("--to", args.to)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(CliError::arg(
+                arg,
+                format!("{v} is not allowed; Ω must be finite and > 0"),
+            ));
+        }
+    }
+    if args.from == args.to {
+        return Err(CliError::arg(
+            "--from/--to",
+            format!(
+                "empty range: --from equals --to ({}); give two different frequencies",
+                args.from
+            ),
+        ));
+    }
+    let points = point_count("--points", args.points)?;
+    let names: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
+    let dofs = super::parse_dofs(&args.dof, &names)?;
+    if let Some(p) = &args.out {
+        super::check_output("--out", p, &["json"])?;
+    }
+    let plot_format = match &args.plot {
+        Some(p) => {
+            let f = crate::plot::format_of("--plot", p)?;
+            crate::atomic::check_writable("--plot", p)?;
+            Some(f)
+        }
+        None => None,
+    };
+    let (params, params_source) = super::parameters(&args.model)?;
+    let range = (args.from.min(args.to), args.from.max(args.to));
+    let time_domain = run_sweeps(&platform(&params), range, points, args.direction)?;
+    let doc = Document {
+        schema: SCHEMA.into(),
+        schema_version: SCHEMA_VERSION,
+        provenance: super::trace::provenance(
+            &params,
+            params_source,
+            &args.model,
+            range,
+            HarmonicLayout::FIRST,
+            Settings::default(),
+        ),
+        dofs: names,
+        coefficients: Vec::new(),
+        branches: Vec::new(),
+        linear_counterpart: None,
+        time_domain: Some(time_domain),
+    };
+    let mut staged = Staged::default();
+    if let Some(p) = &args.out {
+        staged.stage("--out", p, doc.to_json()?.as_bytes())?;
+    }
+    if let (Some(p), Some(format)) = (&args.plot, plot_format) {
+        staged.stage(
+            "--plot",
+            p,
+            &crate::plot::render(&doc, &dofs, false, format)?,
+        )?;
+    }
+    staged.commit()?;
+    print!("{}", crate::output::summary::render(&doc, &dofs));
+    Ok(())
+}
