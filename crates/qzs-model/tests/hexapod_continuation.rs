@@ -119,3 +119,41 @@ fn located_folds_satisfy_the_fold_conditions() {
         );
     }
 }
+
+/// Continuation in η, ζ and γ at fixed Ω: every point solves the balance at its parameter value,
+/// checked by an independent evaluation with that value set explicitly.
+#[test]
+fn continuation_in_eta_zeta_and_gamma_at_fixed_omega() {
+    let base = hexapod(0.1);
+    let fixed = base.operating().with(HbParameter::Omega, 0.3);
+    for (parameter, from, to) in [
+        (HbParameter::Eta, 0.01, 0.1),
+        (HbParameter::Zeta, 0.1, 0.02),
+        (HbParameter::Gamma, 0.0671, 0.2),
+    ] {
+        let hb = base.clone().with_parameter(parameter, fixed).unwrap();
+        let start = common::newton(&hb, hb.low_frequency_guess(&hb.operating_at(from)), from);
+        let branch = Continuation::new(&hb, Settings::default())
+            .unwrap()
+            .run(&start, from, to)
+            .unwrap();
+        assert_eq!(
+            branch.stop.reason,
+            StopReason::ParameterBound(to),
+            "{}",
+            parameter.name()
+        );
+        assert!(branch.points.len() > 3);
+        for point in &branch.points {
+            let operating = fixed.with(parameter, point.lambda);
+            let mut r = vec![0.0; hb.dim()];
+            hb.evaluate(&point.x, &operating, Some(&mut r), None);
+            assert!(
+                r.iter().all(|v| v.abs() < 1e-12),
+                "{} = {}: residual {r:?}",
+                parameter.name(),
+                point.lambda
+            );
+        }
+    }
+}

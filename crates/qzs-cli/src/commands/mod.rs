@@ -115,6 +115,35 @@ pub fn parameters(args: &ModelArgs) -> Result<(Params, String), CliError> {
     Ok((params, source))
 }
 
+/// Checks `--from` and `--to`: finite, > 0 and different.
+pub fn frequency_range(from: f64, to: f64) -> Result<(), CliError> {
+    for (arg, v) in [("--from", from), ("--to", to)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(CliError::arg(
+                arg,
+                format!("{v} is not allowed; Ω must be finite and > 0"),
+            ));
+        }
+    }
+    if from == to {
+        return Err(CliError::arg(
+            "--from/--to",
+            format!("empty range: --from equals --to ({from}); give two different frequencies"),
+        ));
+    }
+    Ok(())
+}
+
+/// The figure format of an optional `--plot` path (by its extension), checked writable.
+pub fn plot_output(path: Option<&Path>) -> Result<Option<crate::plot::Format>, CliError> {
+    path.map(|p| {
+        let format = crate::plot::format_of("--plot", p)?;
+        crate::atomic::check_writable("--plot", p)?;
+        Ok(format)
+    })
+    .transpose()
+}
+
 /// Resolves `--dof` names against `names` (case-insensitive, comma-separated or repeated, duplicates
 /// dropped); empty means all.
 pub fn parse_dofs(list: &[String], names: &[String]) -> Result<Vec<usize>, CliError> {

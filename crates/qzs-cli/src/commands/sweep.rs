@@ -78,37 +78,14 @@ pub fn run_sweeps(
 
 /// Runs the command.
 pub fn run(args: SweepArgs) -> Result<(), CliError> {
-    for (arg, v) in [("--from", args.from), ("--to", args.to)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(CliError::arg(
-                arg,
-                format!("{v} is not allowed; Ω must be finite and > 0"),
-            ));
-        }
-    }
-    if args.from == args.to {
-        return Err(CliError::arg(
-            "--from/--to",
-            format!(
-                "empty range: --from equals --to ({}); give two different frequencies",
-                args.from
-            ),
-        ));
-    }
+    super::frequency_range(args.from, args.to)?;
     let points = point_count("--points", args.points)?;
     let names: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
     let dofs = super::parse_dofs(&args.dof, &names)?;
     if let Some(p) = &args.out {
         super::check_output("--out", p, &["json"])?;
     }
-    let plot_format = match &args.plot {
-        Some(p) => {
-            let f = crate::plot::format_of("--plot", p)?;
-            crate::atomic::check_writable("--plot", p)?;
-            Some(f)
-        }
-        None => None,
-    };
+    let plot_format = super::plot_output(args.plot.as_deref())?;
     let (params, params_source) = super::parameters(&args.model)?;
     let range = (args.from.min(args.to), args.from.max(args.to));
     let time_domain = run_sweeps(&platform(&params), range, points, args.direction)?;

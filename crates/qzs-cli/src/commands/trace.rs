@@ -25,17 +25,6 @@ use std::io::IsTerminal;
 /// Points of the linear-counterpart overlay (log-spaced).
 const LINEAR_SAMPLES: usize = 400;
 
-fn positive_frequency(arg: &str, v: f64) -> Result<(), CliError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(CliError::arg(
-            arg,
-            format!("{v} is not allowed; Ω must be finite and > 0"),
-        ))
-    }
-}
-
 fn positive(arg: &str, v: f64) -> Result<(), CliError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -311,17 +300,7 @@ pub fn provenance(
 /// Runs the command.
 pub fn run(args: TraceArgs) -> Result<(), CliError> {
     // 1. Every argument, before any computation.
-    positive_frequency("--from", args.from)?;
-    positive_frequency("--to", args.to)?;
-    if args.from == args.to {
-        return Err(CliError::arg(
-            "--from/--to",
-            format!(
-                "empty range: --from equals --to ({}); give two different frequencies",
-                args.from
-            ),
-        ));
-    }
+    super::frequency_range(args.from, args.to)?;
     if args.harmonics != 1 {
         return Err(CliError::arg(
             "--harmonics",
@@ -341,14 +320,7 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
     if let Some(p) = &args.csv {
         super::check_output("--csv", p, &["csv"])?;
     }
-    let plot_format = match &args.plot {
-        Some(p) => {
-            let f = crate::plot::format_of("--plot", p)?;
-            crate::atomic::check_writable("--plot", p)?;
-            Some(f)
-        }
-        None => None,
-    };
+    let plot_format = super::plot_output(args.plot.as_deref())?;
     let (params, params_source) = super::parameters(&args.model)?;
     let layout = HarmonicLayout::FIRST;
     let hb = HarmonicBalance::new(platform(&params), layout)
