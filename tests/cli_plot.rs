@@ -55,6 +55,7 @@ fn svg_and_png_are_valid_and_solid_for_unknown_labels() {
             "--plot",
             "a.svg",
             "--compare-linear",
+            "--no-stability",
         ],
     );
     let svg = std::fs::read_to_string(dir.path().join("a.svg")).unwrap();

@@ -69,7 +69,14 @@ fn json_parses_back_into_the_same_branch_and_is_byte_identical() {
         .collect();
     for p in points {
         let w = f(&p["omega"]);
-        assert_eq!(p["stability"], "unknown");
+        // ζ = 0.1: the single-valued response is stable throughout (paper: no jumps); where the
+        // near-neutral mean-offset modes cannot be decided the label is marginal, never unstable.
+        assert!(
+            p["stability"] == "stable" || p["stability"] == "marginal",
+            "Ω = {w}: {}",
+            p["stability"]
+        );
+        assert_eq!(p["floquet"]["multipliers"].as_array().unwrap().len(), 12);
         for d in 0..6 {
             let (a, b) = (f(&p["state"][0][d]), f(&p["state"][1][d]));
             let t = 20.0 * ((f0[d] + w * w * a).hypot(w * w * b) / f0[d]).log10();

@@ -1,5 +1,6 @@
 //! The result of a continuation run: accepted points, located special points and the stop reason.
 
+use crate::floquet::{ChangeKind, Floquet};
 use crate::IterStatus;
 use serde::{Deserialize, Serialize};
 
@@ -16,8 +17,12 @@ pub struct Point {
     pub newton_iterations: usize,
     /// ∞-norm of the bordered residual at the point.
     pub residual_norm: f64,
-    /// Stability as reported by [`crate::Problem::stability`], if the problem implements it.
+    /// Stability from [`Point::floquet`]: `Some(true)` stable, `Some(false)` unstable, `None`
+    /// marginal or not computed.
     pub stable: Option<bool>,
+    /// Floquet data from [`crate::Problem::floquet`], if the problem implements it.
+    #[serde(default)]
+    pub floquet: Option<Floquet>,
 }
 
 /// What kind of special point was located.
@@ -57,6 +62,33 @@ pub struct SpecialPoint {
     pub iterations: usize,
 }
 
+/// A located change of the number of unstable Floquet multipliers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StabilityChange {
+    /// Its kind, from the critical multiplier.
+    pub kind: ChangeKind,
+    /// λ at the located point.
+    pub lambda: f64,
+    /// x at the located point.
+    pub x: Vec<f64>,
+    /// Unit tangent (x, λ components) of the traced branch at the point.
+    pub tangent: Vec<f64>,
+    /// It lies between `points[after_point]` and `points[after_point + 1]`.
+    pub after_point: usize,
+    /// Estimated bound on the error in λ (last locator update).
+    pub accuracy: f64,
+    /// Why the locator stopped (anything but `Converged` means a detected, poorly located change).
+    pub status: IterStatus,
+    /// Locator iterations.
+    pub iterations: usize,
+    /// The critical multiplier (re, im) at the located point.
+    pub multiplier: (f64, f64),
+    /// Unstable multipliers before the change (in arclength order).
+    pub unstable_before: usize,
+    /// Unstable multipliers after it.
+    pub unstable_after: usize,
+}
+
 /// Why a run stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum StopReason {
@@ -90,6 +122,10 @@ pub struct Branch {
     pub points: Vec<Point>,
     /// Located special points in arclength order.
     pub special_points: Vec<SpecialPoint>,
+    /// Located changes of the unstable multiplier count, in arclength order (empty when the
+    /// problem reports no Floquet data).
+    #[serde(default)]
+    pub stability_changes: Vec<StabilityChange>,
     /// Why and where the run stopped.
     pub stop: Stop,
 }

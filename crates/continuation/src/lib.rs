@@ -8,7 +8,7 @@
 //! `newton` corrector and [`IterStatus`] · `palc` the stepping loop ([`Continuation`]) ·
 //! `step` step-size control · `events` sign-change location on the arclength (shared by all
 //! locators) and monitor events · `fold` fold location (Moore–Spence) · `branch_point` branch
-//! points and branch switching · [`branch`] the serialisable result.
+//! points and branch switching · [`floquet`] Floquet data and stability changes · [`branch`] the serialisable result.
 //!
 //! ```
 //! use continuation::{Continuation, Problem, Settings, StopReason};
@@ -41,6 +41,7 @@
 pub mod branch;
 mod branch_point;
 mod events;
+pub mod floquet;
 mod fold;
 mod linalg;
 mod newton;
@@ -49,8 +50,9 @@ pub mod problem;
 pub mod settings;
 mod step;
 
-pub use branch::{Branch, Point, SpecialKind, SpecialPoint, Stop, StopReason};
+pub use branch::{Branch, Point, SpecialKind, SpecialPoint, StabilityChange, Stop, StopReason};
 pub use branch_point::Side;
+pub use floquet::{ChangeKind, Floquet, Stability};
 pub use newton::{IterStatus, NewtonReport};
 pub use palc::{switch_branch, Continuation, ContinuationError, Direction};
 pub use problem::Problem;

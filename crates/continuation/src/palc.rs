@@ -6,9 +6,10 @@
 //! [J_x J_λ; (W t_old)ᵀ] t = e_{n+1} with the matrix the corrector left at the converged point,
 //! so the orientation follows t_old and the same LU gives the branch-point test determinant.
 
-use crate::branch::{Branch, Point, SpecialPoint, Stop, StopReason};
+use crate::branch::{Branch, Point, SpecialPoint, StabilityChange, Stop, StopReason};
 use crate::branch_point::{locate_branch_point, second_tangent, Side};
 use crate::events::{locate_events, locate_on_arc, Arc};
+use crate::floquet::{locate_changes, Floquet};
 use crate::fold::locate_fold;
 use crate::linalg::dot_w;
 use crate::newton::{Corrector, NewtonOptions, NewtonReport};
@@ -152,7 +153,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             Direction::Decreasing => -1.0,
         };
         t.iter_mut().for_each(|v| *v *= orientation);
-        let points = vec![self.point(&y, 0.0, &report)];
+        let points = vec![self.point(&y, 0.0, &report, 0, None)];
         Ok(self.trace(
             Start {
                 points,
@@ -195,15 +196,19 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             let report = self.corr.correct(self.problem, &mut y, &opts);
             if report.converged() {
                 if let Ok(det) = self.corr.tangent(&mut t) {
+                    let floquet = self.problem.floquet(&bp.x, bp.lambda);
+                    self.problem.accepted(0, &bp.x, bp.lambda);
                     let first = Point {
                         lambda: bp.lambda,
                         x: bp.x.clone(),
                         ds: 0.0,
                         newton_iterations: 0,
                         residual_norm: 0.0,
-                        stable: self.problem.stability(&bp.x, bp.lambda),
+                        stable: floquet.as_ref().and_then(Floquet::stable),
+                        floquet,
                     };
-                    let points = vec![first, self.point(&y, ds, &report)];
+                    let second = self.point(&y, ds, &report, 1, None);
+                    let points = vec![first, second];
                     return Ok(self.trace(
                         Start {
                             points,
@@ -221,15 +226,26 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         }
     }
 
-    fn point(&self, y: &[f64], ds: f64, report: &NewtonReport) -> Point {
+    /// The point at `y`, the `index`-th of its branch; `floquet` when already computed there.
+    fn point(
+        &self,
+        y: &[f64],
+        ds: f64,
+        report: &NewtonReport,
+        index: usize,
+        floquet: Option<Option<Floquet>>,
+    ) -> Point {
         let n = y.len() - 1;
+        let floquet = floquet.unwrap_or_else(|| self.problem.floquet(&y[..n], y[n]));
+        self.problem.accepted(index, &y[..n], y[n]);
         Point {
             lambda: y[n],
             x: y[..n].to_vec(),
             ds,
             newton_iterations: report.iterations,
             residual_norm: report.residual_norm,
-            stable: self.problem.stability(&y[..n], y[n]),
+            stable: floquet.as_ref().and_then(Floquet::stable),
+            floquet,
         }
     }
 
@@ -261,27 +277,36 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             problem.monitors(&y[..n], y[n], &mut g);
         }
         let mut special_points = Vec::new();
+        let mut stability_changes: Vec<StabilityChange> = Vec::new();
         let mut ds = s.ds_initial;
         let mut left_start = false;
         let mut steps = 0;
-        let finish = |points: Vec<Point>, special_points, reason, residual_norm| {
-            let last: &Point = points.last().expect("a branch has its start point");
-            let stop = Stop {
-                reason,
-                lambda: last.lambda,
-                x: last.x.clone(),
-                residual_norm,
+        let finish =
+            |points: Vec<Point>, special_points, stability_changes, reason, residual_norm| {
+                let last: &Point = points.last().expect("a branch has its start point");
+                let stop = Stop {
+                    reason,
+                    lambda: last.lambda,
+                    x: last.x.clone(),
+                    residual_norm,
+                };
+                Branch {
+                    points,
+                    special_points,
+                    stability_changes,
+                    stop,
+                }
             };
-            Branch {
-                points,
-                special_points,
-                stop,
-            }
-        };
         loop {
             if steps == s.max_steps {
                 let res = points.last().map_or(0.0, |p| p.residual_norm);
-                return finish(points, special_points, StopReason::MaxSteps, res);
+                return finish(
+                    points,
+                    special_points,
+                    stability_changes,
+                    StopReason::MaxSteps,
+                    res,
+                );
             }
             let h = step::capped(ds, &y, &t, &s);
             y_new
@@ -312,6 +337,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                         return finish(
                             points,
                             special_points,
+                            stability_changes,
                             StopReason::MinStep,
                             report.residual_norm,
                         )
@@ -327,7 +353,8 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                 index: points.len() - 1,
             };
             let mut found: Vec<(f64, SpecialPoint)> = Vec::new();
-            if s.detect_folds && t[n] * t_new[n] < 0.0 {
+            let fold_on_arc = t[n] * t_new[n] < 0.0;
+            if s.detect_folds && fold_on_arc {
                 found.push(locate_fold(problem, &mut self.corr, &arc, &s));
             }
             if s.detect_branch_points && det_new.sign != det_sign {
@@ -338,28 +365,50 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                 found.extend(locate_events(problem, &mut self.corr, &arc, &g, &g_new, &s));
             }
             found.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let floquet_new = problem.floquet(&y_new[..n], y_new[n]);
+            let mut changes = Vec::new();
+            if s.detect_stability_changes {
+                let previous = points.last().and_then(|p| p.floquet.as_ref());
+                if let (Some(fa), Some(fb)) = (previous, floquet_new.as_ref()) {
+                    if fa.unstable != fb.unstable {
+                        let ends = (fa, fb);
+                        let corr = &mut self.corr;
+                        changes = locate_changes(problem, corr, &arc, ends, fold_on_arc, &s);
+                    }
+                }
+            }
             let lambda = y_new[n];
             if lambda > hi || lambda < lo {
                 let bound = if lambda > hi { hi } else { lo };
-                let (at, point) = self.bound_point(&arc, bound);
+                let (at, point) = self.bound_point(&arc, bound, points.len());
                 special_points.extend(found.into_iter().filter(|f| f.0 <= at).map(|f| f.1));
+                stability_changes.extend(changes.into_iter().filter(|f| f.0 <= at).map(|f| f.1));
                 let res = point.residual_norm;
                 points.push(point);
                 return finish(
                     points,
                     special_points,
+                    stability_changes,
                     StopReason::ParameterBound(bound),
                     res,
                 );
             }
             special_points.extend(found.into_iter().map(|f| f.1));
-            points.push(self.point(&y_new, h, &report));
+            stability_changes.extend(changes.into_iter().map(|f| f.1));
+            let index = points.len();
+            points.push(self.point(&y_new, h, &report, index, Some(floquet_new)));
             if s.detect_closed_loop {
                 if !left_start {
                     left_start = dist_w(&y_new, &y0, w) > 3.0 * h;
                 } else if dot_w(&t_new, &t0, w) > 0.0 && passes_near(&y0, &y, &y_new, w) {
                     let res = report.residual_norm;
-                    return finish(points, special_points, StopReason::ClosedLoop, res);
+                    return finish(
+                        points,
+                        special_points,
+                        stability_changes,
+                        StopReason::ClosedLoop,
+                        res,
+                    );
                 }
             }
             ds = step::adapted(h, report.iterations, angle, &s);
@@ -372,7 +421,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
 
     /// The point where `arc` crosses λ = `bound`: located on the arclength, then corrected at
     /// λ = bound exactly (natural parameter); the located point is kept if that correction fails.
-    fn bound_point(&mut self, arc: &Arc, bound: f64) -> (f64, Point) {
+    fn bound_point(&mut self, arc: &Arc, bound: f64, index: usize) -> (f64, Point) {
         let n = arc.y.len() - 1;
         let s = &self.settings;
         let located = locate_on_arc(self.problem, &mut self.corr, arc, s, s.step_tol, |tr| {
@@ -386,7 +435,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             .correct(self.problem, &mut y, &NewtonOptions::corrector(s));
         if report.converged() {
             y[n] = bound;
-            (located.s, self.point(&y, located.s, &report))
+            (located.s, self.point(&y, located.s, &report, index, None))
         } else {
             let mut r = vec![0.0; n];
             self.problem.residual(&located.y[..n], located.y[n], &mut r);
@@ -394,7 +443,10 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                 residual_norm: crate::linalg::norm_inf(&r),
                 ..report
             };
-            (located.s, self.point(&located.y, located.s, &fallback))
+            (
+                located.s,
+                self.point(&located.y, located.s, &fallback, index, None),
+            )
         }
     }
 }

@@ -1,5 +1,6 @@
 //! The problem trait every continuation problem implements.
 
+use crate::floquet::Floquet;
 use nalgebra::DMatrix;
 
 /// A smooth system F(x, λ) = 0 with state x ∈ Rⁿ and one scalar continuation parameter λ.
@@ -33,9 +34,15 @@ pub trait Problem: Sync {
         format!("monitor{k}")
     }
 
-    /// Optional stability hook: whether the solution (x, λ) is stable, or `None` when the problem
-    /// does not say. Called once per accepted point, outside the corrector loop.
-    fn stability(&self, _x: &[f64], _lambda: f64) -> Option<bool> {
+    /// Optional stability hook: the Floquet multipliers of the solution (x, λ), their
+    /// uncertainties and the decision made from them ([`Floquet::new`]), or `None` when the
+    /// problem does not say. Called once per accepted point, outside the corrector loop, and at
+    /// the trial points of the stability-change locator.
+    fn floquet(&self, _x: &[f64], _lambda: f64) -> Option<Floquet> {
         None
     }
+
+    /// Progress callback: the `index`-th point (x, λ) of the branch was accepted. Called once per
+    /// point of the result, after [`Problem::floquet`]; the default does nothing.
+    fn accepted(&self, _index: usize, _x: &[f64], _lambda: f64) {}
 }

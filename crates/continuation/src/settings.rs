@@ -72,6 +72,11 @@ pub struct Settings {
     pub branch_point_tol: f64,
     /// Event location: arclength tolerance of the secant locator (bounds |Δλ|). Default 1e-10.
     pub event_tol: f64,
+    /// Detect and locate changes of the unstable Floquet multiplier count (when the problem
+    /// implements [`crate::Problem::floquet`]). Default true.
+    pub detect_stability_changes: bool,
+    /// Stability-change location: arclength tolerance of the secant locator (bounds |Δλ|). Default 1e-10.
+    pub stability_tol: f64,
     /// Most iterations of a locator (Illinois secant or Moore–Spence Newton). Default 60.
     pub locator_max_iter: usize,
     /// Relative step h = `fd_step`·(1 + ‖x‖∞) of the central difference (J_x(x+hv) − J_x(x−hv))/2h
@@ -107,6 +112,8 @@ impl Default for Settings {
             fold_tol: 1e-10,
             branch_point_tol: 1e-10,
             event_tol: 1e-10,
+            detect_stability_changes: true,
+            stability_tol: 1e-10,
             locator_max_iter: 60,
             fd_step: 1e-6,
         }
@@ -142,6 +149,7 @@ impl Settings {
             ("fold_tol", self.fold_tol),
             ("branch_point_tol", self.branch_point_tol),
             ("event_tol", self.event_tol),
+            ("stability_tol", self.stability_tol),
             ("fd_step", self.fd_step),
         ];
         for (field, v) in positive {

@@ -115,6 +115,10 @@ pub struct TraceArgs {
     /// Also compute the linear counterpart in closed form and overlay it on the plot.
     #[arg(long)]
     pub compare_linear: bool,
+    /// Skip the Floquet stability of the points (Hill's method over all harmonics 0..H); without
+    /// it every point is labelled `unknown` and drawn solid.
+    #[arg(long)]
+    pub no_stability: bool,
     /// Validate with time-domain up and down sweeps at N log-spaced frequencies over the range
     /// (paper Eq. 17): hollow circles on the plot, sweeps in the JSON, jumps in the summary.
     #[arg(long, value_name = "N", allow_negative_numbers = true)]

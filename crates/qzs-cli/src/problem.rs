@@ -2,14 +2,16 @@
 //!
 //! * one monitor function per DOF, g_d = T_d(x, Ω) in dB (Eq. 16), so the engine locates every
 //!   0 dB crossing of the transmissibility as an event (the isolation onsets), and
-//! * a progress tick in the engine's per-accepted-point stability hook (the engine has no progress
-//!   callback); the hook itself reports no stability (`None`: labels come from a later issue).
+//! * a progress tick in the engine's per-accepted-point progress callback
+//!   ([`Problem::accepted`]), and
+//! * Floquet data of every accepted point by Hill's method, when asked for.
 
-use continuation::Problem;
+use continuation::{Floquet, Problem};
 use indicatif::ProgressBar;
 use nalgebra::DMatrix;
 use qzs_model::hb::HarmonicBalance;
 use qzs_model::platform::DOF_NAMES;
+use qzs_model::stability::Hill;
 
 /// Monitor name of the 0 dB crossing of DOF `d`; [`dof_of_monitor`] inverts it.
 pub fn monitor_name(d: usize) -> String {
@@ -27,6 +29,8 @@ pub struct Traced<'a> {
     pub hb: &'a HarmonicBalance,
     /// Spinner ticked at every accepted point, when stderr is a terminal.
     pub progress: Option<&'a ProgressBar>,
+    /// Hill's method for the Floquet multipliers of each point (`None`: no stability).
+    pub hill: Option<Hill>,
 }
 
 impl Problem for Traced<'_> {
@@ -58,12 +62,16 @@ impl Problem for Traced<'_> {
         monitor_name(k)
     }
 
-    fn stability(&self, _x: &[f64], lambda: f64) -> Option<bool> {
+    fn floquet(&self, x: &[f64], lambda: f64) -> Option<Floquet> {
+        let hill = self.hill.as_ref()?;
+        Some(hill.floquet(x, &self.hb.operating_at(lambda)))
+    }
+
+    fn accepted(&self, _index: usize, _x: &[f64], lambda: f64) {
         if let Some(bar) = self.progress {
             bar.inc(1);
             bar.set_message(format!("Ω = {lambda:.5}"));
         }
-        None
     }
 }
 

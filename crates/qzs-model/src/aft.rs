@@ -105,40 +105,92 @@ impl Aft {
             }
             self.fft.process_with_scratch(values, scratch);
             self.fft.process_with_scratch(slopes, scratch);
-            let scale = 1.0 / n as f64;
-            // ⟨x cos kθ⟩ = Re X_k / N and ⟨x sin kθ⟩ = −Im X_k / N, with X_k aliased as X_{k mod N}.
-            let mean_cos = |spectrum: &[Complex<f64>], k: usize| spectrum[k % n].re * scale;
-            let mean_sin = |spectrum: &[Complex<f64>], k: usize| -spectrum[k % n].im * scale;
-            let m = self.coefficients.len();
-            for (row, c) in self.coefficients.iter().enumerate() {
-                force[row] = match *c {
-                    Coefficient::Constant => mean_cos(values, 0),
-                    Coefficient::Cos(j) => 2.0 * mean_cos(values, j),
-                    Coefficient::Sin(j) => 2.0 * mean_sin(values, j),
-                };
-                for (col, d) in self.coefficients.iter().enumerate() {
-                    let gc = |k: usize| mean_cos(slopes, k);
-                    let gs = |k: isize| k.signum() as f64 * mean_sin(slopes, k.unsigned_abs());
-                    let (j, q) = (c.order(), d.order());
-                    let (jq, diff) = (j + q, q as isize - j as isize);
-                    dforce[row * m + col] = match (*c, *d) {
-                        (Coefficient::Constant, Coefficient::Constant) => gc(0),
-                        (Coefficient::Constant, Coefficient::Cos(_)) => gc(q),
-                        (Coefficient::Constant, Coefficient::Sin(_)) => gs(q as isize),
-                        (Coefficient::Cos(_), Coefficient::Constant) => 2.0 * gc(j),
-                        (Coefficient::Sin(_), Coefficient::Constant) => 2.0 * gs(j as isize),
-                        (Coefficient::Cos(_), Coefficient::Cos(_)) => {
-                            gc(diff.unsigned_abs()) + gc(jq)
-                        }
-                        (Coefficient::Cos(_), Coefficient::Sin(_)) => gs(jq as isize) + gs(diff),
-                        (Coefficient::Sin(_), Coefficient::Cos(_)) => gs(jq as isize) + gs(-diff),
-                        (Coefficient::Sin(_), Coefficient::Sin(_)) => {
-                            gc(diff.unsigned_abs()) - gc(jq)
-                        }
-                    };
-                }
-            }
+            self.coefficients_from_spectrum(values, force);
+            self.jacobian_from_spectrum(slopes, dforce);
         });
+    }
+
+    /// Forward FFT in place of one or more sample records of N values each (`signals.len()` a
+    /// multiple of N), reusing `scratch`.
+    pub fn transform(&self, signals: &mut [Complex<f64>], scratch: &mut Vec<Complex<f64>>) {
+        scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());
+        self.fft.process_with_scratch(signals, scratch);
+    }
+
+    /// The layout's Fourier coefficients (F₀ = ⟨f⟩, F_cos,j = 2⟨f cos jθ⟩, F_sin,j = 2⟨f sin jθ⟩)
+    /// of a signal from its FFT `spectrum` (N values).
+    pub fn coefficients_from_spectrum(&self, spectrum: &[Complex<f64>], out: &mut [f64]) {
+        let n = self.samples;
+        let scale = 1.0 / n as f64;
+        for (row, c) in self.coefficients.iter().enumerate() {
+            out[row] = match *c {
+                Coefficient::Constant => spectrum[0].re * scale,
+                Coefficient::Cos(j) => 2.0 * spectrum[j % n].re * scale,
+                Coefficient::Sin(j) => -2.0 * spectrum[j % n].im * scale,
+            };
+        }
+    }
+
+    /// The m × m matrix (row-major) ∂F/∂δ of the coefficients F of g·δ-perturbations, i.e. of the
+    /// balance linearised about a state where the tangent stiffness is g(θ), from the FFT `spectrum`
+    /// of g: the product-to-sum identities of the module documentation.
+    pub fn jacobian_from_spectrum(&self, spectrum: &[Complex<f64>], out: &mut [f64]) {
+        let n = self.samples;
+        let scale = 1.0 / n as f64;
+        // ⟨x cos kθ⟩ = Re X_k / N and ⟨x sin kθ⟩ = −Im X_k / N, with X_k aliased as X_{k mod N}.
+        let gc = |k: usize| spectrum[k % n].re * scale;
+        let gs = |k: isize| -(k.signum() as f64) * spectrum[k.unsigned_abs() % n].im * scale;
+        let m = self.coefficients.len();
+        for (row, c) in self.coefficients.iter().enumerate() {
+            for (col, d) in self.coefficients.iter().enumerate() {
+                let (j, q) = (c.order(), d.order());
+                let (jq, diff) = (j + q, q as isize - j as isize);
+                out[row * m + col] = match (*c, *d) {
+                    (Coefficient::Constant, Coefficient::Constant) => gc(0),
+                    (Coefficient::Constant, Coefficient::Cos(_)) => gc(q),
+                    (Coefficient::Constant, Coefficient::Sin(_)) => gs(q as isize),
+                    (Coefficient::Cos(_), Coefficient::Constant) => 2.0 * gc(j),
+                    (Coefficient::Sin(_), Coefficient::Constant) => 2.0 * gs(j as isize),
+                    (Coefficient::Cos(_), Coefficient::Cos(_)) => gc(diff.unsigned_abs()) + gc(jq),
+                    (Coefficient::Cos(_), Coefficient::Sin(_)) => gs(jq as isize) + gs(diff),
+                    (Coefficient::Sin(_), Coefficient::Cos(_)) => gs(jq as isize) + gs(-diff),
+                    (Coefficient::Sin(_), Coefficient::Sin(_)) => gc(diff.unsigned_abs()) - gc(jq),
+                };
+            }
+        }
+    }
+
+    /// The value at sample s of the signal whose coefficients (layout order) are read from
+    /// `values[offset + j·stride]`: the coefficient-major storage of an n-DOF state uses
+    /// stride n and offset d.
+    pub fn synthesize_strided(
+        &self,
+        values: &[f64],
+        offset: usize,
+        stride: usize,
+        s: usize,
+    ) -> f64 {
+        let n = self.samples;
+        self.coefficients
+            .iter()
+            .enumerate()
+            .map(|(j, c)| {
+                let value = values[offset + j * stride];
+                match *c {
+                    Coefficient::Constant => value,
+                    Coefficient::Cos(k) => value * self.cos[k * n + s],
+                    Coefficient::Sin(k) => value * self.sin[k * n + s],
+                }
+            })
+            .sum()
+    }
+
+    /// cos kθ_s and sin kθ_s (k ≤ H).
+    pub fn basis(&self, k: usize, s: usize) -> (f64, f64) {
+        (
+            self.cos[k * self.samples + s],
+            self.sin[k * self.samples + s],
+        )
     }
 
     /// δ(θ_s) from its coefficients.

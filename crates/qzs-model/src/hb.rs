@@ -13,10 +13,12 @@
 
 use crate::aft::Aft;
 use crate::harmonics::{Coefficient, HarmonicLayout};
+use crate::kinematics::Kinematics;
 use crate::strut::StrutLaw;
 use crate::system::StrutSystem;
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
+use rustfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 
@@ -37,6 +39,14 @@ pub enum HbError {
     /// γ can be a continuation parameter only for the cubic law.
     #[error("gamma is a parameter of the cubic strut law only, not of the '{0}' law")]
     NoGamma(&'static str),
+    /// Exact kinematics need the six struts and six DOFs of the platform.
+    #[error("exact kinematics need the 6-DOF, 6-strut platform; the system has {dofs} DOFs and {struts} struts")]
+    KinematicsMismatch {
+        /// DOFs of the system.
+        dofs: usize,
+        /// Struts of the system.
+        struts: usize,
+    },
 }
 
 /// The model parameter a continuation parameter λ stands for.
@@ -120,7 +130,7 @@ pub enum StrutBalance {
 }
 
 impl StrutBalance {
-    /// Samples per period used by default: 4H + 1 (exact) for the cubic law; for the exact magnet
+    /// Samples per period used by default: 4H + 1 (exact) for the cubic and Duffing laws; for the exact magnet
     /// law, whose harmonics never end, 16H + 1, where the aliasing error of the paper's strut at
     /// |x̄| ≲ 2 is below 5e-10 of the force (measured 1.5e-10 at H = 1, below 3e-12 for H ≥ 3 against
     /// 256H + 1 samples; see the AFT tests).
@@ -225,6 +235,20 @@ impl Width for Dynamic {
 
 thread_local! {
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+    static DOF_SAMPLES: RefCell<DofSamples> = RefCell::new(DofSamples::default());
+}
+
+/// Per-thread buffers of the DOF-level AFT: F̄_R and ∂F̄_R/∂ū at every sample, and FFT scratch.
+#[derive(Default)]
+struct DofSamples {
+    values: Vec<Complex<f64>>,
+    slopes: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+    state: Vec<f64>,
+    force: Vec<f64>,
+    jacobian: Vec<f64>,
+    coefficients: Vec<f64>,
+    block: Vec<f64>,
 }
 
 /// Runs `f` on a thread-local buffer of `len` zeros; it grows once and is reused, so the
@@ -252,6 +276,10 @@ pub struct HarmonicBalance {
     projections: Vec<f64>,
     operating: Operating,
     parameter: HbParameter,
+    kinematics: Kinematics,
+    /// When set, Γ is computed at the DOF level: ū(t̄) is sampled, F̄_R(ū) and ∂F̄_R/∂ū are
+    /// evaluated at every sample and Fourier-analysed (needed by exact kinematics).
+    dof_aft: Option<Aft>,
 }
 
 impl HarmonicBalance {
@@ -301,7 +329,57 @@ impl HarmonicBalance {
             projections,
             operating,
             parameter: HbParameter::Omega,
+            kinematics: Kinematics::Small,
+            dof_aft: None,
         })
+    }
+
+    /// Sets up the balance of `system` over `layout` with the given kinematics. Small kinematics
+    /// are [`HarmonicBalance::new`]; exact kinematics go through the DOF-level AFT with
+    /// [`HarmonicBalance::default_dof_samples`] samples (they excite the mean and even harmonics:
+    /// use a layout with `odd_only: false`).
+    pub fn with_kinematics(
+        system: StrutSystem,
+        layout: HarmonicLayout,
+        kinematics: Kinematics,
+    ) -> Result<Self, HbError> {
+        let exact = matches!(kinematics, Kinematics::Exact(_));
+        if let Kinematics::Exact(k) = &kinematics {
+            if system.dofs() != 6 || system.struts() != k.struts() {
+                return Err(HbError::KinematicsMismatch {
+                    dofs: system.dofs(),
+                    struts: system.struts(),
+                });
+            }
+        }
+        let mut hb = Self::new(system, layout)?;
+        hb.kinematics = kinematics;
+        if exact {
+            hb = hb.with_dof_level_aft(Self::default_dof_samples(layout))?;
+        }
+        Ok(hb)
+    }
+
+    /// Samples per period of the DOF-level AFT by default: 16H + 1 (the exact strut length and
+    /// the exact magnet law are not polynomials; see [`StrutBalance::default_samples`]).
+    pub fn default_dof_samples(layout: HarmonicLayout) -> usize {
+        16 * layout.max_harmonic + 1
+    }
+
+    /// Computes Γ through the DOF-level AFT with `samples` points per period, whatever the
+    /// kinematics (for small kinematics this equals the strut-level balance; a check).
+    pub fn with_dof_level_aft(mut self, samples: usize) -> Result<Self, HbError> {
+        let aft = Aft::new(self.layout, samples).ok_or(HbError::TooFewSamples {
+            samples,
+            minimum: 2 * self.layout.max_harmonic + 1,
+        })?;
+        self.dof_aft = Some(aft);
+        Ok(self)
+    }
+
+    /// The strut kinematics.
+    pub fn kinematics(&self) -> &Kinematics {
+        &self.kinematics
     }
 
     /// Chooses the continuation parameter; the others keep the values in `operating`.
@@ -380,31 +458,28 @@ impl HarmonicBalance {
         mut jacobian: Option<&mut DMatrix<f64>>,
     ) {
         let n = self.dofs();
-        let m = self.coefficients.len();
         if let Some(r) = residual.as_deref_mut() {
             r.fill(0.0);
         }
         if let Some(jx) = jacobian.as_deref_mut() {
             jx.as_mut_slice().fill(0.0);
         }
-        with_scratch(2 * m + m * m, |scratch| match n {
-            6 => self.assemble_struts(
-                Fixed::<6>,
+        if let Some(aft) = &self.dof_aft {
+            self.assemble_dof_level(
+                aft,
                 u,
                 operating,
-                scratch,
                 residual.as_deref_mut(),
                 jacobian.as_deref_mut(),
-            ),
-            _ => self.assemble_struts(
-                Dynamic(n),
+            );
+        } else {
+            self.assemble_small(
                 u,
                 operating,
-                scratch,
                 residual.as_deref_mut(),
                 jacobian.as_deref_mut(),
-            ),
-        });
+            );
+        }
         for (j, k) in self.harmonic_pairs() {
             let w = k as f64 * operating.omega;
             for d in 0..n {
@@ -426,6 +501,131 @@ impl HarmonicBalance {
                 }
             }
         }
+    }
+
+    /// Γ and ∂Γ/∂U of the small-kinematics balance, strut by strut ([`StrutBalance`]).
+    fn assemble_small(
+        &self,
+        u: &[f64],
+        operating: &Operating,
+        residual: Option<&mut [f64]>,
+        jacobian: Option<&mut DMatrix<f64>>,
+    ) {
+        let n = self.dofs();
+        let m = self.coefficients.len();
+        with_scratch(2 * m + m * m, |scratch| match n {
+            6 => self.assemble_struts(Fixed::<6>, u, operating, scratch, residual, jacobian),
+            _ => self.assemble_struts(Dynamic(n), u, operating, scratch, residual, jacobian),
+        });
+    }
+
+    /// The strut law with the operating γ for the cubic law.
+    fn operating_law(&self, operating: &Operating) -> StrutLaw {
+        match self.system.law {
+            StrutLaw::Cubic { .. } => StrutLaw::Cubic {
+                gamma: operating.gamma,
+            },
+            other => other,
+        }
+    }
+
+    /// F̄_R(ū) and ∂F̄_R/∂ū (n × n row-major) at one state ū, for the balance's kinematics.
+    fn restoring_at(&self, law: &StrutLaw, u: &[f64], force: &mut [f64], jacobian: &mut [f64]) {
+        match &self.kinematics {
+            Kinematics::Exact(exact) => {
+                exact.restoring(law, &self.system.scaling, u, force, jacobian)
+            }
+            Kinematics::Small => {
+                let n = u.len();
+                force.fill(0.0);
+                jacobian.fill(0.0);
+                for i in 0..self.system.struts() {
+                    let row = &self.rows[i * n..(i + 1) * n];
+                    let projection = &self.projections[i * n..(i + 1) * n];
+                    let delta: f64 = row.iter().zip(u).map(|(j, x)| j * x).sum();
+                    let (f, k) = (law.force(delta), law.stiffness(delta));
+                    for d in 0..n {
+                        force[d] += projection[d] * f;
+                        for e in 0..n {
+                            jacobian[d * n + e] += k * projection[d] * row[e];
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Adds Γ to `residual` and ∂Γ/∂U to `jacobian` through the DOF-level AFT: ū(θ_s) is
+    /// synthesised, F̄_R and G = ∂F̄_R/∂ū are evaluated at every sample, and the same spectral
+    /// formulas as the strut-level AFT ([`Aft::coefficients_from_spectrum`],
+    /// [`Aft::jacobian_from_spectrum`]) give Γ_d and the block ∂Γ_d/∂U_e from G_de(θ).
+    fn assemble_dof_level(
+        &self,
+        aft: &Aft,
+        u: &[f64],
+        operating: &Operating,
+        residual: Option<&mut [f64]>,
+        jacobian: Option<&mut DMatrix<f64>>,
+    ) {
+        let n = self.dofs();
+        let m = self.coefficients.len();
+        let samples = aft.samples();
+        let law = self.operating_law(operating);
+        DOF_SAMPLES.with(|cell| {
+            let buffers = &mut *cell.borrow_mut();
+            buffers.values.resize(n * samples, Complex::default());
+            buffers.slopes.resize(n * n * samples, Complex::default());
+            buffers.state.resize(n, 0.0);
+            buffers.force.resize(n, 0.0);
+            buffers.jacobian.resize(n * n, 0.0);
+            buffers.coefficients.resize(m, 0.0);
+            buffers.block.resize(m * m, 0.0);
+            for s in 0..samples {
+                for d in 0..n {
+                    buffers.state[d] = aft.synthesize_strided(u, d, n, s);
+                }
+                self.restoring_at(
+                    &law,
+                    &buffers.state,
+                    &mut buffers.force,
+                    &mut buffers.jacobian,
+                );
+                for d in 0..n {
+                    buffers.values[d * samples + s] = Complex::new(buffers.force[d], 0.0);
+                }
+                for de in 0..n * n {
+                    buffers.slopes[de * samples + s] = Complex::new(buffers.jacobian[de], 0.0);
+                }
+            }
+            if let Some(r) = residual {
+                aft.transform(&mut buffers.values, &mut buffers.scratch);
+                for d in 0..n {
+                    let spectrum = &buffers.values[d * samples..(d + 1) * samples];
+                    aft.coefficients_from_spectrum(spectrum, &mut buffers.coefficients);
+                    for (j, c) in buffers.coefficients.iter().enumerate() {
+                        r[j * n + d] += c;
+                    }
+                }
+            }
+            if let Some(jx) = jacobian {
+                aft.transform(&mut buffers.slopes, &mut buffers.scratch);
+                for d in 0..n {
+                    for e in 0..n {
+                        let de = d * n + e;
+                        let spectrum = &buffers.slopes[de * samples..(de + 1) * samples];
+                        if spectrum.iter().all(|z| z.re == 0.0 && z.im == 0.0) {
+                            continue;
+                        }
+                        aft.jacobian_from_spectrum(spectrum, &mut buffers.block);
+                        for j in 0..m {
+                            for q in 0..m {
+                                jx[(j * n + d, q * n + e)] += buffers.block[j * m + q];
+                            }
+                        }
+                    }
+                }
+            }
+        });
     }
 
     /// Adds Γ (the struts' share of Eq. 14) to `residual` and ∂Γ/∂U to `jacobian`, strut by strut.
@@ -614,6 +814,68 @@ impl HarmonicBalance {
             operating.omega,
             &self.excitation(operating),
         )
+    }
+
+    /// Transmissibility in dB per DOF from the RMS of the transmitted force over a period
+    /// (comparable to Eq. 17): T_RMS = 20 log10(RMS[F̄_T] / RMS[F̄_0 cos Ωt̄]), with
+    /// F̄_T = 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ − ū'' on the balanced orbit. By Parseval, with the
+    /// harmonic k of F̄_T equal to (F̄_0 δ_k1 + (kΩ)² a_k, (kΩ)² b_k) and its mean zero (R_0 = 0),
+    /// RMS² = ½ Σ_k |·|². For H = 1 it equals [`HarmonicBalance::transmissibility`].
+    pub fn transmissibility_rms(&self, u: &[f64], operating: &Operating) -> Vec<f64> {
+        let n = self.dofs();
+        let excitation = self.excitation(operating);
+        let mut power = vec![0.0; n];
+        for (j, k) in self.harmonic_pairs() {
+            let w2 = (k as f64 * operating.omega).powi(2);
+            for (d, p) in power.iter_mut().enumerate() {
+                let forcing = if k == 1 { excitation[d] } else { 0.0 };
+                let (c, s) = (forcing + w2 * u[j * n + d], w2 * u[(j + 1) * n + d]);
+                *p += c * c + s * s;
+            }
+        }
+        power
+            .iter()
+            .zip(&excitation)
+            .map(|(p, f0)| 10.0 * (p / (f0 * f0)).log10())
+            .collect()
+    }
+
+    /// The unknowns of this balance holding the solution `u` of a balance over `from`: shared
+    /// coefficients are copied, the others are zero (e.g. to start H + 2 from H).
+    pub fn embed(&self, u: &[f64], from: HarmonicLayout) -> Vec<f64> {
+        let n = self.dofs();
+        let mut out = vec![0.0; n * self.coefficients.len()];
+        for (j, c) in from.coefficients().iter().enumerate() {
+            if let Some(i) = self.layout.index_of(*c) {
+                out[i * n..(i + 1) * n].copy_from_slice(&u[j * n..(j + 1) * n]);
+            }
+        }
+        out
+    }
+
+    /// The periodic motion ū(t̄) and ū'(t̄) at phase Ωt̄ = `phase` of the solution `u`.
+    pub fn state_at(&self, u: &[f64], omega: f64, phase: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = self.dofs();
+        let (mut x, mut v) = (vec![0.0; n], vec![0.0; n]);
+        for (j, c) in self.coefficients.iter().enumerate() {
+            let k = c.order() as f64;
+            let (sin, cos) = (k * phase).sin_cos();
+            for d in 0..n {
+                let value = u[j * n + d];
+                match c {
+                    Coefficient::Constant => x[d] += value,
+                    Coefficient::Cos(_) => {
+                        x[d] += value * cos;
+                        v[d] -= value * k * omega * sin;
+                    }
+                    Coefficient::Sin(_) => {
+                        x[d] += value * sin;
+                        v[d] += value * k * omega * cos;
+                    }
+                }
+            }
+        }
+        (x, v)
     }
 
     /// Excitation amplitudes F̄_0 at `operating`.

@@ -145,15 +145,29 @@ pub enum StrutLaw {
     Exact(MagnetStrut),
     /// The linear counterpart without magnets: f̄ = x̄.
     Linear,
+    /// A general hardening/softening strut f̄ = k₁x̄ + k₃x̄³ (the 1-DOF strut model
+    /// x'' + 2ζx' + k₁x + k₃x³ = F cos Ωt, [`crate::strut_model`]).
+    Duffing {
+        /// Linear coefficient k₁.
+        k1: f64,
+        /// Cubic coefficient k₃.
+        k3: f64,
+    },
 }
 
 impl StrutLaw {
+    /// Whether f̄ is a polynomial of degree ≤ 3, whose AFT balance is exact with 4H + 1 samples.
+    pub fn is_cubic_polynomial(&self) -> bool {
+        !matches!(self, StrutLaw::Exact(_))
+    }
+
     /// Strut force f̄(x̄).
     pub fn force(&self, x: f64) -> f64 {
         match self {
             StrutLaw::Cubic { gamma } => gamma * x * x * x,
             StrutLaw::Exact(strut) => strut.force(x),
             StrutLaw::Linear => x,
+            StrutLaw::Duffing { k1, k3 } => x * (k1 + k3 * x * x),
         }
     }
 
@@ -163,15 +177,17 @@ impl StrutLaw {
             StrutLaw::Cubic { gamma } => 3.0 * gamma * x * x,
             StrutLaw::Exact(strut) => strut.stiffness(x),
             StrutLaw::Linear => 1.0,
+            StrutLaw::Duffing { k1, k3 } => k1 + 3.0 * k3 * x * x,
         }
     }
 
-    /// Short name used in messages and output: `cubic`, `exact` or `linear`.
+    /// Short name used in messages and output: `cubic`, `exact`, `linear` or `duffing`.
     pub fn name(&self) -> &'static str {
         match self {
             StrutLaw::Cubic { .. } => "cubic",
             StrutLaw::Exact(_) => "exact",
             StrutLaw::Linear => "linear",
+            StrutLaw::Duffing { .. } => "duffing",
         }
     }
 }

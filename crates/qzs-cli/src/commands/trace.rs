@@ -6,19 +6,21 @@
 use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::json::{
-    finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, LinearCurve, Overrides,
-    PointDoc, Provenance, SpecialDoc, SpecialType, Stability, StopDoc, StopKind, SCHEMA,
+    finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, LinearCurve,
+    Overrides, PointDoc, Provenance, SpecialDoc, SpecialType, Stability, StopDoc, StopKind, SCHEMA,
     SCHEMA_VERSION,
 };
 use crate::problem::{dof_of_monitor, Traced};
 use crate::{ModelArgs, TraceArgs};
 use continuation::{
-    Branch, Continuation, ContinuationError, IterStatus, Problem, Settings, SpecialKind, StopReason,
+    Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Problem, Settings,
+    SpecialKind, Stability as FloquetLabel, StopReason,
 };
 use qzs_model::harmonics::{Coefficient, HarmonicLayout};
 use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::{platform, DOF_NAMES};
+use qzs_model::stability::Hill;
 use qzs_model::transmissibility::linear_db;
 use std::io::IsTerminal;
 
@@ -184,18 +186,21 @@ fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
             omega: p.lambda,
             state: blocks(&p.x, n),
             t_db: t(&p.x, p.lambda),
-            stability: match p.stable {
-                Some(true) => Stability::Stable,
-                Some(false) => Stability::Unstable,
+            stability: match p.floquet.as_ref().map(continuation::Floquet::label) {
+                Some(FloquetLabel::Stable) => Stability::Stable,
+                Some(FloquetLabel::Unstable) => Stability::Unstable,
+                Some(FloquetLabel::Marginal) => Stability::Marginal,
                 None => Stability::Unknown,
             },
-            floquet: None,
+            floquet: p.floquet.as_ref().map(|f| Floquet {
+                multipliers: f.multipliers.iter().map(|&(re, im)| [re, im]).collect(),
+            }),
             ds: p.ds,
             newton_iterations: p.newton_iterations,
             residual_norm: finite(p.residual_norm),
         })
         .collect();
-    let special_points = branch
+    let mut special_points: Vec<SpecialDoc> = branch
         .special_points
         .iter()
         .filter(|s| s.lambda.is_finite() && s.lambda > 0.0 && s.x.iter().all(|v| v.is_finite()))
@@ -225,6 +230,27 @@ fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
             }
         })
         .collect();
+    // Stability changes other than folds (which the tangent test already located).
+    special_points.extend(branch.stability_changes.iter().filter_map(|c| {
+        let kind = match c.kind {
+            ChangeKind::Fold => return None,
+            ChangeKind::BranchPoint => SpecialType::BranchPoint,
+            ChangeKind::PeriodDoubling => SpecialType::PeriodDoubling,
+            ChangeKind::NeimarkSacker => SpecialType::NeimarkSacker,
+        };
+        Some(SpecialDoc {
+            kind,
+            dof: None,
+            name: None,
+            omega: c.lambda,
+            state: blocks(&c.x, n),
+            t_db: t(&c.x, c.lambda),
+            after_point: c.after_point.min(branch.points.len().saturating_sub(1)),
+            accuracy: finite(c.accuracy),
+            converged: c.status == IterStatus::Converged,
+        })
+    }));
+    special_points.sort_by_key(|s| s.after_point);
     let (reason, bound) = match branch.stop.reason {
         StopReason::ParameterBound(b) => (StopKind::ParameterBound, Some(b)),
         StopReason::MaxSteps => (StopKind::MaxSteps, None),
@@ -341,9 +367,14 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         bar.enable_steady_tick(std::time::Duration::from_millis(120));
         bar
     });
+    let hill = match args.no_stability {
+        true => None,
+        false => Some(Hill::new(&hb).map_err(|e| CliError::arg("--harmonics", e))?),
+    };
     let problem = Traced {
         hb: &hb,
         progress: progress.as_ref(),
+        hill,
     };
     let branch = trace(&problem, &hb, &settings, &args);
     if let Some(bar) = &progress {

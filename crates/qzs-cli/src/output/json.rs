@@ -223,12 +223,27 @@ pub struct PointDoc {
 pub enum SpecialType {
     /// Limit point in Ω (saddle-node): where slow sweeps jump.
     Fold,
-    /// Branch point (two branches cross).
+    /// Branch point (two branches cross; also a real Floquet multiplier through +1 without a fold,
+    /// e.g. symmetry breaking).
     BranchPoint,
+    /// A real Floquet multiplier through −1: a period-2 orbit branches off.
+    PeriodDoubling,
+    /// A complex pair of Floquet multipliers across the unit circle: quasi-periodic motion.
+    NeimarkSacker,
     /// T of one DOF crosses 0 dB.
     ZeroDbCrossing,
     /// Another located monitor event.
     Event,
+}
+
+impl SpecialType {
+    /// Whether stability can change here (the plot splits line styles at these points).
+    pub fn is_bifurcation(self) -> bool {
+        matches!(
+            self,
+            Self::Fold | Self::BranchPoint | Self::PeriodDoubling | Self::NeimarkSacker
+        )
+    }
 }
 
 /// A located special point.

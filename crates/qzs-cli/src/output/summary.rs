@@ -2,7 +2,7 @@
 //! print the same text): per DOF the peak transmissibility, the isolation onset, the folds, the
 //! jump frequencies of slow sweeps, and the stop reason of each branch.
 
-use crate::output::json::{BranchDoc, Document, SpecialType, StopKind, TimeDomain};
+use crate::output::json::{BranchDoc, Document, SpecialType, Stability, StopKind, TimeDomain};
 use qzs_model::time_domain::{match_jumps, Direction, Settle, Status};
 use std::fmt::Write;
 
@@ -50,10 +50,16 @@ pub struct Fold {
     pub turn: Turn,
 }
 
-/// The rule stated in the summary.
+/// The rule stated in the summary when the points carry no stability labels.
 pub const JUMP_RULE: &str = "a slow sweep follows the main branch from the end where it starts and jumps \
 at the first fold where Ω turns back: where Ω has a local maximum along the branch for an up-sweep, \
 a local minimum for a down-sweep";
+
+/// The rule stated in the summary when the points carry Floquet stability labels.
+pub const STABLE_JUMP_RULE: &str =
+    "a slow sweep follows the main branch from the end where it starts, \
+as long as the branch is stable (or marginal), and leaves it at the first located bifurcation \
+(fold, branch point, period doubling, Neimark–Sacker) after which the branch is unstable";
 
 /// Quadratic refinement of a discrete maximum at index `i` of values `v` over arclengths `s`:
 /// returns the vertex offset from `s[i]`, clamped to the neighbouring interval, and the value there.
@@ -216,7 +222,13 @@ pub fn folds(doc: &Document) -> Vec<Fold> {
     out
 }
 
-/// Predicted jump frequencies (up-sweep, down-sweep) by [`JUMP_RULE`], on the first open main branch.
+/// Whether the first open main branch carries stability labels.
+fn labelled(b: &BranchDoc) -> bool {
+    b.points.iter().all(|p| p.stability != Stability::Unknown)
+}
+
+/// Predicted jump frequencies (up-sweep, down-sweep) on the first open main branch: by
+/// [`STABLE_JUMP_RULE`] when its points are labelled, else by [`JUMP_RULE`].
 pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
     use crate::output::json::BranchKind;
     let Some(b) = doc
@@ -226,13 +238,16 @@ pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
     else {
         return (None, None);
     };
+    let rising = b.points.first().map(|p| p.omega) <= b.points.last().map(|p| p.omega);
+    if labelled(b) {
+        return (leaves_stable(b, rising), leaves_stable(b, !rising));
+    }
     let folds: Vec<(f64, Turn)> = b
         .special_points
         .iter()
         .filter(|s| s.kind == SpecialType::Fold)
         .map(|s| (s.omega, turn(b, s.after_point, s.omega)))
         .collect();
-    let rising = b.points.first().map(|p| p.omega) <= b.points.last().map(|p| p.omega);
     let first = |turn_kind: Turn, forward: bool| -> Option<f64> {
         let mut it: Box<dyn Iterator<Item = &(f64, Turn)>> = if forward {
             Box::new(folds.iter())
@@ -245,6 +260,76 @@ pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
         first(Turn::MaxOmega, rising),
         first(Turn::MinOmega, !rising),
     )
+}
+
+/// Where a sweep entering `b` at its first point (`forward`) or its last leaves the stable part:
+/// the located bifurcation between the last stable point and the first unstable one (their
+/// midpoint in Ω if none was located); `None` if the branch starts unstable or never becomes so.
+fn leaves_stable(b: &BranchDoc, forward: bool) -> Option<f64> {
+    let n = b.points.len();
+    let order: Vec<usize> = if forward {
+        (0..n).collect()
+    } else {
+        (0..n).rev().collect()
+    };
+    if b.points[*order.first()?].stability == Stability::Unstable {
+        return None;
+    }
+    let k = order
+        .iter()
+        .position(|&i| b.points[i].stability == Stability::Unstable)?;
+    let (a, c) = (order[k - 1], order[k]);
+    let after = a.min(c);
+    let mut located = b
+        .special_points
+        .iter()
+        .filter(|s| s.after_point == after && s.kind.is_bifurcation());
+    let pick = if forward {
+        located.next()
+    } else {
+        located.next_back()
+    };
+    Some(pick.map_or(0.5 * (b.points[a].omega + b.points[c].omega), |s| s.omega))
+}
+
+/// Located stability changes other than folds, as one summary line.
+fn stability_line(doc: &Document) -> Option<String> {
+    let b = doc.branches.first()?;
+    if !labelled(b) {
+        return None;
+    }
+    let unstable = b
+        .points
+        .iter()
+        .filter(|p| p.stability == Stability::Unstable)
+        .count();
+    let marginal = b
+        .points
+        .iter()
+        .filter(|p| p.stability == Stability::Marginal)
+        .count();
+    let list = |kind: SpecialType| -> Vec<String> {
+        b.special_points
+            .iter()
+            .filter(|s| s.kind == kind)
+            .map(|s| sig(s.omega))
+            .collect()
+    };
+    let mut text = format!(
+        "stability (Floquet multipliers by Hill's method): {unstable} of {} points unstable, {marginal} marginal",
+        b.points.len()
+    );
+    for (kind, name) in [
+        (SpecialType::BranchPoint, "branch points"),
+        (SpecialType::PeriodDoubling, "period doublings"),
+        (SpecialType::NeimarkSacker, "Neimark–Sacker"),
+    ] {
+        let at = list(kind);
+        if !at.is_empty() {
+            text += &format!("\n  {name} at Ω = {}", at.join(", "));
+        }
+    }
+    Some(text)
 }
 
 /// A parameter value as given: shortest form, at most 6 decimals, trailing zeros dropped.
@@ -414,7 +499,14 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
             );
         }
     }
-    let _ = writeln!(o, "slow-sweep jumps (rule: {JUMP_RULE}):");
+    if let Some(line) = stability_line(doc) {
+        let _ = writeln!(o, "{line}");
+    }
+    let rule = match doc.branches.first().is_some_and(labelled) {
+        true => STABLE_JUMP_RULE,
+        false => JUMP_RULE,
+    };
+    let _ = writeln!(o, "slow-sweep jumps (rule: {rule}):");
     let (up, down) = jumps(doc);
     let show = |v: Option<f64>| {
         v.map_or("none in the traced range".to_string(), |w| {

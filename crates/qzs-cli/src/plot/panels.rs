@@ -19,7 +19,7 @@ pub fn grid(n: usize) -> (usize, usize) {
     }
 }
 
-/// Vertices of branch `b` for DOF `d`: points, with located folds and branch points in between.
+/// Vertices of branch `b` for DOF `d`: points, with located bifurcations in between.
 fn vertices(doc: &Document, b: usize, d: usize) -> Vec<Vertex> {
     let branch = &doc.branches[b];
     let mut out = Vec::with_capacity(branch.points.len() + branch.special_points.len());
@@ -30,7 +30,7 @@ fn vertices(doc: &Document, b: usize, d: usize) -> Vec<Vertex> {
             class: Some(class_of(p.stability)),
         });
         for s in branch.special_points.iter().filter(|s| s.after_point == i) {
-            if matches!(s.kind, SpecialType::Fold | SpecialType::BranchPoint) {
+            if s.kind.is_bifurcation() {
                 out.push(Vertex {
                     x: s.omega,
                     y: s.t_db[d],
@@ -220,19 +220,37 @@ pub fn draw<DB: DrawingBackend>(
         }
     }
 
-    let folds: Vec<(f64, f64)> = doc
-        .branches
-        .iter()
-        .flat_map(|b| &b.special_points)
-        .filter(|s| s.kind == SpecialType::Fold && s.t_db[d].is_finite())
-        .map(|s| (s.omega, s.t_db[d]))
-        .collect();
+    let located = |kind: SpecialType| -> Vec<(f64, f64)> {
+        doc.branches
+            .iter()
+            .flat_map(|b| &b.special_points)
+            .filter(|s| s.kind == kind && s.t_db[d].is_finite())
+            .map(|s| (s.omega, s.t_db[d]))
+            .collect()
+    };
+    let fold_style = styles::FOLD_COLOUR.stroke_width(2);
+    let folds = located(SpecialType::Fold);
     if !folds.is_empty() {
-        let fold_style = styles::FOLD_COLOUR.stroke_width(2);
         let s = chart.draw_series(folds.iter().map(|&p| Cross::new(p, 6, fold_style)))?;
         if legend {
             s.label("fold")
                 .legend(move |(x, y)| Cross::new((x + 12, y), 5, fold_style));
+        }
+    }
+    for (kind, text) in [
+        (SpecialType::NeimarkSacker, "Neimark–Sacker"),
+        (SpecialType::PeriodDoubling, "period doubling"),
+        (SpecialType::BranchPoint, "branch point"),
+    ] {
+        let points = located(kind);
+        if points.is_empty() {
+            continue;
+        }
+        let style = styles::bifurcation_colour(kind).stroke_width(2);
+        let s = chart.draw_series(points.iter().map(|&p| TriangleMarker::new(p, 5, style)))?;
+        if legend {
+            s.label(text)
+                .legend(move |(x, y)| TriangleMarker::new((x + 12, y), 5, style));
         }
     }
     if legend {

@@ -1,6 +1,6 @@
 //! Line classes by stability label, colours, and the split of a branch into segments of one class.
 
-use crate::output::json::Stability;
+use crate::output::json::{SpecialType, Stability};
 use plotters::style::RGBColor;
 
 /// How a segment is stroked.
@@ -20,6 +20,15 @@ pub fn class_of(s: Stability) -> LineClass {
         Stability::Stable | Stability::Unknown => LineClass::Solid,
         Stability::Unstable => LineClass::Dashed,
         Stability::Marginal => LineClass::Dotted,
+    }
+}
+
+/// Marker colour of a located bifurcation other than a fold.
+pub fn bifurcation_colour(kind: SpecialType) -> RGBColor {
+    match kind {
+        SpecialType::NeimarkSacker => RGBColor(0x2C, 0xA0, 0x2C),
+        SpecialType::PeriodDoubling => RGBColor(0x94, 0x67, 0xBD),
+        _ => RGBColor(0x8C, 0x56, 0x4B),
     }
 }
 

@@ -66,6 +66,7 @@ impl Dynamics {
             StrutLaw::Linear => self.fill_forces(u, forces, |x| x),
             StrutLaw::Cubic { gamma } => self.fill_forces(u, forces, |x| gamma * x * x * x),
             StrutLaw::Exact(strut) => self.fill_forces(u, forces, |x| strut.force(x)),
+            StrutLaw::Duffing { k1, k3 } => self.fill_forces(u, forces, |x| x * (k1 + k3 * x * x)),
         }
     }
 

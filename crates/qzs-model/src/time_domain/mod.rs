@@ -35,7 +35,7 @@
 //! }
 //! ```
 
-mod integrator;
+pub(crate) mod integrator;
 mod jumps;
 
 pub use jumps::{detect_jumps, match_jumps, Jump, JumpMatch};

@@ -1,0 +1,221 @@
+//! Floquet data of accepted points and the detection and location of stability changes.
+//!
+//! A problem that knows the stability of its solutions (periodic orbits, equilibria) returns a
+//! [`Floquet`] for every accepted point from [`crate::Problem::floquet`]: its multipliers μ_i, the
+//! uncertainty τ_i of each ln|μ_i|, and from them the count of unstable multipliers
+//! (ln|μ_i| > τ_i) and a marginal flag (|ln|μ_i|| ≤ τ_i for some i). The engine sees numbers only.
+//!
+//! Detection compares the unstable count of consecutive accepted points, so every change is
+//! seen, also where two crossings cancel in a product or sign test (close Neimark–Sacker pairs
+//! change the count by 4, not the sign of anything). For a change from c_a to c_b unstable
+//! multipliers, the margins g_i = ln|μ_i| − τ_i are sorted in decreasing order; g_(j), the j-th
+//! largest, is a continuous function of the arclength which is ≤ 0 at one end and > 0 at the
+//! other for every j between min(c_a, c_b) and max(c_a, c_b). Each is solved for its zero by the
+//! shared Illinois locator ([`crate::events`]); a complex pair, whose two margins coincide, is one
+//! Neimark–Sacker point. The critical multiplier at the located point classifies it: +1 with a
+//! sign change of dλ/ds on the arc is a fold, +1 without one a branch point, −1 period doubling,
+//! a complex pair Neimark–Sacker.
+
+use crate::branch::StabilityChange;
+use crate::events::{locate_on_arc, Arc};
+use crate::newton::Corrector;
+use crate::{Problem, Settings};
+use serde::{Deserialize, Serialize};
+
+/// Floquet multipliers of one solution, their uncertainty and the decision made from them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Floquet {
+    /// Multipliers μ_i as (re, im).
+    pub multipliers: Vec<(f64, f64)>,
+    /// Floquet exponents s_i as (re, im), when the problem computes them (μ_i = exp(s_i T)).
+    #[serde(default)]
+    pub exponents: Vec<(f64, f64)>,
+    /// Uncertainty τ_i ≥ 0 of ln|μ_i|, one per multiplier.
+    pub tolerances: Vec<f64>,
+    /// Number of multipliers with ln|μ_i| > τ_i.
+    pub unstable: usize,
+    /// Whether some multiplier has |ln|μ_i|| ≤ τ_i: on the unit circle within its uncertainty.
+    pub marginal: bool,
+}
+
+/// Stability label of a point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Stability {
+    /// Every multiplier inside the unit circle by more than its uncertainty.
+    Stable,
+    /// At least one multiplier outside the unit circle by more than its uncertainty.
+    Unstable,
+    /// No multiplier decidedly outside, at least one on the circle within its uncertainty.
+    Marginal,
+}
+
+impl Floquet {
+    /// Decides the count and the marginal flag from multipliers and the uncertainties of ln|μ_i|.
+    pub fn new(multipliers: Vec<(f64, f64)>, tolerances: Vec<f64>) -> Self {
+        assert_eq!(
+            multipliers.len(),
+            tolerances.len(),
+            "one tolerance per multiplier"
+        );
+        let logs = multipliers.iter().map(|&(re, im)| re.hypot(im).ln());
+        let (mut unstable, mut marginal) = (0, false);
+        for (l, &t) in logs.zip(&tolerances) {
+            if l > t {
+                unstable += 1;
+            } else if l >= -t || l.is_nan() {
+                marginal = true;
+            }
+        }
+        Floquet {
+            multipliers,
+            exponents: Vec::new(),
+            tolerances,
+            unstable,
+            marginal,
+        }
+    }
+
+    /// The label: unstable when a multiplier is decidedly outside, else marginal or stable.
+    pub fn label(&self) -> Stability {
+        if self.unstable > 0 {
+            Stability::Unstable
+        } else if self.marginal {
+            Stability::Marginal
+        } else {
+            Stability::Stable
+        }
+    }
+
+    /// `Some(true)` stable, `Some(false)` unstable, `None` marginal.
+    pub fn stable(&self) -> Option<bool> {
+        match self.label() {
+            Stability::Stable => Some(true),
+            Stability::Unstable => Some(false),
+            Stability::Marginal => None,
+        }
+    }
+
+    /// Margins g_i = ln|μ_i| − τ_i (positive exactly for the unstable multipliers).
+    pub fn margins(&self) -> Vec<f64> {
+        self.multipliers
+            .iter()
+            .zip(&self.tolerances)
+            .map(|(&(re, im), t)| re.hypot(im).ln() - t)
+            .collect()
+    }
+
+    /// The j-th largest margin (0-based); −∞ when there are fewer.
+    fn sorted_margin(&self, j: usize) -> f64 {
+        let mut g = self.margins();
+        g.sort_by(|a, b| b.total_cmp(a));
+        g.get(j).copied().unwrap_or(f64::NEG_INFINITY)
+    }
+
+    /// The multiplier whose margin is nearest `target`.
+    fn critical(&self, target: f64) -> (f64, f64) {
+        self.margins()
+            .iter()
+            .zip(&self.multipliers)
+            .min_by(|a, b| (a.0 - target).abs().total_cmp(&(b.0 - target).abs()))
+            .map_or((f64::NAN, f64::NAN), |(_, m)| *m)
+    }
+}
+
+/// What kind of stability change was located.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ChangeKind {
+    /// A real multiplier through +1 where dλ/ds changes sign.
+    Fold,
+    /// A real multiplier through +1 without a fold (symmetry-breaking or transcritical).
+    BranchPoint,
+    /// A real multiplier through −1.
+    PeriodDoubling,
+    /// A complex pair across the unit circle.
+    NeimarkSacker,
+}
+
+/// Largest angle (rad) of a multiplier from the real axis that still counts as real.
+const REAL_ANGLE: f64 = 1e-4;
+
+/// Classifies a critical multiplier.
+pub(crate) fn classify(mu: (f64, f64), fold_on_arc: bool) -> ChangeKind {
+    let angle = mu.1.atan2(mu.0).abs();
+    if angle < REAL_ANGLE {
+        if fold_on_arc {
+            ChangeKind::Fold
+        } else {
+            ChangeKind::BranchPoint
+        }
+    } else if angle > std::f64::consts::PI - REAL_ANGLE {
+        ChangeKind::PeriodDoubling
+    } else {
+        ChangeKind::NeimarkSacker
+    }
+}
+
+/// Locates every change of the unstable count between the ends of `arc` (Floquet data `fa`,
+/// `fb`); returns each with its arclength along the arc.
+pub(crate) fn locate_changes<P: Problem + ?Sized>(
+    problem: &P,
+    corr: &mut Corrector,
+    arc: &Arc,
+    (fa, fb): (&Floquet, &Floquet),
+    fold_on_arc: bool,
+    s: &Settings,
+) -> Vec<(f64, StabilityChange)> {
+    let n = arc.y.len() - 1;
+    let (lo, hi) = (fa.unstable.min(fb.unstable), fa.unstable.max(fb.unstable));
+    let mut out: Vec<(f64, StabilityChange)> = Vec::new();
+    let mut j = lo;
+    while j < hi {
+        let located = locate_on_arc(problem, corr, arc, s, s.stability_tol, |tr| {
+            problem
+                .floquet(&tr.y[..n], tr.y[n])
+                .map_or(0.0, |f| f.sorted_margin(j))
+        });
+        let at = problem.floquet(&located.y[..n], located.y[n]);
+        let mu = at
+            .as_ref()
+            .map_or((f64::NAN, f64::NAN), |f| f.critical(0.0));
+        let kind = classify(mu, fold_on_arc);
+        // A complex pair has two equal margins: one Neimark–Sacker point for both.
+        j += if kind == ChangeKind::NeimarkSacker && j + 1 < hi {
+            2
+        } else {
+            1
+        };
+        let crossing = if kind == ChangeKind::NeimarkSacker {
+            2
+        } else {
+            1
+        };
+        let change = StabilityChange {
+            kind,
+            lambda: located.y[n],
+            x: located.y[..n].to_vec(),
+            tangent: located.tangent,
+            after_point: arc.index,
+            accuracy: located.accuracy,
+            status: located.status,
+            iterations: located.iterations,
+            multiplier: mu,
+            unstable_before: 0,
+            unstable_after: crossing,
+        };
+        out.push((located.s, change));
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Counts on either side of each change, in arclength order.
+    let mut count = fa.unstable;
+    for (_, c) in &mut out {
+        let crossing = c.unstable_after;
+        c.unstable_before = count;
+        count = if fb.unstable > fa.unstable {
+            count + crossing
+        } else {
+            count.saturating_sub(crossing)
+        };
+        c.unstable_after = count;
+    }
+    out
+}

@@ -1,0 +1,249 @@
+//! Automatic choice of the number of harmonics H (`qzs-cont trace --harmonics auto --tol T`).
+//!
+//! H is raised through 1, 3, 5, … (odd layouts; 1, 2, 3, … for full layouts) up to a cap. For each H
+//! the branch is traced over [Ω_from, Ω_to]; then every point (U_H, Ω) of it is corrected in the
+//! balance with H' = H + 2 (H + 1 for full layouts) by Newton from (U_H embedded, Ω), bordered by
+//! the plane through the point normal to the H-branch's secant tangent (so that the correction is
+//! well posed at folds too). This is Urabe's a-posteriori argument made computable: if the
+//! truncated solution is close to the true orbit, Newton in the richer space converges from it and
+//! the correction measures the truncation error. The **change** of H is
+//!
+//! e(H) = max over branch points and DOFs of max(|ΔT₁|, |ΔT_RMS|) in dB,
+//!
+//! T₁ the fundamental transmissibility (Eq. 16) and T_RMS the RMS one
+//! ([`HarmonicBalance::transmissibility_rms`]); a point whose correction fails counts as an
+//! infinite change. The first H with e(H) < T is chosen; each H tried is recorded with its e(H).
+
+use crate::harmonics::HarmonicLayout;
+use crate::hb::{HarmonicBalance, HbError};
+use crate::kinematics::Kinematics;
+use crate::system::StrutSystem;
+use continuation::{Branch, Continuation, ContinuationError, Problem, Settings};
+use nalgebra::{DMatrix, DVector};
+
+/// What [`select_harmonics`] needs besides the system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderSettings {
+    /// Tolerance T on the change e(H), in dB.
+    pub tolerance_db: f64,
+    /// Highest H tried (the cap).
+    pub max_harmonic: usize,
+    /// Odd harmonics only (H = 1, 3, 5, …); otherwise H = 1, 2, 3, … with the mean.
+    pub odd_only: bool,
+    /// Frequency range traced, Ω_from → Ω_to.
+    pub from: f64,
+    /// End of the frequency range.
+    pub to: f64,
+    /// Continuation settings of every trace.
+    pub continuation: Settings,
+}
+
+impl OrderSettings {
+    /// Tolerance `tolerance_db`, cap 25, odd harmonics, Ω from 0.01 to 10, default continuation.
+    pub fn new(tolerance_db: f64) -> Self {
+        OrderSettings {
+            tolerance_db,
+            max_harmonic: 25,
+            odd_only: true,
+            from: 0.01,
+            to: 10.0,
+            continuation: Settings::default(),
+        }
+    }
+}
+
+/// One H tried.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderStep {
+    /// H.
+    pub max_harmonic: usize,
+    /// Points of its branch.
+    pub points: usize,
+    /// Folds of its branch.
+    pub folds: usize,
+    /// e(H) in dB (infinite when a correction failed).
+    pub change_db: f64,
+    /// Ω of the point where e(H) is reached.
+    pub worst_omega: f64,
+    /// Points whose correction in H' failed.
+    pub failed_points: usize,
+}
+
+/// The outcome of [`select_harmonics`].
+#[derive(Debug, Clone)]
+pub struct HarmonicOrder {
+    /// The layout chosen: the first with e(H) < T, or the cap.
+    pub layout: HarmonicLayout,
+    /// Whether e(H) < T was reached (false: the cap was hit).
+    pub converged: bool,
+    /// Every H tried, in order, with its change.
+    pub history: Vec<OrderStep>,
+    /// The chosen balance and its branch.
+    pub balance: HarmonicBalance,
+    /// The branch traced with the chosen H.
+    pub branch: Branch,
+}
+
+/// Why the automatic choice failed.
+#[derive(Debug, thiserror::Error)]
+pub enum OrderError {
+    /// The balance could not be set up.
+    #[error(transparent)]
+    Balance(#[from] HbError),
+    /// A trace failed.
+    #[error(transparent)]
+    Continuation(#[from] ContinuationError),
+}
+
+/// Raises H until the response changes by less than `settings.tolerance_db` (module docs).
+pub fn select_harmonics(
+    system: &StrutSystem,
+    kinematics: &Kinematics,
+    settings: &OrderSettings,
+) -> Result<HarmonicOrder, OrderError> {
+    let step = if settings.odd_only { 2 } else { 1 };
+    let layout_of = |h: usize| HarmonicLayout {
+        max_harmonic: h,
+        odd_only: settings.odd_only,
+    };
+    let build = |h: usize| {
+        HarmonicBalance::with_kinematics(system.clone(), layout_of(h), kinematics.clone())
+    };
+    let trace = |hb: &HarmonicBalance| -> Result<Branch, OrderError> {
+        let start = hb.low_frequency_guess(&hb.operating_at(settings.from));
+        Ok(Continuation::new(hb, settings.continuation.clone())?.run(
+            &start,
+            settings.from,
+            settings.to,
+        )?)
+    };
+    let mut history = Vec::new();
+    let mut h = 1;
+    let mut hb = build(h)?;
+    let mut branch = trace(&hb)?;
+    loop {
+        let richer = build(h + step)?;
+        let (change_db, worst_omega, failed_points) = change(&hb, &branch, &richer);
+        history.push(OrderStep {
+            max_harmonic: h,
+            points: branch.points.len(),
+            folds: branch.folds().count(),
+            change_db,
+            worst_omega,
+            failed_points,
+        });
+        let converged = change_db < settings.tolerance_db;
+        if converged || h + step > settings.max_harmonic {
+            return Ok(HarmonicOrder {
+                layout: layout_of(h),
+                converged,
+                history,
+                balance: hb,
+                branch,
+            });
+        }
+        h += step;
+        hb = richer;
+        branch = trace(&hb)?;
+    }
+}
+
+/// e(H) of `branch` (traced with `hb`) against `richer`: (max change in dB, its Ω, failures).
+pub fn change(
+    hb: &HarmonicBalance,
+    branch: &Branch,
+    richer: &HarmonicBalance,
+) -> (f64, f64, usize) {
+    let points = &branch.points;
+    let (mut worst, mut worst_omega, mut failed) = (0.0_f64, f64::NAN, 0);
+    for (p, point) in points.iter().enumerate() {
+        let (a, b) = (
+            &points[p.saturating_sub(1)],
+            &points[(p + 1).min(points.len() - 1)],
+        );
+        let tangent_x = richer.embed(
+            &b.x.iter().zip(&a.x).map(|(u, v)| u - v).collect::<Vec<_>>(),
+            hb.layout(),
+        );
+        let tangent_l = b.lambda - a.lambda;
+        let start = richer.embed(&point.x, hb.layout());
+        let value = match bordered_newton(richer, &start, point.lambda, &tangent_x, tangent_l) {
+            Some((x, lambda)) => {
+                let (o0, o1) = (hb.operating_at(point.lambda), richer.operating_at(lambda));
+                let t0 = hb.transmissibility(&point.x, &o0);
+                let t1 = richer.transmissibility(&x, &o1);
+                let r0 = hb.transmissibility_rms(&point.x, &o0);
+                let r1 = richer.transmissibility_rms(&x, &o1);
+                t0.iter()
+                    .zip(&t1)
+                    .chain(r0.iter().zip(&r1))
+                    .map(|(u, v)| (u - v).abs())
+                    .fold(0.0, f64::max)
+            }
+            None => {
+                failed += 1;
+                f64::INFINITY
+            }
+        };
+        if value > worst || worst_omega.is_nan() {
+            (worst, worst_omega) = (value, point.lambda);
+        }
+    }
+    (worst, worst_omega, failed)
+}
+
+/// Newton on R(x, λ) = 0, tᵀ(x − x₀) + t_λ(λ − λ₀) = 0 from (x₀, λ₀); `None` unless the residual
+/// falls below 1e-10 (relative to the forcing) within 30 iterations.
+fn bordered_newton(
+    hb: &HarmonicBalance,
+    x0: &[f64],
+    lambda0: f64,
+    tangent_x: &[f64],
+    tangent_l: f64,
+) -> Option<(Vec<f64>, f64)> {
+    let n = hb.dim();
+    let forcing = hb
+        .excitation(&hb.operating_at(lambda0))
+        .iter()
+        .fold(0.0_f64, |m, f| m.max(f.abs()));
+    let (mut x, mut lambda) = (x0.to_vec(), lambda0);
+    let mut r = vec![0.0; n];
+    let (mut jx, mut jl) = (DMatrix::zeros(n, n), vec![0.0; n]);
+    let mut bordered = DMatrix::zeros(n + 1, n + 1);
+    for _ in 0..30 {
+        hb.residual(&x, lambda, &mut r);
+        let constraint = tangent_x
+            .iter()
+            .zip(x.iter().zip(x0))
+            .map(|(t, (a, b))| t * (a - b))
+            .sum::<f64>()
+            + tangent_l * (lambda - lambda0);
+        let norm = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if !norm.is_finite() {
+            return None;
+        }
+        if norm < 1e-10 * forcing.max(1e-300) {
+            return Some((x, lambda));
+        }
+        hb.jacobian(&x, lambda, &mut jx, &mut jl);
+        bordered.view_mut((0, 0), (n, n)).copy_from(&jx);
+        for i in 0..n {
+            bordered[(i, n)] = jl[i];
+            bordered[(n, i)] = tangent_x[i];
+        }
+        bordered[(n, n)] = tangent_l;
+        let mut rhs = DVector::from_iterator(n + 1, r.iter().copied().chain([constraint]));
+        if !bordered.clone().lu().solve_mut(&mut rhs) {
+            return None;
+        }
+        for (xi, d) in x.iter_mut().zip(rhs.iter()) {
+            *xi -= d;
+        }
+        lambda -= rhs[n];
+        let scale = x.iter().fold(lambda.abs(), |m, v| m.max(v.abs()));
+        if rhs.amax() < 1e-13 * scale {
+            return Some((x, lambda));
+        }
+    }
+    None
+}

@@ -1,0 +1,79 @@
+//! The exact periodic orbit by shooting: Newton on the period map, x(T) − x(0) = 0 with
+//! T = 2π/Ω, using the project's fixed-step RK4 integrator ([`crate::time_domain`]).
+//!
+//! [`Shooting`] is a continuation [`Problem`] in x₀ = (ū(0), ū'(0)) ∈ R²ⁿ and λ = Ω: its residual
+//! is Φ_Ω(x₀) − x₀ with Φ_Ω the RK4 map over one forcing period at `steps` steps (phase 0 at
+//! t̄ = 0), and its Jacobian is formed by central differences of Φ (relative step 1e-6). The
+//! branch's folds are those of the periodic orbit itself, independent of any harmonic truncation;
+//! the only discretisation is RK4's O((Ωh)⁴) error, h = T/steps.
+
+use crate::system::StrutSystem;
+use crate::time_domain::integrator::{Dynamics, Integrator};
+use continuation::Problem;
+use nalgebra::DMatrix;
+
+/// Shooting on the RK4 period map of a strut system.
+#[derive(Debug, Clone)]
+pub struct Shooting {
+    dynamics: Dynamics,
+    steps: usize,
+}
+
+impl Shooting {
+    /// Shooting for `system` with `steps` RK4 steps per forcing period.
+    pub fn new(system: &StrutSystem, steps: usize) -> Self {
+        Shooting {
+            dynamics: Dynamics::new(system),
+            steps,
+        }
+    }
+
+    /// The state (ū, ū') one forcing period after `x0`, at frequency Ω.
+    pub fn period_map(&self, x0: &[f64], omega: f64) -> Vec<f64> {
+        let n = self.dynamics.n;
+        let mut integrator = Integrator::new(&self.dynamics, &x0[..n], &x0[n..]);
+        integrator.set_steps(self.steps);
+        integrator.period(&self.dynamics, omega, None);
+        let mut out = integrator.u.clone();
+        out.extend_from_slice(&integrator.v);
+        out
+    }
+}
+
+impl Problem for Shooting {
+    fn dim(&self) -> usize {
+        2 * self.dynamics.n
+    }
+
+    fn residual(&self, x: &[f64], lambda: f64, out: &mut [f64]) {
+        let image = self.period_map(x, lambda);
+        for ((o, y), x) in out.iter_mut().zip(&image).zip(x) {
+            *o = y - x;
+        }
+    }
+
+    fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+        let m = self.dim();
+        let scale = x.iter().fold(1e-3_f64, |s, v| s.max(v.abs()));
+        let mut shifted = x.to_vec();
+        for q in 0..m {
+            let h = 1e-6 * scale;
+            shifted[q] = x[q] + h;
+            let plus = self.period_map(&shifted, lambda);
+            shifted[q] = x[q] - h;
+            let minus = self.period_map(&shifted, lambda);
+            shifted[q] = x[q];
+            for p in 0..m {
+                jx[(p, q)] = (plus[p] - minus[p]) / (2.0 * h) - if p == q { 1.0 } else { 0.0 };
+            }
+        }
+        let h = 1e-6 * lambda.abs().max(1e-3);
+        let (plus, minus) = (
+            self.period_map(x, lambda + h),
+            self.period_map(x, lambda - h),
+        );
+        for (p, out) in jl.iter_mut().enumerate() {
+            *out = (plus[p] - minus[p]) / (2.0 * h);
+        }
+    }
+}

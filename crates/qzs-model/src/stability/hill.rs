@@ -1,0 +1,409 @@
+//! Hill's method: Floquet exponents of a harmonic-balance solution from the HB Jacobian.
+//!
+//! A perturbation y(t̄) = e^{st̄} Σ_j Y_j e_j(t̄) of the periodic solution ū_p, expanded over the
+//! perturbation layout P (all harmonics 0..=H, constant, even and odd, whatever the solution's own
+//! layout), satisfies the linearised equations ÿ + 2ζẏ + K(t̄)y = 0, K = ∂F̄_R/∂ū along ū_p, when
+//!
+//!   s² Y + s Δ₁ Y + J_P Y = 0,   Δ₁ = 2∇ + 2ζ,   J_P = ∇² + 2ζ∇ + ⟨K⟩_P,
+//!
+//! where J_P is the Jacobian of the HB residual over P at the solution (the Hill operator at s = 0)
+//! and ∇ = d/dt̄ in the cos/sin basis (a_k ↦ kΩ b_k, b_k ↦ −kΩ a_k). The quadratic problem is
+//! linearised to the 2N × 2N companion form (N = n(2H + 1)) s Z = A Z, A = [0 I; −J_P −Δ₁],
+//! Z = (Y, sY), and solved by faer's real eigen-decomposition with left and right eigenvectors.
+//!
+//! Of the 2N Hill eigenvalues, 2n are Floquet exponents; the others approximate copies s + ikΩ.
+//! [`Selection::Eigenvector`] (Lazarus & Thomas 2010, the default) keeps the 2n eigenvalues whose
+//! eigenvector's displacement part Y is most concentrated on the central block (k = 0, the
+//! constant coefficient c₀ in the cos/sin basis): the copy s + ikΩ carries the same Floquet
+//! function shifted by k harmonics, so the exact exponent's copy is the one centred on k = 0.
+//! [`Selection::SmallestImaginary`] keeps the 2n with the smallest |Im s|. Multipliers are
+//! μ = exp(sT), T = 2π/Ω (identical for every copy of a well-resolved exponent).
+//!
+//! Accuracy: each eigenvalue's error is bounded to first order by κ_i ‖E‖, with κ_i =
+//! ‖l_i‖‖r_i‖/|l_iᴴ r_i| its condition number (l, r the left and right eigenvectors) and ‖E‖ the
+//! backward error of the eigen-solver and of the assembly of A, taken as 2N·ε·‖A‖_F. That bound,
+//! times [`Hill::safety`], is the uncertainty of Re s_i used to decide stability (see
+//! docs/stability.md).
+
+use crate::harmonics::{Coefficient, HarmonicLayout};
+use crate::hb::{HarmonicBalance, HbError, Operating, StrutBalance};
+use continuation::Floquet;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{self, ComputeEigenvectors};
+use faer::{Mat, Par};
+use nalgebra::DMatrix;
+use std::f64::consts::TAU;
+
+/// How the 2n Floquet exponents are chosen among the 2n(2H + 1) Hill eigenvalues.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Selection {
+    /// Lazarus & Thomas: the eigenvectors most centred on harmonic 0 — smallest |m̄|, m̄ the mean
+    /// harmonic index Σ m|c_m|²/Σ|c_m|² of the displacement part in the exponential basis
+    /// c_m e^{imΩt̄}, m = −H..H (ties: smaller |Im s|, then larger share on m = 0).
+    Eigenvector,
+    /// Largest share of the displacement part on the constant block alone (the literal k = 0
+    /// reading of the criterion; fails at low H, see docs/stability.md).
+    CentralBlock,
+    /// Smallest |Im s|.
+    SmallestImaginary,
+}
+
+/// Hill eigenvalues and the selected Floquet exponents of one solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HillResult {
+    /// All 2N Hill eigenvalues (re, im).
+    pub eigenvalues: Vec<(f64, f64)>,
+    /// For each eigenvalue, the share of its eigenvector's displacement part on the central block.
+    pub central_share: Vec<f64>,
+    /// For each eigenvalue, the mean harmonic index m̄ of its eigenvector's displacement part.
+    pub mean_harmonic: Vec<f64>,
+    /// For each eigenvalue, the first-order error bound κ_i·2N·ε·‖A‖_F (before the safety factor).
+    pub errors: Vec<f64>,
+    /// Indices (into `eigenvalues`) of the 2n selected exponents.
+    pub selected: Vec<usize>,
+    /// Period T = 2π/Ω.
+    pub period: f64,
+}
+
+impl HillResult {
+    /// The selected Floquet exponents s (re, im).
+    pub fn exponents(&self) -> Vec<(f64, f64)> {
+        self.selected.iter().map(|&i| self.eigenvalues[i]).collect()
+    }
+
+    /// The multipliers μ = exp(sT) of the selected exponents.
+    pub fn multipliers(&self) -> Vec<(f64, f64)> {
+        self.exponents()
+            .into_iter()
+            .map(|(re, im)| {
+                let r = (re * self.period).exp();
+                let phase = im * self.period;
+                (r * phase.cos(), r * phase.sin())
+            })
+            .collect()
+    }
+}
+
+/// Hill's method over a perturbation layout for the solutions of one harmonic balance.
+#[derive(Debug, Clone)]
+pub struct Hill {
+    /// The balance over the perturbation layout (its Jacobian is J_P).
+    perturbation: HarmonicBalance,
+    /// Solution layout block j goes to perturbation block `embed[j]`.
+    embed: Vec<usize>,
+    /// Index of the constant block in the perturbation layout (None for an odd-only perturbation).
+    central: Option<usize>,
+    selection: Selection,
+    safety: f64,
+}
+
+impl Hill {
+    /// Hill's method for the solutions of `hb`, perturbations over all harmonics 0..=H of its
+    /// layout, eigenvector selection.
+    pub fn new(hb: &HarmonicBalance) -> Result<Self, HbError> {
+        let h = hb.layout().max_harmonic;
+        Self::with_layout(
+            hb,
+            HarmonicLayout {
+                max_harmonic: h,
+                odd_only: false,
+            },
+        )
+    }
+
+    /// Hill's method with the perturbation expanded over `layout`, which must hold every
+    /// coefficient of the solution's layout. An odd-only layout is allowed only to demonstrate
+    /// what it misses (symmetry-breaking instabilities).
+    pub fn with_layout(hb: &HarmonicBalance, layout: HarmonicLayout) -> Result<Self, HbError> {
+        let system = hb.system().clone();
+        let balance = StrutBalance::for_law(&system.law, layout)?;
+        let perturbation = HarmonicBalance::with_balance(system, layout, balance)?
+            .with_parameter(hb.parameter(), hb.operating())?;
+        let embed = hb
+            .layout()
+            .coefficients()
+            .iter()
+            .map(|c| layout.index_of(*c).ok_or(HbError::NoFundamental))
+            .collect::<Result<Vec<_>, _>>()?;
+        let central = layout.index_of(Coefficient::Constant);
+        Ok(Hill {
+            perturbation,
+            embed,
+            central,
+            selection: Selection::Eigenvector,
+            safety: 10.0,
+        })
+    }
+
+    /// The same with another selection criterion.
+    pub fn with_selection(mut self, selection: Selection) -> Self {
+        self.selection = selection;
+        self
+    }
+
+    /// The same with another safety factor on the error bounds (default 10).
+    pub fn with_safety(mut self, safety: f64) -> Self {
+        self.safety = safety;
+        self
+    }
+
+    /// The selection criterion in use.
+    pub fn selection(&self) -> Selection {
+        self.selection
+    }
+
+    /// The safety factor on the error bounds.
+    pub fn safety(&self) -> f64 {
+        self.safety
+    }
+
+    /// The perturbation layout.
+    pub fn layout(&self) -> HarmonicLayout {
+        self.perturbation.layout()
+    }
+
+    /// The solution `x` (in the solution's layout) embedded into the perturbation layout.
+    pub fn embed(&self, x: &[f64]) -> Vec<f64> {
+        let n = self.perturbation.dofs();
+        let mut u = vec![0.0; n * self.perturbation.layout().len()];
+        for (j, &to) in self.embed.iter().enumerate() {
+            u[to * n..(to + 1) * n].copy_from_slice(&x[j * n..(j + 1) * n]);
+        }
+        u
+    }
+
+    /// Hill eigenvalues and selected exponents of the solution `x` at `operating`.
+    pub fn analyse(&self, x: &[f64], operating: &Operating) -> HillResult {
+        let hp = &self.perturbation;
+        let n = hp.dofs();
+        let coefficients = hp.layout().coefficients();
+        let big = n * coefficients.len();
+        let u = self.embed(x);
+        let mut jp = DMatrix::zeros(big, big);
+        hp.evaluate(&u, operating, None, Some(&mut jp));
+        let omega = operating.omega;
+        let zeta = |d: usize| operating.zeta.unwrap_or(hp.system().zeta[d]);
+
+        // Companion matrix A = [0 I; −J_P −Δ₁].
+        let dim = 2 * big;
+        let mut a = Mat::<f64>::zeros(dim, dim);
+        for i in 0..big {
+            a[(i, big + i)] = 1.0;
+            for j in 0..big {
+                a[(big + i, j)] = -jp[(i, j)];
+            }
+        }
+        for (j, c) in coefficients.iter().enumerate() {
+            for d in 0..n {
+                let row = big + j * n + d;
+                a[(row, big + j * n + d)] -= 2.0 * zeta(d);
+                match *c {
+                    Coefficient::Constant => {}
+                    // (Δ₁Y)_a = 2kΩ b + 2ζ a, b stored in the next block.
+                    Coefficient::Cos(k) => {
+                        a[(row, big + (j + 1) * n + d)] -= 2.0 * k as f64 * omega
+                    }
+                    // (Δ₁Y)_b = −2kΩ a + 2ζ b, a stored in the previous block.
+                    Coefficient::Sin(k) => {
+                        a[(row, big + (j - 1) * n + d)] += 2.0 * k as f64 * omega
+                    }
+                }
+            }
+        }
+        let norm_a = a.norm_l2();
+        let (values, left, right) = eigen(&a);
+
+        let mut eigenvalues = Vec::with_capacity(dim);
+        let mut central_share = Vec::with_capacity(dim);
+        let mut mean_harmonic = Vec::with_capacity(dim);
+        let mut errors = Vec::with_capacity(dim);
+        let backward = dim as f64 * f64::EPSILON * norm_a;
+        for (i, &(re, im)) in values.iter().enumerate() {
+            eigenvalues.push((re, im));
+            let r = &right[i];
+            let l = &left[i];
+            let norm2 = |v: &[(f64, f64)]| v.iter().map(|(x, y)| x * x + y * y).sum::<f64>();
+            let total = norm2(&r[..big]);
+            let share = match self.central {
+                Some(c) => norm2(&r[c * n..(c + 1) * n]) / total,
+                None => 0.0,
+            };
+            central_share.push(if total > 0.0 { share } else { 0.0 });
+            // Exponential basis: a cos + b sin = ½(a − ib) e^{ikθ} + ½(a + ib) e^{−ikθ}.
+            let (mut weight, mut moment) = (0.0, 0.0);
+            for (j, c) in coefficients.iter().enumerate() {
+                for d in 0..n {
+                    let (ar, ai) = r[j * n + d];
+                    match *c {
+                        Coefficient::Constant => weight += ar * ar + ai * ai,
+                        Coefficient::Cos(k) => {
+                            let (br, bi) = r[(j + 1) * n + d];
+                            let plus = (ar + bi).powi(2) + (ai - br).powi(2);
+                            let minus = (ar - bi).powi(2) + (ai + br).powi(2);
+                            weight += 0.25 * (plus + minus);
+                            moment += 0.25 * k as f64 * (plus - minus);
+                        }
+                        Coefficient::Sin(_) => {}
+                    }
+                }
+            }
+            mean_harmonic.push(if weight > 0.0 {
+                moment / weight
+            } else {
+                f64::INFINITY
+            });
+            // l^H r
+            let (mut pr, mut pi) = (0.0, 0.0);
+            for (&(lr, li), &(rr, ri)) in l.iter().zip(r) {
+                pr += lr * rr + li * ri;
+                pi += lr * ri - li * rr;
+            }
+            let kappa = (norm2(l) * norm2(r)).sqrt() / pr.hypot(pi);
+            errors.push(kappa * backward);
+        }
+
+        let mut order: Vec<usize> = (0..dim).collect();
+        match self.selection {
+            Selection::Eigenvector => order.sort_by(|&i, &j| {
+                let (mi, mj) = (mean_harmonic[i].abs(), mean_harmonic[j].abs());
+                // m̄ within 1e-9 counts as equal: conjugate pairs and balanced real vectors.
+                (if (mi - mj).abs() <= 1e-9 {
+                    std::cmp::Ordering::Equal
+                } else {
+                    mi.total_cmp(&mj)
+                })
+                .then(eigenvalues[i].1.abs().total_cmp(&eigenvalues[j].1.abs()))
+                .then(central_share[j].total_cmp(&central_share[i]))
+            }),
+            Selection::CentralBlock => order.sort_by(|&i, &j| {
+                central_share[j]
+                    .total_cmp(&central_share[i])
+                    .then(eigenvalues[i].1.abs().total_cmp(&eigenvalues[j].1.abs()))
+            }),
+            Selection::SmallestImaginary => order.sort_by(|&i, &j| {
+                eigenvalues[i]
+                    .1
+                    .abs()
+                    .total_cmp(&eigenvalues[j].1.abs())
+                    .then(central_share[j].total_cmp(&central_share[i]))
+            }),
+        }
+        order.truncate(2 * n);
+        HillResult {
+            eigenvalues,
+            central_share,
+            mean_harmonic,
+            errors,
+            selected: order,
+            period: TAU / omega,
+        }
+    }
+
+    /// The engine's Floquet data of the solution `x` at `operating`: multipliers, exponents and
+    /// the uncertainty of ln|μ| = T·Re s, which is T times the safety factor times the error bound.
+    pub fn floquet(&self, x: &[f64], operating: &Operating) -> Floquet {
+        let result = self.analyse(x, operating);
+        let tolerances = result
+            .selected
+            .iter()
+            .map(|&i| self.safety * result.errors[i] * result.period)
+            .collect();
+        let mut floquet = Floquet::new(result.multipliers(), tolerances);
+        floquet.exponents = result.exponents();
+        floquet
+    }
+}
+
+type ComplexVectors = Vec<Vec<(f64, f64)>>;
+
+/// Eigenvalues and left and right eigenvectors of a real square matrix (faer, sequential).
+fn eigen(a: &Mat<f64>) -> (Vec<(f64, f64)>, ComplexVectors, ComplexVectors) {
+    let n = a.nrows();
+    let par = Par::Seq;
+    let mut s_re = faer::diag::Diag::<f64>::zeros(n);
+    let mut s_im = faer::diag::Diag::<f64>::zeros(n);
+    let mut ul = Mat::<f64>::zeros(n, n);
+    let mut ur = Mat::<f64>::zeros(n, n);
+    let yes = ComputeEigenvectors::Yes;
+    let mut buffer = MemBuffer::new(evd::evd_scratch::<f64>(
+        n,
+        yes,
+        yes,
+        par,
+        Default::default(),
+    ));
+    let solved = evd::evd_real(
+        a.as_ref(),
+        s_re.as_mut(),
+        s_im.as_mut(),
+        Some(ul.as_mut()),
+        Some(ur.as_mut()),
+        par,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    );
+    if solved.is_err() {
+        let nan = vec![(f64::NAN, f64::NAN); n];
+        return (nan.clone(), vec![nan.clone(); n], vec![nan; n]);
+    }
+    let mut values = Vec::with_capacity(n);
+    let (mut left, mut right) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let mut j = 0;
+    while j < n {
+        let column = |m: &Mat<f64>, j: usize, sign: f64| -> Vec<(f64, f64)> {
+            (0..n).map(|i| (m[(i, j)], sign * m[(i, j + 1)])).collect()
+        };
+        if s_im[j] == 0.0 || j + 1 == n {
+            values.push((s_re[j], s_im[j]));
+            left.push((0..n).map(|i| (ul[(i, j)], 0.0)).collect());
+            right.push((0..n).map(|i| (ur[(i, j)], 0.0)).collect());
+            j += 1;
+        } else {
+            values.push((s_re[j], s_im[j]));
+            values.push((s_re[j], -s_im[j]));
+            left.push(column(&ul, j, 1.0));
+            left.push(column(&ul, j, -1.0));
+            right.push(column(&ur, j, 1.0));
+            right.push(column(&ur, j, -1.0));
+            j += 2;
+        }
+    }
+    (values, left, right)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Left and right eigenvectors follow l^H A = s l^H and A r = s r.
+    #[test]
+    fn eigenvector_conventions() {
+        let a = Mat::<f64>::from_fn(5, 5, |i, j| {
+            ((i * 7 + j * 3) % 5) as f64 - 1.5 + (i == j) as u8 as f64
+        });
+        let (values, left, right) = eigen(&a);
+        for (k, &(sr, si)) in values.iter().enumerate() {
+            for i in 0..5 {
+                // (A r)_i − s r_i
+                let (mut re, mut im) = (0.0, 0.0);
+                for j in 0..5 {
+                    re += a[(i, j)] * right[k][j].0;
+                    im += a[(i, j)] * right[k][j].1;
+                }
+                let (rr, ri) = right[k][i];
+                assert!((re - (sr * rr - si * ri)).abs() < 1e-10);
+                assert!((im - (sr * ri + si * rr)).abs() < 1e-10);
+                // (A^T l̄)_i − s l̄_i, i.e. (l^H A)_i = s (l^H)_i
+                let (mut re, mut im) = (0.0, 0.0);
+                for j in 0..5 {
+                    re += a[(j, i)] * left[k][j].0;
+                    im -= a[(j, i)] * left[k][j].1;
+                }
+                let (lr, li) = (left[k][i].0, -left[k][i].1);
+                assert!((re - (sr * lr - si * li)).abs() < 1e-10, "left {k}");
+                assert!((im - (sr * li + si * lr)).abs() < 1e-10, "left {k}");
+            }
+        }
+    }
+}

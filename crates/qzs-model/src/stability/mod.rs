@@ -1,0 +1,50 @@
+//! Stability of harmonic-balance solutions: Floquet exponents by Hill's method ([`hill`]), checked
+//! by the monodromy matrix of the variational equations ([`monodromy`]), and the continuation
+//! problem that reports them at every accepted point ([`WithStability`]). docs/stability.md.
+
+pub mod hill;
+pub mod monodromy;
+
+pub use hill::{Hill, HillResult, Selection};
+pub use monodromy::{monodromy_matrix, monodromy_multipliers};
+
+use crate::hb::HarmonicBalance;
+use continuation::{Floquet, Problem};
+use nalgebra::DMatrix;
+
+/// A harmonic balance that also reports Hill's Floquet data of each accepted point to the engine.
+#[derive(Debug, Clone)]
+pub struct WithStability<'a> {
+    /// The balance traced (residual and Jacobians are delegated to it).
+    pub hb: &'a HarmonicBalance,
+    /// Hill's method for its solutions.
+    pub hill: Hill,
+}
+
+impl<'a> WithStability<'a> {
+    /// `hb` with Hill's method over all harmonics 0..=H of its layout, eigenvector selection.
+    pub fn new(hb: &'a HarmonicBalance) -> Result<Self, crate::hb::HbError> {
+        Ok(WithStability {
+            hb,
+            hill: Hill::new(hb)?,
+        })
+    }
+}
+
+impl Problem for WithStability<'_> {
+    fn dim(&self) -> usize {
+        self.hb.dim()
+    }
+
+    fn residual(&self, x: &[f64], lambda: f64, out: &mut [f64]) {
+        self.hb.residual(x, lambda, out)
+    }
+
+    fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+        self.hb.jacobian(x, lambda, jx, jl)
+    }
+
+    fn floquet(&self, x: &[f64], lambda: f64) -> Option<Floquet> {
+        Some(self.hill.floquet(x, &self.hb.operating_at(lambda)))
+    }
+}

@@ -1,0 +1,384 @@
+//! Multi-harmonic balance of the hexapod and of the strut model: robustness by step refinement,
+//! convergence of the primary-resonance folds in H, the automatic choice of H, the RMS
+//! transmissibility against the time domain, and exact kinematics (DOF-level AFT).
+
+mod common;
+
+use common::{central_difference, relative_error, Lcg};
+use continuation::{Branch, Continuation, Problem, Settings, StopReason};
+use nalgebra::DMatrix;
+use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
+use qzs_model::harmonics::HarmonicLayout;
+use qzs_model::hb::HarmonicBalance;
+use qzs_model::kinematics::{ExactKinematics, Kinematics};
+use qzs_model::params::{LawKind, Params};
+use qzs_model::platform::platform;
+use qzs_model::strut_model::StrutModel;
+use qzs_model::time_domain::{sweep, Direction, SweepSettings};
+
+fn odd(h: usize) -> HarmonicLayout {
+    HarmonicLayout {
+        max_harmonic: h,
+        odd_only: true,
+    }
+}
+
+fn full(h: usize) -> HarmonicLayout {
+    HarmonicLayout {
+        max_harmonic: h,
+        odd_only: false,
+    }
+}
+
+fn params(zeta: f64) -> Params {
+    let mut params = Params::paper();
+    params.zeta = [zeta; 6];
+    params
+}
+
+fn trace(hb: &HarmonicBalance, settings: Settings) -> Branch {
+    let start = hb.low_frequency_guess(&hb.operating_at(0.01));
+    Continuation::new(hb, settings)
+        .unwrap()
+        .run(&start, 0.01, 10.0)
+        .unwrap()
+}
+
+fn folds(branch: &Branch) -> Vec<f64> {
+    branch.folds().map(|f| f.lambda).collect()
+}
+
+#[test]
+fn hexapod_h5_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
+    let hb = HarmonicBalance::new(platform(&params(0.01)), odd(5)).unwrap();
+    let coarse = trace(&hb, Settings::default());
+    let fine = trace(
+        &hb,
+        Settings {
+            ds_max: Settings::default().ds_max / 4.0,
+            ..Settings::default()
+        },
+    );
+    for branch in [&coarse, &fine] {
+        assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
+    }
+    let (a, b) = (folds(&coarse), folds(&fine));
+    println!("H = 5: {} and {} folds", a.len(), b.len());
+    assert!(a.len() >= 30, "{a:?}");
+    assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1e-8, "fold Ω {x} vs {y}");
+    }
+}
+
+/// Above Ω = 0.09 (the primary resonance's folds) H = 9 and H = 11 agree to 1e-5; below, every H
+/// adds the superharmonic resonances k Ω ≈ ω_r of its new harmonics, so the full list does not
+/// converge (docs/multi-harmonic.md).
+#[test]
+fn hexapod_primary_resonance_folds_converge_in_h() {
+    let lists: Vec<Vec<f64>> = [9, 11]
+        .iter()
+        .map(|&h| {
+            let hb = HarmonicBalance::new(platform(&params(0.01)), odd(h)).unwrap();
+            let branch = trace(&hb, Settings::default());
+            assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
+            folds(&branch).into_iter().filter(|w| *w > 0.09).collect()
+        })
+        .collect();
+    assert_eq!(lists[0].len(), 18, "{:?}", lists[0]);
+    assert_eq!(lists[0].len(), lists[1].len());
+    for (a, b) in lists[0].iter().zip(&lists[1]) {
+        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn auto_harmonics_notices_that_h1_is_not_enough_at_light_damping() {
+    let settings = OrderSettings {
+        max_harmonic: 3,
+        ..OrderSettings::new(0.1)
+    };
+    let order = select_harmonics(&platform(&params(0.01)), &Kinematics::Small, &settings).unwrap();
+    println!("{:#?}", order.history);
+    let first = &order.history[0];
+    assert_eq!(first.max_harmonic, 1);
+    assert!(first.change_db > 1.0, "{first:?}");
+    assert!(first.worst_omega < 0.1, "{first:?}");
+    assert_eq!(order.layout.max_harmonic, 3);
+    assert!(!order.converged);
+}
+
+#[test]
+fn auto_harmonics_converges_on_the_strut_model() {
+    let settings = OrderSettings {
+        from: 0.2,
+        to: 3.0,
+        ..OrderSettings::new(1e-4)
+    };
+    let order = select_harmonics(
+        &StrutModel::default().system(),
+        &Kinematics::Small,
+        &settings,
+    )
+    .unwrap();
+    for step in &order.history {
+        println!("{step:?}");
+    }
+    assert!(order.converged);
+    assert!(
+        (3..=15).contains(&order.layout.max_harmonic),
+        "{:?}",
+        order.layout
+    );
+    let changes: Vec<f64> = order.history.iter().map(|s| s.change_db).collect();
+    assert!(changes.windows(2).all(|c| c[1] < c[0]), "{changes:?}");
+    assert!(
+        changes[0] > 1e-3,
+        "H = 1 should be visibly off: {changes:?}"
+    );
+}
+
+/// The RMS transmissibility from the coefficients (Parseval) against the time-domain T_NS of
+/// Eq. 17, on the strut model at Ω = 0.5 (upper branch near the jump-up, harmonics strong).
+#[test]
+fn rms_transmissibility_equals_the_time_domain_t_ns() {
+    let model = StrutModel::default();
+    let hb = model.balance(odd(15)).unwrap();
+    let omega = 0.6;
+    let operating = hb.operating_at(omega);
+    let start = hb.low_frequency_guess(&hb.operating_at(0.2));
+    let branch = Continuation::new(&hb, Settings::default())
+        .unwrap()
+        .run(&start, 0.2, omega)
+        .unwrap();
+    let u = &branch.stop.x;
+    assert!((branch.stop.lambda - omega).abs() < 1e-12);
+    let rms = hb.transmissibility_rms(u, &operating)[0];
+    let fundamental = hb.transmissibility(u, &operating)[0];
+    let (x, v) = hb.state_at(u, omega, 0.0);
+    let settings = SweepSettings {
+        initial_state: Some(x.into_iter().chain(v).collect()),
+        min_steps_per_period: 1024,
+        ..SweepSettings::default()
+    };
+    let point = &sweep(&model.system(), &[omega], Direction::Up, &settings, None)
+        .unwrap()
+        .points[0];
+    println!(
+        "Ω = {omega}: T_RMS {rms} dB, T_1 {fundamental} dB, T_NS {} dB, time-domain T_1 {} dB",
+        point.t_ns_db[0], point.fundamental_db[0]
+    );
+    assert!((rms - point.t_ns_db[0]).abs() < 1e-5);
+    assert!((fundamental - point.fundamental_db[0]).abs() < 1e-5);
+    assert!(
+        (rms - fundamental).abs() > 0.01,
+        "harmonics should matter here"
+    );
+}
+
+#[test]
+fn rms_transmissibility_equals_the_fundamental_for_h1() {
+    let hb = HarmonicBalance::new(platform(&params(0.1)), HarmonicLayout::FIRST).unwrap();
+    let u = Lcg(3).vector(12, 0.3);
+    let operating = hb.operating_at(0.7);
+    let (a, b) = (
+        hb.transmissibility(&u, &operating),
+        hb.transmissibility_rms(&u, &operating),
+    );
+    assert!(relative_error(&a, &b, 1.0) < 1e-12);
+}
+
+#[test]
+fn dof_level_aft_equals_the_strut_level_balance_for_small_kinematics() {
+    let system = platform(&params(0.01));
+    for law in [LawKind::Cubic, LawKind::Exact] {
+        let mut p = params(0.01);
+        p.strut.law = law;
+        let system = system.with_law(p.strut_law());
+        let layout = full(3);
+        let strut = HarmonicBalance::new(system.clone(), layout).unwrap();
+        let dof = HarmonicBalance::new(system, layout)
+            .unwrap()
+            .with_dof_level_aft(HarmonicBalance::default_dof_samples(layout))
+            .unwrap();
+        let mut rng = Lcg(5);
+        let n = strut.dim();
+        for _ in 0..3 {
+            let u = rng.vector(n, 0.2);
+            let operating = strut.operating_at(0.3);
+            let (mut r1, mut r2) = (vec![0.0; n], vec![0.0; n]);
+            let (mut j1, mut j2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+            strut.evaluate(&u, &operating, Some(&mut r1), Some(&mut j1));
+            dof.evaluate(&u, &operating, Some(&mut r2), Some(&mut j2));
+            assert!(relative_error(&r2, &r1, 1e-12) < 1e-9, "{law:?}");
+            assert!(relative_error(j2.as_slice(), j1.as_slice(), 1e-12) < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn exact_kinematics_reduce_to_j_and_have_exact_derivatives() {
+    let p = Params::paper();
+    let exact = ExactKinematics::platform(&p);
+    let system = platform(&p);
+    let mut rng = Lcg(9);
+    // Gradient at 0 is J; elongations agree with J ū to second order.
+    let zero = exact.strut(0, &[0.0; 6]);
+    for d in 0..6 {
+        assert!((zero.gradient[d] - system.elongation[(0, d)]).abs() < 1e-13);
+    }
+    let u: Vec<f64> = rng.vector(6, 1e-6);
+    let linear = &system.elongation * nalgebra::DVector::from_column_slice(&u);
+    let delta = exact.elongations(&u);
+    for i in 0..6 {
+        assert!(
+            (delta[i] - linear[i]).abs() < 1e-9,
+            "{i}: {} vs {}",
+            delta[i],
+            linear[i]
+        );
+    }
+    // Gradient and Hessian against central differences at a large displacement.
+    let u: Vec<f64> = rng.vector(6, 0.3);
+    for i in 0..6 {
+        let g = exact.strut(i, &u);
+        for q in 0..6 {
+            let fd = central_difference(|x| vec![exact.strut(i, x).elongation], &u, q, 1e-6);
+            assert!((g.gradient[q] - fd[0]).abs() < 1e-8, "∇δ_{i}[{q}]");
+            let fd = central_difference(|x| exact.strut(i, x).gradient.to_vec(), &u, q, 1e-6);
+            let column: Vec<f64> = (0..6).map(|a| g.hessian[a][q]).collect();
+            assert!(relative_error(&column, &fd, 1e-3) < 1e-6, "∇²δ_{i}[·][{q}]");
+        }
+    }
+    // The balance's analytic Jacobian against finite differences.
+    let hb = HarmonicBalance::with_kinematics(system, full(3), Kinematics::Exact(exact)).unwrap();
+    let n = hb.dim();
+    let x = rng.vector(n, 0.3);
+    let operating = hb.operating_at(0.4);
+    let mut jx = DMatrix::zeros(n, n);
+    hb.evaluate(&x, &operating, None, Some(&mut jx));
+    for q in 0..n {
+        let fd = central_difference(
+            |y| {
+                let mut r = vec![0.0; n];
+                hb.evaluate(y, &operating, Some(&mut r), None);
+                r
+            },
+            &x,
+            q,
+            1e-6,
+        );
+        let column: Vec<f64> = (0..n).map(|p| jx[(p, q)]).collect();
+        assert!(relative_error(&column, &fd, 1e-6) < 1e-6, "column {q}");
+    }
+}
+
+/// ζ = 0.1 from Ω = 0.01 to 10: the exact magnet law (odd layout, H = 3: the law is odd) and the
+/// exact kinematics (full layout, H = 3: they are not odd) trace the whole range; printed are
+/// their max |ΔT₁| per DOF against the paper (cubic law, small kinematics, H = 1) and against the
+/// same H with only the one approximation changed (docs/multi-harmonic.md).
+#[test]
+fn exact_law_and_exact_kinematics_trace_at_heavy_damping() {
+    let p = params(0.1);
+    let mut exact_law = p.clone();
+    exact_law.strut.law = LawKind::Exact;
+    let exact_kinematics = || Kinematics::Exact(ExactKinematics::platform(&p));
+    let paper = HarmonicBalance::new(platform(&p), HarmonicLayout::FIRST).unwrap();
+    let cases = [
+        (
+            "exact law, H = 3 odd",
+            HarmonicBalance::new(platform(&exact_law), odd(3)).unwrap(),
+            HarmonicBalance::new(platform(&p), odd(3)).unwrap(),
+        ),
+        (
+            "exact kinematics, H = 3 full",
+            HarmonicBalance::with_kinematics(platform(&p), full(3), exact_kinematics()).unwrap(),
+            HarmonicBalance::new(platform(&p), full(3)).unwrap(),
+        ),
+    ];
+    let paper_branch = trace(&paper, Settings::default());
+    assert_eq!(paper_branch.stop.reason, StopReason::ParameterBound(10.0));
+    for (name, hb, counterpart) in cases {
+        let branch = trace(&hb, Settings::default());
+        let base = trace(&counterpart, Settings::default());
+        println!(
+            "{name}: {} points, stop {:?} at {}",
+            branch.points.len(),
+            branch.stop.reason,
+            branch.stop.lambda
+        );
+        assert_eq!(
+            branch.stop.reason,
+            StopReason::ParameterBound(10.0),
+            "{name}"
+        );
+        assert_eq!(base.stop.reason, StopReason::ParameterBound(10.0), "{name}");
+        assert_eq!(branch.folds().count(), 0, "{name}");
+        let vs_paper = max_difference_db(&paper, &paper_branch, &hb, &branch);
+        let vs_same_h = max_difference_db(&counterpart, &base, &hb, &branch);
+        println!("  max |ΔT₁| (dB) vs paper   {vs_paper:.4?}");
+        println!("  max |ΔT₁| (dB) vs same H  {vs_same_h:.4?}");
+        assert!(vs_paper
+            .iter()
+            .chain(&vs_same_h)
+            .all(|w| w.is_finite() && *w < 3.0));
+    }
+}
+
+/// max over Ω of |T₁(variant) − T₁(reference)| per DOF, the reference interpolated linearly in
+/// ln Ω (both branches single-valued at ζ = 0.1).
+fn max_difference_db(
+    reference: &HarmonicBalance,
+    base: &Branch,
+    hb: &HarmonicBalance,
+    branch: &Branch,
+) -> Vec<f64> {
+    let table: Vec<(f64, Vec<f64>)> = base
+        .points
+        .iter()
+        .map(|p| {
+            (
+                p.lambda.ln(),
+                reference.transmissibility(&p.x, &reference.operating_at(p.lambda)),
+            )
+        })
+        .collect();
+    let mut worst = vec![0.0_f64; 6];
+    for point in &branch.points {
+        let t = hb.transmissibility(&point.x, &hb.operating_at(point.lambda));
+        let l = point.lambda.ln();
+        let k = table
+            .partition_point(|(x, _)| *x < l)
+            .clamp(1, table.len() - 1);
+        let ((x0, t0), (x1, t1)) = (&table[k - 1], &table[k]);
+        let s = ((l - x0) / (x1 - x0)).clamp(0.0, 1.0);
+        for d in 0..6 {
+            let r = t0[d] + s * (t1[d] - t0[d]);
+            worst[d] = worst[d].max((t[d] - r).abs());
+        }
+    }
+    worst
+}
+
+/// The table of docs/multi-harmonic.md: folds of the hexapod at ζ = 0.01 for H = 1 … 11 (odd).
+/// `cargo test --release -p qzs-model --test multi_harmonic -- --ignored --nocapture`
+#[test]
+#[ignore]
+fn print_hexapod_fold_table() {
+    for h in [1, 3, 5, 7, 9, 11] {
+        let hb = HarmonicBalance::new(platform(&params(0.01)), odd(h)).unwrap();
+        let clock = std::time::Instant::now();
+        let branch = trace(&hb, Settings::default());
+        let mut list = folds(&branch);
+        list.sort_by(f64::total_cmp);
+        println!(
+            "H = {h}: {} points, {} folds, {:.0} ms, stop {:?}",
+            branch.points.len(),
+            list.len(),
+            clock.elapsed().as_secs_f64() * 1e3,
+            branch.stop.reason
+        );
+        let text: Vec<String> = list.iter().map(|w| format!("{w:.6}")).collect();
+        println!("  {}", text.join(" "));
+    }
+}
