@@ -51,6 +51,26 @@ pub struct ModelArgs {
     pub linear: bool,
 }
 
+/// Strut law of `trace --law`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LawArg {
+    /// f̄ = γ x̄³ (Eq. 5).
+    Cubic,
+    /// The magnet law itself (Eq. 4).
+    Exact,
+    /// f̄ = x̄ (magnets removed).
+    Linear,
+}
+
+/// Strut kinematics of `trace --kinematics`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum KinematicsArg {
+    /// δ̄ = J ū (paper).
+    Small,
+    /// Strut lengths from the rotated and translated joints.
+    Exact,
+}
+
 /// Direction of a time-domain sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SweepDirection {
@@ -104,14 +124,36 @@ pub struct TraceArgs {
     pub to: f64,
     #[command(flatten)]
     pub model: ModelArgs,
-    /// Number of harmonics of the balance (only 1, the paper's first approximation, for now).
+    /// Harmonics of the balance: H (1 to 25; 1 is the paper's first approximation, Eq. 11), or
+    /// `auto` to raise H until the response changes by less than --tol dB.
+    #[arg(long, value_name = "H|auto", default_value = "1")]
+    pub harmonics: String,
+    /// Include the mean and the even harmonics (odd harmonics suffice for the symmetric orbit of
+    /// odd strut laws; exact kinematics need them).
+    #[arg(long)]
+    pub even: bool,
+    /// With --harmonics auto: largest change in T (dB) between H and H + 2 accepted.
+    #[arg(
+        long,
+        value_name = "DB",
+        default_value = "0.01",
+        allow_negative_numbers = true
+    )]
+    pub tol: f64,
+    /// With --harmonics auto: the highest H tried.
     #[arg(
         long,
         value_name = "H",
-        default_value_t = 1,
+        default_value_t = 11,
         allow_negative_numbers = true
     )]
-    pub harmonics: i64,
+    pub max_harmonics: i64,
+    /// Strut law: the cubic fit (Eq. 5, the paper's), the exact magnet law (Eq. 4), or linear.
+    #[arg(long, value_enum)]
+    pub law: Option<LawArg>,
+    /// Strut kinematics: small displacements (the paper's) or exact strut lengths.
+    #[arg(long, value_enum, default_value_t = KinematicsArg::Small)]
+    pub kinematics: KinematicsArg,
     /// Also compute the linear counterpart in closed form and overlay it on the plot.
     #[arg(long)]
     pub compare_linear: bool,
@@ -142,7 +184,7 @@ pub struct TraceArgs {
         default_value = "1e-10",
         allow_negative_numbers = true
     )]
-    pub tol: f64,
+    pub newton_tol: f64,
     /// Initial arclength step (engine: ds_initial).
     #[arg(
         long,

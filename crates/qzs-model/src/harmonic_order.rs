@@ -53,7 +53,7 @@ impl OrderSettings {
 }
 
 /// One H tried.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OrderStep {
     /// H.
     pub max_harmonic: usize,

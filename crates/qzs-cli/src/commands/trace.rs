@@ -6,18 +6,20 @@
 use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::json::{
-    finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, LinearCurve,
-    Overrides, PointDoc, Provenance, SpecialDoc, SpecialType, Stability, StopDoc, StopKind, SCHEMA,
-    SCHEMA_VERSION,
+    finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, HarmonicSelection,
+    LinearCurve, Overrides, PointDoc, Provenance, SpecialDoc, SpecialType, Stability, StopDoc,
+    StopKind, SCHEMA, SCHEMA_VERSION,
 };
 use crate::problem::{dof_of_monitor, Traced};
-use crate::{ModelArgs, TraceArgs};
+use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
 use continuation::{
     Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Problem, Settings,
     SpecialKind, Stability as FloquetLabel, StopReason,
 };
+use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
 use qzs_model::harmonics::{Coefficient, HarmonicLayout};
 use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
+use qzs_model::kinematics::{ExactKinematics, Kinematics};
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::{platform, DOF_NAMES};
 use qzs_model::stability::Hill;
@@ -40,7 +42,7 @@ fn positive(arg: &str, v: f64) -> Result<(), CliError> {
 
 /// Engine settings from the options, validated; errors name the option.
 fn settings(args: &TraceArgs) -> Result<Settings, CliError> {
-    positive("--tol", args.tol)?;
+    positive("--newton-tol", args.newton_tol)?;
     positive("--ds", args.ds)?;
     positive("--ds-min", args.ds_min)?;
     positive("--ds-max", args.ds_max)?;
@@ -60,8 +62,8 @@ fn settings(args: &TraceArgs) -> Result<Settings, CliError> {
         ));
     }
     let s = Settings {
-        residual_tol: args.tol,
-        step_tol: args.tol,
+        residual_tol: args.newton_tol,
+        step_tol: args.newton_tol,
         ds_initial: args.ds,
         ds_min: args.ds_min,
         ds_max: args.ds_max,
@@ -70,7 +72,7 @@ fn settings(args: &TraceArgs) -> Result<Settings, CliError> {
     };
     s.validate().map_err(|e| {
         let arg = match e.field {
-            "residual_tol" | "step_tol" => "--tol",
+            "residual_tol" | "step_tol" => "--newton-tol",
             "ds_initial" => "--ds",
             "ds_min" => "--ds-min",
             "ds_max" => "--ds-max",
@@ -285,6 +287,34 @@ fn linear_curve(params: &Params, from: f64, to: f64) -> LinearCurve {
     LinearCurve { omega, t_db }
 }
 
+/// `--harmonics`: a fixed H, or the automatic choice up to `max`.
+enum Harmonics {
+    Fixed(usize),
+    Auto { max: usize },
+}
+
+/// Parses `--harmonics` (1 to 25, or `auto` with `--max-harmonics` 1 to 25 and `--tol` > 0).
+fn harmonics(args: &TraceArgs) -> Result<Harmonics, CliError> {
+    let in_range = |arg: &str, text: &str| -> Result<usize, CliError> {
+        text.trim()
+            .parse::<usize>()
+            .ok()
+            .filter(|h| (1..=25).contains(h))
+            .ok_or_else(|| {
+                CliError::arg(
+                    arg,
+                    format!("{text} is not allowed; must be an integer from 1 to 25 (or auto)"),
+                )
+            })
+    };
+    if args.harmonics.trim().eq_ignore_ascii_case("auto") {
+        positive("--tol", args.tol)?;
+        let max = in_range("--max-harmonics", &args.max_harmonics.to_string())?;
+        return Ok(Harmonics::Auto { max });
+    }
+    in_range("--harmonics", &args.harmonics).map(Harmonics::Fixed)
+}
+
 /// How a document was made: tool, parameters with overrides, the Ω range, harmonics, settings.
 pub fn provenance(
     params: &Params,
@@ -319,6 +349,8 @@ pub fn provenance(
             to,
         },
         harmonics,
+        kinematics: "small".into(),
+        harmonic_selection: None,
         settings,
     }
 }
@@ -327,13 +359,8 @@ pub fn provenance(
 pub fn run(args: TraceArgs) -> Result<(), CliError> {
     // 1. Every argument, before any computation.
     super::frequency_range(args.from, args.to)?;
-    if args.harmonics != 1 {
-        return Err(CliError::arg(
-            "--harmonics",
-            format!("{} is not supported; the model implements the first harmonic only for now (allowed: 1)", args.harmonics),
-        ));
-    }
     let settings = settings(&args)?;
+    let harmonics = harmonics(&args)?;
     let validate = args
         .validate
         .map(|n| super::sweep::point_count("--validate", n))
@@ -347,9 +374,52 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         super::check_output("--csv", p, &["csv"])?;
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
-    let (params, params_source) = super::parameters(&args.model)?;
-    let layout = HarmonicLayout::FIRST;
-    let hb = HarmonicBalance::new(platform(&params), layout)
+    let (mut params, params_source) = super::parameters(&args.model)?;
+    if let Some(law) = args.law {
+        params.strut.law = match law {
+            LawArg::Cubic => LawKind::Cubic,
+            LawArg::Exact => LawKind::Exact,
+            LawArg::Linear => LawKind::Linear,
+        };
+    }
+    if args.kinematics == KinematicsArg::Exact && !args.even {
+        return Err(CliError::arg(
+            "--kinematics",
+            "exact kinematics are not odd: they excite the mean and the even harmonics; add --even",
+        ));
+    }
+    let kinematics = match args.kinematics {
+        KinematicsArg::Small => Kinematics::Small,
+        KinematicsArg::Exact => Kinematics::Exact(ExactKinematics::platform(&params)),
+    };
+    let (layout, selection) = match harmonics {
+        Harmonics::Fixed(h) => (
+            HarmonicLayout {
+                max_harmonic: h,
+                odd_only: !args.even,
+            },
+            None,
+        ),
+        Harmonics::Auto { max } => {
+            let order = OrderSettings {
+                max_harmonic: max,
+                odd_only: !args.even,
+                from: args.from,
+                to: args.to,
+                continuation: settings.clone(),
+                ..OrderSettings::new(args.tol)
+            };
+            let chosen = select_harmonics(&platform(&params), &kinematics, &order)
+                .map_err(|e| CliError::failure(format!("--harmonics auto: {e}")))?;
+            let selection = HarmonicSelection {
+                tolerance_db: args.tol,
+                converged: chosen.converged,
+                history: chosen.history,
+            };
+            (chosen.layout, Some(selection))
+        }
+    };
+    let hb = HarmonicBalance::with_kinematics(platform(&params), layout, kinematics)
         .map_err(|e: HbError| CliError::arg("--harmonics", e))?;
     let operating = hb.operating().with(HbParameter::Omega, args.from);
     let hb = hb
@@ -384,7 +454,7 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
 
     // 3. The document and every output, in memory, then staged and committed together.
     let system = hb.system();
-    let doc = Document {
+    let mut doc = Document {
         schema: SCHEMA.into(),
         schema_version: SCHEMA_VERSION,
         provenance: provenance(
@@ -416,6 +486,8 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
             })
             .transpose()?,
     };
+    doc.provenance.kinematics = hb.kinematics().name().into();
+    doc.provenance.harmonic_selection = selection;
     let mut staged = Staged::default();
     if let Some(p) = &args.out {
         staged.stage("--out", p, doc.to_json()?.as_bytes())?;

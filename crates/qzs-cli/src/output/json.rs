@@ -7,6 +7,7 @@
 
 use crate::error::CliError;
 use continuation::Settings;
+use qzs_model::harmonic_order::OrderStep;
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::params::Params;
 use qzs_model::time_domain::SweepResult;
@@ -42,6 +43,22 @@ pub struct Document {
     pub time_domain: Option<TimeDomain>,
 }
 
+fn small_kinematics() -> String {
+    "small".into()
+}
+
+/// The record of `--harmonics auto`: each H tried with the change of T to the next.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicSelection {
+    /// The tolerance `--tol` on the change, in dB.
+    pub tolerance_db: f64,
+    /// Whether the change fell below the tolerance (false: `--max-harmonics` was reached).
+    pub converged: bool,
+    /// Every H tried: points and folds of its branch, the change in dB to H + 2 and where.
+    pub history: Vec<OrderStep>,
+}
+
 /// Runge-Kutta frequency sweeps of the equations of motion (qzs_model::time_domain).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -70,6 +87,12 @@ pub struct Provenance {
     pub continuation: ContinuationInfo,
     /// Harmonic layout of the balance.
     pub harmonics: HarmonicLayout,
+    /// Strut kinematics: `small` (δ̄ = J ū, the paper's) or `exact`.
+    #[serde(default = "small_kinematics")]
+    pub kinematics: String,
+    /// How `--harmonics auto` chose H, when it did.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub harmonic_selection: Option<HarmonicSelection>,
     /// Every tolerance and step bound of the continuation engine.
     pub settings: Settings,
 }
@@ -470,6 +493,8 @@ mod tests {
                     to: 10.0,
                 },
                 harmonics: HarmonicLayout::FIRST,
+                kinematics: "small".into(),
+                harmonic_selection: None,
                 settings: Settings::default(),
             },
             dofs: vec!["Fx".into(), "Fy".into()],

@@ -417,6 +417,39 @@ fn header(doc: &Document) -> String {
 /// Branches, peaks and onsets per DOF, folds and the predicted slow-sweep jumps.
 fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
     let p = &doc.provenance;
+    if p.kinematics != "small" {
+        let _ = writeln!(
+            o,
+            "kinematics: {} (strut lengths from the moved joints)",
+            p.kinematics
+        );
+    }
+    if let Some(sel) = &p.harmonic_selection {
+        let steps: Vec<String> = sel
+            .history
+            .iter()
+            .map(|h| {
+                format!(
+                    "H = {}: {} dB at Ω = {}",
+                    h.max_harmonic,
+                    sig(h.change_db),
+                    sig(h.worst_omega)
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            o,
+            "harmonics auto (tolerance {} dB on the change of T to H + 2): chose H = {}{}; {}",
+            short(sel.tolerance_db),
+            p.harmonics.max_harmonic,
+            if sel.converged {
+                ""
+            } else {
+                " (the cap: not converged)"
+            },
+            steps.join(", ")
+        );
+    }
     for b in &doc.branches {
         let nf = b
             .special_points
