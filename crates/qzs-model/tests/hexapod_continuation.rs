@@ -5,7 +5,7 @@
 
 mod common;
 
-use continuation::{Branch, Continuation, Problem, Settings, StopReason};
+use continuation::{Continuation, Problem, Settings, StopReason};
 use nalgebra::DMatrix;
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::hb::{HarmonicBalance, HbParameter};
@@ -18,22 +18,10 @@ fn hexapod(zeta: f64) -> HarmonicBalance {
     HarmonicBalance::new(platform(&params), HarmonicLayout::FIRST).unwrap()
 }
 
-fn trace(hb: &HarmonicBalance, settings: Settings) -> Branch {
-    let start = hb.low_frequency_guess(&hb.operating_at(0.01));
-    Continuation::new(hb, settings)
-        .unwrap()
-        .run(&start, 0.01, 10.0)
-        .unwrap()
-}
-
-fn fold_frequencies(branch: &Branch) -> Vec<f64> {
-    branch.folds().map(|f| f.lambda).collect()
-}
-
 #[test]
 fn heavy_damping_branch_is_monotone_in_omega_and_solves_the_balance() {
     let hb = hexapod(0.1);
-    let branch = trace(&hb, Settings::default());
+    let branch = common::trace_hexapod_range(&hb, Settings::default());
     assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
     assert_eq!(branch.folds().count(), 0);
     for pair in branch.points.windows(2) {
@@ -64,8 +52,8 @@ fn heavy_damping_branch_is_monotone_in_omega_and_solves_the_balance() {
 #[test]
 fn light_damping_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
     let hb = hexapod(0.01);
-    let coarse = trace(&hb, Settings::default());
-    let fine = trace(
+    let coarse = common::trace_hexapod_range(&hb, Settings::default());
+    let fine = common::trace_hexapod_range(
         &hb,
         Settings {
             ds_max: Settings::default().ds_max / 4.0,
@@ -75,7 +63,10 @@ fn light_damping_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
     for branch in [&coarse, &fine] {
         assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
     }
-    let (a, b) = (fold_frequencies(&coarse), fold_frequencies(&fine));
+    let (a, b) = (
+        common::fold_frequencies(&coarse),
+        common::fold_frequencies(&fine),
+    );
     assert!(
         a.len() >= 4,
         "expected many folds at ζ = 0.01, found {}: {a:?}",
@@ -98,7 +89,7 @@ fn located_folds_satisfy_the_fold_conditions() {
     let hb = hexapod(0.01)
         .with_parameter(HbParameter::Omega, hexapod(0.01).operating())
         .unwrap();
-    let branch = trace(&hb, Settings::default());
+    let branch = common::trace_hexapod_range(&hb, Settings::default());
     let n = hb.dim();
     for fold in branch.folds() {
         let mut r = vec![0.0; n];

@@ -36,23 +36,11 @@ fn params(zeta: f64) -> Params {
     params
 }
 
-fn trace(hb: &HarmonicBalance, settings: Settings) -> Branch {
-    let start = hb.low_frequency_guess(&hb.operating_at(0.01));
-    Continuation::new(hb, settings)
-        .unwrap()
-        .run(&start, 0.01, 10.0)
-        .unwrap()
-}
-
-fn folds(branch: &Branch) -> Vec<f64> {
-    branch.folds().map(|f| f.lambda).collect()
-}
-
 #[test]
 fn hexapod_h5_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
     let hb = HarmonicBalance::new(platform(&params(0.01)), odd(5)).unwrap();
-    let coarse = trace(&hb, Settings::default());
-    let fine = trace(
+    let coarse = common::trace_hexapod_range(&hb, Settings::default());
+    let fine = common::trace_hexapod_range(
         &hb,
         Settings {
             ds_max: Settings::default().ds_max / 4.0,
@@ -62,7 +50,10 @@ fn hexapod_h5_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
     for branch in [&coarse, &fine] {
         assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
     }
-    let (a, b) = (folds(&coarse), folds(&fine));
+    let (a, b) = (
+        common::fold_frequencies(&coarse),
+        common::fold_frequencies(&fine),
+    );
     println!("H = 5: {} and {} folds", a.len(), b.len());
     assert!(a.len() >= 30, "{a:?}");
     assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
@@ -80,9 +71,12 @@ fn hexapod_primary_resonance_folds_converge_in_h() {
         .iter()
         .map(|&h| {
             let hb = HarmonicBalance::new(platform(&params(0.01)), odd(h)).unwrap();
-            let branch = trace(&hb, Settings::default());
+            let branch = common::trace_hexapod_range(&hb, Settings::default());
             assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
-            folds(&branch).into_iter().filter(|w| *w > 0.09).collect()
+            common::fold_frequencies(&branch)
+                .into_iter()
+                .filter(|w| *w > 0.09)
+                .collect()
         })
         .collect();
     assert_eq!(lists[0].len(), 18, "{:?}", lists[0]);
@@ -296,11 +290,11 @@ fn exact_law_and_exact_kinematics_trace_at_heavy_damping() {
             HarmonicBalance::new(platform(&p), full(3)).unwrap(),
         ),
     ];
-    let paper_branch = trace(&paper, Settings::default());
+    let paper_branch = common::trace_hexapod_range(&paper, Settings::default());
     assert_eq!(paper_branch.stop.reason, StopReason::ParameterBound(10.0));
     for (name, hb, counterpart) in cases {
-        let branch = trace(&hb, Settings::default());
-        let base = trace(&counterpart, Settings::default());
+        let branch = common::trace_hexapod_range(&hb, Settings::default());
+        let base = common::trace_hexapod_range(&counterpart, Settings::default());
         println!(
             "{name}: {} points, stop {:?} at {}",
             branch.points.len(),
@@ -368,8 +362,8 @@ fn print_hexapod_fold_table() {
     for h in [1, 3, 5, 7, 9, 11] {
         let hb = HarmonicBalance::new(platform(&params(0.01)), odd(h)).unwrap();
         let clock = std::time::Instant::now();
-        let branch = trace(&hb, Settings::default());
-        let mut list = folds(&branch);
+        let branch = common::trace_hexapod_range(&hb, Settings::default());
+        let mut list = common::fold_frequencies(&branch);
         list.sort_by(f64::total_cmp);
         println!(
             "H = {h}: {} points, {} folds, {:.0} ms, stop {:?}",

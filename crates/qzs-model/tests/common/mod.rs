@@ -77,3 +77,22 @@ pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
         .fold(0.0, f64::max)
         / scale
 }
+
+/// Traces `hb` in Ω from 0.01 to 10 with `settings`, from the low-frequency guess.
+#[allow(dead_code)]
+pub fn trace_hexapod_range(
+    hb: &qzs_model::hb::HarmonicBalance,
+    settings: continuation::Settings,
+) -> continuation::Branch {
+    let start = hb.low_frequency_guess(&hb.operating_at(0.01));
+    continuation::Continuation::new(hb, settings)
+        .unwrap()
+        .run(&start, 0.01, 10.0)
+        .unwrap()
+}
+
+/// The Ω of every located fold of `branch`, in arclength order.
+#[allow(dead_code)]
+pub fn fold_frequencies(branch: &continuation::Branch) -> Vec<f64> {
+    branch.folds().map(|f| f.lambda).collect()
+}
