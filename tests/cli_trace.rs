@@ -176,3 +176,50 @@ fn linear_counterpart_matches_its_closed_form() {
     let peak_omega: f64 = line.split_whitespace().nth(2).unwrap().parse().unwrap();
     assert!((peak_omega - 1.0).abs() < 0.03, "{line}");
 }
+
+#[test]
+fn light_damping_stores_predicted_jumps_with_their_landings() {
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            "trace", "--from", "0.01", "--to", "10", "--zeta", "0.01", "--out", "j.json",
+        ],
+    );
+    let doc = json(&dir.path().join("j.json"));
+    let jumps = doc["predicted_jumps"]
+        .as_array()
+        .expect("predicted jumps stored");
+    let first = |dir: &str| {
+        jumps
+            .iter()
+            .find(|j| j["direction"] == dir)
+            .expect("a jump each way")
+    };
+    let (up, down) = (first("up"), first("down"));
+    // The sweeps leave at located folds of the branch (Ω = 0.078511 up, 0.112804 down at H = 1) ...
+    let folds: Vec<f64> = doc["branches"][0]["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "fold")
+        .map(|s| f(&s["omega"]))
+        .collect();
+    for j in [up, down] {
+        assert!(
+            folds.iter().any(|w| (w - f(&j["omega"])).abs() < 1e-9),
+            "{j}"
+        );
+        assert_eq!(j["cause"], "fold");
+        // ... and land on a stable solution just past the fold, with a jump of more than 10 dB.
+        assert_eq!(j["landing_stability"], "stable");
+        let dt: f64 = j["delta_t_db"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| f(v).abs())
+            .fold(0.0, f64::max);
+        assert!(dt > 10.0, "{j}");
+    }
+    assert!(f(&up["lands_at"]) > f(&up["omega"]) && f(&down["lands_at"]) < f(&down["omega"]));
+}

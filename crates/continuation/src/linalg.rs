@@ -38,6 +38,10 @@ pub struct DenseLu {
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
     transpositions: usize,
+    /// Whether the storage holds the factors of the matrix last filled in (cleared by every
+    /// [`DenseLu::matrix_mut`] and on entry to [`DenseLu::factor`], set when a factorisation
+    /// succeeds).
+    factored: bool,
     work: Vec<f64>,
     mem: MemBuffer,
 }
@@ -52,18 +56,29 @@ impl DenseLu {
             perm: vec![0; m],
             perm_inv: vec![0; m],
             transpositions: 0,
+            factored: false,
             work: vec![0.0; m],
             mem: MemBuffer::new(req),
         }
     }
 
     /// The matrix to fill before [`DenseLu::factor`] (after it, the storage holds the LU factors).
+    /// Any mutable access invalidates the factors.
     pub fn matrix_mut(&mut self) -> &mut DMatrix<f64> {
+        self.factored = false;
         &mut self.mat
     }
 
-    /// Factorises P A = L U in place; fails on a zero or non-finite pivot.
+    /// Whether the storage holds the factors of a successful [`DenseLu::factor`] of the matrix
+    /// last filled in through [`DenseLu::matrix_mut`].
+    pub fn is_factored(&self) -> bool {
+        self.factored
+    }
+
+    /// Factorises P A = L U in place; fails on a zero or non-finite pivot (the storage then holds
+    /// a partial elimination, not the matrix).
     pub fn factor(&mut self) -> Result<(), Singular> {
+        self.factored = false;
         let m = self.mat.nrows();
         if m <= SMALL {
             self.factor_small()?;
@@ -83,7 +98,10 @@ impl DenseLu {
             .map(|i| self.mat[(i, i)])
             .all(|u| u != 0.0 && u.is_finite())
         {
-            true => Ok(()),
+            true => {
+                self.factored = true;
+                Ok(())
+            }
             false => Err(Singular),
         }
     }

@@ -75,9 +75,13 @@ pub(crate) trait NewtonSystem {
     fn eval(&mut self, y: &[f64], r: &mut [f64], jac: &mut DMatrix<f64>);
 }
 
-/// Newton's method y ← y − DG(y)⁻¹G(y), converged when ‖G‖∞ ≤ residual_tol after an update with
-/// ‖δ‖∞ ≤ step_tol (or when ‖G‖∞ ≤ residual_tol and DG is exactly singular). On convergence
-/// `lu`'s matrix holds DG at the returned y (factorised in the singular case).
+/// Newton's method y ← y − DG(y)⁻¹G(y). Converged when ‖G(y)‖∞ ≤ residual_tol and the update
+/// δ = DG(y)⁻¹G(y) computed there has ‖δ‖∞ ≤ step_tol: y − δ is returned with `lu` holding the
+/// factors of DG(y) (so a following solve with the same matrix needs no factorisation; they
+/// differ from DG(y − δ) by O(δ)). Also converged, as before, when ‖G‖∞ ≤ residual_tol after an
+/// update with ‖δ‖∞ ≤ step_tol (`lu`'s matrix then holds DG at the returned y, unfactorised), or
+/// when ‖G‖∞ ≤ residual_tol and DG is exactly singular (`lu` then holds a partial elimination).
+/// `residual_norm` is ‖G‖∞ at the last evaluated iterate, `iterations` the updates applied.
 pub(crate) fn newton<S: NewtonSystem>(
     sys: &mut S,
     y: &mut [f64],
@@ -90,35 +94,39 @@ pub(crate) fn newton<S: NewtonSystem>(
     for k in 0..=opts.max_iter {
         sys.eval(y, r, lu.matrix_mut());
         let res = norm_inf(r);
-        let report = |status| NewtonReport {
+        let report = |status, iterations, last_step| NewtonReport {
             status,
-            iterations: k,
+            iterations,
             residual_norm: res,
             last_step,
         };
         let r0: f64 = *first.get_or_insert(res);
         if !res.is_finite() || res > opts.divergence_factor * r0.max(opts.residual_tol) {
-            return report(IterStatus::Diverged);
+            return report(IterStatus::Diverged, k, last_step);
         }
         if res <= opts.residual_tol && last_step <= opts.step_tol {
-            return report(IterStatus::Converged);
+            return report(IterStatus::Converged, k, last_step);
         }
         if k == opts.max_iter {
-            return report(IterStatus::MaxIterations);
+            return report(IterStatus::MaxIterations, k, last_step);
         }
         if lu.factor().is_err() {
             // A singular Jacobian at a point that already meets the residual tolerance (e.g. exactly
             // at a branch point) cannot be improved on: accept it.
             let converged = res <= opts.residual_tol;
-            return report(if converged {
+            let status = if converged {
                 IterStatus::Converged
             } else {
                 IterStatus::Singular
-            });
+            };
+            return report(status, k, last_step);
         }
         lu.solve_in_place(r);
         y.iter_mut().zip(r.iter()).for_each(|(yi, di)| *yi -= di);
         last_step = norm_inf(r);
+        if res <= opts.residual_tol && last_step <= opts.step_tol {
+            return report(IterStatus::Converged, k + 1, last_step);
+        }
     }
     unreachable!("the loop returns at k == max_iter")
 }
@@ -214,10 +222,13 @@ impl Corrector {
     }
 
     /// After a converged [`Corrector::correct`]: factorises [J_x J_λ; cᵀ] at the converged point
-    /// (the matrix Newton left behind), solves [J_x J_λ; cᵀ] t = e_{n+1}, normalises t in the
-    /// W-norm (cᵀt > 0 keeps the orientation of c) and returns the determinant.
+    /// (the matrix Newton left behind; already factorised when Newton's last update was computed
+    /// from it), solves [J_x J_λ; cᵀ] t = e_{n+1}, normalises t in the W-norm (cᵀt > 0 keeps the
+    /// orientation of c) and returns the determinant.
     pub fn tangent(&mut self, t: &mut [f64]) -> Result<Determinant, Singular> {
-        self.lu.factor()?;
+        if !self.lu.is_factored() {
+            self.lu.factor()?;
+        }
         let det = self.lu.determinant();
         t.fill(0.0);
         t[self.n] = 1.0;

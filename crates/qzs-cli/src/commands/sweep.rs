@@ -105,6 +105,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         branches: Vec::new(),
         linear_counterpart: None,
         time_domain: Some(time_domain),
+        predicted_jumps: None,
     };
     let mut staged = Staged::default();
     if let Some(p) = &args.out {

@@ -7,8 +7,8 @@ use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::json::{
     finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, HarmonicSelection,
-    LinearCurve, Overrides, PointDoc, Provenance, SpecialDoc, SpecialType, Stability, StopDoc,
-    StopKind, SCHEMA, SCHEMA_VERSION,
+    JumpDoc, LinearCurve, Overrides, PointDoc, Provenance, SpecialDoc, SpecialType, Stability,
+    StopDoc, StopKind, SCHEMA, SCHEMA_VERSION,
 };
 use crate::problem::{dof_of_monitor, Traced};
 use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
@@ -22,7 +22,8 @@ use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
 use qzs_model::kinematics::{ExactKinematics, Kinematics};
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::{platform, DOF_NAMES};
-use qzs_model::stability::Hill;
+use qzs_model::stability::{predict, Hill, JumpSettings};
+use qzs_model::time_domain::Direction;
 use qzs_model::transmissibility::linear_db;
 use std::io::IsTerminal;
 
@@ -287,6 +288,36 @@ fn linear_curve(params: &Params, from: f64, to: f64) -> LinearCurve {
     LinearCurve { omega, t_db }
 }
 
+/// Slow-sweep jumps from the stability labels, with their landings (qzs_model::stability::jumps).
+fn predicted_jumps(hb: &HarmonicBalance, branch: &Branch) -> Vec<JumpDoc> {
+    let label = |s: FloquetLabel| match s {
+        FloquetLabel::Stable => Stability::Stable,
+        FloquetLabel::Unstable => Stability::Unstable,
+        FloquetLabel::Marginal => Stability::Marginal,
+    };
+    predict(hb, branch, &JumpSettings::default())
+        .into_iter()
+        .map(|j| JumpDoc {
+            direction: match j.direction {
+                Direction::Up => "up".into(),
+                Direction::Down => "down".into(),
+            },
+            omega: j.omega,
+            cause: match j.cause {
+                ChangeKind::Fold => "fold",
+                ChangeKind::BranchPoint => "branch_point",
+                ChangeKind::PeriodDoubling => "period_doubling",
+                ChangeKind::NeimarkSacker => "neimark_sacker",
+            }
+            .into(),
+            t_db: j.from.t_db.clone(),
+            lands_at: j.to.as_ref().map(|to| to.omega),
+            landing_stability: j.to.as_ref().map(|to| label(to.stability)),
+            delta_t_db: j.delta_t_db,
+        })
+        .collect()
+}
+
 /// `--harmonics`: a fixed H, or the automatic choice up to `max`.
 enum Harmonics {
     Fixed(usize),
@@ -475,6 +506,7 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         linear_counterpart: args
             .compare_linear
             .then(|| linear_curve(&params, args.from, args.to)),
+        predicted_jumps: None,
         time_domain: validate
             .map(|n| {
                 super::sweep::run_sweeps(
@@ -487,6 +519,10 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
             .transpose()?,
     };
     doc.provenance.kinematics = hb.kinematics().name().into();
+    doc.predicted_jumps = problem
+        .hill
+        .is_some()
+        .then(|| predicted_jumps(&hb, &branch));
     doc.provenance.harmonic_selection = selection;
     let mut staged = Staged::default();
     if let Some(p) = &args.out {

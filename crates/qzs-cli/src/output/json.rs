@@ -41,6 +41,32 @@ pub struct Document {
     /// Time-domain sweeps (paper Eq. 17), from `trace --validate` or `sweep`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub time_domain: Option<TimeDomain>,
+    /// Where slow sweeps leave the stable part of the main branch and land, when stability was
+    /// computed (qzs_model::stability::jumps).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub predicted_jumps: Option<Vec<JumpDoc>>,
+}
+
+/// A predicted jump of a slow sweep: exit from the stable segment, and the landing found by
+/// integrating 400 periods past the exit and correcting with Newton in the balance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JumpDoc {
+    /// `up` or `down`.
+    pub direction: String,
+    /// Ω where the sweep leaves its stable segment.
+    pub omega: f64,
+    /// What ends the segment: `fold`, `branch_point`, `period_doubling` or `neimark_sacker`.
+    pub cause: String,
+    /// T per DOF at the exit (dB).
+    pub t_db: Vec<f64>,
+    /// Ω of the landing solution (null: the settled motion is not a solution of the balance,
+    /// e.g. quasi-periodic).
+    pub lands_at: Option<f64>,
+    /// Stability label of the landing solution.
+    pub landing_stability: Option<Stability>,
+    /// T(landing) − T(exit) per DOF (dB); empty without a landing.
+    pub delta_t_db: Vec<f64>,
 }
 
 fn small_kinematics() -> String {
@@ -527,6 +553,7 @@ mod tests {
                 t_db: vec![vec![0.0, 0.0], vec![-30.0, -30.0]],
             }),
             time_domain: None,
+            predicted_jumps: None,
         }
     }
 

@@ -231,6 +231,15 @@ fn labelled(b: &BranchDoc) -> bool {
 /// [`STABLE_JUMP_RULE`] when its points are labelled, else by [`JUMP_RULE`].
 pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
     use crate::output::json::BranchKind;
+    if let Some(predicted) = &doc.predicted_jumps {
+        let first = |dir: &str| {
+            predicted
+                .iter()
+                .find(|j| j.direction == dir)
+                .map(|j| j.omega)
+        };
+        return (first("up"), first("down"));
+    }
     let Some(b) = doc
         .branches
         .iter()
@@ -548,6 +557,35 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
     };
     let _ = writeln!(o, "  up-sweep (increasing Ω) jumps at:   {}", show(up));
     let _ = writeln!(o, "  down-sweep (decreasing Ω) jumps at: {}", show(down));
+    for j in doc.predicted_jumps.iter().flatten() {
+        let landing = match j.lands_at {
+            Some(w) => {
+                let (d, dt) = dofs
+                    .iter()
+                    .map(|&d| (d, j.delta_t_db[d]))
+                    .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                    .unwrap_or((0, f64::NAN));
+                format!(
+                    "lands at Ω = {} ({:?}), largest ΔT {:+.2} dB in {}",
+                    sig(w),
+                    j.landing_stability.unwrap_or(Stability::Unknown),
+                    dt,
+                    doc.dofs[d]
+                )
+            }
+            None => {
+                "no periodic landing found (the settled motion is not a solution of the balance)"
+                    .into()
+            }
+        };
+        let _ = writeln!(
+            o,
+            "  {} sweep leaves at Ω = {} ({}): {landing}",
+            j.direction,
+            sig(j.omega),
+            j.cause
+        );
+    }
 }
 
 /// The time-domain part: per sweep its steady states, jumps, and the jumps harmonic balance predicts.

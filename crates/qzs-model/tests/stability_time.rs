@@ -1,0 +1,264 @@
+//! Stability labels against the time domain: the hexapod's H = 7 orbits at ζ = 0.01 integrated
+//! for 200 periods from a perturbed HB state, and the predicted jumps of slow sweeps (cubic
+//! oscillator and hexapod).
+
+mod common;
+
+use common::Lcg;
+use continuation::{Continuation, Settings, Stability};
+use qzs_model::harmonics::HarmonicLayout;
+use qzs_model::hb::HarmonicBalance;
+use qzs_model::params::Params;
+use qzs_model::platform::platform;
+use qzs_model::stability::*;
+use qzs_model::strut::StrutLaw;
+use qzs_model::system::StrutSystem;
+use qzs_model::time_domain::Direction;
+
+fn odd(h: usize) -> HarmonicLayout {
+    HarmonicLayout {
+        max_harmonic: h,
+        odd_only: true,
+    }
+}
+
+fn hexapod(zeta: f64, layout: HarmonicLayout) -> HarmonicBalance {
+    let mut params = Params::paper();
+    params.zeta = [zeta; 6];
+    HarmonicBalance::new(platform(&params), layout).unwrap()
+}
+
+fn max_modulus(f: &continuation::Floquet) -> f64 {
+    f.multipliers
+        .iter()
+        .map(|m| m.0.hypot(m.1))
+        .fold(0.0, f64::max)
+}
+
+/// A perturbation of relative size `size` (of max |ū_HB|) in ū and ū'/Ω.
+fn perturbation(hb: &HarmonicBalance, x: &[f64], omega: f64, size: f64, seed: u64) -> Vec<f64> {
+    let n = hb.dofs();
+    let scale = (0..32)
+        .flat_map(|j| {
+            hb.state_at(x, omega, std::f64::consts::TAU * j as f64 / 32.0)
+                .0
+        })
+        .map(f64::abs)
+        .fold(0.0, f64::max);
+    let mut rng = Lcg(seed);
+    let mut p = rng.vector(2 * n, size * scale);
+    p[n..].iter_mut().for_each(|v| *v *= omega);
+    p
+}
+
+#[test]
+#[ignore]
+fn explore_hexapod_h7_labels_against_time_domain() {
+    let hb = hexapod(0.01, odd(7));
+    let clock = std::time::Instant::now();
+    let branch = common::trace_hexapod_range(&hb, Settings::default());
+    println!(
+        "trace {} points {:.0} ms",
+        branch.points.len(),
+        clock.elapsed().as_secs_f64() * 1e3
+    );
+    let hill = Hill::new(&hb).unwrap();
+    let step = std::env::var("STEP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(40);
+    let lo: f64 = std::env::var("LO")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.0);
+    let hi: f64 = std::env::var("HI")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(100.0);
+    for (i, p) in branch.points.iter().enumerate().step_by(step) {
+        if p.lambda < lo || p.lambda > hi {
+            continue;
+        }
+        let op = hb.operating_at(p.lambda);
+        let f = hill.floquet(&p.x, &op);
+        let clock = std::time::Instant::now();
+        let d = orbit_deviation(
+            &hb,
+            &p.x,
+            &op,
+            &perturbation(&hb, &p.x, p.lambda, 1e-3, 7),
+            200,
+            None,
+        );
+        println!(
+            "{i:5} Ω = {:.6} {:?} unstable {} max|μ| {:.6} steps {} dev0 {:.2e} last10 {:.3e} periods {} ({:.0} ms)",
+            p.lambda, f.label(), f.unstable, max_modulus(&f), d.steps, d.initial, d.last(10), d.per_period.len(),
+            clock.elapsed().as_secs_f64() * 1e3
+        );
+    }
+}
+
+/// Hexapod, ζ = 0.01, η = 1 %, H = 7 odd-only orbit, Hill over all harmonics 0..=7. H = 7 because
+/// its primary-resonance folds agree with H = 9 and 11 to 1e-6 (docs/multi-harmonic.md) and its
+/// stable orbits at Ω ≥ 0.09 are reproduced by the time domain to ~2e-6; below Ω ≈ 0.07 even
+/// the H = 7 orbit is 1–27 % off the attracting one (superharmonics kΩ > 7Ω), so the points are
+/// taken at Ω ≥ 0.09. Points are chosen by label near target Ω (not by index, so a change of the
+/// step control does not change the test): stable with max|μ| < 0.95, unstable with
+/// max|μ| > 1.05. Stable: the last 10 of 200 periods within 1 % of the HB orbit. Unstable
+/// ("leaves"): the deviation over the last 10 periods exceeds 5 % and 10× the initial 1e-3.
+#[test]
+fn hexapod_h7_labels_agree_with_200_periods_of_time_integration() {
+    let hb = hexapod(0.01, odd(7));
+    let branch = common::trace_hexapod_range(&hb, Settings::default());
+    let hill = Hill::new(&hb).unwrap();
+    let targets = [
+        (0.0977, Stability::Stable),
+        (0.1173, Stability::Stable),
+        (0.1334, Stability::Stable),
+        (0.0950, Stability::Unstable),
+        (0.1161, Stability::Unstable),
+        (0.1413, Stability::Unstable),
+        (0.1453, Stability::Unstable),
+        (0.1595, Stability::Unstable),
+    ];
+    let mut found = 0;
+    for (k, &(target, wanted)) in targets.iter().enumerate() {
+        let mut near: Vec<_> = branch
+            .points
+            .iter()
+            .filter(|p| (p.lambda - target).abs() < 2e-3)
+            .collect();
+        near.sort_by(|a, b| {
+            (a.lambda - target)
+                .abs()
+                .total_cmp(&(b.lambda - target).abs())
+        });
+        let pick = near.iter().take(8).find_map(|p| {
+            let f = hill.floquet(&p.x, &hb.operating_at(p.lambda));
+            let m = max_modulus(&f);
+            let clear = match wanted {
+                Stability::Stable => m < 0.95,
+                _ => m > 1.05,
+            };
+            (f.label() == wanted && clear).then_some((p, f, m))
+        });
+        let Some((p, f, m)) = pick else {
+            println!("Ω ≈ {target}: no {wanted:?} point with a clear margin among the nearest 8");
+            continue;
+        };
+        found += 1;
+        let op = hb.operating_at(p.lambda);
+        let d = orbit_deviation(
+            &hb,
+            &p.x,
+            &op,
+            &perturbation(&hb, &p.x, p.lambda, 1e-3, 11 + k as u64),
+            200,
+            None,
+        );
+        let last = d.last(10);
+        println!(
+            "Ω = {:.6}: {:?}, {} unstable, max|μ| = {m:.4}; {} steps/period, initial {:.2e}, last 10 of 200 periods {last:.3e}",
+            p.lambda, f.label(), f.unstable, d.steps, d.initial
+        );
+        match wanted {
+            Stability::Stable => assert!(last < 1e-2, "stable Ω = {} deviates {last}", p.lambda),
+            _ => assert!(
+                last > 5e-2 && last > 10.0 * d.initial,
+                "unstable Ω = {} stays: {last}",
+                p.lambda
+            ),
+        }
+    }
+    assert!(found >= 6, "only {found} points with clear labels");
+}
+
+fn print_jump(j: &PredictedJump) {
+    let to = j.to.as_ref();
+    println!(
+        "{:?} leaves at Ω = {:.6} ({:?}, after point {}), T = {:?} dB -> lands at Ω = {:.6}: {:?}, segment {:?} (distance {:.1e}), ΔT = {:?} dB, settle change {:.1e}",
+        j.direction,
+        j.omega,
+        j.cause,
+        j.after_point,
+        j.from.t_db.iter().map(|t| (t * 100.0).round() / 100.0).collect::<Vec<_>>(),
+        to.map_or(f64::NAN, |t| t.omega),
+        to.map(|t| t.stability),
+        to.and_then(|t| t.segment),
+        to.map_or(f64::NAN, |t| t.distance),
+        j.delta_t_db.iter().map(|t| (t * 100.0).round() / 100.0).collect::<Vec<_>>(),
+        j.settle_change
+    );
+}
+
+/// x'' + 0.1x' + x³ = cos Ωt, H = 1 (Hill over 0..1), traced 1 → 3.2: the up sweep leaves the
+/// resonant branch at its upper fold (≈ 2.95) and lands on the lower branch; the down sweep leaves
+/// the lower branch at the lower fold (≈ 1.31) and lands on the resonant branch. The landing
+/// states solve the balance, are stable and lie on the traced branch.
+#[test]
+fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
+    let system = StrutSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 });
+    let hb = HarmonicBalance::new(system, HarmonicLayout::FIRST).unwrap();
+    let p = WithStability::new(&hb).unwrap();
+    let x0 = hb.low_frequency_guess(&hb.operating_at(1.0));
+    let branch = Continuation::new(&p, Settings::default())
+        .unwrap()
+        .run(&x0, 1.0, 3.2)
+        .unwrap();
+    let folds: Vec<f64> = branch.folds().map(|f| f.lambda).collect();
+    assert_eq!(folds.len(), 2, "{folds:?}");
+    let jumps = predict(&hb, &branch, &JumpSettings::default());
+    jumps.iter().for_each(print_jump);
+    let up: Vec<_> = jumps
+        .iter()
+        .filter(|j| j.direction == Direction::Up)
+        .collect();
+    let down: Vec<_> = jumps
+        .iter()
+        .filter(|j| j.direction == Direction::Down)
+        .collect();
+    assert_eq!((up.len(), down.len()), (1, 1));
+    let (fold_low, fold_high) = (folds[0].min(folds[1]), folds[0].max(folds[1]));
+    assert!((up[0].omega - fold_high).abs() < 1e-8);
+    assert!((down[0].omega - fold_low).abs() < 1e-8);
+    for j in [up[0], down[0]] {
+        let to = j.to.as_ref().expect("a landing solution");
+        let mut r = vec![0.0; to.x.len()];
+        hb.evaluate(&to.x, &hb.operating_at(to.omega), Some(&mut r), None);
+        assert!(r.iter().all(|v| v.abs() < 1e-10), "residual {r:?}");
+        assert_eq!(to.stability, Stability::Stable);
+        let k = to.segment.expect("on the traced branch");
+        // Not the segment it left: the up jump lands after the second fold (lower branch), the
+        // down jump before the first (resonant branch).
+        let after_second = branch.points[k].lambda > fold_low && k > j.after_point.min(k);
+        match j.direction {
+            Direction::Up => assert!(j.delta_t_db[0] < -10.0 && after_second),
+            Direction::Down => assert!(j.delta_t_db[0] > 10.0),
+        }
+    }
+}
+
+/// The hexapod at ζ = 0.01, H = 1 (Hill over 0..1), 0.01 → 10: predicted jumps, printed for
+/// docs/stability.md and compared with the time-domain sweep (200 log-spaced points in
+/// [0.01, 10]: up jumps between 0.0723 and 0.0749, down between 0.1136 and 0.1097).
+#[test]
+fn hexapod_h1_predicted_jumps() {
+    let hb = hexapod(0.01, HarmonicLayout::FIRST);
+    let p = WithStability::new(&hb).unwrap();
+    let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
+    let branch = Continuation::new(&p, Settings::default())
+        .unwrap()
+        .run(&x0, 0.01, 10.0)
+        .unwrap();
+    let clock = std::time::Instant::now();
+    let jumps = predict(&hb, &branch, &JumpSettings::default());
+    println!("predict: {:.0} ms", clock.elapsed().as_secs_f64() * 1e3);
+    jumps.iter().for_each(print_jump);
+    let first = |d: Direction| jumps.iter().find(|j| j.direction == d).expect("a jump");
+    assert!(first(Direction::Up).omega < first(Direction::Down).omega);
+    for j in &jumps {
+        if let Some(to) = &j.to {
+            assert!(to.residual_norm < 1e-8);
+        }
+    }
+}
