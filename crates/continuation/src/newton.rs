@@ -145,9 +145,9 @@ impl<P: Problem + ?Sized> NewtonSystem for Bordered<'_, P> {
     fn eval(&mut self, y: &[f64], r: &mut [f64], jac: &mut DMatrix<f64>) {
         let n = self.jl.len();
         let (x, lambda) = (&y[..n], y[n]);
-        self.problem.residual(x, lambda, &mut r[..n]);
+        self.problem
+            .residual_and_jacobian(x, lambda, &mut r[..n], self.jx, self.jl);
         r[n] = self.row.iter().zip(y).map(|(c, v)| c * v).sum::<f64>() - self.sigma;
-        self.problem.jacobian(x, lambda, self.jx, self.jl);
         jac.view_mut((0, 0), (n, n)).copy_from(self.jx);
         for i in 0..n {
             jac[(i, n)] = self.jl[i];

@@ -21,6 +21,21 @@ pub trait Problem: Sync {
     /// Jacobians ∂F/∂x (into `jx`, n × n) and ∂F/∂λ (into `jl`) at (x, λ).
     fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]);
 
+    /// F(x, λ), ∂F/∂x and ∂F/∂λ together, as the corrector needs them at every iteration. The
+    /// default calls [`Problem::residual`] and [`Problem::jacobian`]; a problem whose two share
+    /// work (one pass over its elements) overrides it.
+    fn residual_and_jacobian(
+        &self,
+        x: &[f64],
+        lambda: f64,
+        out: &mut [f64],
+        jx: &mut DMatrix<f64>,
+        jl: &mut [f64],
+    ) {
+        self.residual(x, lambda, out);
+        self.jacobian(x, lambda, jx, jl);
+    }
+
     /// Number of user monitor functions g_k(x, λ) whose zero crossings are located as events.
     fn monitor_count(&self) -> usize {
         0

@@ -46,6 +46,17 @@ impl Problem for Traced<'_> {
         self.hb.jacobian(x, lambda, jx, jl)
     }
 
+    fn residual_and_jacobian(
+        &self,
+        x: &[f64],
+        lambda: f64,
+        out: &mut [f64],
+        jx: &mut DMatrix<f64>,
+        jl: &mut [f64],
+    ) {
+        self.hb.residual_and_jacobian(x, lambda, out, jx, jl)
+    }
+
     fn monitor_count(&self) -> usize {
         self.hb.dofs()
     }

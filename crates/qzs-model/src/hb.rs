@@ -902,4 +902,18 @@ impl Problem for HarmonicBalance {
         self.evaluate(x, &operating, None, Some(jx));
         self.parameter_derivative(x, &operating, self.parameter, jl);
     }
+
+    /// One pass over the struts for the residual and both Jacobians.
+    fn residual_and_jacobian(
+        &self,
+        x: &[f64],
+        lambda: f64,
+        out: &mut [f64],
+        jx: &mut DMatrix<f64>,
+        jl: &mut [f64],
+    ) {
+        let operating = self.operating_at(lambda);
+        self.evaluate(x, &operating, Some(out), Some(jx));
+        self.parameter_derivative(x, &operating, self.parameter, jl);
+    }
 }
