@@ -52,21 +52,7 @@ fn heavy_damping_branch_is_monotone_in_omega_and_solves_the_balance() {
 #[test]
 fn light_damping_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
     let hb = hexapod(0.01);
-    let coarse = common::trace_hexapod_range(&hb, Settings::default());
-    let fine = common::trace_hexapod_range(
-        &hb,
-        Settings {
-            ds_max: Settings::default().ds_max / 4.0,
-            ..Settings::default()
-        },
-    );
-    for branch in [&coarse, &fine] {
-        assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
-    }
-    let (a, b) = (
-        common::fold_frequencies(&coarse),
-        common::fold_frequencies(&fine),
-    );
+    let (a, b) = common::folds_with_refined_step(&hb);
     assert!(
         a.len() >= 4,
         "expected many folds at ζ = 0.01, found {}: {a:?}",

@@ -39,21 +39,7 @@ fn params(zeta: f64) -> Params {
 #[test]
 fn hexapod_h5_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
     let hb = HarmonicBalance::new(platform(&params(0.01)), odd(5)).unwrap();
-    let coarse = common::trace_hexapod_range(&hb, Settings::default());
-    let fine = common::trace_hexapod_range(
-        &hb,
-        Settings {
-            ds_max: Settings::default().ds_max / 4.0,
-            ..Settings::default()
-        },
-    );
-    for branch in [&coarse, &fine] {
-        assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
-    }
-    let (a, b) = (
-        common::fold_frequencies(&coarse),
-        common::fold_frequencies(&fine),
-    );
+    let (a, b) = common::folds_with_refined_step(&hb);
     println!("H = 5: {} and {} folds", a.len(), b.len());
     assert!(a.len() >= 30, "{a:?}");
     assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");

@@ -96,3 +96,20 @@ pub fn trace_hexapod_range(
 pub fn fold_frequencies(branch: &continuation::Branch) -> Vec<f64> {
     branch.folds().map(|f| f.lambda).collect()
 }
+
+/// Fold frequencies of `hb` traced from Ω = 0.01 to 10 with the default maximum step and with one
+/// four times smaller; both traces must reach Ω = 10.
+#[allow(dead_code)]
+pub fn folds_with_refined_step(hb: &qzs_model::hb::HarmonicBalance) -> (Vec<f64>, Vec<f64>) {
+    use continuation::{Settings, StopReason};
+    let fine = Settings {
+        ds_max: Settings::default().ds_max / 4.0,
+        ..Settings::default()
+    };
+    let folds = |settings: Settings| {
+        let branch = trace_hexapod_range(hb, settings);
+        assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
+        fold_frequencies(&branch)
+    };
+    (folds(Settings::default()), folds(fine))
+}
