@@ -145,6 +145,21 @@ impl Branch {
             .filter(|p| p.kind == SpecialKind::BranchPoint)
     }
 
+    /// States where the polyline through the points crosses λ = `lambda` (linear interpolation
+    /// between neighbouring points; a point exactly at `lambda` may appear twice).
+    pub fn crossings(&self, lambda: f64) -> Vec<Vec<f64>> {
+        self.points
+            .windows(2)
+            .filter_map(|w| {
+                let (p, q) = (&w[0], &w[1]);
+                let span = q.lambda - p.lambda;
+                let t = (lambda - p.lambda) / span;
+                (span != 0.0 && (0.0..=1.0).contains(&t))
+                    .then(|| p.x.iter().zip(&q.x).map(|(a, b)| a + t * (b - a)).collect())
+            })
+            .collect()
+    }
+
     /// Located events.
     pub fn events(&self) -> impl Iterator<Item = &SpecialPoint> {
         self.special_points

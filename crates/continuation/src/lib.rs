@@ -8,7 +8,10 @@
 //! `newton` corrector and [`IterStatus`] · `palc` the stepping loop ([`Continuation`]) ·
 //! `step` step-size control · `events` sign-change location on the arclength (shared by all
 //! locators) and monitor events · `fold` fold location (Moore–Spence) · `branch_point` branch
-//! points and branch switching · [`floquet`] Floquet data and stability changes · [`branch`] the serialisable result.
+//! points and branch switching · [`floquet`] Floquet data and stability changes · [`branch`] the
+//! serialisable result · [`two_parameter`] systems F(x, λ, μ) and their one-parameter views ·
+//! `fold_curve` two-parameter fold continuation ([`FoldCurve`]) · [`deflation`] deflated Newton ·
+//! [`isola_search`] the search for detached branches.
 //!
 //! ```
 //! use continuation::{Continuation, Problem, Settings, StopReason};
@@ -40,20 +43,30 @@
 
 pub mod branch;
 mod branch_point;
+pub mod deflation;
 mod events;
 pub mod floquet;
 mod fold;
+mod fold_curve;
+pub mod isola_search;
 mod linalg;
 mod newton;
 mod palc;
 pub mod problem;
 pub mod settings;
 mod step;
+pub mod two_parameter;
 
 pub use branch::{Branch, Point, SpecialKind, SpecialPoint, StabilityChange, Stop, StopReason};
 pub use branch_point::Side;
+pub use deflation::{Deflated, DeflatedOutcome, DeflationSettings};
 pub use floquet::{ChangeKind, Floquet, Stability};
+pub use fold_curve::FoldCurve;
+pub use isola_search::{
+    search_isolas, FoundBranch, Homotopy, IsolaSearch, SearchInput, SearchSettings,
+};
 pub use newton::{IterStatus, NewtonReport};
 pub use palc::{switch_branch, Continuation, ContinuationError, Direction};
 pub use problem::Problem;
 pub use settings::{Settings, SettingsError};
+pub use two_parameter::{AtFixedLambda, AtFixedMu, TwoParameterProblem};

@@ -32,6 +32,8 @@ pub enum Command {
     Summary(SummaryArgs),
     /// Time-domain frequency sweeps (Runge-Kutta, paper Eq. 17) to validate the harmonic balance.
     Sweep(SweepArgs),
+    /// Trace the main branch, then search the range for detached branches (isolas) and trace them.
+    Isolas(IsolasArgs),
 }
 
 /// The model: parameter set and overrides, shared by `trace` and `sweep`.
@@ -217,6 +219,43 @@ pub struct TraceArgs {
         allow_negative_numbers = true
     )]
     pub max_steps: i64,
+}
+
+#[derive(Debug, Args)]
+pub struct IsolasArgs {
+    #[command(flatten)]
+    pub trace: TraceArgs,
+    /// Probe frequencies (log-spaced over the range) before refinement at the main branch's folds.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 150,
+        allow_negative_numbers = true
+    )]
+    pub grid: i64,
+    /// Random seeds of the deflated Newton per probe frequency.
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 256,
+        allow_negative_numbers = true
+    )]
+    pub seeds: i64,
+    /// Seed of the random streams (the search is deterministic for a given seed).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+    /// Homotopy seeding: continue in ζ, at every probe frequency, from this (uniform) ζ, where the
+    /// response is connected, down or up to the target ζ.
+    #[arg(
+        long,
+        value_name = "ZETA",
+        default_value_t = 0.1,
+        allow_negative_numbers = true
+    )]
+    pub homotopy_from: f64,
+    /// Skip the homotopy seeding.
+    #[arg(long)]
+    pub no_homotopy: bool,
 }
 
 #[derive(Debug, Args)]

@@ -39,6 +39,9 @@ pub enum HbError {
     /// γ can be a continuation parameter only for the cubic law.
     #[error("gamma is a parameter of the cubic strut law only, not of the '{0}' law")]
     NoGamma(&'static str),
+    /// A two-parameter problem needs a second parameter other than Ω.
+    #[error("the second parameter must differ from the frequency omega")]
+    SameParameter,
     /// Exact kinematics need the six struts and six DOFs of the platform.
     #[error("exact kinematics need the 6-DOF, 6-strut platform; the system has {dofs} DOFs and {struts} struts")]
     KinematicsMismatch {
@@ -388,12 +391,18 @@ impl HarmonicBalance {
         parameter: HbParameter,
         operating: Operating,
     ) -> Result<Self, HbError> {
-        if parameter == HbParameter::Gamma && !self.balance.is_cubic() {
-            return Err(HbError::NoGamma(self.system.law.name()));
-        }
+        self.check_parameter(parameter)?;
         self.parameter = parameter;
         self.operating = operating;
         Ok(self)
+    }
+
+    /// Whether `parameter` is one of this balance's parameters (γ only for the cubic law).
+    pub fn check_parameter(&self, parameter: HbParameter) -> Result<(), HbError> {
+        if parameter == HbParameter::Gamma && !self.balance.is_cubic() {
+            return Err(HbError::NoGamma(self.system.law.name()));
+        }
+        Ok(())
     }
 
     /// The system balanced.

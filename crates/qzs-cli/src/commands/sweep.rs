@@ -106,6 +106,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         linear_counterpart: None,
         time_domain: Some(time_domain),
         predicted_jumps: None,
+        isola_search: None,
     };
     let mut staged = Staged::default();
     if let Some(p) = &args.out {

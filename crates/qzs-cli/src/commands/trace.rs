@@ -115,7 +115,7 @@ fn residual_norm(p: &impl Problem, x: &[f64], lambda: f64) -> f64 {
 
 /// Start guesses at Ω₀, the better first: the model's low-frequency guess, and the mass-dominated
 /// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`--from` > `--to`).
-fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
+pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
     let op = hb.operating_at(omega);
     let low = hb.low_frequency_guess(&op);
     let mut high = vec![0.0; hb.dim()];
@@ -179,7 +179,7 @@ fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
     x.chunks(n).map(<[f64]>::to_vec).collect()
 }
 
-fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
+pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
     let n = hb.dofs();
     let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
     let points = branch
@@ -386,12 +386,38 @@ pub fn provenance(
     }
 }
 
+/// What `trace` computed, before anything is written.
+pub(crate) struct Computed {
+    /// The document of the main branch.
+    pub doc: Document,
+    /// The balance traced (Ω is its continuation parameter).
+    pub hb: HarmonicBalance,
+    /// The main branch.
+    pub branch: Branch,
+    /// The continuation settings.
+    pub settings: Settings,
+    /// Indices of the DOFs asked for by --dof.
+    pub dofs: Vec<usize>,
+    plot_format: Option<crate::plot::Format>,
+}
+
 /// Runs the command.
 pub fn run(args: TraceArgs) -> Result<(), CliError> {
+    let computed = compute(&args)?;
+    write(&computed, &args)?;
+    print!(
+        "{}",
+        crate::output::summary::render(&computed.doc, &computed.dofs)
+    );
+    Ok(())
+}
+
+/// Checks every argument, then traces the main branch and builds its document.
+pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
     // 1. Every argument, before any computation.
     super::frequency_range(args.from, args.to)?;
-    let settings = settings(&args)?;
-    let harmonics = harmonics(&args)?;
+    let settings = settings(args)?;
+    let harmonics = harmonics(args)?;
     let validate = args
         .validate
         .map(|n| super::sweep::point_count("--validate", n))
@@ -477,7 +503,7 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         progress: progress.as_ref(),
         hill,
     };
-    let branch = trace(&problem, &hb, &settings, &args);
+    let branch = trace(&problem, &hb, &settings, args);
     if let Some(bar) = &progress {
         bar.finish_and_clear();
     }
@@ -494,7 +520,7 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
             &args.model,
             (args.from, args.to),
             layout,
-            settings,
+            settings.clone(),
         ),
         dofs: names,
         coefficients: layout
@@ -507,6 +533,7 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
             .compare_linear
             .then(|| linear_curve(&params, args.from, args.to)),
         predicted_jumps: None,
+        isola_search: None,
         time_domain: validate
             .map(|n| {
                 super::sweep::run_sweeps(
@@ -524,22 +551,29 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         .is_some()
         .then(|| predicted_jumps(&hb, &branch));
     doc.provenance.harmonic_selection = selection;
+    Ok(Computed {
+        doc,
+        hb,
+        branch,
+        settings,
+        dofs,
+        plot_format,
+    })
+}
+
+/// Writes the --out, --csv and --plot files of `computed`: staged, then committed together.
+pub(crate) fn write(computed: &Computed, args: &TraceArgs) -> Result<(), CliError> {
+    let (doc, dofs) = (&computed.doc, &computed.dofs);
     let mut staged = Staged::default();
     if let Some(p) = &args.out {
         staged.stage("--out", p, doc.to_json()?.as_bytes())?;
     }
     if let Some(p) = &args.csv {
-        staged.stage(
-            "--csv",
-            p,
-            crate::output::csv::render(&doc, &dofs).as_bytes(),
-        )?;
+        staged.stage("--csv", p, crate::output::csv::render(doc, dofs).as_bytes())?;
     }
-    if let (Some(p), Some(format)) = (&args.plot, plot_format) {
-        let bytes = crate::plot::render(&doc, &dofs, args.compare_linear, format)?;
+    if let (Some(p), Some(format)) = (&args.plot, computed.plot_format) {
+        let bytes = crate::plot::render(doc, dofs, args.compare_linear, format)?;
         staged.stage("--plot", p, &bytes)?;
     }
-    staged.commit()?;
-    print!("{}", crate::output::summary::render(&doc, &dofs));
-    Ok(())
+    staged.commit()
 }

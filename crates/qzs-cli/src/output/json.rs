@@ -45,6 +45,47 @@ pub struct Document {
     /// computed (qzs_model::stability::jumps).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub predicted_jumps: Option<Vec<JumpDoc>>,
+    /// What `qzs-cont isolas` searched, when it made this file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub isola_search: Option<IsolaSearchDoc>,
+}
+
+/// The extent of an isola search (continuation::isola_search), so that "none found" is evidence.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IsolaSearchDoc {
+    /// The parameter of the homotopy (`zeta`).
+    pub parameter: String,
+    /// Its value, the target of the search.
+    pub value: f64,
+    /// The connected configuration the homotopy started from, if one was used.
+    pub homotopy_from: Option<f64>,
+    /// Probe frequencies before refinement.
+    pub base_grid_points: usize,
+    /// Probe frequencies in all.
+    pub grid_points: usize,
+    /// Folds of the main branch around which the grid was refined.
+    pub refined_at: Vec<f64>,
+    /// Smallest and largest relative spacing ΔΩ/Ω of the probes.
+    pub spacing: [f64; 2],
+    /// Random seeds per probe, and the seed of their streams.
+    pub random_seeds_per_probe: usize,
+    /// Seed of the random streams.
+    pub seed: u64,
+    /// Deflated Newton solves in all.
+    pub seeds: usize,
+    /// How they ended.
+    pub outcomes: continuation::isola_search::OutcomeCounts,
+    /// Homotopy paths continued.
+    pub homotopy_paths: usize,
+    /// Known roots (main-branch crossings) deflated over all probes.
+    pub known_roots: usize,
+    /// New roots that lay on a branch already traced.
+    pub duplicates: usize,
+    /// New roots from which continuation could not start.
+    pub untraced: usize,
+    /// Branch points of the main branch switched at.
+    pub branch_points: usize,
 }
 
 /// A predicted jump of a slow sweep: exit from the stable segment, and the landing found by
@@ -171,8 +212,11 @@ pub struct ContinuationInfo {
 pub enum BranchKind {
     /// Traced from the low-frequency (or start) solution.
     Main,
-    /// A detached closed branch.
+    /// A branch off the main one (not connected to it in the traced range), closed or open.
     Isola,
+    /// Found by `isolas` but connected to the main branch (through a branch point, or crossing
+    /// it at a probe frequency): not detached.
+    Connected,
 }
 
 /// One traced branch.
@@ -554,6 +598,7 @@ mod tests {
             }),
             time_domain: None,
             predicted_jumps: None,
+            isola_search: None,
         }
     }
 

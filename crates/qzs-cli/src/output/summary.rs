@@ -2,7 +2,9 @@
 //! print the same text): per DOF the peak transmissibility, the isolation onset, the folds, the
 //! jump frequencies of slow sweeps, and the stop reason of each branch.
 
-use crate::output::json::{BranchDoc, Document, SpecialType, Stability, StopKind, TimeDomain};
+use crate::output::json::{
+    BranchDoc, Document, IsolaSearchDoc, SpecialType, Stability, StopKind, TimeDomain,
+};
 use qzs_model::time_domain::{match_jumps, Direction, Settle, Status};
 use std::fmt::Write;
 
@@ -382,6 +384,8 @@ fn kind_text(b: &BranchDoc) -> &'static str {
         (BranchKind::Main, true) => "main, closed",
         (BranchKind::Isola, false) => "isola, open",
         (BranchKind::Isola, true) => "isola, closed",
+        (BranchKind::Connected, false) => "connected to the main branch, open",
+        (BranchKind::Connected, true) => "connected to the main branch, closed",
     }
 }
 
@@ -657,7 +661,81 @@ pub fn render(doc: &Document, dofs: &[usize]) -> String {
     if let Some(td) = &doc.time_domain {
         render_time_domain(&mut o, doc, td, dofs);
     }
+    if let Some(search) = &doc.isola_search {
+        render_isola_search(&mut o, doc, search, dofs);
+    }
     o
+}
+
+/// Each branch the isola search traced (Ω span, peak T per DOF, stability), then what was
+/// searched, so that "none found" is evidence.
+fn render_isola_search(o: &mut String, doc: &Document, s: &IsolaSearchDoc, dofs: &[usize]) {
+    use crate::output::json::BranchKind;
+    let found: Vec<&BranchDoc> = doc
+        .branches
+        .iter()
+        .filter(|b| b.kind != BranchKind::Main)
+        .collect();
+    let isolas = found.iter().filter(|b| b.kind == BranchKind::Isola).count();
+    let _ = writeln!(
+        o,
+        "\ndetached branches (isolas) at {} = {}: {isolas} found{}",
+        s.parameter,
+        short(s.value),
+        match found.len() - isolas {
+            0 => String::new(),
+            c => format!(", and {c} branch(es) connected to the main one"),
+        }
+    );
+    for b in &found {
+        let (lo, hi) = b.points.iter().fold((f64::INFINITY, 0.0f64), |(a, c), p| {
+            (a.min(p.omega), c.max(p.omega))
+        });
+        let count = |st: Stability| b.points.iter().filter(|p| p.stability == st).count();
+        let peaks: Vec<String> = dofs
+            .iter()
+            .filter_map(|&d| branch_peak(b, d).map(|p| format!("{} {}", doc.dofs[d], sig(p.t_db))))
+            .collect();
+        let _ = writeln!(
+            o,
+            "  branch {} ({}): Ω {} to {}, {} points ({} stable, {} unstable, {} marginal); peak T [dB]: {}",
+            b.id,
+            kind_text(b),
+            sig(lo),
+            sig(hi),
+            b.points.len(),
+            count(Stability::Stable),
+            count(Stability::Unstable),
+            count(Stability::Marginal),
+            peaks.join("  ")
+        );
+    }
+    let c = &s.outcomes;
+    let _ = writeln!(
+        o,
+        "searched: {} probe frequencies ({} log-spaced, refined at {} folds; ΔΩ/Ω from {:.1e} to {:.1e}); {} deflated Newton solves ({} random per probe, seed {}): {} new roots, {} back on known roots, {} stalled, {} out of iterations, {} singular, {} diverged; {} homotopy paths in {}{}; {} main-branch roots deflated; {} branch points switched at; {} duplicates",
+        s.grid_points,
+        s.base_grid_points,
+        s.refined_at.len(),
+        s.spacing[0],
+        s.spacing[1],
+        s.seeds,
+        s.random_seeds_per_probe,
+        s.seed,
+        c.new_roots,
+        c.known_root,
+        c.stalled,
+        c.max_iterations,
+        c.singular,
+        c.diverged,
+        s.homotopy_paths,
+        s.parameter,
+        s.homotopy_from
+            .map_or_else(String::new, |f| format!(" from {}", short(f))),
+        s.known_roots,
+        s.branch_points,
+        s.duplicates
+    );
 }
 
 #[cfg(test)]

@@ -1,0 +1,605 @@
+//! The search for detached branches (isolas) of F(x, λ, μ) = 0 at fixed μ, λ ∈ [λ_lo, λ_hi].
+//!
+//! Continuation from one start point never leaves its connected component, so solutions off the
+//! known branches are looked for at fixed λ on a probe grid, and every new one is traced:
+//!
+//! 1. **Known branches**: the given ones, plus both sides of every branch point located on them
+//!    (branch switching: a curve that looks detached in one projection may hang off the main
+//!    branch there).
+//! 2. **Probe grid**: `grid_points` values of λ (log-spaced when λ_lo > 0), refined by
+//!    `fold_refinement` points on each side of every fold of the known branches, where narrow
+//!    isolas sit.
+//! 3. **At every probe λ, in parallel** (rayon): the known branches' crossings, polished by
+//!    Newton, are deflated ([`crate::deflation`]); then deflated Newton runs from (a) the end
+//!    points of homotopies in μ that start from every solution of a connected configuration
+//!    μ_from, (b) the known crossings at the neighbouring probes and scaled copies of the
+//!    crossings at λ, (c) the problem's own seeds (linear modes, backbones), and (d)
+//!    `random_seeds` uniform points in the box ±`seed_box`·s, s the componentwise magnitude of
+//!    the known branches. Every root found is deflated too, so each distinct one is found once.
+//!    The random stream of probe k is seeded by (`seed`, k): the search is deterministic and
+//!    independent of the thread count.
+//! 4. **Tracing**, in probe order: a new root not on an already traced branch is continued in λ
+//!    until the branch closes or leaves the range; a traced branch is `detached` when none of
+//!    its crossings at any probe λ is a known root.
+
+use crate::deflation::{Deflated, DeflatedOutcome, DeflationSettings};
+use crate::two_parameter::{AtFixedLambda, AtFixedMu, TwoParameterProblem};
+use crate::{Branch, Continuation, ContinuationError, Direction, Settings, Side, SpecialKind};
+use crate::{SettingsError, StopReason};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// How widely and how finely to search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SearchSettings {
+    /// Probe values of λ before fold refinement. Default 120.
+    pub grid_points: usize,
+    /// Extra probes on each side of every fold of the known branches. Default 4.
+    pub fold_refinement: usize,
+    /// Half-width of the refined window around a fold, relative to its λ. Default 0.01.
+    pub fold_window: f64,
+    /// Uniform random seeds per probe. Default 256.
+    pub random_seeds: usize,
+    /// Half-width of the random-seed box in units of the known branches' magnitude. Default 2.
+    pub seed_box: f64,
+    /// Each known root at a probe, multiplied by each of these, is a seed. Default 0.5, 1.5, 2.5.
+    pub known_root_factors: Vec<f64>,
+    /// Seed of the random streams. Default 1.
+    pub seed: u64,
+    /// Trace both sides of every branch point of the known branches. Default true.
+    pub switch_branch_points: bool,
+    /// The homotopy in μ runs past [μ_from, μ] by this fraction of |μ − μ_from| on both sides,
+    /// so that paths folding back through μ are followed. Default 0.5.
+    pub homotopy_overshoot: f64,
+    /// Most steps of one homotopy path. Default 2000.
+    pub homotopy_max_steps: usize,
+    /// The deflated Newton.
+    pub deflation: DeflationSettings,
+    /// Continuation of the branches found and of the homotopy paths.
+    pub continuation: Settings,
+}
+
+impl Default for SearchSettings {
+    fn default() -> Self {
+        Self {
+            grid_points: 120,
+            fold_refinement: 4,
+            fold_window: 0.01,
+            random_seeds: 256,
+            seed_box: 2.0,
+            known_root_factors: vec![0.5, 1.5, 2.5],
+            seed: 1,
+            switch_branch_points: true,
+            homotopy_overshoot: 0.5,
+            homotopy_max_steps: 2000,
+            deflation: DeflationSettings::default(),
+            continuation: Settings::default(),
+        }
+    }
+}
+
+impl SearchSettings {
+    /// Checks every field; the first violation is returned.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let err = |field, reason| Err(SettingsError { field, reason });
+        if self.grid_points < 2 {
+            return err("grid_points", "must be ≥ 2");
+        }
+        if !(self.fold_window.is_finite() && self.fold_window > 0.0 && self.fold_window < 1.0) {
+            return err("fold_window", "must be in (0, 1)");
+        }
+        if !(self.seed_box.is_finite() && self.seed_box > 0.0) {
+            return err("seed_box", "must be finite and > 0");
+        }
+        if !(self.homotopy_overshoot.is_finite() && self.homotopy_overshoot >= 0.0) {
+            return err("homotopy_overshoot", "must be finite and ≥ 0");
+        }
+        let d = &self.deflation;
+        for (field, v) in [
+            ("deflation.power", d.power),
+            ("deflation.shift", d.shift),
+            ("deflation.residual_tol", d.residual_tol),
+            ("deflation.step_tol", d.step_tol),
+            ("deflation.same_root_tol", d.same_root_tol),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return err(field, "must be finite and > 0");
+            }
+        }
+        if d.max_iter == 0 {
+            return err("deflation.max_iter", "must be ≥ 1");
+        }
+        self.continuation.validate()
+    }
+}
+
+/// Homotopy seeding: a branch traced at μ = `mu_from`, a configuration where the response is
+/// connected (say heavier damping), whose every crossing of a probe λ is continued in μ.
+#[derive(Debug, Clone, Copy)]
+pub struct Homotopy<'a> {
+    /// The μ of `branch`.
+    pub mu_from: f64,
+    /// The branch at μ_from, traced over the search range.
+    pub branch: &'a Branch,
+}
+
+/// What the search is given besides the problem.
+pub struct SearchInput<'a> {
+    /// The target μ.
+    pub mu: f64,
+    /// The λ range [λ_lo, λ_hi].
+    pub bounds: (f64, f64),
+    /// Branches already traced at μ (the main branch).
+    pub known: &'a [Branch],
+    /// Optional homotopy seeding.
+    pub homotopy: Option<Homotopy<'a>>,
+    /// Problem-specific seeds at a given λ (linear modes, backbones); may return none.
+    pub seeds: &'a (dyn Fn(f64) -> Vec<Vec<f64>> + Sync),
+}
+
+/// Where a found branch came from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Origin {
+    /// Switched onto at the branch point at this λ of a known branch.
+    BranchPoint {
+        /// λ of the branch point.
+        lambda: f64,
+    },
+    /// Traced from a root found at this probe λ.
+    Root {
+        /// The probe λ.
+        lambda: f64,
+    },
+}
+
+/// A branch the search traced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FoundBranch {
+    /// Where it came from.
+    pub origin: Origin,
+    /// No crossing of a probe λ is a known root (and it is not a branch-point branch).
+    pub detached: bool,
+    /// The continuation came back to its start ([`StopReason::ClosedLoop`]).
+    pub closed: bool,
+    /// The traced curve: one run when closed or when it spans the range from bound to bound,
+    /// else the runs in both directions from the root.
+    pub pieces: Vec<Branch>,
+}
+
+impl FoundBranch {
+    /// A closed detached branch: an isola.
+    pub fn is_isola(&self) -> bool {
+        self.detached && self.closed
+    }
+}
+
+/// How the deflated Newton solves from the seeds ended.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct OutcomeCounts {
+    /// New roots.
+    pub new_roots: usize,
+    /// Back on a known root.
+    pub known_root: usize,
+    /// Iteration budget exhausted.
+    pub max_iterations: usize,
+    /// No progress after `stall_iter` iterations.
+    pub stalled: usize,
+    /// Singular Jacobian.
+    pub singular: usize,
+    /// Diverged.
+    pub diverged: usize,
+}
+
+impl OutcomeCounts {
+    fn add(&mut self, o: DeflatedOutcome) {
+        match o {
+            DeflatedOutcome::Converged(_) => self.new_roots += 1,
+            DeflatedOutcome::KnownRoot => self.known_root += 1,
+            DeflatedOutcome::MaxIterations => self.max_iterations += 1,
+            DeflatedOutcome::Stalled => self.stalled += 1,
+            DeflatedOutcome::Singular => self.singular += 1,
+            DeflatedOutcome::Diverged => self.diverged += 1,
+        }
+    }
+
+    fn merge(&mut self, o: &Self) {
+        self.new_roots += o.new_roots;
+        self.known_root += o.known_root;
+        self.max_iterations += o.max_iterations;
+        self.stalled += o.stalled;
+        self.singular += o.singular;
+        self.diverged += o.diverged;
+    }
+}
+
+/// What was searched and what was found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IsolaSearch {
+    /// The target μ.
+    pub mu: f64,
+    /// The λ range.
+    pub bounds: (f64, f64),
+    /// The probe λ values, increasing.
+    pub grid: Vec<f64>,
+    /// Folds of the known branches around which the grid was refined.
+    pub refined_at: Vec<f64>,
+    /// Smallest and largest relative spacing Δλ/λ of the grid (absolute when λ_lo ≤ 0).
+    pub spacing: (f64, f64),
+    /// Seeds tried in total.
+    pub seeds: usize,
+    /// Their outcomes.
+    pub outcomes: OutcomeCounts,
+    /// Homotopy paths continued in μ.
+    pub homotopy_paths: usize,
+    /// Distinct known roots over all probes.
+    pub known_roots: usize,
+    /// New roots that lay on a branch already traced from an earlier one.
+    pub duplicates: usize,
+    /// New roots from which continuation could not start (singular there).
+    pub untraced: usize,
+    /// Branch points of the known branches switched at.
+    pub branch_points: usize,
+    /// Traced branches: branch-point branches first, then those traced from roots.
+    pub branches: Vec<FoundBranch>,
+}
+
+impl IsolaSearch {
+    /// The closed detached branches.
+    pub fn isolas(&self) -> impl Iterator<Item = &FoundBranch> {
+        self.branches.iter().filter(|b| b.is_isola())
+    }
+}
+
+/// What one probe found.
+struct Probe {
+    known: Vec<Vec<f64>>,
+    new: Vec<Vec<f64>>,
+    seeds: usize,
+    outcomes: OutcomeCounts,
+    homotopy_paths: usize,
+}
+
+/// Runs the search described in the module documentation.
+pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
+    problem: &Q,
+    input: &SearchInput,
+    settings: &SearchSettings,
+) -> Result<IsolaSearch, ContinuationError> {
+    settings.validate()?;
+    let (lo, hi) = input.bounds;
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(ContinuationError::InvalidRange("need finite λ_min < λ_max"));
+    }
+    let fixed = AtFixedMu {
+        problem,
+        mu: input.mu,
+    };
+    let mut branches = Vec::new();
+    let mut branch_points = 0;
+    if settings.switch_branch_points {
+        for bp in input.known.iter().flat_map(Branch::branch_points) {
+            branch_points += 1;
+            for side in [Side::Positive, Side::Negative] {
+                let mut engine = Continuation::new(&fixed, settings.continuation.clone())?;
+                if let Ok(b) = engine.switch_branch(bp, side, input.bounds) {
+                    branches.push(FoundBranch {
+                        origin: Origin::BranchPoint { lambda: bp.lambda },
+                        detached: false,
+                        closed: b.stop.reason == StopReason::ClosedLoop,
+                        pieces: vec![b],
+                    });
+                }
+            }
+        }
+    }
+    let mut known: Vec<&Branch> = input.known.iter().collect();
+    known.extend(branches.iter().flat_map(|b| &b.pieces));
+    let (grid, refined_at) = probe_grid(&known, input.bounds, settings);
+    let scale = magnitudes(&known, problem.dim());
+    let probes: Vec<Probe> = (0..grid.len())
+        .into_par_iter()
+        .map(|k| probe(problem, input, &known, &grid, k, &scale, settings))
+        .collect();
+
+    let mut outcomes = OutcomeCounts::default();
+    let (mut seeds, mut homotopy_paths, mut known_roots) = (0, 0, 0);
+    let (mut duplicates, mut untraced) = (0, 0);
+    for p in &probes {
+        outcomes.merge(&p.outcomes);
+        seeds += p.seeds;
+        homotopy_paths += p.homotopy_paths;
+        known_roots += p.known.len();
+    }
+    let first_found = branches.len();
+    for (k, p) in probes.iter().enumerate() {
+        for root in &p.new {
+            let mut newton =
+                Deflated::new(&fixed, grid[k], scale.clone(), settings.deflation.clone());
+            for b in &branches[first_found..] {
+                for piece in &b.pieces {
+                    for mut x in piece.crossings(grid[k]) {
+                        if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
+                            newton.deflate(&x);
+                        }
+                    }
+                }
+            }
+            if newton.is_known(root) {
+                duplicates += 1;
+                continue;
+            }
+            let Ok(mut found) = trace_root(&fixed, root, grid[k], input.bounds, settings) else {
+                untraced += 1;
+                continue;
+            };
+            found.detached = !touches(&fixed, &found, &grid, &probes, &scale, settings);
+            branches.push(found);
+        }
+    }
+    let spacing = grid_spacing(&grid);
+    Ok(IsolaSearch {
+        mu: input.mu,
+        bounds: input.bounds,
+        grid,
+        refined_at,
+        spacing,
+        seeds,
+        outcomes,
+        homotopy_paths,
+        known_roots,
+        duplicates,
+        untraced,
+        branch_points,
+        branches,
+    })
+}
+
+/// The probe grid and the folds it was refined around.
+fn probe_grid(known: &[&Branch], (lo, hi): (f64, f64), s: &SearchSettings) -> (Vec<f64>, Vec<f64>) {
+    let n = s.grid_points;
+    let log = lo > 0.0;
+    let mut grid: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 / (n - 1) as f64;
+            if log {
+                lo * (hi / lo).powf(t)
+            } else {
+                lo + t * (hi - lo)
+            }
+        })
+        .collect();
+    let folds: Vec<f64> = known
+        .iter()
+        .flat_map(|b| b.folds().map(|f| f.lambda))
+        .filter(|l| (lo..=hi).contains(l))
+        .collect();
+    for &f in &folds {
+        let half = s.fold_window * f.abs().max(f64::MIN_POSITIVE);
+        for j in 1..=s.fold_refinement {
+            let d = half * j as f64 / s.fold_refinement as f64;
+            grid.extend([f - d, f + d].into_iter().filter(|l| (lo..=hi).contains(l)));
+        }
+    }
+    grid.sort_by(f64::total_cmp);
+    grid.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs().max(1e-300));
+    (grid, folds)
+}
+
+/// Smallest and largest spacing of the grid, relative to λ when the grid is positive.
+fn grid_spacing(grid: &[f64]) -> (f64, f64) {
+    let rel = grid[0] > 0.0;
+    grid.windows(2)
+        .map(|w| {
+            if rel {
+                (w[1] - w[0]) / w[0]
+            } else {
+                w[1] - w[0]
+            }
+        })
+        .fold((f64::INFINITY, 0.0f64), |(a, b), d| (a.min(d), b.max(d)))
+}
+
+/// Componentwise magnitude of the known branches, floored at 1e-3 of the largest (1 if all are 0).
+fn magnitudes(known: &[&Branch], n: usize) -> Vec<f64> {
+    let mut s = vec![0.0f64; n];
+    for p in known.iter().flat_map(|b| &b.points) {
+        s.iter_mut()
+            .zip(&p.x)
+            .for_each(|(s, x)| *s = s.max(x.abs()));
+    }
+    let top = s.iter().fold(0.0f64, |m, v| m.max(*v));
+    let floor = if top > 0.0 { 1e-3 * top } else { 1.0 };
+    s.iter_mut().for_each(|v| *v = v.max(floor));
+    s
+}
+
+/// SplitMix64: a small, fast generator with independent streams per probe.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next_unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Step 3 of the module documentation at probe `k`.
+fn probe<Q: TwoParameterProblem + ?Sized>(
+    problem: &Q,
+    input: &SearchInput,
+    known: &[&Branch],
+    grid: &[f64],
+    k: usize,
+    scale: &[f64],
+    s: &SearchSettings,
+) -> Probe {
+    let lambda = grid[k];
+    let fixed = AtFixedMu {
+        problem,
+        mu: input.mu,
+    };
+    let mut newton = Deflated::new(&fixed, lambda, scale.to_vec(), s.deflation.clone());
+    let crossings =
+        |l: f64| -> Vec<Vec<f64>> { known.iter().flat_map(|b| b.crossings(l)).collect() };
+    for mut x in crossings(lambda) {
+        if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
+            newton.deflate(&x);
+        }
+    }
+    let known_roots = newton.roots().to_vec();
+    let mut seeds: Vec<Vec<f64>> = Vec::new();
+    let mut homotopy_paths = 0;
+    if let Some(h) = input.homotopy {
+        for start in h.branch.crossings(lambda) {
+            homotopy_paths += 1;
+            seeds.extend(homotopy_ends(
+                problem, lambda, &start, h.mu_from, input.mu, s,
+            ));
+        }
+    }
+    for &j in &[k.wrapping_sub(1), k + 1] {
+        if let Some(&l) = grid.get(j) {
+            seeds.extend(crossings(l));
+        }
+    }
+    for r in &known_roots {
+        for f in &s.known_root_factors {
+            seeds.push(r.iter().map(|v| f * v).collect());
+        }
+    }
+    seeds.extend((input.seeds)(lambda));
+    let mut rng = SplitMix(s.seed ^ (k as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+    for _ in 0..s.random_seeds {
+        seeds.push(
+            scale
+                .iter()
+                .map(|m| s.seed_box * m * (2.0 * rng.next_unit() - 1.0))
+                .collect(),
+        );
+    }
+    let mut outcomes = OutcomeCounts::default();
+    let mut new = Vec::new();
+    for mut x in seeds.iter().cloned() {
+        let o = newton.solve(&mut x);
+        outcomes.add(o);
+        if let DeflatedOutcome::Converged(_) = o {
+            new.push(x);
+        }
+    }
+    Probe {
+        known: known_roots,
+        new,
+        seeds: seeds.len(),
+        outcomes,
+        homotopy_paths,
+    }
+}
+
+/// The states at μ = `mu` of the homotopy path at fixed λ through (`start`, μ_from).
+fn homotopy_ends<Q: TwoParameterProblem + ?Sized>(
+    problem: &Q,
+    lambda: f64,
+    start: &[f64],
+    mu_from: f64,
+    mu: f64,
+    s: &SearchSettings,
+) -> Vec<Vec<f64>> {
+    let path = AtFixedLambda {
+        problem,
+        lambda,
+        target: mu,
+    };
+    let margin = s.homotopy_overshoot * (mu - mu_from).abs();
+    let bounds = (mu.min(mu_from) - margin, mu.max(mu_from) + margin);
+    let direction = if mu < mu_from {
+        Direction::Decreasing
+    } else {
+        Direction::Increasing
+    };
+    let settings = Settings {
+        max_steps: s.homotopy_max_steps,
+        detect_folds: false,
+        detect_branch_points: false,
+        detect_stability_changes: false,
+        ..s.continuation.clone()
+    };
+    let Ok(mut engine) = Continuation::new(&path, settings) else {
+        return Vec::new();
+    };
+    match engine.run_bounded(start, mu_from, direction, bounds) {
+        Ok(branch) => branch.events().map(|e| e.x.clone()).collect(),
+        Err(_) => Vec::new(),
+    }
+}
+
+/// Traces the branch through the new root `x` at λ = `lambda`.
+fn trace_root<Q: TwoParameterProblem + ?Sized>(
+    fixed: &AtFixedMu<Q>,
+    x: &[f64],
+    lambda: f64,
+    bounds: (f64, f64),
+    s: &SearchSettings,
+) -> Result<FoundBranch, ContinuationError> {
+    let mut engine = Continuation::new(fixed, s.continuation.clone())?;
+    let up = engine.run_bounded(x, lambda, Direction::Increasing, bounds)?;
+    let origin = Origin::Root { lambda };
+    let pieces = match up.stop.reason {
+        StopReason::ClosedLoop => {
+            return Ok(FoundBranch {
+                origin,
+                detached: true,
+                closed: true,
+                pieces: vec![up],
+            })
+        }
+        StopReason::ParameterBound(b) => {
+            vec![engine.run_bounded(&up.stop.x, b, Direction::Decreasing, bounds)?]
+        }
+        _ => vec![
+            engine.run_bounded(x, lambda, Direction::Decreasing, bounds)?,
+            up,
+        ],
+    };
+    Ok(FoundBranch {
+        origin,
+        detached: true,
+        closed: false,
+        pieces,
+    })
+}
+
+/// Whether the found branch crosses some probe λ at one of the known roots there, or passes
+/// through a branch point (where it meets another branch).
+fn touches<Q: TwoParameterProblem + ?Sized>(
+    fixed: &AtFixedMu<Q>,
+    found: &FoundBranch,
+    grid: &[f64],
+    probes: &[Probe],
+    scale: &[f64],
+    s: &SearchSettings,
+) -> bool {
+    let at_branch_point = found.pieces.iter().any(|b| {
+        b.special_points
+            .iter()
+            .any(|p| p.kind == SpecialKind::BranchPoint)
+    });
+    at_branch_point
+        || grid.iter().zip(probes).any(|(&l, p)| {
+            let mut newton = Deflated::new(fixed, l, scale.to_vec(), s.deflation.clone());
+            p.known.iter().for_each(|r| {
+                newton.deflate(r);
+            });
+            found
+                .pieces
+                .iter()
+                .flat_map(|b| b.crossings(l))
+                .any(|mut x| {
+                    matches!(newton.polish(&mut x), DeflatedOutcome::Converged(_))
+                        && newton.is_known(&x)
+                })
+        })
+}

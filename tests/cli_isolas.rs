@@ -1,0 +1,188 @@
+//! End-to-end: `qzs-cont isolas` on the paper's case (ζ = 0.01, η = 1 %) finds closed detached
+//! branches, each checked independently of the search: its states solve the balance, it is
+//! apart from the main branch at every frequency it spans, and it carries stable and unstable
+//! points. At ζ = 0.1 it reports none, with the extent of the search. Output is deterministic.
+
+mod common;
+use common::*;
+use continuation::Problem;
+use qzs_model::harmonics::HarmonicLayout;
+use qzs_model::hb::HarmonicBalance;
+use qzs_model::params::Params;
+use qzs_model::platform::platform;
+use serde_json::Value;
+
+fn state(p: &Value) -> Vec<f64> {
+    p["state"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|b| b.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()))
+        .collect()
+}
+
+/// States where the polyline of `branch` crosses Ω = `omega` (linear interpolation).
+fn crossings(branch: &Value, omega: f64) -> Vec<Vec<f64>> {
+    let pts = branch["points"].as_array().unwrap();
+    pts.windows(2)
+        .filter_map(|w| {
+            let (a, b) = (
+                w[0]["omega"].as_f64().unwrap(),
+                w[1]["omega"].as_f64().unwrap(),
+            );
+            let t = (omega - a) / (b - a);
+            (b != a && (0.0..=1.0).contains(&t)).then(|| {
+                let (xa, xb) = (state(&w[0]), state(&w[1]));
+                xa.iter().zip(&xb).map(|(p, q)| p + t * (q - p)).collect()
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn paper_case_isolas_are_real_detached_closed_and_partly_stable() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "isolas", "--from", "0.01", "--to", "1", "--zeta", "0.01", "--out", "i.json",
+    ];
+    let summary = ok_in(dir.path(), &args);
+    let doc = json(&dir.path().join("i.json"));
+    let branches = doc["branches"].as_array().unwrap();
+    let main = &branches[0];
+    assert_eq!(main["kind"], "main");
+    let isolas: Vec<&Value> = branches.iter().filter(|b| b["kind"] == "isola").collect();
+    assert_eq!(isolas.len(), 3, "{summary}");
+    assert!(
+        summary.contains("detached branches (isolas) at zeta = 0.01: 3 found"),
+        "{summary}"
+    );
+    assert!(summary.contains("294 probe frequencies"), "{summary}");
+
+    let mut params = Params::paper();
+    params.zeta = [0.01; 6];
+    let layout = HarmonicLayout {
+        max_harmonic: 1,
+        odd_only: true,
+    };
+    let hb = HarmonicBalance::new(platform(&params), layout).unwrap();
+    let mut r = vec![0.0; hb.dim()];
+    for isola in &isolas {
+        assert_eq!(isola["closed"], true);
+        assert_eq!(isola["stop"]["reason"], "closed_loop");
+        let pts = isola["points"].as_array().unwrap();
+        // Closed: the last point is back next to the first.
+        let (first, last) = (state(&pts[0]), state(pts.last().unwrap()));
+        let gap = first
+            .iter()
+            .zip(&last)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let size = first.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        assert!(gap < 0.05 * size, "gap {gap} vs size {size}");
+        // Real solutions of the balance, independently of the engine.
+        for p in pts.iter().step_by(7) {
+            let omega = p["omega"].as_f64().unwrap();
+            hb.residual(&state(p), omega, &mut r);
+            let worst = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(worst < 1e-8, "residual {worst} at Ω = {omega}");
+        }
+        // Stability labelled, both kinds present (the upper part of an isola is stable).
+        let count = |s: &str| pts.iter().filter(|p| p["stability"] == s).count();
+        assert!(count("stable") > 10 && count("unstable") > 10);
+        // Detached: at every tenth point's Ω, each of its states is far from every main-branch
+        // state there.
+        for p in pts.iter().step_by(10) {
+            let omega = p["omega"].as_f64().unwrap();
+            let x = state(p);
+            let scale = x.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+            for y in crossings(main, omega) {
+                let d = x
+                    .iter()
+                    .zip(&y)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(
+                    d > 1e-3 * scale,
+                    "isola meets the main branch at Ω = {omega}"
+                );
+            }
+        }
+    }
+    // The first isola sits at the vertical resonance: T_Fz above 11 dB all round.
+    let spans: Vec<(f64, f64)> = isolas
+        .iter()
+        .map(|b| {
+            b["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(a, c), p| {
+                    let w = p["omega"].as_f64().unwrap();
+                    (a.min(w), c.max(w))
+                })
+        })
+        .collect();
+    assert!(
+        spans.iter().any(|&(lo, hi)| lo > 0.06 && hi < 0.08),
+        "{spans:?}"
+    );
+
+    ok_in(dir.path(), &[&args[..7], &["--out", "again.json"]].concat());
+    assert_eq!(
+        std::fs::read(dir.path().join("i.json")).unwrap(),
+        std::fs::read(dir.path().join("again.json")).unwrap(),
+        "the search is deterministic"
+    );
+}
+
+#[test]
+fn heavy_damping_has_none_and_says_what_was_searched() {
+    let dir = tempfile::tempdir().unwrap();
+    let summary = ok_in(
+        dir.path(),
+        &[
+            "isolas", "--from", "0.01", "--to", "1", "--zeta", "0.1", "--grid", "60", "--out",
+            "n.json",
+        ],
+    );
+    assert!(
+        summary.contains("detached branches (isolas) at zeta = 0.1: 0 found"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains("60 probe frequencies (60 log-spaced, refined at 0 folds"),
+        "{summary}"
+    );
+    let doc = json(&dir.path().join("n.json"));
+    assert_eq!(doc["branches"].as_array().unwrap().len(), 1);
+    let s = &doc["isola_search"];
+    assert_eq!(s["grid_points"], 60);
+    assert!(s["seeds"].as_u64().unwrap() >= 60 * 256);
+    assert_eq!(s["outcomes"]["new_roots"], 0);
+    assert_eq!(
+        s["known_roots"], 60,
+        "one main-branch root per probe: single-valued"
+    );
+}
+
+#[test]
+fn bad_search_options_name_the_field_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    for (extra, field) in [
+        (&["--grid", "1"][..], "--grid"),
+        (&["--seeds", "-3"][..], "--seeds"),
+        (&["--homotopy-from", "nan"][..], "--homotopy-from"),
+    ] {
+        let args = [
+            &["isolas", "--from", "0.01", "--to", "1", "--out", "x.json"][..],
+            extra,
+        ]
+        .concat();
+        let out = run_in(dir.path(), &args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(field), "{err}");
+        assert!(!dir.path().join("x.json").exists());
+    }
+}
