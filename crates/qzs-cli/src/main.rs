@@ -32,6 +32,8 @@ pub enum Command {
     Summary(SummaryArgs),
     /// Time-domain frequency sweeps (Runge-Kutta, paper Eq. 17) to validate the harmonic balance.
     Sweep(SweepArgs),
+    /// Regenerate one of the paper's figures (2 to 5): DIR/figN.svg, DIR/figN.png, DIR/figN.json.
+    Figure(FigureArgs),
 }
 
 /// The model: parameter set and overrides, shared by `trace` and `sweep`.
@@ -234,6 +236,20 @@ pub struct PlotArgs {
     /// Leave out the linear-counterpart overlay even when the file holds one.
     #[arg(long)]
     pub no_linear: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct FigureArgs {
+    /// The paper's figure: 2 (strut law), 3 (six transmissibilities), 4 (damping), 5 (excitation).
+    #[arg(value_name = "FIGURE", value_parser = ["2", "3", "4", "5"])]
+    pub figure: String,
+    /// Output directory (created if missing; its parent must exist).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Parameter file (JSON, the format of data/paper.json) instead of the paper's Tables 1-2;
+    /// each figure still sets its own ζ and η.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

@@ -1,5 +1,6 @@
 //! Command dispatch, argument parsing into one-line errors, and helpers shared by the commands.
 
+pub mod figure;
 pub mod plot;
 pub mod summary;
 pub mod sweep;
@@ -36,6 +37,7 @@ pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
         Command::Plot(args) => plot::run(args),
         Command::Summary(args) => summary::run(args),
         Command::Sweep(args) => sweep::run(args),
+        Command::Figure(args) => figure::run(args),
     };
     match result {
         Ok(()) => 0,

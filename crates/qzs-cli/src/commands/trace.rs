@@ -388,14 +388,7 @@ pub fn provenance(
 
 /// Runs the command.
 pub fn run(args: TraceArgs) -> Result<(), CliError> {
-    // 1. Every argument, before any computation.
-    super::frequency_range(args.from, args.to)?;
-    let settings = settings(&args)?;
-    let harmonics = harmonics(&args)?;
-    let validate = args
-        .validate
-        .map(|n| super::sweep::point_count("--validate", n))
-        .transpose()?;
+    // 1. Every argument, before any computation (the model's in `document`).
     let names: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
     let dofs = super::parse_dofs(&args.dof, &names)?;
     if let Some(p) = &args.out {
@@ -405,6 +398,44 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         super::check_output("--csv", p, &["csv"])?;
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
+
+    // 2. The branch, its stability and jumps, and any sweeps, as a document.
+    let doc = document(&args)?;
+
+    // 3. Every output, in memory, then staged and committed together.
+    let mut staged = Staged::default();
+    if let Some(p) = &args.out {
+        staged.stage("--out", p, doc.to_json()?.as_bytes())?;
+    }
+    if let Some(p) = &args.csv {
+        staged.stage(
+            "--csv",
+            p,
+            crate::output::csv::render(&doc, &dofs).as_bytes(),
+        )?;
+    }
+    if let (Some(p), Some(format)) = (&args.plot, plot_format) {
+        let bytes = crate::plot::render(&doc, &dofs, args.compare_linear, format)?;
+        staged.stage("--plot", p, &bytes)?;
+    }
+    staged.commit()?;
+    print!("{}", crate::output::summary::render(&doc, &dofs));
+    Ok(())
+}
+
+/// Checks the model and continuation arguments of `args` and computes the document `trace`
+/// writes: the branch with stability and predicted jumps, the linear counterpart with
+/// `--compare-linear`, the sweeps with `--validate` (also used by `figure`). Output options
+/// (`--out`, `--csv`, `--plot`, `--dof`) are ignored here.
+pub fn document(args: &TraceArgs) -> Result<Document, CliError> {
+    super::frequency_range(args.from, args.to)?;
+    let settings = settings(args)?;
+    let harmonics = harmonics(args)?;
+    let validate = args
+        .validate
+        .map(|n| super::sweep::point_count("--validate", n))
+        .transpose()?;
+    let names: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
     let (mut params, params_source) = super::parameters(&args.model)?;
     if let Some(law) = args.law {
         params.strut.law = match law {
@@ -457,7 +488,7 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         .with_parameter(HbParameter::Omega, operating)
         .map_err(CliError::failure)?;
 
-    // 2. The continuation, with a spinner on a terminal.
+    // The continuation, with a spinner on a terminal.
     let progress = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new_spinner();
         if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -477,13 +508,13 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         progress: progress.as_ref(),
         hill,
     };
-    let branch = trace(&problem, &hb, &settings, &args);
+    let branch = trace(&problem, &hb, &settings, args);
     if let Some(bar) = &progress {
         bar.finish_and_clear();
     }
     let branch = branch?;
 
-    // 3. The document and every output, in memory, then staged and committed together.
+    // The document.
     let system = hb.system();
     let mut doc = Document {
         schema: SCHEMA.into(),
@@ -524,22 +555,5 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
         .is_some()
         .then(|| predicted_jumps(&hb, &branch));
     doc.provenance.harmonic_selection = selection;
-    let mut staged = Staged::default();
-    if let Some(p) = &args.out {
-        staged.stage("--out", p, doc.to_json()?.as_bytes())?;
-    }
-    if let Some(p) = &args.csv {
-        staged.stage(
-            "--csv",
-            p,
-            crate::output::csv::render(&doc, &dofs).as_bytes(),
-        )?;
-    }
-    if let (Some(p), Some(format)) = (&args.plot, plot_format) {
-        let bytes = crate::plot::render(&doc, &dofs, args.compare_linear, format)?;
-        staged.stage("--plot", p, &bytes)?;
-    }
-    staged.commit()?;
-    print!("{}", crate::output::summary::render(&doc, &dofs));
-    Ok(())
+    Ok(doc)
 }

@@ -87,7 +87,7 @@ fn quadratic_at(s: [f64; 3], v: [f64; 3], d: f64) -> f64 {
 
 /// Peak of T_d on one branch: the largest point value, refined by a parabola through it and its
 /// neighbours on the arclength (T and ln Ω both interpolated), or a located special point if higher.
-fn branch_peak(b: &BranchDoc, d: usize) -> Option<Peak> {
+pub fn branch_peak(b: &BranchDoc, d: usize) -> Option<Peak> {
     let pts = &b.points;
     let (i, best) = pts
         .iter()

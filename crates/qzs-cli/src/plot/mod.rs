@@ -1,5 +1,6 @@
 //! Figures through plotters, SVG or PNG by the output file's extension.
 
+pub mod figure;
 mod fonts;
 pub mod panels;
 pub mod styles;
@@ -81,6 +82,29 @@ fn draw_all<DB: DrawingBackend>(
     root.present().map_err(e)
 }
 
+/// Something drawn on one drawing area of a fixed size, by any plotters backend.
+pub trait Drawing {
+    /// Size in pixels.
+    fn size(&self) -> (u32, u32);
+    /// Draws into `root` (the whole area).
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+struct TraceDrawing<'a> {
+    doc: &'a Document,
+    dofs: &'a [usize],
+    linear: bool,
+}
+
+impl Drawing for TraceDrawing<'_> {
+    fn size(&self) -> (u32, u32) {
+        size(self.dofs.len())
+    }
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<(), String> {
+        draw_all(root, self.doc, self.dofs, self.linear)
+    }
+}
+
 /// Renders the figure of `dofs` (indices into `doc.dofs`) to bytes in `format`.
 pub fn render(
     doc: &Document,
@@ -88,30 +112,27 @@ pub fn render(
     linear: bool,
     format: Format,
 ) -> Result<Vec<u8>, CliError> {
+    encode(&TraceDrawing { doc, dofs, linear }, format)
+}
+
+/// Renders `drawing` to SVG text or PNG bytes (with the shipped font registered).
+pub fn encode(drawing: &impl Drawing, format: Format) -> Result<Vec<u8>, CliError> {
     fonts::ensure()?;
-    let (w, h) = size(dofs.len());
+    let (w, h) = drawing.size();
     let fail = |e: String| CliError::failure(format!("cannot draw the plot: {e}"));
     match format {
         Format::Svg => {
             let mut text = String::new();
-            draw_all(
-                SVGBackend::with_string(&mut text, (w, h)).into_drawing_area(),
-                doc,
-                dofs,
-                linear,
-            )
-            .map_err(fail)?;
+            drawing
+                .draw(SVGBackend::with_string(&mut text, (w, h)).into_drawing_area())
+                .map_err(fail)?;
             Ok(text.into_bytes())
         }
         Format::Png => {
             let mut rgb = vec![0u8; (w * h * 3) as usize];
-            draw_all(
-                BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area(),
-                doc,
-                dofs,
-                linear,
-            )
-            .map_err(fail)?;
+            drawing
+                .draw(BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area())
+                .map_err(fail)?;
             let mut out = Vec::new();
             let mut encoder = png::Encoder::new(&mut out, w, h);
             encoder.set_color(png::ColorType::Rgb);

@@ -1,0 +1,45 @@
+//! Fig. 5: T_Fx and T_Mx at η = 1 % and η = 10 %, ζ = 0.01, harmonic balance H = 1 with Floquet
+//! stability (unstable parts dashed).
+
+use super::{branch_curves, figure, transmissibility_panel, Context, Run, BLUE, RED};
+use crate::error::CliError;
+use crate::output::figure::FigureDoc;
+
+const CAPTION: &str = "Fig. 5 Effects of excitation amplitude on transmissibility (a) T_Fx and (b) T_Mx, when ζ = 0.01. Dashed lines denote unstable solutions.";
+
+/// Builds the figure.
+pub fn build(ctx: &Context) -> Result<FigureDoc, CliError> {
+    let runs = vec![
+        Run::trace(
+            ctx,
+            "eta0.01",
+            "η = 1 %",
+            &["--zeta", "0.01", "--eta", "0.01"],
+        )?,
+        Run::trace(
+            ctx,
+            "eta0.1",
+            "η = 10 %",
+            &["--zeta", "0.01", "--eta", "0.1"],
+        )?,
+    ];
+    let mut fig = figure(
+        ctx,
+        5,
+        "Fig. 5 · Effect of excitation amplitude · ζ = 0.01 · harmonic balance H = 1 with Floquet stability".into(),
+        CAPTION,
+        &runs,
+    );
+    fig.panels = [("a", "Fx"), ("b", "Mx")]
+        .iter()
+        .map(|&(id, dof)| {
+            let curves = runs
+                .iter()
+                .zip([BLUE, RED])
+                .flat_map(|(run, colour)| branch_curves(run, run.dof(dof), colour))
+                .collect();
+            transmissibility_panel(id, dof, curves)
+        })
+        .collect();
+    Ok(fig)
+}

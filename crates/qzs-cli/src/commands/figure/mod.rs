@@ -1,0 +1,509 @@
+//! `qzs-cont figure N --out DIR`: the paper's Figs. 2-5, each as DIR/figN.svg, DIR/figN.png and
+//! DIR/figN.json (schema `qzs-cont/figure`, docs/schema.md).
+//!
+//! Each figure is built in its own module from *runs*: `trace` invocations, parsed by the same
+//! command-line parser and computed by [`super::trace::document`], so the command recorded in the
+//! JSON reproduces a run's full document exactly. Panels are lists of labelled curves; every
+//! branch of a run's document becomes a curve ([`branch_curves`]), drawn solid where stable and
+//! dashed where unstable, so detached branches appended to a run show up with no other change.
+//! The three files are rendered in memory and written atomically together.
+
+mod fig2;
+mod fig3;
+mod fig4;
+mod fig5;
+
+use crate::atomic::Staged;
+use crate::error::CliError;
+use crate::output::figure::{
+    round, CurveDoc, CurveKind, CurveStyle, FigureDoc, JumpKey, KeyNumbers, LegendPosition,
+    PanelDoc, RunDoc, Scale, Xy, FIGURE_SCHEMA, FIGURE_SCHEMA_VERSION,
+};
+use crate::output::json::{BranchDoc, BranchKind, Document, SpecialType};
+use crate::{Cli, Command, FigureArgs, ModelArgs};
+use clap::Parser;
+use qzs_model::params::Params;
+use qzs_model::time_domain::Direction;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Frequency range of the transmissibility figures (as the paper's Figs. 3-5).
+pub const FROM: &str = "0.01";
+/// Upper end of the range: the high-frequency asymptote is read here.
+pub const TO: &str = "10";
+
+/// Colours: first and second run of a panel, linear counterpart, time-domain sweeps.
+pub const BLUE: &str = "#1F77B4";
+/// Second run.
+pub const RED: &str = "#D62728";
+/// Linear counterpart and cubic fit.
+pub const ORANGE: &str = "#FF7F0E";
+/// Up sweep.
+pub const BLACK: &str = "#000000";
+/// Down sweep.
+pub const PURPLE: &str = "#8040A0";
+
+/// What every figure needs: the parameter set and where it came from.
+pub struct Context {
+    /// `--params`, passed on to every run.
+    pub params_path: Option<PathBuf>,
+    /// The parameter set (validated).
+    pub params: Params,
+    /// `paper` or the path.
+    pub params_source: String,
+}
+
+/// One traced run behind a figure.
+pub struct Run {
+    /// Identifier curves refer to.
+    pub id: String,
+    /// Legend label of its curves.
+    pub label: String,
+    /// The `qzs-cont trace …` command line.
+    pub command: String,
+    /// Its document (branches; linear counterpart and sweeps when asked for).
+    pub doc: Document,
+}
+
+/// A shell word: as is when safe, else single-quoted.
+fn shell_word(w: &str) -> String {
+    let safe = !w.is_empty()
+        && w.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./,:=+".contains(c));
+    if safe {
+        w.to_string()
+    } else {
+        format!("'{}'", w.replace('\'', r"'\''"))
+    }
+}
+
+impl Run {
+    /// Runs `qzs-cont trace --from 0.01 --to 10 OPTIONS [--params FILE]`.
+    pub fn trace(ctx: &Context, id: &str, label: &str, options: &[&str]) -> Result<Run, CliError> {
+        let mut argv: Vec<String> = ["qzs-cont", "trace", "--from", FROM, "--to", TO]
+            .iter()
+            .chain(options)
+            .map(|s| s.to_string())
+            .collect();
+        if let Some(p) = &ctx.params_path {
+            argv.push("--params".into());
+            argv.push(p.display().to_string());
+        }
+        let command = argv
+            .iter()
+            .map(|w| shell_word(w))
+            .collect::<Vec<_>>()
+            .join(" ");
+        let cli = Cli::try_parse_from(&argv)
+            .map_err(|e| CliError::failure(format!("internal: `{command}` does not parse: {e}")))?;
+        let Command::Trace(args) = cli.command else {
+            return Err(CliError::failure(format!(
+                "internal: `{command}` is not a trace"
+            )));
+        };
+        let doc = super::trace::document(&args)?;
+        Ok(Run {
+            id: id.into(),
+            label: label.into(),
+            command,
+            doc,
+        })
+    }
+
+    /// The run's record in the figure document.
+    pub fn record(&self) -> RunDoc {
+        let p = &self.doc.provenance;
+        RunDoc {
+            id: self.id.clone(),
+            label: self.label.clone(),
+            command: self.command.clone(),
+            law: p.derived.law.clone(),
+            zeta: p.parameters.zeta[0],
+            eta: p.parameters.excitation.eta,
+            harmonics: p.harmonics.max_harmonic,
+            branches: self.doc.branches.len(),
+            points: self.doc.branches.iter().map(|b| b.points.len()).sum(),
+        }
+    }
+
+    /// Index of DOF `name` in the document.
+    pub fn dof(&self, name: &str) -> usize {
+        self.doc
+            .dofs
+            .iter()
+            .position(|d| d == name)
+            .expect("the platform's DOF names")
+    }
+}
+
+/// The vertex with the largest x.
+fn last(x: &[f64], y: &[f64]) -> Xy {
+    x.iter()
+        .zip(y)
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .max_by(|a, b| a.0.total_cmp(b.0))
+        .map(|(&x, &y)| Xy { x, y })
+        .unwrap_or(Xy { x: 0.0, y: 0.0 })
+}
+
+/// The vertex with the largest y.
+fn highest(x: &[f64], y: &[f64]) -> Xy {
+    x.iter()
+        .zip(y)
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(&x, &y)| Xy { x, y })
+        .unwrap_or(Xy { x: 0.0, y: 0.0 })
+}
+
+/// A curve from unrounded data: key numbers from the data, coordinates rounded.
+pub fn curve(label: String, kind: CurveKind, style: CurveStyle, colour: &str) -> CurveDoc {
+    CurveDoc {
+        label,
+        kind,
+        run: None,
+        branch: None,
+        branch_kind: None,
+        direction: None,
+        style,
+        colour: colour.into(),
+        x: Vec::new(),
+        y: Vec::new(),
+        stability: Vec::new(),
+        key: KeyNumbers {
+            peak: Xy { x: 0.0, y: 0.0 },
+            last: Xy { x: 0.0, y: 0.0 },
+            folds: None,
+            jumps: None,
+        },
+    }
+}
+
+/// Sets the coordinates of `c` (rounded) and its peak and last vertex (unrounded).
+pub fn with_points(mut c: CurveDoc, x: Vec<f64>, y: Vec<f64>) -> CurveDoc {
+    c.key.peak = highest(&x, &y);
+    c.key.last = last(&x, &y);
+    c.x = x.into_iter().map(round).collect();
+    c.y = y.into_iter().map(round).collect();
+    c
+}
+
+/// Legend label of branch `b` of a run.
+fn branch_label(run: &Run, b: &BranchDoc) -> String {
+    match b.kind {
+        BranchKind::Main => run.label.clone(),
+        BranchKind::Isola => format!("{}, detached branch", run.label),
+    }
+}
+
+/// The curve of DOF `d` on one branch: points with located bifurcations between them.
+fn branch_curve(run: &Run, b: &BranchDoc, d: usize, colour: &str) -> CurveDoc {
+    let (mut x, mut y, mut stability) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, p) in b.points.iter().enumerate() {
+        x.push(p.omega);
+        y.push(p.t_db[d]);
+        stability.push(Some(p.stability));
+        for s in b.special_points.iter().filter(|s| s.after_point == i) {
+            if s.kind.is_bifurcation() {
+                x.push(s.omega);
+                y.push(s.t_db[d]);
+                stability.push(None);
+            }
+        }
+    }
+    let mut c = with_points(
+        curve(
+            branch_label(run, b),
+            CurveKind::HarmonicBalance,
+            CurveStyle::ByStability,
+            colour,
+        ),
+        x,
+        y,
+    );
+    c.run = Some(run.id.clone());
+    c.branch = Some(b.id);
+    c.branch_kind = Some(b.kind);
+    c.stability = stability;
+    if let Some(peak) = crate::output::summary::branch_peak(b, d) {
+        c.key.peak = Xy {
+            x: peak.omega,
+            y: peak.t_db,
+        };
+    }
+    c.key.folds = Some(
+        b.special_points
+            .iter()
+            .filter(|s| s.kind == SpecialType::Fold)
+            .map(|s| Xy {
+                x: s.omega,
+                y: s.t_db[d],
+            })
+            .collect(),
+    );
+    let is_first_main = run
+        .doc
+        .branches
+        .iter()
+        .find(|m| m.kind == BranchKind::Main)
+        .is_some_and(|m| m.id == b.id);
+    if is_first_main {
+        c.key.jumps = run.doc.predicted_jumps.as_ref().map(|jumps| {
+            jumps
+                .iter()
+                .map(|j| JumpKey {
+                    direction: j.direction.clone(),
+                    from: j.omega,
+                    to: j.lands_at,
+                    cause: j.cause.clone(),
+                })
+                .collect()
+        });
+    }
+    c
+}
+
+/// One curve per branch of the run (main first, then detached branches), in `colour`.
+pub fn branch_curves(run: &Run, d: usize, colour: &str) -> Vec<CurveDoc> {
+    run.doc
+        .branches
+        .iter()
+        .map(|b| branch_curve(run, b, d, colour))
+        .collect()
+}
+
+/// The linear counterpart of DOF `d` (dashed), when the run computed it.
+pub fn linear_curve(run: &Run, d: usize, colour: &str) -> Option<CurveDoc> {
+    let l = run.doc.linear_counterpart.as_ref()?;
+    let mut c = with_points(
+        curve(
+            "linear counterpart".into(),
+            CurveKind::LinearCounterpart,
+            CurveStyle::Dashed,
+            colour,
+        ),
+        l.omega.clone(),
+        l.t_db.iter().map(|t| t[d]).collect(),
+    );
+    c.run = Some(run.id.clone());
+    Some(c)
+}
+
+/// The time-domain sweeps of DOF `d` (hollow circles), when the run computed them.
+pub fn sweep_curves(run: &Run, d: usize) -> Vec<CurveDoc> {
+    let Some(td) = &run.doc.time_domain else {
+        return Vec::new();
+    };
+    td.sweeps
+        .iter()
+        .map(|s| {
+            let (name, colour) = match s.direction {
+                Direction::Up => ("up", BLACK),
+                Direction::Down => ("down", PURPLE),
+            };
+            let mut c = with_points(
+                curve(
+                    format!("time domain (Eq. 17), {name} sweep"),
+                    CurveKind::TimeDomain,
+                    CurveStyle::Circles,
+                    colour,
+                ),
+                s.points.iter().map(|p| p.omega).collect(),
+                s.points.iter().map(|p| p.t_ns_db[d]).collect(),
+            );
+            c.run = Some(run.id.clone());
+            c.direction = Some(name.into());
+            c.key.jumps = Some(
+                s.jumps
+                    .iter()
+                    .map(|j| JumpKey {
+                        direction: name.into(),
+                        from: j.omega_before,
+                        to: Some(j.omega_after),
+                        cause: "detected".into(),
+                    })
+                    .collect(),
+            );
+            c
+        })
+        .collect()
+}
+
+/// A transmissibility panel: log Ω, T in dB.
+pub fn transmissibility_panel(id: &str, dof: &str, curves: Vec<CurveDoc>) -> PanelDoc {
+    PanelDoc {
+        id: id.into(),
+        title: format!("({id}) T({dof})"),
+        x_label: "Ω".into(),
+        y_label: format!("T({dof}) [dB]"),
+        x_scale: Scale::Log,
+        legend: LegendPosition::LowerLeft,
+        curves,
+    }
+}
+
+/// The figure document with its header filled in.
+pub fn figure(ctx: &Context, number: u32, title: String, caption: &str, runs: &[Run]) -> FigureDoc {
+    FigureDoc {
+        schema: FIGURE_SCHEMA.into(),
+        schema_version: FIGURE_SCHEMA_VERSION,
+        figure: number,
+        title,
+        paper_caption: caption.into(),
+        tool: "qzs-cont".into(),
+        tool_version: env!("CARGO_PKG_VERSION").into(),
+        params_source: ctx.params_source.clone(),
+        facts: BTreeMap::new(),
+        runs: runs.iter().map(Run::record).collect(),
+        panels: Vec::new(),
+    }
+}
+
+/// Checks `--out DIR`: an existing directory, or a missing one whose parent exists.
+fn check_dir(dir: &Path) -> Result<(), CliError> {
+    if dir.is_dir() {
+        return Ok(());
+    }
+    if dir.exists() {
+        return Err(CliError::arg(
+            "--out",
+            format!("{} exists and is not a directory", dir.display()),
+        ));
+    }
+    let parent = crate::atomic::parent_dir(dir);
+    if !parent.is_dir() {
+        return Err(CliError::arg(
+            "--out",
+            format!(
+                "directory {} does not exist (only the last component is created)",
+                parent.display()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Short text of a number for the terminal.
+fn num(v: f64) -> String {
+    crate::output::summary::sig(v)
+}
+
+/// The terminal summary: one line per curve with its key numbers.
+fn summary(fig: &FigureDoc, files: &[PathBuf]) -> String {
+    let mut out = format!(
+        "Fig. {}: {}\n",
+        fig.figure,
+        files
+            .iter()
+            .map(|f| f.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    for (name, v) in &fig.facts {
+        out.push_str(&format!("  {name} = {}\n", num(*v)));
+    }
+    for p in &fig.panels {
+        out.push_str(&format!("{}\n", p.title));
+        for c in &p.curves {
+            let mut line = format!(
+                "  {}: peak {} at {} = {}; at {} = {}: {}",
+                c.label,
+                num(c.key.peak.y),
+                p.x_label,
+                num(c.key.peak.x),
+                p.x_label,
+                num(c.key.last.x),
+                num(c.key.last.y)
+            );
+            if let Some(f) = &c.key.folds {
+                if !f.is_empty() {
+                    let lo = f.iter().map(|f| f.x).fold(f64::INFINITY, f64::min);
+                    let hi = f.iter().map(|f| f.x).fold(f64::NEG_INFINITY, f64::max);
+                    line.push_str(&format!(
+                        "; {} folds in Ω {} … {}",
+                        f.len(),
+                        num(lo),
+                        num(hi)
+                    ));
+                }
+            }
+            if let Some(j) = &c.key.jumps {
+                for dir in ["up", "down"] {
+                    if let Some(j) = j.iter().find(|j| j.direction == dir) {
+                        line.push_str(&format!("; {dir} jump at Ω {}", num(j.from)));
+                    }
+                }
+            }
+            out.push_str(&line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// Runs the command.
+pub fn run(args: FigureArgs) -> Result<(), CliError> {
+    let number: u32 = args
+        .figure
+        .parse()
+        .map_err(|_| CliError::arg("FIGURE", "allowed: 2, 3, 4, 5"))?;
+    check_dir(&args.out)?;
+    let (params, params_source) = super::parameters(&ModelArgs {
+        params: args.params.clone(),
+        zeta: None,
+        eta: None,
+        linear: false,
+    })?;
+    let ctx = Context {
+        params_path: args.params.clone(),
+        params,
+        params_source,
+    };
+    let fig = match number {
+        2 => fig2::build(&ctx),
+        3 => fig3::build(&ctx)?,
+        4 => fig4::build(&ctx)?,
+        5 => fig5::build(&ctx)?,
+        other => {
+            return Err(CliError::arg(
+                "FIGURE",
+                format!("{other} is not allowed; allowed: 2, 3, 4, 5"),
+            ))
+        }
+    };
+    let json = fig.to_json()?;
+    let svg = crate::plot::figure::render(&fig, crate::plot::Format::Svg)?;
+    let png = crate::plot::figure::render(&fig, crate::plot::Format::Png)?;
+    if !args.out.is_dir() {
+        std::fs::create_dir(&args.out).map_err(|e| {
+            CliError::arg(
+                "--out",
+                format!("cannot create {}: {e}", args.out.display()),
+            )
+        })?;
+    }
+    let files: Vec<PathBuf> = ["svg", "png", "json"]
+        .iter()
+        .map(|ext| args.out.join(format!("fig{number}.{ext}")))
+        .collect();
+    let mut staged = Staged::default();
+    staged.stage("--out", &files[0], &svg)?;
+    staged.stage("--out", &files[1], &png)?;
+    staged.stage("--out", &files[2], json.as_bytes())?;
+    staged.commit()?;
+    print!("{}", summary(&fig, &files));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shell_words_are_quoted_when_needed() {
+        assert_eq!(shell_word("--zeta"), "--zeta");
+        assert_eq!(shell_word("data/paper.json"), "data/paper.json");
+        assert_eq!(shell_word("my file.json"), "'my file.json'");
+        assert_eq!(shell_word("it's"), r"'it'\''s'");
+    }
+}
