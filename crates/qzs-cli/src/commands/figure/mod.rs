@@ -156,7 +156,7 @@ fn highest(x: &[f64], y: &[f64]) -> Xy {
         .unwrap_or(Xy { x: 0.0, y: 0.0 })
 }
 
-/// A curve from unrounded data: key numbers from the data, coordinates rounded.
+/// An empty curve of the given kind and style; [`with_points`] fills it in.
 pub fn curve(label: String, kind: CurveKind, style: CurveStyle, colour: &str) -> CurveDoc {
     CurveDoc {
         label,
@@ -498,6 +498,22 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn figure_documents_round_trip_through_their_json() {
+        let ctx = Context {
+            params_path: None,
+            params: Params::paper(),
+            params_source: "paper".into(),
+        };
+        let fig = fig2::build(&ctx);
+        let text = fig.to_json().unwrap();
+        let back: FigureDoc = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, fig);
+        assert_eq!(back.to_json().unwrap(), text);
+        assert_eq!(fig.panels.len(), 2);
+        assert!(fig.panels.iter().all(|p| p.curves.len() == 2));
+    }
 
     #[test]
     fn shell_words_are_quoted_when_needed() {
