@@ -3,9 +3,9 @@
 //! two-parameter system in (Ω, ζ): deflated multi-start at every probe frequency, homotopy in ζ
 //! from a connected configuration, branch switching at the main branch's branch points.
 
-use super::trace::{self, branch_doc, start_guesses};
+use super::trace::{self, branch_doc, start_guesses, Computed};
 use crate::error::CliError;
-use crate::output::json::{BranchKind, IsolaSearchDoc};
+use crate::output::json::{BranchKind, Document, IsolaSearchDoc};
 use crate::IsolasArgs;
 use continuation::{
     search_isolas, AtFixedMu, Branch, Continuation, FoundBranch, Homotopy, SearchInput,
@@ -17,6 +17,27 @@ use std::time::Instant;
 
 /// Runs the command.
 pub fn run(args: IsolasArgs) -> Result<(), CliError> {
+    let (computed, times) = compute(&args)?;
+    trace::write(&computed, &args.trace)?;
+    print!(
+        "{}",
+        crate::output::summary::render(&computed.doc, &computed.dofs)
+    );
+    println!(
+        "time: main branch {:.2} s, search {:.2} s",
+        times.0, times.1
+    );
+    Ok(())
+}
+
+/// The document `isolas` writes for `args`: the main branch and every branch found (also used
+/// by `figure`).
+pub fn document(args: &IsolasArgs) -> Result<Document, CliError> {
+    compute(args).map(|(c, _)| c.doc)
+}
+
+/// The main branch, the search, and the wall times (s) of both.
+fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
     let grid = usize::try_from(args.grid)
         .ok()
         .filter(|g| (2..=100_000).contains(g))
@@ -119,13 +140,7 @@ pub fn run(args: IsolasArgs) -> Result<(), CliError> {
         untraced: report.untraced,
         branch_points: report.branch_points,
     });
-    trace::write(&computed, &args.trace)?;
-    print!(
-        "{}",
-        crate::output::summary::render(&computed.doc, &computed.dofs)
-    );
-    println!("time: main branch {main_time:.2} s, search {search_time:.2} s");
-    Ok(())
+    Ok((computed, (main_time, search_time)))
 }
 
 /// `isola` when detached, else `connected`.

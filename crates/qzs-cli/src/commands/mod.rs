@@ -1,5 +1,6 @@
 //! Command dispatch, argument parsing into one-line errors, and helpers shared by the commands.
 
+pub mod figure;
 pub mod isolas;
 pub mod plot;
 pub mod summary;
@@ -38,6 +39,7 @@ pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
         Command::Summary(args) => summary::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Isolas(args) => isolas::run(args),
+        Command::Figure(args) => figure::run(args),
     };
     match result {
         Ok(()) => 0,

@@ -412,6 +412,11 @@ pub fn run(args: TraceArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The document `trace` writes for `args` (also used by `figure`).
+pub fn document(args: &TraceArgs) -> Result<Document, CliError> {
+    compute(args).map(|c| c.doc)
+}
+
 /// Checks every argument, then traces the main branch and builds its document.
 pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
     // 1. Every argument, before any computation.
@@ -483,7 +488,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         .with_parameter(HbParameter::Omega, operating)
         .map_err(CliError::failure)?;
 
-    // 2. The continuation, with a spinner on a terminal.
+    // The continuation, with a spinner on a terminal.
     let progress = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new_spinner();
         if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -509,7 +514,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
     }
     let branch = branch?;
 
-    // 3. The document and every output, in memory, then staged and committed together.
+    // The document.
     let system = hb.system();
     let mut doc = Document {
         schema: SCHEMA.into(),

@@ -115,19 +115,7 @@ pub fn draw<DB: DrawingBackend>(
         .x_label_area_size(42)
         .y_label_area_size(56)
         .build_cartesian_2d((omega.0..omega.1).log_scale(), ylo..yhi)?;
-    chart
-        .configure_mesh()
-        .x_desc("Ω")
-        .y_desc("T [dB]")
-        .label_style((FAMILY, 13))
-        .axis_desc_style((FAMILY, 15))
-        .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
-        .bold_line_style(RGBColor(0xD8, 0xD8, 0xD8))
-        .draw()?;
-    chart.draw_series(LineSeries::new(
-        [(omega.0, 0.0), (omega.1, 0.0)],
-        styles::REFERENCE_COLOUR.stroke_width(1),
-    ))?;
+    styles::mesh_and_reference(&mut chart, ("Ω", "T [dB]"), omega)?;
 
     if linear {
         if let Some(l) = &doc.linear_counterpart {
@@ -162,21 +150,7 @@ pub fn draw<DB: DrawingBackend>(
                 LineClass::Dashed => (1, format!("{name}: unstable")),
                 LineClass::Dotted => (2, format!("{name}: marginal")),
             };
-            let series = match class {
-                LineClass::Solid => chart.draw_series(LineSeries::new(pts, style))?,
-                LineClass::Dashed => chart.draw_series(DashedLineSeries::new(
-                    pts,
-                    styles::DASH.0,
-                    styles::DASH.1,
-                    style,
-                ))?,
-                LineClass::Dotted => chart.draw_series(DashedLineSeries::new(
-                    pts,
-                    styles::DOT.0,
-                    styles::DOT.1,
-                    style,
-                ))?,
-            };
+            let series = styles::draw_run(&mut chart, pts, class, style)?;
             if legend && b == 0 && !labelled[slot] {
                 labelled[slot] = true;
                 series

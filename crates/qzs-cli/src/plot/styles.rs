@@ -1,7 +1,13 @@
 //! Line classes by stability label, colours, and the split of a branch into segments of one class.
 
 use crate::output::json::{SpecialType, Stability};
-use plotters::style::RGBColor;
+use plotters::chart::{ChartContext, SeriesAnno};
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
+use plotters::drawing::DrawingAreaErrorKind;
+use plotters::prelude::{DashedLineSeries, DrawingBackend, LineSeries};
+use plotters::style::{Color, RGBColor, ShapeStyle};
 
 /// How a segment is stroked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -12,6 +18,52 @@ pub enum LineClass {
     Dashed,
     /// Marginal: dotted.
     Dotted,
+}
+
+/// The grid of a transmissibility panel, its axis titles, and the 0 dB reference line over
+/// `(x_lo, x_hi)`.
+pub fn mesh_and_reference<'a, DB, X>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>,
+    (x_desc, y_desc): (&str, &str),
+    (x_lo, x_hi): (f64, f64),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style((super::fonts::FAMILY, 13))
+        .axis_desc_style((super::fonts::FAMILY, 15))
+        .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
+        .bold_line_style(RGBColor(0xD8, 0xD8, 0xD8))
+        .draw()?;
+    chart.draw_series(LineSeries::new(
+        [(x_lo, 0.0), (x_hi, 0.0)],
+        REFERENCE_COLOUR.stroke_width(1),
+    ))?;
+    Ok(())
+}
+
+/// Draws one run of a split curve: solid, dashed ([`DASH`]) or dotted ([`DOT`]).
+pub fn draw_run<'a, 'c, DB, X, Y>(
+    chart: &'c mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    pts: Vec<(f64, f64)>,
+    class: LineClass,
+    style: ShapeStyle,
+) -> Result<&'c mut SeriesAnno<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    match class {
+        LineClass::Solid => chart.draw_series(LineSeries::new(pts, style)),
+        LineClass::Dashed => chart.draw_series(DashedLineSeries::new(pts, DASH.0, DASH.1, style)),
+        LineClass::Dotted => chart.draw_series(DashedLineSeries::new(pts, DOT.0, DOT.1, style)),
+    }
 }
 
 /// The class a stability label is drawn with.
