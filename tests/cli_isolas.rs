@@ -1,7 +1,9 @@
 //! End-to-end: `qzs-cont isolas` on the paper's case (ζ = 0.01, η = 1 %) finds closed detached
 //! branches, each checked independently of the search: its states solve the balance, it is
 //! apart from the main branch at every frequency it spans, and it carries stable and unstable
-//! points. At ζ = 0.1 it reports none, with the extent of the search. Output is deterministic.
+//! points. The fold curve of the low isola turns at the ζ between a search that finds it and one
+//! that does not. At ζ = 0.1 it reports none, with the extent of the search. Output is
+//! deterministic.
 
 mod common;
 use common::*;
@@ -51,12 +53,15 @@ fn paper_case_isolas_are_real_detached_closed_and_partly_stable() {
     let main = &branches[0];
     assert_eq!(main["kind"], "main");
     let isolas: Vec<&Value> = branches.iter().filter(|b| b["kind"] == "isola").collect();
-    assert_eq!(isolas.len(), 3, "{summary}");
+    assert_eq!(isolas.len(), 4, "{summary}");
     assert!(
-        summary.contains("detached branches (isolas) at zeta = 0.01: 3 found"),
+        summary.contains("detached branches (isolas) at zeta = 0.01: 4 found"),
         "{summary}"
     );
-    assert!(summary.contains("294 probe frequencies"), "{summary}");
+    assert!(
+        summary.contains("(450 log-spaced, refined at 18 folds"),
+        "{summary}"
+    );
 
     let mut params = Params::paper();
     params.zeta = [0.01; 6];
@@ -127,6 +132,43 @@ fn paper_case_isolas_are_real_detached_closed_and_partly_stable() {
         "{spans:?}"
     );
 
+    // Isola 1's folds, continued in ζ, meet at ζ* ≈ 0.0107; checked by the search itself, over
+    // Ω ≤ 0.09 on a finer grid, just below and just above: present (and small) at ζ = 0.0107,
+    // gone at 0.0109.
+    let curves = doc["isola_search"]["fold_curves"].as_array().unwrap();
+    let low = isolas
+        .iter()
+        .find(|b| b["points"][0]["omega"].as_f64().unwrap() < 0.08)
+        .unwrap();
+    let turn = curves
+        .iter()
+        .find(|c| c["branch"] == low["id"])
+        .map(|c| c["turns"][0][0].as_f64().unwrap())
+        .unwrap();
+    assert!(turn > 0.0107 && turn < 0.0109, "ζ* = {turn}");
+    let low_isolas = |zeta: &str| {
+        let out = ok_in(
+            dir.path(),
+            &[
+                "isolas", "--from", "0.01", "--to", "0.09", "--grid", "200", "--zeta", zeta,
+                "--out", "z.json",
+            ],
+        );
+        let doc = json(&dir.path().join("z.json"));
+        let n = doc["branches"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|b| b["kind"] == "isola")
+            .filter(|b| b["points"][0]["omega"].as_f64().unwrap() < 0.08)
+            .count();
+        (n, out)
+    };
+    let (just_below, out) = low_isolas("0.0107");
+    assert_eq!(just_below, 1, "{out}");
+    let (just_above, out) = low_isolas("0.0109");
+    assert_eq!(just_above, 0, "{out}");
+
     ok_in(dir.path(), &[&args[..7], &["--out", "again.json"]].concat());
     assert_eq!(
         std::fs::read(dir.path().join("i.json")).unwrap(),
@@ -157,7 +199,7 @@ fn heavy_damping_has_none_and_says_what_was_searched() {
     assert_eq!(doc["branches"].as_array().unwrap().len(), 1);
     let s = &doc["isola_search"];
     assert_eq!(s["grid_points"], 60);
-    assert!(s["seeds"].as_u64().unwrap() >= 60 * 256);
+    assert!(s["seeds"].as_u64().unwrap() >= 60 * 64);
     assert_eq!(s["outcomes"]["new_roots"], 0);
     assert_eq!(
         s["known_roots"], 60,

@@ -25,7 +25,7 @@ pub struct DeflationSettings {
     /// See `residual_tol`. Default 1e-9.
     pub step_tol: f64,
     /// A deflated solve gives up ([`DeflatedOutcome::Stalled`]) when after this many iterations
-    /// the residual is still above `stall_ratio` times that of the seed. Default 12.
+    /// the residual is still above `stall_ratio` times that of the seed. Default 8.
     pub stall_iter: usize,
     /// See `stall_iter`. Default 0.1.
     pub stall_ratio: f64,
@@ -43,7 +43,7 @@ impl Default for DeflationSettings {
             max_iter: 40,
             residual_tol: 1e-10,
             step_tol: 1e-9,
-            stall_iter: 12,
+            stall_iter: 8,
             stall_ratio: 0.1,
             divergence_factor: 1e6,
             same_root_tol: 1e-6,

@@ -12,15 +12,20 @@
 //! 3. **At every probe λ, in parallel** (rayon): the known branches' crossings, polished by
 //!    Newton, are deflated ([`crate::deflation`]); then deflated Newton runs from (a) the end
 //!    points of homotopies in μ that start from every solution of a connected configuration
-//!    μ_from, (b) the known crossings at the neighbouring probes and scaled copies of the
-//!    crossings at λ, (c) the problem's own seeds (linear modes, backbones), and (d)
-//!    `random_seeds` uniform points in the box ±`seed_box`·s, s the componentwise magnitude of
-//!    the known branches. Every root found is deflated too, so each distinct one is found once.
+//!    μ_from, (b) the crossings at λ of branches traced at neighbouring values of μ, the known
+//!    crossings at the neighbouring probes and scaled copies of the crossings at λ, (c) the
+//!    problem's own seeds (linear modes, backbones), and (d) `random_seeds` uniform points in
+//!    boxes ±r·s, s the componentwise magnitude of the known branches and r log-uniform in
+//!    [0.02, 1]·`seed_box`. Every root found is deflated too, so each distinct one is found once.
 //!    The random stream of probe k is seeded by (`seed`, k): the search is deterministic and
 //!    independent of the thread count.
 //! 4. **Tracing**, in probe order: a new root not on an already traced branch is continued in λ
 //!    until the branch closes or leaves the range; a traced branch is `detached` when none of
 //!    its crossings at any probe λ is a known root.
+//! 5. **Further rounds** (at most `rounds` in all): with every branch so far deflated, deflated
+//!    Newton at every probe from the crossings (and scaled crossings) of the branches the last
+//!    round found, at that probe and its neighbours; new roots are traced as in 4. Isolas
+//!    often come in families close to each other, and one found leads to the next.
 
 use crate::deflation::{Deflated, DeflatedOutcome, DeflationSettings};
 use crate::two_parameter::{AtFixedLambda, AtFixedMu, TwoParameterProblem};
@@ -53,6 +58,9 @@ pub struct SearchSettings {
     pub homotopy_overshoot: f64,
     /// Most steps of one homotopy path. Default 2000.
     pub homotopy_max_steps: usize,
+    /// Most rounds of probing: after the first, each round is seeded by the branches the
+    /// previous round found, with all branches deflated, until a round finds nothing. Default 3.
+    pub rounds: usize,
     /// The deflated Newton.
     pub deflation: DeflationSettings,
     /// Continuation of the branches found and of the homotopy paths.
@@ -72,6 +80,7 @@ impl Default for SearchSettings {
             switch_branch_points: true,
             homotopy_overshoot: 0.5,
             homotopy_max_steps: 2000,
+            rounds: 3,
             deflation: DeflationSettings::default(),
             continuation: Settings::default(),
         }
@@ -106,6 +115,9 @@ impl SearchSettings {
                 return err(field, "must be finite and > 0");
             }
         }
+        if self.rounds == 0 {
+            return err("rounds", "must be ≥ 1");
+        }
         if d.max_iter == 0 {
             return err("deflation.max_iter", "must be ≥ 1");
         }
@@ -133,6 +145,9 @@ pub struct SearchInput<'a> {
     pub known: &'a [Branch],
     /// Optional homotopy seeding.
     pub homotopy: Option<Homotopy<'a>>,
+    /// Branches traced at neighbouring values of μ: their crossings of each probe are seeds (an
+    /// isola at μ is often a piece of the main branch at a nearby μ that pinched off).
+    pub neighbours: &'a [Branch],
     /// Problem-specific seeds at a given λ (linear modes, backbones); may return none.
     pub seeds: &'a (dyn Fn(f64) -> Vec<Vec<f64>> + Sync),
 }
@@ -239,6 +254,9 @@ pub struct IsolaSearch {
     pub untraced: usize,
     /// Branch points of the known branches switched at.
     pub branch_points: usize,
+    /// Rounds of probing run (the first, and each further one seeded by the branches the
+    /// previous one found).
+    pub rounds: usize,
     /// Traced branches: branch-point branches first, then those traced from roots.
     pub branches: Vec<FoundBranch>,
 }
@@ -274,7 +292,7 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
         problem,
         mu: input.mu,
     };
-    let mut branches = Vec::new();
+    let mut switched = Vec::new();
     let mut branch_points = 0;
     if settings.switch_branch_points {
         for bp in input.known.iter().flat_map(Branch::branch_points) {
@@ -282,7 +300,7 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
             for side in [Side::Positive, Side::Negative] {
                 let mut engine = Continuation::new(&fixed, settings.continuation.clone())?;
                 if let Ok(b) = engine.switch_branch(bp, side, input.bounds) {
-                    branches.push(FoundBranch {
+                    switched.push(FoundBranch {
                         origin: Origin::BranchPoint { lambda: bp.lambda },
                         detached: false,
                         closed: b.stop.reason == StopReason::ClosedLoop,
@@ -293,7 +311,7 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
         }
     }
     let mut known: Vec<&Branch> = input.known.iter().collect();
-    known.extend(branches.iter().flat_map(|b| &b.pieces));
+    known.extend(switched.iter().flat_map(|b| &b.pieces));
     let (grid, refined_at) = probe_grid(&known, input.bounds, settings);
     let scale = magnitudes(&known, problem.dim());
     let probes: Vec<Probe> = (0..grid.len())
@@ -310,17 +328,21 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
         homotopy_paths += p.homotopy_paths;
         known_roots += p.known.len();
     }
-    let first_found = branches.len();
-    for (k, p) in probes.iter().enumerate() {
-        for root in &p.new {
-            let mut newton =
-                Deflated::new(&fixed, grid[k], scale.clone(), settings.deflation.clone());
-            for b in &branches[first_found..] {
-                for piece in &b.pieces {
-                    for mut x in piece.crossings(grid[k]) {
-                        if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
-                            newton.deflate(&x);
-                        }
+    let mut branches: Vec<FoundBranch> = Vec::new();
+    let mut roots: Vec<(usize, Vec<f64>)> = probes
+        .iter()
+        .enumerate()
+        .flat_map(|(k, p)| p.new.iter().map(move |r| (k, r.clone())))
+        .collect();
+    let mut rounds = 1;
+    loop {
+        let before = branches.len();
+        for (k, root) in &roots {
+            let mut newton = deflated_at(&fixed, grid[*k], &[], &scale, settings);
+            for piece in branches.iter().flat_map(|b| &b.pieces) {
+                for mut x in piece.crossings(grid[*k]) {
+                    if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
+                        newton.deflate(&x);
                     }
                 }
             }
@@ -328,12 +350,42 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
                 duplicates += 1;
                 continue;
             }
-            let Ok(mut found) = trace_root(&fixed, root, grid[k], input.bounds, settings) else {
+            let Ok(mut found) = trace_root(&fixed, root, grid[*k], input.bounds, settings) else {
                 untraced += 1;
                 continue;
             };
             found.detached = !touches(&fixed, &found, &grid, &probes, &scale, settings);
             branches.push(found);
+        }
+        if branches.len() == before || rounds == settings.rounds {
+            break;
+        }
+        rounds += 1;
+        let deflate: Vec<&Branch> = known
+            .iter()
+            .copied()
+            .chain(branches.iter().flat_map(|b| &b.pieces))
+            .collect();
+        let fresh: Vec<&Branch> = branches[before..].iter().flat_map(|b| &b.pieces).collect();
+        let again: Vec<_> = (0..grid.len())
+            .into_par_iter()
+            .map(|k| {
+                reprobe(
+                    &fixed,
+                    (&deflate, &fresh),
+                    input.bounds,
+                    &grid,
+                    k,
+                    &scale,
+                    settings,
+                )
+            })
+            .collect();
+        roots = Vec::new();
+        for (k, (new, o, count)) in again.into_iter().enumerate() {
+            outcomes.merge(&o);
+            seeds += count;
+            roots.extend(new.into_iter().map(|r| (k, r)));
         }
     }
     let spacing = grid_spacing(&grid);
@@ -350,7 +402,8 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
         duplicates,
         untraced,
         branch_points,
-        branches,
+        rounds,
+        branches: switched.into_iter().chain(branches).collect(),
     })
 }
 
@@ -413,6 +466,10 @@ fn magnitudes(known: &[&Branch], n: usize) -> Vec<f64> {
     s
 }
 
+/// The random seeds' box has a half-width log-uniform between this fraction of `seed_box` and
+/// `seed_box` itself, so that small responses are probed as densely as large ones.
+const SMALLEST_BOX: f64 = 0.02;
+
 /// SplitMix64: a small, fast generator with independent streams per probe.
 struct SplitMix(u64);
 
@@ -425,6 +482,85 @@ impl SplitMix {
         z ^= z >> 31;
         (z >> 11) as f64 / (1u64 << 53) as f64
     }
+}
+
+/// Deflated Newton at `lambda` with the crossings of `branches` there, polished, deflated.
+fn deflated_at<'p, Q: TwoParameterProblem + ?Sized>(
+    fixed: &'p AtFixedMu<'p, Q>,
+    lambda: f64,
+    branches: &[&Branch],
+    scale: &[f64],
+    s: &SearchSettings,
+) -> Deflated<'p, AtFixedMu<'p, Q>> {
+    let mut newton = Deflated::new(fixed, lambda, scale.to_vec(), s.deflation.clone());
+    for mut x in branches.iter().flat_map(|b| b.crossings(lambda)) {
+        if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
+            newton.deflate(&x);
+        }
+    }
+    newton
+}
+
+/// The crossings of `branches` at λ and at λ(1 ± δ) for δ in [`OFFSETS`] (λ ± δ·(λ_hi − λ_lo)
+/// on a linear grid), each also scaled by `factors`: seeds whose spread does not depend on how
+/// fine the probe grid is.
+fn crossing_seeds(
+    branches: &[&Branch],
+    lambda: f64,
+    (lo, hi): (f64, f64),
+    factors: &[f64],
+) -> Vec<Vec<f64>> {
+    let step = |d: f64| if lo > 0.0 { lambda * d } else { d * (hi - lo) };
+    let at = std::iter::once(lambda).chain(
+        OFFSETS
+            .iter()
+            .flat_map(|&d| [lambda - step(d), lambda + step(d)]),
+    );
+    let mut seeds = Vec::new();
+    for l in at {
+        for x in branches.iter().flat_map(|b| b.crossings(l)) {
+            seeds.extend(factors.iter().map(|f| x.iter().map(|v| f * v).collect()));
+            seeds.push(x);
+        }
+    }
+    seeds
+}
+
+/// Relative offsets of the neighbouring crossings of [`crossing_seeds`].
+const OFFSETS: [f64; 4] = [0.005, 0.01, 0.02, 0.04];
+
+/// Points on the lines through every pair of known roots a, b: a + t(b − a) for t in
+/// [`BETWEEN`]; another solution at the same λ often lies between or beyond two known ones.
+fn between(roots: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let mut seeds = Vec::new();
+    for (i, a) in roots.iter().enumerate() {
+        for b in &roots[i + 1..] {
+            for t in BETWEEN {
+                seeds.push(a.iter().zip(b).map(|(p, q)| p + t * (q - p)).collect());
+            }
+        }
+    }
+    seeds
+}
+
+/// Parameters t of the seeds of [`between`].
+const BETWEEN: [f64; 5] = [-0.5, 0.25, 0.5, 0.75, 1.5];
+
+/// Runs deflated Newton from every seed; returns the new roots and the outcomes.
+fn solve_all<P: crate::Problem + ?Sized>(
+    newton: &mut Deflated<P>,
+    seeds: Vec<Vec<f64>>,
+) -> (Vec<Vec<f64>>, OutcomeCounts) {
+    let mut outcomes = OutcomeCounts::default();
+    let mut new = Vec::new();
+    for mut x in seeds {
+        let o = newton.solve(&mut x);
+        outcomes.add(o);
+        if let DeflatedOutcome::Converged(_) = o {
+            new.push(x);
+        }
+    }
+    (new, outcomes)
 }
 
 /// Step 3 of the module documentation at probe `k`.
@@ -442,14 +578,7 @@ fn probe<Q: TwoParameterProblem + ?Sized>(
         problem,
         mu: input.mu,
     };
-    let mut newton = Deflated::new(&fixed, lambda, scale.to_vec(), s.deflation.clone());
-    let crossings =
-        |l: f64| -> Vec<Vec<f64>> { known.iter().flat_map(|b| b.crossings(l)).collect() };
-    for mut x in crossings(lambda) {
-        if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
-            newton.deflate(&x);
-        }
-    }
+    let mut newton = deflated_at(&fixed, lambda, known, scale, s);
     let known_roots = newton.roots().to_vec();
     let mut seeds: Vec<Vec<f64>> = Vec::new();
     let mut homotopy_paths = 0;
@@ -461,42 +590,55 @@ fn probe<Q: TwoParameterProblem + ?Sized>(
             ));
         }
     }
-    for &j in &[k.wrapping_sub(1), k + 1] {
-        if let Some(&l) = grid.get(j) {
-            seeds.extend(crossings(l));
-        }
-    }
-    for r in &known_roots {
-        for f in &s.known_root_factors {
-            seeds.push(r.iter().map(|v| f * v).collect());
-        }
-    }
+    seeds.extend(crossing_seeds(
+        known,
+        lambda,
+        input.bounds,
+        &s.known_root_factors,
+    ));
+    seeds.extend(between(&known_roots));
+    seeds.extend(input.neighbours.iter().flat_map(|b| b.crossings(lambda)));
     seeds.extend((input.seeds)(lambda));
     let mut rng = SplitMix(s.seed ^ (k as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
     for _ in 0..s.random_seeds {
+        let radius = s.seed_box * (SMALLEST_BOX.ln() * rng.next_unit()).exp();
         seeds.push(
             scale
                 .iter()
-                .map(|m| s.seed_box * m * (2.0 * rng.next_unit() - 1.0))
+                .map(|m| radius * m * (2.0 * rng.next_unit() - 1.0))
                 .collect(),
         );
     }
-    let mut outcomes = OutcomeCounts::default();
-    let mut new = Vec::new();
-    for mut x in seeds.iter().cloned() {
-        let o = newton.solve(&mut x);
-        outcomes.add(o);
-        if let DeflatedOutcome::Converged(_) = o {
-            new.push(x);
-        }
-    }
+    let count = seeds.len();
+    let (new, outcomes) = solve_all(&mut newton, seeds);
     Probe {
         known: known_roots,
         new,
-        seeds: seeds.len(),
+        seeds: count,
         outcomes,
         homotopy_paths,
     }
+}
+
+/// A further round at probe `k`: every known and found branch deflated, seeds from the branches
+/// found in the previous round (their crossings at probes k − 1..k + 1, scaled too).
+fn reprobe<Q: TwoParameterProblem + ?Sized>(
+    fixed: &AtFixedMu<Q>,
+    (deflate, fresh): (&[&Branch], &[&Branch]),
+    bounds: (f64, f64),
+    grid: &[f64],
+    k: usize,
+    scale: &[f64],
+    s: &SearchSettings,
+) -> (Vec<Vec<f64>>, OutcomeCounts, usize) {
+    let seeds = crossing_seeds(fresh, grid[k], bounds, &s.known_root_factors);
+    let count = seeds.len();
+    if count == 0 {
+        return (Vec::new(), OutcomeCounts::default(), 0);
+    }
+    let mut newton = deflated_at(fixed, grid[k], deflate, scale, s);
+    let (new, outcomes) = solve_all(&mut newton, seeds);
+    (new, outcomes, count)
 }
 
 /// The states at μ = `mu` of the homotopy path at fixed λ through (`start`, μ_from).

@@ -156,6 +156,7 @@ fn plain_input(main: &Branch, force: f64) -> SearchInput<'_> {
         bounds: BOUNDS,
         known: std::slice::from_ref(main),
         homotopy: None,
+        neighbours: &[],
         seeds: &no_seeds,
     }
 }
@@ -287,6 +288,7 @@ fn homotopy_from_a_connected_forcing_alone_reaches_the_isola() {
             mu_from: 0.09,
             branch: &connected,
         }),
+        neighbours: &[],
         seeds: &no_seeds,
     };
     let s = SearchSettings {
@@ -341,4 +343,88 @@ fn fold_curve_minimum_is_where_the_isola_is_born() {
         ISOLA.jacobian(&p.x[..2], p.x[2], p.lambda, &mut jx, &mut jl);
         assert!(jx.determinant().abs() < 1e-8, "{p:?}");
     }
+}
+
+/// x₀(λ − x₀² − x₁²) = 0, x₁ − μx₀ = 0: the trivial branch x = 0 has a pitchfork at λ = 0, where
+/// the symmetric pair x₀ = ±√(λ/(1 + μ²)) branches off. Neither is detached.
+struct Pitchfork;
+
+impl TwoParameterProblem for Pitchfork {
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn residual(&self, x: &[f64], l: f64, mu: f64, out: &mut [f64]) {
+        out[0] = x[0] * (l - x[0] * x[0] - x[1] * x[1]);
+        out[1] = x[1] - mu * x[0];
+    }
+
+    fn jacobian(&self, x: &[f64], l: f64, mu: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+        jx[(0, 0)] = l - 3.0 * x[0] * x[0] - x[1] * x[1];
+        jx[(0, 1)] = -2.0 * x[0] * x[1];
+        jx[(1, 0)] = -mu;
+        jx[(1, 1)] = 1.0;
+        jl[0] = x[0];
+        jl[1] = 0.0;
+    }
+
+    fn mu_derivative(&self, x: &[f64], _l: f64, _mu: f64, out: &mut [f64]) {
+        out[0] = 0.0;
+        out[1] = -x[0];
+    }
+}
+
+#[test]
+fn branches_off_a_branch_point_are_traced_and_not_called_isolas() {
+    let mu = 0.5;
+    let fixed = AtFixedMu {
+        problem: &Pitchfork,
+        mu,
+    };
+    let main = Continuation::new(&fixed, Settings::default())
+        .unwrap()
+        .run(&[0.0, 0.0], -1.0, 1.0)
+        .unwrap();
+    assert_eq!(main.branch_points().count(), 1);
+    let input = SearchInput {
+        mu,
+        bounds: (-1.0, 1.0),
+        known: std::slice::from_ref(&main),
+        homotopy: None,
+        neighbours: &[],
+        seeds: &no_seeds,
+    };
+    let report = search_isolas(&Pitchfork, &input, &settings()).unwrap();
+    assert_eq!(report.branch_points, 1);
+    assert_eq!(report.isolas().count(), 0, "{report:#?}");
+    // Both sides of the pitchfork, each on x₀²(1 + μ²) = λ.
+    let switched: Vec<_> = report
+        .branches
+        .iter()
+        .filter(|b| {
+            matches!(
+                b.origin,
+                continuation::isola_search::Origin::BranchPoint { .. }
+            )
+        })
+        .collect();
+    assert_eq!(switched.len(), 2);
+    let mut signs = Vec::new();
+    for b in &switched {
+        assert!(!b.detached);
+        let branch = &b.pieces[0];
+        assert_eq!(branch.stop.reason, StopReason::ParameterBound(1.0));
+        for p in &branch.points {
+            assert!(
+                (p.x[0] * p.x[0] * (1.0 + mu * mu) - p.lambda).abs() < 1e-9,
+                "{p:?}"
+            );
+        }
+        signs.push(branch.stop.x[0].signum());
+    }
+    signs.sort_by(f64::total_cmp);
+    assert_eq!(signs, [-1.0, 1.0]);
+    // Random seeds at λ > 0 converge to ±√(λ/(1 + μ²)), which the switched branches already
+    // hold: nothing new.
+    assert!(report.branches.len() == 2, "{:#?}", report.branches);
 }

@@ -231,7 +231,7 @@ pub struct IsolasArgs {
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 150,
+        default_value_t = 450,
         allow_negative_numbers = true
     )]
     pub grid: i64,
@@ -239,7 +239,7 @@ pub struct IsolasArgs {
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 256,
+        default_value_t = 64,
         allow_negative_numbers = true
     )]
     pub seeds: i64,

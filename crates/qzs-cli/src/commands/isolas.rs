@@ -5,11 +5,11 @@
 
 use super::trace::{self, branch_doc, start_guesses, Computed};
 use crate::error::CliError;
-use crate::output::json::{BranchKind, Document, IsolaSearchDoc};
+use crate::output::json::{BranchKind, Document, FoldCurveDoc, IsolaSearchDoc};
 use crate::IsolasArgs;
 use continuation::{
-    search_isolas, AtFixedMu, Branch, Continuation, FoundBranch, Homotopy, SearchInput,
-    SearchSettings, Settings,
+    search_isolas, AtFixedMu, Branch, Continuation, FoldCurve, FoundBranch, Homotopy, SearchInput,
+    SearchSettings, Settings, SpecialPoint,
 };
 use qzs_model::hb::{HarmonicBalance, HbParameter};
 use qzs_model::two_parameter::FrequencyAnd;
@@ -24,7 +24,7 @@ pub fn run(args: IsolasArgs) -> Result<(), CliError> {
         crate::output::summary::render(&computed.doc, &computed.dofs)
     );
     println!(
-        "time: main branch {:.2} s, search {:.2} s",
+        "time: main branch {:.2} s; search {:.2} s (seed branches, search, fold curves)",
         times.0, times.1
     );
     Ok(())
@@ -53,30 +53,26 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
                 format!("must be 0 to 1000000, got {}", args.seeds),
             )
         })?;
+    let from = args.homotopy_from;
+    let usable = from.is_finite() && from > 0.0;
+    if !args.no_homotopy && !usable {
+        return Err(CliError::arg(
+            "--homotopy-from",
+            format!("must be finite and > 0, got {from}"),
+        ));
+    }
     let started = Instant::now();
     let mut computed = trace::compute(&args.trace)?;
+    let main_time = started.elapsed().as_secs_f64();
     let hb = &computed.hb;
     let zeta = &hb.system().zeta;
     let target = zeta[0];
-    let homotopy_from = match args.no_homotopy {
-        true => None,
-        false => {
-            let from = args.homotopy_from;
-            if !(from.is_finite() && from > 0.0) {
-                return Err(CliError::arg(
-                    "--homotopy-from",
-                    format!("must be finite and > 0, got {from}"),
-                ));
-            }
-            if zeta.iter().any(|z| *z != target) {
-                return Err(CliError::arg(
-                    "--homotopy-from",
-                    "the homotopy in ζ needs the same ζ in every DOF; set --zeta or add --no-homotopy",
-                ));
-            }
-            (from != target).then_some(from)
-        }
-    };
+    if !args.no_homotopy && zeta.iter().any(|z| *z != target) {
+        return Err(CliError::arg(
+            "--homotopy-from",
+            "the homotopy in ζ needs the same ζ in every DOF; set --zeta or add --no-homotopy",
+        ));
+    }
     let mut problem = FrequencyAnd::new(hb, HbParameter::Zeta).map_err(CliError::failure)?;
     if !args.trace.no_stability {
         problem = problem
@@ -87,9 +83,16 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
         args.trace.from.min(args.trace.to),
         args.trace.from.max(args.trace.to),
     );
-    let connected = homotopy_from
-        .map(|from| connected_branch(hb, from, bounds, &computed.settings))
-        .transpose()?;
+    // Best effort, as the neighbouring responses below: a response that cannot be traced only
+    // means fewer seeds.
+    let connected = (!args.no_homotopy && from != target)
+        .then(|| response_at(hb, from, bounds, &computed.settings))
+        .flatten();
+    let homotopy_from = connected.as_ref().map(|_| from);
+    let neighbours: Vec<Branch> = NEIGHBOURS
+        .iter()
+        .filter_map(|f| response_at(hb, f * target, bounds, &computed.settings))
+        .collect();
     let seeds = |omega: f64| start_guesses(hb, omega);
     let settings = SearchSettings {
         grid_points: grid,
@@ -102,23 +105,40 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
         mu: target,
         bounds,
         known: std::slice::from_ref(&computed.branch),
-        homotopy: homotopy_from
-            .zip(connected.as_ref())
-            .map(|(mu_from, branch)| Homotopy { mu_from, branch }),
+        homotopy: connected.as_ref().map(|branch| Homotopy {
+            mu_from: from,
+            branch,
+        }),
+        neighbours: &neighbours,
         seeds: &seeds,
     };
-    let searching = Instant::now();
     let report = search_isolas(&problem, &input, &settings).map_err(CliError::failure)?;
-    let search_time = searching.elapsed().as_secs_f64();
-    let main_time = searching.duration_since(started).as_secs_f64();
 
+    let fold_limit = homotopy_from.unwrap_or(0.1).max(2.0 * target);
+    let plain = FrequencyAnd::new(hb, HbParameter::Zeta).map_err(CliError::failure)?;
     let doc = &mut computed.doc;
+    let mut fold_curves = Vec::new();
     for found in &report.branches {
         for piece in &found.pieces {
             let mut b = branch_doc(hb, piece);
             b.id = doc.branches.len();
             b.kind = kind(found);
             b.closed = found.closed;
+            if found.is_isola() {
+                let mut ends: Vec<f64> = Vec::new();
+                for fold in piece.folds() {
+                    if ends
+                        .iter()
+                        .any(|e| (e - fold.lambda).abs() <= 1e-6 * fold.lambda)
+                    {
+                        continue;
+                    }
+                    let curve =
+                        fold_curve(&plain, b.id, fold, target, fold_limit, &computed.settings)?;
+                    ends.extend(curve.end.map(|e| e[1]));
+                    fold_curves.push(curve);
+                }
+            }
             doc.branches.push(b);
         }
     }
@@ -139,9 +159,17 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
         duplicates: report.duplicates,
         untraced: report.untraced,
         branch_points: report.branch_points,
+        rounds: report.rounds,
+        neighbour_branches: neighbours.len(),
+        fold_curves,
     });
+    let search_time = started.elapsed().as_secs_f64() - main_time;
     Ok((computed, (main_time, search_time)))
 }
+
+/// The main branch is also traced at these multiples of the target ζ; its crossings of every
+/// probe are seeds.
+const NEIGHBOURS: [f64; 4] = [0.8, 0.9, 1.1, 1.25];
 
 /// `isola` when detached, else `connected`.
 fn kind(found: &FoundBranch) -> BranchKind {
@@ -151,28 +179,63 @@ fn kind(found: &FoundBranch) -> BranchKind {
     }
 }
 
-/// The main branch at the homotopy's start ζ (no stability: only its states are used).
-fn connected_branch(
+/// The fold curve in (Ω, ζ) through `fold` of the isola with document id `id`, continued from
+/// the target ζ up to `limit`: where ζ turns, this fold meets another one of the isola and both
+/// cease to exist.
+fn fold_curve(
+    problem: &FrequencyAnd,
+    id: usize,
+    fold: &SpecialPoint,
+    target: f64,
+    limit: f64,
+    settings: &Settings,
+) -> Result<FoldCurveDoc, CliError> {
+    let curve =
+        FoldCurve::new(problem, fold, target, settings.fd_step).map_err(CliError::failure)?;
+    let s = Settings {
+        detect_branch_points: false,
+        detect_events: false,
+        ..settings.clone()
+    };
+    let n = curve.start().len() - 1;
+    let traced = Continuation::new(&curve, s)
+        .map_err(CliError::failure)?
+        .run(curve.start(), target, limit);
+    Ok(match traced {
+        Ok(b) => FoldCurveDoc {
+            branch: id,
+            start_omega: fold.lambda,
+            turns: b.folds().map(|f| [f.lambda, f.x[n]]).collect(),
+            end: Some([b.stop.lambda, b.stop.x[n]]),
+            stop: format!("{:?}", b.stop.reason),
+        },
+        Err(e) => FoldCurveDoc {
+            branch: id,
+            start_omega: fold.lambda,
+            turns: Vec::new(),
+            end: None,
+            stop: e.to_string(),
+        },
+    })
+}
+
+/// The main branch at another ζ, without stability (only its states are used, as seeds), or
+/// `None` when it cannot be started from either guess.
+fn response_at(
     hb: &HarmonicBalance,
     zeta: f64,
     (lo, hi): (f64, f64),
     settings: &Settings,
-) -> Result<Branch, CliError> {
-    let problem = FrequencyAnd::new(hb, HbParameter::Zeta).map_err(CliError::failure)?;
+) -> Option<Branch> {
+    let problem = FrequencyAnd::new(hb, HbParameter::Zeta).ok()?;
     let fixed = AtFixedMu {
         problem: &problem,
         mu: zeta,
     };
-    let mut last = None;
-    for guess in start_guesses(hb, lo) {
-        let mut engine = Continuation::new(&fixed, settings.clone()).map_err(CliError::failure)?;
-        match engine.run(&guess, lo, hi) {
-            Ok(b) => return Ok(b),
-            Err(e) => last = Some(e),
-        }
-    }
-    Err(CliError::failure(format!(
-        "--homotopy-from: the response at ζ = {zeta} could not be traced: {}",
-        last.map_or_else(String::new, |e| e.to_string())
-    )))
+    start_guesses(hb, lo).into_iter().find_map(|guess| {
+        Continuation::new(&fixed, settings.clone())
+            .ok()?
+            .run(&guess, lo, hi)
+            .ok()
+    })
 }

@@ -86,6 +86,29 @@ pub struct IsolaSearchDoc {
     pub untraced: usize,
     /// Branch points of the main branch switched at.
     pub branch_points: usize,
+    /// Rounds of probing (each after the first seeded by the branches the previous one found).
+    pub rounds: usize,
+    /// Branches traced at neighbouring ζ whose crossings were seeds.
+    pub neighbour_branches: usize,
+    /// For each isola, the curve of its folds continued in ζ upward from the target.
+    pub fold_curves: Vec<FoldCurveDoc>,
+}
+
+/// Two-parameter continuation of one isola fold in (Ω, ζ) (continuation::FoldCurve).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoldCurveDoc {
+    /// Id of the isola in `branches`.
+    pub branch: usize,
+    /// Ω of the fold the curve starts from, at the target ζ.
+    pub start_omega: f64,
+    /// [ζ, Ω] where ζ turns along the curve: the isola's folds meet there, and beyond it
+    /// they no longer exist (the isola shrinks to a point or merges with another branch).
+    pub turns: Vec<[f64; 2]>,
+    /// [ζ, Ω] of the curve's last point, if it could be traced.
+    pub end: Option<[f64; 2]>,
+    /// Why the continuation stopped (or why it could not start).
+    pub stop: String,
 }
 
 /// A predicted jump of a slow sweep: exit from the stable segment, and the landing found by

@@ -709,11 +709,28 @@ fn render_isola_search(o: &mut String, doc: &Document, s: &IsolaSearchDoc, dofs:
             count(Stability::Marginal),
             peaks.join("  ")
         );
+        let turns: Vec<String> = s
+            .fold_curves
+            .iter()
+            .filter(|f| f.branch == b.id)
+            .map(|f| match f.turns.first() {
+                Some([z, w]) => format!("{} = {} (Ω = {})", s.parameter, sig(*z), sig(*w)),
+                None => format!("not found ({})", f.stop),
+            })
+            .collect();
+        if !turns.is_empty() {
+            let _ = writeln!(
+                o,
+                "    its folds, continued in {} (fold curves), meet in pairs at: {}",
+                s.parameter,
+                turns.join(", ")
+            );
+        }
     }
     let c = &s.outcomes;
     let _ = writeln!(
         o,
-        "searched: {} probe frequencies ({} log-spaced, refined at {} folds; ΔΩ/Ω from {:.1e} to {:.1e}); {} deflated Newton solves ({} random per probe, seed {}): {} new roots, {} back on known roots, {} stalled, {} out of iterations, {} singular, {} diverged; {} homotopy paths in {}{}; {} main-branch roots deflated; {} branch points switched at; {} duplicates",
+        "searched: {} probe frequencies ({} log-spaced, refined at {} folds; ΔΩ/Ω from {:.1e} to {:.1e}); {} deflated Newton solves ({} random per probe, seed {}): {} new roots, {} back on known roots, {} stalled, {} out of iterations, {} singular, {} diverged; {} homotopy paths in {}{}; seeds from {} responses at neighbouring {}; {} main-branch roots deflated; {} branch points switched at; {} rounds; {} duplicates",
         s.grid_points,
         s.base_grid_points,
         s.refined_at.len(),
@@ -732,8 +749,11 @@ fn render_isola_search(o: &mut String, doc: &Document, s: &IsolaSearchDoc, dofs:
         s.parameter,
         s.homotopy_from
             .map_or_else(String::new, |f| format!(" from {}", short(f))),
+        s.neighbour_branches,
+        s.parameter,
         s.known_roots,
         s.branch_points,
+        s.rounds,
         s.duplicates
     );
 }

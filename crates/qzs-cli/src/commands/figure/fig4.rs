@@ -19,7 +19,7 @@ fn runs(ctx: &Context) -> Result<Vec<Run>, CliError> {
             ctx,
             "zeta0.01",
             "ζ = 0.01",
-            &["--zeta", "0.01", "--eta", "0.01"],
+            &["--zeta", "0.01", "--eta", "0.01", "--grid", "675"],
         )?,
         Run::trace(
             ctx,
