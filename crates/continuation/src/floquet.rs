@@ -14,9 +14,11 @@
 //! shared Illinois locator ([`crate::events`]); a complex pair, whose two margins coincide, is one
 //! Neimark–Sacker point. The critical multiplier at the located point classifies it: +1 with a
 //! sign change of dλ/ds on the arc is a fold, +1 without one a branch point, −1 period doubling,
-//! a complex pair Neimark–Sacker.
+//! a complex pair Neimark–Sacker. A change of one multiplier on an arc whose fold the tangent
+//! test has located already is that fold when the critical multiplier there is real and at +1
+//! within its tolerance: it is taken from the fold without further Floquet evaluations.
 
-use crate::branch::StabilityChange;
+use crate::branch::{SpecialPoint, StabilityChange};
 use crate::events::{locate_on_arc, Arc};
 use crate::newton::Corrector;
 use crate::{Problem, Settings};
@@ -153,18 +155,66 @@ pub(crate) fn classify(mu: (f64, f64), fold_on_arc: bool) -> ChangeKind {
     }
 }
 
+/// The change of one unstable multiplier on an arc with a located fold, when the critical
+/// multiplier at the fold is real and within its tolerance of +1: the fold is the change (a real
+/// multiplier through +1 where the Jacobian is singular), located already by Moore–Spence, so
+/// no further Floquet evaluations are spent on it.
+fn at_fold<P: Problem + ?Sized>(
+    problem: &P,
+    (s_fold, fold): &(f64, SpecialPoint),
+    arc: &Arc,
+    (fa, fb): (&Floquet, &Floquet),
+) -> Option<(f64, StabilityChange)> {
+    let at = problem.floquet(&fold.x, fold.lambda)?;
+    let (i, &mu) = at.multipliers.iter().enumerate().min_by(|a, b| {
+        let d = |m: &(f64, f64)| (m.0 - 1.0).hypot(m.1);
+        d(a.1).total_cmp(&d(b.1))
+    })?;
+    let off = (mu.0.hypot(mu.1)).ln().abs();
+    let real = mu.1.atan2(mu.0).abs() < REAL_ANGLE;
+    (real && off <= at.tolerances[i].max(FOLD_MULTIPLIER_TOL)).then(|| {
+        (
+            *s_fold,
+            StabilityChange {
+                kind: ChangeKind::Fold,
+                lambda: fold.lambda,
+                x: fold.x.clone(),
+                tangent: fold.tangent.clone(),
+                after_point: arc.index,
+                accuracy: fold.accuracy,
+                status: fold.status,
+                iterations: fold.iterations,
+                multiplier: mu,
+                unstable_before: fa.unstable,
+                unstable_after: fb.unstable,
+            },
+        )
+    })
+}
+
+/// |ln|μ|| below which the critical multiplier at a located fold counts as +1 when its own
+/// tolerance is smaller (the fold is located to `fold_tol`, not exactly).
+const FOLD_MULTIPLIER_TOL: f64 = 1e-6;
+
 /// Locates every change of the unstable count between the ends of `arc` (Floquet data `fa`,
-/// `fb`); returns each with its arclength along the arc.
+/// `fb`; `fold_on_arc` when dλ/ds changes sign on it, with the located fold if there is one);
+/// returns each with its arclength along the arc.
 pub(crate) fn locate_changes<P: Problem + ?Sized>(
     problem: &P,
     corr: &mut Corrector,
     arc: &Arc,
     (fa, fb): (&Floquet, &Floquet),
-    fold_on_arc: bool,
+    (fold_on_arc, fold): (bool, Option<&(f64, SpecialPoint)>),
     s: &Settings,
 ) -> Vec<(f64, StabilityChange)> {
     let n = arc.y.len() - 1;
     let (lo, hi) = (fa.unstable.min(fb.unstable), fa.unstable.max(fb.unstable));
+    if let Some(change) = fold
+        .filter(|_| hi - lo == 1)
+        .and_then(|f| at_fold(problem, f, arc, (fa, fb)))
+    {
+        return vec![change];
+    }
     let mut out: Vec<(f64, StabilityChange)> = Vec::new();
     let mut j = lo;
     while j < hi {

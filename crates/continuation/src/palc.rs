@@ -373,7 +373,9 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                     if fa.unstable != fb.unstable {
                         let ends = (fa, fb);
                         let corr = &mut self.corr;
-                        changes = locate_changes(problem, corr, &arc, ends, fold_on_arc, &s);
+                        let fold = found.iter().find(|f| f.1.kind == SpecialKind::Fold);
+                        let on_arc = (fold_on_arc, fold);
+                        changes = locate_changes(problem, corr, &arc, ends, on_arc, &s);
                     }
                 }
             }

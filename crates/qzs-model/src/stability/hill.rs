@@ -10,6 +10,12 @@
 //! and ∇ = d/dt̄ in the cos/sin basis (a_k ↦ kΩ b_k, b_k ↦ −kΩ a_k). The quadratic problem is
 //! linearised to the 2N × 2N companion form (N = n(2H + 1)) s Z = A Z, A = [0 I; −J_P −Δ₁],
 //! Z = (Y, sY), and solved by faer's real eigen-decomposition with left and right eigenvectors.
+//! For a solution with half-wave symmetry (odd harmonics only, odd strut law) K(t̄) has even
+//! harmonics only, so J_P couples even perturbation harmonics (with the constant) only among
+//! themselves, and odd ones among themselves: the two classes are solved as separate
+//! eigenproblems of about half the size (a quarter of the cost each). The even class holds the
+//! symmetry-breaking modes, the odd class the symmetric ones. The split is made only when every
+//! coupling entry between the classes is zero to round-off.
 //!
 //! Of the 2N Hill eigenvalues, 2n are Floquet exponents; the others approximate copies s + ikΩ.
 //! [`Selection::Eigenvector`] (Lazarus & Thomas 2010, the default) keeps the 2n eigenvalues whose
@@ -21,7 +27,8 @@
 //!
 //! Accuracy: each eigenvalue's error is bounded to first order by κ_i ‖E‖, with κ_i =
 //! ‖l_i‖‖r_i‖/|l_iᴴ r_i| its condition number (l, r the left and right eigenvectors) and ‖E‖ the
-//! backward error of the eigen-solver and of the assembly of A, taken as 2N·ε·‖A‖_F. That bound,
+//! backward error of the eigen-solver and of the assembly of A, taken as 2M·ε·‖A‖_F for the 2M × 2M
+//! companion matrix A of the eigenvalue's class (the whole one when not split). That bound,
 //! times [`Hill::safety`], is the uncertainty of Re s_i used to decide stability (see
 //! docs/stability.md).
 
@@ -58,7 +65,7 @@ pub struct HillResult {
     pub central_share: Vec<f64>,
     /// For each eigenvalue, the mean harmonic index m̄ of its eigenvector's displacement part.
     pub mean_harmonic: Vec<f64>,
-    /// For each eigenvalue, the first-order error bound κ_i·2N·ε·‖A‖_F (before the safety factor).
+    /// For each eigenvalue, the first-order error bound κ_i·2M·ε·‖A‖_F (before the safety factor).
     pub errors: Vec<f64>,
     /// Indices (into `eigenvalues`) of the 2n selected exponents.
     pub selected: Vec<usize>,
@@ -185,82 +192,72 @@ impl Hill {
         let omega = operating.omega;
         let zeta = |d: usize| operating.zeta.unwrap_or(hp.system().zeta[d]);
 
-        // Companion matrix A = [0 I; −J_P −Δ₁].
+        // Companion matrix A = [0 I; −J_P −Δ₁], one per decoupled parity class of harmonics.
         let dim = 2 * big;
-        let mut a = Mat::<f64>::zeros(dim, dim);
-        for i in 0..big {
-            a[(i, big + i)] = 1.0;
-            for j in 0..big {
-                a[(big + i, j)] = -jp[(i, j)];
-            }
-        }
-        for (j, c) in coefficients.iter().enumerate() {
-            for d in 0..n {
-                let row = big + j * n + d;
-                a[(row, big + j * n + d)] -= 2.0 * zeta(d);
-                match *c {
-                    Coefficient::Constant => {}
-                    // (Δ₁Y)_a = 2kΩ b + 2ζ a, b stored in the next block.
-                    Coefficient::Cos(k) => {
-                        a[(row, big + (j + 1) * n + d)] -= 2.0 * k as f64 * omega
-                    }
-                    // (Δ₁Y)_b = −2kΩ a + 2ζ b, a stored in the previous block.
-                    Coefficient::Sin(k) => {
-                        a[(row, big + (j - 1) * n + d)] += 2.0 * k as f64 * omega
-                    }
-                }
-            }
-        }
-        let norm_a = a.norm_l2();
-        let (values, left, right) = eigen(&a);
-
         let mut eigenvalues = Vec::with_capacity(dim);
         let mut central_share = Vec::with_capacity(dim);
         let mut mean_harmonic = Vec::with_capacity(dim);
         let mut errors = Vec::with_capacity(dim);
-        let backward = dim as f64 * f64::EPSILON * norm_a;
-        for (i, &(re, im)) in values.iter().enumerate() {
-            eigenvalues.push((re, im));
-            let r = &right[i];
-            let l = &left[i];
-            let norm2 = |v: &[(f64, f64)]| v.iter().map(|(x, y)| x * x + y * y).sum::<f64>();
-            let total = norm2(&r[..big]);
-            let share = match self.central {
-                Some(c) => norm2(&r[c * n..(c + 1) * n]) / total,
-                None => 0.0,
-            };
-            central_share.push(if total > 0.0 { share } else { 0.0 });
-            // Exponential basis: a cos + b sin = ½(a − ib) e^{ikθ} + ½(a + ib) e^{−ikθ}.
-            let (mut weight, mut moment) = (0.0, 0.0);
-            for (j, c) in coefficients.iter().enumerate() {
+        for class in parity_classes(&jp, &coefficients, n) {
+            let m = class.len() * n;
+            // Local row/column i of the class's displacement part is global row `global(i)`.
+            let global = |i: usize| class[i / n] * n + i % n;
+            let mut a = Mat::<f64>::zeros(2 * m, 2 * m);
+            for i in 0..m {
+                a[(i, m + i)] = 1.0;
+                for j in 0..m {
+                    a[(m + i, j)] = -jp[(global(i), global(j))];
+                }
+            }
+            for (b, &j) in class.iter().enumerate() {
                 for d in 0..n {
-                    let (ar, ai) = r[j * n + d];
-                    match *c {
-                        Coefficient::Constant => weight += ar * ar + ai * ai,
-                        Coefficient::Cos(k) => {
-                            let (br, bi) = r[(j + 1) * n + d];
-                            let plus = (ar + bi).powi(2) + (ai - br).powi(2);
-                            let minus = (ar - bi).powi(2) + (ai + br).powi(2);
-                            weight += 0.25 * (plus + minus);
-                            moment += 0.25 * k as f64 * (plus - minus);
-                        }
-                        Coefficient::Sin(_) => {}
+                    let row = m + b * n + d;
+                    a[(row, row)] -= 2.0 * zeta(d);
+                    match coefficients[j] {
+                        Coefficient::Constant => {}
+                        // (Δ₁Y)_a = 2kΩ b + 2ζ a, b stored in the next block (same class).
+                        Coefficient::Cos(k) => a[(row, row + n)] -= 2.0 * k as f64 * omega,
+                        // (Δ₁Y)_b = −2kΩ a + 2ζ b, a stored in the previous block.
+                        Coefficient::Sin(k) => a[(row, row - n)] += 2.0 * k as f64 * omega,
                     }
                 }
             }
-            mean_harmonic.push(if weight > 0.0 {
-                moment / weight
-            } else {
-                f64::INFINITY
-            });
-            // l^H r
-            let (mut pr, mut pi) = (0.0, 0.0);
-            for (&(lr, li), &(rr, ri)) in l.iter().zip(r) {
-                pr += lr * rr + li * ri;
-                pi += lr * ri - li * rr;
+            let backward = (2 * m) as f64 * f64::EPSILON * a.norm_l2();
+            let (values, left, right) = eigen(&a);
+            // Back to the full perturbation space (zero on the other classes).
+            let full = |v: &[(f64, f64)]| {
+                let mut w = vec![(0.0, 0.0); dim];
+                for (i, &z) in v.iter().enumerate() {
+                    w[if i < m {
+                        global(i)
+                    } else {
+                        big + global(i - m)
+                    }] = z;
+                }
+                w
+            };
+            for (i, &(re, im)) in values.iter().enumerate() {
+                eigenvalues.push((re, im));
+                let r = full(&right[i]);
+                let norm2 = |v: &[(f64, f64)]| v.iter().map(|(x, y)| x * x + y * y).sum::<f64>();
+                let total = norm2(&r[..big]);
+                let share = match self.central {
+                    Some(c) => norm2(&r[c * n..(c + 1) * n]) / total,
+                    None => 0.0,
+                };
+                central_share.push(if total > 0.0 { share } else { 0.0 });
+                mean_harmonic.push(mean_harmonic_index(&r, &coefficients, n));
+                // κ = ‖l‖‖r‖ / |l^H r| (the class's own vectors: the padding changes nothing).
+                let l = &left[i];
+                let r = &right[i];
+                let (mut pr, mut pi) = (0.0, 0.0);
+                for (&(lr, li), &(rr, ri)) in l.iter().zip(r) {
+                    pr += lr * rr + li * ri;
+                    pi += lr * ri - li * rr;
+                }
+                let kappa = (norm2(l) * norm2(r)).sqrt() / pr.hypot(pi);
+                errors.push(kappa * backward);
             }
-            let kappa = (norm2(l) * norm2(r)).sqrt() / pr.hypot(pi);
-            errors.push(kappa * backward);
         }
 
         let mut order: Vec<usize> = (0..dim).collect();
@@ -314,6 +311,75 @@ impl Hill {
         floquet
     }
 }
+
+/// Mean harmonic index m̄ = Σ m|c_m|²/Σ|c_m|² of the displacement part of `r` in the exponential
+/// basis: a cos kθ + b sin kθ = ½(a − ib) e^{ikθ} + ½(a + ib) e^{−ikθ}.
+fn mean_harmonic_index(r: &[(f64, f64)], coefficients: &[Coefficient], n: usize) -> f64 {
+    let (mut weight, mut moment) = (0.0, 0.0);
+    for (j, c) in coefficients.iter().enumerate() {
+        for d in 0..n {
+            let (ar, ai) = r[j * n + d];
+            match *c {
+                Coefficient::Constant => weight += ar * ar + ai * ai,
+                Coefficient::Cos(k) => {
+                    let (br, bi) = r[(j + 1) * n + d];
+                    let plus = (ar + bi).powi(2) + (ai - br).powi(2);
+                    let minus = (ar - bi).powi(2) + (ai + br).powi(2);
+                    weight += 0.25 * (plus + minus);
+                    moment += 0.25 * k as f64 * (plus - minus);
+                }
+                Coefficient::Sin(_) => {}
+            }
+        }
+    }
+    if weight > 0.0 {
+        moment / weight
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The coefficient indices split into classes that J_P does not couple: even harmonics (with the
+/// constant) and odd ones, when every entry of J_P between the two is zero to round-off — which
+/// holds for a solution with half-wave symmetry (odd harmonics only) of an odd strut law, since
+/// K(t̄) then has even harmonics only. Otherwise one class with every coefficient. Each class's
+/// eigenproblem is solved on its own: two of half the size cost a quarter as much.
+fn parity_classes(jp: &DMatrix<f64>, coefficients: &[Coefficient], n: usize) -> Vec<Vec<usize>> {
+    let parity = |c: &Coefficient| match *c {
+        Coefficient::Constant => 0,
+        Coefficient::Cos(k) | Coefficient::Sin(k) => k % 2,
+    };
+    let (mut cross, mut top) = (0.0f64, 0.0f64);
+    for (bi, ci) in coefficients.iter().enumerate() {
+        for (bj, cj) in coefficients.iter().enumerate() {
+            for i in bi * n..(bi + 1) * n {
+                for j in bj * n..(bj + 1) * n {
+                    let v = jp[(i, j)].abs();
+                    top = top.max(v);
+                    if parity(ci) != parity(cj) {
+                        cross = cross.max(v);
+                    }
+                }
+            }
+        }
+    }
+    let classes: Vec<Vec<usize>> = (0..2)
+        .map(|p| {
+            (0..coefficients.len())
+                .filter(|&j| parity(&coefficients[j]) == p)
+                .collect()
+        })
+        .filter(|c: &Vec<usize>| !c.is_empty())
+        .collect();
+    if classes.len() == 2 && cross <= DECOUPLED * top {
+        classes
+    } else {
+        vec![(0..coefficients.len()).collect()]
+    }
+}
+
+/// Relative size below which couplings between the parity classes count as round-off.
+const DECOUPLED: f64 = 1e-12;
 
 type ComplexVectors = Vec<Vec<(f64, f64)>>;
 
@@ -375,6 +441,113 @@ fn eigen(a: &Mat<f64>) -> (Vec<(f64, f64)>, ComplexVectors, ComplexVectors) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::params::Params;
+    use crate::platform::platform;
+
+    /// The eigenvalues of the full 2N × 2N companion matrix, assembled here entry by entry from
+    /// J_P, ζ and Ω.
+    fn full_spectrum(hill: &Hill, x: &[f64], op: &Operating) -> Vec<(f64, f64)> {
+        let hp = &hill.perturbation;
+        let (n, coefficients) = (hp.dofs(), hp.layout().coefficients());
+        let big = n * coefficients.len();
+        let mut jp = DMatrix::zeros(big, big);
+        hp.evaluate(&hill.embed(x), op, None, Some(&mut jp));
+        let a = Mat::<f64>::from_fn(2 * big, 2 * big, |i, j| {
+            if i < big {
+                return f64::from(u8::from(j == big + i));
+            }
+            let (r, d) = (i - big, (i - big) % n);
+            if j < big {
+                return -jp[(r, j)];
+            }
+            let c = j - big;
+            let zeta = op.zeta.unwrap_or(hp.system().zeta[d]);
+            let mut v = if c == r { -2.0 * zeta } else { 0.0 };
+            match coefficients[r / n] {
+                Coefficient::Cos(k) if c == r + n => v -= 2.0 * k as f64 * op.omega,
+                Coefficient::Sin(k) if c + n == r => v += 2.0 * k as f64 * op.omega,
+                _ => {}
+            }
+            v
+        });
+        eigen(&a).0
+    }
+
+    /// A hexapod solution at ζ = 0.01, Ω = 0.3 (single-valued there) for the layout `h`.
+    fn hexapod_point(h: usize) -> (HarmonicBalance, Vec<f64>, Operating) {
+        let mut params = Params::paper();
+        params.zeta = [0.01; 6];
+        let layout = HarmonicLayout {
+            max_harmonic: h,
+            odd_only: true,
+        };
+        let hb = HarmonicBalance::new(platform(&params), layout).unwrap();
+        let op = hb.operating_at(0.3);
+        let mut x = hb.low_frequency_guess(&op);
+        let mut r = vec![0.0; x.len()];
+        let mut jx = DMatrix::zeros(x.len(), x.len());
+        for _ in 0..30 {
+            hb.evaluate(&x, &op, Some(&mut r), Some(&mut jx));
+            let dx = jx
+                .clone()
+                .lu()
+                .solve(&nalgebra::DVector::from_column_slice(&r))
+                .unwrap();
+            x.iter_mut().zip(dx.iter()).for_each(|(a, d)| *a -= d);
+        }
+        hb.evaluate(&x, &op, Some(&mut r), None);
+        assert!(r.iter().all(|v| v.abs() < 1e-10), "not a solution: {r:?}");
+        (hb, x, op)
+    }
+
+    /// Half-wave symmetry decouples even and odd perturbation harmonics: the two smaller
+    /// eigenproblems give the spectrum of the whole companion matrix.
+    #[test]
+    fn parity_split_gives_the_full_spectrum() {
+        for h in [1, 3] {
+            let (hb, x, op) = hexapod_point(h);
+            let hill = Hill::new(&hb).unwrap();
+            let hp = &hill.perturbation;
+            let big = hp.dofs() * hp.layout().coefficients().len();
+            let mut jp = DMatrix::zeros(big, big);
+            hp.evaluate(&hill.embed(&x), &op, None, Some(&mut jp));
+            let classes = parity_classes(&jp, &hp.layout().coefficients(), hp.dofs());
+            assert_eq!(classes.len(), 2, "H = {h}: the odd solution decouples");
+            let split = hill.analyse(&x, &op).eigenvalues;
+            let full = full_spectrum(&hill, &x, &op);
+            assert_eq!(split.len(), full.len());
+            let scale = full.iter().fold(0.0f64, |m, z| m.max(z.0.hypot(z.1)));
+            let nearest = |z: &(f64, f64), among: &[(f64, f64)]| {
+                among
+                    .iter()
+                    .map(|w| (z.0 - w.0).hypot(z.1 - w.1))
+                    .fold(f64::INFINITY, f64::min)
+            };
+            for (a, b) in [(&split, &full), (&full, &split)] {
+                for z in a.iter() {
+                    let d = nearest(z, b);
+                    assert!(
+                        d < 1e-9 * scale,
+                        "H = {h}: {z:?} is {d} from the other spectrum"
+                    );
+                }
+            }
+        }
+    }
+
+    /// A perturbation Jacobian with a coupling between the parity classes is not split.
+    #[test]
+    fn coupled_parities_are_not_split() {
+        let coefficients = HarmonicLayout {
+            max_harmonic: 1,
+            odd_only: false,
+        }
+        .coefficients();
+        let mut jp = DMatrix::<f64>::identity(3, 3);
+        assert_eq!(parity_classes(&jp, &coefficients, 1).len(), 2);
+        jp[(0, 1)] = 1e-6;
+        assert_eq!(parity_classes(&jp, &coefficients, 1), vec![vec![0, 1, 2]]);
+    }
 
     /// Left and right eigenvectors follow l^H A = s l^H and A r = s r.
     #[test]
