@@ -169,6 +169,23 @@ fn paper_case_isolas_are_real_detached_closed_and_partly_stable() {
     let (just_above, out) = low_isolas("0.0109");
     assert_eq!(just_above, 0, "{out}");
 
+    // Drawn with the same stable/unstable styles, each isola in a colour of its own, named in
+    // the legend.
+    ok_in(
+        dir.path(),
+        &["plot", "i.json", "--out", "p.svg", "--dof", "Fz,Mz"],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("p.svg")).unwrap();
+    assert!(svg.contains("isola 1") && svg.contains("isola 4"), "legend");
+    // Dashes are short strokes; the stable part's polylines are longer than any dash.
+    let (_, dashed) = strokes(&svg, "#2CA02C");
+    let lines = polylines(&svg, "#2CA02C");
+    let long = lines.iter().filter(|p| p.len() > 2).count();
+    assert!(
+        long > 0 && dashed > 0,
+        "isola 1: {long} polylines, {dashed} dashes"
+    );
+
     ok_in(dir.path(), &[&args[..7], &["--out", "again.json"]].concat());
     assert_eq!(
         std::fs::read(dir.path().join("i.json")).unwrap(),

@@ -138,9 +138,10 @@ pub fn draw<DB: DrawingBackend>(
 
     let mut labelled = [false; 3];
     for (b, branch) in doc.branches.iter().enumerate() {
-        let colour = styles::BRANCH_COLOURS[b % styles::BRANCH_COLOURS.len()];
+        let colour = styles::branch_colour(b);
         let style = colour.stroke_width(styles::BRANCH_WIDTH);
         let name = format!("{:?} {}", branch.kind, branch.id).to_lowercase();
+        let mut named = false;
         for (class, pts) in styles::split(&vertices(doc, b, d)) {
             if pts.len() < 2 {
                 continue;
@@ -151,6 +152,14 @@ pub fn draw<DB: DrawingBackend>(
                 LineClass::Dotted => (2, format!("{name}: marginal")),
             };
             let series = styles::draw_run(&mut chart, pts, class, style)?;
+            if legend && b > 0 && !named {
+                // Other branches: one entry each, in their colour; the line styles are the main
+                // branch's entries.
+                named = true;
+                series
+                    .label(name.clone())
+                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], style));
+            }
             if legend && b == 0 && !labelled[slot] {
                 labelled[slot] = true;
                 series

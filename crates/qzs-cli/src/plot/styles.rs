@@ -96,7 +96,16 @@ pub const DOT: (u32, u32) = (2, 4);
 /// Stroke width of branches.
 pub const BRANCH_WIDTH: u32 = 2;
 
-/// Colours of branches 0, 1, … (cycled).
+/// The colour of branch `b`: the first for the main branch (0), the others cycled for the rest,
+/// so no other branch shares the main one's.
+pub fn branch_colour(b: usize) -> RGBColor {
+    match b {
+        0 => BRANCH_COLOURS[0],
+        _ => BRANCH_COLOURS[1 + (b - 1) % (BRANCH_COLOURS.len() - 1)],
+    }
+}
+
+/// Colours of branches: the main one, then the others' cycle.
 pub const BRANCH_COLOURS: [RGBColor; 4] = [
     RGBColor(0x1F, 0x77, 0xB4),
     RGBColor(0x2C, 0xA0, 0x2C),
