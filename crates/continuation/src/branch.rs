@@ -41,11 +41,11 @@ pub enum SpecialKind {
     },
 }
 
-/// A located special point.
+/// A point located on the branch by one of the locators, with what it is (`K`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SpecialPoint {
+pub struct Located<K> {
     /// Its kind.
-    pub kind: SpecialKind,
+    pub kind: K,
     /// λ at the located point.
     pub lambda: f64,
     /// x at the located point.
@@ -62,25 +62,15 @@ pub struct SpecialPoint {
     pub iterations: usize,
 }
 
+/// A located fold, branch point or event.
+pub type SpecialPoint = Located<SpecialKind>;
+
 /// A located change of the number of unstable Floquet multipliers.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StabilityChange {
-    /// Its kind, from the critical multiplier.
-    pub kind: ChangeKind,
-    /// λ at the located point.
-    pub lambda: f64,
-    /// x at the located point.
-    pub x: Vec<f64>,
-    /// Unit tangent (x, λ components) of the traced branch at the point.
-    pub tangent: Vec<f64>,
-    /// It lies between `points[after_point]` and `points[after_point + 1]`.
-    pub after_point: usize,
-    /// Estimated bound on the error in λ (last locator update).
-    pub accuracy: f64,
-    /// Why the locator stopped (anything but `Converged` means a detected, poorly located change).
-    pub status: IterStatus,
-    /// Locator iterations.
-    pub iterations: usize,
+    /// Where, and its kind from the critical multiplier.
+    #[serde(flatten)]
+    pub at: Located<ChangeKind>,
     /// The critical multiplier (re, im) at the located point.
     pub multiplier: (f64, f64),
     /// Unstable multipliers before the change (in arclength order).

@@ -18,7 +18,7 @@
 //! test has located already is that fold when the critical multiplier there is real and at +1
 //! within its tolerance: it is taken from the fold without further Floquet evaluations.
 
-use crate::branch::{SpecialPoint, StabilityChange};
+use crate::branch::{Located, SpecialPoint, StabilityChange};
 use crate::events::{locate_on_arc, Arc};
 use crate::newton::Corrector;
 use crate::{Problem, Settings};
@@ -176,14 +176,16 @@ fn at_fold<P: Problem + ?Sized>(
         (
             *s_fold,
             StabilityChange {
-                kind: ChangeKind::Fold,
-                lambda: fold.lambda,
-                x: fold.x.clone(),
-                tangent: fold.tangent.clone(),
-                after_point: arc.index,
-                accuracy: fold.accuracy,
-                status: fold.status,
-                iterations: fold.iterations,
+                at: Located {
+                    kind: ChangeKind::Fold,
+                    lambda: fold.lambda,
+                    x: fold.x.clone(),
+                    tangent: fold.tangent.clone(),
+                    after_point: arc.index,
+                    accuracy: fold.accuracy,
+                    status: fold.status,
+                    iterations: fold.iterations,
+                },
                 multiplier: mu,
                 unstable_before: fa.unstable,
                 unstable_after: fb.unstable,
@@ -240,14 +242,16 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
             1
         };
         let change = StabilityChange {
-            kind,
-            lambda: located.y[n],
-            x: located.y[..n].to_vec(),
-            tangent: located.tangent,
-            after_point: arc.index,
-            accuracy: located.accuracy,
-            status: located.status,
-            iterations: located.iterations,
+            at: Located {
+                kind,
+                lambda: located.y[n],
+                x: located.y[..n].to_vec(),
+                tangent: located.tangent,
+                after_point: arc.index,
+                accuracy: located.accuracy,
+                status: located.status,
+                iterations: located.iterations,
+            },
             multiplier: mu,
             unstable_before: 0,
             unstable_after: crossing,

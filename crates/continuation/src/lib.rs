@@ -57,7 +57,9 @@ pub mod settings;
 mod step;
 pub mod two_parameter;
 
-pub use branch::{Branch, Point, SpecialKind, SpecialPoint, StabilityChange, Stop, StopReason};
+pub use branch::{
+    Branch, Located, Point, SpecialKind, SpecialPoint, StabilityChange, Stop, StopReason,
+};
 pub use branch_point::Side;
 pub use deflation::{Deflated, DeflatedOutcome, DeflationSettings};
 pub use floquet::{ChangeKind, Floquet, Stability};

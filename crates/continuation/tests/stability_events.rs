@@ -48,7 +48,7 @@ fn every_change_is_located_and_classified() {
     let got: Vec<_> = b
         .stability_changes
         .iter()
-        .map(|c| (c.kind, c.lambda, c.unstable_before, c.unstable_after))
+        .map(|c| (c.at.kind, c.at.lambda, c.unstable_before, c.unstable_after))
         .collect();
     println!("{got:?}");
     let want = [
@@ -104,9 +104,9 @@ fn a_multiplier_through_one_at_a_tangent_fold_is_a_fold() {
         .unwrap();
     assert_eq!(b.stability_changes.len(), 1);
     let c = &b.stability_changes[0];
-    assert_eq!(c.kind, ChangeKind::Fold);
+    assert_eq!(c.at.kind, ChangeKind::Fold);
     let fold = b.folds().next().unwrap();
-    assert!((c.lambda - fold.lambda).abs() < 1e-8 && c.lambda.abs() < 1e-8);
+    assert!((c.at.lambda - fold.lambda).abs() < 1e-8 && c.at.lambda.abs() < 1e-8);
     assert_eq!((c.unstable_before, c.unstable_after), (1, 0));
 }
 

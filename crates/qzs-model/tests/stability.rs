@@ -110,12 +110,15 @@ fn middle_branch_between_the_folds_is_unstable() {
     let stability_folds: Vec<_> = branch
         .stability_changes
         .iter()
-        .filter(|c| c.kind == ChangeKind::Fold)
+        .filter(|c| c.at.kind == ChangeKind::Fold)
         .collect();
     assert_eq!(stability_folds.len(), 2);
     for (f, c) in folds.iter().zip(&stability_folds) {
-        println!("fold {:.12} stability fold {:.12}", f.lambda, c.lambda);
-        assert!((f.lambda - c.lambda).abs() < 1e-8);
+        println!("fold {:.12} stability fold {:.12}", f.lambda, c.at.lambda);
+        assert!((f.lambda - c.at.lambda).abs() < 1e-8);
+        // There Hill's critical multiplier is real and at +1: the fold is the stability change.
+        let (re, im) = c.multiplier;
+        assert!((re - 1.0).abs() < 1e-6 && im == 0.0, "{:?}", c.multiplier);
     }
     // Monodromy confirms the middle branch: a real multiplier above 1.
     let mid = &branch.points[(a + b) / 2];
@@ -186,9 +189,9 @@ fn odd_only_perturbations_misrepresent_the_symmetry_breaking_instability() {
     let c = branch
         .stability_changes
         .iter()
-        .find(|c| c.kind == ChangeKind::BranchPoint)
+        .find(|c| c.at.kind == ChangeKind::BranchPoint)
         .expect("a symmetry-breaking branch point");
     assert!((c.multiplier.0 - 1.0).abs() < 1e-6 && c.multiplier.1 == 0.0);
-    assert!((c.lambda - 0.749).abs() < 1e-2, "{}", c.lambda);
-    assert!(c.accuracy < 1e-8);
+    assert!((c.at.lambda - 0.749).abs() < 1e-2, "{}", c.at.lambda);
+    assert!(c.at.accuracy < 1e-8);
 }

@@ -13,7 +13,7 @@ use crate::output::json::{
 use crate::problem::{dof_of_monitor, Traced};
 use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
 use continuation::{
-    Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Problem, Settings,
+    Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Located, Problem, Settings,
     SpecialKind, Stability as FloquetLabel, StopReason,
 };
 use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
@@ -179,6 +179,27 @@ fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
     x.chunks(n).map(<[f64]>::to_vec).collect()
 }
 
+/// The document of a located point: what it is (type, DOF, event name), where, and T there;
+/// `last` is the index of the branch's last point.
+fn special_doc<K>(
+    hb: &HarmonicBalance,
+    at: &Located<K>,
+    (kind, dof, name): (SpecialType, Option<String>, Option<String>),
+    last: usize,
+) -> SpecialDoc {
+    SpecialDoc {
+        kind,
+        dof,
+        name,
+        omega: at.lambda,
+        state: blocks(&at.x, hb.dofs()),
+        t_db: hb.transmissibility(&at.x, &hb.operating_at(at.lambda)),
+        after_point: at.after_point.min(last),
+        accuracy: finite(at.accuracy),
+        converged: at.status == IterStatus::Converged,
+    }
+}
+
 pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
     let n = hb.dofs();
     let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
@@ -203,12 +224,13 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
             residual_norm: finite(p.residual_norm),
         })
         .collect();
+    let last = branch.points.len().saturating_sub(1);
     let mut special_points: Vec<SpecialDoc> = branch
         .special_points
         .iter()
         .filter(|s| s.lambda.is_finite() && s.lambda > 0.0 && s.x.iter().all(|v| v.is_finite()))
         .map(|s| {
-            let (kind, dof, name) = match &s.kind {
+            let what = match &s.kind {
                 SpecialKind::Fold => (SpecialType::Fold, None, None),
                 SpecialKind::BranchPoint => (SpecialType::BranchPoint, None, None),
                 SpecialKind::Event { name, .. } => match dof_of_monitor(name) {
@@ -220,38 +242,18 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
                     None => (SpecialType::Event, None, Some(name.clone())),
                 },
             };
-            SpecialDoc {
-                kind,
-                dof,
-                name,
-                omega: s.lambda,
-                state: blocks(&s.x, n),
-                t_db: t(&s.x, s.lambda),
-                after_point: s.after_point.min(branch.points.len().saturating_sub(1)),
-                accuracy: finite(s.accuracy),
-                converged: s.status == IterStatus::Converged,
-            }
+            special_doc(hb, s, what, last)
         })
         .collect();
     // Stability changes other than folds (which the tangent test already located).
     special_points.extend(branch.stability_changes.iter().filter_map(|c| {
-        let kind = match c.kind {
+        let kind = match c.at.kind {
             ChangeKind::Fold => return None,
             ChangeKind::BranchPoint => SpecialType::BranchPoint,
             ChangeKind::PeriodDoubling => SpecialType::PeriodDoubling,
             ChangeKind::NeimarkSacker => SpecialType::NeimarkSacker,
         };
-        Some(SpecialDoc {
-            kind,
-            dof: None,
-            name: None,
-            omega: c.lambda,
-            state: blocks(&c.x, n),
-            t_db: t(&c.x, c.lambda),
-            after_point: c.after_point.min(branch.points.len().saturating_sub(1)),
-            accuracy: finite(c.accuracy),
-            converged: c.status == IterStatus::Converged,
-        })
+        Some(special_doc(hb, &c.at, (kind, None, None), last))
     }));
     special_points.sort_by_key(|s| s.after_point);
     let (reason, bound) = match branch.stop.reason {

@@ -126,8 +126,8 @@ fn exit(
             let changes = branch
                 .stability_changes
                 .iter()
-                .filter(|c| c.after_point == after)
-                .map(|c| (c.lambda, c.x.clone(), c.kind))
+                .filter(|c| c.at.after_point == after)
+                .map(|c| (c.at.lambda, c.at.x.clone(), c.at.kind))
                 .collect();
             let (l, x, kind) = pick(changes).unwrap_or_else(|| {
                 let (a, b) = (&branch.points[i], &branch.points[j]);
