@@ -11,7 +11,7 @@
 //! multipliers, the margins g_i = ln|μ_i| − τ_i are sorted in decreasing order; g_(j), the j-th
 //! largest, is a continuous function of the arclength which is ≤ 0 at one end and > 0 at the
 //! other for every j between min(c_a, c_b) and max(c_a, c_b). Each is solved for its zero by the
-//! shared Illinois locator ([`crate::events`]); a complex pair, whose two margins coincide, is one
+//! shared Illinois locator (`events`); a complex pair, whose two margins coincide, is one
 //! Neimark–Sacker point. The critical multiplier at the located point classifies it: +1 with a
 //! sign change of dλ/ds on the arc is a fold, +1 without one a branch point, −1 period doubling,
 //! a complex pair Neimark–Sacker. A change of one multiplier on an arc whose fold the tangent

@@ -13,7 +13,8 @@
 //!    Newton, are deflated ([`crate::deflation`]); then deflated Newton runs from (a) the end
 //!    points of homotopies in μ that start from every solution of a connected configuration
 //!    μ_from, (b) the crossings at λ of branches traced at neighbouring values of μ, the known
-//!    crossings at the neighbouring probes and scaled copies of the crossings at λ, (c) the
+//!    crossings at λ and at λ(1 ± δ), δ = 0.5, 1, 2, 4 % (as they are and scaled by
+//!    `known_root_factors`), and points on the lines through pairs of known roots at λ, (c) the
 //!    problem's own seeds (linear modes, backbones), and (d) `random_seeds` uniform points in
 //!    boxes ±r·s, s the componentwise magnitude of the known branches and r log-uniform in
 //!    [0.02, 1]·`seed_box`. Every root found is deflated too, so each distinct one is found once.
@@ -24,7 +25,7 @@
 //!    its crossings at any probe λ is a known root.
 //! 5. **Further rounds** (at most `rounds` in all): with every branch so far deflated, deflated
 //!    Newton at every probe from the crossings (and scaled crossings) of the branches the last
-//!    round found, at that probe and its neighbours; new roots are traced as in 4. Isolas
+//!    round found, at λ and λ(1 ± δ); new roots are traced as in 4. Isolas
 //!    often come in families close to each other, and one found leads to the next.
 
 use crate::deflation::{Deflated, DeflatedOutcome, DeflationSettings};
