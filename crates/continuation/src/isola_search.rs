@@ -111,6 +111,7 @@ impl SearchSettings {
             ("deflation.residual_tol", d.residual_tol),
             ("deflation.step_tol", d.step_tol),
             ("deflation.same_root_tol", d.same_root_tol),
+            ("deflation.stall_ratio", d.stall_ratio),
         ] {
             if !(v.is_finite() && v > 0.0) {
                 return err(field, "must be finite and > 0");
@@ -121,6 +122,9 @@ impl SearchSettings {
         }
         if d.max_iter == 0 {
             return err("deflation.max_iter", "must be ≥ 1");
+        }
+        if !(d.divergence_factor.is_finite() && d.divergence_factor > 1.0) {
+            return err("deflation.divergence_factor", "must be finite and > 1");
         }
         self.continuation.validate()
     }

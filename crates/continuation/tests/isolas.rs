@@ -428,3 +428,48 @@ fn branches_off_a_branch_point_are_traced_and_not_called_isolas() {
     // hold: nothing new.
     assert!(report.branches.len() == 2, "{:#?}", report.branches);
 }
+
+#[test]
+fn invalid_search_settings_name_the_field() {
+    let main = main_branch(&ISOLA, FORCE, BOUNDS);
+    let input = plain_input(&main, FORCE);
+    let cases: [(SearchSettings, &str); 4] = [
+        (
+            SearchSettings {
+                grid_points: 1,
+                ..settings()
+            },
+            "grid_points",
+        ),
+        (
+            SearchSettings {
+                rounds: 0,
+                ..settings()
+            },
+            "rounds",
+        ),
+        (
+            SearchSettings {
+                deflation: DeflationSettings {
+                    stall_ratio: f64::NAN,
+                    ..DeflationSettings::default()
+                },
+                ..settings()
+            },
+            "deflation.stall_ratio",
+        ),
+        (
+            SearchSettings {
+                seed_box: -1.0,
+                ..settings()
+            },
+            "seed_box",
+        ),
+    ];
+    for (s, field) in cases {
+        match search_isolas(&ISOLA, &input, &s) {
+            Err(continuation::ContinuationError::Settings(e)) => assert_eq!(e.field, field),
+            other => panic!("{field}: {other:?}"),
+        }
+    }
+}
