@@ -340,17 +340,21 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
         .flat_map(|(k, p)| p.new.iter().map(move |r| (k, r.clone())))
         .collect();
     let mut rounds = 1;
+    // The found branches' crossings at the probe of the root in hand, deflated: kept while the
+    // probe stays the same (roots come in probe order), extended by the branches traced since.
+    let mut at: Option<(usize, usize, Deflated<AtFixedMu<Q>>)> = None;
     loop {
         let before = branches.len();
         for (k, root) in &roots {
-            let mut newton = deflated_at(&fixed, grid[*k], &[], &scale, settings);
-            for piece in branches.iter().flat_map(|b| &b.pieces) {
-                for mut x in piece.crossings(grid[*k]) {
-                    if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
-                        newton.deflate(&x);
-                    }
-                }
+            if at.as_ref().is_some_and(|(probe, ..)| probe != k) {
+                at = None;
             }
+            let (_, done, newton) = at.get_or_insert_with(|| {
+                (*k, 0, deflated_at(&fixed, grid[*k], &[], &scale, settings))
+            });
+            let traced: Vec<&Branch> = branches[*done..].iter().flat_map(|b| &b.pieces).collect();
+            deflate_crossings(newton, grid[*k], &traced);
+            *done = branches.len();
             if newton.is_known(root) {
                 duplicates += 1;
                 continue;
@@ -498,12 +502,21 @@ fn deflated_at<'p, Q: TwoParameterProblem + ?Sized>(
     s: &SearchSettings,
 ) -> Deflated<'p, AtFixedMu<'p, Q>> {
     let mut newton = Deflated::new(fixed, lambda, scale.to_vec(), s.deflation.clone());
+    deflate_crossings(&mut newton, lambda, branches);
+    newton
+}
+
+/// Polishes the crossings of `branches` at `lambda` by Newton and deflates those that converge.
+fn deflate_crossings<P: crate::Problem + ?Sized>(
+    newton: &mut Deflated<P>,
+    lambda: f64,
+    branches: &[&Branch],
+) {
     for mut x in branches.iter().flat_map(|b| b.crossings(lambda)) {
         if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
             newton.deflate(&x);
         }
     }
-    newton
 }
 
 /// The crossings of `branches` at λ and at λ(1 ± δ) for δ in [`OFFSETS`] (λ ± δ·(λ_hi − λ_lo)

@@ -232,10 +232,5 @@ fn response_at(
         problem: &problem,
         mu: zeta,
     };
-    start_guesses(hb, lo).into_iter().find_map(|guess| {
-        Continuation::new(&fixed, settings.clone())
-            .ok()?
-            .run(&guess, lo, hi)
-            .ok()
-    })
+    trace::run_from_guesses(&fixed, hb, settings, (lo, hi)).ok()
 }

@@ -147,18 +147,17 @@ fn engine_error(e: ContinuationError, args: &TraceArgs) -> CliError {
     }
 }
 
-/// Runs the engine from the best start guess, falling back to the other on a failed start.
-fn trace(
-    problem: &Traced,
+/// Traces `problem` from `from` to `to`, starting from the better of `hb`'s two start guesses
+/// and falling back to the other when the start fails; the first start failure when both do.
+pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
+    problem: &P,
     hb: &HarmonicBalance,
     settings: &Settings,
-    args: &TraceArgs,
-) -> Result<Branch, CliError> {
+    (from, to): (f64, f64),
+) -> Result<Branch, ContinuationError> {
     let mut first_error = None;
-    for guess in start_guesses(hb, args.from) {
-        let mut engine =
-            Continuation::new(problem, settings.clone()).map_err(|e| engine_error(e, args))?;
-        match engine.run(&guess, args.from, args.to) {
+    for guess in start_guesses(hb, from) {
+        match Continuation::new(problem, settings.clone())?.run(&guess, from, to) {
             Ok(branch) => return Ok(branch),
             Err(
                 e @ (ContinuationError::StartFailed { .. }
@@ -166,13 +165,10 @@ fn trace(
             ) => {
                 first_error.get_or_insert(e);
             }
-            Err(e) => return Err(engine_error(e, args)),
+            Err(e) => return Err(e),
         }
     }
-    Err(engine_error(
-        first_error.expect("two guesses were tried"),
-        args,
-    ))
+    Err(first_error.expect("two guesses were tried"))
 }
 
 fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
@@ -510,7 +506,8 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         progress: progress.as_ref(),
         hill,
     };
-    let branch = trace(&problem, &hb, &settings, args);
+    let branch = run_from_guesses(&problem, &hb, &settings, (args.from, args.to))
+        .map_err(|e| engine_error(e, args));
     if let Some(bar) = &progress {
         bar.finish_and_clear();
     }
