@@ -38,10 +38,24 @@ pub enum Command {
     Figure(FigureArgs),
 }
 
+/// Which model a command runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelKind {
+    /// The paper's six-DOF platform on a hexapod of QZS struts.
+    Hexapod,
+    /// The 1-DOF strut model x'' + 2ζx' + k₁x + k₃x³ = F cos Ωt (the Duffing oscillator).
+    Strut,
+}
+
 /// The model: parameter set and overrides, shared by `trace` and `sweep`.
 #[derive(Debug, Args)]
 pub struct ModelArgs {
-    /// Parameter file (JSON, the format of data/paper.json); default: the paper's Tables 1-2.
+    /// The model: the paper's hexapod platform, or the 1-DOF strut model
+    /// x'' + 2ζx' + k₁x + k₃x³ = F cos Ωt (defaults ζ = 0.01, k₁ = 0, k₃ = 1, F = 0.05).
+    #[arg(long = "model", value_enum, default_value_t = ModelKind::Hexapod)]
+    pub kind: ModelKind,
+    /// Parameter file (JSON): for the hexapod the format of data/paper.json (default: the paper's
+    /// Tables 1-2), for the strut model that of data/strut.json.
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
     /// Damping ratio ζ for all six DOFs (finite, >= 0); overrides the parameter set.
@@ -53,6 +67,15 @@ pub struct ModelArgs {
     /// Use the linear counterpart (magnets removed, f̄(x̄) = x̄) instead of the parameter set's law.
     #[arg(long)]
     pub linear: bool,
+    /// Strut model: linear stiffness k₁ (finite; k₁ and k₃ not both zero).
+    #[arg(long, value_name = "K1", allow_negative_numbers = true)]
+    pub k1: Option<f64>,
+    /// Strut model: cubic stiffness k₃ (finite).
+    #[arg(long, value_name = "K3", allow_negative_numbers = true)]
+    pub k3: Option<f64>,
+    /// Strut model: forcing amplitude F (finite, > 0).
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
+    pub force: Option<f64>,
 }
 
 /// Strut law of `trace --law`.

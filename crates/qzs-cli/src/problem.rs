@@ -10,17 +10,22 @@ use continuation::{Floquet, Problem};
 use indicatif::ProgressBar;
 use nalgebra::DMatrix;
 use qzs_model::hb::HarmonicBalance;
-use qzs_model::platform::DOF_NAMES;
 use qzs_model::stability::Hill;
 
-/// Monitor name of the 0 dB crossing of DOF `d`; [`dof_of_monitor`] inverts it.
+/// Monitor name of the 0 dB crossing of DOF `d` (its index in the state); [`dof_of_monitor`]
+/// inverts it.
 pub fn monitor_name(d: usize) -> String {
-    format!("T_{}=0dB", DOF_NAMES[d])
+    format!("T[{d}]=0dB")
 }
 
 /// The DOF index of a monitor named by [`monitor_name`].
 pub fn dof_of_monitor(name: &str) -> Option<usize> {
-    (0..DOF_NAMES.len()).find(|&d| monitor_name(d) == name)
+    let d = name
+        .strip_prefix("T[")?
+        .strip_suffix("]=0dB")?
+        .parse()
+        .ok()?;
+    (monitor_name(d) == name).then_some(d)
 }
 
 /// Harmonic balance with transmissibility monitors and a progress hook.
@@ -92,9 +97,11 @@ mod tests {
 
     #[test]
     fn monitor_names_round_trip() {
-        for d in 0..6 {
+        for d in 0..12 {
             assert_eq!(dof_of_monitor(&monitor_name(d)), Some(d));
         }
-        assert_eq!(dof_of_monitor("monitor0"), None);
+        for other in ["monitor0", "T[x]=0dB", "T[01]=0dB", "T[1]=0dB "] {
+            assert_eq!(dof_of_monitor(other), None, "{other}");
+        }
     }
 }

@@ -62,11 +62,17 @@ impl StrutModel {
 
     /// ζ ≥ 0, F > 0, all finite, and k₁, k₃ not both zero.
     pub fn validate(&self) -> Result<(), ParamError> {
-        let finite = [self.zeta, self.k1, self.k3, self.force]
-            .iter()
-            .all(|v| v.is_finite());
-        if !finite {
-            return Err(ParamError::new("strut model", "every value must be finite"));
+        let values = [
+            ("zeta", self.zeta),
+            ("k1", self.k1),
+            ("k3", self.k3),
+            ("force", self.force),
+        ];
+        if let Some((name, v)) = values.iter().find(|(_, v)| !v.is_finite()) {
+            return Err(ParamError::new(
+                *name,
+                format!("{v} is not allowed; must be finite"),
+            ));
         }
         if self.zeta < 0.0 {
             return Err(ParamError::new("zeta", "must be >= 0"));

@@ -13,7 +13,7 @@ use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
 use qzs_model::system::StrutSystem;
-use qzs_model::time_domain::Direction;
+use qzs_model::time_domain::{log_spaced, match_jumps, sweep_both, Direction, SweepSettings};
 
 fn odd(h: usize) -> HarmonicLayout {
     HarmonicLayout {
@@ -238,11 +238,16 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
     }
 }
 
-/// The hexapod at ζ = 0.01, H = 1 (Hill over 0..1), 0.01 → 10: predicted jumps, printed for
-/// docs/stability.md and compared with the time-domain sweep (200 log-spaced points in
-/// [0.01, 10]: up jumps between 0.0723 and 0.0749, down between 0.1136 and 0.1097).
+/// The hexapod at ζ = 0.01, H = 1 (Hill over 0..1), 0.01 → 10: the predicted jumps of slow sweeps
+/// against the time-domain sweeps over 200 log-spaced Ω in [0.01, 10], same direction. Measured:
+/// up-sweep predictions 0.078511 and 0.116636, down-sweep 0.112804 and 0.094872; the time-domain up
+/// sweep falls in (0.07233, 0.07488), (0.11357, 0.11758) and (0.15522, 0.16071), the down sweep
+/// rises in (0.11357, 0.10970) and falls in (0.09885, 0.09548). Three of the four predictions lie
+/// within one step (0, 0, 0 and 0.18 steps); the first up-sweep one is 1.4 steps above the sweep's
+/// jump, out of a band of non-periodic motion (Ω ≈ 0.061–0.070, after a Neimark–Sacker point that
+/// H = 1 cannot show and H = 3 puts at 0.0618): docs/time-domain.md, "Against the predicted jumps".
 #[test]
-fn hexapod_h1_predicted_jumps() {
+fn hexapod_h1_predicted_jumps_against_the_time_domain_sweeps() {
     let hb = hexapod(0.01, HarmonicLayout::FIRST);
     let p = WithStability::new(&hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
@@ -250,15 +255,45 @@ fn hexapod_h1_predicted_jumps() {
         .unwrap()
         .run(&x0, 0.01, 10.0)
         .unwrap();
-    let clock = std::time::Instant::now();
     let jumps = predict(&hb, &branch, &JumpSettings::default());
-    println!("predict: {:.0} ms", clock.elapsed().as_secs_f64() * 1e3);
     jumps.iter().for_each(print_jump);
-    let first = |d: Direction| jumps.iter().find(|j| j.direction == d).expect("a jump");
-    assert!(first(Direction::Up).omega < first(Direction::Down).omega);
     for j in &jumps {
         if let Some(to) = &j.to {
             assert!(to.residual_norm < 1e-8);
         }
     }
+    let omegas = log_spaced(0.01, 10.0, 200).unwrap();
+    let sweeps = sweep_both(hb.system(), &omegas, &SweepSettings::default(), None).unwrap();
+    let predicted = |d: Direction| -> Vec<f64> {
+        jumps
+            .iter()
+            .filter(|j| j.direction == d)
+            .map(|j| j.omega)
+            .collect()
+    };
+    let mut steps = Vec::new();
+    for (direction, sweep) in [(Direction::Up, &sweeps.up), (Direction::Down, &sweeps.down)] {
+        let matches = match_jumps(&sweep.jumps, &predicted(direction));
+        for m in &matches {
+            let jump = &sweep.jumps[m.nearest.expect("the sweep jumps")];
+            println!(
+                "{direction:?}: predicted {:.6}, sweep jump {:.5} -> {:.5}, {:.2} steps away",
+                m.predicted, jump.omega_before, jump.omega_after, m.steps_away
+            );
+            steps.push((direction, m.predicted, m.steps_away));
+        }
+    }
+    let near = |d: Direction, omega: f64| {
+        steps
+            .iter()
+            .find(|(dir, w, _)| *dir == d && (w - omega).abs() < 1e-5)
+            .map(|s| s.2)
+            .unwrap_or_else(|| panic!("no {d:?} prediction at {omega}: {steps:?}"))
+    };
+    assert!(near(Direction::Up, 0.116636) <= 1.0, "{steps:?}");
+    assert!(near(Direction::Down, 0.112804) <= 1.0, "{steps:?}");
+    assert!(near(Direction::Down, 0.094872) <= 1.0, "{steps:?}");
+    // The one that misses: above the sweep's jump by more than one step, by less than two.
+    let off = near(Direction::Up, 0.078511);
+    assert!(off > 1.0 && off < 2.0, "{steps:?}");
 }

@@ -120,7 +120,7 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
     let mut fold_curves = Vec::new();
     for found in &report.branches {
         for piece in &found.pieces {
-            let mut b = branch_doc(hb, piece);
+            let mut b = branch_doc(hb, piece, &doc.dofs);
             b.id = doc.branches.len();
             b.kind = kind(found);
             b.closed = found.closed;

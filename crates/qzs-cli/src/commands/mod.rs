@@ -8,10 +8,13 @@ pub mod sweep;
 pub mod trace;
 
 use crate::error::{CliError, USAGE};
-use crate::{Cli, Command, ModelArgs};
+use crate::{Cli, Command, ModelArgs, ModelKind};
 use clap::error::ErrorKind;
 use clap::Parser;
-use qzs_model::params::{LawKind, Params};
+use qzs_model::params::{LawKind, ParamError, Params};
+use qzs_model::platform::{platform, DOF_NAMES};
+use qzs_model::strut_model::StrutModel;
+use qzs_model::system::StrutSystem;
 use std::ffi::OsString;
 use std::path::Path;
 
@@ -117,6 +120,109 @@ pub fn parameters(args: &ModelArgs) -> Result<(Params, String), CliError> {
         .validate()
         .map_err(|e| CliError::arg("parameters", e))?;
     Ok((params, source))
+}
+
+/// The model a command runs on, with where its parameters came from (`paper`, `default` or the
+/// `--params` path).
+pub enum Model {
+    /// The paper's platform.
+    Hexapod { params: Params, source: String },
+    /// The 1-DOF strut model.
+    Strut { model: StrutModel, source: String },
+}
+
+/// Name of the single DOF of the strut model.
+const STRUT_DOF: &str = "x";
+
+impl Model {
+    /// The equations of motion.
+    pub fn system(&self) -> StrutSystem {
+        match self {
+            Model::Hexapod { params, .. } => platform(params),
+            Model::Strut { model, .. } => model.system(),
+        }
+    }
+
+    /// The DOF names, in the order of the state.
+    pub fn dof_names(&self) -> Vec<String> {
+        match self {
+            Model::Hexapod { .. } => DOF_NAMES.iter().map(|s| s.to_string()).collect(),
+            Model::Strut { .. } => vec![STRUT_DOF.to_string()],
+        }
+    }
+}
+
+/// The model of `--model`, its parameter file and overrides, validated; options of the other
+/// model are errors naming the option.
+pub fn model(args: &ModelArgs) -> Result<Model, CliError> {
+    let only_strut = [
+        ("--k1", args.k1),
+        ("--k3", args.k3),
+        ("--force", args.force),
+    ];
+    match args.kind {
+        ModelKind::Hexapod => {
+            if let Some((arg, _)) = only_strut.iter().find(|(_, v)| v.is_some()) {
+                return Err(CliError::arg(arg, "only with --model strut"));
+            }
+            let (params, source) = parameters(args)?;
+            Ok(Model::Hexapod { params, source })
+        }
+        ModelKind::Strut => strut_model(args),
+    }
+}
+
+/// `--model strut`: data/strut.json's format (or the defaults), then --zeta, --k1, --k3, --force.
+fn strut_model(args: &ModelArgs) -> Result<Model, CliError> {
+    if args.eta.is_some() {
+        return Err(CliError::arg(
+            "--eta",
+            "not for --model strut; set the forcing amplitude with --force",
+        ));
+    }
+    if args.linear {
+        return Err(CliError::arg(
+            "--linear",
+            "not for --model strut; set --k3 0 (and --k1 > 0) for the linear oscillator",
+        ));
+    }
+    let (mut model, source) = match &args.params {
+        Some(path) => (
+            StrutModel::from_file(path).map_err(|e| {
+                CliError::arg("--params", format!("{}: {}", path.display(), e.message))
+            })?,
+            path.display().to_string(),
+        ),
+        None => (StrutModel::default(), "default".to_string()),
+    };
+    let overrides = [
+        (args.zeta, &mut model.zeta),
+        (args.k1, &mut model.k1),
+        (args.k3, &mut model.k3),
+        (args.force, &mut model.force),
+    ];
+    for (value, field) in overrides {
+        if let Some(v) = value {
+            *field = v;
+        }
+    }
+    model.validate().map_err(|e: ParamError| {
+        let arg = match e.field.as_str() {
+            "zeta" => "--zeta",
+            "k1" => "--k1",
+            "k3" => "--k3",
+            "force" => "--force",
+            "k1, k3" => "--k1/--k3",
+            _ => "--model strut",
+        };
+        let given = if args.params.is_some() {
+            " (after --params)"
+        } else {
+            ""
+        };
+        CliError::arg(arg, format!("{}{given}", e.message))
+    })?;
+    Ok(Model::Strut { model, source })
 }
 
 /// Checks `--from` and `--to`: finite, > 0 and different.

@@ -7,7 +7,6 @@ use crate::output::json::{Document, TimeDomain, SCHEMA, SCHEMA_VERSION};
 use crate::{SweepArgs, SweepDirection};
 use continuation::Settings;
 use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::platform::{platform, DOF_NAMES};
 use qzs_model::system::StrutSystem;
 use qzs_model::time_domain::{log_spaced, sweep, sweep_both, Direction, SweepError, SweepSettings};
 use std::io::IsTerminal;
@@ -80,21 +79,20 @@ pub fn run_sweeps(
 pub fn run(args: SweepArgs) -> Result<(), CliError> {
     super::frequency_range(args.from, args.to)?;
     let points = point_count("--points", args.points)?;
-    let names: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
-    let dofs = super::parse_dofs(&args.dof, &names)?;
     if let Some(p) = &args.out {
         super::check_output("--out", p, &["json"])?;
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
-    let (params, params_source) = super::parameters(&args.model)?;
+    let model = super::model(&args.model)?;
+    let names = model.dof_names();
+    let dofs = super::parse_dofs(&args.dof, &names)?;
     let range = (args.from.min(args.to), args.from.max(args.to));
-    let time_domain = run_sweeps(&platform(&params), range, points, args.direction)?;
+    let time_domain = run_sweeps(&model.system(), range, points, args.direction)?;
     let doc = Document {
         schema: SCHEMA.into(),
         schema_version: SCHEMA_VERSION,
         provenance: super::trace::provenance(
-            &params,
-            params_source,
+            &model,
             &args.model,
             range,
             HarmonicLayout::FIRST,

@@ -3,6 +3,7 @@
 //! Every argument is checked before anything is computed; every output is rendered in memory,
 //! staged in a temporary file and renamed into place only when all of them are ready.
 
+use super::Model;
 use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::json::{
@@ -21,7 +22,7 @@ use qzs_model::harmonics::{Coefficient, HarmonicLayout};
 use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
 use qzs_model::kinematics::{ExactKinematics, Kinematics};
 use qzs_model::params::{LawKind, Params};
-use qzs_model::platform::{platform, DOF_NAMES};
+use qzs_model::platform::platform;
 use qzs_model::stability::{predict, Hill, JumpSettings};
 use qzs_model::time_domain::Direction;
 use qzs_model::transmissibility::linear_db;
@@ -196,7 +197,8 @@ fn special_doc<K>(
     }
 }
 
-pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
+/// The document of `branch`; `names` are the DOF names (for the 0 dB crossings).
+pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch, names: &[String]) -> BranchDoc {
     let n = hb.dofs();
     let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
     let points = branch
@@ -230,11 +232,7 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch) -> BranchDoc {
                 SpecialKind::Fold => (SpecialType::Fold, None, None),
                 SpecialKind::BranchPoint => (SpecialType::BranchPoint, None, None),
                 SpecialKind::Event { name, .. } => match dof_of_monitor(name) {
-                    Some(d) => (
-                        SpecialType::ZeroDbCrossing,
-                        Some(DOF_NAMES[d].to_string()),
-                        None,
-                    ),
+                    Some(d) => (SpecialType::ZeroDbCrossing, names.get(d).cloned(), None),
                     None => (SpecialType::Event, None, Some(name.clone())),
                 },
             };
@@ -344,34 +342,45 @@ fn harmonics(args: &TraceArgs) -> Result<Harmonics, CliError> {
     in_range("--harmonics", &args.harmonics).map(Harmonics::Fixed)
 }
 
-/// How a document was made: tool, parameters with overrides, the Ω range, harmonics, settings.
+/// How a document was made: tool, model and parameters with overrides, the Ω range, harmonics,
+/// settings.
 pub fn provenance(
-    params: &Params,
-    params_source: String,
-    model: &ModelArgs,
+    model: &Model,
+    overrides: &ModelArgs,
     (from, to): (f64, f64),
     harmonics: HarmonicLayout,
     settings: Settings,
 ) -> Provenance {
-    let strut = params.magnet_strut();
+    let (params_source, parameters, derived, strut_model) = match model {
+        Model::Hexapod { params, source } => {
+            let strut = params.magnet_strut();
+            let derived = Derived {
+                law: law_name(params.strut.law).into(),
+                alpha: strut.alpha,
+                gamma: params.gamma(),
+                gamma_taylor: strut.gamma_taylor(),
+                excitation: params.excitation_amplitudes().to_vec(),
+                linear_natural_frequencies: platform(params).linear_natural_frequencies(),
+            };
+            (source.clone(), Some(params.clone()), Some(derived), None)
+        }
+        Model::Strut { model, source } => (source.clone(), None, None, Some(*model)),
+    };
     Provenance {
         tool: "qzs-cont".into(),
         tool_version: env!("CARGO_PKG_VERSION").into(),
         params_source,
         overrides: Overrides {
-            zeta: model.zeta,
-            eta: model.eta,
-            linear: model.linear,
+            zeta: overrides.zeta,
+            eta: overrides.eta,
+            linear: overrides.linear,
+            k1: overrides.k1,
+            k3: overrides.k3,
+            force: overrides.force,
         },
-        derived: Derived {
-            law: law_name(params.strut.law).into(),
-            alpha: strut.alpha,
-            gamma: params.gamma(),
-            gamma_taylor: strut.gamma_taylor(),
-            excitation: params.excitation_amplitudes().to_vec(),
-            linear_natural_frequencies: platform(params).linear_natural_frequencies(),
-        },
-        parameters: params.clone(),
+        parameters,
+        derived,
+        strut_model,
         continuation: ContinuationInfo {
             parameter: HbParameter::Omega.name().into(),
             from,
@@ -425,8 +434,6 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         .validate
         .map(|n| super::sweep::point_count("--validate", n))
         .transpose()?;
-    let names: Vec<String> = DOF_NAMES.iter().map(|s| s.to_string()).collect();
-    let dofs = super::parse_dofs(&args.dof, &names)?;
     if let Some(p) = &args.out {
         super::check_output("--out", p, &["json"])?;
     }
@@ -434,24 +441,45 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         super::check_output("--csv", p, &["csv"])?;
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
-    let (mut params, params_source) = super::parameters(&args.model)?;
-    if let Some(law) = args.law {
-        params.strut.law = match law {
-            LawArg::Cubic => LawKind::Cubic,
-            LawArg::Exact => LawKind::Exact,
-            LawArg::Linear => LawKind::Linear,
-        };
-    }
-    if args.kinematics == KinematicsArg::Exact && !args.even {
-        return Err(CliError::arg(
-            "--kinematics",
-            "exact kinematics are not odd: they excite the mean and the even harmonics; add --even",
-        ));
-    }
-    let kinematics = match args.kinematics {
-        KinematicsArg::Small => Kinematics::Small,
-        KinematicsArg::Exact => Kinematics::Exact(ExactKinematics::platform(&params)),
+    let mut model = super::model(&args.model)?;
+    let names = model.dof_names();
+    let dofs = super::parse_dofs(&args.dof, &names)?;
+    let kinematics = match &mut model {
+        Model::Hexapod { params, .. } => {
+            if let Some(law) = args.law {
+                params.strut.law = match law {
+                    LawArg::Cubic => LawKind::Cubic,
+                    LawArg::Exact => LawKind::Exact,
+                    LawArg::Linear => LawKind::Linear,
+                };
+            }
+            if args.kinematics == KinematicsArg::Exact && !args.even {
+                return Err(CliError::arg(
+                    "--kinematics",
+                    "exact kinematics are not odd: they excite the mean and the even harmonics; add --even",
+                ));
+            }
+            match args.kinematics {
+                KinematicsArg::Small => Kinematics::Small,
+                KinematicsArg::Exact => Kinematics::Exact(ExactKinematics::platform(params)),
+            }
+        }
+        Model::Strut { .. } => {
+            let hexapod_only = [
+                ("--law", args.law.is_some()),
+                ("--kinematics", args.kinematics == KinematicsArg::Exact),
+                ("--compare-linear", args.compare_linear),
+            ];
+            if let Some((arg, _)) = hexapod_only.iter().find(|(_, given)| *given) {
+                return Err(CliError::arg(
+                    arg,
+                    "only for --model hexapod (the strut model's law is k₁x + k₃x³; set --k1, --k3)",
+                ));
+            }
+            Kinematics::Small
+        }
     };
+    let system = model.system();
     let (layout, selection) = match harmonics {
         Harmonics::Fixed(h) => (
             HarmonicLayout {
@@ -469,7 +497,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
                 continuation: settings.clone(),
                 ..OrderSettings::new(args.tol)
             };
-            let chosen = select_harmonics(&platform(&params), &kinematics, &order)
+            let chosen = select_harmonics(&system, &kinematics, &order)
                 .map_err(|e| CliError::failure(format!("--harmonics auto: {e}")))?;
             let selection = HarmonicSelection {
                 tolerance_db: args.tol,
@@ -479,7 +507,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
             (chosen.layout, Some(selection))
         }
     };
-    let hb = HarmonicBalance::with_kinematics(platform(&params), layout, kinematics)
+    let hb = HarmonicBalance::with_kinematics(system, layout, kinematics)
         .map_err(|e: HbError| CliError::arg("--harmonics", e))?;
     let operating = hb.operating().with(HbParameter::Omega, args.from);
     let hb = hb
@@ -519,23 +547,25 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         schema: SCHEMA.into(),
         schema_version: SCHEMA_VERSION,
         provenance: provenance(
-            &params,
-            params_source,
+            &model,
             &args.model,
             (args.from, args.to),
             layout,
             settings.clone(),
         ),
-        dofs: names,
+        dofs: names.clone(),
         coefficients: layout
             .coefficients()
             .into_iter()
             .map(coefficient_name)
             .collect(),
-        branches: vec![branch_doc(&hb, &branch)],
-        linear_counterpart: args
-            .compare_linear
-            .then(|| linear_curve(&params, args.from, args.to)),
+        branches: vec![branch_doc(&hb, &branch, &names)],
+        linear_counterpart: match &model {
+            Model::Hexapod { params, .. } if args.compare_linear => {
+                Some(linear_curve(params, args.from, args.to))
+            }
+            _ => None,
+        },
         predicted_jumps: None,
         isola_search: None,
         time_domain: validate

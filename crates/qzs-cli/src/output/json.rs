@@ -10,6 +10,7 @@ use continuation::Settings;
 use qzs_model::harmonic_order::OrderStep;
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::params::Params;
+use qzs_model::strut_model::StrutModel;
 use qzs_model::time_domain::SweepResult;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -169,10 +170,17 @@ pub struct Provenance {
     pub params_source: String,
     /// Command-line overrides applied on top of the parameter source.
     pub overrides: Overrides,
-    /// The complete parameter set used, after the overrides (format of data/paper.json).
-    pub parameters: Params,
-    /// Values derived from the parameters.
-    pub derived: Derived,
+    /// The hexapod's complete parameter set, after the overrides (format of data/paper.json);
+    /// absent for the strut model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<Params>,
+    /// Values derived from the hexapod's parameters; absent for the strut model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub derived: Option<Derived>,
+    /// The 1-DOF strut model's parameters (format of data/strut.json), after the overrides, when
+    /// the document is of `--model strut`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strut_model: Option<StrutModel>,
     /// The continuation parameter and its range.
     pub continuation: ContinuationInfo,
     /// Harmonic layout of the balance.
@@ -187,6 +195,39 @@ pub struct Provenance {
     pub settings: Settings,
 }
 
+impl Provenance {
+    /// The model in one phrase, for headers and titles: "cubic law (γ = 0.067100), ζ = 0.01,
+    /// η = 1 %" or "strut model k₁ = 0, k₃ = 1, F = 0.05, ζ = 0.01".
+    pub fn model_phrase(&self) -> String {
+        let short = crate::output::summary::short;
+        if let Some(m) = &self.strut_model {
+            return format!(
+                "strut model k₁ = {}, k₃ = {}, F = {}, ζ = {}",
+                short(m.k1),
+                short(m.k3),
+                short(m.force),
+                short(m.zeta)
+            );
+        }
+        let (Some(params), Some(derived)) = (&self.parameters, &self.derived) else {
+            return "hexapod".into();
+        };
+        let zeta = if params.zeta.iter().all(|z| *z == params.zeta[0]) {
+            format!("{}", params.zeta[0])
+        } else {
+            format!("{:?}", params.zeta)
+        };
+        let law = match derived.law.as_str() {
+            "cubic" => format!("cubic law (γ = {:.6})", derived.gamma),
+            other => format!("{other} law"),
+        };
+        format!(
+            "{law}, ζ = {zeta}, η = {} %",
+            short(params.excitation.eta * 100.0)
+        )
+    }
+}
+
 /// Command-line overrides (`null`/`false` when not given).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -197,6 +238,15 @@ pub struct Overrides {
     pub eta: Option<f64>,
     /// `--linear`.
     pub linear: bool,
+    /// `--k1` (strut model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k1: Option<f64>,
+    /// `--k3` (strut model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub k3: Option<f64>,
+    /// `--force` (strut model).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force: Option<f64>,
 }
 
 /// Quantities derived from the parameter set.
@@ -570,16 +620,20 @@ mod tests {
                     zeta: None,
                     eta: Some(0.01),
                     linear: false,
+                    k1: None,
+                    k3: None,
+                    force: None,
                 },
-                parameters: Params::paper(),
-                derived: Derived {
+                parameters: Some(Params::paper()),
+                derived: Some(Derived {
                     law: "cubic".into(),
                     alpha: 0.1,
                     gamma: 0.067,
                     gamma_taylor: 0.076,
                     excitation: vec![1.0, 2.0],
                     linear_natural_frequencies: vec![0.7, 1.0],
-                },
+                }),
+                strut_model: None,
                 continuation: ContinuationInfo {
                     parameter: "omega".into(),
                     from: 0.01,

@@ -393,16 +393,6 @@ fn kind_text(b: &BranchDoc) -> &'static str {
 fn header(doc: &Document) -> String {
     let mut o = String::new();
     let p = &doc.provenance;
-    let params = &p.parameters;
-    let zeta = if params.zeta.iter().all(|z| *z == params.zeta[0]) {
-        format!("{}", params.zeta[0])
-    } else {
-        format!("{:?}", params.zeta)
-    };
-    let law = match p.derived.law.as_str() {
-        "cubic" => format!("cubic law (γ = {:.6})", p.derived.gamma),
-        other => format!("{other} law"),
-    };
     let dir = match (
         doc.branches.is_empty(),
         p.continuation.to > p.continuation.from,
@@ -413,11 +403,11 @@ fn header(doc: &Document) -> String {
     };
     let _ = writeln!(
         o,
-        "qzs-cont {} · Ω from {} to {}{dir} · {law}, ζ = {zeta}, η = {} %, {}",
+        "qzs-cont {} · Ω from {} to {}{dir} · {}, {}",
         p.tool_version,
         short(p.continuation.from),
         short(p.continuation.to),
-        short(params.excitation.eta * 100.0),
+        p.model_phrase(),
         if doc.branches.is_empty() {
             "time domain only".to_string()
         } else {

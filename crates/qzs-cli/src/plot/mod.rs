@@ -43,24 +43,27 @@ pub fn format_of(arg: &str, path: &Path) -> Result<Format, CliError> {
 /// Panel size in pixels, and the height of the figure title.
 const PANEL: (u32, u32) = (520, 400);
 const TITLE: u32 = 44;
+/// Narrowest figure: the title (about 80 characters at 22 px) must fit over a single panel.
+const MIN_WIDTH: u32 = 900;
 
 fn size(n: usize) -> (u32, u32) {
     let (rows, cols) = panels::grid(n);
-    (PANEL.0 * cols as u32, PANEL.1 * rows as u32 + TITLE)
+    (
+        (PANEL.0 * cols as u32).max(MIN_WIDTH),
+        PANEL.1 * rows as u32 + TITLE,
+    )
 }
 
 fn title(doc: &Document) -> String {
     let p = &doc.provenance;
-    let z = &p.parameters.zeta;
-    let zeta = if z.iter().all(|v| *v == z[0]) {
-        format!("{}", z[0])
+    let what = if p.strut_model.is_some() {
+        "Force transmissibility"
     } else {
-        "per DOF".into()
+        "Force/moment transmissibility"
     };
     format!(
-        "Force/moment transmissibility · {} law · ζ = {zeta} · η = {} % · H = {}",
-        p.derived.law,
-        crate::output::summary::short(p.parameters.excitation.eta * 100.0),
+        "{what} · {} · H = {}",
+        p.model_phrase(),
         p.harmonics.max_harmonic
     )
 }

@@ -262,16 +262,12 @@ impl Hill {
 
         let mut order: Vec<usize> = (0..dim).collect();
         match self.selection {
-            Selection::Eigenvector => order.sort_by(|&i, &j| {
-                let (mi, mj) = (mean_harmonic[i].abs(), mean_harmonic[j].abs());
-                // m̄ within 1e-9 counts as equal: conjugate pairs and balanced real vectors.
-                (if (mi - mj).abs() <= 1e-9 {
-                    std::cmp::Ordering::Equal
-                } else {
-                    mi.total_cmp(&mj)
-                })
-                .then(eigenvalues[i].1.abs().total_cmp(&eigenvalues[j].1.abs()))
-                .then(central_share[j].total_cmp(&central_share[i]))
+            Selection::Eigenvector => sort_by_mean_harmonic(&mut order, &mean_harmonic, |i, j| {
+                eigenvalues[i]
+                    .1
+                    .abs()
+                    .total_cmp(&eigenvalues[j].1.abs())
+                    .then(central_share[j].total_cmp(&central_share[i]))
             }),
             Selection::CentralBlock => order.sort_by(|&i, &j| {
                 central_share[j]
@@ -314,6 +310,30 @@ impl Hill {
 
 /// Mean harmonic index m̄ = Σ m|c_m|²/Σ|c_m|² of the displacement part of `r` in the exponential
 /// basis: a cos kθ + b sin kθ = ½(a − ib) e^{ikθ} + ½(a + ib) e^{−ikθ}.
+/// Sorts `order` by |m̄| ascending, where values within 1e-9 of the first of a run count as equal
+/// (conjugate pairs and balanced real vectors), and each such run by `then`. Grouping after a
+/// total sort keeps the order a total order (a tolerance inside the comparator would not be
+/// transitive, and the standard sort may panic on such a comparator).
+fn sort_by_mean_harmonic(
+    order: &mut [usize],
+    mean_harmonic: &[f64],
+    then: impl Fn(usize, usize) -> std::cmp::Ordering,
+) {
+    let m_abs = |i: usize| mean_harmonic[i].abs();
+    order.sort_by(|&i, &j| m_abs(i).total_cmp(&m_abs(j)));
+    let mut start = 0;
+    while start < order.len() {
+        let head = m_abs(order[start]);
+        let run = order[start + 1..]
+            .iter()
+            .take_while(|&&i| m_abs(i) - head <= 1e-9)
+            .count();
+        let end = start + 1 + run;
+        order[start..end].sort_by(|&i, &j| then(i, j));
+        start = end;
+    }
+}
+
 fn mean_harmonic_index(r: &[(f64, f64)], coefficients: &[Coefficient], n: usize) -> f64 {
     let (mut weight, mut moment) = (0.0, 0.0);
     for (j, c) in coefficients.iter().enumerate() {
@@ -443,6 +463,23 @@ mod tests {
     use super::*;
     use crate::params::Params;
     use crate::platform::platform;
+
+    /// A chain of |m̄| values 0.6e-9 apart (each within 1e-9 of its neighbour, not of the next but
+    /// one), with secondary keys that contradict the chain: runs start at the smallest |m̄|, and
+    /// within a run the secondary key decides. (A tolerance inside the comparator made the
+    /// standard sort panic on such input, seen at H = 5, ζ = 0.01.)
+    #[test]
+    fn mean_harmonic_order_groups_runs_from_their_first_value() {
+        let mean: Vec<f64> = (0..40).map(|i| 1.0 + 0.6e-9 * f64::from(i / 2)).collect();
+        let secondary: Vec<f64> = (0..40).map(|i| f64::from(40 - i)).collect();
+        let mut order: Vec<usize> = (0..40).rev().collect();
+        sort_by_mean_harmonic(&mut order, &mean, |i, j| {
+            secondary[i].total_cmp(&secondary[j])
+        });
+        // Runs: {0..3} (|m̄| within 1e-9 of the head 1.0), then {4..7}, …; each by secondary.
+        let expected: Vec<usize> = (0..10).flat_map(|r| (4 * r..4 * r + 4).rev()).collect();
+        assert_eq!(order, expected);
+    }
 
     /// The eigenvalues of the full 2N × 2N companion matrix, assembled here entry by entry from
     /// J_P, ζ and Ω.

@@ -20,7 +20,7 @@ use crate::output::figure::{
     PanelDoc, RunDoc, Scale, Xy, FIGURE_SCHEMA, FIGURE_SCHEMA_VERSION,
 };
 use crate::output::json::{BranchDoc, BranchKind, Document, SpecialType};
-use crate::{Cli, Command, FigureArgs, ModelArgs};
+use crate::{Cli, Command, FigureArgs, ModelArgs, ModelKind};
 use clap::Parser;
 use qzs_model::params::Params;
 use qzs_model::time_domain::Direction;
@@ -132,13 +132,15 @@ impl Run {
     /// The run's record in the figure document.
     pub fn record(&self) -> RunDoc {
         let p = &self.doc.provenance;
+        let params = p.parameters.as_ref().expect("figures trace the hexapod");
+        let derived = p.derived.as_ref().expect("figures trace the hexapod");
         RunDoc {
             id: self.id.clone(),
             label: self.label.clone(),
             command: self.command.clone(),
-            law: p.derived.law.clone(),
-            zeta: p.parameters.zeta[0],
-            eta: p.parameters.excitation.eta,
+            law: derived.law.clone(),
+            zeta: params.zeta[0],
+            eta: params.excitation.eta,
             harmonics: p.harmonics.max_harmonic,
             branches: self.doc.branches.len(),
             points: self.doc.branches.iter().map(|b| b.points.len()).sum(),
@@ -485,10 +487,14 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
         .map_err(|_| CliError::arg("FIGURE", "allowed: 2, 3, 4, 5"))?;
     check_dir(&args.out)?;
     let (params, params_source) = super::parameters(&ModelArgs {
+        kind: ModelKind::Hexapod,
         params: args.params.clone(),
         zeta: None,
         eta: None,
         linear: false,
+        k1: None,
+        k3: None,
+        force: None,
     })?;
     let ctx = Context {
         params_path: args.params.clone(),

@@ -1,0 +1,185 @@
+//! End-to-end: `trace --model strut` (x'' + 2ζx' + k₁x + k₃x³ = F cos Ωt): its folds equal the
+//! closed form at H = 1 and a shooting computation of the exact periodic orbit at H = 7, its
+//! states solve the amplitude equation with overridden parameters, its document records the model,
+//! and the hexapod-only options are refused.
+
+mod common;
+use common::*;
+use qzs_model::strut_model::StrutModel;
+
+fn folds(doc: &serde_json::Value) -> Vec<f64> {
+    let mut folds: Vec<f64> = doc["branches"][0]["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "fold")
+        .map(|s| s["omega"].as_f64().unwrap())
+        .collect();
+    folds.sort_by(f64::total_cmp);
+    folds
+}
+
+/// The folds of the exact periodic orbit of the default model (ζ = 0.01, k₁ = 0, k₃ = 1,
+/// F = 0.05), by shooting: RK4 with 4096 steps per period, Newton on x(T) − x(0), folds located
+/// by the engine on the shooting problem (docs/multi-harmonic.md §1, `tests/strut_model.rs`).
+const SHOOTING_FOLDS: [f64; 2] = [0.483510792361121, 1.4757509082074993];
+
+#[test]
+fn strut_model_folds_match_the_closed_form_at_h1_and_shooting_at_h7() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = ["trace", "--model", "strut", "--from", "0.2", "--to", "3"];
+    let out = ok_in(dir.path(), &[&base[..], &["--out", "h1.json"]].concat());
+    assert!(
+        out.contains("strut model k₁ = 0, k₃ = 1, F = 0.05, ζ = 0.01"),
+        "{out}"
+    );
+    ok_in(
+        dir.path(),
+        &[&base[..], &["--harmonics", "7", "--out", "h7.json"]].concat(),
+    );
+    let (h1, h7) = (
+        json(&dir.path().join("h1.json")),
+        json(&dir.path().join("h7.json")),
+    );
+    // H = 1 against the discriminant of the amplitude cubic.
+    let closed = StrutModel::default().first_harmonic_folds(0.2, 3.0);
+    let f1 = folds(&h1);
+    assert_eq!(f1.len(), 2, "{f1:?}");
+    assert_eq!(closed.len(), 2, "{closed:?}");
+    for (f, c) in f1.iter().zip(&closed) {
+        assert!((f - c).abs() < 1e-9, "H = 1 fold {f} vs closed form {c}");
+    }
+    // H = 7 against shooting, and clearly apart from H = 1 (3.7e-3 at the upper fold).
+    let f7 = folds(&h7);
+    assert_eq!(f7.len(), 2, "{f7:?}");
+    for (f, s) in f7.iter().zip(SHOOTING_FOLDS) {
+        assert!((f - s).abs() < 1e-8, "H = 7 fold {f} vs shooting {s}");
+    }
+    assert!((f1[1] - SHOOTING_FOLDS[1]).abs() > 1e-3);
+
+    // The document: one DOF `x`, the model's parameters, no hexapod parameters.
+    assert_eq!(h7["dofs"], serde_json::json!(["x"]));
+    let p = &h7["provenance"];
+    assert_eq!(
+        p["strut_model"],
+        serde_json::json!({"zeta": 0.01, "k1": 0.0, "k3": 1.0, "force": 0.05})
+    );
+    assert_eq!(p["params_source"], "default");
+    assert!(p.get("parameters").is_none() && p.get("derived").is_none());
+    assert_eq!(p["harmonics"]["max_harmonic"], 7);
+    // The upper fold is the peak: T = 20 log10 |F_T| / F there, above 35 dB.
+    let peak = h7["branches"][0]["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["type"] == "fold" && s["omega"].as_f64().unwrap() > 1.0)
+        .unwrap();
+    assert!(peak["t_db"][0].as_f64().unwrap() > 35.0, "{peak}");
+
+    // Summary and plot read the document back.
+    let summary = ok_in(dir.path(), &["summary", "h7.json"]);
+    assert!(summary.contains("strut model"), "{summary}");
+    ok_in(dir.path(), &["plot", "h7.json", "--out", "h7.svg"]);
+    let svg = std::fs::read_to_string(dir.path().join("h7.svg")).unwrap();
+    assert!(svg.contains("Force transmissibility"));
+}
+
+/// With every parameter overridden (a hardening Duffing oscillator, k₁ = 1, k₃ = 0.5, F = 0.1,
+/// ζ = 0.05), every H = 1 point solves A²[(k₁ − Ω² + ¾k₃A²)² + (2ζΩ)²] = F².
+#[test]
+fn strut_overrides_reach_the_balance() {
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            "trace", "--model", "strut", "--k1", "1", "--k3", "0.5", "--force", "0.1", "--zeta",
+            "0.05", "--from", "0.2", "--to", "3", "--out", "s.json",
+        ],
+    );
+    let doc = json(&dir.path().join("s.json"));
+    let overrides = &doc["provenance"]["overrides"];
+    assert_eq!(overrides["k1"], 1.0);
+    assert_eq!(overrides["force"], 0.1);
+    let model = StrutModel {
+        zeta: 0.05,
+        k1: 1.0,
+        k3: 0.5,
+        force: 0.1,
+    };
+    let points = doc["branches"][0]["points"].as_array().unwrap();
+    assert!(points.len() > 20);
+    let mut worst = 0.0_f64;
+    for p in points {
+        let omega = p["omega"].as_f64().unwrap();
+        // Odd layout, H = 1: coefficients (cos 1, sin 1), one DOF each.
+        let (a, b) = (
+            p["state"][0][0].as_f64().unwrap(),
+            p["state"][1][0].as_f64().unwrap(),
+        );
+        worst = worst.max(model.amplitude_equation(omega, a.hypot(b)).abs());
+    }
+    assert!(worst < 1e-9, "amplitude equation residual {worst:e}");
+}
+
+#[test]
+fn strut_model_refuses_hexapod_options_and_bad_values() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["--eta", "0.1"], "--eta"),
+        (&["--linear"], "--linear"),
+        (&["--law", "exact"], "--law"),
+        (&["--kinematics", "exact", "--even"], "--kinematics"),
+        (&["--compare-linear"], "--compare-linear"),
+        (&["--k1", "nan"], "--k1"),
+        (&["--k3", "inf"], "--k3"),
+        (&["--force", "0"], "--force"),
+        (&["--zeta", "-0.1"], "--zeta"),
+        (&["--k1", "0", "--k3", "0"], "--k1/--k3"),
+        (&["--dof", "Fz"], "allowed: x"),
+    ];
+    for (extra, names) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let args = [
+            &["trace", "--model", "strut", "--from", "0.2", "--to", "3"][..],
+            extra,
+            &["--out", "o.json"],
+        ]
+        .concat();
+        let out = run_in(dir.path(), &args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.contains(names), "{args:?}: {stderr}");
+        assert!(!dir.path().join("o.json").exists(), "{args:?}");
+    }
+    // The strut options belong to the strut model.
+    let dir = tempfile::tempdir().unwrap();
+    let out = run_in(
+        dir.path(),
+        &["trace", "--from", "0.2", "--to", "3", "--k3", "2"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--k3: only with --model strut"));
+    // A hexapod parameter file is not a strut model file.
+    let paper = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/paper.json");
+    let out = run_in(
+        dir.path(),
+        &[
+            "trace", "--model", "strut", "--params", paper, "--from", "0.2", "--to", "3",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--params") && stderr.contains("unknown field"),
+        "{stderr}"
+    );
+    // data/strut.json is.
+    let strut = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/strut.json");
+    let summary = ok_in(
+        dir.path(),
+        &[
+            "trace", "--model", "strut", "--params", strut, "--from", "0.2", "--to", "3",
+        ],
+    );
+    assert!(summary.contains("2 fold(s)"), "{summary}");
+}
