@@ -13,6 +13,11 @@ use serde::{Deserialize, Serialize};
 pub enum IterStatus {
     /// Residual and update (or bracket) below tolerance.
     Converged,
+    /// Residual below tolerance and at the round-off level of its terms, but the update stopped
+    /// shrinking before it reached its tolerance: the iterate is at the round-off floor of an
+    /// ill-conditioned Jacobian (the update is noise, of the size of round-off / σ_min).
+    /// Accepted, like `Converged`; the report's `last_step` is the rejected update.
+    RoundOff,
     /// The iteration budget ran out.
     MaxIterations,
     /// A zero pivot in the LU factorisation.
@@ -35,9 +40,10 @@ pub struct NewtonReport {
 }
 
 impl NewtonReport {
-    /// True when the solve converged.
+    /// True when the solve converged (to both tolerances, or to the residual tolerance at the
+    /// round-off floor of the update).
     pub fn converged(&self) -> bool {
-        self.status == IterStatus::Converged
+        matches!(self.status, IterStatus::Converged | IterStatus::RoundOff)
     }
 }
 
@@ -81,6 +87,10 @@ pub(crate) trait NewtonSystem {
 /// differ from DG(y − δ) by O(δ)). Also converged, as before, when ‖G‖∞ ≤ residual_tol after an
 /// update with ‖δ‖∞ ≤ step_tol (`lu`'s matrix then holds DG at the returned y, unfactorised), or
 /// when ‖G‖∞ ≤ residual_tol and DG is exactly singular (`lu` then holds a partial elimination).
+/// Stops with [`IterStatus::RoundOff`] when ‖G(y)‖∞ ≤ residual_tol, ‖G(y)‖∞ is at the round-off
+/// level of its own terms ([`round_off_floor`]), and the update computed at y is no smaller than
+/// the previous one (Newton's updates shrink, round-off noise does not): that update is not
+/// applied, so y (with ‖G(y)‖∞ known) is returned with `lu` holding the factors of DG(y).
 /// `residual_norm` is ‖G‖∞ at the last evaluated iterate, `iterations` the updates applied.
 pub(crate) fn newton<S: NewtonSystem>(
     sys: &mut S,
@@ -110,6 +120,7 @@ pub(crate) fn newton<S: NewtonSystem>(
         if k == opts.max_iter {
             return report(IterStatus::MaxIterations, k, last_step);
         }
+        let at_round_off = res <= opts.residual_tol && res <= round_off_floor(lu.matrix_mut(), y);
         if lu.factor().is_err() {
             // A singular Jacobian at a point that already meets the residual tolerance (e.g. exactly
             // at a branch point) cannot be improved on: accept it.
@@ -122,13 +133,28 @@ pub(crate) fn newton<S: NewtonSystem>(
             return report(status, k, last_step);
         }
         lu.solve_in_place(r);
+        let step = norm_inf(r);
+        if at_round_off && step > opts.step_tol && step >= last_step {
+            return report(IterStatus::RoundOff, k, step);
+        }
         y.iter_mut().zip(r.iter()).for_each(|(yi, di)| *yi -= di);
-        last_step = norm_inf(r);
+        last_step = step;
         if res <= opts.residual_tol && last_step <= opts.step_tol {
             return report(IterStatus::Converged, k + 1, last_step);
         }
     }
     unreachable!("the loop returns at k == max_iter")
+}
+
+/// The size of round-off in G(y): 64 m ε ‖DG(y)‖∞ ‖y‖∞ (m unknowns; the terms of G are of the
+/// order of DG·y). A residual above it is not noise, so a stalled update there means no root
+/// nearby (e.g. past a cusp), not an ill-conditioned one.
+fn round_off_floor(jac: &DMatrix<f64>, y: &[f64]) -> f64 {
+    let m = y.len() as f64;
+    let row_sum = (0..jac.nrows())
+        .map(|i| jac.row(i).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0_f64, f64::max);
+    64.0 * m * f64::EPSILON * row_sum * norm_inf(y)
 }
 
 /// F(x, λ) = 0 bordered by the hyperplane cᵀy = σ, y = (x, λ):
@@ -239,5 +265,63 @@ impl Corrector {
         }
         t.iter_mut().for_each(|v| *v /= norm);
         Ok(det)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// G(y) = A (y − 1) + ρ(y) e₁ with A = [1 1; 1 1 + 1e-8] (σ_min ≈ 5e-9) and ρ a deterministic
+    /// stand-in for round-off that the Jacobian A does not see. With ρ ≈ 1e-16 (the round-off of
+    /// terms of order 1) the residual meets any tolerance but the update stays ρ/σ_min ≈ 2e-8,
+    /// above `step_tol`; with ρ ≈ 1e-12 the residual is small but not round-off.
+    struct IllConditioned {
+        noise: f64,
+    }
+
+    impl NewtonSystem for IllConditioned {
+        fn eval(&mut self, y: &[f64], r: &mut [f64], jac: &mut DMatrix<f64>) {
+            let (u, v) = (y[0] - 1.0, y[1] - 1.0);
+            r[0] = u + v + self.noise * (1e12 * y[0]).sin();
+            r[1] = u + (1.0 + 1e-8) * v;
+            jac.copy_from_slice(&[1.0, 1.0, 1.0, 1.0 + 1e-8]);
+        }
+    }
+
+    fn solve(noise: f64) -> (NewtonReport, [f64; 2]) {
+        let opts = NewtonOptions {
+            max_iter: 30,
+            residual_tol: 1e-10,
+            step_tol: 1e-10,
+            divergence_factor: 1e4,
+        };
+        let (mut y, mut r, mut lu) = ([3.0, -2.0], [0.0; 2], DenseLu::new(2));
+        let report = newton(
+            &mut IllConditioned { noise },
+            &mut y,
+            &mut r,
+            &mut lu,
+            &opts,
+        );
+        (report, y)
+    }
+
+    #[test]
+    fn a_stalled_update_at_round_off_is_accepted_and_one_above_it_is_not() {
+        let (report, y) = solve(1e-16);
+        assert_eq!(report.status, IterStatus::RoundOff, "{report:?}");
+        assert!(report.converged());
+        assert!(report.iterations <= 8, "{report:?}");
+        assert!(report.last_step > 1e-10, "{report:?}");
+        // The returned iterate is the evaluated one: its residual is the one reported.
+        let mut r = [0.0; 2];
+        IllConditioned { noise: 1e-16 }.eval(&y, &mut r, &mut DMatrix::zeros(2, 2));
+        assert_eq!(r[0].abs().max(r[1].abs()), report.residual_norm);
+        assert!(y.iter().all(|v| (v - 1.0).abs() < 1e-6), "{y:?}");
+        // A residual below tolerance but far above round-off keeps iterating: no acceptance.
+        assert_eq!(solve(1e-12).0.status, IterStatus::MaxIterations);
+        // Without the noise the same system converges to both tolerances.
+        assert_eq!(solve(0.0).0.status, IterStatus::Converged);
     }
 }

@@ -39,7 +39,10 @@ pub struct Settings {
     pub newton_target_iter: usize,
     /// Convergence: ∞-norm of the (bordered) residual. Default 1e-10.
     pub residual_tol: f64,
-    /// Convergence: ∞-norm of the last Newton update (absolute). Default 1e-10.
+    /// Convergence: ∞-norm of the last Newton update (absolute). Default 1e-10. Once the residual
+    /// meets `residual_tol` and is at the round-off level of its terms, an update that does not
+    /// shrink ends the solve as [`IterStatus::RoundOff`](crate::IterStatus::RoundOff) (round-off
+    /// of a nearly singular J_x).
     pub step_tol: f64,
     /// Newton is declared diverged when the residual exceeds this factor times max(first residual,
     /// `residual_tol`). Default 1e4.

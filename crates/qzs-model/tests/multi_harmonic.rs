@@ -253,10 +253,14 @@ fn exact_kinematics_reduce_to_j_and_have_exact_derivatives() {
     }
 }
 
-/// ζ = 0.1 from Ω = 0.01 to 10: the exact magnet law (odd layout, H = 3: the law is odd) and the
-/// exact kinematics (full layout, H = 3: they are not odd) trace the whole range; printed are
-/// their max |ΔT₁| per DOF against the paper (cubic law, small kinematics, H = 1) and against the
-/// same H with only the one approximation changed (docs/multi-harmonic.md).
+/// ζ = 0.1 from Ω = 0.01 to 10: the exact magnet law (odd layout, H = 3: the law is odd), the
+/// exact kinematics (full layout, H = 3: they are not odd), and both together, trace the whole
+/// range. Printed are their max |ΔT₁| per DOF against the paper (cubic law, small kinematics,
+/// H = 1) and against the same H with only the one approximation changed (docs/multi-harmonic.md;
+/// the reference is interpolated linearly in ln Ω, which alone costs up to 6e-3 dB when the two
+/// point sets differ); the bound on the latter is the measured value with a margin of about 50 %.
+/// Also the exact law on the full layout: it must trace through the nearly neutral mean directions
+/// (σ_min(J_x) ≈ 5e-8 at Ω ≈ 0.2) and give the odd balance's T₁ (symmetry).
 #[test]
 fn exact_law_and_exact_kinematics_trace_at_heavy_damping() {
     let p = params(0.1);
@@ -269,16 +273,25 @@ fn exact_law_and_exact_kinematics_trace_at_heavy_damping() {
             "exact law, H = 3 odd",
             HarmonicBalance::new(platform(&exact_law), odd(3)).unwrap(),
             HarmonicBalance::new(platform(&p), odd(3)).unwrap(),
+            0.25,
         ),
         (
             "exact kinematics, H = 3 full",
             HarmonicBalance::with_kinematics(platform(&p), full(3), exact_kinematics()).unwrap(),
             HarmonicBalance::new(platform(&p), full(3)).unwrap(),
+            5e-4,
+        ),
+        (
+            "exact law and exact kinematics, H = 3 full, vs exact kinematics",
+            HarmonicBalance::with_kinematics(platform(&exact_law), full(3), exact_kinematics())
+                .unwrap(),
+            HarmonicBalance::with_kinematics(platform(&p), full(3), exact_kinematics()).unwrap(),
+            0.25,
         ),
     ];
     let paper_branch = common::trace_hexapod_range(&paper, Settings::default());
     assert_eq!(paper_branch.stop.reason, StopReason::ParameterBound(10.0));
-    for (name, hb, counterpart) in cases {
+    for (name, hb, counterpart, bound) in cases {
         let branch = common::trace_hexapod_range(&hb, Settings::default());
         let base = common::trace_hexapod_range(&counterpart, Settings::default());
         println!(
@@ -297,12 +310,65 @@ fn exact_law_and_exact_kinematics_trace_at_heavy_damping() {
         let vs_paper = max_difference_db(&paper, &paper_branch, &hb, &branch);
         let vs_same_h = max_difference_db(&counterpart, &base, &hb, &branch);
         println!("  max |ΔT₁| (dB) vs paper   {vs_paper:.4?}");
-        println!("  max |ΔT₁| (dB) vs same H  {vs_same_h:.4?}");
-        assert!(vs_paper
-            .iter()
-            .chain(&vs_same_h)
-            .all(|w| w.is_finite() && *w < 3.0));
+        let same: Vec<String> = vs_same_h.iter().map(|w| format!("{w:.2e}")).collect();
+        println!("  max |ΔT₁| (dB) vs same H  {same:?}");
+        assert!(vs_paper.iter().all(|w| w.is_finite() && *w < 0.5), "{name}");
+        assert!(
+            vs_same_h.iter().all(|w| *w < bound),
+            "{name}: {vs_same_h:?}"
+        );
     }
+
+    // The full layout: at every point, the odd part polished by Newton on the odd balance at the
+    // same Ω gives the same T₁ (the mean and even parts are zero by symmetry, up to what the
+    // residual tolerance leaves in the nearly neutral mean directions: residual_tol / σ_min).
+    let hb = HarmonicBalance::new(platform(&exact_law), full(3)).unwrap();
+    let odd_hb = HarmonicBalance::new(platform(&exact_law), odd(3)).unwrap();
+    let branch = common::trace_hexapod_range(&hb, Settings::default());
+    assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
+    let odd_coefficients = odd_hb.layout().coefficients();
+    let (mut even, mut worst_db) = (0.0_f64, 0.0_f64);
+    for point in &branch.points {
+        let mut odd_part = Vec::new();
+        for (c, block) in hb.layout().coefficients().iter().zip(point.x.chunks(6)) {
+            if odd_coefficients.contains(c) {
+                odd_part.extend_from_slice(block);
+            } else {
+                even = even.max(block.iter().fold(0.0_f64, |m, v| m.max(v.abs())));
+            }
+        }
+        let polished = polish(&odd_hb, odd_part, point.lambda);
+        let t_odd = odd_hb.transmissibility(&polished, &odd_hb.operating_at(point.lambda));
+        let t_full = hb.transmissibility(&point.x, &hb.operating_at(point.lambda));
+        for (a, b) in t_odd.iter().zip(&t_full) {
+            worst_db = worst_db.max((a - b).abs());
+        }
+    }
+    println!(
+        "exact law, H = 3 full: {} points, max |mean or even harmonic| {even:.1e}, max |ΔT₁| to the odd balance {worst_db:.1e} dB",
+        branch.points.len()
+    );
+    assert!(worst_db < 1e-6, "{worst_db:e} dB");
+}
+
+/// Four Newton steps on `hb` at Ω from `x`; the residual must end below 1e-13.
+fn polish(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> Vec<f64> {
+    let n = hb.dim();
+    let (mut r, mut jx, mut jl) = (vec![0.0; n], DMatrix::zeros(n, n), vec![0.0; n]);
+    for _ in 0..4 {
+        hb.residual_and_jacobian(&x, omega, &mut r, &mut jx, &mut jl);
+        let step = jx
+            .clone()
+            .lu()
+            .solve(&nalgebra::DVector::from_column_slice(&r));
+        for (xi, si) in x.iter_mut().zip(step.expect("regular odd balance").iter()) {
+            *xi -= si;
+        }
+    }
+    hb.residual(&x, omega, &mut r);
+    let norm = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(norm < 1e-13, "residual {norm:e} at Ω = {omega}");
+    x
 }
 
 /// max over Ω of |T₁(variant) − T₁(reference)| per DOF, the reference interpolated linearly in

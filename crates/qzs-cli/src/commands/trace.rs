@@ -193,7 +193,7 @@ fn special_doc<K>(
         t_db: hb.transmissibility(&at.x, &hb.operating_at(at.lambda)),
         after_point: at.after_point.min(last),
         accuracy: finite(at.accuracy),
-        converged: at.status == IterStatus::Converged,
+        converged: matches!(at.status, IterStatus::Converged | IterStatus::RoundOff),
     }
 }
 
