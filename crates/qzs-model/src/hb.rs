@@ -773,43 +773,93 @@ impl HarmonicBalance {
         u
     }
 
-    /// The amplitude a ≥ 0 (sign of f) with F_cos,1(a cos θ) = f for one strut: bisection-guarded
-    /// Newton on a bracket grown by doubling, 100 iterations at most; relative tolerance 1e-14.
+    /// Damped Newton on the balance at fixed `operating`: backtracking (halving, down to 1e-4) on
+    /// ‖G‖₂, at most 60 updates. Returns the solution and ‖G‖₂ when ‖G‖₂ < 1e-12 s
+    /// (s = max(max|x|, 1e-3)), or when the update has stalled below 1e-14 s with ‖G‖₂ < 1e-8 s,
+    /// or after the last update with ‖G‖₂ < 1e-9 s; None otherwise.
+    pub fn solve_at(&self, mut x: Vec<f64>, operating: &Operating) -> Option<(Vec<f64>, f64)> {
+        let dim = x.len();
+        let mut r = vec![0.0; dim];
+        let mut jx = DMatrix::zeros(dim, dim);
+        let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        self.evaluate(&x, operating, Some(&mut r), None);
+        let mut current = norm(&r);
+        for _ in 0..60 {
+            let scale = x.iter().map(|v| v.abs()).fold(1e-8, f64::max);
+            if current < 1e-12 * scale.max(1e-3) {
+                return Some((x, current));
+            }
+            self.evaluate(&x, operating, None, Some(&mut jx));
+            let step = jx.clone().lu().solve(&DVector::from_column_slice(&r))?;
+            let mut t = 1.0;
+            loop {
+                let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(a, s)| a - t * s).collect();
+                self.evaluate(&trial, operating, Some(&mut r), None);
+                let next = norm(&r);
+                if next < current || t < 1e-4 {
+                    x = trial;
+                    current = next;
+                    break;
+                }
+                t *= 0.5;
+            }
+            if t * step.amax() < 1e-14 * scale {
+                return Some((x, current)).filter(|_| current < 1e-8 * scale.max(1e-3));
+            }
+        }
+        let scale = x.iter().map(|v| v.abs()).fold(1e-8, f64::max);
+        (current < 1e-9 * scale.max(1e-3)).then_some((x, current))
+    }
+
+    /// A start at `operating` by harmonic enrichment: the first approximation solved from
+    /// [`Self::low_frequency_guess`], then the balance with each next harmonic order (H = 3, 5, …
+    /// for an odd layout, 2, 3, … otherwise) solved by [`Self::solve_at`] from the previous
+    /// solution embedded (an order whose solve fails is skipped), up to this layout's H. None when
+    /// the last solve fails. Serves starts where the low-frequency guess is too far for Newton
+    /// (light damping, many harmonics, a high harmonic near a resonance).
+    pub fn enriched_start(&self, operating: &Operating) -> Option<Vec<f64>> {
+        let odd_only = self.layout.odd_only;
+        let mut previous: Option<(Vec<f64>, HarmonicLayout)> = None;
+        for max_harmonic in (1..=self.layout.max_harmonic).step_by(if odd_only { 2 } else { 1 }) {
+            let layout = HarmonicLayout {
+                max_harmonic,
+                odd_only,
+            };
+            let hb = HarmonicBalance::with_kinematics(
+                self.system.clone(),
+                layout,
+                self.kinematics.clone(),
+            )
+            .ok()?;
+            let guess = match &previous {
+                None => hb.low_frequency_guess(operating),
+                Some((x, from)) => hb.embed(x, *from),
+            };
+            match hb.solve_at(guess, operating) {
+                Some((x, _)) => previous = Some((x, layout)),
+                None if max_harmonic == self.layout.max_harmonic => return None,
+                // An order near its own resonance may fail; the next starts from the last solved.
+                None => {}
+            }
+        }
+        previous.map(|(x, _)| x)
+    }
+
+    /// The amplitude a ≥ 0 (sign of f) with F_cos,1(a cos θ) = f for one strut
+    /// ([`increasing_root`]; zero if the balance never reaches f).
     fn fundamental_amplitude(&self, target: f64, cos: usize, gamma: f64) -> f64 {
         let m = self.coefficients.len();
         let (sign, target) = (target.signum(), target.abs());
         with_scratch(2 * m + m * m, |scratch| {
             let (delta, rest) = scratch.split_at_mut(m);
             let (force, dforce) = rest.split_at_mut(m);
-            let mut balance = |a: f64| {
+            let balance = |a: f64| {
                 delta.fill(0.0);
                 delta[cos] = a;
                 self.balance.evaluate(gamma, delta, force, dforce);
                 (force[cos] - target, dforce[cos * m + cos])
             };
-            let (mut lo, mut hi) = (0.0, 1e-3);
-            while balance(hi).0 < 0.0 && hi < 1e6 {
-                (lo, hi) = (hi, 2.0 * hi);
-            }
-            let mut a = 0.5 * (lo + hi);
-            for _ in 0..100 {
-                let (value, slope) = balance(a);
-                if value < 0.0 {
-                    lo = a
-                } else {
-                    hi = a
-                }
-                let newton = a - value / slope;
-                a = if slope > 0.0 && newton > lo && newton < hi {
-                    newton
-                } else {
-                    0.5 * (lo + hi)
-                };
-                if hi - lo <= 1e-14 * hi || value == 0.0 {
-                    break;
-                }
-            }
-            sign * a
+            sign * increasing_root(balance).unwrap_or(0.0)
         })
     }
 
@@ -925,4 +975,40 @@ impl Problem for HarmonicBalance {
         self.evaluate(x, &operating, Some(out), Some(jx));
         self.parameter_derivative(x, &operating, self.parameter, jl);
     }
+}
+
+/// The root x ≥ 0 of an increasing g with g(0) ≤ 0 (`g` gives value and slope): a bracket grown by
+/// doubling from 1e-3, then Newton guarded by bisection until the bracket or the Newton update is
+/// below 1e-14 relative (or g = 0 exactly), 100 iterations at most. None when g is still negative
+/// at 1e6.
+fn increasing_root(mut g: impl FnMut(f64) -> (f64, f64)) -> Option<f64> {
+    let (mut lo, mut hi) = (0.0, 1e-3);
+    while g(hi).0 < 0.0 {
+        if hi > 1e6 {
+            return None;
+        }
+        (lo, hi) = (hi, 2.0 * hi);
+    }
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..100 {
+        let (value, slope) = g(x);
+        if value == 0.0 {
+            break;
+        }
+        if value < 0.0 {
+            lo = x
+        } else {
+            hi = x
+        }
+        let newton = x - value / slope;
+        if hi - lo <= 1e-14 * hi || (newton - x).abs() <= 1e-14 * x {
+            break;
+        }
+        x = if slope > 0.0 && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+    }
+    Some(x)
 }

@@ -48,28 +48,57 @@ fn hexapod_h5_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
     }
 }
 
-/// Above Ω = 0.09 (the primary resonance's folds) H = 9 and H = 11 agree to 1e-5; below, every H
-/// adds the superharmonic resonances k Ω ≈ ω_r of its new harmonics, so the full list does not
-/// converge (docs/multi-harmonic.md).
+/// The hexapod at ζ = 0.01, Ω 0.01 → 10: the whole fold list converges in H once the highest
+/// harmonic's own resonance (k Ω ≈ ω_r at k = H, a truncation artefact that moves as ~1/H) has left
+/// the range. H = 11 has 46 folds, 4 of them below Ω = 0.02 (that resonance); H = 17 and H = 19
+/// have the same 42 folds, to 2e-6 (asserted 1e-5), and H = 17 with a four times smaller maximum
+/// step the same again (docs/multi-harmonic.md §2).
 #[test]
-fn hexapod_primary_resonance_folds_converge_in_h() {
-    let lists: Vec<Vec<f64>> = [9, 11]
-        .iter()
-        .map(|&h| {
-            let hb = HarmonicBalance::new(platform(&params(0.01)), odd(h)).unwrap();
-            let branch = common::trace_hexapod_range(&hb, Settings::default());
-            assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
-            common::fold_frequencies(&branch)
-                .into_iter()
-                .filter(|w| *w > 0.09)
-                .collect()
-        })
-        .collect();
-    assert_eq!(lists[0].len(), 18, "{:?}", lists[0]);
-    assert_eq!(lists[0].len(), lists[1].len());
-    for (a, b) in lists[0].iter().zip(&lists[1]) {
-        assert!((a - b).abs() < 1e-5, "{a} vs {b}");
+fn hexapod_fold_list_converges_in_h() {
+    let folds = |h: usize, settings: Settings| {
+        let hb = HarmonicBalance::new(platform(&params(0.01)), odd(h)).unwrap();
+        let branch = common::trace_hexapod_range(&hb, settings);
+        assert_eq!(
+            branch.stop.reason,
+            StopReason::ParameterBound(10.0),
+            "H = {h}"
+        );
+        let mut folds = common::fold_frequencies(&branch);
+        folds.sort_by(f64::total_cmp);
+        folds
+    };
+    let h11 = folds(11, Settings::default());
+    assert_eq!(h11.len(), 46, "{h11:?}");
+    assert_eq!(h11.iter().filter(|w| **w < 0.02).count(), 4, "{h11:?}");
+    let fine = Settings {
+        ds_max: Settings::default().ds_max / 4.0,
+        ..Settings::default()
+    };
+    let (h17, h17_fine, h19) = (
+        folds(17, Settings::default()),
+        folds(17, fine),
+        folds(19, Settings::default()),
+    );
+    assert_eq!(h17.len(), 42, "{h17:?}");
+    for other in [&h17_fine, &h19] {
+        assert_eq!(other.len(), h17.len(), "{other:?}");
+        let worst = h17
+            .iter()
+            .zip(other.iter())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        println!("max fold difference to H = 17: {worst:.1e}");
+        assert!(worst < 1e-5, "{h17:?} vs {other:?}");
     }
+    // The 42 are H = 11's folds above Ω = 0.02, moved by less than 1e-4.
+    let h11_kept: Vec<f64> = h11.into_iter().filter(|w| *w >= 0.02).collect();
+    let moved = h11_kept
+        .iter()
+        .zip(&h17)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("max move from H = 11 to H = 17: {moved:.1e}");
+    assert!(moved < 1e-4, "{moved:e}");
 }
 
 #[test]
@@ -406,12 +435,13 @@ fn max_difference_db(
     worst
 }
 
-/// The table of docs/multi-harmonic.md: folds of the hexapod at ζ = 0.01 for H = 1 … 11 (odd).
+/// The table of docs/multi-harmonic.md: folds of the hexapod at ζ = 0.01 for H = 1 … 21 (odd; H = 15
+/// cannot start at Ω = 0.01, which lies inside its own top-harmonic resonance).
 /// `cargo test --release -p qzs-model --test multi_harmonic -- --ignored --nocapture`
 #[test]
 #[ignore]
 fn print_hexapod_fold_table() {
-    for h in [1, 3, 5, 7, 9, 11] {
+    for h in [1, 3, 5, 7, 9, 11, 13, 17, 19, 21] {
         let hb = HarmonicBalance::new(platform(&params(0.01)), odd(h)).unwrap();
         let clock = std::time::Instant::now();
         let branch = common::trace_hexapod_range(&hb, Settings::default());

@@ -117,3 +117,67 @@ fn parameter_file_reads_and_validates() {
     assert_eq!(partial.k1, 0.5);
     assert_eq!(partial.k3, 1.0);
 }
+
+/// Plain Newton at fixed Ω, at most 50 updates (the engine's start budget): the residual reached.
+fn newton_residual(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> f64 {
+    let n = x.len();
+    let (mut r, mut jx, mut jl) = (vec![0.0; n], nalgebra::DMatrix::zeros(n, n), vec![0.0; n]);
+    let mut norm = f64::INFINITY;
+    for _ in 0..50 {
+        continuation::Problem::residual_and_jacobian(hb, &x, omega, &mut r, &mut jx, &mut jl);
+        norm = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if !norm.is_finite() || norm < 1e-13 {
+            break;
+        }
+        let Some(step) = jx
+            .clone()
+            .lu()
+            .solve(&nalgebra::DVector::from_column_slice(&r))
+        else {
+            break;
+        };
+        x.iter_mut().zip(step.iter()).for_each(|(a, d)| *a -= d);
+    }
+    norm
+}
+
+/// The start by harmonic enrichment (H = 1, 3, …, 25 solved in turn at Ω = 0.02) reaches the
+/// H = 25 solution where Newton from the low-frequency guess (the first-harmonic amplitude of the
+/// quasi-static response, far from the ∛cos θ orbit with its slowly decaying harmonics) does not;
+/// the solution's fundamental is within 1 % (measured 0.33 %) of that of ∛(F cos θ), the
+/// quasi-static limit (a₁ = 0.4272 for F = 0.05, by a 20,000-point midpoint rule here), inertia
+/// being O(Ω²).
+#[test]
+fn harmonic_enrichment_starts_where_the_low_frequency_guess_fails() {
+    let model = StrutModel::default();
+    let (h, omega) = (25, 0.02);
+    let hb = model.balance(odd(h)).unwrap();
+    let op = hb.operating_at(omega);
+    let plain = newton_residual(&hb, hb.low_frequency_guess(&op), omega);
+    let enriched = hb
+        .enriched_start(&op)
+        .expect("enrichment solves every order");
+    let residual = newton_residual(&hb, enriched.clone(), omega);
+    println!("Ω = {omega}, H = {h}: Newton from the low-frequency guess {plain:.2e}, enriched start {residual:.2e}");
+    assert!(plain.is_nan() || plain >= 1e-10, "{plain:e}");
+    assert!(residual < 1e-13, "{residual:e}");
+    let samples = 20_000;
+    let a1 = (0..samples)
+        .map(|s| {
+            let theta = std::f64::consts::PI * (s as f64 + 0.5) / samples as f64;
+            (model.force * theta.cos()).cbrt() * theta.cos()
+        })
+        .sum::<f64>()
+        * 2.0
+        / samples as f64;
+    let cos1 = hb
+        .layout()
+        .index_of(qzs_model::harmonics::Coefficient::Cos(1))
+        .unwrap();
+    println!("a1 = {} vs quasi-static {a1}", enriched[cos1]);
+    assert!(
+        (enriched[cos1] / a1 - 1.0).abs() < 0.01,
+        "{} vs {a1}",
+        enriched[cos1]
+    );
+}

@@ -114,8 +114,10 @@ fn residual_norm(p: &impl Problem, x: &[f64], lambda: f64) -> f64 {
     })
 }
 
-/// Start guesses at Ω₀, the better first: the model's low-frequency guess, and the mass-dominated
-/// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`--from` > `--to`).
+/// Start guesses at Ω₀, the better first: the model's low-frequency guess, the mass-dominated
+/// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`--from` > `--to`),
+/// and for H > 1 the solution by harmonic enrichment (H = 1, 3, … solved in turn), which serves
+/// many harmonics at light damping.
 pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
     let op = hb.operating_at(omega);
     let low = hb.low_frequency_guess(&op);
@@ -127,6 +129,9 @@ pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
         }
     }
     let mut guesses = vec![low, high];
+    if hb.layout().max_harmonic > 1 {
+        guesses.extend(hb.enriched_start(&op));
+    }
     guesses.sort_by(|a, b| residual_norm(hb, a, omega).total_cmp(&residual_norm(hb, b, omega)));
     guesses
 }
@@ -169,7 +174,7 @@ pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
             Err(e) => return Err(e),
         }
     }
-    Err(first_error.expect("two guesses were tried"))
+    Err(first_error.expect("at least two guesses were tried"))
 }
 
 fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {

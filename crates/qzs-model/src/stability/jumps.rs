@@ -17,7 +17,6 @@ use super::Hill;
 use crate::hb::HarmonicBalance;
 use crate::time_domain::Direction;
 use continuation::{Branch, ChangeKind, SpecialKind, Stability};
-use nalgebra::{DMatrix, DVector};
 
 /// Settings of [`predict`].
 #[derive(Debug, Clone, PartialEq)]
@@ -149,42 +148,6 @@ fn exit(
         }
         i = j;
     }
-}
-
-/// Plain damped Newton on the HB equations at fixed operating point; None if it fails.
-fn newton(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> Option<(Vec<f64>, f64)> {
-    let op = hb.operating_at(omega);
-    let dim = x.len();
-    let mut r = vec![0.0; dim];
-    let mut jx = DMatrix::zeros(dim, dim);
-    let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
-    hb.evaluate(&x, &op, Some(&mut r), None);
-    let mut current = norm(&r);
-    for _ in 0..60 {
-        let scale = x.iter().map(|v| v.abs()).fold(1e-8, f64::max);
-        if current < 1e-12 * scale.max(1e-3) {
-            return Some((x, current));
-        }
-        hb.evaluate(&x, &op, None, Some(&mut jx));
-        let step = jx.clone().lu().solve(&DVector::from_column_slice(&r))?;
-        let mut t = 1.0;
-        loop {
-            let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(a, s)| a - t * s).collect();
-            hb.evaluate(&trial, &op, Some(&mut r), None);
-            let next = norm(&r);
-            if next < current || t < 1e-4 {
-                x = trial;
-                current = next;
-                break;
-            }
-            t *= 0.5;
-        }
-        if t * step.amax() < 1e-14 * scale {
-            return Some((x, current)).filter(|_| current < 1e-8 * scale.max(1e-3));
-        }
-    }
-    let scale = x.iter().map(|v| v.abs()).fold(1e-8, f64::max);
-    (current < 1e-9 * scale.max(1e-3)).then_some((x, current))
 }
 
 /// The branch segment holding `x` at `omega`: (k, relative distance) of the nearest segment whose
@@ -323,17 +286,19 @@ pub fn predict(
                 Direction::Down => omega * (1.0 - settings.offset),
             };
             let (guess, settle_change) = settle(hb, &x, landing_omega, settings);
-            let to = newton(hb, guess, landing_omega).map(|(x, r)| {
-                state(
-                    hb,
-                    &hill,
-                    branch,
-                    x,
-                    landing_omega,
-                    r,
-                    settings.match_tolerance,
-                )
-            });
+            let to = hb
+                .solve_at(guess, &hb.operating_at(landing_omega))
+                .map(|(x, r)| {
+                    state(
+                        hb,
+                        &hill,
+                        branch,
+                        x,
+                        landing_omega,
+                        r,
+                        settings.match_tolerance,
+                    )
+                });
             let delta_t_db = to.as_ref().map_or(Vec::new(), |t| {
                 t.t_db.iter().zip(&from.t_db).map(|(a, b)| a - b).collect()
             });

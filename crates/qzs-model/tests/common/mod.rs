@@ -78,13 +78,17 @@ pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
         / scale
 }
 
-/// Traces `hb` in Ω from 0.01 to 10 with `settings`, from the low-frequency guess.
+/// Traces `hb` in Ω from 0.01 to 10 with `settings`, from the harmonic-enrichment start (the
+/// low-frequency guess if that fails).
 #[allow(dead_code)]
 pub fn trace_hexapod_range(
     hb: &qzs_model::hb::HarmonicBalance,
     settings: continuation::Settings,
 ) -> continuation::Branch {
-    let start = hb.low_frequency_guess(&hb.operating_at(0.01));
+    let op = hb.operating_at(0.01);
+    let start = hb
+        .enriched_start(&op)
+        .unwrap_or_else(|| hb.low_frequency_guess(&op));
     continuation::Continuation::new(hb, settings)
         .unwrap()
         .run(&start, 0.01, 10.0)
