@@ -5,7 +5,7 @@
 mod common;
 
 use common::Lcg;
-use continuation::{Continuation, Settings, Stability};
+use continuation::{ChangeKind, Continuation, Settings, Stability};
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
@@ -13,7 +13,9 @@ use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
 use qzs_model::system::StrutSystem;
-use qzs_model::time_domain::{log_spaced, match_jumps, sweep_both, Direction, SweepSettings};
+use qzs_model::time_domain::{
+    log_spaced, match_jumps, sweep_both, Direction, Status, SweepSettings,
+};
 
 fn odd(h: usize) -> HarmonicLayout {
     HarmonicLayout {
@@ -238,16 +240,23 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
     }
 }
 
-/// The hexapod at ζ = 0.01, H = 1 (Hill over 0..1), 0.01 → 10: the predicted jumps of slow sweeps
-/// against the time-domain sweeps over 200 log-spaced Ω in [0.01, 10], same direction. Measured:
-/// up-sweep predictions 0.078511 and 0.116636, down-sweep 0.112804 and 0.094872; the time-domain up
-/// sweep falls in (0.07233, 0.07488), (0.11357, 0.11758) and (0.15522, 0.16071), the down sweep
-/// rises in (0.11357, 0.10970) and falls in (0.09885, 0.09548). Three of the four predictions lie
-/// within one step (0, 0, 0 and 0.18 steps); the first up-sweep one is 1.4 steps above the sweep's
-/// jump, out of a band of non-periodic motion (Ω ≈ 0.061–0.070, after a Neimark–Sacker point that
-/// H = 1 cannot show and H = 3 puts at 0.0618): docs/time-domain.md, "Against the predicted jumps".
+/// The hexapod at ζ = 0.01, Ω 0.01 → 10, against the time-domain sweeps over 200 log-spaced Ω
+/// (one step = 3.5 %), both directions.
+///
+/// 1. H = 1 (Hill over 0..1), `predict`: up-sweep exits 0.078511 and 0.116636, down-sweep 0.112804
+///    and 0.094872; the time-domain up sweep falls in (0.07233, 0.07488), (0.11357, 0.11758) and
+///    (0.15522, 0.16071), the down sweep rises in (0.11357, 0.10970) and falls in
+///    (0.09885, 0.09548). Three of the four lie within one step (0, 0, 0 and 0.18 steps); the
+///    first up-sweep one is 1.36 steps above the sweep's jump: H = 1 misplaces the segment's end.
+/// 2. H = 9, `sweep_exit` from the periodic point before each jump (T₁ matched to a branch segment
+///    within 0.5 dB; H = 9's truncation error there is below 0.4 dB, the next-nearest segment
+///    1.8 dB away): all 7 such jumps lie within one step of where their segment ends (6 inside
+///    the interval, one 0.13 steps away), among them the up-sweep fall at (0.07233, 0.07488): a
+///    Neimark–Sacker point at Ω = 0.07257 on the segment the sweep is on. Jumps out of
+///    non-periodic motion (7 of 14) have no periodic-orbit prediction. docs/time-domain.md,
+///    "Against the predicted jumps".
 #[test]
-fn hexapod_h1_predicted_jumps_against_the_time_domain_sweeps() {
+fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
     let hb = hexapod(0.01, HarmonicLayout::FIRST);
     let p = WithStability::new(&hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
@@ -296,4 +305,49 @@ fn hexapod_h1_predicted_jumps_against_the_time_domain_sweeps() {
     // The one that misses: above the sweep's jump by more than one step, by less than two.
     let off = near(Direction::Up, 0.078511);
     assert!(off > 1.0 && off < 2.0, "{steps:?}");
+
+    // 2. H = 9, segment by segment.
+    let hb9 = hexapod(0.01, odd(9));
+    let start = hb9.enriched_start(&hb9.operating_at(0.01)).unwrap();
+    let branch9 = Continuation::new(&hb9, Settings::default())
+        .unwrap()
+        .run(&start, 0.01, 10.0)
+        .unwrap();
+    let hill9 = Hill::new(&hb9).unwrap();
+    let mut checked = Vec::new();
+    for sweep in [&sweeps.up, &sweeps.down] {
+        for jump in &sweep.jumps {
+            let before = sweep
+                .points
+                .iter()
+                .find(|p| p.omega == jump.omega_before)
+                .unwrap();
+            if before.status != Status::Periodic {
+                continue;
+            }
+            let exit = sweep_exit(
+                &hb9,
+                &hill9,
+                &branch9,
+                (before.omega, &before.fundamental_db),
+                sweep.direction,
+                0.5,
+            )
+            .unwrap_or_else(|| panic!("no stable segment matches {before:?}"));
+            let away = match_jumps(std::slice::from_ref(jump), &[exit.omega])[0].steps_away;
+            println!(
+                "{:?} jump {:.5} -> {:.5}: segment {} (T1 within {:.3} dB) ends at {:.6} ({:?}), {away:.2} steps away",
+                sweep.direction, jump.omega_before, jump.omega_after, exit.segment, exit.match_db, exit.omega, exit.cause
+            );
+            checked.push((jump.omega_before, exit.omega, exit.cause, away));
+        }
+    }
+    assert_eq!(checked.len(), 7, "{checked:?}");
+    assert!(checked.iter().all(|c| c.3 <= 1.0), "{checked:?}");
+    let fall = checked
+        .iter()
+        .find(|c| (c.0 - 0.07233).abs() < 1e-4)
+        .expect("the up-sweep fall out of the Fz resonance");
+    assert_eq!(fall.2, ChangeKind::NeimarkSacker, "{fall:?}");
+    assert!(fall.1 > 0.07233 && fall.1 < 0.07488, "{fall:?}");
 }

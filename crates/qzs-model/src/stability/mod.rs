@@ -1,16 +1,19 @@
 //! Stability of harmonic-balance solutions: Floquet exponents by Hill's method ([`hill`]), checked
 //! by the monodromy matrix of the variational equations ([`monodromy`]), and the continuation
 //! problem that reports them at every accepted point ([`WithStability`]), time-domain checks of
-//! the orbits ([`time_check`]) and the predicted jumps of slow sweeps ([`jumps`]). docs/stability.md.
+//! the orbits ([`time_check`]), the predicted jumps of slow sweeps ([`jumps`]) and where a sweep
+//! measured on a branch segment leaves it ([`sweep_exit`]). docs/stability.md.
 
 pub mod hill;
 pub mod jumps;
 pub mod monodromy;
+pub mod sweep_exit;
 pub mod time_check;
 
 pub use hill::{Hill, HillResult, Selection};
 pub use jumps::{predict, JumpSettings, JumpState, PredictedJump};
 pub use monodromy::{monodromy_matrix, monodromy_multipliers};
+pub use sweep_exit::{sweep_exit, SweepExit};
 pub use time_check::{orbit_deviation, OrbitDeviation};
 
 use crate::hb::HarmonicBalance;

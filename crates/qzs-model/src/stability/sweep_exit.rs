@@ -1,0 +1,138 @@
+//! Where a sweep that is on a traced branch at a measured frequency leaves it: the point-by-point
+//! counterpart of [`super::predict`] (docs/time-domain.md, "Against the balance, segment by
+//! segment").
+//!
+//! [`super::predict`] enters the branch at its end and follows it while it is stable, so it stops
+//! at the first loss of stability; a real sweep may go on through a band of non-periodic motion
+//! and come back onto another stable segment of the same branch. Given a periodic time-domain
+//! point (its Ω and fundamental transmissibility per DOF), [`sweep_exit`] finds the segment it is
+//! on and follows that segment, with Hill's method point by point, to where it ends.
+
+use super::Hill;
+use crate::hb::HarmonicBalance;
+use crate::time_domain::Direction;
+use continuation::{Branch, ChangeKind, Stability};
+
+/// Where a sweep leaves the branch segment it was found on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepExit {
+    /// The segment the measured point lies on: between `points[segment]` and `points[segment + 1]`.
+    pub segment: usize,
+    /// max over DOFs of |T₁(branch, interpolated) − T₁(measured)| at the measured Ω (dB).
+    pub match_db: f64,
+    /// Ω where the sweep leaves: where the largest multiplier modulus reaches 1 (interpolated
+    /// linearly between the last stable and the first unstable point), or the located fold where
+    /// Ω turns (the turning point's Ω if none was located).
+    pub omega: f64,
+    /// `Fold` for a turn in Ω; otherwise by the critical multiplier at the first unstable point:
+    /// complex `NeimarkSacker`, negative `PeriodDoubling`, positive `BranchPoint`.
+    pub cause: ChangeKind,
+    /// Index of the last branch point before the exit.
+    pub last_point: usize,
+}
+
+fn largest_modulus(multipliers: &[(f64, f64)]) -> (f64, (f64, f64)) {
+    multipliers
+        .iter()
+        .map(|&(re, im)| (re.hypot(im), (re, im)))
+        .fold((0.0, (0.0, 0.0)), |a, b| if b.0 > a.0 { b } else { a })
+}
+
+/// The exit of a sweep in `direction` that is on `branch` (traced in Ω of `hb`) at `omega`, where
+/// its fundamental transmissibility per DOF is `t_db`: the segment bracketing `omega` whose
+/// interpolated T₁ is nearest (max over DOFs) is taken when within `match_db`; from there the
+/// branch is followed in the sweep direction while Ω moves that way, Hill's labels point by
+/// point, to the first unstable point (Marginal counts as stable) or the fold where Ω turns. None
+/// when no segment matches, when the matched state is itself unstable, or when the branch ends
+/// first.
+pub fn sweep_exit(
+    hb: &HarmonicBalance,
+    hill: &Hill,
+    branch: &Branch,
+    (omega, t_db): (f64, &[f64]),
+    direction: Direction,
+    match_db: f64,
+) -> Option<SweepExit> {
+    let points = &branch.points;
+    let interpolate = |k: usize| -> Vec<f64> {
+        let (a, b) = (&points[k], &points[k + 1]);
+        let s = if b.lambda == a.lambda {
+            0.5
+        } else {
+            (omega - a.lambda) / (b.lambda - a.lambda)
+        };
+        a.x.iter().zip(&b.x).map(|(p, q)| p + s * (q - p)).collect()
+    };
+    let (segment, matched) = (0..points.len().saturating_sub(1))
+        .filter(|&k| {
+            let (a, b) = (points[k].lambda, points[k + 1].lambda);
+            a.min(b) <= omega && omega <= a.max(b)
+        })
+        .map(|k| {
+            let t = hb.transmissibility(&interpolate(k), &hb.operating_at(omega));
+            let d = t
+                .iter()
+                .zip(t_db)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            (k, d)
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    if matched > match_db {
+        return None;
+    }
+    let start = hill.floquet(&interpolate(segment), &hb.operating_at(omega));
+    if start.label() == Stability::Unstable {
+        return None;
+    }
+    let up = direction == Direction::Up;
+    let forward = (points[segment + 1].lambda > points[segment].lambda) == up;
+    let ahead = |i: usize| if forward { i + 1 } else { i.wrapping_sub(1) };
+    let moves_on = |from: f64, to: f64| if up { to >= from } else { to <= from };
+    let (mut last, mut last_omega, mut last_modulus) =
+        (segment, omega, largest_modulus(&start.multipliers).0);
+    let mut next = if forward { segment + 1 } else { segment };
+    loop {
+        let p = points.get(next)?;
+        if !moves_on(last_omega, p.lambda) {
+            // Ω turns at point `last`: the located fold lies on one of its two segments.
+            let fold = branch
+                .folds()
+                .find(|f| f.after_point + 1 >= last && f.after_point <= last)
+                .map_or(last_omega, |f| f.lambda);
+            return Some(SweepExit {
+                segment,
+                match_db: matched,
+                omega: fold,
+                cause: ChangeKind::Fold,
+                last_point: last,
+            });
+        }
+        let floquet = hill.floquet(&p.x, &hb.operating_at(p.lambda));
+        let (modulus, (re, im)) = largest_modulus(&floquet.multipliers);
+        if floquet.label() == Stability::Unstable {
+            // The crossing of |μ| = 1; at the last point when it is already there (marginal).
+            let s = if last_modulus >= 1.0 {
+                0.0
+            } else {
+                (1.0 - last_modulus) / (modulus - last_modulus)
+            };
+            let cause = if im.abs() > 1e-6 * modulus {
+                ChangeKind::NeimarkSacker
+            } else if re < 0.0 {
+                ChangeKind::PeriodDoubling
+            } else {
+                ChangeKind::BranchPoint
+            };
+            return Some(SweepExit {
+                segment,
+                match_db: matched,
+                omega: last_omega + s * (p.lambda - last_omega),
+                cause,
+                last_point: last,
+            });
+        }
+        (last, last_omega, last_modulus) = (next, p.lambda, modulus);
+        next = ahead(next);
+    }
+}
