@@ -71,10 +71,6 @@ fn generate(n: u32) -> (Value, Value) {
     (fresh, json(&committed(n)))
 }
 
-fn f(v: &Value) -> f64 {
-    v.as_f64().unwrap_or_else(|| panic!("{v} is not a number"))
-}
-
 fn close_rel(what: &str, a: f64, b: f64, rel: f64) {
     assert!(
         (a - b).abs() <= rel * b.abs().max(1e-300),

@@ -184,3 +184,70 @@ fn bad_sweep_input_is_one_line_and_writes_nothing() {
         );
     }
 }
+
+/// The segment exit of the up-sweep fall out of the Fz resonance (jump after Ω = 0.07233).
+fn up_fall(doc: &serde_json::Value) -> serde_json::Value {
+    doc["segment_exits"]
+        .as_array()
+        .expect("segment exits stored")
+        .iter()
+        .find(|e| e["direction"] == "up" && (f(&e["jump_before"]) - 0.07233).abs() < 1e-4)
+        .expect("the up-sweep fall out of the Fz resonance")
+        .clone()
+}
+
+/// `trace --validate` at ζ = 0.01: every time-domain jump out of periodic motion is set against the
+/// end of the branch segment its periodic point lies on. With H = 9 all 7 such jumps are matched
+/// (T within 0.5 dB) and lie within one frequency step of their segment's end, the up-sweep fall
+/// at 0.0723 → 0.0749 at a Neimark–Sacker point; with H = 1 that point matches no segment (the
+/// first approximation is more than 0.5 dB off there), and the summary says so.
+#[test]
+fn validated_jumps_are_where_their_branch_segment_ends() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "trace",
+        "--from",
+        "0.01",
+        "--to",
+        "10",
+        "--zeta",
+        "0.01",
+        "--validate",
+        "200",
+    ];
+    let summary = ok_in(
+        dir.path(),
+        &[
+            &base[..],
+            &["--harmonics", "9", "--no-stability", "--out", "h9.json"],
+        ]
+        .concat(),
+    );
+    assert!(
+        summary.contains("starts from a periodic state on a branch segment"),
+        "{summary}"
+    );
+    let doc = json(&dir.path().join("h9.json"));
+    let exits = doc["segment_exits"]
+        .as_array()
+        .expect("segment exits stored");
+    assert_eq!(exits.len(), 7, "{exits:?}");
+    for e in exits {
+        assert!(f(&e["match_db"]) <= 0.5, "{e}");
+        assert!(f(&e["steps_away"]) <= 1.0, "{e}");
+    }
+    let fall = up_fall(&doc);
+    assert_eq!(fall["cause"], "neimark_sacker", "{fall}");
+    assert!(
+        f(&fall["exit"]) > f(&fall["jump_before"]) && f(&fall["exit"]) < f(&fall["jump_after"])
+    );
+
+    let summary = ok_in(dir.path(), &[&base[..], &["--out", "h1.json"]].concat());
+    assert!(
+        summary.contains("the jump after Ω = 0.072326 starts from a periodic state on no stable branch segment within 0.5 dB"),
+        "{summary}"
+    );
+    let doc = json(&dir.path().join("h1.json"));
+    let h1_fall = up_fall(&doc);
+    assert!(h1_fall["exit"].is_null(), "{h1_fall}");
+}

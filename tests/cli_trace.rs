@@ -5,10 +5,6 @@ mod common;
 use common::*;
 use serde_json::Value;
 
-fn f(v: &Value) -> f64 {
-    v.as_f64().expect("a number")
-}
-
 #[test]
 fn default_trace_prints_a_summary() {
     let dir = tempfile::tempdir().unwrap();

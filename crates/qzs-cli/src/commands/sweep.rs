@@ -105,6 +105,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         time_domain: Some(time_domain),
         predicted_jumps: None,
         isola_search: None,
+        segment_exits: None,
     };
     let mut staged = Staged::default();
     if let Some(p) = &args.out {

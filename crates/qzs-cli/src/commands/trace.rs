@@ -8,8 +8,8 @@ use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::json::{
     finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, HarmonicSelection,
-    JumpDoc, LinearCurve, Overrides, PointDoc, Provenance, SpecialDoc, SpecialType, Stability,
-    StopDoc, StopKind, SCHEMA, SCHEMA_VERSION,
+    JumpDoc, LinearCurve, Overrides, PointDoc, Provenance, SegmentExitDoc, SpecialDoc, SpecialType,
+    Stability, StopDoc, StopKind, TimeDomain, SCHEMA, SCHEMA_VERSION,
 };
 use crate::problem::{dof_of_monitor, Traced};
 use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
@@ -23,8 +23,8 @@ use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
 use qzs_model::kinematics::{ExactKinematics, Kinematics};
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::platform;
-use qzs_model::stability::{predict, Hill, JumpSettings};
-use qzs_model::time_domain::Direction;
+use qzs_model::stability::{predict, sweep_exit, Hill, JumpSettings};
+use qzs_model::time_domain::{match_jumps, Direction, Status};
 use qzs_model::transmissibility::linear_db;
 use std::io::IsTerminal;
 
@@ -289,6 +289,71 @@ fn linear_curve(params: &Params, from: f64, to: f64) -> LinearCurve {
     LinearCurve { omega, t_db }
 }
 
+/// The JSON name of a stability change.
+fn change_name(kind: ChangeKind) -> &'static str {
+    match kind {
+        ChangeKind::Fold => "fold",
+        ChangeKind::BranchPoint => "branch_point",
+        ChangeKind::PeriodDoubling => "period_doubling",
+        ChangeKind::NeimarkSacker => "neimark_sacker",
+    }
+}
+
+/// Largest |T(branch) − T(time domain)| per DOF (dB) at which a periodic time-domain point counts
+/// as on a branch segment: above the balance's truncation error where it is trusted (H = 9 at
+/// ζ = 0.01: below 0.4 dB), below the gap to the next segment there (1.8 dB).
+const SEGMENT_MATCH_DB: f64 = 0.5;
+
+/// For every jump of the sweeps out of periodic motion: where the segment of `branch` that the
+/// periodic point lies on ends (qzs_model::stability::sweep_exit), in frequency steps from the jump.
+fn segment_exits(
+    hb: &HarmonicBalance,
+    branch: &Branch,
+    td: &TimeDomain,
+) -> Result<Vec<SegmentExitDoc>, CliError> {
+    let hill = Hill::new(hb).map_err(|e| CliError::arg("--harmonics", e))?;
+    let mut out = Vec::new();
+    for sweep in &td.sweeps {
+        for jump in &sweep.jumps {
+            let Some(before) = sweep
+                .points
+                .iter()
+                .find(|p| p.omega == jump.omega_before && p.status == Status::Periodic)
+            else {
+                continue;
+            };
+            let exit = sweep_exit(
+                hb,
+                &hill,
+                branch,
+                (before.omega, &before.fundamental_db),
+                sweep.direction,
+                SEGMENT_MATCH_DB,
+            );
+            out.push(SegmentExitDoc {
+                direction: direction_name(sweep.direction).into(),
+                jump_before: jump.omega_before,
+                jump_after: jump.omega_after,
+                match_db: exit.as_ref().map(|e| e.match_db),
+                exit: exit.as_ref().map(|e| e.omega),
+                cause: exit.as_ref().map(|e| change_name(e.cause).into()),
+                steps_away: exit
+                    .as_ref()
+                    .map(|e| match_jumps(std::slice::from_ref(jump), &[e.omega])[0].steps_away),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// `up` or `down`.
+fn direction_name(direction: Direction) -> &'static str {
+    match direction {
+        Direction::Up => "up",
+        Direction::Down => "down",
+    }
+}
+
 /// Slow-sweep jumps from the stability labels, with their landings (qzs_model::stability::jumps).
 fn predicted_jumps(hb: &HarmonicBalance, branch: &Branch) -> Vec<JumpDoc> {
     let label = |s: FloquetLabel| match s {
@@ -299,18 +364,9 @@ fn predicted_jumps(hb: &HarmonicBalance, branch: &Branch) -> Vec<JumpDoc> {
     predict(hb, branch, &JumpSettings::default())
         .into_iter()
         .map(|j| JumpDoc {
-            direction: match j.direction {
-                Direction::Up => "up".into(),
-                Direction::Down => "down".into(),
-            },
+            direction: direction_name(j.direction).into(),
             omega: j.omega,
-            cause: match j.cause {
-                ChangeKind::Fold => "fold",
-                ChangeKind::BranchPoint => "branch_point",
-                ChangeKind::PeriodDoubling => "period_doubling",
-                ChangeKind::NeimarkSacker => "neimark_sacker",
-            }
-            .into(),
+            cause: change_name(j.cause).into(),
             t_db: j.from.t_db.clone(),
             lands_at: j.to.as_ref().map(|to| to.omega),
             landing_stability: j.to.as_ref().map(|to| label(to.stability)),
@@ -573,6 +629,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         },
         predicted_jumps: None,
         isola_search: None,
+        segment_exits: None,
         time_domain: validate
             .map(|n| {
                 super::sweep::run_sweeps(
@@ -584,6 +641,11 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
             })
             .transpose()?,
     };
+    doc.segment_exits = doc
+        .time_domain
+        .as_ref()
+        .map(|td| segment_exits(&hb, &branch, td))
+        .transpose()?;
     doc.provenance.kinematics = hb.kinematics().name().into();
     doc.predicted_jumps = problem
         .hill

@@ -49,6 +49,33 @@ pub struct Document {
     /// What `qzs-cont isolas` searched, when it made this file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub isola_search: Option<IsolaSearchDoc>,
+    /// With `trace --validate`: for every time-domain jump out of periodic motion, where the main
+    /// branch's segment that the periodic point lies on ends (qzs_model::stability::sweep_exit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub segment_exits: Option<Vec<SegmentExitDoc>>,
+}
+
+/// A time-domain jump out of periodic motion against the end of the branch segment the sweep was
+/// on: the periodic point before the jump matched to a segment by its T per DOF, the segment
+/// followed in the sweep direction with Hill's method to its first instability or fold.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentExitDoc {
+    /// `up` or `down`.
+    pub direction: String,
+    /// The last frequency before the jump (periodic there).
+    pub jump_before: f64,
+    /// The first frequency after it.
+    pub jump_after: f64,
+    /// max over DOFs of |T(branch) − T(time domain)| at `jump_before` (dB); null when no stable
+    /// segment lies within the match tolerance (0.5 dB).
+    pub match_db: Option<f64>,
+    /// Ω where that segment ends; null without a match or when the branch ends first.
+    pub exit: Option<f64>,
+    /// What ends it: `fold`, `branch_point`, `period_doubling` or `neimark_sacker`.
+    pub cause: Option<String>,
+    /// Distance of `exit` from the jump's interval in frequency steps (0 inside, ≤ 1 within one).
+    pub steps_away: Option<f64>,
 }
 
 /// The extent of an isola search (continuation::isola_search), so that "none found" is evidence.
@@ -676,6 +703,7 @@ mod tests {
             time_domain: None,
             predicted_jumps: None,
             isola_search: None,
+            segment_exits: None,
         }
     }
 

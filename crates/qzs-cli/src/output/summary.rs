@@ -639,6 +639,25 @@ fn render_time_domain(o: &mut String, doc: &Document, td: &TimeDomain, dofs: &[u
                 sig(w)
             );
         }
+        for exit in doc
+            .segment_exits
+            .iter()
+            .flatten()
+            .filter(|e| e.direction == name)
+        {
+            let text = match (exit.exit, &exit.cause, exit.match_db, exit.steps_away) {
+                (Some(w), Some(cause), Some(m), Some(steps)) => format!(
+                    "on a branch segment (T within {m:.2} dB) that ends at Ω = {} ({cause}), {steps:.1} frequency steps from the jump",
+                    sig(w)
+                ),
+                _ => "on no stable branch segment within 0.5 dB (more --harmonics may resolve it)".into(),
+            };
+            let _ = writeln!(
+                o,
+                "    the jump after Ω = {} starts from a periodic state {text}",
+                sig(exit.jump_before)
+            );
+        }
     }
 }
 

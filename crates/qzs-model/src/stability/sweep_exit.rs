@@ -24,8 +24,9 @@ pub struct SweepExit {
     /// linearly between the last stable and the first unstable point), or the located fold where
     /// Ω turns (the turning point's Ω if none was located).
     pub omega: f64,
-    /// `Fold` for a turn in Ω; otherwise by the critical multiplier at the first unstable point:
-    /// complex `NeimarkSacker`, negative `PeriodDoubling`, positive `BranchPoint`.
+    /// `Fold` for a turn in Ω (also when a real multiplier crosses +1 on the segment just before
+    /// the turn); otherwise by the critical multiplier at the first unstable point: complex
+    /// `NeimarkSacker`, negative `PeriodDoubling`, positive `BranchPoint`.
     pub cause: ChangeKind,
     /// Index of the last branch point before the exit.
     pub last_point: usize,
@@ -94,22 +95,33 @@ pub fn sweep_exit(
     let mut next = if forward { segment + 1 } else { segment };
     loop {
         let p = points.get(next)?;
-        if !moves_on(last_omega, p.lambda) {
-            // Ω turns at point `last`: the located fold lies on one of its two segments.
-            let fold = branch
+        // Ω turns at point `turn`: the located fold lies on one of its two segments.
+        let fold_at = |turn: usize, omega: f64| SweepExit {
+            segment,
+            match_db: matched,
+            omega: branch
                 .folds()
-                .find(|f| f.after_point + 1 >= last && f.after_point <= last)
-                .map_or(last_omega, |f| f.lambda);
-            return Some(SweepExit {
-                segment,
-                match_db: matched,
-                omega: fold,
-                cause: ChangeKind::Fold,
-                last_point: last,
-            });
+                .find(|f| f.after_point + 1 >= turn && f.after_point <= turn)
+                .map_or(omega, |f| f.lambda),
+            cause: ChangeKind::Fold,
+            last_point: last,
+        };
+        if !moves_on(last_omega, p.lambda) {
+            return Some(fold_at(last, last_omega));
         }
         let floquet = hill.floquet(&p.x, &hb.operating_at(p.lambda));
         let (modulus, (re, im)) = largest_modulus(&floquet.multipliers);
+        let turns_next = points
+            .get(ahead(next))
+            .is_some_and(|q| !moves_on(p.lambda, q.lambda));
+        if floquet.label() == Stability::Unstable
+            && re > 0.0
+            && im.abs() <= 1e-6 * modulus
+            && turns_next
+        {
+            // The real multiplier crosses +1 on the last segment before a turn: the fold itself.
+            return Some(fold_at(next, p.lambda));
+        }
         if floquet.label() == Stability::Unstable {
             // The crossing of |μ| = 1; at the last point when it is already there (marginal).
             let s = if last_modulus >= 1.0 {
