@@ -58,7 +58,7 @@ pub struct ModelArgs {
     /// Tables 1-2), for the strut model that of data/strut.json.
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
-    /// Damping ratio ζ for all six DOFs (finite, >= 0); overrides the parameter set.
+    /// Damping ratio ζ for every DOF (finite, >= 0); overrides the parameter set.
     #[arg(long, value_name = "ZETA", allow_negative_numbers = true)]
     pub zeta: Option<f64>,
     /// Forcing level η as a fraction of the payload weight (finite, > 0; 0.01 = 1 %).
@@ -136,7 +136,8 @@ pub struct SweepArgs {
     /// Write a plot of the swept transmissibility (.svg or .png).
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
-    /// DOFs to summarise and plot: any of Fx Fy Fz Mx My Mz (comma-separated or repeated).
+    /// DOFs to summarise and plot: any of Fx Fy Fz Mx My Mz (x for --model strut; comma-separated or
+    /// repeated).
     #[arg(long, value_name = "DOF", value_delimiter = ',')]
     pub dof: Vec<String>,
 }
@@ -201,7 +202,8 @@ pub struct TraceArgs {
     /// Write the points as CSV.
     #[arg(long, value_name = "FILE.csv")]
     pub csv: Option<PathBuf>,
-    /// DOFs to summarise, plot and export to CSV: any of Fx Fy Fz Mx My Mz (comma-separated or repeated).
+    /// DOFs to summarise, plot and export to CSV: any of Fx Fy Fz Mx My Mz (x for --model strut;
+    /// comma-separated or repeated).
     #[arg(long, value_name = "DOF", value_delimiter = ',')]
     pub dof: Vec<String>,
     /// Corrector tolerance: residual and Newton-update ∞-norms (engine: residual_tol, step_tol).
@@ -292,7 +294,8 @@ pub struct PlotArgs {
     /// Output figure; the format follows the extension (.svg or .png).
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub out: PathBuf,
-    /// DOFs to plot: any of Fx Fy Fz Mx My Mz (comma-separated or repeated); default all.
+    /// DOFs to plot: any of the file's DOF names (Fx Fy Fz Mx My Mz, or x for the strut model;
+    /// comma-separated or repeated); default all.
     #[arg(long, value_name = "DOF", value_delimiter = ',')]
     pub dof: Vec<String>,
     /// Leave out the linear-counterpart overlay even when the file holds one.

@@ -774,9 +774,10 @@ impl HarmonicBalance {
     }
 
     /// Damped Newton on the balance at fixed `operating`: backtracking (halving, down to 1e-4) on
-    /// ‖G‖₂, at most 60 updates. Returns the solution and ‖G‖₂ when ‖G‖₂ < 1e-12 s
-    /// (s = max(max|x|, 1e-3)), or when the update has stalled below 1e-14 s with ‖G‖₂ < 1e-8 s,
-    /// or after the last update with ‖G‖₂ < 1e-9 s; None otherwise.
+    /// ‖G‖₂, at most 60 updates. With m = max|x|, returns the solution and ‖G‖₂ when
+    /// ‖G‖₂ < 1e-12 max(m, 1e-3), or when the update has stalled below 1e-14 max(m, 1e-8) with
+    /// ‖G‖₂ < 1e-8 max(m, 1e-3), or after the last update with ‖G‖₂ < 1e-9 max(m, 1e-3); None
+    /// otherwise.
     pub fn solve_at(&self, mut x: Vec<f64>, operating: &Operating) -> Option<(Vec<f64>, f64)> {
         let dim = x.len();
         let mut r = vec![0.0; dim];
@@ -814,13 +815,14 @@ impl HarmonicBalance {
     /// A start at `operating` by harmonic enrichment: the first approximation solved from
     /// [`Self::low_frequency_guess`], then the balance with each next harmonic order (H = 3, 5, …
     /// for an odd layout, 2, 3, … otherwise) solved by [`Self::solve_at`] from the previous
-    /// solution embedded (an order whose solve fails is skipped), up to this layout's H. None when
-    /// the last solve fails. Serves starts where the low-frequency guess is too far for Newton
-    /// (light damping, many harmonics, a high harmonic near a resonance).
+    /// solution embedded (an order whose solve fails is skipped), the last on this balance itself.
+    /// None when that last solve fails. Serves starts where the low-frequency guess is too far for
+    /// Newton (light damping, many harmonics, a high harmonic near a resonance).
     pub fn enriched_start(&self, operating: &Operating) -> Option<Vec<f64>> {
         let odd_only = self.layout.odd_only;
         let mut previous: Option<(Vec<f64>, HarmonicLayout)> = None;
-        for max_harmonic in (1..=self.layout.max_harmonic).step_by(if odd_only { 2 } else { 1 }) {
+        let lower = (1..self.layout.max_harmonic).step_by(if odd_only { 2 } else { 1 });
+        for max_harmonic in lower {
             let layout = HarmonicLayout {
                 max_harmonic,
                 odd_only,
@@ -835,14 +837,16 @@ impl HarmonicBalance {
                 None => hb.low_frequency_guess(operating),
                 Some((x, from)) => hb.embed(x, *from),
             };
-            match hb.solve_at(guess, operating) {
-                Some((x, _)) => previous = Some((x, layout)),
-                None if max_harmonic == self.layout.max_harmonic => return None,
-                // An order near its own resonance may fail; the next starts from the last solved.
-                None => {}
+            // An order near its own resonance may fail; the next starts from the last solved.
+            if let Some((x, _)) = hb.solve_at(guess, operating) {
+                previous = Some((x, layout));
             }
         }
-        previous.map(|(x, _)| x)
+        let guess = match &previous {
+            None => self.low_frequency_guess(operating),
+            Some((x, from)) => self.embed(x, *from),
+        };
+        self.solve_at(guess, operating).map(|(x, _)| x)
     }
 
     /// The amplitude a ≥ 0 (sign of f) with F_cos,1(a cos θ) = f for one strut

@@ -9,7 +9,7 @@ use crate::error::CliError;
 use crate::output::json::{
     finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, HarmonicSelection,
     JumpDoc, LinearCurve, Overrides, PointDoc, Provenance, SegmentExitDoc, SpecialDoc, SpecialType,
-    Stability, StopDoc, StopKind, TimeDomain, SCHEMA, SCHEMA_VERSION,
+    Stability, StopDoc, StopKind, TimeDomain, SCHEMA, SCHEMA_VERSION, SEGMENT_MATCH_DB,
 };
 use crate::problem::{dof_of_monitor, Traced};
 use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
@@ -114,10 +114,8 @@ fn residual_norm(p: &impl Problem, x: &[f64], lambda: f64) -> f64 {
     })
 }
 
-/// Start guesses at Ω₀, the better first: the model's low-frequency guess, the mass-dominated
-/// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`--from` > `--to`),
-/// and for H > 1 the solution by harmonic enrichment (H = 1, 3, … solved in turn), which serves
-/// many harmonics at light damping.
+/// Start guesses at Ω₀, the better first: the model's low-frequency guess, and the mass-dominated
+/// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`--from` > `--to`).
 pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
     let op = hb.operating_at(omega);
     let low = hb.low_frequency_guess(&op);
@@ -129,9 +127,6 @@ pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
         }
     }
     let mut guesses = vec![low, high];
-    if hb.layout().max_harmonic > 1 {
-        guesses.extend(hb.enriched_start(&op));
-    }
     guesses.sort_by(|a, b| residual_norm(hb, a, omega).total_cmp(&residual_norm(hb, b, omega)));
     guesses
 }
@@ -154,7 +149,9 @@ fn engine_error(e: ContinuationError, args: &TraceArgs) -> CliError {
 }
 
 /// Traces `problem` from `from` to `to`, starting from the better of `hb`'s two start guesses
-/// and falling back to the other when the start fails; the first start failure when both do.
+/// and falling back to the other when the start fails, then (H > 1) to the start by harmonic
+/// enrichment (H = 1, 3, … solved in turn, which serves many harmonics at light damping); the
+/// first start failure when all do.
 pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
     problem: &P,
     hb: &HarmonicBalance,
@@ -162,7 +159,15 @@ pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
     (from, to): (f64, f64),
 ) -> Result<Branch, ContinuationError> {
     let mut first_error = None;
-    for guess in start_guesses(hb, from) {
+    let enriched = || {
+        (hb.layout().max_harmonic > 1)
+            .then(|| hb.enriched_start(&hb.operating_at(from)))
+            .flatten()
+    };
+    for guess in start_guesses(hb, from)
+        .into_iter()
+        .chain(std::iter::from_fn(enriched).take(1))
+    {
         match Continuation::new(problem, settings.clone())?.run(&guess, from, to) {
             Ok(branch) => return Ok(branch),
             Err(
@@ -174,7 +179,7 @@ pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
             Err(e) => return Err(e),
         }
     }
-    Err(first_error.expect("at least two guesses were tried"))
+    Err(first_error.expect("two guesses were tried"))
 }
 
 fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
@@ -298,11 +303,6 @@ fn change_name(kind: ChangeKind) -> &'static str {
         ChangeKind::NeimarkSacker => "neimark_sacker",
     }
 }
-
-/// Largest |T(branch) − T(time domain)| per DOF (dB) at which a periodic time-domain point counts
-/// as on a branch segment: above the balance's truncation error where it is trusted (H = 9 at
-/// ζ = 0.01: below 0.4 dB), below the gap to the next segment there (1.8 dB).
-const SEGMENT_MATCH_DB: f64 = 0.5;
 
 /// For every jump of the sweeps out of periodic motion: where the segment of `branch` that the
 /// periodic point lies on ends (qzs_model::stability::sweep_exit), in frequency steps from the jump.

@@ -55,6 +55,11 @@ pub struct Document {
     pub segment_exits: Option<Vec<SegmentExitDoc>>,
 }
 
+/// Largest |T(branch) − T(time domain)| per DOF (dB) at which a periodic time-domain point counts
+/// as on a branch segment (`segment_exits`): above the balance's truncation error where it is
+/// trusted (H = 9 at ζ = 0.01: below 0.4 dB), below the gap to the next segment there (1.8 dB).
+pub const SEGMENT_MATCH_DB: f64 = 0.5;
+
 /// A time-domain jump out of periodic motion against the end of the branch segment the sweep was
 /// on: the periodic point before the jump matched to a segment by its T per DOF, the segment
 /// followed in the sweep direction with Hill's method to its first instability or fold.
@@ -68,7 +73,7 @@ pub struct SegmentExitDoc {
     /// The first frequency after it.
     pub jump_after: f64,
     /// max over DOFs of |T(branch) − T(time domain)| at `jump_before` (dB); null when no stable
-    /// segment lies within the match tolerance (0.5 dB).
+    /// segment lies within [`SEGMENT_MATCH_DB`] (or the branch ends before the segment does).
     pub match_db: Option<f64>,
     /// Ω where that segment ends; null without a match or when the branch ends first.
     pub exit: Option<f64>,

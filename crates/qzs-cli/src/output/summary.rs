@@ -4,6 +4,7 @@
 
 use crate::output::json::{
     BranchDoc, Document, IsolaSearchDoc, SpecialType, Stability, StopKind, TimeDomain,
+    SEGMENT_MATCH_DB,
 };
 use qzs_model::time_domain::{match_jumps, Direction, Settle, Status};
 use std::fmt::Write;
@@ -650,7 +651,7 @@ fn render_time_domain(o: &mut String, doc: &Document, td: &TimeDomain, dofs: &[u
                     "on a branch segment (T within {m:.2} dB) that ends at Ω = {} ({cause}), {steps:.1} frequency steps from the jump",
                     sig(w)
                 ),
-                _ => "on no stable branch segment within 0.5 dB (more --harmonics may resolve it)".into(),
+                _ => format!("on no stable branch segment within {SEGMENT_MATCH_DB} dB (more --harmonics may resolve it)"),
             };
             let _ = writeln!(
                 o,

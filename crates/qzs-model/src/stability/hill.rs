@@ -308,8 +308,6 @@ impl Hill {
     }
 }
 
-/// Mean harmonic index m̄ = Σ m|c_m|²/Σ|c_m|² of the displacement part of `r` in the exponential
-/// basis: a cos kθ + b sin kθ = ½(a − ib) e^{ikθ} + ½(a + ib) e^{−ikθ}.
 /// Sorts `order` by |m̄| ascending, where values within 1e-9 of the first of a run count as equal
 /// (conjugate pairs and balanced real vectors), and each such run by `then`. Grouping after a
 /// total sort keeps the order a total order (a tolerance inside the comparator would not be
@@ -334,6 +332,8 @@ fn sort_by_mean_harmonic(
     }
 }
 
+/// Mean harmonic index m̄ = Σ m|c_m|²/Σ|c_m|² of the displacement part of `r` in the exponential
+/// basis: a cos kθ + b sin kθ = ½(a − ib) e^{ikθ} + ½(a + ib) e^{−ikθ}.
 fn mean_harmonic_index(r: &[(f64, f64)], coefficients: &[Coefficient], n: usize) -> f64 {
     let (mut weight, mut moment) = (0.0, 0.0);
     for (j, c) in coefficients.iter().enumerate() {

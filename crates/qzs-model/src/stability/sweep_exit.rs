@@ -1,6 +1,5 @@
 //! Where a sweep that is on a traced branch at a measured frequency leaves it: the point-by-point
-//! counterpart of [`super::predict`] (docs/time-domain.md, "Against the balance, segment by
-//! segment").
+//! counterpart of [`super::predict`] (docs/time-domain.md, "Against the predicted jumps").
 //!
 //! [`super::predict`] enters the branch at its end and follows it while it is stable, so it stops
 //! at the first loss of stability; a real sweep may go on through a band of non-periodic motion
@@ -28,7 +27,8 @@ pub struct SweepExit {
     /// the turn); otherwise by the critical multiplier at the first unstable point: complex
     /// `NeimarkSacker`, negative `PeriodDoubling`, positive `BranchPoint`.
     pub cause: ChangeKind,
-    /// Index of the last branch point before the exit.
+    /// Index of the last branch point before the exit (in the walk's order; the branch point
+    /// behind the measured Ω when the segment ends at once).
     pub last_point: usize,
 }
 
@@ -40,12 +40,11 @@ fn largest_modulus(multipliers: &[(f64, f64)]) -> (f64, (f64, f64)) {
 }
 
 /// The exit of a sweep in `direction` that is on `branch` (traced in Ω of `hb`) at `omega`, where
-/// its fundamental transmissibility per DOF is `t_db`: the segment bracketing `omega` whose
-/// interpolated T₁ is nearest (max over DOFs) is taken when within `match_db`; from there the
-/// branch is followed in the sweep direction while Ω moves that way, Hill's labels point by
-/// point, to the first unstable point (Marginal counts as stable) or the fold where Ω turns. None
-/// when no segment matches, when the matched state is itself unstable, or when the branch ends
-/// first.
+/// its fundamental transmissibility per DOF is `t_db`: of the segments bracketing `omega` whose
+/// interpolated T₁ is within `match_db` (max over DOFs), the nearest whose interpolated state is
+/// not unstable; from there the branch is followed in the sweep direction while Ω moves that way,
+/// Hill's labels point by point, to the first unstable point (Marginal counts as stable) or the
+/// fold where Ω turns. None when no stable segment matches or when the branch ends first.
 pub fn sweep_exit(
     hb: &HarmonicBalance,
     hill: &Hill,
@@ -64,7 +63,7 @@ pub fn sweep_exit(
         };
         a.x.iter().zip(&b.x).map(|(p, q)| p + s * (q - p)).collect()
     };
-    let (segment, matched) = (0..points.len().saturating_sub(1))
+    let mut candidates: Vec<(usize, f64)> = (0..points.len().saturating_sub(1))
         .filter(|&k| {
             let (a, b) = (points[k].lambda, points[k + 1].lambda);
             a.min(b) <= omega && omega <= a.max(b)
@@ -78,21 +77,24 @@ pub fn sweep_exit(
                 .fold(0.0, f64::max);
             (k, d)
         })
-        .min_by(|a, b| a.1.total_cmp(&b.1))?;
-    if matched > match_db {
-        return None;
-    }
-    let start = hill.floquet(&interpolate(segment), &hb.operating_at(omega));
-    if start.label() == Stability::Unstable {
-        return None;
-    }
+        .filter(|(_, d)| *d <= match_db)
+        .collect();
+    candidates.sort_by(|a, b| a.1.total_cmp(&b.1));
+    // The nearest segment within the tolerance whose interpolated state is not unstable.
+    let (segment, matched, start) = candidates.into_iter().find_map(|(k, d)| {
+        let floquet = hill.floquet(&interpolate(k), &hb.operating_at(omega));
+        (floquet.label() != Stability::Unstable).then_some((k, d, floquet))
+    })?;
     let up = direction == Direction::Up;
     let forward = (points[segment + 1].lambda > points[segment].lambda) == up;
     let ahead = |i: usize| if forward { i + 1 } else { i.wrapping_sub(1) };
     let moves_on = |from: f64, to: f64| if up { to >= from } else { to <= from };
-    let (mut last, mut last_omega, mut last_modulus) =
-        (segment, omega, largest_modulus(&start.multipliers).0);
-    let mut next = if forward { segment + 1 } else { segment };
+    let (mut next, mut last) = if forward {
+        (segment + 1, segment)
+    } else {
+        (segment, segment + 1)
+    };
+    let (mut last_omega, mut last_modulus) = (omega, largest_modulus(&start.multipliers).0);
     loop {
         let p = points.get(next)?;
         // Ω turns at point `turn`: the located fold lies on one of its two segments.
