@@ -183,3 +183,32 @@ fn strut_model_refuses_hexapod_options_and_bad_values() {
     );
     assert!(summary.contains("2 fold(s)"), "{summary}");
 }
+
+/// At H = 7 the strut model's branch is unstable at Ω = 0.2 (up to a branch point at Ω = 0.2803),
+/// so no up-sweep jump can be predicted from there, and the summary says why instead of "none".
+#[test]
+fn an_unstable_entry_is_named_in_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok_in(
+        dir.path(),
+        &[
+            "trace",
+            "--model",
+            "strut",
+            "--from",
+            "0.2",
+            "--to",
+            "3",
+            "--harmonics",
+            "7",
+        ],
+    );
+    assert!(
+        out.contains("up-sweep (increasing Ω) jumps at:   none predicted: the branch is unstable where the sweep enters it (Ω = 0.20000)"),
+        "{out}"
+    );
+    assert!(
+        out.contains("down-sweep (decreasing Ω) jumps at: Ω = 0.48351"),
+        "{out}"
+    );
+}

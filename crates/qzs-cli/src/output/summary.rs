@@ -545,13 +545,34 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
     };
     let _ = writeln!(o, "slow-sweep jumps (rule: {rule}):");
     let (up, down) = jumps(doc);
-    let show = |v: Option<f64>| {
-        v.map_or("none in the traced range".to_string(), |w| {
-            format!("Ω = {}", sig(w))
+    // Where each sweep enters the main branch: its lowest-Ω end (up) or highest-Ω end (down).
+    let entry = |up: bool| {
+        let points = &doc.branches.first()?.points;
+        let (first, last) = (points.first()?, points.last()?);
+        Some(if (first.omega <= last.omega) == up {
+            first
+        } else {
+            last
         })
     };
-    let _ = writeln!(o, "  up-sweep (increasing Ω) jumps at:   {}", show(up));
-    let _ = writeln!(o, "  down-sweep (decreasing Ω) jumps at: {}", show(down));
+    let show = |v: Option<f64>, up: bool| match (v, entry(up)) {
+        (Some(w), _) => format!("Ω = {}", sig(w)),
+        (None, Some(p)) if p.stability == Stability::Unstable => format!(
+            "none predicted: the branch is unstable where the sweep enters it (Ω = {})",
+            sig(p.omega)
+        ),
+        (None, _) => "none in the traced range".to_string(),
+    };
+    let _ = writeln!(
+        o,
+        "  up-sweep (increasing Ω) jumps at:   {}",
+        show(up, true)
+    );
+    let _ = writeln!(
+        o,
+        "  down-sweep (decreasing Ω) jumps at: {}",
+        show(down, false)
+    );
     for j in doc.predicted_jumps.iter().flatten() {
         let landing = match j.lands_at {
             Some(w) => {
