@@ -13,9 +13,7 @@ use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
 use qzs_model::system::StrutSystem;
-use qzs_model::time_domain::{
-    log_spaced, match_jumps, sweep_both, Direction, Status, SweepSettings,
-};
+use qzs_model::time_domain::{log_spaced, match_jumps, sweep_both, Direction, SweepSettings};
 
 fn odd(h: usize) -> HarmonicLayout {
     HarmonicLayout {
@@ -316,25 +314,12 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
     let hill9 = Hill::new(&hb9).unwrap();
     let mut checked = Vec::new();
     for sweep in [&sweeps.up, &sweeps.down] {
-        for jump in &sweep.jumps {
-            let before = sweep
-                .points
-                .iter()
-                .find(|p| p.omega == jump.omega_before)
-                .unwrap();
-            if before.status != Status::Periodic {
-                continue;
-            }
-            let exit = sweep_exit(
-                &hb9,
-                &hill9,
-                &branch9,
-                (before.omega, &before.fundamental_db),
-                sweep.direction,
-                0.5,
-            )
-            .unwrap_or_else(|| panic!("no stable segment matches {before:?}"));
-            let away = match_jumps(std::slice::from_ref(jump), &[exit.omega])[0].steps_away;
+        for found in jump_exits(&hb9, &hill9, &branch9, sweep, 0.5) {
+            let jump = &sweep.jumps[found.jump];
+            let exit = found
+                .exit
+                .unwrap_or_else(|| panic!("no stable segment matches the point before {jump:?}"));
+            let away = found.steps_away.expect("an exit has a distance");
             println!(
                 "{:?} jump {:.5} -> {:.5}: segment {} (T1 within {:.3} dB) ends at {:.6} ({:?}), {away:.2} steps away",
                 sweep.direction, jump.omega_before, jump.omega_after, exit.segment, exit.match_db, exit.omega, exit.cause

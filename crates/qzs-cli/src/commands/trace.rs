@@ -23,8 +23,8 @@ use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
 use qzs_model::kinematics::{ExactKinematics, Kinematics};
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::platform;
-use qzs_model::stability::{predict, sweep_exit, Hill, JumpSettings};
-use qzs_model::time_domain::{match_jumps, Direction, Status};
+use qzs_model::stability::{jump_exits, predict, Hill, JumpSettings};
+use qzs_model::time_domain::Direction;
 use qzs_model::transmissibility::linear_db;
 use std::io::IsTerminal;
 
@@ -166,7 +166,7 @@ pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
     };
     for guess in start_guesses(hb, from)
         .into_iter()
-        .chain(std::iter::from_fn(enriched).take(1))
+        .chain(std::iter::once_with(enriched).flatten())
     {
         match Continuation::new(problem, settings.clone())?.run(&guess, from, to) {
             Ok(branch) => return Ok(branch),
@@ -305,7 +305,7 @@ fn change_name(kind: ChangeKind) -> &'static str {
 }
 
 /// For every jump of the sweeps out of periodic motion: where the segment of `branch` that the
-/// periodic point lies on ends (qzs_model::stability::sweep_exit), in frequency steps from the jump.
+/// periodic point lies on ends, in frequency steps from the jump (qzs_model::stability::jump_exits).
 fn segment_exits(
     hb: &HarmonicBalance,
     branch: &Branch,
@@ -314,32 +314,16 @@ fn segment_exits(
     let hill = Hill::new(hb).map_err(|e| CliError::arg("--harmonics", e))?;
     let mut out = Vec::new();
     for sweep in &td.sweeps {
-        for jump in &sweep.jumps {
-            let Some(before) = sweep
-                .points
-                .iter()
-                .find(|p| p.omega == jump.omega_before && p.status == Status::Periodic)
-            else {
-                continue;
-            };
-            let exit = sweep_exit(
-                hb,
-                &hill,
-                branch,
-                (before.omega, &before.fundamental_db),
-                sweep.direction,
-                SEGMENT_MATCH_DB,
-            );
+        for found in jump_exits(hb, &hill, branch, sweep, SEGMENT_MATCH_DB) {
+            let (jump, exit) = (&sweep.jumps[found.jump], found.exit.as_ref());
             out.push(SegmentExitDoc {
                 direction: direction_name(sweep.direction).into(),
                 jump_before: jump.omega_before,
                 jump_after: jump.omega_after,
-                match_db: exit.as_ref().map(|e| e.match_db),
-                exit: exit.as_ref().map(|e| e.omega),
-                cause: exit.as_ref().map(|e| change_name(e.cause).into()),
-                steps_away: exit
-                    .as_ref()
-                    .map(|e| match_jumps(std::slice::from_ref(jump), &[e.omega])[0].steps_away),
+                match_db: exit.map(|e| e.match_db),
+                exit: exit.map(|e| e.omega),
+                cause: exit.map(|e| change_name(e.cause).into()),
+                steps_away: found.steps_away,
             });
         }
     }

@@ -13,7 +13,7 @@ pub mod time_check;
 pub use hill::{Hill, HillResult, Selection};
 pub use jumps::{predict, JumpSettings, JumpState, PredictedJump};
 pub use monodromy::{monodromy_matrix, monodromy_multipliers};
-pub use sweep_exit::{sweep_exit, SweepExit};
+pub use sweep_exit::{jump_exits, sweep_exit, JumpExit, SweepExit};
 pub use time_check::{orbit_deviation, OrbitDeviation};
 
 use crate::hb::HarmonicBalance;

@@ -9,7 +9,7 @@
 
 use super::Hill;
 use crate::hb::HarmonicBalance;
-use crate::time_domain::Direction;
+use crate::time_domain::{match_jumps, Direction, Status, SweepResult};
 use continuation::{Branch, ChangeKind, Stability};
 
 /// Where a sweep leaves the branch segment it was found on.
@@ -30,6 +30,58 @@ pub struct SweepExit {
     /// Index of the last branch point before the exit (in the walk's order; the branch point
     /// behind the measured Ω when the segment ends at once).
     pub last_point: usize,
+}
+
+/// A jump of a time-domain sweep out of periodic motion, against the end of its segment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JumpExit {
+    /// Index into the sweep's `jumps`.
+    pub jump: usize,
+    /// [`sweep_exit`] from the periodic point before the jump.
+    pub exit: Option<SweepExit>,
+    /// Distance of the exit from the jump's interval in frequency steps
+    /// ([`match_jumps`]: 0 inside, ≤ 1 within one step).
+    pub steps_away: Option<f64>,
+}
+
+/// For every jump of `sweep` whose last point before it is periodic: [`sweep_exit`] on `branch`
+/// from that point (its Ω and fundamental transmissibility, within `match_db`), and how far the
+/// exit is from the jump. Jumps out of non-periodic motion are left out (no periodic-orbit
+/// prediction applies). In jump order.
+pub fn jump_exits(
+    hb: &HarmonicBalance,
+    hill: &Hill,
+    branch: &Branch,
+    sweep: &SweepResult,
+    match_db: f64,
+) -> Vec<JumpExit> {
+    sweep
+        .jumps
+        .iter()
+        .enumerate()
+        .filter_map(|(index, jump)| {
+            let before = sweep
+                .points
+                .iter()
+                .find(|p| p.omega == jump.omega_before && p.status == Status::Periodic)?;
+            let exit = sweep_exit(
+                hb,
+                hill,
+                branch,
+                (before.omega, &before.fundamental_db),
+                sweep.direction,
+                match_db,
+            );
+            let steps_away = exit
+                .as_ref()
+                .map(|e| match_jumps(std::slice::from_ref(jump), &[e.omega])[0].steps_away);
+            Some(JumpExit {
+                jump: index,
+                exit,
+                steps_away,
+            })
+        })
+        .collect()
 }
 
 fn largest_modulus(multipliers: &[(f64, f64)]) -> (f64, (f64, f64)) {
