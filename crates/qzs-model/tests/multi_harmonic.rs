@@ -443,15 +443,13 @@ fn max_difference_db(
 fn print_hexapod_fold_table() {
     for h in [1, 3, 5, 7, 9, 11, 13, 17, 19, 21] {
         let hb = HarmonicBalance::new(platform(&params(0.01)), odd(h)).unwrap();
-        let clock = std::time::Instant::now();
         let branch = common::trace_hexapod_range(&hb, Settings::default());
         let mut list = common::fold_frequencies(&branch);
         list.sort_by(f64::total_cmp);
         println!(
-            "H = {h}: {} points, {} folds, {:.0} ms, stop {:?}",
+            "H = {h}: {} points, {} folds, stop {:?}",
             branch.points.len(),
             list.len(),
-            clock.elapsed().as_secs_f64() * 1e3,
             branch.stop.reason
         );
         let text: Vec<String> = list.iter().map(|w| format!("{w:.6}")).collect();

@@ -55,13 +55,8 @@ fn perturbation(hb: &HarmonicBalance, x: &[f64], omega: f64, size: f64, seed: u6
 #[ignore]
 fn explore_hexapod_h7_labels_against_time_domain() {
     let hb = hexapod(0.01, odd(7));
-    let clock = std::time::Instant::now();
     let branch = common::trace_hexapod_range(&hb, Settings::default());
-    println!(
-        "trace {} points {:.0} ms",
-        branch.points.len(),
-        clock.elapsed().as_secs_f64() * 1e3
-    );
+    println!("trace {} points", branch.points.len());
     let hill = Hill::new(&hb).unwrap();
     let step = std::env::var("STEP")
         .ok()
@@ -81,7 +76,6 @@ fn explore_hexapod_h7_labels_against_time_domain() {
         }
         let op = hb.operating_at(p.lambda);
         let f = hill.floquet(&p.x, &op);
-        let clock = std::time::Instant::now();
         let d = orbit_deviation(
             &hb,
             &p.x,
@@ -91,9 +85,8 @@ fn explore_hexapod_h7_labels_against_time_domain() {
             None,
         );
         println!(
-            "{i:5} Ω = {:.6} {:?} unstable {} max|μ| {:.6} steps {} dev0 {:.2e} last10 {:.3e} periods {} ({:.0} ms)",
-            p.lambda, f.label(), f.unstable, max_modulus(&f), d.steps, d.initial, d.last(10), d.per_period.len(),
-            clock.elapsed().as_secs_f64() * 1e3
+            "{i:5} Ω = {:.6} {:?} unstable {} max|μ| {:.6} steps {} dev0 {:.2e} last10 {:.3e} periods {}",
+            p.lambda, f.label(), f.unstable, max_modulus(&f), d.steps, d.initial, d.last(10), d.per_period.len()
         );
     }
 }
