@@ -26,6 +26,19 @@ pub enum IterStatus {
     Diverged,
 }
 
+impl std::fmt::Display for IterStatus {
+    /// Why the iteration stopped, in words ("converged", "diverged", …).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            IterStatus::Converged => "converged",
+            IterStatus::RoundOff => "converged to round-off",
+            IterStatus::MaxIterations => "iteration limit reached",
+            IterStatus::Singular => "singular Jacobian",
+            IterStatus::Diverged => "diverged",
+        })
+    }
+}
+
 /// Outcome of one Newton solve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NewtonReport {

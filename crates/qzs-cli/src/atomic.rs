@@ -18,7 +18,7 @@ impl Staged {
     pub fn stage(&mut self, arg: &str, target: &Path, bytes: &[u8]) -> Result<(), CliError> {
         let dir = parent_dir(target);
         let cannot = |e: std::io::Error| {
-            CliError::arg(arg, format!("cannot write {}: {e}", target.display()))
+            CliError::failure(format!("{arg}: cannot write {}: {e}", target.display()))
         };
         let mut file = tempfile::Builder::new()
             .prefix(".qzs-cont-")
@@ -65,6 +65,83 @@ pub fn parent_dir(target: &Path) -> &Path {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     }
+}
+
+/// Refuses, before any work, an output that would replace an input or another output: each
+/// `(option, path)` of `outputs` is compared with every input and every other output, as files
+/// (symbolic links, `./` and hard links resolved), so nothing is touched.
+pub fn refuse_overlaps(outputs: &[(&str, &Path)], inputs: &[(&str, &Path)]) -> Result<(), CliError> {
+    for (k, (arg, out)) in outputs.iter().enumerate() {
+        let clash = inputs
+            .iter()
+            .map(|(a, p)| (a, p, "input"))
+            .chain(outputs[..k].iter().map(|(a, p)| (a, p, "output")))
+            .find(|(_, p, _)| same_file(out, p));
+        if let Some((other, path, role)) = clash {
+            return Err(CliError::arg(
+                arg,
+                format!(
+                    "{} is also the {role} of {other} ({}); writing it would destroy that file, give another file name",
+                    out.display(),
+                    path.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Whether `a` and `b` name the same file: the same canonical path, the same inode (hard links),
+/// or, for a file not yet there, the same canonical directory and file name.
+fn same_file(a: &Path, b: &Path) -> bool {
+    if let (Ok(ma), Ok(mb)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            if (ma.dev(), ma.ino()) == (mb.dev(), mb.ino()) {
+                return true;
+            }
+        }
+        #[cfg(not(unix))]
+        let _ = (ma, mb);
+    }
+    let resolved = |p: &Path| {
+        std::fs::canonicalize(p).ok().or_else(|| {
+            let dir = std::fs::canonicalize(parent_dir(p)).ok()?;
+            Some(dir.join(p.file_name()?))
+        })
+    };
+    matches!((resolved(a), resolved(b)), (Some(x), Some(y)) if x == y)
+}
+
+/// The extension of the output `path`, one of `allowed` (lower-case, no dot), matched without
+/// regard to case; the error names `arg`, the path and the allowed extensions.
+pub fn output_extension<'a>(
+    arg: &str,
+    path: &Path,
+    allowed: &[&'a str],
+) -> Result<&'a str, CliError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if let Some(found) = allowed.iter().find(|a| ext.as_deref() == Some(**a)) {
+        return Ok(found);
+    }
+    let list: Vec<String> = allowed.iter().map(|a| format!(".{a}")).collect();
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let problem = match &ext {
+        Some(e) => format!("unknown extension .{e} in {}", path.display()),
+        None if name.starts_with('.') => format!(
+            "{} is a file name without a stem; give a name before the extension, e.g. out{name}",
+            path.display()
+        ),
+        None => format!("{} has no extension", path.display()),
+    };
+    Err(CliError::arg(
+        arg,
+        format!("{problem}; allowed: {}", list.join(", ")),
+    ))
 }
 
 /// Checks before any computation that `target` can be written: its directory exists and it is not

@@ -154,28 +154,24 @@ pub struct TraceArgs {
     pub model: ModelArgs,
     /// Harmonics of the balance: H (1 to 25; 1 is the paper's first approximation, Eq. 11), or
     /// `auto` to raise H until the response changes by less than --tol dB.
-    #[arg(long, value_name = "H|auto", default_value = "1")]
+    #[arg(
+        long,
+        value_name = "H|auto",
+        default_value = "1",
+        allow_negative_numbers = true
+    )]
     pub harmonics: String,
     /// Include the mean and the even harmonics (odd harmonics suffice for the symmetric orbit of
     /// odd strut laws; exact kinematics need them).
     #[arg(long)]
     pub even: bool,
-    /// With --harmonics auto: largest change in T (dB) between H and H + 2 accepted.
-    #[arg(
-        long,
-        value_name = "DB",
-        default_value = "0.01",
-        allow_negative_numbers = true
-    )]
-    pub tol: f64,
-    /// With --harmonics auto: the highest H tried.
-    #[arg(
-        long,
-        value_name = "H",
-        default_value_t = 11,
-        allow_negative_numbers = true
-    )]
-    pub max_harmonics: i64,
+    /// Only with --harmonics auto: largest change in T (dB) between H and H + 2 accepted
+    /// (default 0.01).
+    #[arg(long, value_name = "DB", allow_negative_numbers = true)]
+    pub tol: Option<f64>,
+    /// Only with --harmonics auto: the highest H tried (default 11).
+    #[arg(long, value_name = "H", allow_negative_numbers = true)]
+    pub max_harmonics: Option<i64>,
     /// Strut law: the cubic fit (Eq. 5, the paper's), the exact magnet law (Eq. 4), or linear.
     #[arg(long, value_enum)]
     pub law: Option<LawArg>,
@@ -272,14 +268,9 @@ pub struct IsolasArgs {
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub seed: u64,
     /// Homotopy seeding: continue in ζ, at every probe frequency, from this (uniform) ζ, where the
-    /// response is connected, down or up to the target ζ.
-    #[arg(
-        long,
-        value_name = "ZETA",
-        default_value_t = 0.1,
-        allow_negative_numbers = true
-    )]
-    pub homotopy_from: f64,
+    /// response is connected, down or up to the target ζ (default 0.1).
+    #[arg(long, value_name = "ZETA", allow_negative_numbers = true)]
+    pub homotopy_from: Option<f64>,
     /// Skip the homotopy seeding.
     #[arg(long)]
     pub no_homotopy: bool,

@@ -101,6 +101,55 @@ pub struct Params {
 /// The paper's parameter set, `data/paper.json` (Tables 1-2, ζ = 0.1, η = 1 %).
 pub const PAPER_JSON: &str = include_str!("../../../data/paper.json");
 
+/// Deserialises `text`; an error names the JSON field (`parameter file` for the whole text) and
+/// says what was expected in the file's terms ([`plain_json_message`]).
+pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ParamError> {
+    let deserializer = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(deserializer).map_err(|e| {
+        let path = e.path().to_string();
+        let field = if path == "." {
+            "parameter file".to_string()
+        } else {
+            path
+        };
+        ParamError::new(field, plain_json_message(&e.into_inner().to_string()))
+    })
+}
+
+/// A serde_json message in the words of the file, not of the Rust types behind it: "expected
+/// struct StrutParams" becomes "expected a JSON object", "expected f64" "expected a number".
+pub fn plain_json_message(message: &str) -> String {
+    const NAMED: [(&str, &str); 3] = [
+        ("expected struct ", "expected a JSON object"),
+        ("expected map ", "expected a JSON object"),
+        ("expected enum ", "expected one of the allowed names"),
+    ];
+    const PLAIN: [(&str, &str); 8] = [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected usize", "expected a whole number"),
+        ("expected u64", "expected a whole number"),
+        ("expected u32", "expected a whole number"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+        ("expected u8", "expected a whole number"),
+    ];
+    let mut text = message.to_string();
+    for (prefix, plain) in NAMED {
+        while let Some(at) = text.find(prefix) {
+            let rest = &text[at + prefix.len()..];
+            let name_len = rest
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .unwrap_or(rest.len());
+            text = format!("{}{plain}{}", &text[..at], &rest[name_len..]);
+        }
+    }
+    for (rust, plain) in PLAIN {
+        text = text.replace(rust, plain);
+    }
+    text
+}
+
 fn check(field: &str, value: f64, ok: bool, allowed: &str) -> Result<(), ParamError> {
     if value.is_finite() && ok {
         Ok(())
@@ -124,16 +173,7 @@ impl Params {
 
     /// Parses and validates a parameter set; errors name the field (`strut.magnets.g: ...`).
     pub fn from_json(text: &str) -> Result<Self, ParamError> {
-        let deserializer = &mut serde_json::Deserializer::from_str(text);
-        let params: Params = serde_path_to_error::deserialize(deserializer).map_err(|e| {
-            let path = e.path().to_string();
-            let field = if path == "." {
-                "parameter file".to_string()
-            } else {
-                path
-            };
-            ParamError::new(field, e.into_inner().to_string())
-        })?;
+        let params: Params = parse_json(text)?;
         params.validate()?;
         Ok(params)
     }

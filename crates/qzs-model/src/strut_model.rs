@@ -48,14 +48,13 @@ impl StrutModel {
     /// Reads and validates a JSON parameter file (e.g. `data/strut.json`).
     pub fn from_file(path: &Path) -> Result<Self, ParamError> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| ParamError::new(path.display().to_string(), e.to_string()))?;
+            .map_err(|e| ParamError::new(path.display().to_string(), format!("cannot read: {e}")))?;
         Self::from_json(&text)
     }
 
     /// Parses and validates JSON text.
     pub fn from_json(text: &str) -> Result<Self, ParamError> {
-        let model: StrutModel = serde_json::from_str(text)
-            .map_err(|e| ParamError::new("strut model", e.to_string()))?;
+        let model: StrutModel = crate::params::parse_json(text)?;
         model.validate()?;
         Ok(model)
     }

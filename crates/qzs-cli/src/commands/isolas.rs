@@ -15,6 +15,9 @@ use qzs_model::hb::{HarmonicBalance, HbParameter};
 use qzs_model::two_parameter::FrequencyAnd;
 use std::time::Instant;
 
+/// Default of `--homotopy-from`: a ζ at which the paper's response is connected.
+const HOMOTOPY_FROM: f64 = 0.1;
+
 /// Runs the command.
 pub fn run(args: IsolasArgs) -> Result<(), CliError> {
     let (computed, times) = compute(&args)?;
@@ -53,12 +56,18 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
                 format!("must be 0 to 1000000, got {}", args.seeds),
             )
         })?;
-    let from = args.homotopy_from;
+    if args.no_homotopy && args.homotopy_from.is_some() {
+        return Err(CliError::arg(
+            "--homotopy-from",
+            "has no effect with --no-homotopy; give one of the two",
+        ));
+    }
+    let from = args.homotopy_from.unwrap_or(HOMOTOPY_FROM);
     let usable = from.is_finite() && from > 0.0;
     if !args.no_homotopy && !usable {
         return Err(CliError::arg(
             "--homotopy-from",
-            format!("must be finite and > 0, got {from}"),
+            format!("must be finite and > 0, got {from:?}"),
         ));
     }
     let started = Instant::now();

@@ -88,21 +88,7 @@ pub fn parameters(args: &ModelArgs) -> Result<(Params, String), CliError> {
     }
     let (mut params, source) = match &args.params {
         Some(path) => (
-            Params::from_file(path).map_err(|e| {
-                let whole_file = matches!(e.field.as_str(), "?" | "." | "parameter file");
-                if whole_file {
-                    CliError::arg(
-                        "--params",
-                        format!(
-                            "{}: malformed parameter file: {}",
-                            path.display(),
-                            e.message
-                        ),
-                    )
-                } else {
-                    CliError::arg("--params", e)
-                }
-            })?,
+            Params::from_file(path).map_err(|e| params_error(path, e, "hexapod"))?,
             path.display().to_string(),
         ),
         None => (Params::paper(), "paper".to_string()),
@@ -120,6 +106,26 @@ pub fn parameters(args: &ModelArgs) -> Result<(Params, String), CliError> {
         .validate()
         .map_err(|e| CliError::arg("parameters", e))?;
     Ok((params, source))
+}
+
+/// A `--params` error: always names the file, and says so when the file is of another kind (a
+/// trace, a figure, the other model's parameters) than the `model` (`hexapod` or `strut`) reads.
+fn params_error(path: &Path, e: ParamError, model: &str) -> CliError {
+    let kind = std::fs::read_to_string(path)
+        .ok()
+        .and_then(|text| crate::output::json::file_kind(&text));
+    let wanted = format!("{model} parameter file");
+    match kind {
+        Some(kind) if kind != wanted => CliError::arg(
+            "--params",
+            format!(
+                "{}: this is a {kind}, not a {wanted} (see data/{}.json)",
+                path.display(),
+                if model == "strut" { "strut" } else { "paper" }
+            ),
+        ),
+        _ => CliError::arg("--params", format!("{}: {e}", path.display())),
+    }
 }
 
 /// The model a command runs on, with where its parameters came from (`paper`, `default` or the
@@ -188,9 +194,7 @@ fn strut_model(args: &ModelArgs) -> Result<Model, CliError> {
     }
     let (mut model, source) = match &args.params {
         Some(path) => (
-            StrutModel::from_file(path).map_err(|e| {
-                CliError::arg("--params", format!("{}: {}", path.display(), e.message))
-            })?,
+            StrutModel::from_file(path).map_err(|e| params_error(path, e, "strut"))?,
             path.display().to_string(),
         ),
         None => (StrutModel::default(), "default".to_string()),
@@ -276,23 +280,23 @@ pub fn parse_dofs(list: &[String], names: &[String]) -> Result<Vec<usize>, CliEr
     Ok(out)
 }
 
+/// Refuses outputs of a model command (`(option, path)`, absent ones skipped) that name its
+/// `--params` file or each other ([`crate::atomic::refuse_overlaps`]).
+pub fn refuse_overlaps(
+    outputs: &[(&str, &Option<std::path::PathBuf>)],
+    model: &ModelArgs,
+) -> Result<(), CliError> {
+    let outputs: Vec<(&str, &Path)> = outputs
+        .iter()
+        .filter_map(|(arg, p)| p.as_deref().map(|p| (*arg, p)))
+        .collect();
+    let inputs: Vec<(&str, &Path)> = model.params.iter().map(|p| ("--params", p.as_path())).collect();
+    crate::atomic::refuse_overlaps(&outputs, &inputs)
+}
+
 /// Checks that `path` ends in one of `allowed` (lower-case, no dot) and can be written.
 pub fn check_output(arg: &str, path: &Path, allowed: &[&str]) -> Result<(), CliError> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if !ext.as_deref().is_some_and(|e| allowed.contains(&e)) {
-        let list: Vec<String> = allowed.iter().map(|a| format!(".{a}")).collect();
-        return Err(CliError::arg(
-            arg,
-            format!(
-                "unknown extension in {}; allowed: {}",
-                path.display(),
-                list.join(", ")
-            ),
-        ));
-    }
+    crate::atomic::output_extension(arg, path, allowed)?;
     crate::atomic::check_writable(arg, path)
 }
 

@@ -10,11 +10,17 @@ use crate::PlotArgs;
 pub fn run(args: PlotArgs) -> Result<(), CliError> {
     let format = crate::plot::format_of("--out", &args.out)?;
     crate::atomic::check_writable("--out", &args.out)?;
+    let inputs: Vec<(&str, &std::path::Path)> =
+        args.inputs.iter().map(|p| ("FILE", p.as_path())).collect();
+    crate::atomic::refuse_overlaps(&[("--out", &args.out)], &inputs)?;
     let docs = args
         .inputs
         .iter()
-        .map(|path| Document::from_file(&format!("FILE {}", path.display()), path))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|path| {
+            let doc = Document::from_file(&format!("FILE {}", path.display()), path)?;
+            Ok((path.display().to_string(), doc))
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
     let doc = Document::merge("FILE", docs)?;
     let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
     let bytes = crate::plot::render(&doc, &dofs, !args.no_linear, format)?;

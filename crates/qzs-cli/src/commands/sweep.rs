@@ -83,6 +83,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         super::check_output("--out", p, &["json"])?;
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
+    super::refuse_overlaps(&[("--out", &args.out), ("--plot", &args.plot)], &args.model)?;
     let model = super::model(&args.model)?;
     let names = model.dof_names();
     let dofs = super::parse_dofs(&args.dof, &names)?;

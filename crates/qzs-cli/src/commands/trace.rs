@@ -37,7 +37,7 @@ fn positive(arg: &str, v: f64) -> Result<(), CliError> {
     } else {
         Err(CliError::arg(
             arg,
-            format!("{v} is not allowed; must be finite and > 0"),
+            format!("{v:?} is not allowed; must be finite and > 0"),
         ))
     }
 }
@@ -93,6 +93,16 @@ fn coefficient_name(c: Coefficient) -> String {
     }
 }
 
+impl From<LawArg> for LawKind {
+    fn from(law: LawArg) -> Self {
+        match law {
+            LawArg::Cubic => LawKind::Cubic,
+            LawArg::Exact => LawKind::Exact,
+            LawArg::Linear => LawKind::Linear,
+        }
+    }
+}
+
 fn law_name(law: LawKind) -> &'static str {
     match law {
         LawKind::Cubic => "cubic",
@@ -134,11 +144,11 @@ pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
 fn engine_error(e: ContinuationError, args: &TraceArgs) -> CliError {
     match e {
         ContinuationError::StartFailed { lambda, report } => CliError::failure(format!(
-            "--from: Newton did not converge to a periodic solution at Ω = {lambda} ({:?} after {} iterations, residual {:.3e}); try another --from or a looser --tol",
+            "--from: Newton did not converge to a periodic solution at Ω = {lambda:?} ({} after {} iterations, residual {:.3e}); try another --from or a looser --newton-tol",
             report.status, report.iterations, report.residual_norm
         )),
         ContinuationError::SingularStart { lambda } => CliError::failure(format!(
-            "--from: the start point Ω = {lambda} is singular (a fold or branch point); move --from slightly"
+            "--from: the start point Ω = {lambda:?} is singular (a fold or branch point); move --from slightly"
         )),
         ContinuationError::Settings(s) => CliError::arg(s.field, s.reason),
         ContinuationError::InvalidRange(r) => {
@@ -365,9 +375,15 @@ enum Harmonics {
     Auto { max: usize },
 }
 
-/// Parses `--harmonics` (1 to 25, or `auto` with `--max-harmonics` 1 to 25 and `--tol` > 0).
+/// Default of `--tol` (dB).
+const AUTO_TOL_DB: f64 = 0.01;
+/// Default of `--max-harmonics`.
+const AUTO_MAX_HARMONICS: i64 = 11;
+
+/// Parses `--harmonics` (1 to 25, or `auto` with `--max-harmonics` 1 to 25 and `--tol` > 0;
+/// those two only with `auto`).
 fn harmonics(args: &TraceArgs) -> Result<Harmonics, CliError> {
-    let in_range = |arg: &str, text: &str| -> Result<usize, CliError> {
+    let in_range = |arg: &str, text: &str, or: &str| -> Result<usize, CliError> {
         text.trim()
             .parse::<usize>()
             .ok()
@@ -375,16 +391,30 @@ fn harmonics(args: &TraceArgs) -> Result<Harmonics, CliError> {
             .ok_or_else(|| {
                 CliError::arg(
                     arg,
-                    format!("{text} is not allowed; must be an integer from 1 to 25 (or auto)"),
+                    format!("{text} is not allowed; must be an integer from 1 to 25{or}"),
                 )
             })
     };
     if args.harmonics.trim().eq_ignore_ascii_case("auto") {
-        positive("--tol", args.tol)?;
-        let max = in_range("--max-harmonics", &args.max_harmonics.to_string())?;
+        positive("--tol", args.tol.unwrap_or(AUTO_TOL_DB))?;
+        let max = args.max_harmonics.unwrap_or(AUTO_MAX_HARMONICS);
+        let max = in_range("--max-harmonics", &max.to_string(), "")?;
         return Ok(Harmonics::Auto { max });
     }
-    in_range("--harmonics", &args.harmonics).map(Harmonics::Fixed)
+    let only_auto = [
+        ("--tol", args.tol.is_some()),
+        ("--max-harmonics", args.max_harmonics.is_some()),
+    ];
+    if let Some((arg, _)) = only_auto.iter().find(|(_, given)| *given) {
+        return Err(CliError::arg(
+            arg,
+            format!(
+                "acts only with --harmonics auto (given: --harmonics {}); the corrector tolerance is --newton-tol",
+                args.harmonics.trim()
+            ),
+        ));
+    }
+    in_range("--harmonics", &args.harmonics, " (or auto)").map(Harmonics::Fixed)
 }
 
 /// How a document was made: tool, model and parameters with overrides, the Ω range, harmonics,
@@ -486,17 +516,26 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         super::check_output("--csv", p, &["csv"])?;
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
+    super::refuse_overlaps(
+        &[("--out", &args.out), ("--csv", &args.csv), ("--plot", &args.plot)],
+        &args.model,
+    )?;
     let mut model = super::model(&args.model)?;
     let names = model.dof_names();
     let dofs = super::parse_dofs(&args.dof, &names)?;
     let kinematics = match &mut model {
         Model::Hexapod { params, .. } => {
+            if let (true, Some(law)) = (args.model.linear, args.law) {
+                return Err(CliError::arg(
+                    "--linear",
+                    format!(
+                        "conflicts with --law {}; --linear is --law linear, give one of the two",
+                        law_name(law.into())
+                    ),
+                ));
+            }
             if let Some(law) = args.law {
-                params.strut.law = match law {
-                    LawArg::Cubic => LawKind::Cubic,
-                    LawArg::Exact => LawKind::Exact,
-                    LawArg::Linear => LawKind::Linear,
-                };
+                params.strut.law = law.into();
             }
             if args.kinematics == KinematicsArg::Exact && !args.even {
                 return Err(CliError::arg(
@@ -540,12 +579,12 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
                 from: args.from,
                 to: args.to,
                 continuation: settings.clone(),
-                ..OrderSettings::new(args.tol)
+                ..OrderSettings::new(args.tol.unwrap_or(AUTO_TOL_DB))
             };
             let chosen = select_harmonics(&system, &kinematics, &order)
                 .map_err(|e| CliError::failure(format!("--harmonics auto: {e}")))?;
             let selection = HarmonicSelection {
-                tolerance_db: args.tol,
+                tolerance_db: args.tol.unwrap_or(AUTO_TOL_DB),
                 converged: chosen.converged,
                 history: chosen.history,
             };

@@ -481,6 +481,27 @@ pub struct LinearCurve {
     pub t_db: Vec<Vec<f64>>,
 }
 
+/// What a JSON text is, by its top-level keys: "trace file", "figure file", "hexapod parameter
+/// file" (data/paper.json) or "strut parameter file" (data/strut.json); None when it is none of
+/// them (or not a JSON object).
+pub fn file_kind(text: &str) -> Option<&'static str> {
+    let value: serde_json::Value = serde_json::from_str(text).ok()?;
+    let object = value.as_object()?;
+    match object.get("schema").and_then(|s| s.as_str()) {
+        Some(SCHEMA) => return Some("trace file"),
+        Some(crate::output::figure::FIGURE_SCHEMA) => return Some("figure file"),
+        _ => {}
+    }
+    let has = |keys: &[&str]| keys.iter().any(|k| object.contains_key(*k));
+    if has(&["strut", "hexapod", "payload", "excitation"]) {
+        Some("hexapod parameter file")
+    } else if has(&["k1", "k3", "force"]) {
+        Some("strut parameter file")
+    } else {
+        None
+    }
+}
+
 /// `Some(v)` when finite, else `None` (JSON has no NaN or infinity).
 pub fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
@@ -495,8 +516,15 @@ impl Document {
         Ok(text)
     }
 
-    /// Parses a document; errors name the JSON field and the argument `arg`.
+    /// Parses a document; errors name the JSON field and the argument `arg`, or the kind of file
+    /// it is when it is a figure or parameter file rather than a trace.
     pub fn from_json(arg: &str, text: &str) -> Result<Self, CliError> {
+        if let Some(kind) = file_kind(text).filter(|k| *k != "trace file") {
+            return Err(CliError::arg(
+                arg,
+                format!("this is a {kind}, not a trace file (written by `trace --out`, `sweep --out` or `isolas --out`)"),
+            ));
+        }
         let de = &mut serde_json::Deserializer::from_str(text);
         let doc: Document = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
@@ -505,7 +533,13 @@ impl Document {
             } else {
                 format!(" at `{path}`")
             };
-            CliError::arg(arg, format!("malformed trace file{at}: {}", e.into_inner()))
+            CliError::arg(
+                arg,
+                format!(
+                    "malformed trace file{at}: {}",
+                    qzs_model::params::plain_json_message(&e.into_inner().to_string())
+                ),
+            )
         })?;
         if doc.schema != SCHEMA || doc.schema_version != SCHEMA_VERSION {
             return Err(CliError::arg(
@@ -592,18 +626,25 @@ impl Document {
 
     /// Draws several documents as one: the provenance of the first that holds branches, every
     /// branch (renumbered) and every sweep. The documents must have the same DOFs, and those with
-    /// branches the same coefficients.
-    pub fn merge(arg: &str, mut docs: Vec<Document>) -> Result<Document, CliError> {
-        docs.sort_by_key(|d| d.branches.is_empty());
-        let mut merged = docs.remove(0);
-        for doc in docs {
+    /// branches the same coefficients. Each document comes with the name of its file, for errors.
+    pub fn merge(arg: &str, mut docs: Vec<(String, Document)>) -> Result<Document, CliError> {
+        docs.sort_by_key(|(_, d)| d.branches.is_empty());
+        let (first, mut merged) = docs.remove(0);
+        for (name, doc) in docs {
             if doc.dofs != merged.dofs {
-                return Err(CliError::arg(arg, "the files have different DOFs"));
+                return Err(CliError::arg(
+                    arg,
+                    format!(
+                        "{first} and {name} have different DOFs ({} against {})",
+                        merged.dofs.join(", "),
+                        doc.dofs.join(", ")
+                    ),
+                ));
             }
             if !doc.branches.is_empty() && doc.coefficients != merged.coefficients {
                 return Err(CliError::arg(
                     arg,
-                    "the files' branches have different harmonics",
+                    format!("the branches of {first} and {name} have different harmonics"),
                 ));
             }
             let first_id = merged.branches.len();

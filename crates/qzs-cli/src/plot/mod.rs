@@ -22,21 +22,9 @@ pub enum Format {
 
 /// The format named by the extension of `path`; `arg` names the option, for the error.
 pub fn format_of(arg: &str, path: &Path) -> Result<Format, CliError> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("svg") => Ok(Format::Svg),
-        Some("png") => Ok(Format::Png),
-        _ => Err(CliError::arg(
-            arg,
-            format!(
-                "unknown figure extension in {}; allowed: .svg, .png",
-                path.display()
-            ),
-        )),
+    match crate::atomic::output_extension(arg, path, &["svg", "png"])? {
+        "svg" => Ok(Format::Svg),
+        _ => Ok(Format::Png),
     }
 }
 

@@ -486,6 +486,13 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
         .parse()
         .map_err(|_| CliError::arg("FIGURE", "allowed: 2, 3, 4, 5"))?;
     check_dir(&args.out)?;
+    let files: Vec<PathBuf> = ["svg", "png", "json"]
+        .iter()
+        .map(|ext| args.out.join(format!("fig{number}.{ext}")))
+        .collect();
+    let inputs: Vec<(&str, &Path)> = args.params.iter().map(|p| ("--params", p.as_path())).collect();
+    let outputs: Vec<(&str, &Path)> = files.iter().map(|f| ("--out", f.as_path())).collect();
+    crate::atomic::refuse_overlaps(&outputs, &inputs)?;
     let (params, params_source) = super::parameters(&ModelArgs {
         kind: ModelKind::Hexapod,
         params: args.params.clone(),
@@ -524,10 +531,6 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
             )
         })?;
     }
-    let files: Vec<PathBuf> = ["svg", "png", "json"]
-        .iter()
-        .map(|ext| args.out.join(format!("fig{number}.{ext}")))
-        .collect();
     let mut staged = Staged::default();
     staged.stage("--out", &files[0], &svg)?;
     staged.stage("--out", &files[1], &png)?;
