@@ -226,7 +226,7 @@ fn strut_force(x: f64) -> (f64, f64) {
 fn figure_2_strut_law_and_cubic_fit() {
     let (fig, old) = generate(2);
     compare(&fig, &old, STRUT_ABS);
-    // α_QZS of Eq. 3 in closed form, and the reference values of docs/model.md (MODEL.md §7):
+    // α_QZS of Eq. 3 in closed form, and the reference values of docs/model.md §11:
     // α_QZS = 0.145087, γ = 0.067100 (least squares over [−1, 1]), Taylor γ = 0.076432.
     let (alpha, _) = strut_force(0.5);
     close_abs("α_QZS, Eq. 3", f(&fig["facts"]["alpha_qzs"]), alpha, 1e-12);

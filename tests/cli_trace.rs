@@ -79,7 +79,7 @@ fn json_parses_back_into_the_same_branch_and_is_byte_identical() {
             assert!((t - f(&p["t_db"][d])).abs() < 1e-9, "T mismatch at Ω = {w}");
         }
     }
-    // Damping-dominated asymptote at Ω = 10 (MODEL.md §7): 20 log10(2ζ/Ω) ≈ −34 dB.
+    // Damping-dominated asymptote at Ω = 10 (docs/model.md §8): 20 log10(2ζ/Ω) ≈ −34 dB.
     let last = &points[points.len() - 1];
     assert!((f(&last["t_db"][2]) - 20.0 * (0.02f64).log10()).abs() < 1.0);
 
@@ -167,7 +167,7 @@ fn linear_counterpart_matches_its_closed_form() {
         assert!((f(&lin["t_db"][0][d]) - f(&p0["t_db"][d])).abs() < 1e-6);
         assert!((f(&lin["t_db"][n - 1][d]) - f(&pn["t_db"][d])).abs() < 1e-6);
     }
-    // The vertical linear resonance is at Ω = 1 (MODEL.md §3): the Fz peak is there.
+    // The vertical linear resonance is at Ω = 1 (docs/model.md §5): the Fz peak is there.
     let line = out.lines().find(|l| l.starts_with("Fz")).unwrap();
     let peak_omega: f64 = line.split_whitespace().nth(2).unwrap().parse().unwrap();
     assert!((peak_omega - 1.0).abs() < 0.03, "{line}");

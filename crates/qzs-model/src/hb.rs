@@ -119,7 +119,7 @@ impl Operating {
 pub enum StrutBalance {
     /// f̄ = δ: the coefficients pass through unchanged (any layout).
     Linear,
-    /// f̄ = γδ³ with δ = a cos + b sin and the first harmonic only (MODEL.md §5):
+    /// f̄ = γδ³ with δ = a cos + b sin and the first harmonic only (docs/model.md §7):
     /// f_cos = ¾γ a (a² + b²), f_sin = ¾γ b (a² + b²).
     CubicFirstHarmonic,
     /// Alternating frequency-time balance of any law over any layout ([`Aft`]); for the cubic law

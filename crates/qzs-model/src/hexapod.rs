@@ -1,4 +1,4 @@
-//! The hexapod in cubic configuration (Geng & Haynes), exactly as MODEL.md §2 fixes it.
+//! The hexapod in cubic configuration (Geng & Haynes), exactly as docs/model.md §4 fixes it.
 
 use nalgebra::{Matrix6, Vector3};
 use serde::{Deserialize, Serialize};
@@ -27,7 +27,7 @@ pub struct Strut {
     pub direction: Vector3<f64>,
 }
 
-/// The six struts in MODEL.md's order and the small-displacement Jacobian J (δ̄ = J ū).
+/// The six struts in docs/model.md §4's order and the small-displacement Jacobian J (δ̄ = J ū).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hexapod {
     /// Geometry this hexapod was built from.

@@ -1,7 +1,7 @@
 //! Strut kinematics of the platform: the paper's small-displacement form δ̄ = J ū, or the exact
 //! strut length from the rotated and translated joints.
 //!
-//! Exact kinematics (MODEL.md §2 "an exact large-displacement option"): with ū = (p, θ),
+//! Exact kinematics (docs/model.md §4, an extension of the paper's): with ū = (p, θ),
 //! R(θ) = R_z(θ_z) R_y(θ_y) R_x(θ_x) (rotations about the fixed base axes x, then y, then z),
 //!
 //! δ̄_i(ū) = |R(θ) b̄_i + p − l̄_i| − L̄_i,  L̄_i = |b̄_i − l̄_i|,
@@ -108,7 +108,7 @@ impl ExactKinematics {
         }
     }
 
-    /// The joints of the platform a parameter set describes (MODEL.md §2).
+    /// The joints of the platform a parameter set describes (docs/model.md §4).
     pub fn platform(params: &Params) -> Self {
         Self::from_hexapod(&Hexapod::cubic(params.hexapod))
     }

@@ -1,5 +1,5 @@
 //! The six-DOF vibration isolation platform on a hexapod of quasi-zero-stiffness struts
-//! (Zhou et al., ASME J. Vib. Acoust. 139, 034502, 2017), with the conventions of MODEL.md.
+//! (Zhou et al., ASME J. Vib. Acoust. 139, 034502, 2017), with the conventions of docs/model.md.
 //!
 //! - [`strut`]: the magnet strut law (Eqs. 1-5), α_QZS and the cubic fit γ.
 //! - [`hexapod`]: the cubic configuration, strut order and the kinematic Jacobian J.

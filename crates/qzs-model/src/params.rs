@@ -1,5 +1,5 @@
 //! Parameter sets (paper Tables 1-2), their validation, and the excitation derived from η and e
-//! (MODEL.md §4).
+//! (docs/model.md §6).
 
 use crate::hexapod::{HexapodGeometry, N};
 use crate::strut::{MagnetGeometry, MagnetStrut, StrutLaw};
@@ -50,7 +50,7 @@ pub struct StrutParams {
     /// Cubic coefficient γ; `null` means the least-squares fit over `gamma_fit_range`.
     #[serde(default)]
     pub gamma: Option<f64>,
-    /// Range [lo, hi] of x̄ for the least-squares fit of γ (MODEL.md §1: [−1, 1]).
+    /// Range [lo, hi] of x̄ for the least-squares fit of γ (docs/model.md §3: [−1, 1]).
     pub gamma_fit_range: [f64; 2],
     /// The law used in the equations of motion.
     pub law: LawKind,
@@ -68,7 +68,7 @@ pub struct PayloadParams {
     pub inertia: [f64; 3],
 }
 
-/// The excitation: all six components in phase (MODEL.md §4).
+/// The excitation: all six components in phase (docs/model.md §6).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExcitationParams {
@@ -205,7 +205,7 @@ impl Params {
         }
     }
 
-    /// The cubic coefficient γ: the value set, else the least-squares fit (Eq. 5, MODEL.md §1).
+    /// The cubic coefficient γ: the value set, else the least-squares fit (docs/model.md §3).
     pub fn gamma(&self) -> f64 {
         let [lo, hi] = self.strut.gamma_fit_range;
         self.strut
@@ -224,7 +224,7 @@ impl Params {
         }
     }
 
-    /// Excitation amplitudes F̄_0 = (F̄_x0, F̄_y0, F̄_z0, M̄_x0, M̄_y0, M̄_z0) (MODEL.md §4, Table 2):
+    /// Excitation amplitudes F̄_0 = (F̄_x0, …, M̄_z0) (docs/model.md §6, Table 2):
     /// forces η W̄, moments √2 F̄_0 ē / Ī_j with ē = e_ratio·√Ī_z.
     pub fn excitation_amplitudes(&self) -> [f64; N] {
         self.excitation_per_eta().map(|f| f * self.excitation.eta)

@@ -1,4 +1,4 @@
-//! The hexapod platform as a [`StrutSystem`] (MODEL.md §2-4), and its DOF names.
+//! The hexapod platform as a [`StrutSystem`] (docs/model.md §4-6), and its DOF names.
 
 use crate::hexapod::{Hexapod, N};
 use crate::params::Params;

@@ -114,7 +114,7 @@ impl MagnetStrut {
     }
 
     /// The continuous least-squares cubic fit of Eq. 5 over x̄ ∈ [lo, hi]:
-    /// γ = ∫ x̄³ f̄(x̄) dx̄ / ∫ x̄⁶ dx̄ (MODEL.md §1). Composite Simpson rule with 4000 panels;
+    /// γ = ∫x̄³f̄(x̄)dx̄ / ∫x̄⁶dx̄ (docs/model.md §3). Composite Simpson rule with 4000 panels;
     /// the integrand is analytic, so the quadrature error is below 1e-13 relative for |x̄| ≤ 5.
     pub fn gamma_least_squares(&self, lo: f64, hi: f64) -> f64 {
         const PANELS: usize = 4000;

@@ -1,5 +1,5 @@
 //! Nondimensional equations of motion of a second-order system held by struts
-//! (paper Eqs. 6-10, MODEL.md §3):
+//! (paper Eqs. 6-10, docs/model.md §5):
 //!
 //! ū'' + 2ζ ū' + F̄_R(ū) = F̄_0 cos(Ω t̄),  F̄_R(ū) = D Jᵀ f̄(J ū),
 //!

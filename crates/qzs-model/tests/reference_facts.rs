@@ -1,4 +1,4 @@
-//! Every number of MODEL.md §7 and Table 2 of the paper, from the model's own derivations.
+//! Every reference value of docs/model.md §11, from the model's own derivations.
 
 mod common;
 
@@ -51,7 +51,7 @@ fn gamma_least_squares_and_taylor_match_model_md() {
         0.067100,
         epsilon = 5e-7
     );
-    // MODEL.md gives the Taylor value to three significant digits (≈ 0.0764); ours is 0.0764318.
+    // Taylor value of docs/model.md §3 (0.076432) to 5e-5; tests/cli_figures.rs checks 5e-7.
     assert_abs_diff_eq!(strut.gamma_taylor(), 0.0764, epsilon = 5e-5);
 }
 

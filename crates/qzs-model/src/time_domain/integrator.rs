@@ -1,4 +1,4 @@
-//! Classical fourth-order Runge-Kutta for ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ (MODEL.md §3), with a
+//! Classical RK4 for ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ (docs/model.md §5), with a
 //! whole number of steps per forcing period and no allocation per step.
 
 use crate::strut::StrutLaw;

@@ -1,5 +1,5 @@
 //! Time-domain integration of the equations of motion and frequency sweeps (paper Eq. 17,
-//! MODEL.md §6): the check the paper makes of its harmonic-balance curves.
+//! docs/model.md §9): the check the paper makes of its harmonic-balance curves.
 //!
 //! The full equations ū'' + 2ζū' + F̄_R(ū) = η F̄_0 cos Ωt̄ of a [`StrutSystem`] (any n, any strut
 //! law) are integrated with the classical fourth-order Runge-Kutta scheme at a whole number N of
