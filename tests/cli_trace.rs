@@ -219,3 +219,93 @@ fn light_damping_stores_predicted_jumps_with_their_landings() {
     }
     assert!(f(&up["lands_at"]) > f(&up["omega"]) && f(&down["lands_at"]) < f(&down["omega"]));
 }
+
+/// Strut strokes outside the cubic fit's range (|x̄| ≤ 1, Eq. 5) are warned about in the summary
+/// and stored in the JSON; within it (the paper's η = 1 %) nothing is said.
+#[test]
+fn strokes_outside_the_fit_range_are_warned_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let run = |eta: &str, out: &str| {
+        ok_in(
+            d,
+            &[
+                "trace",
+                "--from",
+                "0.01",
+                "--to",
+                "10",
+                "--eta",
+                eta,
+                "--no-stability",
+                "--out",
+                out,
+            ],
+        )
+    };
+    let quiet = run("0.01", "paper.json");
+    assert!(!quiet.contains("warning"), "{quiet}");
+    assert!(json(&d.join("paper.json")).get("warnings").is_none());
+    let loud = run("10", "big.json");
+    let doc = json(&d.join("big.json"));
+    let w = &doc["warnings"][0];
+    assert_eq!(w["kind"], "fit_range");
+    assert_eq!(w["range"], serde_json::json!([-1.0, 1.0]));
+    let (value, omega) = (f(&w["value"]), f(&w["omega"]));
+    assert!(value.abs() > 2.0, "{value}");
+    assert!((0.01..=10.0).contains(&omega), "{omega}");
+    let line = loud
+        .lines()
+        .find(|l| l.starts_with("warning:"))
+        .expect(&loud);
+    assert!(
+        line.contains(&format!("x̄ = {value:.3}")) && line.contains("--law exact"),
+        "{line}"
+    );
+    // The same holds for --law exact? No: the exact law needs no fit, so no warning.
+    let exact = ok_in(
+        d,
+        &[
+            "trace",
+            "--from",
+            "0.01",
+            "--to",
+            "1",
+            "--eta",
+            "10",
+            "--law",
+            "exact",
+            "--harmonics",
+            "3",
+            "--no-stability",
+        ],
+    );
+    assert!(!exact.contains("warning"), "{exact}");
+}
+
+/// The header says which harmonics the balance holds: with odd harmonics only, H = 2 is H = 1.
+#[test]
+fn the_header_lists_the_harmonics_used() {
+    let dir = tempfile::tempdir().unwrap();
+    let header = |extra: &[&str]| {
+        let args: Vec<&str> = ["trace", "--from", "0.2", "--to", "1", "--no-stability"]
+            .iter()
+            .chain(extra)
+            .copied()
+            .collect();
+        ok_in(dir.path(), &args).lines().next().unwrap().to_string()
+    };
+    assert!(
+        header(&[]).ends_with("harmonics H = 1 (k = 1)"),
+        "{}",
+        header(&[])
+    );
+    let two = header(&["--harmonics", "2"]);
+    assert!(
+        two.ends_with("harmonics H = 2 (k = 1; odd harmonics only, so the same balance as H = 1)"),
+        "{two}"
+    );
+    assert!(header(&["--harmonics", "5"]).ends_with("harmonics H = 5 (k = 1, 3, 5)"));
+    assert!(header(&["--harmonics", "3", "--even"]).ends_with("harmonics H = 3 (k = 0, 1, 2, 3)"));
+    assert!(header(&["--harmonics", "17"]).ends_with("harmonics H = 17 (k = 1, 3, …, 17)"));
+}

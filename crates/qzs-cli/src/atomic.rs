@@ -70,7 +70,10 @@ pub fn parent_dir(target: &Path) -> &Path {
 /// Refuses, before any work, an output that would replace an input or another output: each
 /// `(option, path)` of `outputs` is compared with every input and every other output, as files
 /// (symbolic links, `./` and hard links resolved), so nothing is touched.
-pub fn refuse_overlaps(outputs: &[(&str, &Path)], inputs: &[(&str, &Path)]) -> Result<(), CliError> {
+pub fn refuse_overlaps(
+    outputs: &[(&str, &Path)],
+    inputs: &[(&str, &Path)],
+) -> Result<(), CliError> {
     for (k, (arg, out)) in outputs.iter().enumerate() {
         let clash = inputs
             .iter()

@@ -916,6 +916,23 @@ impl HarmonicBalance {
         out
     }
 
+    /// The extreme strut elongations (min, max) of the solution `u` over one period, in the
+    /// small-displacement kinematics δ̄ = J ū(t̄) (Eq. 6), sampled at `samples` equally spaced
+    /// phases: what to compare with the range a strut law holds over (the γ fit, Eq. 5).
+    pub fn strut_stroke(&self, u: &[f64], omega: f64, samples: usize) -> (f64, f64) {
+        let j = &self.system.elongation;
+        let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+        for k in 0..samples {
+            let phase = std::f64::consts::TAU * k as f64 / samples as f64;
+            let (x, _) = self.state_at(u, omega, phase);
+            for row in j.row_iter() {
+                let delta: f64 = row.iter().zip(&x).map(|(a, b)| a * b).sum();
+                range = (range.0.min(delta), range.1.max(delta));
+            }
+        }
+        range
+    }
+
     /// The periodic motion ū(t̄) and ū'(t̄) at phase Ωt̄ = `phase` of the solution `u`.
     pub fn state_at(&self, u: &[f64], omega: f64, phase: f64) -> (Vec<f64>, Vec<f64>) {
         let n = self.dofs();

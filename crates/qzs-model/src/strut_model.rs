@@ -47,8 +47,9 @@ impl Default for StrutModel {
 impl StrutModel {
     /// Reads and validates a JSON parameter file (e.g. `data/strut.json`).
     pub fn from_file(path: &Path) -> Result<Self, ParamError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ParamError::new(path.display().to_string(), format!("cannot read: {e}")))?;
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            ParamError::new(path.display().to_string(), format!("cannot read: {e}"))
+        })?;
         Self::from_json(&text)
     }
 

@@ -220,3 +220,31 @@ fn low_frequency_guess_solves_the_quasi_static_balance() {
     assert!(r.iter().all(|v| v.abs() < 1e-15), "{r:?}");
     assert!(guess.iter().any(|v| v.abs() > 1e-3));
 }
+
+/// With one harmonic, strut i elongates as δ_i(t̄) = a_i cos Ωt̄ + b_i sin Ωt̄ with a = J Ū₁ and
+/// b = J Ū₂, so its extremes over a period are ±√(a_i² + b_i²): `strut_stroke` must give the
+/// largest of them, to the sampling error 1 − cos(π/N) of N phases.
+#[test]
+fn strut_stroke_of_one_harmonic_is_the_amplitude_of_j_u() {
+    let hb = HarmonicBalance::new(platform(&Params::paper()), HarmonicLayout::FIRST).unwrap();
+    let j = &hb.system().elongation;
+    let mut rng = Lcg(5);
+    for _ in 0..10 {
+        let u = rng.vector(12, 2.0);
+        let amplitude = (0..6)
+            .map(|i| {
+                let dot = |block: &[f64]| (0..6).map(|d| j[(i, d)] * block[d]).sum::<f64>();
+                dot(&u[..6]).hypot(dot(&u[6..]))
+            })
+            .fold(0.0, f64::max);
+        let samples = 720;
+        let (min, max) = hb.strut_stroke(&u, 0.3, samples);
+        let sampling = amplitude * (1.0 - (std::f64::consts::PI / samples as f64).cos());
+        assert!(
+            max <= amplitude + 1e-12 && max >= amplitude - sampling - 1e-12,
+            "{max} {amplitude}"
+        );
+        // The orbit is odd in time-shift by half a period: min = −max.
+        assert_abs_diff_eq!(min, -max, epsilon = 1e-12);
+    }
+}

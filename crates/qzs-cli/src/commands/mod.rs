@@ -290,7 +290,11 @@ pub fn refuse_overlaps(
         .iter()
         .filter_map(|(arg, p)| p.as_deref().map(|p| (*arg, p)))
         .collect();
-    let inputs: Vec<(&str, &Path)> = model.params.iter().map(|p| ("--params", p.as_path())).collect();
+    let inputs: Vec<(&str, &Path)> = model
+        .params
+        .iter()
+        .map(|p| ("--params", p.as_path()))
+        .collect();
     crate::atomic::refuse_overlaps(&outputs, &inputs)
 }
 

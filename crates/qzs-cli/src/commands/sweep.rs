@@ -107,6 +107,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         predicted_jumps: None,
         isola_search: None,
         segment_exits: None,
+        warnings: Vec::new(),
     };
     let mut staged = Staged::default();
     if let Some(p) = &args.out {

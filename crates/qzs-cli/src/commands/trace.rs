@@ -9,7 +9,7 @@ use crate::error::CliError;
 use crate::output::json::{
     finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, HarmonicSelection,
     JumpDoc, LinearCurve, Overrides, PointDoc, Provenance, SegmentExitDoc, SpecialDoc, SpecialType,
-    Stability, StopDoc, StopKind, TimeDomain, SCHEMA, SCHEMA_VERSION, SEGMENT_MATCH_DB,
+    Stability, StopDoc, StopKind, TimeDomain, WarningDoc, SCHEMA, SCHEMA_VERSION, SEGMENT_MATCH_DB,
 };
 use crate::problem::{dof_of_monitor, Traced};
 use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
@@ -369,6 +369,47 @@ fn predicted_jumps(hb: &HarmonicBalance, branch: &Branch) -> Vec<JumpDoc> {
         .collect()
 }
 
+/// Phases per period at which strut strokes are sampled for [`fit_range_warning`].
+const STROKE_SAMPLES: usize = 64;
+
+/// With the cubic law: a warning when a strut of `branch` (number `id`) leaves the range the cubic
+/// was fitted over (Eq. 5, `strut.gamma_fit_range`), where γx̄³ no longer stands for the magnet
+/// law; it names the worst elongation and where it occurs.
+fn fit_range_warning(
+    hb: &HarmonicBalance,
+    params: &Params,
+    branch: &Branch,
+    id: usize,
+) -> Option<WarningDoc> {
+    if params.strut.law != LawKind::Cubic {
+        return None;
+    }
+    let [lo, hi] = params.strut.gamma_fit_range;
+    let (excess, value, omega) = branch
+        .points
+        .iter()
+        .map(|p| {
+            let (min, max) = hb.strut_stroke(&p.x, p.lambda, STROKE_SAMPLES);
+            let (below, above) = (lo - min, max - hi);
+            if above >= below {
+                (above, max, p.lambda)
+            } else {
+                (below, min, p.lambda)
+            }
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))?;
+    (excess > 0.0).then(|| WarningDoc {
+        kind: "fit_range".into(),
+        message: format!(
+            "strut elongation reaches x̄ = {value:.3} at Ω = {omega:.5} (branch {id}), outside [{lo}, {hi}], the range the cubic law γx̄³ was fitted over (Eq. 5); there it no longer stands for the magnet law: compare --law exact"
+        ),
+        branch: id,
+        omega,
+        value,
+        range: [lo, hi],
+    })
+}
+
 /// `--harmonics`: a fixed H, or the automatic choice up to `max`.
 enum Harmonics {
     Fixed(usize),
@@ -517,7 +558,11 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
     super::refuse_overlaps(
-        &[("--out", &args.out), ("--csv", &args.csv), ("--plot", &args.plot)],
+        &[
+            ("--out", &args.out),
+            ("--csv", &args.csv),
+            ("--plot", &args.plot),
+        ],
         &args.model,
     )?;
     let mut model = super::model(&args.model)?;
@@ -653,6 +698,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         predicted_jumps: None,
         isola_search: None,
         segment_exits: None,
+        warnings: Vec::new(),
         time_domain: validate
             .map(|n| {
                 super::sweep::run_sweeps(
@@ -675,6 +721,10 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         .is_some()
         .then(|| predicted_jumps(&hb, &branch));
     doc.provenance.harmonic_selection = selection;
+    if let Model::Hexapod { params, .. } = &model {
+        doc.warnings
+            .extend(fit_range_warning(&hb, params, &branch, 0));
+    }
     Ok(Computed {
         doc,
         hb,

@@ -53,6 +53,29 @@ pub struct Document {
     /// branch's segment that the periodic point lies on ends (qzs_model::stability::sweep_exit).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub segment_exits: Option<Vec<SegmentExitDoc>>,
+    /// What the results should be read with care for (e.g. strut strokes outside the range of
+    /// the cubic fit); absent when there is nothing to say.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<WarningDoc>,
+}
+
+/// A warning about the results of a document: what, where, and the value behind it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WarningDoc {
+    /// `fit_range`: a strut's elongation leaves the range the cubic law γx̄³ was fitted over
+    /// (Eq. 5), where it no longer stands for the magnet law.
+    pub kind: String,
+    /// The warning as the summary prints it.
+    pub message: String,
+    /// Branch and frequency where it is worst.
+    pub branch: usize,
+    /// See `branch`.
+    pub omega: f64,
+    /// The value behind it (for `fit_range`: the elongation x̄ farthest outside the range).
+    pub value: f64,
+    /// The range it leaves, [low, high].
+    pub range: [f64; 2],
 }
 
 /// Largest |T(branch) − T(time domain)| per DOF (dB) at which a periodic time-domain point counts
@@ -750,6 +773,7 @@ mod tests {
             predicted_jumps: None,
             isola_search: None,
             segment_exits: None,
+            warnings: Vec::new(),
         }
     }
 

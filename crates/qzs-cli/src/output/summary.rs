@@ -6,6 +6,7 @@ use crate::output::json::{
     BranchDoc, Document, IsolaSearchDoc, SpecialType, Stability, StopKind, TimeDomain,
     SEGMENT_MATCH_DB,
 };
+use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::time_domain::{match_jumps, Direction, Settle, Status};
 use std::fmt::Write;
 
@@ -412,10 +413,35 @@ fn header(doc: &Document) -> String {
         if doc.branches.is_empty() {
             "time domain only".to_string()
         } else {
-            format!("harmonics H = {}", p.harmonics.max_harmonic)
+            harmonics_text(p.harmonics)
         }
     );
     o
+}
+
+/// The harmonics a balance holds: "harmonics H = 5 (k = 1, 3, 5)", "harmonics H = 3 (k = 0, 1,
+/// 2, 3)", and for an even H with odd harmonics only, that it adds nothing to H − 1.
+pub fn harmonics_text(layout: HarmonicLayout) -> String {
+    let h = layout.max_harmonic;
+    let ks: Vec<usize> = if layout.odd_only {
+        (1..=h).step_by(2).collect()
+    } else {
+        (0..=h).collect()
+    };
+    let list = if ks.len() <= 6 {
+        ks.iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    } else {
+        format!("{}, {}, …, {}", ks[0], ks[1], ks[ks.len() - 1])
+    };
+    let same = if layout.odd_only && h % 2 == 0 {
+        format!("; odd harmonics only, so the same balance as H = {}", h - 1)
+    } else {
+        String::new()
+    };
+    format!("harmonics H = {h} (k = {list}{same})")
 }
 
 /// Branches, peaks and onsets per DOF, folds and the predicted slow-sweep jumps.
@@ -686,6 +712,9 @@ fn render_time_domain(o: &mut String, doc: &Document, td: &TimeDomain, dofs: &[u
 /// The summary text for the DOFs `dofs` (indices into `doc.dofs`).
 pub fn render(doc: &Document, dofs: &[usize]) -> String {
     let mut o = header(doc);
+    for w in &doc.warnings {
+        let _ = writeln!(o, "warning: {}", w.message);
+    }
     if !doc.branches.is_empty() {
         render_branches(&mut o, doc, dofs);
     }

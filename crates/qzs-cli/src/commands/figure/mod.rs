@@ -490,7 +490,11 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
         .iter()
         .map(|ext| args.out.join(format!("fig{number}.{ext}")))
         .collect();
-    let inputs: Vec<(&str, &Path)> = args.params.iter().map(|p| ("--params", p.as_path())).collect();
+    let inputs: Vec<(&str, &Path)> = args
+        .params
+        .iter()
+        .map(|p| ("--params", p.as_path()))
+        .collect();
     let outputs: Vec<(&str, &Path)> = files.iter().map(|f| ("--out", f.as_path())).collect();
     crate::atomic::refuse_overlaps(&outputs, &inputs)?;
     let (params, params_source) = super::parameters(&ModelArgs {
