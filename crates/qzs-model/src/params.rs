@@ -107,12 +107,11 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, Param
     let deserializer = &mut serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let path = e.path().to_string();
-        let field = if path == "." {
-            "parameter file".to_string()
-        } else {
-            path
-        };
-        ParamError::new(field, plain_json_message(&e.into_inner().to_string()))
+        let message = plain_json_message(&e.into_inner().to_string());
+        match path.as_str() {
+            "." | "?" => ParamError::new("parameter file", format!("malformed JSON: {message}")),
+            _ => ParamError::new(path, message),
+        }
     })
 }
 

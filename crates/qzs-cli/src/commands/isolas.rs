@@ -4,7 +4,7 @@
 //! from a connected configuration, branch switching at the main branch's branch points.
 
 use super::trace::{self, branch_doc, start_guesses, Computed};
-use crate::error::CliError;
+use crate::error::{number, CliError};
 use crate::output::json::{BranchKind, Document, FoldCurveDoc, IsolaSearchDoc};
 use crate::IsolasArgs;
 use continuation::{
@@ -67,7 +67,7 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
     if !args.no_homotopy && !usable {
         return Err(CliError::arg(
             "--homotopy-from",
-            format!("must be finite and > 0, got {from:?}"),
+            format!("must be finite and > 0, got {}", number(from)),
         ));
     }
     let started = Instant::now();

@@ -7,7 +7,7 @@ pub mod summary;
 pub mod sweep;
 pub mod trace;
 
-use crate::error::{CliError, USAGE};
+use crate::error::{number, CliError, USAGE};
 use crate::{Cli, Command, ModelArgs, ModelKind};
 use clap::error::ErrorKind;
 use clap::Parser;
@@ -74,7 +74,10 @@ pub fn parameters(args: &ModelArgs) -> Result<(Params, String), CliError> {
         if !(z.is_finite() && z >= 0.0) {
             return Err(CliError::arg(
                 "--zeta",
-                format!("{z} is not allowed; damping ratio must be finite and >= 0"),
+                format!(
+                    "{} is not allowed; damping ratio must be finite and >= 0",
+                    number(z)
+                ),
             ));
         }
     }
@@ -82,7 +85,10 @@ pub fn parameters(args: &ModelArgs) -> Result<(Params, String), CliError> {
         if !(eta.is_finite() && eta > 0.0) {
             return Err(CliError::arg(
                 "--eta",
-                format!("{eta} is not allowed; forcing level must be finite and > 0"),
+                format!(
+                    "{} is not allowed; forcing level must be finite and > 0",
+                    number(eta)
+                ),
             ));
         }
     }
@@ -124,6 +130,10 @@ fn params_error(path: &Path, e: ParamError, model: &str) -> CliError {
                 if model == "strut" { "strut" } else { "paper" }
             ),
         ),
+        // A message about the whole file (unreadable, not JSON) names no field.
+        _ if e.field == "parameter file" || e.field == path.display().to_string() => {
+            CliError::arg("--params", format!("{}: {}", path.display(), e.message))
+        }
         _ => CliError::arg("--params", format!("{}: {e}", path.display())),
     }
 }
@@ -235,14 +245,17 @@ pub fn frequency_range(from: f64, to: f64) -> Result<(), CliError> {
         if !(v.is_finite() && v > 0.0) {
             return Err(CliError::arg(
                 arg,
-                format!("{v} is not allowed; Ω must be finite and > 0"),
+                format!("{} is not allowed; Ω must be finite and > 0", number(v)),
             ));
         }
     }
     if from == to {
         return Err(CliError::arg(
             "--from/--to",
-            format!("empty range: --from equals --to ({from}); give two different frequencies"),
+            format!(
+                "empty range: --from equals --to ({}); give two different frequencies",
+                number(from)
+            ),
         ));
     }
     Ok(())

@@ -5,7 +5,7 @@
 
 use super::Model;
 use crate::atomic::Staged;
-use crate::error::CliError;
+use crate::error::{number, CliError};
 use crate::output::json::{
     finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, HarmonicSelection,
     JumpDoc, LinearCurve, Overrides, PointDoc, Provenance, SegmentExitDoc, SpecialDoc, SpecialType,
@@ -37,7 +37,7 @@ fn positive(arg: &str, v: f64) -> Result<(), CliError> {
     } else {
         Err(CliError::arg(
             arg,
-            format!("{v:?} is not allowed; must be finite and > 0"),
+            format!("{} is not allowed; must be finite and > 0", number(v)),
         ))
     }
 }
@@ -144,11 +144,13 @@ pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
 fn engine_error(e: ContinuationError, args: &TraceArgs) -> CliError {
     match e {
         ContinuationError::StartFailed { lambda, report } => CliError::failure(format!(
-            "--from: Newton did not converge to a periodic solution at Ω = {lambda:?} ({} after {} iterations, residual {:.3e}); try another --from or a looser --newton-tol",
+            "--from: Newton did not converge to a periodic solution at Ω = {} ({} after {} iterations, residual {:.3e}); try another --from or a looser --newton-tol",
+            number(lambda),
             report.status, report.iterations, report.residual_norm
         )),
         ContinuationError::SingularStart { lambda } => CliError::failure(format!(
-            "--from: the start point Ω = {lambda:?} is singular (a fold or branch point); move --from slightly"
+            "--from: the start point Ω = {} is singular (a fold or branch point); move --from slightly",
+            number(lambda)
         )),
         ContinuationError::Settings(s) => CliError::arg(s.field, s.reason),
         ContinuationError::InvalidRange(r) => {
