@@ -170,7 +170,7 @@ fn strut_model_refuses_hexapod_options_and_bad_values() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(
-        stderr.contains("--params") && stderr.contains("unknown field"),
+        stderr.contains("--params") && stderr.contains("this is a hexapod parameter file"),
         "{stderr}"
     );
     // data/strut.json is.
