@@ -219,3 +219,74 @@ fn light_damping_stores_predicted_jumps_with_their_landings() {
     }
     assert!(f(&up["lands_at"]) > f(&up["omega"]) && f(&down["lands_at"]) < f(&down["omega"]));
 }
+
+#[test]
+fn a_double_crossing_is_one_branch_point_with_multiplicity_two() {
+    // At ζ = 0.01, H = 1, two real multipliers (|μ| ≈ 3) leave and re-enter Hill's selection
+    // together near Ω = 0.1194 and 0.1212: each is one located point, stored and listed once with
+    // multiplicity 2, not twice. (The monodromy matrix of the same orbits keeps both real
+    // multipliers near 2.8 across the gap, so these are H = 1 artefacts of Hill's selection; the
+    // test checks the bookkeeping: one point per crossing, its multiplicity equal to the change of
+    // the count of multipliers outside the unit circle between its neighbouring points.)
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok_in(
+        dir.path(),
+        &[
+            "trace", "--from", "0.01", "--to", "10", "--zeta", "0.01", "--out", "b.json",
+        ],
+    );
+    let doc = json(&dir.path().join("b.json"));
+    let branch = &doc["branches"][0];
+    let points = branch["points"].as_array().unwrap();
+    let specials = branch["special_points"].as_array().unwrap();
+    let outside = |i: usize| {
+        points[i]["floquet"]["multipliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|m| f(&m[0]).hypot(f(&m[1])) > 1.0 + 1e-6)
+            .count()
+    };
+    let bps: Vec<(f64, usize, usize)> = specials
+        .iter()
+        .filter(|s| s["type"] == "branch_point")
+        .map(|s| {
+            let m = s.get("multiplicity").map_or(1, |m| m.as_u64().unwrap());
+            let a = s["after_point"].as_u64().unwrap() as usize;
+            (f(&s["omega"]), m as usize, a)
+        })
+        .collect();
+    assert!(bps.iter().any(|b| b.1 == 2), "{bps:?}");
+    for (k, &(w, m, a)) in bps.iter().enumerate() {
+        assert!(
+            bps[k + 1..].iter().all(|o| (o.0 - w).abs() > 1e-8),
+            "Ω = {w} stored twice: {bps:?}"
+        );
+        let on_arc = specials
+            .iter()
+            .filter(|s| s["after_point"] == a && s["type"] != "zero_db_crossing")
+            .count();
+        assert_eq!(on_arc, 1, "one bifurcation on the arc after point {a}");
+        assert_eq!(m, outside(a).abs_diff(outside(a + 1)), "Ω = {w}");
+    }
+    // The summary lists each once, with (×m) when m > 1.
+    let line = out
+        .lines()
+        .find_map(|l| l.strip_prefix("  branch points at Ω = "))
+        .expect("a branch-point line");
+    let listed: Vec<&str> = line.split(", ").collect();
+    assert_eq!(listed.len(), bps.len(), "{line}");
+    for (entry, &(w, m, _)) in listed.iter().zip(&bps) {
+        let (value, mark) = entry.split_once(' ').unwrap_or((entry, ""));
+        assert!(
+            (value.parse::<f64>().unwrap() / w - 1.0).abs() < 1e-4,
+            "{line}"
+        );
+        let want = if m > 1 {
+            format!("(×{m})")
+        } else {
+            String::new()
+        };
+        assert_eq!(mark, want, "{line}");
+    }
+}

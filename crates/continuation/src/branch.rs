@@ -77,6 +77,16 @@ pub struct StabilityChange {
     pub unstable_before: usize,
     /// Unstable multipliers after it.
     pub unstable_after: usize,
+    /// Crossings that coincide here (a complex pair counts once): 2 for two real multipliers
+    /// through +1 at the same point, as a symmetric pair of DOFs gives. Coincident means located
+    /// within [`crate::floquet::COINCIDENT`] times the location accuracy (see
+    /// [`crate::floquet`]). Absent in older files: 1.
+    #[serde(default = "one")]
+    pub multiplicity: usize,
+}
+
+fn one() -> usize {
+    1
 }
 
 /// Why a run stopped.

@@ -12,7 +12,11 @@
 //! largest, is a continuous function of the arclength which is ≤ 0 at one end and > 0 at the
 //! other for every j between min(c_a, c_b) and max(c_a, c_b). Each is solved for its zero by the
 //! shared Illinois locator (`events`); a complex pair, whose two margins coincide, is one
-//! Neimark–Sacker point. The critical multiplier at the located point classifies it: +1 with a
+//! Neimark–Sacker point. Crossings of the same kind located within [`COINCIDENT`] times the
+//! location accuracy of each other, max(`stability_tol`, the locators' last steps), in arclength
+//! (so in λ), are one point with a multiplicity: two real multipliers through +1 at once, as a
+//! symmetric pair of DOFs gives, are one branch point of multiplicity 2; crossings farther apart
+//! are distinct points however close. The critical multiplier at the located point classifies it: +1 with a
 //! sign change of dλ/ds on the arc is a fold, +1 without one a branch point, −1 period doubling,
 //! a complex pair Neimark–Sacker. A change of one multiplier on an arc whose fold the tangent
 //! test has located already is that fold when the critical multiplier there is real and at +1
@@ -189,6 +193,7 @@ fn at_fold<P: Problem + ?Sized>(
                 multiplier: mu,
                 unstable_before: fa.unstable,
                 unstable_after: fb.unstable,
+                multiplicity: 1,
             },
         )
     })
@@ -255,10 +260,12 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
             multiplier: mu,
             unstable_before: 0,
             unstable_after: crossing,
+            multiplicity: 1,
         };
         out.push((located.s, change));
     }
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out = merge_coincident(out, s.stability_tol);
     // Counts on either side of each change, in arclength order.
     let mut count = fa.unstable;
     for (_, c) in &mut out {
@@ -270,6 +277,34 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
             count.saturating_sub(crossing)
         };
         c.unstable_after = count;
+    }
+    out
+}
+
+/// Crossings of one kind whose located arclengths differ by at most this factor times the
+/// location accuracy are one point. Each crossing is located on its own by Illinois, which stops
+/// at a step below `stability_tol`; two margins that jump or cross together (a double
+/// multiplier) are then located up to a few tolerances apart (2.9 `stability_tol` for the
+/// hexapod at ζ = 0.01, H = 1), so the factor leaves room for that and no more: with the default
+/// tolerance 1e-10, crossings 1e-9 apart in arclength are one point, 1e-8 apart two.
+pub const COINCIDENT: f64 = 10.0;
+
+/// Merges consecutive crossings (in arclength order; `unstable_after` holding each one's change
+/// of the count) of the same kind located within [`COINCIDENT`] times the location accuracy of
+/// each other, max(`tol`, either locator's last step): one point, the first located, with the
+/// summed multiplicity and count change.
+fn merge_coincident(sorted: Vec<(f64, StabilityChange)>, tol: f64) -> Vec<(f64, StabilityChange)> {
+    let mut out: Vec<(f64, StabilityChange)> = Vec::with_capacity(sorted.len());
+    for (s, c) in sorted {
+        if let Some((s_prev, prev)) = out.last_mut() {
+            let accuracy = tol.max(prev.at.accuracy).max(c.at.accuracy);
+            if prev.at.kind == c.at.kind && (s - *s_prev).abs() <= COINCIDENT * accuracy {
+                prev.multiplicity += c.multiplicity;
+                prev.unstable_after += c.unstable_after;
+                continue;
+            }
+        }
+        out.push((s, c));
     }
     out
 }

@@ -120,3 +120,100 @@ fn marginal_within_tolerance() {
     );
     assert_eq!(f.stable(), None);
 }
+
+/// Two decoupled DOFs x_i − λ = 0, each with its own multiplier exp(x_i − λ_i) (real, through +1
+/// at λ = λ_i), plus a complex pair per DOF, |μ| = exp(x_i − ν_i), through the circle at ν_i.
+/// Equal λ_i (ν_i) are a symmetric pair of DOFs: a double crossing.
+struct TwoDofs {
+    real_at: [f64; 2],
+    pair_at: [f64; 2],
+}
+
+impl Problem for TwoDofs {
+    fn dim(&self) -> usize {
+        2
+    }
+    fn residual(&self, x: &[f64], l: f64, out: &mut [f64]) {
+        out[0] = x[0] - l;
+        out[1] = x[1] - l;
+    }
+    fn jacobian(&self, _x: &[f64], _l: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+        jx.copy_from_slice(&[1.0, 0.0, 0.0, 1.0]);
+        jl.copy_from_slice(&[-1.0, -1.0]);
+    }
+    fn floquet(&self, x: &[f64], _l: f64) -> Option<Floquet> {
+        let mut m = Vec::new();
+        for ((xi, real_at), pair_at) in x.iter().zip(self.real_at).zip(self.pair_at) {
+            m.push(((xi - real_at).exp(), 0.0));
+            let r = (xi - pair_at).exp();
+            m.extend([polar(r, 1.0), polar(r, -1.0)]);
+        }
+        Some(Floquet::new(m, vec![1e-13; 6]))
+    }
+}
+
+fn changes(p: &TwoDofs) -> Vec<(ChangeKind, f64, usize, usize, usize)> {
+    let b = Continuation::new(p, Settings::default())
+        .unwrap()
+        .run(&[0.0, 0.0], 0.0, 1.0)
+        .unwrap();
+    b.stability_changes
+        .iter()
+        .map(|c| {
+            let counts = (c.unstable_before, c.unstable_after, c.multiplicity);
+            (c.at.kind, c.at.lambda, counts.0, counts.1, counts.2)
+        })
+        .collect()
+}
+
+fn assert_changes(
+    got: &[(ChangeKind, f64, usize, usize, usize)],
+    want: &[(ChangeKind, f64, usize, usize, usize)],
+) {
+    println!("{got:?}");
+    assert_eq!(got.len(), want.len(), "{got:?}");
+    for (g, w) in got.iter().zip(want) {
+        assert_eq!((g.0, g.2, g.3, g.4), (w.0, w.2, w.3, w.4), "{g:?} vs {w:?}");
+        assert!((g.1 - w.1).abs() < 1e-8, "{g:?} vs {w:?}");
+    }
+}
+
+#[test]
+fn a_double_crossing_is_one_point_of_multiplicity_two() {
+    // Symmetric DOFs: two real multipliers through +1 at λ = 0.3 are one branch point (×2), two
+    // complex pairs through the circle at 0.6 one Neimark–Sacker point (×2, four multipliers).
+    let p = TwoDofs {
+        real_at: [0.3, 0.3],
+        pair_at: [0.6, 0.6],
+    };
+    assert_changes(
+        &changes(&p),
+        &[
+            (ChangeKind::BranchPoint, 0.3, 0, 2, 2),
+            (ChangeKind::NeimarkSacker, 0.6, 2, 6, 2),
+        ],
+    );
+}
+
+#[test]
+fn close_but_distinct_crossings_stay_two_points() {
+    // 1e-8 apart: 100 times the location tolerance (10 times the coincidence limit
+    // COINCIDENT·stability_tol = 1e-9), so each is its own point of multiplicity 1.
+    let p = TwoDofs {
+        real_at: [0.3, 0.3 + 1e-8],
+        pair_at: [0.6, 0.6 + 1e-8],
+    };
+    assert_eq!(
+        continuation::floquet::COINCIDENT * Settings::default().stability_tol,
+        1e-9
+    );
+    assert_changes(
+        &changes(&p),
+        &[
+            (ChangeKind::BranchPoint, 0.3, 0, 1, 1),
+            (ChangeKind::BranchPoint, 0.3 + 1e-8, 1, 2, 1),
+            (ChangeKind::NeimarkSacker, 0.6, 2, 4, 1),
+            (ChangeKind::NeimarkSacker, 0.6 + 1e-8, 4, 6, 1),
+        ],
+    );
+}

@@ -204,6 +204,7 @@ fn special_doc<K>(
         after_point: at.after_point.min(last),
         accuracy: finite(at.accuracy),
         converged: matches!(at.status, IterStatus::Converged | IterStatus::RoundOff),
+        multiplicity: 1,
     }
 }
 
@@ -257,7 +258,11 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch, names: &[String]
             ChangeKind::PeriodDoubling => SpecialType::PeriodDoubling,
             ChangeKind::NeimarkSacker => SpecialType::NeimarkSacker,
         };
-        Some(special_doc(hb, &c.at, (kind, None, None), last))
+        let doc = special_doc(hb, &c.at, (kind, None, None), last);
+        Some(SpecialDoc {
+            multiplicity: c.multiplicity,
+            ..doc
+        })
     }));
     special_points.sort_by_key(|s| s.after_point);
     let (reason, bound) = match branch.stop.reason {

@@ -469,6 +469,18 @@ pub struct SpecialDoc {
     pub accuracy: Option<f64>,
     /// Whether the locator converged.
     pub converged: bool,
+    /// Coincident crossings at a located stability change (a complex pair counts once): 2 for
+    /// two real multipliers through +1 at once. Written only when above 1.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub multiplicity: usize,
+}
+
+fn one() -> usize {
+    1
+}
+
+fn is_one(m: &usize) -> bool {
+    *m == 1
 }
 
 /// Closed-form transmissibility of the linear counterpart on a log-spaced Ω grid.
@@ -699,6 +711,7 @@ mod tests {
                     after_point: 1,
                     accuracy: Some(1e-12),
                     converged: true,
+                    multiplicity: 1,
                 }],
             }],
             linear_counterpart: Some(LinearCurve {

@@ -324,7 +324,10 @@ fn stability_line(doc: &Document) -> Option<String> {
         b.special_points
             .iter()
             .filter(|s| s.kind == kind)
-            .map(|s| sig(s.omega))
+            .map(|s| match s.multiplicity {
+                1 => sig(s.omega),
+                m => format!("{} (×{m})", sig(s.omega)),
+            })
             .collect()
     };
     let mut text = format!(
