@@ -225,6 +225,56 @@ fn heavy_damping_has_none_and_says_what_was_searched() {
 }
 
 #[test]
+fn the_search_reports_progress_on_stderr_and_leaves_stdout_alone() {
+    // Stderr is not a terminal here: heartbeat lines, one at every update with an interval of 0.
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "isolas", "--from", "0.01", "--to", "1", "--zeta", "0.1", "--grid", "60", "--out", "h.json",
+    ];
+    let beating = run_with_heartbeat(dir.path(), &args, "0");
+    assert!(beating.status.success());
+    let err = String::from_utf8(beating.stderr).unwrap();
+    let lines: Vec<&str> = err.lines().collect();
+    assert!(lines.iter().all(|l| l.starts_with("isolas: ")), "{err}");
+    // Round 1 counts its 60 probes from 0, in order; nothing is found at ζ = 0.1.
+    let done: Vec<usize> = lines
+        .iter()
+        .filter(|l| l.contains(" probes, round 1, "))
+        .map(|l| {
+            let count = l.strip_prefix("isolas: ").unwrap().split('/').next();
+            count.unwrap().parse().unwrap()
+        })
+        .collect();
+    assert_eq!(done, (0..=60).collect::<Vec<_>>(), "{err}");
+    let last = lines.last().unwrap();
+    assert!(
+        last.starts_with("isolas: 60/60 probes, round 1, 0 roots (0 traced), 0 isolas ("),
+        "{last}"
+    );
+    let doc = json(&dir.path().join("h.json"));
+    assert_eq!(doc["isola_search"]["outcomes"]["new_roots"], 0);
+    // The summary on stdout is the silent run's (but for its wall times).
+    let silent = ok_in(dir.path(), &args);
+    let untimed = |s: &str| -> Vec<String> {
+        s.lines()
+            .filter(|l| !l.starts_with("time: "))
+            .map(str::to_string)
+            .collect()
+    };
+    let loud = String::from_utf8(beating.stdout).unwrap();
+    assert_eq!(untimed(&loud), untimed(&silent));
+    assert!(!untimed(&silent).is_empty());
+    // A malformed interval is bad input, named, before any work.
+    let bad_args = ["isolas", "--from", "0.01", "--to", "1", "--out", "x.json"];
+    let bad = run_with_heartbeat(dir.path(), &bad_args, "soon");
+    assert_eq!(bad.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("QZS_CONT_HEARTBEAT_SECS"), "{err}");
+    assert!(!dir.path().join("x.json").exists());
+}
+
+#[test]
 fn bad_search_options_name_the_field_and_write_nothing() {
     let dir = tempfile::tempdir().unwrap();
     for (extra, field) in [

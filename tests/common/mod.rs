@@ -4,11 +4,18 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-/// Runs the binary with `args` in `dir`.
+/// Runs the binary with `args` in `dir`, its progress heartbeat (stderr is not a terminal)
+/// silenced: however long a run takes on a busy machine, stderr holds only what it reports.
 pub fn run_in(dir: &Path, args: &[&str]) -> Output {
+    run_with_heartbeat(dir, args, "1e9")
+}
+
+/// Runs the binary with `args` in `dir` and `QZS_CONT_HEARTBEAT_SECS` = `secs`.
+pub fn run_with_heartbeat(dir: &Path, args: &[&str], secs: &str) -> Output {
     Command::new(env!("CARGO_BIN_EXE_qzs-cont"))
         .args(args)
         .current_dir(dir)
+        .env("QZS_CONT_HEARTBEAT_SECS", secs)
         .output()
         .expect("the binary runs")
 }

@@ -27,6 +27,10 @@
 //!    Newton at every probe from the crossings (and scaled crossings) of the branches the last
 //!    round found, at λ and λ(1 ± δ); new roots are traced as in 4. Isolas
 //!    often come in families close to each other, and one found leads to the next.
+//!
+//! Progress: [`SearchInput::progress`], when given, is called with a [`SearchProgress`] as each
+//! round starts, as each probe finishes (from the rayon threads, one call at a time, so the
+//! counts it sees never decrease within a round) and as each root has been traced or dismissed.
 
 use crate::deflation::{Deflated, DeflatedOutcome, DeflationSettings};
 use crate::two_parameter::{AtFixedLambda, AtFixedMu, TwoParameterProblem};
@@ -34,6 +38,7 @@ use crate::{Branch, Continuation, ContinuationError, Direction, Settings, Side, 
 use crate::{SettingsError, StopReason};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::{Mutex, PoisonError};
 
 /// How widely and how finely to search.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -155,6 +160,67 @@ pub struct SearchInput<'a> {
     pub neighbours: &'a [Branch],
     /// Problem-specific seeds at a given λ (linear modes, backbones); may return none.
     pub seeds: &'a (dyn Fn(f64) -> Vec<Vec<f64>> + Sync),
+    /// Called as the search advances (see the module documentation); `None`: silent.
+    pub progress: Option<&'a (dyn Fn(&SearchProgress) + Sync)>,
+}
+
+/// How far the search is: what [`SearchInput::progress`] is shown.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SearchProgress {
+    /// The round of probing (1 for the first).
+    pub round: usize,
+    /// Probes of this round finished.
+    pub probes_done: usize,
+    /// Probes of this round: the grid size.
+    pub probes: usize,
+    /// New roots found so far, over all rounds.
+    pub roots: usize,
+    /// Of these, the ones traced or found on a branch already traced.
+    pub roots_done: usize,
+    /// Isolas (closed detached branches) traced so far.
+    pub isolas: usize,
+}
+
+/// The progress state and the callback; each update calls it with the lock held, so the calls
+/// from parallel probes arrive one at a time and in the order of the counts.
+struct Reporter<'a> {
+    state: Mutex<SearchProgress>,
+    callback: Option<&'a (dyn Fn(&SearchProgress) + Sync)>,
+}
+
+impl Reporter<'_> {
+    fn update(&self, change: impl FnOnce(&mut SearchProgress)) {
+        if let Some(callback) = self.callback {
+            let mut state = self.state.lock().unwrap_or_else(PoisonError::into_inner);
+            change(&mut state);
+            callback(&state);
+        }
+    }
+
+    /// A new round of `probes` probes starts.
+    fn round(&self, round: usize, probes: usize) {
+        self.update(|p| {
+            p.round = round;
+            p.probes = probes;
+            p.probes_done = 0;
+        });
+    }
+
+    /// A probe finished with `roots` new roots.
+    fn probe(&self, roots: usize) {
+        self.update(|p| {
+            p.probes_done += 1;
+            p.roots += roots;
+        });
+    }
+
+    /// A root was traced (to an isola or not) or dismissed.
+    fn root(&self, isola: bool) {
+        self.update(|p| {
+            p.roots_done += 1;
+            p.isolas += usize::from(isola);
+        });
+    }
 }
 
 /// Where a found branch came from.
@@ -319,9 +385,18 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
     known.extend(switched.iter().flat_map(|b| &b.pieces));
     let (grid, refined_at) = probe_grid(&known, input.bounds, settings);
     let scale = magnitudes(&known, problem.dim());
+    let report = Reporter {
+        state: Mutex::default(),
+        callback: input.progress,
+    };
+    report.round(1, grid.len());
     let probes: Vec<Probe> = (0..grid.len())
         .into_par_iter()
-        .map(|k| probe(problem, input, &known, &grid, k, &scale, settings))
+        .map(|k| {
+            let found = probe(problem, input, &known, &grid, k, &scale, settings);
+            report.probe(found.new.len());
+            found
+        })
         .collect();
 
     let mut outcomes = OutcomeCounts::default();
@@ -357,13 +432,16 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
             *done = branches.len();
             if newton.is_known(root) {
                 duplicates += 1;
+                report.root(false);
                 continue;
             }
             let Ok(mut found) = trace_root(&fixed, root, grid[*k], input.bounds, settings) else {
                 untraced += 1;
+                report.root(false);
                 continue;
             };
             found.detached = !touches(&fixed, &found, &grid, &probes, &scale, settings);
+            report.root(found.is_isola());
             branches.push(found);
         }
         if branches.len() == before || rounds == settings.rounds {
@@ -376,10 +454,11 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
             .chain(branches.iter().flat_map(|b| &b.pieces))
             .collect();
         let fresh: Vec<&Branch> = branches[before..].iter().flat_map(|b| &b.pieces).collect();
+        report.round(rounds, grid.len());
         let again: Vec<_> = (0..grid.len())
             .into_par_iter()
             .map(|k| {
-                reprobe(
+                let found = reprobe(
                     &fixed,
                     (&deflate, &fresh),
                     input.bounds,
@@ -387,7 +466,9 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
                     k,
                     &scale,
                     settings,
-                )
+                );
+                report.probe(found.0.len());
+                found
             })
             .collect();
         roots = Vec::new();

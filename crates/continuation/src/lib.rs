@@ -65,7 +65,7 @@ pub use deflation::{Deflated, DeflatedOutcome, DeflationSettings};
 pub use floquet::{ChangeKind, Floquet, Stability};
 pub use fold_curve::FoldCurve;
 pub use isola_search::{
-    search_isolas, FoundBranch, Homotopy, IsolaSearch, SearchInput, SearchSettings,
+    search_isolas, FoundBranch, Homotopy, IsolaSearch, SearchInput, SearchProgress, SearchSettings,
 };
 pub use newton::{IterStatus, NewtonReport};
 pub use palc::{switch_branch, Continuation, ContinuationError, Direction};

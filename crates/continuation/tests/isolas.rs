@@ -13,8 +13,8 @@
 
 use continuation::{
     search_isolas, AtFixedMu, Branch, Continuation, Deflated, DeflatedOutcome, DeflationSettings,
-    Floquet, FoldCurve, Homotopy, SearchInput, SearchSettings, Settings, StopReason,
-    TwoParameterProblem,
+    Floquet, FoldCurve, Homotopy, SearchInput, SearchProgress, SearchSettings, Settings,
+    StopReason, TwoParameterProblem,
 };
 use nalgebra::DMatrix;
 
@@ -158,6 +158,7 @@ fn plain_input(main: &Branch, force: f64) -> SearchInput<'_> {
         homotopy: None,
         neighbours: &[],
         seeds: &no_seeds,
+        progress: None,
     }
 }
 
@@ -260,6 +261,48 @@ fn linear_damping_has_no_isola_even_with_a_folded_main_branch() {
 }
 
 #[test]
+fn progress_counts_every_probe_root_and_isola_in_order() {
+    let main = main_branch(&ISOLA, FORCE, BOUNDS);
+    let seen = std::sync::Mutex::new(Vec::new());
+    let record = |p: &SearchProgress| seen.lock().unwrap().push(*p);
+    let input = SearchInput {
+        progress: Some(&record),
+        ..plain_input(&main, FORCE)
+    };
+    let report = search_isolas(&ISOLA, &input, &settings()).unwrap();
+    let seen = seen.into_inner().unwrap();
+    let n = report.grid.len();
+    // Every round starts at 0 of n probes and counts each probe once, in order, up to n.
+    for round in 1..=report.rounds {
+        let done: Vec<usize> = seen
+            .iter()
+            .filter(|p| p.round == round)
+            .map(|p| p.probes_done)
+            .collect();
+        assert!(seen.iter().all(|p| p.probes == n));
+        let probing: Vec<usize> = done.iter().copied().take(n + 1).collect();
+        assert_eq!(probing, (0..=n).collect::<Vec<_>>(), "round {round}");
+        assert!(done[n..].iter().all(|&d| d == n), "round {round}");
+    }
+    assert_eq!(seen.iter().map(|p| p.round).max(), Some(report.rounds));
+    // Roots, roots handled and isolas never decrease, and end at the report's totals.
+    for w in seen.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        assert!(a.round <= b.round && a.roots <= b.roots, "{a:?} {b:?}");
+        assert!(
+            a.roots_done <= b.roots_done && a.isolas <= b.isolas,
+            "{a:?} {b:?}"
+        );
+        assert!(b.roots_done <= b.roots, "{b:?}");
+    }
+    let last = seen.last().unwrap();
+    assert_eq!(last.roots, report.outcomes.new_roots);
+    assert_eq!(last.roots_done, last.roots);
+    assert_eq!(last.isolas, report.isolas().count());
+    assert_eq!(last.isolas, 1);
+}
+
+#[test]
 fn the_search_is_deterministic() {
     let main = main_branch(&ISOLA, FORCE, BOUNDS);
     let input = plain_input(&main, FORCE);
@@ -290,6 +333,7 @@ fn homotopy_from_a_connected_forcing_alone_reaches_the_isola() {
         }),
         neighbours: &[],
         seeds: &no_seeds,
+        progress: None,
     };
     let s = SearchSettings {
         random_seeds: 0,
@@ -393,6 +437,7 @@ fn branches_off_a_branch_point_are_traced_and_not_called_isolas() {
         homotopy: None,
         neighbours: &[],
         seeds: &no_seeds,
+        progress: None,
     };
     let report = search_isolas(&Pitchfork, &input, &settings()).unwrap();
     assert_eq!(report.branch_points, 1);

@@ -8,6 +8,7 @@ mod error;
 mod output;
 mod plot;
 mod problem;
+mod progress;
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;

@@ -6,10 +6,11 @@
 use super::trace::{self, branch_doc, start_guesses, Computed};
 use crate::error::CliError;
 use crate::output::json::{BranchKind, Document, FoldCurveDoc, IsolaSearchDoc};
+use crate::progress::Progress;
 use crate::IsolasArgs;
 use continuation::{
     search_isolas, AtFixedMu, Branch, Continuation, FoldCurve, FoundBranch, Homotopy, SearchInput,
-    SearchSettings, Settings, SpecialPoint,
+    SearchProgress, SearchSettings, Settings, SpecialPoint,
 };
 use qzs_model::hb::{HarmonicBalance, HbParameter};
 use qzs_model::two_parameter::FrequencyAnd;
@@ -61,6 +62,7 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
             format!("must be finite and > 0, got {from}"),
         ));
     }
+    let progress = Progress::new("isolas", "probes")?;
     let started = Instant::now();
     let mut computed = trace::compute(&args.trace)?;
     let main_time = started.elapsed().as_secs_f64();
@@ -94,6 +96,14 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
         .filter_map(|f| response_at(hb, f * target, bounds, &computed.settings))
         .collect();
     let seeds = |omega: f64| start_guesses(hb, omega);
+    let show = |p: &SearchProgress| {
+        progress.update(p.probes_done, p.probes, || {
+            format!(
+                "round {}, {} roots ({} traced), {} isolas",
+                p.round, p.roots, p.roots_done, p.isolas
+            )
+        })
+    };
     let settings = SearchSettings {
         grid_points: grid,
         random_seeds,
@@ -111,8 +121,11 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
         }),
         neighbours: &neighbours,
         seeds: &seeds,
+        progress: Some(&show),
     };
-    let report = search_isolas(&problem, &input, &settings).map_err(CliError::failure)?;
+    let report = search_isolas(&problem, &input, &settings);
+    progress.finish();
+    let report = report.map_err(CliError::failure)?;
 
     let fold_limit = homotopy_from.unwrap_or(0.1).max(2.0 * target);
     let plain = FrequencyAnd::new(hb, HbParameter::Zeta).map_err(CliError::failure)?;
