@@ -308,6 +308,8 @@ fn the_header_lists_the_harmonics_used() {
     assert!(header(&["--harmonics", "5"]).ends_with("harmonics H = 5 (k = 1, 3, 5)"));
     assert!(header(&["--harmonics", "3", "--even"]).ends_with("harmonics H = 3 (k = 0, 1, 2, 3)"));
     assert!(header(&["--harmonics", "17"]).ends_with("harmonics H = 17 (k = 1, 3, …, 17)"));
+}
+
 #[test]
 fn a_double_crossing_is_one_branch_point_with_multiplicity_two() {
     // At ζ = 0.01, H = 1, two real multipliers (|μ| ≈ 3) leave and re-enter Hill's selection
