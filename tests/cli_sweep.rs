@@ -159,6 +159,34 @@ fn bad_sweep_input_is_one_line_and_writes_nothing() {
         ),
         (
             vec![
+                "sweep",
+                "--from",
+                "1",
+                "--to",
+                "0.1",
+                "--direction",
+                "up",
+                "--out",
+                "x.json",
+            ],
+            "--direction",
+        ),
+        (
+            vec![
+                "sweep",
+                "--from",
+                "0.1",
+                "--to",
+                "1",
+                "--direction",
+                "down",
+                "--out",
+                "x.json",
+            ],
+            "--direction",
+        ),
+        (
+            vec![
                 "trace",
                 "--from",
                 "0.1",
@@ -196,10 +224,11 @@ fn up_fall(doc: &serde_json::Value) -> serde_json::Value {
         .clone()
 }
 
-/// `trace --validate` at ζ = 0.01: every time-domain jump out of periodic motion is set against the
-/// end of the branch segment its periodic point lies on. With H = 9 all 7 such jumps are matched
-/// (T within 0.5 dB) and lie within one frequency step of their segment's end, the up-sweep fall
-/// at 0.0723 → 0.0749 at a Neimark–Sacker point; with H = 1 that point matches no segment (the
+/// `trace --validate` at ζ = 0.01: every time-domain change out of periodic motion is set against
+/// the end of the branch segment its periodic point lies on. With H = 9 all 4 such changes are
+/// matched (T within 0.5 dB) and hold their segment's end inside their interval, the up-sweep fall
+/// at 0.0723 → 0.0749 at a Neimark–Sacker point (the previous rule also listed three steps that
+/// are not changes of solution: docs/time-domain.md, "Against the predicted jumps"); with H = 1 that point matches no segment (the
 /// first approximation is more than 0.5 dB off there), and the summary says so.
 #[test]
 fn validated_jumps_are_where_their_branch_segment_ends() {
@@ -231,10 +260,10 @@ fn validated_jumps_are_where_their_branch_segment_ends() {
     let exits = doc["segment_exits"]
         .as_array()
         .expect("segment exits stored");
-    assert_eq!(exits.len(), 7, "{exits:?}");
+    assert_eq!(exits.len(), 4, "{exits:?}");
     for e in exits {
         assert!(f(&e["match_db"]) <= 0.5, "{e}");
-        assert!(f(&e["steps_away"]) <= 1.0, "{e}");
+        assert_eq!(f(&e["steps_away"]), 0.0, "{e}");
     }
     let fall = up_fall(&doc);
     assert_eq!(fall["cause"], "neimark_sacker", "{fall}");
@@ -250,4 +279,190 @@ fn validated_jumps_are_where_their_branch_segment_ends() {
     let doc = json(&dir.path().join("h1.json"));
     let h1_fall = up_fall(&doc);
     assert!(h1_fall["exit"].is_null(), "{h1_fall}");
+}
+
+/// The sweeps of a sweep file, each as (direction, its jumps).
+fn sweep_jumps(doc: &serde_json::Value) -> Vec<(String, Vec<serde_json::Value>)> {
+    doc["time_domain"]["sweeps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            (
+                s["direction"].as_str().unwrap().to_string(),
+                s["jumps"].as_array().unwrap().clone(),
+            )
+        })
+        .collect()
+}
+
+/// The ΔT values the summary prints for the sweep's changes (the first ΔT of each line).
+fn printed_delta_t(summary: &str) -> Vec<f64> {
+    summary
+        .lines()
+        .filter(|l| l.contains(" between Ω = "))
+        .map(|l| {
+            let rest = &l[l.find("ΔT = ").expect(l) + "ΔT = ".len()..];
+            rest[..rest.find(" dB").expect(l)].parse().expect(l)
+        })
+        .collect()
+}
+
+/// Single-valued responses sampled coarsely: a step between two frequencies changes T by several
+/// dB (the frequency changed, not the solution). Before the fix the slope extrapolated over one
+/// interval (or none) called each a jump: −6.49 dB at ζ = 0.1 over 0.05 → 0.3, two or three over
+/// 0.01 → 10 in 3 points, and the high-frequency slope (−10 dB per half decade) over 1e5 → 1e6.
+#[test]
+fn coarse_sweeps_of_single_valued_responses_report_no_jump() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        ["--from", "0.05", "--to", "0.3", "--points", "2"],
+        ["--from", "0.01", "--to", "10", "--points", "3"],
+        ["--from", "1e5", "--to", "1e6", "--points", "3"],
+    ] {
+        let summary = ok_in(
+            dir.path(),
+            &[&["sweep"][..], &args, &["--zeta", "0.1", "--out", "s.json"]].concat(),
+        );
+        assert!(!summary.contains(" between Ω = "), "{args:?}: {summary}");
+        let doc = json(&dir.path().join("s.json"));
+        let points = &doc["time_domain"]["sweeps"][0]["points"];
+        let steps: Vec<f64> = (0..6)
+            .map(|d| f(&points[1]["fundamental_db"][d]) - f(&points[0]["fundamental_db"][d]))
+            .collect();
+        assert!(
+            steps.iter().any(|s| s.abs() > 3.0),
+            "{args:?}: the first step is a jump candidate ({steps:?} dB)"
+        );
+        for (direction, jumps) in sweep_jumps(&doc) {
+            assert!(jumps.is_empty(), "{args:?} {direction}: {jumps:?}");
+        }
+    }
+}
+
+/// The README's example at ζ = 0.01, summarised for Fz only: every change printed is above the
+/// 3 dB threshold in the DOF it names (before the fix the ΔT of the selected DOFs was printed,
+/// and the list held −0.81 dB and −1.27 dB "jumps" and steps between two non-periodic states).
+/// The up sweep falls off the resonance once, by 43 dB in Mx; the down sweep rises into
+/// non-periodic motion by 29 dB in My.
+#[test]
+fn printed_changes_exceed_the_threshold_in_the_dof_they_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let summary = ok_in(
+        dir.path(),
+        &[
+            "sweep", "--from", "0.05", "--to", "0.3", "--points", "41", "--zeta", "0.01", "--dof",
+            "Fz", "--out", "s.json",
+        ],
+    );
+    let printed = printed_delta_t(&summary);
+    let doc = json(&dir.path().join("s.json"));
+    let jumps: Vec<serde_json::Value> =
+        sweep_jumps(&doc).into_iter().flat_map(|(_, j)| j).collect();
+    assert_eq!(printed.len(), jumps.len(), "{summary}");
+    for (shown, jump) in printed.iter().zip(&jumps) {
+        let largest = jump["delta_db"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(f)
+            .fold(0.0, |a: f64, b| if b.abs() > a.abs() { b } else { a });
+        assert!(shown.abs() > 3.0, "{summary}");
+        assert!((shown - largest).abs() < 0.006, "{shown} vs {largest}");
+        assert!(
+            jump["status_before"]["kind"] != "not_periodic"
+                || jump["status_after"]["kind"] != "not_periodic",
+            "{jump}"
+        );
+    }
+    assert!(
+        summary.contains("up sweep")
+            && summary.contains("    jump between Ω = 0.15322 and 0.16024: ΔT = -43.14 dB in Mx"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains(
+            "    enters non-periodic motion between Ω = 0.11711 and 0.11198: ΔT = +29.27 dB in My"
+        ),
+        "{summary}"
+    );
+}
+
+/// The 1-DOF strut model x'' + 0.02x' + x³ = 0.05 cos Ωt (defaults) folds at Ω = 0.48351079 and
+/// 1.47575091 (shooting, tests/cli_strut.rs). Swept over 300 frequencies in [0.3, 2] (one step =
+/// 0.64 % in Ω), the up sweep jumps down once and the down sweep up once, each within one step of
+/// its fold.
+#[test]
+fn the_strut_models_sweeps_jump_within_one_step_of_its_folds() {
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            "sweep", "--model", "strut", "--from", "0.3", "--to", "2", "--points", "300", "--out",
+            "s.json",
+        ],
+    );
+    let doc = json(&dir.path().join("s.json"));
+    for (direction, jumps) in sweep_jumps(&doc) {
+        assert_eq!(jumps.len(), 1, "{direction}: {jumps:?}");
+        let jump = &jumps[0];
+        assert_eq!(jump["kind"], "jump", "{jump}");
+        let (before, after) = (f(&jump["omega_before"]), f(&jump["omega_after"]));
+        let (fold, sign) = if direction == "up" {
+            (1.47575091_f64, -1.0)
+        } else {
+            (0.48351079, 1.0)
+        };
+        let (lo, hi) = (before.min(after).ln(), before.max(after).ln());
+        let away = (lo - fold.ln()).max(fold.ln() - hi).max(0.0) / (hi - lo);
+        assert!(
+            away <= 1.0,
+            "{direction}: {jump} is {away} steps from {fold}"
+        );
+        assert!(sign * f(&jump["delta_db"][0]) > 15.0, "{jump}");
+    }
+}
+
+/// The order of --from and --to sets the direction of the first sweep, as for `trace`; the
+/// default `both` adds the return sweep; an explicit direction must agree with the order.
+#[test]
+fn the_first_sweep_runs_from_from_to_to() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "sweep", "--from", "3", "--to", "0.3", "--points", "4", "--linear",
+    ];
+    let summary = ok_in(dir.path(), &[&base[..], &["--out", "b.json"]].concat());
+    let (down, up) = (
+        summary.find("down sweep").expect(&summary),
+        summary.find("up sweep").expect(&summary),
+    );
+    assert!(down < up, "{summary}");
+    assert!(summary.contains("Ω from 3 to 0.3"), "{summary}");
+    let doc = json(&dir.path().join("b.json"));
+    let sweeps = doc["time_domain"]["sweeps"].as_array().unwrap();
+    let omegas = |s: &serde_json::Value| -> Vec<f64> {
+        s["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| f(&p["omega"]))
+            .collect()
+    };
+    assert_eq!(sweeps.len(), 2);
+    assert_eq!(sweeps[0]["direction"], "down");
+    assert_eq!(omegas(&sweeps[0])[0], 3.0);
+    assert_eq!(sweeps[1]["direction"], "up");
+    assert_eq!(omegas(&sweeps[1])[0], 0.3);
+
+    ok_in(
+        dir.path(),
+        &[&base[..], &["--direction", "down", "--out", "d.json"]].concat(),
+    );
+    let doc = json(&dir.path().join("d.json"));
+    let only = doc["time_domain"]["sweeps"].as_array().unwrap();
+    assert_eq!(only.len(), 1);
+    assert_eq!(
+        only[0], sweeps[0],
+        "the same down sweep, from rest at Ω = 3"
+    );
 }

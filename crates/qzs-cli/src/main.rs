@@ -105,7 +105,7 @@ pub enum SweepDirection {
     Up,
     /// Decreasing Ω.
     Down,
-    /// Both, in parallel.
+    /// From --from to --to and back, in parallel.
     Both,
 }
 
@@ -125,7 +125,9 @@ pub struct SweepArgs {
         allow_negative_numbers = true
     )]
     pub points: i64,
-    /// Sweep direction; each frequency starts from the last state of the previous one.
+    /// Which sweeps: the first runs from --from to --to, `both` adds the return sweep; `up` and
+    /// `down` must agree with the order of --from and --to. Each frequency starts from the last
+    /// state of the previous one.
     #[arg(long, value_enum, default_value_t = SweepDirection::Both)]
     pub direction: SweepDirection,
     #[command(flatten)]

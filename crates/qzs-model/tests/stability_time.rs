@@ -13,7 +13,9 @@ use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
 use qzs_model::system::StrutSystem;
-use qzs_model::time_domain::{log_spaced, match_jumps, sweep_both, Direction, SweepSettings};
+use qzs_model::time_domain::{
+    log_spaced, match_jumps, sweep_both, Direction, Status, SweepSettings,
+};
 
 fn odd(h: usize) -> HarmonicLayout {
     HarmonicLayout {
@@ -235,17 +237,21 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
 /// (one step = 3.5 %), both directions.
 ///
 /// 1. H = 1 (Hill over 0..1), `predict`: up-sweep exits 0.078511 and 0.116636, down-sweep 0.112804
-///    and 0.094872; the time-domain up sweep falls in (0.07233, 0.07488), (0.11357, 0.11758) and
-///    (0.15522, 0.16071), the down sweep rises in (0.11357, 0.10970) and falls in
-///    (0.09885, 0.09548). Three of the four lie within one step (0, 0, 0 and 0.18 steps); the
-///    first up-sweep one is 1.36 steps above the sweep's jump: H = 1 misplaces the segment's end.
-/// 2. H = 9, `sweep_exit` from the periodic point before each jump (T₁ matched to a branch segment
-///    within 0.5 dB; H = 9's truncation error there is below 0.4 dB, the next-nearest segment
-///    1.8 dB away): all 7 such jumps lie within one step of where their segment ends (6 inside
-///    the interval, one 0.13 steps away), among them the up-sweep fall at (0.07233, 0.07488): a
-///    Neimark–Sacker point at Ω = 0.07257 on the segment the sweep is on. Jumps out of
-///    non-periodic motion (7 of 14) have no periodic-orbit prediction. docs/time-domain.md,
-///    "Against the predicted jumps".
+///    and 0.094872; the time-domain up sweep enters non-periodic motion falling in
+///    (0.07233, 0.07488) and jumps in (0.15522, 0.16071), the down sweep rises into non-periodic
+///    motion in (0.11357, 0.10970) and falls in (0.09885, 0.09548). Two of the four predictions
+///    lie within one step (0 and 0.18 steps); the first up-sweep one is 1.36 steps above the
+///    sweep's fall: H = 1 misplaces the segment's end. Near the second, 0.116636, the up sweep is
+///    not periodic on both sides (0.11357 and 0.11758; My falls by 19.9 dB between them), which
+///    is never a jump, so no jump lies within one step.
+/// 2. H = 9, `sweep_exit` from the periodic point before each change (T₁ matched to a branch
+///    segment within 0.5 dB; H = 9's truncation error there is below 0.4 dB, the next-nearest
+///    segment 1.8 dB away): all 4 lie inside the interval where their segment ends, among them the
+///    up-sweep fall at (0.07233, 0.07488): a Neimark–Sacker point at Ω = 0.07257 on the segment
+///    the sweep is on. The three whose refined interval (1e-3 wide in ln Ω) starts from a periodic
+///    state hold the segment's end, a fold, inside it: 0.158115, 0.113067 and 0.097454 (the
+///    fourth changes later, in the non-periodic motion past the Neimark–Sacker point).
+///    docs/time-domain.md, "Against the predicted jumps".
 #[test]
 fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
     let hb = hexapod(0.01, HarmonicLayout::FIRST);
@@ -290,7 +296,15 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
             .map(|s| s.2)
             .unwrap_or_else(|| panic!("no {d:?} prediction at {omega}: {steps:?}"))
     };
-    assert!(near(Direction::Up, 0.116636) <= 1.0, "{steps:?}");
+    assert!(near(Direction::Up, 0.116636) > 1.0, "{steps:?}");
+    let around: Vec<_> = sweeps
+        .up
+        .points
+        .windows(2)
+        .filter(|w| w[0].omega < 0.116636 && 0.116636 < w[1].omega)
+        .flat_map(|w| [w[0].status, w[1].status])
+        .collect();
+    assert_eq!(around, [Status::NotPeriodic; 2]);
     assert!(near(Direction::Down, 0.112804) <= 1.0, "{steps:?}");
     assert!(near(Direction::Down, 0.094872) <= 1.0, "{steps:?}");
     // The one that misses: above the sweep's jump by more than one step, by less than two.
@@ -305,7 +319,7 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
         .run(&start, 0.01, 10.0)
         .unwrap();
     let hill9 = Hill::new(&hb9).unwrap();
-    let mut checked = Vec::new();
+    let (mut checked, mut refined_folds) = (Vec::new(), Vec::new());
     for sweep in [&sweeps.up, &sweeps.down] {
         for found in jump_exits(&hb9, &hill9, &branch9, sweep, 0.5) {
             let jump = &sweep.jumps[found.jump];
@@ -318,10 +332,23 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
                 sweep.direction, jump.omega_before, jump.omega_after, exit.segment, exit.match_db, exit.omega, exit.cause
             );
             checked.push((jump.omega_before, exit.omega, exit.cause, away));
+            let refined = jump.refined.as_ref().expect("refined");
+            if refined.status_before != Status::NotPeriodic {
+                let (lo, hi) = (
+                    refined.omega_before.min(refined.omega_after),
+                    refined.omega_before.max(refined.omega_after),
+                );
+                assert!(
+                    lo < exit.omega && exit.omega < hi,
+                    "{refined:?} vs {exit:?}"
+                );
+                refined_folds.push(exit.omega);
+            }
         }
     }
-    assert_eq!(checked.len(), 7, "{checked:?}");
-    assert!(checked.iter().all(|c| c.3 <= 1.0), "{checked:?}");
+    assert_eq!(checked.len(), 4, "{checked:?}");
+    assert!(checked.iter().all(|c| c.3 == 0.0), "{checked:?}");
+    assert_eq!(refined_folds.len(), 3, "{refined_folds:?}");
     let fall = checked
         .iter()
         .find(|c| (c.0 - 0.07233).abs() < 1e-4)

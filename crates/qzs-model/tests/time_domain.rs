@@ -263,7 +263,7 @@ fn lightly_damped_sweeps_show_hysteresis_and_jumps_in_both_directions() {
             sweep
                 .jumps
                 .iter()
-                .map(|j| (j.omega_before, j.omega_after, j.excess_db))
+                .map(|j| (j.kind, j.omega_before, j.omega_after, j.largest()))
                 .collect::<Vec<_>>()
         );
         println!("{:?}: {}", sweep.direction, kinds.join(" "));
@@ -277,7 +277,7 @@ fn lightly_damped_sweeps_show_hysteresis_and_jumps_in_both_directions() {
     let largest = |jumps: &[Jump]| {
         jumps
             .iter()
-            .max_by(|a, b| a.excess_db.total_cmp(&b.excess_db))
+            .max_by(|a, b| a.largest().1.abs().total_cmp(&b.largest().1.abs()))
             .cloned()
             .unwrap()
     };
@@ -287,6 +287,26 @@ fn lightly_damped_sweeps_show_hysteresis_and_jumps_in_both_directions() {
         "up jump {fall:?}, down jump {rise:?}"
     );
     assert!(fall.delta_db.iter().any(|d| *d < -3.0) && rise.delta_db.iter().any(|d| *d > 3.0));
+    // Every change reported exceeds the threshold in some DOF, and none is between two
+    // non-periodic states (before the fix: −0.81 dB and +0.25 dB "jumps", some between two
+    // non-periodic states, from a slope extrapolated over one interval).
+    for jump in both.up.jumps.iter().chain(&both.down.jumps) {
+        assert!(jump.largest().1.abs() > 3.0, "{jump:?}");
+        assert!(
+            jump.status_before != Status::NotPeriodic || jump.status_after != Status::NotPeriodic,
+            "{jump:?}"
+        );
+    }
+    // The up sweep's fall is a jump between periodic states, refined (to 1e-3 in ln Ω) to
+    // 0.15801 … 0.15812, around the fold of the H = 9 branch at Ω = 0.158115
+    // (docs/time-domain.md, "Against the predicted jumps").
+    let refined = fall.refined.as_ref().expect("refined");
+    assert_eq!(fall.kind, JumpKind::Jump);
+    assert_eq!(refined.confirmation, Confirmation::Resolved);
+    assert!(
+        refined.omega_before < 0.158115 && 0.158115 < refined.omega_after,
+        "{refined:?}"
+    );
     let up_first = &both.up.jumps[0];
     let matches = match_jumps(
         &both.up.jumps,
@@ -389,6 +409,13 @@ fn invalid_inputs_are_errors_naming_the_field() {
             "settings.jump_threshold_db",
             SweepSettings {
                 jump_threshold_db: -1.0,
+                ..ok.clone()
+            },
+        ),
+        (
+            "settings.jump_resolution",
+            SweepSettings {
+                jump_resolution: 0.0,
                 ..ok.clone()
             },
         ),

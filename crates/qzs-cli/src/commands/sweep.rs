@@ -26,15 +26,47 @@ fn sweep_error(e: SweepError) -> CliError {
     }
 }
 
-/// Sweeps `system` over `points` log-spaced frequencies in `range` in `direction`, with a
-/// progress bar on stderr when it is a terminal.
+/// The direction of the first sweep from `start` to `end`, checked against an explicit
+/// `--direction`: `up` needs `start < end`, `down` needs `start > end`.
+pub fn first_direction(
+    (start, end): (f64, f64),
+    direction: SweepDirection,
+) -> Result<Direction, CliError> {
+    let first = if start < end {
+        Direction::Up
+    } else {
+        Direction::Down
+    };
+    let (asked, name, needed) = match direction {
+        SweepDirection::Both => return Ok(first),
+        SweepDirection::Up => (Direction::Up, "up", "below"),
+        SweepDirection::Down => (Direction::Down, "down", "above"),
+    };
+    if asked == first {
+        Ok(first)
+    } else {
+        Err(CliError::arg(
+            "--direction",
+            format!(
+                "{name} contradicts --from {start} --to {end}, which sweeps the other way; give --from {needed} --to, or leave --direction out (default both: --from to --to, then back)"
+            ),
+        ))
+    }
+}
+
+/// Sweeps `system` over `points` log-spaced frequencies between `start` and `end` (either
+/// order): the first sweep runs from `start` to `end`, and [`SweepDirection::Both`] adds the
+/// return sweep from `end` to `start`, run in parallel, each from rest at its first frequency.
+/// An explicit up or down must agree with the order ([`first_direction`]). A progress bar shows on
+/// stderr when it is a terminal.
 pub fn run_sweeps(
     system: &StrutSystem,
-    range: (f64, f64),
+    (start, end): (f64, f64),
     points: usize,
     direction: SweepDirection,
 ) -> Result<TimeDomain, CliError> {
-    let frequencies = log_spaced(range.0, range.1, points).map_err(sweep_error)?;
+    let first = first_direction((start, end), direction)?;
+    let frequencies = log_spaced(start.min(end), start.max(end), points).map_err(sweep_error)?;
     let settings = SweepSettings::default();
     let sweeps_run = if direction == SweepDirection::Both {
         2
@@ -55,18 +87,27 @@ pub fn run_sweeps(
             bar.inc(1);
         }
     };
-    let sweeps = match direction {
-        SweepDirection::Both => {
+    let sweeps = match (direction, first) {
+        (SweepDirection::Both, first) => {
             let both =
                 sweep_both(system, &frequencies, &settings, Some(&tick)).map_err(sweep_error)?;
-            vec![both.up, both.down]
+            match first {
+                Direction::Up => vec![both.up, both.down],
+                Direction::Down => vec![both.down, both.up],
+            }
         }
-        SweepDirection::Up | SweepDirection::Down => {
-            let (dir, ordered) = match direction {
-                SweepDirection::Up => (Direction::Up, frequencies),
-                _ => (Direction::Down, frequencies.into_iter().rev().collect()),
-            };
-            vec![sweep(system, &ordered, dir, &settings, Some(&tick)).map_err(sweep_error)?]
+        (_, Direction::Up) => {
+            vec![
+                sweep(system, &frequencies, Direction::Up, &settings, Some(&tick))
+                    .map_err(sweep_error)?,
+            ]
+        }
+        (_, Direction::Down) => {
+            let descending: Vec<f64> = frequencies.into_iter().rev().collect();
+            vec![
+                sweep(system, &descending, Direction::Down, &settings, Some(&tick))
+                    .map_err(sweep_error)?,
+            ]
         }
     };
     if let Some(bar) = &bar {
@@ -78,6 +119,8 @@ pub fn run_sweeps(
 /// Runs the command.
 pub fn run(args: SweepArgs) -> Result<(), CliError> {
     super::frequency_range(args.from, args.to)?;
+    let range = (args.from, args.to);
+    first_direction(range, args.direction)?;
     let points = point_count("--points", args.points)?;
     if let Some(p) = &args.out {
         super::check_output("--out", p, &["json"])?;
@@ -86,7 +129,6 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
     let model = super::model(&args.model)?;
     let names = model.dof_names();
     let dofs = super::parse_dofs(&args.dof, &names)?;
-    let range = (args.from.min(args.to), args.from.max(args.to));
     let time_domain = run_sweeps(&model.system(), range, points, args.direction)?;
     let doc = Document {
         schema: SCHEMA.into(),

@@ -6,7 +6,9 @@ use crate::output::json::{
     BranchDoc, Document, IsolaSearchDoc, SpecialType, Stability, StopKind, TimeDomain,
     SEGMENT_MATCH_DB,
 };
-use qzs_model::time_domain::{match_jumps, Direction, Settle, Status};
+use qzs_model::time_domain::{
+    match_jumps, Confirmation, Direction, Jump, JumpKind, Settle, Status,
+};
 use std::fmt::Write;
 
 /// Peak of T for one DOF.
@@ -604,8 +606,44 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
     }
 }
 
+/// One detected change of solution: its kind, the sweep's step, the refined interval, and the ΔT
+/// that made it a candidate (the DOF of largest |ΔT₁|, over all DOFs: the one above the threshold).
+fn jump_line(doc: &Document, jump: &Jump) -> String {
+    let what = match jump.kind {
+        JumpKind::Jump => "jump",
+        JumpKind::IntoNonPeriodic => "enters non-periodic motion",
+        JumpKind::OutOfNonPeriodic => "leaves non-periodic motion",
+    };
+    let dof = |d: usize| doc.dofs.get(d).map_or("?", String::as_str);
+    let (d, dt) = jump.largest();
+    let refined = jump.refined.as_ref().map_or(String::new(), |r| {
+        let (rd, rdt) = r.largest();
+        match r.confirmation {
+            Confirmation::Resolved => format!(
+                "; refined to Ω = {} … {}: ΔT = {rdt:+.2} dB in {}",
+                sig(r.omega_before),
+                sig(r.omega_after),
+                dof(rd)
+            ),
+            Confirmation::Coexisting => format!(
+                "; a slower sweep from Ω = {} reaches {} on another periodic state, {:+.2} dB away in {}: two states coexist there",
+                sig(r.omega_before),
+                sig(r.omega_after),
+                -rdt,
+                dof(rd)
+            ),
+        }
+    });
+    format!(
+        "{what} between Ω = {} and {}: ΔT = {dt:+.2} dB in {}{refined}",
+        sig(jump.omega_before),
+        sig(jump.omega_after),
+        dof(d)
+    )
+}
+
 /// The time-domain part: per sweep its steady states, jumps, and the jumps harmonic balance predicts.
-fn render_time_domain(o: &mut String, doc: &Document, td: &TimeDomain, dofs: &[usize]) {
+fn render_time_domain(o: &mut String, doc: &Document, td: &TimeDomain) {
     let _ = writeln!(o);
     let _ = writeln!(o, "time-domain sweeps (RK4, steady state per frequency from the previous one; T_NS of Eq. 17):");
     let (up, down) = jumps(doc);
@@ -626,24 +664,13 @@ fn render_time_domain(o: &mut String, doc: &Document, td: &TimeDomain, dofs: &[u
         };
         let _ = writeln!(
             o,
-            "  {name} sweep: {} frequencies: {periodic} periodic, {subharmonic} subharmonic, {irregular} not periodic ({capped} at the period cap); {} periods integrated",
+            "  {name} sweep: {} frequencies: {periodic} periodic, {subharmonic} subharmonic, {irregular} not periodic ({capped} at the period cap); {} periods integrated ({} of them refining jump candidates)",
             sweep.points.len(),
-            sweep.periods_integrated
+            sweep.periods_integrated,
+            sweep.refinement_periods
         );
         for jump in &sweep.jumps {
-            let (d, dt) = dofs
-                .iter()
-                .map(|&d| (d, jump.delta_db[d]))
-                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-                .unwrap_or((0, f64::NAN));
-            let _ = writeln!(
-                o,
-                "    jump between Ω = {} and {}: ΔT = {:+.2} dB in {}",
-                sig(jump.omega_before),
-                sig(jump.omega_after),
-                dt,
-                doc.dofs[d]
-            );
+            let _ = writeln!(o, "    {}", jump_line(doc, jump));
         }
         if let Some(w) = predicted {
             let matched = match_jumps(&sweep.jumps, &[w]);
@@ -690,7 +717,7 @@ pub fn render(doc: &Document, dofs: &[usize]) -> String {
         render_branches(&mut o, doc, dofs);
     }
     if let Some(td) = &doc.time_domain {
-        render_time_domain(&mut o, doc, td, dofs);
+        render_time_domain(&mut o, doc, td);
     }
     if let Some(search) = &doc.isola_search {
         render_isola_search(&mut o, doc, search, dofs);

@@ -21,9 +21,12 @@
 //! - T_NS,i = 20 log10( RMS[F̄_T,i] / RMS[η F̄_0,i cos Ωt̄] ) (Eq. 17), F̄_T = 2ζū' + F̄_R(ū);
 //! - T₁,i = 20 log10( |F̄_T,i at Ω| / η F̄_0,i ), the fundamental Fourier coefficient (compare Eq. 16).
 //!
-//! Jumps between neighbouring frequencies are found by [`detect_jumps`] and compared with predicted
-//! jump frequencies (harmonic-balance folds) by [`match_jumps`]. [`sweep_both`] runs the up and down
-//! sweeps in parallel.
+//! Changes of solution between neighbouring frequencies are found by [`detect_jumps`]: a step whose
+//! fundamental transmissibility changes by more than [`SweepSettings::jump_threshold_db`] is
+//! re-solved at intermediate frequencies from the state before it, bisecting in ln Ω down to
+//! [`SweepSettings::jump_resolution`], and kept only if the change stays in one sub-interval. They
+//! are compared with predicted jump frequencies (harmonic-balance folds) by [`match_jumps`].
+//! [`sweep_both`] runs the up and down sweeps in parallel.
 //!
 //! ```no_run
 //! use qzs_model::{params::Params, platform::platform, time_domain::*};
@@ -38,7 +41,9 @@
 pub(crate) mod integrator;
 mod jumps;
 
-pub use jumps::{detect_jumps, match_jumps, Jump, JumpMatch};
+pub use jumps::{
+    detect_jumps, match_jumps, Confirmation, Jump, JumpKind, JumpMatch, JumpRule, Refinement,
+};
 
 use crate::system::StrutSystem;
 use integrator::{Dynamics, Integrator, Moments};
@@ -87,8 +92,14 @@ pub struct SweepSettings {
     /// apart, relative to ‖s‖ (0 ≤ sep < 1): a slowly converging period-1 orbit that alternates
     /// sides is not taken for a period-2 one.
     pub subharmonic_separation: f64,
-    /// Jump threshold in dB (> 0), see [`detect_jumps`].
+    /// Jump threshold in dB (> 0): a step between neighbouring frequencies is a jump candidate
+    /// when some DOF's fundamental transmissibility changes by more than this (see
+    /// [`detect_jumps`]).
     pub jump_threshold_db: f64,
+    /// Resolution of the jump refinement (0 < r < 1): a candidate is bisected in ln Ω until its
+    /// interval satisfies |ln(Ω_after/Ω_before)| ≤ r (≈ relative width), and confirmed only if
+    /// the change still exceeds `jump_threshold_db` there.
+    pub jump_resolution: f64,
     /// State (ū, ū') at the first frequency, 2n values; `None` starts from rest.
     pub initial_state: Option<Vec<f64>>,
 }
@@ -107,6 +118,7 @@ impl Default for SweepSettings {
             max_subharmonic: 8,
             subharmonic_separation: 1e-4,
             jump_threshold_db: 3.0,
+            jump_resolution: 1e-3,
             initial_state: None,
         }
     }
@@ -203,12 +215,15 @@ pub struct SweepResult {
     pub settings: SweepSettings,
     /// One point per frequency, in sweep order.
     pub points: Vec<SweepPoint>,
-    /// Jumps by [`detect_jumps`] with `settings.jump_threshold_db`.
+    /// Jumps by [`detect_jumps`] with `settings.jump_threshold_db` and `settings.jump_resolution`.
     pub jumps: Vec<Jump>,
-    /// Forcing periods integrated (transients and windows).
+    /// Forcing periods integrated (transients and windows), refinement included.
     pub periods_integrated: u64,
-    /// RK4 steps taken.
+    /// RK4 steps taken, refinement included.
     pub steps_integrated: u64,
+    /// Of `periods_integrated`, those spent re-solving jump candidates.
+    #[serde(default)]
+    pub refinement_periods: u64,
 }
 
 /// An up and a down sweep over the same frequencies.
@@ -269,7 +284,11 @@ pub fn sweep(
     validate_settings(settings, system.dofs())?;
     validate_frequencies(frequencies, direction)?;
     let dynamics = Dynamics::new(system);
-    let mut run = Run::new(&dynamics, settings);
+    let start = settings
+        .initial_state
+        .clone()
+        .unwrap_or_else(|| vec![0.0; 2 * dynamics.n]);
+    let mut run = Run::new(&dynamics, settings, &start);
     let mut points = Vec::with_capacity(frequencies.len());
     for (done, &omega) in frequencies.iter().enumerate() {
         points.push(run.frequency(omega)?);
@@ -277,14 +296,26 @@ pub fn sweep(
             report(direction, done + 1);
         }
     }
-    let jumps = detect_jumps(&points, settings.jump_threshold_db);
+    let (mut refinement_periods, mut refinement_steps) = (0, 0);
+    let rule = JumpRule {
+        threshold_db: settings.jump_threshold_db,
+        resolution: settings.jump_resolution,
+    };
+    let jumps = detect_jumps(&points, rule, |state, omega| {
+        let mut again = Run::new(&dynamics, settings, state);
+        let point = again.frequency(omega);
+        refinement_periods += again.periods;
+        refinement_steps += again.steps;
+        point
+    })?;
     Ok(SweepResult {
         direction,
         settings: settings.clone(),
         points,
         jumps,
-        periods_integrated: run.periods,
-        steps_integrated: run.steps,
+        periods_integrated: run.periods + refinement_periods,
+        steps_integrated: run.steps + refinement_steps,
+        refinement_periods,
     })
 }
 
@@ -427,6 +458,13 @@ fn validate_settings(s: &SweepSettings, n: usize) -> Result<(), SweepError> {
             format!("{jump} is not allowed; must be finite and > 0"),
         ));
     }
+    let resolution = s.jump_resolution;
+    if !(resolution.is_finite() && resolution > 0.0 && resolution < 1.0) {
+        return Err(invalid(
+            "settings.jump_resolution",
+            format!("{resolution} is not allowed; must be in (0, 1)"),
+        ));
+    }
     if let Some(state) = &s.initial_state {
         if state.len() != 2 * n {
             return Err(invalid(
@@ -492,12 +530,10 @@ struct Run<'a> {
 }
 
 impl<'a> Run<'a> {
-    fn new(dynamics: &'a Dynamics, settings: &'a SweepSettings) -> Self {
+    /// A run starting from `state` (ū, ū'), 2n values: rest or `settings.initial_state` for a
+    /// sweep, a settled point's `final_state` when refining a jump.
+    fn new(dynamics: &'a Dynamics, settings: &'a SweepSettings, state: &[f64]) -> Self {
         let n = dynamics.n;
-        let state = settings
-            .initial_state
-            .clone()
-            .unwrap_or_else(|| vec![0.0; 2 * n]);
         let integrator = Integrator::new(dynamics, &state[..n], &state[n..]);
         let start_delta = Self::elongation_bound(dynamics, &state[..n]);
         Run {
