@@ -167,21 +167,26 @@ fn hexapod_h7_labels_agree_with_200_periods_of_time_integration() {
 }
 
 fn print_jump(j: &PredictedJump) {
-    let to = j.to.as_ref();
+    let to = j.balance.as_ref();
     println!(
-        "{:?} leaves at Ω = {:.6} ({:?}, after point {}), T = {:?} dB -> lands at Ω = {:.6}: {:?}, segment {:?} (distance {:.1e}), ΔT = {:?} dB, settle change {:.1e}",
+        "{:?} leaves at Ω = {:.6} ({:?}, after point {}), T = {:?} dB -> settled {:?} -> balance at Ω = {:.6}: {:?}, segment {:?} (distance {:.1e}), ΔT = {:?} dB",
         j.direction,
         j.omega,
         j.cause,
         j.after_point,
         j.from.t_db.iter().map(|t| (t * 100.0).round() / 100.0).collect::<Vec<_>>(),
+        j.settled.as_ref().map(|s| (s.status, s.periods, s.strobe_change)),
         to.map_or(f64::NAN, |t| t.omega),
         to.map(|t| t.stability),
         to.and_then(|t| t.segment),
         to.map_or(f64::NAN, |t| t.distance),
         j.delta_t_db.iter().map(|t| (t * 100.0).round() / 100.0).collect::<Vec<_>>(),
-        j.settle_change
     );
+}
+
+/// Every predicted jump of both sweeps, up-sweep first.
+fn all_jumps(sweeps: Vec<SweepPrediction>) -> Vec<PredictedJump> {
+    sweeps.into_iter().flat_map(|s| s.jumps).collect()
 }
 
 /// x'' + 0.1x' + x³ = cos Ωt, H = 1 (Hill over 0..1), traced 1 → 3.2: the up sweep leaves the
@@ -200,7 +205,7 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
         .unwrap();
     let folds: Vec<f64> = branch.folds().map(|f| f.lambda).collect();
     assert_eq!(folds.len(), 2, "{folds:?}");
-    let jumps = predict(&hb, &branch, &JumpSettings::default());
+    let jumps = all_jumps(predict(&hb, &branch, (1.0, 3.2), &JumpSettings::default()));
     jumps.iter().for_each(print_jump);
     let up: Vec<_> = jumps
         .iter()
@@ -215,7 +220,7 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
     assert!((up[0].omega - fold_high).abs() < 1e-8);
     assert!((down[0].omega - fold_low).abs() < 1e-8);
     for j in [up[0], down[0]] {
-        let to = j.to.as_ref().expect("a landing solution");
+        let to = j.landing().expect("a landing solution");
         let mut r = vec![0.0; to.x.len()];
         hb.evaluate(&to.x, &hb.operating_at(to.omega), Some(&mut r), None);
         assert!(r.iter().all(|v| v.abs() < 1e-10), "residual {r:?}");
@@ -255,10 +260,10 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
         .unwrap()
         .run(&x0, 0.01, 10.0)
         .unwrap();
-    let jumps = predict(&hb, &branch, &JumpSettings::default());
+    let jumps = all_jumps(predict(&hb, &branch, (0.01, 10.0), &JumpSettings::default()));
     jumps.iter().for_each(print_jump);
     for j in &jumps {
-        if let Some(to) = &j.to {
+        if let Some(to) = &j.balance {
             assert!(to.residual_norm < 1e-8);
         }
     }

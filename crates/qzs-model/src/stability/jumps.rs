@@ -1,32 +1,48 @@
 //! Predicted jumps of slow frequency sweeps, from the stability labels and folds of a traced
 //! branch (docs/stability.md, "Jumps").
 //!
-//! A slow up-sweep enters the branch at its lowest-Ω end, a down-sweep at its highest-Ω end, and
-//! each follows the branch while its points are stable (not [`Stability::Unstable`]; marginal counts
-//! as stable) and Ω moves in the sweep direction. It leaves at the first located stability change
-//! to an unstable point (fold, branch point, period doubling, Neimark–Sacker) or at a fold where Ω
-//! turns back. At Ω_j · (1 ± `offset`) just past the exit, the motion is integrated in time from the
-//! exit orbit (perturbed) for `settle_periods` periods (RK4, [`time_check`]), the settled period is
-//! Fourier-analysed onto the balance's layout, and Newton on the HB equations at that Ω lands on a
-//! solution. Its Hill label is computed and it is matched to the branch segment that holds it
-//! (linear interpolation between consecutive points). When it lands stable on the branch, the
-//! sweep goes on from there, up to `max_jumps` jumps per direction.
+//! A slow up-sweep over the range [Ω_lo, Ω_hi] enters the branch at its end on Ω_lo, a down-sweep
+//! at its end on Ω_hi; a branch that does not reach that end of the range (its trace stopped early)
+//! gives no prediction for that sweep ([`SweepEnd::NotEntered`]). Each sweep follows the branch
+//! while its points are stable (not [`Stability::Unstable`]; marginal counts as stable) and Ω moves
+//! in the sweep direction. It leaves only at a located point: the first located stability change to
+//! an unstable point (fold, branch point, period doubling, Neimark–Sacker) or a located fold where Ω
+//! turns back. Where the branch loses stability or turns between two points without a located point,
+//! or ends before the range does, nothing is predicted and [`SweepEnd`] says so.
+//!
+//! At Ω_j · (1 ± `offset`) just past a located exit the equations of motion are integrated from the
+//! exit orbit (perturbed) until the stroboscopic state returns to itself after k periods (the
+//! settling of the time-domain sweeps, [`crate::time_domain`]: k ≤ `max_subharmonic`, relative
+//! tolerance `settle_tolerance`, at most `max_settle_periods` periods). Only period-1 motion can be
+//! a landing: one settled period is Fourier-analysed onto the balance's layout and Newton on the HB
+//! equations at that Ω gives a solution, labelled by Hill and matched to the branch segment that
+//! holds it (linear interpolation between consecutive points). It is the landing when Hill calls it
+//! stable or marginal; an unstable one means the balance at this layout does not represent the
+//! settled motion. When the sweep lands stable on another segment of the branch it goes on from
+//! there, up to `max_jumps` jumps per direction.
 
 use super::time_check::{self, fourier_coefficients};
 use super::Hill;
 use crate::hb::HarmonicBalance;
-use crate::time_domain::Direction;
-use continuation::{Branch, ChangeKind, SpecialKind, Stability};
+use crate::time_domain::{self, Direction, Status, SweepError, SweepSettings};
+use continuation::{Branch, ChangeKind, SpecialKind, Stability, StopReason};
 
 /// Settings of [`predict`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct JumpSettings {
     /// Relative offset of the landing frequency past the exit: Ω_j (1 + offset) up, (1 − offset) down.
     pub offset: f64,
-    /// Periods integrated to let the motion settle after the jump.
-    pub settle_periods: usize,
     /// Relative size of the perturbation of the exit orbit that starts the integration.
     pub perturbation: f64,
+    /// Relative tolerance of the period-k return of the stroboscopic state (0 < tol < 1; the
+    /// time-domain sweeps' `settle_tolerance`, docs/time-domain.md): settled when
+    /// ‖s_p − s_{p−k}‖ ≤ tol ‖s_p‖.
+    pub settle_tolerance: f64,
+    /// Most periods integrated at the landing frequency (≥ 2); without a return by then the motion
+    /// counts as not periodic.
+    pub max_settle_periods: usize,
+    /// Largest k of the period-k return test (≥ 1).
+    pub max_subharmonic: usize,
     /// Jumps followed per direction.
     pub max_jumps: usize,
     /// A landing solution is on a branch segment when max|x − x_segment| ≤ this · max|x|.
@@ -35,10 +51,13 @@ pub struct JumpSettings {
 
 impl Default for JumpSettings {
     fn default() -> Self {
+        let sweep = SweepSettings::default();
         JumpSettings {
             offset: 1e-3,
-            settle_periods: 400,
             perturbation: 1e-3,
+            settle_tolerance: sweep.settle_tolerance,
+            max_settle_periods: sweep.max_transient_periods,
+            max_subharmonic: sweep.max_subharmonic,
             max_jumps: 8,
             match_tolerance: 2e-2,
         }
@@ -64,25 +83,111 @@ pub struct JumpState {
     pub residual_norm: f64,
 }
 
-/// A predicted jump of a slow sweep.
+/// How the motion integrated just past an exit settled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settled {
+    /// Frequency of the integration, Ω_j (1 ± offset).
+    pub omega: f64,
+    /// Period-1, period-k, or not periodic within `max_settle_periods`.
+    pub status: Status,
+    /// Periods integrated until the return (the cap when not periodic).
+    pub periods: usize,
+    /// Last relative stroboscopic change for the k of the status (k = 1 when not periodic).
+    pub strobe_change: f64,
+    /// Fundamental transmissibility per DOF of the settled motion (dB, measured over the
+    /// time-domain sweeps' window: 4 periods when periodic, 200 when not).
+    pub t_db: Vec<f64>,
+}
+
+/// A predicted jump of a slow sweep, at a located exit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PredictedJump {
     /// Sweep direction.
     pub direction: Direction,
-    /// Frequency at which the sweep leaves its stable segment.
+    /// Frequency of the located point at which the sweep leaves its stable segment.
     pub omega: f64,
-    /// What ends the segment: the located stability change, or `Fold` for a turn in Ω without one.
+    /// The located stability change, or `Fold` for a located fold where Ω turns.
     pub cause: ChangeKind,
     /// The exit lies between `points[after_point]` and `points[after_point + 1]`.
     pub after_point: usize,
     /// The solution at the exit.
     pub from: JumpState,
-    /// Where it lands (None if Newton failed from the settled motion).
-    pub to: Option<JumpState>,
-    /// T(to) − T(from) per DOF (dB); empty when `to` is None.
+    /// How the motion settled past the exit (an error when the integration could not run or
+    /// diverged).
+    pub settled: Result<Settled, SweepError>,
+    /// With period-1 motion: the solution Newton reaches on the balance from its Fourier
+    /// coefficients (None when Newton did not converge).
+    pub balance: Option<JumpState>,
+    /// T(landing) − T(from) per DOF (dB); empty without a landing.
     pub delta_t_db: Vec<f64>,
-    /// Relative change of the stroboscopic state over the last settled period (small: periodic).
-    pub settle_change: f64,
+}
+
+impl PredictedJump {
+    /// Where the sweep lands: the balance's solution from period-1 motion, when Hill calls it
+    /// stable or marginal. None when the motion is not period-1, Newton failed, or the balance's
+    /// solution is unstable (the balance does not represent the settled motion).
+    pub fn landing(&self) -> Option<&JumpState> {
+        self.balance
+            .as_ref()
+            .filter(|b| b.stability != Stability::Unstable)
+    }
+}
+
+/// Where the prediction of a sweep ends (after its last jump, if any).
+#[derive(Debug, Clone, PartialEq)]
+pub enum SweepEnd {
+    /// The sweep follows the branch to its end on the end of the range, Ω.
+    RangeEnd {
+        /// Ω of that end.
+        omega: f64,
+    },
+    /// The branch does not reach `start`, the end of the range where the sweep starts: nothing is
+    /// predicted for this sweep. Its end nearest to `start` is at `omega`.
+    NotEntered {
+        /// The range end where the sweep starts.
+        start: f64,
+        /// Ω of the branch end.
+        omega: f64,
+        /// Why the trace stopped there (None: the branch begins there).
+        reason: Option<StopReason>,
+    },
+    /// The branch is unstable where the sweep enters it, at Ω.
+    UnstableEntry {
+        /// Ω of the entry.
+        omega: f64,
+    },
+    /// The sweep follows the branch to its end at Ω, before the end of the range: nothing is
+    /// predicted beyond.
+    BranchStopped {
+        /// Ω of the branch end.
+        omega: f64,
+        /// Why the trace stopped there (None: the branch begins there).
+        reason: Option<StopReason>,
+    },
+    /// The branch becomes unstable (or Ω turns back, `turn`) between two consecutive points with no
+    /// located point between them: no jump is predicted there.
+    Unlocated {
+        /// Ω of the two points, in sweep order.
+        between: (f64, f64),
+        /// Ω turns back there (else the next point is unstable).
+        turn: bool,
+    },
+    /// The last jump does not land on a stable solution on another segment of the branch, so the
+    /// sweep is not followed further.
+    NotFollowed,
+    /// `max_jumps` jumps were followed.
+    MaxJumps,
+}
+
+/// The prediction of one slow sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepPrediction {
+    /// Up or down.
+    pub direction: Direction,
+    /// Its jumps, in sweep order.
+    pub jumps: Vec<PredictedJump>,
+    /// Where the prediction ends.
+    pub end: SweepEnd,
 }
 
 fn label(branch: &Branch, i: usize) -> Stability {
@@ -92,21 +197,45 @@ fn label(branch: &Branch, i: usize) -> Stability {
         .map_or(Stability::Stable, |f| f.label())
 }
 
-/// Exit of a sweep walking the branch from point `start` (forward or backward in arclength) in
-/// `direction`: (after_point, Ω, x, cause), or None at the branch end.
+/// Whether `lambda` is `bound` (to 1e-9 relative: a run stops exactly on its bound).
+fn on(lambda: f64, bound: f64) -> bool {
+    (lambda - bound).abs() <= 1e-9 * bound.abs().max(f64::MIN_POSITIVE)
+}
+
+/// Why branch end `i` (0 or the last point) is not a range end: the stop reason for the last point,
+/// None for the first (the branch begins there).
+fn end_reason(branch: &Branch, i: usize) -> Option<StopReason> {
+    (i + 1 == branch.points.len() && i > 0).then_some(branch.stop.reason)
+}
+
+/// Where a sweep walking the branch from point `start` (forward or backward in arclength) in
+/// `direction` leaves it: Ok((after_point, Ω, x, cause)) at a located point, Err at the branch end
+/// or at an unlocated change.
 fn exit(
     branch: &Branch,
+    range: (f64, f64),
     start: usize,
     forward: bool,
     direction: Direction,
-) -> Option<(usize, f64, Vec<f64>, ChangeKind)> {
+) -> Result<(usize, f64, Vec<f64>, ChangeKind), SweepEnd> {
     let n = branch.points.len();
     let mut i = start;
     loop {
-        let j = if forward {
-            (i + 1 < n).then_some(i + 1)?
+        let next = if forward {
+            (i + 1 < n).then_some(i + 1)
         } else {
-            i.checked_sub(1)?
+            i.checked_sub(1)
+        };
+        let Some(j) = next else {
+            let omega = branch.points[i].lambda;
+            return Err(if on(omega, range.0) || on(omega, range.1) {
+                SweepEnd::RangeEnd { omega }
+            } else {
+                SweepEnd::BranchStopped {
+                    omega,
+                    reason: end_reason(branch, i),
+                }
+            });
         };
         let after = i.min(j);
         let (li, lj) = (branch.points[i].lambda, branch.points[j].lambda);
@@ -121,32 +250,32 @@ fn exit(
                 v.into_iter().next_back()
             }
         };
-        if label(branch, j) == Stability::Unstable {
-            let changes = branch
+        let unstable = label(branch, j) == Stability::Unstable;
+        let located = if unstable {
+            branch
                 .stability_changes
                 .iter()
                 .filter(|c| c.at.after_point == after)
                 .map(|c| (c.at.lambda, c.at.x.clone(), c.at.kind))
-                .collect();
-            let (l, x, kind) = pick(changes).unwrap_or_else(|| {
-                let (a, b) = (&branch.points[i], &branch.points[j]);
-                let x = a.x.iter().zip(&b.x).map(|(p, q)| 0.5 * (p + q)).collect();
-                (0.5 * (a.lambda + b.lambda), x, ChangeKind::Fold)
-            });
-            return Some((after, l, x, kind));
-        }
-        if turns {
-            let folds = branch
+                .collect()
+        } else if turns {
+            branch
                 .special_points
                 .iter()
                 .filter(|s| s.after_point == after && s.kind == SpecialKind::Fold)
                 .map(|s| (s.lambda, s.x.clone(), ChangeKind::Fold))
-                .collect();
-            let (l, x, kind) =
-                pick(folds).unwrap_or_else(|| (li, branch.points[i].x.clone(), ChangeKind::Fold));
-            return Some((after, l, x, kind));
-        }
-        i = j;
+                .collect()
+        } else {
+            i = j;
+            continue;
+        };
+        return match pick(located) {
+            Some((l, x, kind)) => Ok((after, l, x, kind)),
+            None => Err(SweepEnd::Unlocated {
+                between: (li, lj),
+                turn: !unstable,
+            }),
+        };
     }
 }
 
@@ -205,13 +334,18 @@ fn state(
     }
 }
 
-/// Settles the motion at `omega` from the orbit `x` (perturbed) and returns the HB coefficients
-/// of the last period and the relative change of the stroboscopic state over it.
-fn settle(hb: &HarmonicBalance, x: &[f64], omega: f64, s: &JumpSettings) -> (Vec<f64>, f64) {
+/// Integrates the motion at `omega` from the orbit `x` (perturbed) until it settles (the settling of
+/// one time-domain sweep frequency, [`time_domain::sweep`]); for period-1 motion also returns the HB
+/// coefficients of one settled period.
+fn settle(
+    hb: &HarmonicBalance,
+    x: &[f64],
+    omega: f64,
+    s: &JumpSettings,
+) -> Result<(Settled, Option<Vec<f64>>), SweepError> {
     let n = hb.dofs();
     let op = hb.operating_at(omega);
     let system = time_check::system_at(hb, &op);
-    let steps = time_check::steps_per_period(hb, x, &op);
     let (mut u, mut v) = hb.state_at(x, omega, 0.0);
     let scale = u.iter().map(|a| a.abs()).fold(1e-12, f64::max);
     for (d, w) in u.iter_mut().enumerate() {
@@ -220,40 +354,46 @@ fn settle(hb: &HarmonicBalance, x: &[f64], omega: f64, s: &JumpSettings) -> (Vec
     }
     v.iter_mut()
         .for_each(|w| *w += s.perturbation * scale * omega);
-    let (u1, v1) = time_check::integrate(
-        &system,
+    let settings = SweepSettings {
+        settle_tolerance: s.settle_tolerance,
+        max_transient_periods: s.max_settle_periods,
+        max_subharmonic: s.max_subharmonic,
+        initial_state: Some(u.into_iter().chain(v).collect()),
+        ..SweepSettings::default()
+    };
+    let run = time_domain::sweep(&system, &[omega], Direction::Up, &settings, None)?;
+    let point = &run.points[0];
+    let settled = Settled {
         omega,
-        &u,
-        &v,
-        s.settle_periods.saturating_sub(1),
-        steps,
-        |_, _, _, _| {},
-    );
+        status: point.status,
+        periods: point.transient_periods,
+        strobe_change: point.strobe_change,
+        t_db: point.fundamental_db.clone(),
+    };
+    if point.status != Status::Periodic {
+        return Ok((settled, None));
+    }
+    // One more period from the settled state (phase 0: the window is whole periods), sampled.
+    let steps = time_check::steps_per_period(hb, x, &op);
     let mut samples = vec![vec![0.0; n]; steps];
-    let (u2, v2) = time_check::integrate(&system, omega, &u1, &v1, 1, steps, |p, k, u, _| {
+    let (u0, v0) = point.final_state.split_at(n);
+    time_check::integrate(&system, omega, u0, v0, 1, steps, |p, k, u, _| {
         if p == 0 {
             samples[k].copy_from_slice(u);
         }
     });
-    let strobe_scale = u2.iter().chain(&v2).map(|a| a.abs()).fold(1e-300, f64::max);
-    let change = u1
-        .iter()
-        .chain(&v1)
-        .zip(u2.iter().chain(&v2))
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max)
-        / strobe_scale;
-    (fourier_coefficients(hb, &samples), change)
+    Ok((settled, Some(fourier_coefficients(hb, &samples))))
 }
 
-/// Predicted jumps of a slow up-sweep and a slow down-sweep along `branch`, traced in Ω (with
-/// Floquet data, e.g. by [`super::WithStability`]; a point without it counts as stable, so only
-/// folds end segments) of `hb`. Up-sweep jumps first, each direction in sweep order.
+/// Predicted jumps of a slow up-sweep and a slow down-sweep over `range` (Ω_lo, Ω_hi) along
+/// `branch`, traced in Ω (with Floquet data, e.g. by [`super::WithStability`]; a point without it
+/// counts as stable, so only folds end segments) of `hb`. The up-sweep first, then the down-sweep.
 pub fn predict(
     hb: &HarmonicBalance,
     branch: &Branch,
+    range: (f64, f64),
     settings: &JumpSettings,
-) -> Vec<PredictedJump> {
+) -> Vec<SweepPrediction> {
     let Ok(hill) = Hill::new(hb) else {
         return Vec::new();
     };
@@ -261,72 +401,107 @@ pub fn predict(
     if n < 2 {
         return Vec::new();
     }
-    let rising = branch.points[0].lambda <= branch.points[n - 1].lambda;
-    let mut out = Vec::new();
-    for direction in [Direction::Up, Direction::Down] {
-        // Enter at the end of the branch the sweep reaches first.
-        let forward = rising == (direction == Direction::Up);
-        let mut start = if forward { 0 } else { n - 1 };
-        let mut walk_forward = forward;
-        if label(branch, start) == Stability::Unstable {
-            continue;
-        }
-        for _ in 0..settings.max_jumps {
-            let Some((after, omega, x, cause)) = exit(branch, start, walk_forward, direction)
-            else {
-                break;
+    let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+    [Direction::Up, Direction::Down]
+        .into_iter()
+        .map(|direction| {
+            let start = if direction == Direction::Up { lo } else { hi };
+            let (jumps, end) = match [0, n - 1]
+                .into_iter()
+                .find(|&i| on(branch.points[i].lambda, start))
+            {
+                Some(entry) => follow(hb, &hill, branch, (lo, hi), entry, direction, settings),
+                None => {
+                    // The branch end nearest to where the sweep starts.
+                    let near = if (branch.points[0].lambda - start).abs()
+                        <= (branch.points[n - 1].lambda - start).abs()
+                    {
+                        0
+                    } else {
+                        n - 1
+                    };
+                    let end = SweepEnd::NotEntered {
+                        start,
+                        omega: branch.points[near].lambda,
+                        reason: end_reason(branch, near),
+                    };
+                    (Vec::new(), end)
+                }
             };
-            let from = state(hb, &hill, branch, x.clone(), omega, 0.0, f64::INFINITY);
-            let from = JumpState {
-                segment: Some(after),
-                ..from
-            };
-            let landing_omega = match direction {
-                Direction::Up => omega * (1.0 + settings.offset),
-                Direction::Down => omega * (1.0 - settings.offset),
-            };
-            let (guess, settle_change) = settle(hb, &x, landing_omega, settings);
-            let to = hb
-                .solve_at(guess, &hb.operating_at(landing_omega))
-                .map(|(x, r)| {
-                    state(
-                        hb,
-                        &hill,
-                        branch,
-                        x,
-                        landing_omega,
-                        r,
-                        settings.match_tolerance,
-                    )
-                });
-            let delta_t_db = to.as_ref().map_or(Vec::new(), |t| {
-                t.t_db.iter().zip(&from.t_db).map(|(a, b)| a - b).collect()
-            });
-            let next = to
-                .as_ref()
-                .filter(|t| t.stability != Stability::Unstable)
-                .and_then(|t| t.segment);
-            out.push(PredictedJump {
+            SweepPrediction {
                 direction,
-                omega,
-                cause,
-                after_point: after,
-                from,
-                to,
-                delta_t_db,
-                settle_change,
-            });
-            // Go on along the landing segment in the sweep direction.
-            let Some(k) = next.filter(|&k| k != after) else {
-                break;
-            };
-            let increasing = branch.points[k + 1].lambda > branch.points[k].lambda;
-            walk_forward = increasing == (direction == Direction::Up);
-            start = if walk_forward { k + 1 } else { k };
-            if label(branch, start) == Stability::Unstable {
-                break;
+                jumps,
+                end,
             }
+        })
+        .collect()
+}
+
+/// One sweep entering the branch at point `entry` (0 or the last).
+fn follow(
+    hb: &HarmonicBalance,
+    hill: &Hill,
+    branch: &Branch,
+    range: (f64, f64),
+    entry: usize,
+    direction: Direction,
+    settings: &JumpSettings,
+) -> (Vec<PredictedJump>, SweepEnd) {
+    let mut out = Vec::new();
+    let mut start = entry;
+    let mut walk_forward = entry == 0;
+    if label(branch, start) == Stability::Unstable {
+        let omega = branch.points[start].lambda;
+        return (out, SweepEnd::UnstableEntry { omega });
+    }
+    for _ in 0..settings.max_jumps {
+        let (after, omega, x, cause) = match exit(branch, range, start, walk_forward, direction) {
+            Ok(exit) => exit,
+            Err(end) => return (out, end),
+        };
+        let from = JumpState {
+            segment: Some(after),
+            ..state(hb, hill, branch, x.clone(), omega, 0.0, f64::INFINITY)
+        };
+        let landing_omega = match direction {
+            Direction::Up => omega * (1.0 + settings.offset),
+            Direction::Down => omega * (1.0 - settings.offset),
+        };
+        let settled = settle(hb, &x, landing_omega, settings);
+        let balance = match &settled {
+            Ok((_, Some(guess))) => hb
+                .solve_at(guess.clone(), &hb.operating_at(landing_omega))
+                .map(|(x, r)| {
+                    let tolerance = settings.match_tolerance;
+                    state(hb, hill, branch, x, landing_omega, r, tolerance)
+                }),
+            _ => None,
+        };
+        let mut jump = PredictedJump {
+            direction,
+            omega,
+            cause,
+            after_point: after,
+            from,
+            settled: settled.map(|(s, _)| s),
+            balance,
+            delta_t_db: Vec::new(),
+        };
+        let next = jump.landing().and_then(|t| t.segment);
+        if let Some(to) = jump.landing() {
+            jump.delta_t_db = to.t_db.iter().zip(&jump.from.t_db).map(|(a, b)| a - b).collect();
+        }
+        out.push(jump);
+        // Go on along the landing segment in the sweep direction.
+        let Some(k) = next.filter(|&k| k != after) else {
+            return (out, SweepEnd::NotFollowed);
+        };
+        let increasing = branch.points[k + 1].lambda > branch.points[k].lambda;
+        walk_forward = increasing == (direction == Direction::Up);
+        start = if walk_forward { k + 1 } else { k };
+        if label(branch, start) == Stability::Unstable {
+            return (out, SweepEnd::NotFollowed);
         }
     }
-    out
+    (out, SweepEnd::MaxJumps)
 }

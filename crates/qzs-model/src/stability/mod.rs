@@ -11,7 +11,9 @@ pub mod sweep_exit;
 pub mod time_check;
 
 pub use hill::{Hill, HillResult, Selection};
-pub use jumps::{predict, JumpSettings, JumpState, PredictedJump};
+pub use jumps::{
+    predict, JumpSettings, JumpState, PredictedJump, Settled, SweepEnd, SweepPrediction,
+};
 pub use monodromy::{monodromy_matrix, monodromy_multipliers};
 pub use sweep_exit::{jump_exits, sweep_exit, JumpExit, SweepExit};
 pub use time_check::{orbit_deviation, OrbitDeviation};
