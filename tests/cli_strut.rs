@@ -212,3 +212,96 @@ fn an_unstable_entry_is_named_in_the_summary() {
         "{out}"
     );
 }
+
+/// Past the branch point at Ω = 0.28030 (H = 7, odd harmonics) the down-sweep's motion settles
+/// period-1 on an asymmetric orbit that odd harmonics cannot hold: the balance's solution from it
+/// is the symmetric one, unstable by Hill, so the summary reports no landing and says why (before:
+/// "lands at Ω = 0.28002 (Unstable)"). With `--even` the landing is that orbit, stable. The settled
+/// motion's T agrees with a time-domain down-sweep from rest at Ω = 0.3 (to 1e-4 dB; both settle
+/// slowly, a multiplier is near 1 there), and so does the even landing (to 0.01 dB). Labels are
+/// lower-case.
+#[test]
+fn a_jump_lands_only_where_the_motion_settles_on_a_stable_solution() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "trace",
+        "--model",
+        "strut",
+        "--from",
+        "0.2",
+        "--to",
+        "3",
+        "--harmonics",
+        "7",
+    ];
+    let out = ok_in(dir.path(), &[&base[..], &["--out", "odd.json"]].concat());
+    assert!(
+        !out.contains("Unstable") && !out.contains("Stable"),
+        "{out}"
+    );
+    assert!(
+        out.contains(
+            "down sweep leaves at Ω = 0.48351 (fold): lands at Ω = 0.48303 (stable, period-1 after"
+        ),
+        "{out}"
+    );
+    assert!(
+        out.contains("down sweep leaves at Ω = 0.28030 (branch_point): no landing: the motion settles period-1 at Ω = 0.28002 after"),
+        "{out}"
+    );
+    assert!(
+        out.contains("but the balance's solution from it is unstable: the balance (H = 7, odd harmonics) does not represent this motion; try more --harmonics or --even"),
+        "{out}"
+    );
+    let odd = json(&dir.path().join("odd.json"));
+    let bp = &odd["predicted_jumps"][1];
+    assert_eq!(bp["cause"], "branch_point");
+    assert!(
+        bp["lands_at"].is_null() && bp["landing_stability"].is_null(),
+        "{bp}"
+    );
+    assert_eq!(bp["balance_stability"], "unstable");
+    assert_eq!(bp["settled"]["status"]["kind"], "periodic");
+    let settled_at = f(&bp["settled"]["omega"]);
+    assert!((settled_at - 0.28030 * (1.0 - 1e-3)).abs() < 1e-5, "{bp}");
+    assert_eq!(
+        odd["prediction_ends"][1],
+        serde_json::json!({"direction": "down", "end": {"kind": "not_followed"}})
+    );
+
+    // Independent: the time domain from rest, down to the landing frequency.
+    let td = qzs_model::time_domain::sweep(
+        &StrutModel::default().system(),
+        &[0.3, 0.29, 0.285, 0.281, settled_at],
+        qzs_model::time_domain::Direction::Down,
+        &qzs_model::time_domain::SweepSettings::default(),
+        None,
+    )
+    .unwrap();
+    let last = td.points.last().unwrap();
+    assert_eq!(last.status, qzs_model::time_domain::Status::Periodic);
+    let t_td = last.fundamental_db[0];
+    assert!(
+        (f(&bp["settled"]["t_db"][0]) - t_td).abs() < 1e-4,
+        "{bp} vs {t_td}"
+    );
+
+    let out = ok_in(
+        dir.path(),
+        &[&base[..], &["--even", "--out", "even.json"]].concat(),
+    );
+    assert!(
+        out.contains("down sweep leaves at Ω = 0.28030 (branch_point): lands at Ω = 0.28002 (stable, period-1 after"),
+        "{out}"
+    );
+    let even = json(&dir.path().join("even.json"));
+    let bp = even["predicted_jumps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|j| j["cause"] == "branch_point")
+        .unwrap();
+    assert_eq!(bp["landing_stability"], "stable");
+    let t_landing = f(&bp["t_db"][0]) + f(&bp["delta_t_db"][0]);
+    assert!((t_landing - t_td).abs() < 0.01, "{bp} vs {t_td}");
+}

@@ -173,10 +173,14 @@ fn linear_counterpart_matches_its_closed_form() {
     assert!((peak_omega - 1.0).abs() < 0.03, "{line}");
 }
 
+/// ζ = 0.01, H = 1: the sweeps leave at located folds (Ω = 0.078511 up, 0.112804 down), and past
+/// both the motion integrated from the exit orbit is not periodic within 2000 periods, as in the
+/// time-domain sweeps from rest (`tests/stability_time.rs`: the up sweep is not periodic at every
+/// frequency from 0.07488 to 0.09548): no landing, so neither sweep is followed further.
 #[test]
-fn light_damping_stores_predicted_jumps_with_their_landings() {
+fn light_damping_stores_predicted_jumps_and_how_they_settle() {
     let dir = tempfile::tempdir().unwrap();
-    ok_in(
+    let out = ok_in(
         dir.path(),
         &[
             "trace", "--from", "0.01", "--to", "10", "--zeta", "0.01", "--out", "j.json",
@@ -186,14 +190,12 @@ fn light_damping_stores_predicted_jumps_with_their_landings() {
     let jumps = doc["predicted_jumps"]
         .as_array()
         .expect("predicted jumps stored");
-    let first = |dir: &str| {
-        jumps
-            .iter()
-            .find(|j| j["direction"] == dir)
-            .expect("a jump each way")
-    };
-    let (up, down) = (first("up"), first("down"));
-    // The sweeps leave at located folds of the branch (Ω = 0.078511 up, 0.112804 down at H = 1) ...
+    assert_eq!(jumps.len(), 2, "{jumps:?}");
+    let (up, down) = (&jumps[0], &jumps[1]);
+    assert_eq!(
+        (&up["direction"], &down["direction"]),
+        (&"up".into(), &"down".into())
+    );
     let folds: Vec<f64> = doc["branches"][0]["special_points"]
         .as_array()
         .unwrap()
@@ -201,21 +203,69 @@ fn light_damping_stores_predicted_jumps_with_their_landings() {
         .filter(|s| s["type"] == "fold")
         .map(|s| f(&s["omega"]))
         .collect();
-    for j in [up, down] {
+    for (j, at) in [(up, 0.078511), (down, 0.112804)] {
+        assert!((f(&j["omega"]) - at).abs() < 1e-6, "{j}");
         assert!(
             folds.iter().any(|w| (w - f(&j["omega"])).abs() < 1e-9),
             "{j}"
         );
         assert_eq!(j["cause"], "fold");
-        // ... and land on a stable solution just past the fold, with a jump of more than 10 dB.
-        assert_eq!(j["landing_stability"], "stable");
-        let dt: f64 = j["delta_t_db"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| f(v).abs())
-            .fold(0.0, f64::max);
-        assert!(dt > 10.0, "{j}");
+        assert_eq!(j["settled"]["status"]["kind"], "not_periodic", "{j}");
+        assert_eq!(j["settled"]["periods"], 2000, "{j}");
+        assert!(f(&j["settled"]["strobe_change"]) > 0.01, "{j}");
+        assert!(
+            j["lands_at"].is_null() && j["balance_stability"].is_null(),
+            "{j}"
+        );
     }
-    assert!(f(&up["lands_at"]) > f(&up["omega"]) && f(&down["lands_at"]) < f(&down["omega"]));
+    for end in doc["prediction_ends"].as_array().unwrap() {
+        assert_eq!(end["end"]["kind"], "not_followed", "{end}");
+    }
+    assert!(
+        out.contains("up sweep leaves at Ω = 0.078511 (fold): no landing: the motion is not periodic after 2000 periods at Ω = 0.078589"),
+        "{out}"
+    );
+}
+
+/// ζ = 1e-6 stops at the step limit at Ω = 3.9826: the summary says where, why and what to try,
+/// and no down-sweep jump is predicted from the cut end (before: "down sweep leaves at
+/// Ω = 3.9826 (fold)", a fold that was never located).
+#[test]
+fn a_branch_cut_at_the_step_limit_gets_no_invented_jump() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok_in(
+        dir.path(),
+        &[
+            "trace", "--from", "0.01", "--to", "10", "--zeta", "1e-6", "--out", "z.json",
+        ],
+    );
+    assert!(
+        out.contains("stop: step limit (--max-steps) reached at Ω = 3.9826, before the end of the range (Ω = 10); raise --max-steps"),
+        "{out}"
+    );
+    assert!(
+        out.contains("down-sweep (decreasing Ω) jumps at: none predicted: the branch stopped at Ω = 3.9826 (step limit, --max-steps) and does not reach Ω = 10, where this sweep starts; raise --max-steps"),
+        "{out}"
+    );
+    assert!(!out.contains("down sweep leaves"), "{out}");
+    let doc = json(&dir.path().join("z.json"));
+    let down = &doc["prediction_ends"][1];
+    assert_eq!(down["direction"], "down");
+    assert_eq!(down["end"]["kind"], "not_entered");
+    assert_eq!(down["end"]["start"], 10.0);
+    assert_eq!(down["end"]["stop"], "max_steps");
+    assert_eq!(
+        f(&down["end"]["omega"]),
+        f(&doc["branches"][0]["stop"]["omega"])
+    );
+    // Every predicted jump leaves at a located point of the branch.
+    let located: Vec<f64> = doc["branches"][0]["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| f(&s["omega"]))
+        .collect();
+    for j in doc["predicted_jumps"].as_array().unwrap() {
+        assert!(located.contains(&f(&j["omega"])), "{j}");
+    }
 }

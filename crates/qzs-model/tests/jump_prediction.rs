@@ -42,7 +42,12 @@ fn assert_located(branch: &Branch, sweeps: &[SweepPrediction]) {
         let fold = branch
             .folds()
             .any(|f| f.lambda == j.omega && j.cause == ChangeKind::Fold);
-        assert!(change || fold, "{:?} at {} is not located", j.cause, j.omega);
+        assert!(
+            change || fold,
+            "{:?} at {} is not located",
+            j.cause,
+            j.omega
+        );
     }
 }
 
@@ -66,9 +71,14 @@ fn no_jump_at_an_unlocated_change() {
         let s = of(&sweeps, direction);
         assert!(s.jumps.is_empty(), "{direction:?}: {:?}", s.jumps);
         match s.end {
-            SweepEnd::Unlocated { between: (a, b), .. } => {
+            SweepEnd::Unlocated {
+                between: (a, b), ..
+            } => {
                 let margin = 1e-3 * fold;
-                assert!(a.min(b) - margin <= fold && fold <= a.max(b) + margin, "{a} {b} {fold}");
+                assert!(
+                    a.min(b) - margin <= fold && fold <= a.max(b) + margin,
+                    "{a} {b} {fold}"
+                );
                 assert!(a != b && (a - b).abs() < 0.05 * fold, "{a} {b}");
             }
             ref end => panic!("{direction:?}: {end:?}"),
@@ -125,7 +135,11 @@ fn the_hexapod_cut_at_the_step_limit_gives_no_down_sweep_jump() {
         .run(&x0, 0.01, 10.0)
         .unwrap();
     assert_eq!(branch.stop.reason, StopReason::MaxSteps);
-    assert!((branch.stop.lambda - 3.9826).abs() < 1e-4, "{}", branch.stop.lambda);
+    assert!(
+        (branch.stop.lambda - 3.9826).abs() < 1e-4,
+        "{}",
+        branch.stop.lambda
+    );
     let sweeps = predict(&hb, &branch, (0.01, 10.0), &JumpSettings::default());
     assert_located(&branch, &sweeps);
     let down = of(&sweeps, Direction::Down);
@@ -229,4 +243,3 @@ fn the_strut_landing_past_its_branch_point_is_the_settled_motion() {
     let landing = bp.landing().expect("a stable landing with even harmonics");
     assert!((landing.t_db[0] - last.fundamental_db[0]).abs() < 0.01);
 }
-

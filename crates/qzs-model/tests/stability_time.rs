@@ -13,7 +13,9 @@ use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
 use qzs_model::system::StrutSystem;
-use qzs_model::time_domain::{log_spaced, match_jumps, sweep_both, Direction, SweepSettings};
+use qzs_model::time_domain::{
+    log_spaced, match_jumps, sweep_both, Direction, Status, SweepSettings,
+};
 
 fn odd(h: usize) -> HarmonicLayout {
     HarmonicLayout {
@@ -239,11 +241,14 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
 /// The hexapod at ζ = 0.01, Ω 0.01 → 10, against the time-domain sweeps over 200 log-spaced Ω
 /// (one step = 3.5 %), both directions.
 ///
-/// 1. H = 1 (Hill over 0..1), `predict`: up-sweep exits 0.078511 and 0.116636, down-sweep 0.112804
-///    and 0.094872; the time-domain up sweep falls in (0.07233, 0.07488), (0.11357, 0.11758) and
-///    (0.15522, 0.16071), the down sweep rises in (0.11357, 0.10970) and falls in
-///    (0.09885, 0.09548). Three of the four lie within one step (0, 0, 0 and 0.18 steps); the
-///    first up-sweep one is 1.36 steps above the sweep's jump: H = 1 misplaces the segment's end.
+/// 1. H = 1 (Hill over 0..1), `predict`: the up-sweep leaves at the fold 0.078511, the down-sweep
+///    at the fold 0.112804; past both the motion integrated from the exit orbit is not periodic
+///    after 2000 periods (stroboscopic change 0.20 and 0.053), so neither has a landing and
+///    neither sweep is followed further (a projection of 400 periods onto H = 1 used to "land"
+///    there and give second exits 0.116636 and 0.094872 out of that non-periodic motion). The
+///    time-domain up sweep falls in (0.07233, 0.07488) and is not periodic from there to 0.09548;
+///    the down sweep rises in (0.11357, 0.10970): the down exit lies inside (0 steps), the up exit
+///    1.36 steps above: H = 1 misplaces the segment's end.
 /// 2. H = 9, `sweep_exit` from the periodic point before each jump (T₁ matched to a branch segment
 ///    within 0.5 dB; H = 9's truncation error there is below 0.4 dB, the next-nearest segment
 ///    1.8 dB away): all 7 such jumps lie within one step of where their segment ends (6 inside
@@ -260,15 +265,30 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
         .unwrap()
         .run(&x0, 0.01, 10.0)
         .unwrap();
-    let jumps = all_jumps(predict(&hb, &branch, (0.01, 10.0), &JumpSettings::default()));
-    jumps.iter().for_each(print_jump);
-    for j in &jumps {
-        if let Some(to) = &j.balance {
-            assert!(to.residual_norm < 1e-8);
-        }
+    let sweeps_hb = predict(&hb, &branch, (0.01, 10.0), &JumpSettings::default());
+    for s in &sweeps_hb {
+        assert_eq!(s.jumps.len(), 1, "{:?}", s.jumps);
+        assert_eq!(s.end, SweepEnd::NotFollowed);
+        let settled = s.jumps[0].settled.as_ref().unwrap();
+        assert_eq!(settled.status, Status::NotPeriodic);
+        assert_eq!(settled.periods, 2000);
+        assert!(settled.strobe_change > 0.01, "{settled:?}");
+        assert!(s.jumps[0].landing().is_none());
     }
+    let jumps = all_jumps(sweeps_hb);
+    jumps.iter().for_each(print_jump);
     let omegas = log_spaced(0.01, 10.0, 200).unwrap();
     let sweeps = sweep_both(hb.system(), &omegas, &SweepSettings::default(), None).unwrap();
+    // Past its jump the time-domain up sweep is not periodic at every frequency from 0.07488 to
+    // 0.09548, around the up-sweep's landing frequency 0.078589: as `predict` found.
+    for p in sweeps
+        .up
+        .points
+        .iter()
+        .filter(|p| p.omega > 0.074 && p.omega < 0.096)
+    {
+        assert_eq!(p.status, Status::NotPeriodic, "{}", p.omega);
+    }
     let predicted = |d: Direction| -> Vec<f64> {
         jumps
             .iter()
@@ -295,9 +315,7 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
             .map(|s| s.2)
             .unwrap_or_else(|| panic!("no {d:?} prediction at {omega}: {steps:?}"))
     };
-    assert!(near(Direction::Up, 0.116636) <= 1.0, "{steps:?}");
     assert!(near(Direction::Down, 0.112804) <= 1.0, "{steps:?}");
-    assert!(near(Direction::Down, 0.094872) <= 1.0, "{steps:?}");
     // The one that misses: above the sweep's jump by more than one step, by less than two.
     let off = near(Direction::Up, 0.078511);
     assert!(off > 1.0 && off < 2.0, "{steps:?}");

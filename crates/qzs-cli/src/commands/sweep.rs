@@ -104,6 +104,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         linear_counterpart: None,
         time_domain: Some(time_domain),
         predicted_jumps: None,
+        prediction_ends: None,
         isola_search: None,
         segment_exits: None,
     };

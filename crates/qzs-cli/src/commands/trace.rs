@@ -8,8 +8,9 @@ use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::json::{
     finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, HarmonicSelection,
-    JumpDoc, LinearCurve, Overrides, PointDoc, Provenance, SegmentExitDoc, SpecialDoc, SpecialType,
-    Stability, StopDoc, StopKind, TimeDomain, SCHEMA, SCHEMA_VERSION, SEGMENT_MATCH_DB,
+    JumpDoc, LinearCurve, Overrides, PointDoc, PredictionEndDoc, Provenance, SegmentExitDoc,
+    SettledDoc, SpecialDoc, SpecialType, Stability, StopDoc, StopKind, SweepEndDoc, TimeDomain,
+    SCHEMA, SCHEMA_VERSION, SEGMENT_MATCH_DB,
 };
 use crate::problem::{dof_of_monitor, Traced};
 use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
@@ -23,7 +24,7 @@ use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
 use qzs_model::kinematics::{ExactKinematics, Kinematics};
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::platform;
-use qzs_model::stability::{jump_exits, predict, Hill, JumpSettings};
+use qzs_model::stability::{jump_exits, predict, Hill, JumpSettings, PredictedJump, SweepEnd};
 use qzs_model::time_domain::Direction;
 use qzs_model::transmissibility::linear_db;
 use std::io::IsTerminal;
@@ -218,12 +219,10 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch, names: &[String]
             omega: p.lambda,
             state: blocks(&p.x, n),
             t_db: t(&p.x, p.lambda),
-            stability: match p.floquet.as_ref().map(continuation::Floquet::label) {
-                Some(FloquetLabel::Stable) => Stability::Stable,
-                Some(FloquetLabel::Unstable) => Stability::Unstable,
-                Some(FloquetLabel::Marginal) => Stability::Marginal,
-                None => Stability::Unknown,
-            },
+            stability: p
+                .floquet
+                .as_ref()
+                .map_or(Stability::Unknown, |f| stability_doc(f.label())),
             floquet: p.floquet.as_ref().map(|f| Floquet {
                 multipliers: f.multipliers.iter().map(|&(re, im)| [re, im]).collect(),
             }),
@@ -260,11 +259,10 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch, names: &[String]
         Some(special_doc(hb, &c.at, (kind, None, None), last))
     }));
     special_points.sort_by_key(|s| s.after_point);
-    let (reason, bound) = match branch.stop.reason {
-        StopReason::ParameterBound(b) => (StopKind::ParameterBound, Some(b)),
-        StopReason::MaxSteps => (StopKind::MaxSteps, None),
-        StopReason::MinStep => (StopKind::MinStep, None),
-        StopReason::ClosedLoop => (StopKind::ClosedLoop, None),
+    let reason = stop_kind(branch.stop.reason);
+    let bound = match branch.stop.reason {
+        StopReason::ParameterBound(b) => Some(b),
+        _ => None,
     };
     BranchDoc {
         id: 0,
@@ -338,25 +336,94 @@ fn direction_name(direction: Direction) -> &'static str {
     }
 }
 
-/// Slow-sweep jumps from the stability labels, with their landings (qzs_model::stability::jumps).
-fn predicted_jumps(hb: &HarmonicBalance, branch: &Branch) -> Vec<JumpDoc> {
-    let label = |s: FloquetLabel| match s {
+/// The document's stop kind of a branch stop reason.
+fn stop_kind(reason: StopReason) -> StopKind {
+    match reason {
+        StopReason::ParameterBound(_) => StopKind::ParameterBound,
+        StopReason::MaxSteps => StopKind::MaxSteps,
+        StopReason::MinStep => StopKind::MinStep,
+        StopReason::ClosedLoop => StopKind::ClosedLoop,
+    }
+}
+
+/// A Hill label as the document's stability label.
+fn stability_doc(s: FloquetLabel) -> Stability {
+    match s {
         FloquetLabel::Stable => Stability::Stable,
         FloquetLabel::Unstable => Stability::Unstable,
         FloquetLabel::Marginal => Stability::Marginal,
-    };
-    predict(hb, branch, &JumpSettings::default())
-        .into_iter()
-        .map(|j| JumpDoc {
-            direction: direction_name(j.direction).into(),
-            omega: j.omega,
-            cause: change_name(j.cause).into(),
-            t_db: j.from.t_db.clone(),
-            lands_at: j.to.as_ref().map(|to| to.omega),
-            landing_stability: j.to.as_ref().map(|to| label(to.stability)),
-            delta_t_db: j.delta_t_db,
-        })
-        .collect()
+    }
+}
+
+fn jump_doc(j: PredictedJump) -> JumpDoc {
+    let landing = j.landing();
+    JumpDoc {
+        direction: direction_name(j.direction).into(),
+        omega: j.omega,
+        cause: change_name(j.cause).into(),
+        t_db: j.from.t_db.clone(),
+        lands_at: landing.map(|to| to.omega),
+        landing_stability: landing.map(|to| stability_doc(to.stability)),
+        settled: j.settled.as_ref().ok().map(|s| SettledDoc {
+            omega: s.omega,
+            status: s.status,
+            periods: s.periods,
+            strobe_change: finite(s.strobe_change),
+            t_db: s.t_db.clone(),
+        }),
+        settle_error: j.settled.as_ref().err().map(|e| e.to_string()),
+        balance_stability: j.balance.as_ref().map(|b| stability_doc(b.stability)),
+        delta_t_db: j.delta_t_db,
+    }
+}
+
+fn end_doc(end: SweepEnd) -> SweepEndDoc {
+    match end {
+        SweepEnd::RangeEnd { omega } => SweepEndDoc::RangeEnd { omega },
+        SweepEnd::NotEntered {
+            start,
+            omega,
+            reason,
+        } => SweepEndDoc::NotEntered {
+            start,
+            omega,
+            stop: reason.map(stop_kind),
+        },
+        SweepEnd::UnstableEntry { omega } => SweepEndDoc::UnstableEntry { omega },
+        SweepEnd::BranchStopped { omega, reason } => SweepEndDoc::BranchStopped {
+            omega,
+            stop: reason.map(stop_kind),
+        },
+        SweepEnd::Unlocated {
+            between: (a, b),
+            turn: false,
+        } => SweepEndDoc::UnlocatedChange { between: [a, b] },
+        SweepEnd::Unlocated {
+            between: (a, b),
+            turn: true,
+        } => SweepEndDoc::UnlocatedTurn { between: [a, b] },
+        SweepEnd::NotFollowed => SweepEndDoc::NotFollowed,
+        SweepEnd::MaxJumps => SweepEndDoc::MaxJumps,
+    }
+}
+
+/// Slow-sweep jumps over `range` from the stability labels, with their landings, and where each
+/// sweep's prediction ends (qzs_model::stability::jumps).
+fn predicted_jumps(
+    hb: &HarmonicBalance,
+    branch: &Branch,
+    range: (f64, f64),
+) -> (Vec<JumpDoc>, Vec<PredictionEndDoc>) {
+    let mut jumps = Vec::new();
+    let mut ends = Vec::new();
+    for sweep in predict(hb, branch, range, &JumpSettings::default()) {
+        jumps.extend(sweep.jumps.into_iter().map(jump_doc));
+        ends.push(PredictionEndDoc {
+            direction: direction_name(sweep.direction).into(),
+            end: end_doc(sweep.end),
+        });
+    }
+    (jumps, ends)
 }
 
 /// `--harmonics`: a fixed H, or the automatic choice up to `max`.
@@ -612,6 +679,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
             _ => None,
         },
         predicted_jumps: None,
+        prediction_ends: None,
         isola_search: None,
         segment_exits: None,
         time_domain: validate
@@ -631,10 +699,11 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         .map(|td| segment_exits(&hb, &branch, td))
         .transpose()?;
     doc.provenance.kinematics = hb.kinematics().name().into();
-    doc.predicted_jumps = problem
-        .hill
-        .is_some()
-        .then(|| predicted_jumps(&hb, &branch));
+    if problem.hill.is_some() {
+        let (jumps, ends) = predicted_jumps(&hb, &branch, (args.from, args.to));
+        doc.predicted_jumps = Some(jumps);
+        doc.prediction_ends = Some(ends);
+    }
     doc.provenance.harmonic_selection = selection;
     Ok(Computed {
         doc,

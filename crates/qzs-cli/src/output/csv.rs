@@ -1,16 +1,7 @@
 //! CSV export of the points: one row per point of every branch, for the chosen DOFs.
 
-use crate::output::json::{Document, Stability};
+use crate::output::json::Document;
 use std::fmt::Write;
-
-fn label(s: Stability) -> &'static str {
-    match s {
-        Stability::Stable => "stable",
-        Stability::Unstable => "unstable",
-        Stability::Marginal => "marginal",
-        Stability::Unknown => "unknown",
-    }
-}
 
 /// Columns `branch,point,omega,stability,T_<dof>_dB…,<coef>_<dof>…`; floats in shortest round-trip form.
 pub fn render(doc: &Document, dofs: &[usize]) -> String {
@@ -26,7 +17,7 @@ pub fn render(doc: &Document, dofs: &[usize]) -> String {
     o.push('\n');
     for b in &doc.branches {
         for (i, p) in b.points.iter().enumerate() {
-            let _ = write!(o, "{},{i},{},{}", b.id, p.omega, label(p.stability));
+            let _ = write!(o, "{},{i},{},{}", b.id, p.omega, p.stability.name());
             for &d in dofs {
                 let _ = write!(o, ",{}", p.t_db[d]);
             }

@@ -11,7 +11,7 @@ use qzs_model::harmonic_order::OrderStep;
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::params::Params;
 use qzs_model::strut_model::StrutModel;
-use qzs_model::time_domain::SweepResult;
+use qzs_model::time_domain::{Status, SweepResult};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -46,6 +46,10 @@ pub struct Document {
     /// computed (qzs_model::stability::jumps).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub predicted_jumps: Option<Vec<JumpDoc>>,
+    /// Where the prediction of each slow sweep ends, with `predicted_jumps` (absent in files
+    /// written before it was recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prediction_ends: Option<Vec<PredictionEndDoc>>,
     /// What `qzs-cont isolas` searched, when it made this file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub isola_search: Option<IsolaSearchDoc>,
@@ -144,26 +148,115 @@ pub struct FoldCurveDoc {
     pub stop: String,
 }
 
-/// A predicted jump of a slow sweep: exit from the stable segment, and the landing found by
-/// integrating 400 periods past the exit and correcting with Newton in the balance.
+/// A predicted jump of a slow sweep: exit from the stable segment at a located point, how the
+/// motion integrated just past it settles, and the landing when it settles period-1 on a stable
+/// solution of the balance.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JumpDoc {
     /// `up` or `down`.
     pub direction: String,
-    /// Ω where the sweep leaves its stable segment.
+    /// Ω of the located point where the sweep leaves its stable segment.
     pub omega: f64,
     /// What ends the segment: `fold`, `branch_point`, `period_doubling` or `neimark_sacker`.
     pub cause: String,
     /// T per DOF at the exit (dB).
     pub t_db: Vec<f64>,
-    /// Ω of the landing solution (null: the settled motion is not a solution of the balance,
-    /// e.g. quasi-periodic).
+    /// Ω of the landing solution; null when the motion does not settle period-1 on a stable
+    /// solution of the balance (see `settled` and `balance_stability`).
     pub lands_at: Option<f64>,
-    /// Stability label of the landing solution.
+    /// Stability label of the landing solution (`stable` or `marginal`).
     pub landing_stability: Option<Stability>,
     /// T(landing) − T(exit) per DOF (dB); empty without a landing.
     pub delta_t_db: Vec<f64>,
+    /// How the motion integrated just past the exit settled (absent in older files, and when the
+    /// integration failed: see `settle_error`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settled: Option<SettledDoc>,
+    /// Why the integration failed (e.g. the state became non-finite).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle_error: Option<String>,
+    /// With period-1 motion: Hill's label of the solution Newton reaches on the balance from the
+    /// motion's Fourier coefficients (`unstable`: the balance does not represent the settled motion,
+    /// so it is no landing); null when Newton did not converge or the motion is not period-1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub balance_stability: Option<Stability>,
+}
+
+/// The time integration past a predicted exit (qzs_model::stability::jumps::Settled).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SettledDoc {
+    /// Ω of the integration: the exit's Ω · (1 ± 1e-3).
+    pub omega: f64,
+    /// `{"kind": "periodic"}` (period-1), `{"kind": "subharmonic", "period": k}` or
+    /// `{"kind": "not_periodic"}` (no period-k return within the cap), as in `time_domain`.
+    pub status: Status,
+    /// Periods integrated until the return (the cap when not periodic).
+    pub periods: usize,
+    /// Last relative stroboscopic change for the k of the status (k = 1 when not periodic); null
+    /// if not finite.
+    pub strobe_change: Option<f64>,
+    /// Fundamental transmissibility per DOF of the settled motion (dB).
+    pub t_db: Vec<f64>,
+}
+
+/// Where the prediction of one slow sweep ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PredictionEndDoc {
+    /// `up` or `down`.
+    pub direction: String,
+    /// Why nothing more is predicted.
+    pub end: SweepEndDoc,
+}
+
+/// Why the prediction of a slow sweep ends (qzs_model::stability::jumps::SweepEnd).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind", deny_unknown_fields)]
+pub enum SweepEndDoc {
+    /// The sweep follows the branch to its end on the end of the range, Ω.
+    RangeEnd {
+        /// Ω of that end.
+        omega: f64,
+    },
+    /// The branch does not reach `start`, the range end where the sweep starts; its nearest end
+    /// is at Ω, where the trace stopped (`stop`; null: the branch begins there).
+    NotEntered {
+        /// The range end where the sweep starts.
+        start: f64,
+        /// Ω of the branch end.
+        omega: f64,
+        /// Why the trace stopped there.
+        stop: Option<StopKind>,
+    },
+    /// The branch is unstable where the sweep enters it.
+    UnstableEntry {
+        /// Ω of the entry.
+        omega: f64,
+    },
+    /// The sweep follows the branch to its end at Ω, before the end of the range.
+    BranchStopped {
+        /// Ω of the branch end.
+        omega: f64,
+        /// Why the trace stopped there (null: the branch begins there).
+        stop: Option<StopKind>,
+    },
+    /// The branch becomes unstable between two points (Ω, in sweep order) with nothing located
+    /// between them.
+    UnlocatedChange {
+        /// Ω of the last stable and the first unstable point.
+        between: [f64; 2],
+    },
+    /// Ω turns back between two points with no located fold.
+    UnlocatedTurn {
+        /// Ω of the two points.
+        between: [f64; 2],
+    },
+    /// The last jump does not land on a stable solution on another segment of the branch.
+    NotFollowed,
+    /// `max_jumps` (8) jumps were followed (qzs_model::stability::JumpSettings).
+    MaxJumps,
 }
 
 fn small_kinematics() -> String {
@@ -382,6 +475,18 @@ pub enum Stability {
     Marginal,
     /// Not computed.
     Unknown,
+}
+
+impl Stability {
+    /// The label as written in the JSON and CSV files and printed in the summary.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stability::Stable => "stable",
+            Stability::Unstable => "unstable",
+            Stability::Marginal => "marginal",
+            Stability::Unknown => "unknown",
+        }
+    }
 }
 
 /// Floquet data of a point, when stability was computed.
@@ -707,6 +812,7 @@ mod tests {
             }),
             time_domain: None,
             predicted_jumps: None,
+            prediction_ends: None,
             isola_search: None,
             segment_exits: None,
         }

@@ -3,8 +3,8 @@
 //! jump frequencies of slow sweeps, and the stop reason of each branch.
 
 use crate::output::json::{
-    BranchDoc, Document, IsolaSearchDoc, SpecialType, Stability, StopKind, TimeDomain,
-    SEGMENT_MATCH_DB,
+    BranchDoc, Document, IsolaSearchDoc, JumpDoc, SpecialType, Stability, StopKind, SweepEndDoc,
+    TimeDomain, SEGMENT_MATCH_DB,
 };
 use qzs_model::time_domain::{match_jumps, Direction, Settle, Status};
 use std::fmt::Write;
@@ -366,13 +366,22 @@ pub fn sig(v: f64) -> String {
     }
 }
 
-fn stop_text(b: &BranchDoc) -> String {
+/// Why a branch stopped; for a main branch that stopped before the end of the range (`to`), where
+/// and what to try.
+fn stop_text(b: &BranchDoc, to: f64) -> String {
+    use crate::output::json::BranchKind;
     let at = sig(b.stop.omega);
+    let early = if b.kind == BranchKind::Main {
+        format!(", before the end of the range (Ω = {})", short(to))
+    } else {
+        String::new()
+    };
+    let (_, advice) = stop_advice(b.stop.reason);
     match b.stop.reason {
         StopKind::ParameterBound => format!("reached the end of the range, Ω = {}", short(b.stop.bound.unwrap_or(b.stop.omega))),
-        StopKind::MaxSteps => format!("step limit (--max-steps) reached at Ω = {at}; raise --max-steps"),
+        StopKind::MaxSteps => format!("step limit (--max-steps) reached at Ω = {at}{early}; {advice}"),
         StopKind::MinStep => format!(
-            "step fell below --ds-min at Ω = {at}: the branch could not be followed (try a smaller --ds-max or a looser --tol)"
+            "step fell below --ds-min at Ω = {at}{early}: the branch could not be followed ({advice})"
         ),
         StopKind::ClosedLoop => format!("closed loop: back at its start, Ω = {at}"),
     }
@@ -466,7 +475,7 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
             b.id,
             kind_text(b),
             b.points.len(),
-            stop_text(b)
+            stop_text(b, p.continuation.to)
         );
     }
     let _ = writeln!(o);
@@ -544,6 +553,146 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
         false => JUMP_RULE,
     };
     let _ = writeln!(o, "slow-sweep jumps (rule: {rule}):");
+    render_predicted(o, doc, dofs);
+}
+
+/// Why a trace stopped early, and what to try.
+fn stop_advice(reason: StopKind) -> (&'static str, &'static str) {
+    match reason {
+        StopKind::MaxSteps => ("step limit, --max-steps", "raise --max-steps"),
+        StopKind::MinStep => (
+            "step below --ds-min",
+            "try a smaller --ds-max or --ds-min, or a looser --newton-tol",
+        ),
+        StopKind::ParameterBound => ("end of the range", ""),
+        StopKind::ClosedLoop => ("closed loop", ""),
+    }
+}
+
+/// Why a branch end is not a range end (`None`: the branch begins there), and what to try ("; …",
+/// or empty).
+fn stopped(stop: Option<StopKind>) -> (&'static str, String) {
+    match stop.map(stop_advice) {
+        Some((why, "")) => (why, String::new()),
+        Some((why, advice)) => (why, format!("; {advice}")),
+        None => ("the branch begins there", String::new()),
+    }
+}
+
+/// Why a sweep's prediction ends, or `None` when nothing needs saying (it reached the end of the
+/// range, or the last jump line says why it was not followed).
+fn end_text(end: &SweepEndDoc, jumped: bool) -> Option<String> {
+    Some(match end {
+        SweepEndDoc::RangeEnd { .. } if jumped => return None,
+        SweepEndDoc::RangeEnd { .. } => "none in the traced range".into(),
+        SweepEndDoc::NotEntered { start, omega, stop } => {
+            let (why, advice) = stopped(*stop);
+            format!(
+                "none predicted: the branch stopped at Ω = {} ({why}) and does not reach Ω = {}, where this sweep starts{advice}",
+                sig(*omega),
+                short(*start)
+            )
+        }
+        SweepEndDoc::UnstableEntry { omega } => format!(
+            "none predicted: the branch is unstable where the sweep enters it (Ω = {})",
+            sig(*omega)
+        ),
+        SweepEndDoc::BranchStopped { omega, stop } => {
+            let (why, advice) = stopped(*stop);
+            format!(
+                "{}: the branch stopped at Ω = {} ({why}), before the end of the range{advice}",
+                if jumped {
+                    "nothing predicted beyond"
+                } else {
+                    "none predicted up to where the branch ends"
+                },
+                sig(*omega)
+            )
+        }
+        SweepEndDoc::UnlocatedChange { between: [a, b] } => format!(
+            "no prediction: the branch becomes unstable between Ω = {} and {} with no located bifurcation (a smaller --ds-max may locate it)",
+            sig(*a),
+            sig(*b)
+        ),
+        SweepEndDoc::UnlocatedTurn { between: [a, b] } => format!(
+            "no prediction: Ω turns back between Ω = {} and {} with no located fold (a smaller --ds-max may locate it)",
+            sig(*a),
+            sig(*b)
+        ),
+        SweepEndDoc::NotFollowed => return None,
+        SweepEndDoc::MaxJumps => "not followed further (the most jumps followed per sweep)".into(),
+    })
+}
+
+/// The DOF of `dofs` with the largest |delta(d)|, and that delta (NaN when none is known).
+fn largest(dofs: &[usize], delta: impl Fn(usize) -> Option<f64>) -> (usize, f64) {
+    dofs.iter()
+        .filter_map(|&d| Some((d, delta(d)?)))
+        .max_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
+        .unwrap_or((dofs.first().copied().unwrap_or(0), f64::NAN))
+}
+
+/// Where a predicted jump lands, or how the motion past the exit settles instead.
+fn landing_text(doc: &Document, j: &JumpDoc, dofs: &[usize]) -> String {
+    if let Some(w) = j.lands_at {
+        let (d, dt) = largest(dofs, |d| j.delta_t_db.get(d).copied());
+        let after = j.settled.as_ref().map_or(String::new(), |s| {
+            format!(", period-1 after {} periods", s.periods)
+        });
+        return format!(
+            "lands at Ω = {} ({}{after}), largest ΔT {dt:+.2} dB in {}",
+            sig(w),
+            j.landing_stability.unwrap_or(Stability::Unknown).name(),
+            doc.dofs[d]
+        );
+    }
+    if let Some(e) = &j.settle_error {
+        return format!("no landing: the integration past the exit failed ({e})");
+    }
+    let Some(s) = &j.settled else {
+        return "no periodic landing found (the settled motion is not a solution of the balance)"
+            .into();
+    };
+    let (d, dt) = largest(dofs, |d| Some(s.t_db.get(d)? - j.t_db.get(d)?));
+    let measured = format!("time-domain ΔT {dt:+.2} dB in {}", doc.dofs[d]);
+    let at = sig(s.omega);
+    let layout = &doc.provenance.harmonics;
+    match s.status {
+        Status::Periodic => {
+            let try_more = if layout.odd_only {
+                "try more --harmonics or --even"
+            } else {
+                "try more --harmonics"
+            };
+            let why = match j.balance_stability {
+                Some(label) => format!(
+                    "the balance's solution from it is {}: the balance (H = {}{}) does not represent this motion",
+                    label.name(),
+                    layout.max_harmonic,
+                    if layout.odd_only { ", odd harmonics" } else { "" }
+                ),
+                None => "Newton on the balance finds no solution from it".into(),
+            };
+            format!(
+                "no landing: the motion settles period-1 at Ω = {at} after {} periods ({measured}), but {why}; {try_more}",
+                s.periods
+            )
+        }
+        Status::Subharmonic { period } => format!(
+            "no landing: the motion settles on period-{period} motion at Ω = {at} after {} periods ({measured}), not a solution of the balance",
+            s.periods
+        ),
+        Status::NotPeriodic => format!(
+            "no landing: the motion is not periodic after {} periods at Ω = {at} (quasi-periodic or chaotic, or a transient slower than the cap; {measured} over the last 200 periods)",
+            s.periods
+        ),
+    }
+}
+
+/// The predicted jumps of the slow sweeps, each with its landing, and where each sweep's
+/// prediction ends. Files without `prediction_ends` (older ones, or no stability) get the entry
+/// rule from the branch's own labels.
+fn render_predicted(o: &mut String, doc: &Document, dofs: &[usize]) {
     let (up, down) = jumps(doc);
     // Where each sweep enters the main branch: its lowest-Ω end (up) or highest-Ω end (down).
     let entry = |up: bool| {
@@ -555,14 +704,23 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
             last
         })
     };
-    let show = |v: Option<f64>, up: bool| match (v, entry(up)) {
-        (Some(w), _) => format!("Ω = {}", sig(w)),
-        (None, Some(p)) if p.stability == Stability::Unstable => format!(
-            "none predicted: the branch is unstable where the sweep enters it (Ω = {})",
-            sig(p.omega)
-        ),
-        (None, _) => "none in the traced range".to_string(),
+    let end_of = |dir: &str| {
+        doc.prediction_ends
+            .iter()
+            .flatten()
+            .find(|e| e.direction == dir)
+            .map(|e| &e.end)
     };
+    let show =
+        |v: Option<f64>, up: bool| match (v, end_of(if up { "up" } else { "down" }), entry(up)) {
+            (Some(w), _, _) => format!("Ω = {}", sig(w)),
+            (None, Some(end), _) => end_text(end, false).unwrap_or_else(|| "none".into()),
+            (None, None, Some(p)) if p.stability == Stability::Unstable => format!(
+                "none predicted: the branch is unstable where the sweep enters it (Ω = {})",
+                sig(p.omega)
+            ),
+            (None, None, _) => "none in the traced range".to_string(),
+        };
     let _ = writeln!(
         o,
         "  up-sweep (increasing Ω) jumps at:   {}",
@@ -573,34 +731,29 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
         "  down-sweep (decreasing Ω) jumps at: {}",
         show(down, false)
     );
-    for j in doc.predicted_jumps.iter().flatten() {
-        let landing = match j.lands_at {
-            Some(w) => {
-                let (d, dt) = dofs
-                    .iter()
-                    .map(|&d| (d, j.delta_t_db[d]))
-                    .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-                    .unwrap_or((0, f64::NAN));
-                format!(
-                    "lands at Ω = {} ({:?}), largest ΔT {:+.2} dB in {}",
-                    sig(w),
-                    j.landing_stability.unwrap_or(Stability::Unknown),
-                    dt,
-                    doc.dofs[d]
-                )
-            }
-            None => {
-                "no periodic landing found (the settled motion is not a solution of the balance)"
-                    .into()
-            }
-        };
-        let _ = writeln!(
-            o,
-            "  {} sweep leaves at Ω = {} ({}): {landing}",
-            j.direction,
-            sig(j.omega),
-            j.cause
-        );
+    for dir in ["up", "down"] {
+        let mut jumped = false;
+        for j in doc
+            .predicted_jumps
+            .iter()
+            .flatten()
+            .filter(|j| j.direction == dir)
+        {
+            jumped = true;
+            let _ = writeln!(
+                o,
+                "  {dir} sweep leaves at Ω = {} ({}): {}",
+                sig(j.omega),
+                j.cause,
+                landing_text(doc, j, dofs)
+            );
+        }
+        if let Some(text) = end_of(dir)
+            .filter(|_| jumped)
+            .and_then(|e| end_text(e, true))
+        {
+            let _ = writeln!(o, "  {dir} sweep: {text}");
+        }
     }
 }
 

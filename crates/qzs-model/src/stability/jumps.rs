@@ -489,7 +489,12 @@ fn follow(
         };
         let next = jump.landing().and_then(|t| t.segment);
         if let Some(to) = jump.landing() {
-            jump.delta_t_db = to.t_db.iter().zip(&jump.from.t_db).map(|(a, b)| a - b).collect();
+            jump.delta_t_db = to
+                .t_db
+                .iter()
+                .zip(&jump.from.t_db)
+                .map(|(a, b)| a - b)
+                .collect();
         }
         out.push(jump);
         // Go on along the landing segment in the sweep direction.
