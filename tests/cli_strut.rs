@@ -253,6 +253,8 @@ fn a_jump_lands_only_where_the_motion_settles_on_a_stable_solution() {
         out.contains("but the balance's solution from it is unstable: the balance (H = 7, odd harmonics) does not represent this motion; try more --harmonics or --even"),
         "{out}"
     );
+    // The document alone gives the same summary (the new fields read back).
+    assert_eq!(ok_in(dir.path(), &["summary", "odd.json"]), out);
     let odd = json(&dir.path().join("odd.json"));
     let bp = &odd["predicted_jumps"][1];
     assert_eq!(bp["cause"], "branch_point");
