@@ -169,21 +169,26 @@ fn hexapod_h7_labels_agree_with_200_periods_of_time_integration() {
 }
 
 fn print_jump(j: &PredictedJump) {
-    let to = j.to.as_ref();
+    let to = j.balance.as_ref();
     println!(
-        "{:?} leaves at Ω = {:.6} ({:?}, after point {}), T = {:?} dB -> lands at Ω = {:.6}: {:?}, segment {:?} (distance {:.1e}), ΔT = {:?} dB, settle change {:.1e}",
+        "{:?} leaves at Ω = {:.6} ({:?}, after point {}), T = {:?} dB -> settled {:?} -> balance at Ω = {:.6}: {:?}, segment {:?} (distance {:.1e}), ΔT = {:?} dB",
         j.direction,
         j.omega,
         j.cause,
         j.after_point,
         j.from.t_db.iter().map(|t| (t * 100.0).round() / 100.0).collect::<Vec<_>>(),
+        j.settled.as_ref().map(|s| (s.status, s.periods, s.strobe_change)),
         to.map_or(f64::NAN, |t| t.omega),
         to.map(|t| t.stability),
         to.and_then(|t| t.segment),
         to.map_or(f64::NAN, |t| t.distance),
         j.delta_t_db.iter().map(|t| (t * 100.0).round() / 100.0).collect::<Vec<_>>(),
-        j.settle_change
     );
+}
+
+/// Every predicted jump of both sweeps, up-sweep first.
+fn all_jumps(sweeps: Vec<SweepPrediction>) -> Vec<PredictedJump> {
+    sweeps.into_iter().flat_map(|s| s.jumps).collect()
 }
 
 /// x'' + 0.1x' + x³ = cos Ωt, H = 1 (Hill over 0..1), traced 1 → 3.2: the up sweep leaves the
@@ -202,7 +207,7 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
         .unwrap();
     let folds: Vec<f64> = branch.folds().map(|f| f.lambda).collect();
     assert_eq!(folds.len(), 2, "{folds:?}");
-    let jumps = predict(&hb, &branch, &JumpSettings::default());
+    let jumps = all_jumps(predict(&hb, &branch, (1.0, 3.2), &JumpSettings::default()));
     jumps.iter().for_each(print_jump);
     let up: Vec<_> = jumps
         .iter()
@@ -217,7 +222,7 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
     assert!((up[0].omega - fold_high).abs() < 1e-8);
     assert!((down[0].omega - fold_low).abs() < 1e-8);
     for j in [up[0], down[0]] {
-        let to = j.to.as_ref().expect("a landing solution");
+        let to = j.landing().expect("a landing solution");
         let mut r = vec![0.0; to.x.len()];
         hb.evaluate(&to.x, &hb.operating_at(to.omega), Some(&mut r), None);
         assert!(r.iter().all(|v| v.abs() < 1e-10), "residual {r:?}");
@@ -236,14 +241,15 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
 /// The hexapod at ζ = 0.01, Ω 0.01 → 10, against the time-domain sweeps over 200 log-spaced Ω
 /// (one step = 3.5 %), both directions.
 ///
-/// 1. H = 1 (Hill over 0..1), `predict`: up-sweep exits 0.078511 and 0.116636, down-sweep 0.112804
-///    and 0.094872; the time-domain up sweep enters non-periodic motion falling in
-///    (0.07233, 0.07488) and jumps in (0.15522, 0.16071), the down sweep rises into non-periodic
-///    motion in (0.11357, 0.10970) and falls in (0.09885, 0.09548). Two of the four predictions
-///    lie within one step (0 and 0.18 steps); the first up-sweep one is 1.36 steps above the
-///    sweep's fall: H = 1 misplaces the segment's end. Near the second, 0.116636, the up sweep is
-///    not periodic on both sides (0.11357 and 0.11758; My falls by 19.9 dB between them), which
-///    is never a jump, so no jump lies within one step.
+/// 1. H = 1 (Hill over 0..1), `predict`: the up-sweep leaves at the fold 0.078511, the down-sweep
+///    at the fold 0.112804; past both the motion integrated from the exit orbit is not periodic
+///    after 2000 periods (stroboscopic change 0.20 and 0.053), so neither has a landing and
+///    neither sweep is followed further (a projection of 400 periods onto H = 1 used to "land"
+///    there and give second exits 0.116636 and 0.094872 out of that non-periodic motion). The
+///    time-domain up sweep enters non-periodic motion falling in (0.07233, 0.07488) and is not
+///    periodic from there to 0.09548; the down sweep rises into non-periodic motion in
+///    (0.11357, 0.10970): the down exit lies inside (0 steps), the up exit 1.36 steps above:
+///    H = 1 misplaces the segment's end.
 /// 2. H = 9, `sweep_exit` from the periodic point before each change (T₁ matched to a branch
 ///    segment within 0.5 dB; H = 9's truncation error there is below 0.4 dB, the next-nearest
 ///    segment 1.8 dB away): all 4 lie inside the interval where their segment ends, among them the
@@ -261,15 +267,30 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
         .unwrap()
         .run(&x0, 0.01, 10.0)
         .unwrap();
-    let jumps = predict(&hb, &branch, &JumpSettings::default());
-    jumps.iter().for_each(print_jump);
-    for j in &jumps {
-        if let Some(to) = &j.to {
-            assert!(to.residual_norm < 1e-8);
-        }
+    let sweeps_hb = predict(&hb, &branch, (0.01, 10.0), &JumpSettings::default());
+    for s in &sweeps_hb {
+        assert_eq!(s.jumps.len(), 1, "{:?}", s.jumps);
+        assert_eq!(s.end, SweepEnd::NotFollowed);
+        let settled = s.jumps[0].settled.as_ref().unwrap();
+        assert_eq!(settled.status, Status::NotPeriodic);
+        assert_eq!(settled.periods, 2000);
+        assert!(settled.strobe_change > 0.01, "{settled:?}");
+        assert!(s.jumps[0].landing().is_none());
     }
+    let jumps = all_jumps(sweeps_hb);
+    jumps.iter().for_each(print_jump);
     let omegas = log_spaced(0.01, 10.0, 200).unwrap();
     let sweeps = sweep_both(hb.system(), &omegas, &SweepSettings::default(), None).unwrap();
+    // Past its jump the time-domain up sweep is not periodic at every frequency from 0.07488 to
+    // 0.09548, around the up-sweep's landing frequency 0.078589: as `predict` found.
+    for p in sweeps
+        .up
+        .points
+        .iter()
+        .filter(|p| p.omega > 0.074 && p.omega < 0.096)
+    {
+        assert_eq!(p.status, Status::NotPeriodic, "{}", p.omega);
+    }
     let predicted = |d: Direction| -> Vec<f64> {
         jumps
             .iter()
@@ -296,17 +317,7 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
             .map(|s| s.2)
             .unwrap_or_else(|| panic!("no {d:?} prediction at {omega}: {steps:?}"))
     };
-    assert!(near(Direction::Up, 0.116636) > 1.0, "{steps:?}");
-    let around: Vec<_> = sweeps
-        .up
-        .points
-        .windows(2)
-        .filter(|w| w[0].omega < 0.116636 && 0.116636 < w[1].omega)
-        .flat_map(|w| [w[0].status, w[1].status])
-        .collect();
-    assert_eq!(around, [Status::NotPeriodic; 2]);
     assert!(near(Direction::Down, 0.112804) <= 1.0, "{steps:?}");
-    assert!(near(Direction::Down, 0.094872) <= 1.0, "{steps:?}");
     // The one that misses: above the sweep's jump by more than one step, by less than two.
     let off = near(Direction::Up, 0.078511);
     assert!(off > 1.0 && off < 2.0, "{steps:?}");
