@@ -39,7 +39,7 @@ fn json_parses_back_into_the_same_branch_and_is_byte_identical() {
     let doc = json(&dir.path().join("a.json"));
 
     assert_eq!(doc["schema"], "qzs-cont/trace");
-    assert_eq!(doc["schema_version"], 1);
+    assert_eq!(doc["schema_version"], 2);
     let prov = &doc["provenance"];
     assert_eq!(prov["tool"], "qzs-cont");
     assert_eq!(prov["parameters"]["zeta"][0], 0.1);
@@ -429,4 +429,42 @@ fn a_double_crossing_is_one_branch_point_with_multiplicity_two() {
         };
         assert_eq!(mark, want, "{line}");
     }
+}
+
+/// Version 2 files are written; version 1 files (without the fields version 2 added) still read,
+/// other versions are refused with a line naming the version.
+#[test]
+fn version_one_files_still_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    ok_in(
+        d,
+        &[
+            "trace",
+            "--from",
+            "0.2",
+            "--to",
+            "1",
+            "--no-stability",
+            "--out",
+            "a.json",
+        ],
+    );
+    let text = std::fs::read_to_string(d.join("a.json")).unwrap();
+    assert!(text.contains("\"schema_version\": 2"));
+    let summary = ok_in(d, &["summary", "a.json"]);
+    std::fs::write(
+        d.join("v1.json"),
+        text.replace("\"schema_version\": 2", "\"schema_version\": 1"),
+    )
+    .unwrap();
+    assert_eq!(ok_in(d, &["summary", "v1.json"]), summary);
+    std::fs::write(
+        d.join("v3.json"),
+        text.replace("\"schema_version\": 2", "\"schema_version\": 3"),
+    )
+    .unwrap();
+    let out = run_in(d, &["summary", "v3.json"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("version 3 is not supported"));
 }

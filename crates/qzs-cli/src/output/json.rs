@@ -18,7 +18,10 @@ use std::path::Path;
 /// Identifier of the document type.
 pub const SCHEMA: &str = "qzs-cont/trace";
 /// Version of the schema; bumped on any incompatible change (docs/schema.md).
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
+/// Versions this tool reads: version 1 files read as version 2 ones with the fields version 2
+/// added absent (docs/schema.md, "Versions").
+pub const READABLE_VERSIONS: [u32; 2] = [1, 2];
 
 /// The whole file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -681,11 +684,11 @@ impl Document {
                 ),
             )
         })?;
-        if doc.schema != SCHEMA || doc.schema_version != SCHEMA_VERSION {
+        if doc.schema != SCHEMA || !READABLE_VERSIONS.contains(&doc.schema_version) {
             return Err(CliError::arg(
                 arg,
                 format!(
-                    "schema {} version {} is not supported; this tool reads {SCHEMA} version {SCHEMA_VERSION}",
+                    "schema {} version {} is not supported; this tool reads {SCHEMA} versions 1 and {SCHEMA_VERSION}",
                     doc.schema, doc.schema_version
                 ),
             ));
@@ -915,10 +918,10 @@ mod tests {
             "{}",
             e.message
         );
-        let v2 = text.replacen("\"schema_version\": 1", "\"schema_version\": 2", 1);
-        assert!(Document::from_json("FILE", &v2)
+        let v3 = text.replacen("\"schema_version\": 2", "\"schema_version\": 3", 1);
+        assert!(Document::from_json("FILE", &v3)
             .unwrap_err()
             .message
-            .contains("version 2"));
+            .contains("version 3"));
     }
 }
