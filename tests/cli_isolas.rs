@@ -295,3 +295,45 @@ fn bad_search_options_name_the_field_and_write_nothing() {
         assert!(!dir.path().join("x.json").exists());
     }
 }
+
+/// Each probe draws from its own random stream, so the document does not depend on how many
+/// threads ran the search.
+#[test]
+fn the_document_does_not_depend_on_the_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |threads: &str, out: &str| {
+        let args = [
+            "isolas",
+            "--from",
+            "0.05",
+            "--to",
+            "0.13",
+            "--zeta",
+            "0.01",
+            "--grid",
+            "40",
+            "--seeds",
+            "4",
+            "--no-stability",
+            "--out",
+            out,
+        ];
+        let status = std::process::Command::new(env!("CARGO_BIN_EXE_qzs-cont"))
+            .args(args)
+            .current_dir(dir.path())
+            .env("RAYON_NUM_THREADS", threads)
+            .env("QZS_CONT_HEARTBEAT_SECS", "1e9")
+            .output()
+            .unwrap();
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        std::fs::read(dir.path().join(out)).unwrap()
+    };
+    let one = run("1", "one.json");
+    let two = run("2", "two.json");
+    assert!(String::from_utf8_lossy(&one).contains("\"isola_search\""));
+    assert!(one == two, "the JSON differs between 1 and 2 threads");
+}

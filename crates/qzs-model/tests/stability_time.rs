@@ -367,3 +367,46 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
     assert_eq!(fall.2, ChangeKind::NeimarkSacker, "{fall:?}");
     assert!(fall.1 > 0.07233 && fall.1 < 0.07488, "{fall:?}");
 }
+
+/// At ζ = 0.01, H = 1, Hill's method labels the points between its two "branch points" at
+/// Ω = 0.11940 and 0.12121 stable (both large real multipliers drop out of its selection together,
+/// hence each point's multiplicity 2), while the monodromy matrix of the same orbits, integrated
+/// in time, keeps two real multipliers far outside the unit circle (2.6 to 2.9) across the gap:
+/// an artefact of Hill's selection at H = 1, stated in README and docs/stability.md.
+#[test]
+fn hills_h1_gap_near_0_12_is_unstable_by_monodromy() {
+    let hb = hexapod(0.01, HarmonicLayout::FIRST);
+    let p = WithStability::new(&hb).unwrap();
+    let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
+    let branch = Continuation::new(&p, Settings::default())
+        .unwrap()
+        .run(&x0, 0.01, 10.0)
+        .unwrap();
+    // The two branch points bound the gap along the branch (the branch passes these Ω more than
+    // once, on other sheets too).
+    let ends: Vec<usize> = branch
+        .stability_changes
+        .iter()
+        .filter(|c| c.at.kind == ChangeKind::BranchPoint)
+        .filter(|c| (c.at.lambda - 0.1194).abs() < 1e-4 || (c.at.lambda - 0.12121).abs() < 1e-4)
+        .map(|c| c.at.after_point)
+        .collect();
+    assert_eq!(ends.len(), 2, "{:?}", branch.stability_changes);
+    let (first, last) = (ends[0].min(ends[1]), ends[0].max(ends[1]));
+    let gap: Vec<_> = branch.points[first + 1..=last]
+        .iter()
+        .filter(|q| q.floquet.as_ref().unwrap().label() != Stability::Unstable)
+        .collect();
+    assert!(!gap.is_empty(), "Hill labels no point of the gap stable");
+    for q in gap {
+        let op = hb.operating_at(q.lambda);
+        let mono = monodromy_multipliers(hb.system(), hb.layout(), &q.x, &op, 4000);
+        let mut moduli: Vec<f64> = mono.iter().map(|&(re, im)| re.hypot(im)).collect();
+        moduli.sort_by(|a, b| b.total_cmp(a));
+        assert!(
+            moduli[0] > 2.5 && moduli[1] > 2.5,
+            "Ω = {}: {moduli:?}",
+            q.lambda
+        );
+    }
+}

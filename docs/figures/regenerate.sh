@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Regenerates every figure the README and docs show, with the commands that made them.
+# Run from anywhere: `bash docs/figures/regenerate.sh` (builds the release binary first).
+# tests/repo_rules.rs checks that every image the docs show is written here.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+cargo build --release -p qzs-cli
+qzs_cont=target/release/qzs-cont
+out=docs/figures
+
+for n in 2 3 4 5; do
+    "$qzs_cont" figure "$n" --out "$out" > /dev/null
+done
+"$qzs_cont" trace --from 0.01 --to 10 --compare-linear --plot "$out/trace-example.svg" > /dev/null
+"$qzs_cont" trace --from 0.01 --to 10 --compare-linear --plot "$out/trace-example.png" > /dev/null
+"$qzs_cont" trace --from 0.01 --to 10 --zeta 0.01 --dof Fz,Mz --validate 200 \
+    --plot "$out/trace-zeta001.png" > /dev/null
+echo "regenerated: $(ls "$out" | grep -v regenerate.sh | tr '\n' ' ')"
