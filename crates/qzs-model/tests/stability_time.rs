@@ -30,6 +30,18 @@ fn hexapod(zeta: f64, layout: HarmonicLayout) -> HarmonicBalance {
     HarmonicBalance::new(platform(&params), layout).unwrap()
 }
 
+/// The hexapod at ζ = 0.01, H = 1, traced over Ω 0.01 → 10 with Hill's stability at every point.
+fn light_damping_h1() -> (HarmonicBalance, continuation::Branch) {
+    let hb = hexapod(0.01, HarmonicLayout::FIRST);
+    let p = WithStability::new(&hb).unwrap();
+    let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
+    let branch = Continuation::new(&p, Settings::default())
+        .unwrap()
+        .run(&x0, 0.01, 10.0)
+        .unwrap();
+    (hb, branch)
+}
+
 fn max_modulus(f: &continuation::Floquet) -> f64 {
     f.multipliers
         .iter()
@@ -260,13 +272,7 @@ fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
 ///    docs/time-domain.md, "Against the predicted jumps".
 #[test]
 fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
-    let hb = hexapod(0.01, HarmonicLayout::FIRST);
-    let p = WithStability::new(&hb).unwrap();
-    let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
-    let branch = Continuation::new(&p, Settings::default())
-        .unwrap()
-        .run(&x0, 0.01, 10.0)
-        .unwrap();
+    let (hb, branch) = light_damping_h1();
     let sweeps_hb = predict(&hb, &branch, (0.01, 10.0), &JumpSettings::default());
     for s in &sweeps_hb {
         assert_eq!(s.jumps.len(), 1, "{:?}", s.jumps);
@@ -371,17 +377,11 @@ fn hexapod_predicted_jumps_against_the_time_domain_sweeps() {
 /// At ζ = 0.01, H = 1, Hill's method labels the points between its two "branch points" at
 /// Ω = 0.11940 and 0.12121 stable (both large real multipliers drop out of its selection together,
 /// hence each point's multiplicity 2), while the monodromy matrix of the same orbits, integrated
-/// in time, keeps two real multipliers far outside the unit circle (2.6 to 2.9) across the gap:
+/// in time, keeps two real multipliers far outside the unit circle (above 2.5) across the gap:
 /// an artefact of Hill's selection at H = 1, stated in README and docs/stability.md.
 #[test]
 fn hills_h1_gap_near_0_12_is_unstable_by_monodromy() {
-    let hb = hexapod(0.01, HarmonicLayout::FIRST);
-    let p = WithStability::new(&hb).unwrap();
-    let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
-    let branch = Continuation::new(&p, Settings::default())
-        .unwrap()
-        .run(&x0, 0.01, 10.0)
-        .unwrap();
+    let (hb, branch) = light_damping_h1();
     // The two branch points bound the gap along the branch (the branch passes these Ω more than
     // once, on other sheets too).
     let ends: Vec<usize> = branch

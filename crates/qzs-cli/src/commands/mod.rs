@@ -293,21 +293,17 @@ pub fn parse_dofs(list: &[String], names: &[String]) -> Result<Vec<usize>, CliEr
     Ok(out)
 }
 
-/// Refuses outputs of a model command (`(option, path)`, absent ones skipped) that name its
+/// Refuses outputs of a command (`(option, path)`, absent ones skipped) that name its
 /// `--params` file or each other ([`crate::atomic::refuse_overlaps`]).
 pub fn refuse_overlaps(
-    outputs: &[(&str, &Option<std::path::PathBuf>)],
-    model: &ModelArgs,
+    outputs: &[(&str, Option<&Path>)],
+    params: Option<&Path>,
 ) -> Result<(), CliError> {
     let outputs: Vec<(&str, &Path)> = outputs
         .iter()
-        .filter_map(|(arg, p)| p.as_deref().map(|p| (*arg, p)))
+        .filter_map(|(arg, p)| p.map(|p| (*arg, p)))
         .collect();
-    let inputs: Vec<(&str, &Path)> = model
-        .params
-        .iter()
-        .map(|p| ("--params", p.as_path()))
-        .collect();
+    let inputs: Vec<(&str, &Path)> = params.map(|p| ("--params", p)).into_iter().collect();
     crate::atomic::refuse_overlaps(&outputs, &inputs)
 }
 

@@ -126,7 +126,13 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         super::check_output("--out", p, &["json"])?;
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
-    super::refuse_overlaps(&[("--out", &args.out), ("--plot", &args.plot)], &args.model)?;
+    super::refuse_overlaps(
+        &[
+            ("--out", args.out.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        args.model.params.as_deref(),
+    )?;
     let model = super::model(&args.model)?;
     let names = model.dof_names();
     let dofs = super::parse_dofs(&args.dof, &names)?;

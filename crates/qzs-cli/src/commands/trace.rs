@@ -633,11 +633,11 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
     let plot_format = super::plot_output(args.plot.as_deref())?;
     super::refuse_overlaps(
         &[
-            ("--out", &args.out),
-            ("--csv", &args.csv),
-            ("--plot", &args.plot),
+            ("--out", args.out.as_deref()),
+            ("--csv", args.csv.as_deref()),
+            ("--plot", args.plot.as_deref()),
         ],
-        &args.model,
+        args.model.params.as_deref(),
     )?;
     let mut model = super::model(&args.model)?;
     let names = model.dof_names();

@@ -490,13 +490,9 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
         .iter()
         .map(|ext| args.out.join(format!("fig{number}.{ext}")))
         .collect();
-    let inputs: Vec<(&str, &Path)> = args
-        .params
-        .iter()
-        .map(|p| ("--params", p.as_path()))
-        .collect();
-    let outputs: Vec<(&str, &Path)> = files.iter().map(|f| ("--out", f.as_path())).collect();
-    crate::atomic::refuse_overlaps(&outputs, &inputs)?;
+    let outputs: Vec<(&str, Option<&Path>)> =
+        files.iter().map(|f| ("--out", Some(f.as_path()))).collect();
+    super::refuse_overlaps(&outputs, args.params.as_deref())?;
     let (params, params_source) = super::parameters(&ModelArgs {
         kind: ModelKind::Hexapod,
         params: args.params.clone(),
