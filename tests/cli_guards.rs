@@ -199,7 +199,8 @@ fn messages_name_the_option_the_file_and_the_range() {
         2,
         &["--out", "unknown extension .txt in x.txt", "allowed: .json"],
     );
-    // Ω is printed as a number, not as 301 digits.
+    // Ω is printed as a number, not as 301 digits; an overflowing model is not blamed on the
+    // corrector tolerance.
     let e = fails_with(
         d,
         &[
@@ -211,9 +212,47 @@ fn messages_name_the_option_the_file_and_the_range() {
             "--no-stability",
         ],
         1,
-        &["Ω = 1e300", "--newton-tol"],
+        &["Ω = 1e300", "cannot be evaluated", "--eta"],
+    );
+    assert!(e.len() < 300 && !e.contains("--newton-tol"), "{e}");
+    let e = fails_with(
+        d,
+        &[
+            "sweep",
+            "--from",
+            "1e300",
+            "--to",
+            "2e300",
+            "--direction",
+            "down",
+        ],
+        2,
+        &["--direction", "--from 1e300 --to 2e300"],
     );
     assert!(e.len() < 300, "{e}");
+    // Counts have an upper bound instead of an allocation failure.
+    for args in [
+        &[
+            "sweep",
+            "--from",
+            "0.1",
+            "--to",
+            "1",
+            "--points",
+            "99999999999",
+        ][..],
+        &[
+            "trace",
+            "--from",
+            "0.1",
+            "--to",
+            "1",
+            "--validate",
+            "99999999999",
+        ][..],
+    ] {
+        fails_with(d, args, 2, &["99999999999 is not allowed", "2 to 100000"]);
+    }
     // A write that fails on valid input is a failure (exit 1), not bad input.
     fails_with(
         d,
@@ -285,6 +324,30 @@ fn messages_name_the_option_the_file_and_the_range() {
         &["--zeta"],
     );
     assert!(e.contains("-0.5"), "{e}");
+    // A JSON array is not a parameter file (serde would read it field by field).
+    std::fs::write(d.join("array.json"), "[0.5, 2.0]").unwrap();
+    fails_with(
+        d,
+        &[
+            "trace",
+            "--model",
+            "strut",
+            "--from",
+            "0.2",
+            "--to",
+            "3",
+            "--params",
+            "array.json",
+        ],
+        2,
+        &["--params: array.json: malformed JSON: expected a JSON object"],
+    );
+    fails_with(
+        d,
+        &with(&["--params", "array.json"]),
+        2,
+        &["--params: array.json: malformed JSON"],
+    );
     // Two files with different DOFs: both named.
     ok_in(
         d,

@@ -307,3 +307,53 @@ fn a_jump_lands_only_where_the_motion_settles_on_a_stable_solution() {
     let t_landing = f(&bp["t_db"][0]) + f(&bp["delta_t_db"][0]);
     assert!((t_landing - t_td).abs() < 0.01, "{bp} vs {t_td}");
 }
+
+/// With even harmonics the symmetry-breaking branch point at Ω = 0.28030 is seen by both the
+/// tangent test and a Floquet crossing; it is one point, stored and listed once, and the count of
+/// multipliers outside the unit circle changes by one across it.
+#[test]
+fn a_branch_point_seen_by_both_tests_is_stored_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok_in(
+        dir.path(),
+        &[
+            "trace",
+            "--model",
+            "strut",
+            "--from",
+            "3",
+            "--to",
+            "0.2",
+            "--harmonics",
+            "7",
+            "--even",
+            "--out",
+            "s.json",
+        ],
+    );
+    let doc = json(&dir.path().join("s.json"));
+    let branch = &doc["branches"][0];
+    let bps: Vec<&serde_json::Value> = branch["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "branch_point")
+        .collect();
+    assert_eq!(bps.len(), 1, "{bps:?}");
+    assert!((f(&bps[0]["omega"]) - 0.28030).abs() < 1e-5);
+    let outside = |i: usize| {
+        branch["points"][i]["floquet"]["multipliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|m| f(&m[0]).hypot(f(&m[1])) > 1.0 + 1e-6)
+            .count()
+    };
+    let a = bps[0]["after_point"].as_u64().unwrap() as usize;
+    assert_eq!(outside(a).abs_diff(outside(a + 1)), 1);
+    let line = out
+        .lines()
+        .find(|l| l.contains("branch points at"))
+        .expect(&out);
+    assert_eq!(line.trim(), "branch points at Ω = 0.28030", "{out}");
+}

@@ -365,14 +365,22 @@ fn a_double_crossing_is_one_branch_point_with_multiplicity_two() {
     // At ζ = 0.01, H = 1, two real multipliers (|μ| ≈ 3) leave and re-enter Hill's selection
     // together near Ω = 0.1194 and 0.1212: each is one located point, stored and listed once with
     // multiplicity 2, not twice. (The monodromy matrix of the same orbits keeps both real
-    // multipliers near 2.8 across the gap, so these are H = 1 artefacts of Hill's selection; the
+    // multipliers above 2.5 across the gap, so these are H = 1 artefacts of Hill's selection; the
     // test checks the bookkeeping: one point per crossing, its multiplicity equal to the change of
-    // the count of multipliers outside the unit circle between its neighbouring points.)
+    // the count of multipliers outside the unit circle between its neighbouring points.) Over
+    // 0.05-0.3 the steps differ and the second pair used to be located 7.7e-10 apart in Ω,
+    // beyond the fixed tolerance factor: the count between them decides.
+    for (from, to) in [("0.01", "10"), ("0.05", "0.3")] {
+        one_point_per_double_crossing(from, to);
+    }
+}
+
+fn one_point_per_double_crossing(from: &str, to: &str) {
     let dir = tempfile::tempdir().unwrap();
     let out = ok_in(
         dir.path(),
         &[
-            "trace", "--from", "0.01", "--to", "10", "--zeta", "0.01", "--out", "b.json",
+            "trace", "--from", from, "--to", to, "--zeta", "0.01", "--out", "b.json",
         ],
     );
     let doc = json(&dir.path().join("b.json"));

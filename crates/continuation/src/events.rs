@@ -84,6 +84,30 @@ fn trial<P: Problem + ?Sized>(
     }))
 }
 
+/// The point (x, λ) on `arc` at arclength `s` from its start, corrected as the locators correct
+/// their trials; `None` when the corrector does not converge there.
+pub(crate) fn point_on_arc<P: Problem + ?Sized>(
+    problem: &P,
+    corr: &mut Corrector,
+    arc: &Arc,
+    s: f64,
+    settings: &Settings,
+) -> Option<Vec<f64>> {
+    let m = arc.y.len();
+    let (mut y, mut t) = (vec![0.0; m], vec![0.0; m]);
+    trial(
+        problem,
+        corr,
+        arc,
+        s,
+        &NewtonOptions::corrector(settings),
+        &mut y,
+        &mut t,
+    )
+    .ok()
+    .map(|_| y)
+}
+
 /// Solves test(trial(s)) = 0 for s ∈ (0, arc.ds) by Illinois, to |Δs| < `tol`.
 /// The test is evaluated at s = 0 first, then at s = ds, then at the iterates.
 pub(crate) fn locate_on_arc<P, T>(

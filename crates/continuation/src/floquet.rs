@@ -12,18 +12,18 @@
 //! largest, is a continuous function of the arclength which is ≤ 0 at one end and > 0 at the
 //! other for every j between min(c_a, c_b) and max(c_a, c_b). Each is solved for its zero by the
 //! shared Illinois locator (`events`); a complex pair, whose two margins coincide, is one
-//! Neimark–Sacker point. Crossings of the same kind located within [`COINCIDENT`] times the
-//! location accuracy of each other, max(`stability_tol`, the locators' last steps), in arclength
-//! (so in λ), are one point with a multiplicity: two real multipliers through +1 at once, as a
-//! symmetric pair of DOFs gives, are one branch point of multiplicity 2; crossings farther apart
-//! are distinct points however close. The critical multiplier at the located point classifies it: +1 with a
+//! Neimark–Sacker point. Crossings of the same kind are one point with a multiplicity when the
+//! branch shows no state between them with the count in between (or they are located within
+//! [`COINCIDENT`] times the location accuracy): two real multipliers through +1 at once, as a
+//! symmetric pair of DOFs gives, are one branch point of multiplicity 2; crossings with a state
+//! of the intermediate count between them are distinct points however close. The critical multiplier at the located point classifies it: +1 with a
 //! sign change of dλ/ds on the arc is a fold, +1 without one a branch point, −1 period doubling,
 //! a complex pair Neimark–Sacker. A change of one multiplier on an arc whose fold the tangent
 //! test has located already is that fold when the critical multiplier there is real and at +1
 //! within its tolerance: it is taken from the fold without further Floquet evaluations.
 
 use crate::branch::{Located, SpecialPoint, StabilityChange};
-use crate::events::{locate_on_arc, Arc};
+use crate::events::{locate_on_arc, point_on_arc, Arc};
 use crate::newton::Corrector;
 use crate::{Problem, Settings};
 use serde::{Deserialize, Serialize};
@@ -265,7 +265,18 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
         out.push((located.s, change));
     }
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out = merge_coincident(out, s.stability_tol);
+    let count_at = |sv: f64| {
+        point_on_arc(problem, corr, arc, sv, s)
+            .and_then(|y| problem.floquet(&y[..n], y[n]))
+            .map(|f| f.unstable)
+    };
+    let mut out = merge_coincident(
+        out,
+        s.stability_tol,
+        fa.unstable,
+        fb.unstable > fa.unstable,
+        count_at,
+    );
     // Counts on either side of each change, in arclength order.
     let mut count = fa.unstable;
     for (_, c) in &mut out {
@@ -285,24 +296,50 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
 /// location accuracy are one point. Each crossing is located on its own by Illinois, which stops
 /// at a step below `stability_tol`; two margins that jump or cross together (a double
 /// multiplier) are then located up to a few tolerances apart (2.9 `stability_tol` for the
-/// hexapod at ζ = 0.01, H = 1), so the factor leaves room for that and no more: with the default
-/// tolerance 1e-10, crossings 1e-9 apart in arclength are one point, 1e-8 apart two.
+/// hexapod at ζ = 0.01, H = 1), so the factor leaves room for that: with the default tolerance
+/// 1e-10, crossings 1e-9 apart in arclength are one point. Farther apart, the count between them
+/// decides ([`merge_coincident`]).
 pub const COINCIDENT: f64 = 10.0;
 
 /// Merges consecutive crossings (in arclength order; `unstable_after` holding each one's change
-/// of the count) of the same kind located within [`COINCIDENT`] times the location accuracy of
-/// each other, max(`tol`, either locator's last step): one point, the first located, with the
-/// summed multiplicity and count change.
-fn merge_coincident(sorted: Vec<(f64, StabilityChange)>, tol: f64) -> Vec<(f64, StabilityChange)> {
+/// of the count) of the same kind into one point, the first located, with the summed
+/// multiplicity and count change, when they are one crossing as far as the branch shows: located
+/// within [`COINCIDENT`] times the location accuracy of each other (max(`tol`, either locator's
+/// last step)), or, farther apart, with no state between them whose unstable count lies between
+/// theirs: `count_at(s)`, the count at the midpoint (None where it cannot be computed), is not
+/// the count after the first of the two. The arc starts with `start` unstable multipliers and
+/// the count `rises` or falls along it.
+fn merge_coincident(
+    sorted: Vec<(f64, StabilityChange)>,
+    tol: f64,
+    start: usize,
+    rises: bool,
+    mut count_at: impl FnMut(f64) -> Option<usize>,
+) -> Vec<(f64, StabilityChange)> {
+    let step = |count: usize, by: usize| {
+        if rises {
+            count + by
+        } else {
+            count.saturating_sub(by)
+        }
+    };
     let mut out: Vec<(f64, StabilityChange)> = Vec::with_capacity(sorted.len());
+    // The count before the last point in `out`.
+    let mut before_last = start;
     for (s, c) in sorted {
         if let Some((s_prev, prev)) = out.last_mut() {
-            let accuracy = tol.max(prev.at.accuracy).max(c.at.accuracy);
-            if prev.at.kind == c.at.kind && (s - *s_prev).abs() <= COINCIDENT * accuracy {
-                prev.multiplicity += c.multiplicity;
-                prev.unstable_after += c.unstable_after;
-                continue;
+            if prev.at.kind == c.at.kind {
+                let accuracy = tol.max(prev.at.accuracy).max(c.at.accuracy);
+                let between = step(before_last, prev.unstable_after);
+                let coincident = (s - *s_prev).abs() <= COINCIDENT * accuracy
+                    || count_at(0.5 * (s + *s_prev)).is_some_and(|k| k != between);
+                if coincident {
+                    prev.multiplicity += c.multiplicity;
+                    prev.unstable_after += c.unstable_after;
+                    continue;
+                }
             }
+            before_last = step(before_last, prev.unstable_after);
         }
         out.push((s, c));
     }

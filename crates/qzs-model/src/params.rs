@@ -104,6 +104,15 @@ pub const PAPER_JSON: &str = include_str!("../../../data/paper.json");
 /// Deserialises `text`; an error names the JSON field (`parameter file` for the whole text) and
 /// says what was expected in the file's terms ([`plain_json_message`]).
 pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, ParamError> {
+    // serde would read a struct from an array too, field by field in order: a parameter file is
+    // an object.
+    let first = text.trim_start().chars().next();
+    if first.is_some_and(|c| c != '{') {
+        return Err(ParamError::new(
+            "parameter file",
+            "malformed JSON: expected a JSON object ({ \"key\": value, … })",
+        ));
+    }
     let deserializer = &mut serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let path = e.path().to_string();

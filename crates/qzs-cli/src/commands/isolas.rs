@@ -136,7 +136,7 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
     progress.finish();
     let report = report.map_err(CliError::failure)?;
 
-    let fold_limit = homotopy_from.unwrap_or(0.1).max(2.0 * target);
+    let fold_limit = homotopy_from.unwrap_or(HOMOTOPY_FROM).max(2.0 * target);
     let plain = FrequencyAnd::new(hb, HbParameter::Zeta).map_err(CliError::failure)?;
     let doc = &mut computed.doc;
     let mut fold_curves = Vec::new();

@@ -2,7 +2,7 @@
 //! `trace --validate` shares.
 
 use crate::atomic::Staged;
-use crate::error::CliError;
+use crate::error::{number, CliError};
 use crate::output::json::{Document, TimeDomain, SCHEMA, SCHEMA_VERSION};
 use crate::{SweepArgs, SweepDirection};
 use continuation::Settings;
@@ -11,12 +11,20 @@ use qzs_model::system::StrutSystem;
 use qzs_model::time_domain::{log_spaced, sweep, sweep_both, Direction, SweepError, SweepSettings};
 use std::io::IsTerminal;
 
-/// A frequency count given on the command line: an integer >= 2.
+/// Most frequencies of one sweep: each costs at least one settled steady state.
+const MAX_POINTS: usize = 100_000;
+
+/// A frequency count given on the command line: an integer from 2 to [`MAX_POINTS`].
 pub fn point_count(arg: &str, n: i64) -> Result<usize, CliError> {
     usize::try_from(n)
         .ok()
-        .filter(|n| *n >= 2)
-        .ok_or_else(|| CliError::arg(arg, format!("{n} is not allowed; must be an integer >= 2")))
+        .filter(|n| (2..=MAX_POINTS).contains(n))
+        .ok_or_else(|| {
+            CliError::arg(
+                arg,
+                format!("{n} is not allowed; must be an integer from 2 to {MAX_POINTS}"),
+            )
+        })
 }
 
 fn sweep_error(e: SweepError) -> CliError {
@@ -48,7 +56,9 @@ pub fn first_direction(
         Err(CliError::arg(
             "--direction",
             format!(
-                "{name} contradicts --from {start} --to {end}, which sweeps the other way; give --from {needed} --to, or leave --direction out (default both: --from to --to, then back)"
+                "{name} contradicts --from {} --to {}, which sweeps the other way; give --from {needed} --to, or leave --direction out (default both: --from to --to, then back)",
+                number(start),
+                number(end)
             ),
         ))
     }

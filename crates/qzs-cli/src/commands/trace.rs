@@ -14,9 +14,10 @@ use crate::output::json::{
 };
 use crate::problem::{dof_of_monitor, Traced};
 use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
+use continuation::floquet::COINCIDENT;
 use continuation::{
     Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Located, Problem, Settings,
-    SpecialKind, Stability as FloquetLabel, StopReason,
+    SpecialKind, SpecialPoint, Stability as FloquetLabel, StopReason,
 };
 use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
 use qzs_model::harmonics::{Coefficient, HarmonicLayout};
@@ -144,10 +145,20 @@ pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
 
 fn engine_error(e: ContinuationError, args: &TraceArgs) -> CliError {
     match e {
+        ContinuationError::StartFailed { lambda, report } if !report.residual_norm.is_finite() => {
+            CliError::failure(format!(
+                "--from: the balance cannot be evaluated at Ω = {} (its residual overflows: {} after {} iterations); the values of --from, --eta and --zeta are too large for the model to be computed",
+                number(lambda),
+                report.status,
+                report.iterations
+            ))
+        }
         ContinuationError::StartFailed { lambda, report } => CliError::failure(format!(
             "--from: Newton did not converge to a periodic solution at Ω = {} ({} after {} iterations, residual {:.3e}); try another --from or a looser --newton-tol",
             number(lambda),
-            report.status, report.iterations, report.residual_norm
+            report.status,
+            report.iterations,
+            report.residual_norm
         )),
         ContinuationError::SingularStart { lambda } => CliError::failure(format!(
             "--from: the start point Ω = {} is singular (a fold or branch point); move --from slightly",
@@ -199,13 +210,13 @@ fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
     x.chunks(n).map(<[f64]>::to_vec).collect()
 }
 
-/// The document of a located point: what it is (type, DOF, event name), where, and T there;
-/// `last` is the index of the branch's last point.
+/// The document of a located point: what it is (type, DOF, event name), where, of how many
+/// coinciding crossings, and T there; `last` is the index of the branch's last point.
 fn special_doc<K>(
     hb: &HarmonicBalance,
     at: &Located<K>,
     (kind, dof, name): (SpecialType, Option<String>, Option<String>),
-    last: usize,
+    (multiplicity, last): (usize, usize),
 ) -> SpecialDoc {
     SpecialDoc {
         kind,
@@ -217,7 +228,7 @@ fn special_doc<K>(
         after_point: at.after_point.min(last),
         accuracy: finite(at.accuracy),
         converged: matches!(at.status, IterStatus::Converged | IterStatus::RoundOff),
-        multiplicity: 1,
+        multiplicity,
     }
 }
 
@@ -245,10 +256,25 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch, names: &[String]
         })
         .collect();
     let last = branch.points.len().saturating_sub(1);
+    // A branch point that both the tangent test and a Floquet crossing located (a symmetry-breaking
+    // one, which the bordered determinant sees too) is one point: the Floquet one, which carries
+    // the multiplicity.
+    let floquet_located = |s: &SpecialPoint| {
+        branch.stability_changes.iter().any(|c| {
+            let accuracy = s
+                .accuracy
+                .max(c.at.accuracy)
+                .max(f64::EPSILON * s.lambda.abs());
+            c.at.kind == ChangeKind::BranchPoint
+                && c.at.after_point == s.after_point
+                && (c.at.lambda - s.lambda).abs() <= COINCIDENT * accuracy
+        })
+    };
     let mut special_points: Vec<SpecialDoc> = branch
         .special_points
         .iter()
         .filter(|s| s.lambda.is_finite() && s.lambda > 0.0 && s.x.iter().all(|v| v.is_finite()))
+        .filter(|s| !(s.kind == SpecialKind::BranchPoint && floquet_located(s)))
         .map(|s| {
             let what = match &s.kind {
                 SpecialKind::Fold => (SpecialType::Fold, None, None),
@@ -258,7 +284,7 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch, names: &[String]
                     None => (SpecialType::Event, None, Some(name.clone())),
                 },
             };
-            special_doc(hb, s, what, last)
+            special_doc(hb, s, what, (1, last))
         })
         .collect();
     // Stability changes other than folds (which the tangent test already located).
@@ -269,11 +295,12 @@ pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch, names: &[String]
             ChangeKind::PeriodDoubling => SpecialType::PeriodDoubling,
             ChangeKind::NeimarkSacker => SpecialType::NeimarkSacker,
         };
-        let doc = special_doc(hb, &c.at, (kind, None, None), last);
-        Some(SpecialDoc {
-            multiplicity: c.multiplicity,
-            ..doc
-        })
+        Some(special_doc(
+            hb,
+            &c.at,
+            (kind, None, None),
+            (c.multiplicity, last),
+        ))
     }));
     special_points.sort_by_key(|s| s.after_point);
     let reason = stop_kind(branch.stop.reason);
@@ -524,8 +551,13 @@ fn harmonics(args: &TraceArgs) -> Result<Harmonics, CliError> {
         return Err(CliError::arg(
             arg,
             format!(
-                "acts only with --harmonics auto (given: --harmonics {}); the corrector tolerance is --newton-tol",
-                args.harmonics.trim()
+                "acts only with --harmonics auto (given: --harmonics {}){}",
+                args.harmonics.trim(),
+                if *arg == "--tol" {
+                    "; the corrector tolerance is --newton-tol"
+                } else {
+                    ""
+                }
             ),
         ));
     }

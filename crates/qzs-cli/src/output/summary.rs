@@ -775,7 +775,9 @@ fn render_predicted(o: &mut String, doc: &Document, dofs: &[usize]) {
                 o,
                 "  {dir} sweep leaves at Ω = {} ({}): {}",
                 sig(j.omega),
-                j.cause,
+                j.cause
+                    .replace('_', " ")
+                    .replace("neimark sacker", "Neimark–Sacker"),
                 landing_text(doc, j, dofs)
             );
         }
