@@ -476,3 +476,40 @@ fn version_one_files_still_read() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("version 3 is not supported"));
 }
+
+/// Off a terminal, trace and sweep write heartbeat lines on stderr (every update with
+/// QZS_CONT_HEARTBEAT_SECS=0), counting up, and stdout is the same as without them.
+#[test]
+fn long_runs_write_heartbeat_lines_and_leave_stdout_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, label) in [
+        (
+            &["trace", "--from", "0.2", "--to", "1", "--no-stability"][..],
+            "tracing: ",
+        ),
+        (
+            &["sweep", "--from", "0.2", "--to", "1", "--points", "5"][..],
+            "sweep: ",
+        ),
+    ] {
+        let quiet = run_in(dir.path(), args);
+        let loud = run_with_heartbeat(dir.path(), args, "0");
+        assert!(quiet.status.success() && loud.status.success());
+        assert!(quiet.stderr.is_empty());
+        assert_eq!(loud.stdout, quiet.stdout, "{args:?}");
+        let stderr = String::from_utf8(loud.stderr).unwrap();
+        let counts: Vec<usize> = stderr
+            .lines()
+            .map(|l| {
+                let rest = l.strip_prefix(label).unwrap_or_else(|| panic!("{l}"));
+                rest.split(|c: char| !c.is_ascii_digit())
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap()
+            })
+            .collect();
+        assert!(counts.len() >= 5, "{stderr}");
+        assert!(counts.windows(2).all(|w| w[1] >= w[0]), "{stderr}");
+    }
+}

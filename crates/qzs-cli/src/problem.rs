@@ -6,8 +6,8 @@
 //!   ([`Problem::accepted`]), and
 //! * Floquet data of every accepted point by Hill's method, when asked for.
 
+use crate::progress::Progress;
 use continuation::{Floquet, Problem};
-use indicatif::ProgressBar;
 use nalgebra::DMatrix;
 use qzs_model::hb::HarmonicBalance;
 use qzs_model::stability::Hill;
@@ -33,7 +33,7 @@ pub struct Traced<'a> {
     /// The model's problem, to which residual and Jacobians are delegated.
     pub hb: &'a HarmonicBalance,
     /// Spinner ticked at every accepted point, when stderr is a terminal.
-    pub progress: Option<&'a ProgressBar>,
+    pub progress: &'a Progress,
     /// Hill's method for the Floquet multipliers of each point (`None`: no stability).
     pub hill: Option<Hill>,
 }
@@ -83,11 +83,9 @@ impl Problem for Traced<'_> {
         Some(hill.floquet(x, &self.hb.operating_at(lambda)))
     }
 
-    fn accepted(&self, _index: usize, _x: &[f64], lambda: f64) {
-        if let Some(bar) = self.progress {
-            bar.inc(1);
-            bar.set_message(format!("Ω = {lambda:.5}"));
-        }
+    fn accepted(&self, index: usize, _x: &[f64], lambda: f64) {
+        self.progress
+            .update(index + 1, None, || format!("Ω = {lambda:.5}"));
     }
 }
 

@@ -15,7 +15,8 @@ pub const HEARTBEAT: Duration = Duration::from_secs(5);
 /// Environment variable that overrides [`HEARTBEAT`], in seconds.
 pub const HEARTBEAT_ENV: &str = "QZS_CONT_HEARTBEAT_SECS";
 
-/// A progress display: `label: pos/len unit, message`.
+/// A progress display: `label: pos/len unit, message`, or `label: pos unit, message` when the
+/// total is not known ([`Progress::counter`]).
 pub struct Progress {
     label: &'static str,
     unit: &'static str,
@@ -41,11 +42,34 @@ impl Progress {
     /// A bar when stderr is a terminal, else heartbeat lines; errors when [`HEARTBEAT_ENV`] is
     /// set to anything but a number of seconds ≥ 0.
     pub fn new(label: &'static str, unit: &'static str) -> Result<Self, CliError> {
+        Self::with_template(
+            label,
+            unit,
+            format!("{label}: {{bar:40}} {{pos}}/{{len}} {unit}, {{msg}} ({{elapsed}})"),
+        )
+    }
+
+    /// Like [`Progress::new`] for a count without a known total (a spinner on a terminal).
+    pub fn counter(label: &'static str, unit: &'static str) -> Result<Self, CliError> {
+        let progress = Self::with_template(
+            label,
+            unit,
+            format!("{{spinner}} {label}: {{pos}} {unit}, {{msg}} ({{elapsed}})"),
+        )?;
+        if let Shown::Bar(bar) = &progress.shown {
+            bar.enable_steady_tick(Duration::from_millis(120));
+        }
+        Ok(progress)
+    }
+
+    fn with_template(
+        label: &'static str,
+        unit: &'static str,
+        template: String,
+    ) -> Result<Self, CliError> {
         let every = heartbeat_interval()?;
         let shown = if std::io::stderr().is_terminal() {
             let bar = ProgressBar::new(0);
-            let template =
-                format!("{label}: {{bar:40}} {{pos}}/{{len}} {unit}, {{msg}} ({{elapsed}})");
             if let Ok(style) = ProgressStyle::with_template(&template) {
                 bar.set_style(style);
             }
@@ -61,11 +85,14 @@ impl Progress {
         Ok(Self { label, unit, shown })
     }
 
-    /// Shows `pos` of `len` and `message()` (called only when something is shown).
-    pub fn update(&self, pos: usize, len: usize, message: impl FnOnce() -> String) {
+    /// Shows `pos` of `len` (None: not known) and `message()` (called only when something is
+    /// shown).
+    pub fn update(&self, pos: usize, len: Option<usize>, message: impl FnOnce() -> String) {
         match &self.shown {
             Shown::Bar(bar) => {
-                bar.set_length(len as u64);
+                if let Some(len) = len {
+                    bar.set_length(len as u64);
+                }
                 bar.set_position(pos as u64);
                 bar.set_message(message());
             }
@@ -76,7 +103,8 @@ impl Progress {
                     *next = now + h.every;
                     let secs = (now - h.started).as_secs();
                     let (label, unit) = (self.label, self.unit);
-                    eprintln!("{label}: {pos}/{len} {unit}, {} ({secs} s)", message());
+                    let count = len.map_or(pos.to_string(), |len| format!("{pos}/{len}"));
+                    eprintln!("{label}: {count} {unit}, {} ({secs} s)", message());
                 }
             }
         }

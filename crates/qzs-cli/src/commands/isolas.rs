@@ -106,7 +106,7 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
         .collect();
     let seeds = |omega: f64| start_guesses(hb, omega);
     let show = |p: &SearchProgress| {
-        progress.update(p.probes_done, p.probes, || {
+        progress.update(p.probes_done, Some(p.probes), || {
             format!(
                 "round {}, {} roots ({} traced), {} isolas",
                 p.round, p.roots, p.roots_done, p.isolas

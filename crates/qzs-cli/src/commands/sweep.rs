@@ -9,7 +9,6 @@ use continuation::Settings;
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::system::StrutSystem;
 use qzs_model::time_domain::{log_spaced, sweep, sweep_both, Direction, SweepError, SweepSettings};
-use std::io::IsTerminal;
 
 /// Most frequencies of one sweep: each costs at least one settled steady state.
 const MAX_POINTS: usize = 100_000;
@@ -83,19 +82,16 @@ pub fn run_sweeps(
     } else {
         1
     };
-    let bar = std::io::stderr().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::new((sweeps_run * points) as u64);
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} frequencies, time-domain sweep ({elapsed})",
-        ) {
-            bar.set_style(style);
-        }
-        bar
-    });
+    let total = sweeps_run * points;
+    let progress = crate::progress::Progress::new("sweep", "frequencies")?;
+    // Counted and shown under one lock, so the two parallel sweeps' lines count up in order.
+    let done = std::sync::Mutex::new(0_usize);
     let tick = |_: Direction, _: usize| {
-        if let Some(bar) = &bar {
-            bar.inc(1);
-        }
+        let mut n = done
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        *n += 1;
+        progress.update(*n, Some(total), || "time-domain sweep".into());
     };
     let sweeps = match (direction, first) {
         (SweepDirection::Both, first) => {
@@ -120,9 +116,7 @@ pub fn run_sweeps(
             ]
         }
     };
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
+    progress.finish();
     Ok(TimeDomain { sweeps })
 }
 

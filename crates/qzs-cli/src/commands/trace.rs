@@ -28,7 +28,6 @@ use qzs_model::platform::platform;
 use qzs_model::stability::{jump_exits, predict, Hill, JumpSettings, PredictedJump, SweepEnd};
 use qzs_model::time_domain::Direction;
 use qzs_model::transmissibility::linear_db;
-use std::io::IsTerminal;
 
 /// Points of the linear-counterpart overlay (log-spaced).
 const LINEAR_SAMPLES: usize = 400;
@@ -749,31 +748,20 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         .with_parameter(HbParameter::Omega, operating)
         .map_err(CliError::failure)?;
 
-    // The continuation, with a spinner on a terminal.
-    let progress = std::io::stderr().is_terminal().then(|| {
-        let bar = indicatif::ProgressBar::new_spinner();
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{spinner} tracing: {pos} points, {msg} ({elapsed})",
-        ) {
-            bar.set_style(style);
-        }
-        bar.enable_steady_tick(std::time::Duration::from_millis(120));
-        bar
-    });
+    // The continuation, with a spinner on a terminal and heartbeat lines otherwise.
+    let progress = crate::progress::Progress::counter("tracing", "points")?;
     let hill = match args.no_stability {
         true => None,
         false => Some(Hill::new(&hb).map_err(|e| CliError::arg("--harmonics", e))?),
     };
     let problem = Traced {
         hb: &hb,
-        progress: progress.as_ref(),
+        progress: &progress,
         hill,
     };
     let branch = run_from_guesses(&problem, &hb, &settings, (args.from, args.to))
         .map_err(|e| engine_error(e, args));
-    if let Some(bar) = &progress {
-        bar.finish_and_clear();
-    }
+    progress.finish();
     let branch = branch?;
 
     // The document.
