@@ -234,8 +234,13 @@ fn the_search_reports_progress_on_stderr_and_leaves_stdout_alone() {
     let beating = run_with_heartbeat(dir.path(), &args, "0");
     assert!(beating.status.success());
     let err = String::from_utf8(beating.stderr).unwrap();
-    let lines: Vec<&str> = err.lines().collect();
-    assert!(lines.iter().all(|l| l.starts_with("isolas: ")), "{err}");
+    // The main branch's trace comes first, with its own lines.
+    assert!(
+        err.lines()
+            .all(|l| l.starts_with("isolas: ") || l.starts_with("tracing: ")),
+        "{err}"
+    );
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("isolas: ")).collect();
     // Round 1 counts its 60 probes from 0, in order; nothing is found at ζ = 0.1.
     let done: Vec<usize> = lines
         .iter()
