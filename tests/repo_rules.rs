@@ -240,3 +240,247 @@ fn every_figure_the_docs_show_is_regenerated_by_the_script() {
     }
     assert!(shown >= 6, "found only {shown} figures");
 }
+
+/// The module path of a source file below `src` (`lib.rs`/`main.rs` are the root, `a/mod.rs` is
+/// `a`, `a/b.rs` is `a::b`).
+fn module_of(src: &Path, file: &Path) -> Vec<String> {
+    let mut parts: Vec<String> = file
+        .strip_prefix(src)
+        .unwrap()
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().to_string())
+        .collect();
+    let last = parts.pop().unwrap();
+    let stem = last.trim_end_matches(".rs");
+    if !(parts.is_empty() && (stem == "lib" || stem == "main")) && stem != "mod" {
+        parts.push(stem.to_string());
+    }
+    parts
+}
+
+/// The paths named after `crate::` or `super::` in `code`, each as (anchor, segments), with
+/// `use` groups (`crate::a::{b::C, d}`) expanded. The anchor is the number of `super::` (0 for
+/// `crate::`).
+fn named_paths(code: &str) -> Vec<(usize, Vec<String>)> {
+    fn ident(s: &[u8], mut i: usize) -> (String, usize) {
+        let start = i;
+        while i < s.len() && (s[i].is_ascii_alphanumeric() || s[i] == b'_') {
+            i += 1;
+        }
+        (String::from_utf8_lossy(&s[start..i]).to_string(), i)
+    }
+    fn skip_ws(s: &[u8], mut i: usize) -> usize {
+        while i < s.len() && s[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        i
+    }
+    /// Parses a path tree at `i` (after a `::`), pushing every leaf path; returns the end.
+    fn tree(s: &[u8], mut i: usize, prefix: Vec<String>, out: &mut Vec<Vec<String>>) -> usize {
+        i = skip_ws(s, i);
+        if i < s.len() && s[i] == b'{' {
+            i += 1;
+            loop {
+                i = skip_ws(s, i);
+                if i >= s.len() || s[i] == b'}' {
+                    return i + 1;
+                }
+                i = tree(s, i, prefix.clone(), out);
+                i = skip_ws(s, i);
+                if i < s.len() && s[i] == b',' {
+                    i += 1;
+                }
+            }
+        }
+        let (name, j) = ident(s, i);
+        if name.is_empty() {
+            out.push(prefix);
+            return j.max(i + 1);
+        }
+        let mut path = prefix;
+        path.push(name);
+        if s[j..].starts_with(b"::") {
+            tree(s, j + 2, path, out)
+        } else {
+            out.push(path);
+            j
+        }
+    }
+    let s = code.as_bytes();
+    let mut found = Vec::new();
+    let mut i = 0;
+    while i < s.len() {
+        let boundary = i == 0 || !(s[i - 1].is_ascii_alphanumeric() || s[i - 1] == b'_');
+        let anchor = if !boundary {
+            None
+        } else if s[i..].starts_with(b"crate::") {
+            Some((0, i + 7))
+        } else if s[i..].starts_with(b"super::") {
+            let (mut ups, mut j) = (1, i + 7);
+            while s[j..].starts_with(b"super::") {
+                ups += 1;
+                j += 7;
+            }
+            Some((ups, j))
+        } else {
+            None
+        };
+        match anchor {
+            Some((ups, j)) => {
+                let mut leaves = Vec::new();
+                i = tree(s, j, Vec::new(), &mut leaves);
+                found.extend(leaves.into_iter().map(|p| (ups, p)));
+            }
+            None => i += 1,
+        }
+    }
+    found
+}
+
+/// Edges a → b of one crate's `src/` modules: module a names a path into module b through
+/// `crate::` or `super::` (comments skipped; items re-exported at the crate root resolved to their
+/// module; items defined at the root and a module's own items are no edges).
+fn module_graph(src: &Path) -> Vec<(String, String)> {
+    let mut sources = Vec::new();
+    files(src, ".rs", &mut sources);
+    let modules: Vec<(Vec<String>, String)> = sources
+        .iter()
+        .map(|f| {
+            let code: String = read(f)
+                .lines()
+                .map(|l| l.split("//").next().unwrap_or(""))
+                .collect::<Vec<_>>()
+                .join("\n");
+            (module_of(src, f), code)
+        })
+        .collect();
+    let is_module = |m: &[String]| modules.iter().any(|(p, _)| p == m);
+    // Root re-exports: `pub use a::b::{X, Y}` in lib.rs/main.rs names X, Y of module a::b.
+    let mut reexports: Vec<(String, Vec<String>)> = Vec::new();
+    for (path, code) in &modules {
+        if path.is_empty() {
+            for statement in code.split(';') {
+                if let Some(rest) = statement.trim().strip_prefix("pub use ") {
+                    for (_, leaf) in named_paths(&format!("crate::{rest}")) {
+                        let module: Vec<String> = leaf[..leaf.len() - 1].to_vec();
+                        if is_module(&module) {
+                            reexports.push((leaf.last().unwrap().clone(), module));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut edges = Vec::new();
+    for (from, code) in &modules {
+        for (ups, segments) in named_paths(code) {
+            let mut base: Vec<String> = match ups {
+                0 => Vec::new(),
+                n => from[..from.len().saturating_sub(n)].to_vec(),
+            };
+            let mut target = base.clone();
+            for seg in &segments {
+                base.push(seg.clone());
+                if is_module(&base) {
+                    target = base.clone();
+                } else {
+                    break;
+                }
+            }
+            if target.is_empty() {
+                match segments.first() {
+                    Some(item) => match reexports.iter().find(|(name, _)| name == item) {
+                        Some((_, module)) => target = module.clone(),
+                        None => continue,
+                    },
+                    None => continue,
+                }
+            }
+            if &target != from {
+                edges.push((from.join("::"), target.join("::")));
+            }
+        }
+    }
+    edges.sort();
+    edges.dedup();
+    edges
+}
+
+/// A cycle of `edges` as a list of modules (first repeated at the end), if there is one.
+fn find_cycle(edges: &[(String, String)]) -> Option<Vec<String>> {
+    fn visit(
+        node: &str,
+        edges: &[(String, String)],
+        stack: &mut Vec<String>,
+        done: &mut Vec<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(at) = stack.iter().position(|n| n == node) {
+            let mut cycle = stack[at..].to_vec();
+            cycle.push(node.to_string());
+            return Some(cycle);
+        }
+        if done.iter().any(|n| n == node) {
+            return None;
+        }
+        stack.push(node.to_string());
+        for (_, to) in edges.iter().filter(|(from, _)| from == node) {
+            if let Some(cycle) = visit(to, edges, stack, done) {
+                return Some(cycle);
+            }
+        }
+        stack.pop();
+        done.push(node.to_string());
+        None
+    }
+    let mut done = Vec::new();
+    edges
+        .iter()
+        .find_map(|(from, _)| visit(from, edges, &mut Vec::new(), &mut done))
+}
+
+#[test]
+fn modules_import_each_other_in_one_direction_only() {
+    let mut found = Vec::new();
+    for krate in ["continuation", "qzs-model", "qzs-cli"] {
+        let src = root().join("crates").join(krate).join("src");
+        let edges = module_graph(&src);
+        assert!(edges.len() > 10, "{krate}: only {} edges", edges.len());
+        // Every cycle, one at a time: report one, drop its first edge, look again.
+        let (mut rest, mut cycles) = (edges, Vec::new());
+        while let Some(cycle) = find_cycle(&rest) {
+            rest.retain(|(a, b)| !(a == &cycle[0] && b == &cycle[1]));
+            cycles.push(cycle.join(" → "));
+        }
+        found.extend(cycles.into_iter().map(|c| format!("{krate}: {c}")));
+    }
+    assert!(
+        found.is_empty(),
+        "modules import each other:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_module_graph_sees_use_groups_super_and_root_reexports() {
+    let code = "use crate::a::{b::{C, D}, e};\nlet x = super::super::f::g(1);\nuse crate::{H, i};";
+    let paths = named_paths(code);
+    let expect = |ups: usize, p: &[&str]| (ups, p.iter().map(|s| s.to_string()).collect());
+    assert_eq!(
+        paths,
+        vec![
+            expect(0, &["a", "b", "C"]),
+            expect(0, &["a", "b", "D"]),
+            expect(0, &["a", "e"]),
+            expect(2, &["f", "g"]),
+            expect(0, &["H"]),
+            expect(0, &["i"]),
+        ]
+    );
+    let cycle = find_cycle(&[
+        ("a".into(), "b".into()),
+        ("b".into(), "c".into()),
+        ("c".into(), "b".into()),
+    ]);
+    assert_eq!(cycle, Some(vec!["b".into(), "c".into(), "b".into()]));
+    assert_eq!(find_cycle(&[("a".into(), "b".into())]), None);
+}

@@ -1,6 +1,6 @@
 //! The result of a continuation run: accepted points, located special points and the stop reason.
 
-use crate::floquet::{ChangeKind, Floquet};
+use crate::multipliers::{ChangeKind, Floquet};
 use crate::IterStatus;
 use serde::{Deserialize, Serialize};
 

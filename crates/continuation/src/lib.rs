@@ -50,6 +50,7 @@ mod fold;
 mod fold_curve;
 pub mod isola_search;
 mod linalg;
+mod multipliers;
 mod newton;
 mod palc;
 pub mod problem;

@@ -1,6 +1,6 @@
 //! The problem trait every continuation problem implements.
 
-use crate::floquet::Floquet;
+use crate::multipliers::Floquet;
 use nalgebra::DMatrix;
 
 /// A smooth system F(x, λ) = 0 with state x ∈ Rⁿ and one scalar continuation parameter λ.

@@ -3,7 +3,7 @@
 //! ([`AtFixedLambda`]: the homotopy of the isola search). The third view, the fold curve in
 //! (λ, μ), is [`crate::FoldCurve`].
 
-use crate::floquet::Floquet;
+use crate::multipliers::Floquet;
 use crate::Problem;
 use nalgebra::DMatrix;
 

@@ -3,6 +3,7 @@
 pub mod figure;
 pub mod isolas;
 pub mod plot;
+pub mod provenance;
 pub mod summary;
 pub mod sweep;
 pub mod trace;

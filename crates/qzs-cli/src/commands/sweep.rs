@@ -150,7 +150,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
     let doc = Document {
         schema: SCHEMA.into(),
         schema_version: SCHEMA_VERSION,
-        provenance: super::trace::provenance(
+        provenance: super::provenance::provenance(
             &model,
             &args.model,
             range,

@@ -7,13 +7,13 @@ use super::Model;
 use crate::atomic::Staged;
 use crate::error::{number, CliError};
 use crate::output::json::{
-    finite, BranchDoc, BranchKind, ContinuationInfo, Derived, Document, Floquet, HarmonicSelection,
-    JumpDoc, LinearCurve, Overrides, PointDoc, PredictionEndDoc, Provenance, SegmentExitDoc,
-    SettledDoc, SpecialDoc, SpecialType, Stability, StopDoc, StopKind, SweepEndDoc, TimeDomain,
-    WarningDoc, SCHEMA, SCHEMA_VERSION, SEGMENT_MATCH_DB,
+    finite, BranchDoc, BranchKind, Document, Floquet, HarmonicSelection, JumpDoc, LinearCurve,
+    PointDoc, PredictionEndDoc, SegmentExitDoc, SettledDoc, SpecialDoc, SpecialType, Stability,
+    StopDoc, StopKind, SweepEndDoc, TimeDomain, WarningDoc, SCHEMA, SCHEMA_VERSION,
+    SEGMENT_MATCH_DB,
 };
 use crate::problem::{dof_of_monitor, Traced};
-use crate::{KinematicsArg, LawArg, ModelArgs, TraceArgs};
+use crate::{KinematicsArg, LawArg, TraceArgs};
 use continuation::floquet::COINCIDENT;
 use continuation::{
     Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Located, Problem, Settings,
@@ -102,14 +102,6 @@ impl From<LawArg> for LawKind {
             LawArg::Exact => LawKind::Exact,
             LawArg::Linear => LawKind::Linear,
         }
-    }
-}
-
-fn law_name(law: LawKind) -> &'static str {
-    match law {
-        LawKind::Cubic => "cubic",
-        LawKind::Exact => "exact",
-        LawKind::Linear => "linear",
     }
 }
 
@@ -564,57 +556,6 @@ fn harmonics(args: &TraceArgs) -> Result<Harmonics, CliError> {
     in_range("--harmonics", &args.harmonics, " (or auto)").map(Harmonics::Fixed)
 }
 
-/// How a document was made: tool, model and parameters with overrides, the Ω range, harmonics,
-/// settings.
-pub fn provenance(
-    model: &Model,
-    overrides: &ModelArgs,
-    (from, to): (f64, f64),
-    harmonics: HarmonicLayout,
-    settings: Settings,
-) -> Provenance {
-    let (params_source, parameters, derived, strut_model) = match model {
-        Model::Hexapod { params, source } => {
-            let strut = params.magnet_strut();
-            let derived = Derived {
-                law: law_name(params.strut.law).into(),
-                alpha: strut.alpha,
-                gamma: params.gamma(),
-                gamma_taylor: strut.gamma_taylor(),
-                excitation: params.excitation_amplitudes().to_vec(),
-                linear_natural_frequencies: platform(params).linear_natural_frequencies(),
-            };
-            (source.clone(), Some(params.clone()), Some(derived), None)
-        }
-        Model::Strut { model, source } => (source.clone(), None, None, Some(*model)),
-    };
-    Provenance {
-        tool: "qzs-cont".into(),
-        tool_version: env!("CARGO_PKG_VERSION").into(),
-        params_source,
-        overrides: Overrides {
-            zeta: overrides.zeta,
-            eta: overrides.eta,
-            linear: overrides.linear,
-            k1: overrides.k1,
-            k3: overrides.k3,
-            force: overrides.force,
-        },
-        parameters,
-        derived,
-        strut_model,
-        continuation: ContinuationInfo {
-            parameter: HbParameter::Omega.name().into(),
-            from,
-            to,
-        },
-        harmonics,
-        kinematics: "small".into(),
-        harmonic_selection: None,
-        settings,
-    }
-}
-
 /// What `trace` computed, before anything is written.
 pub(crate) struct Computed {
     /// The document of the main branch.
@@ -681,7 +622,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
                     "--linear",
                     format!(
                         "conflicts with --law {}; --linear is --law linear, give one of the two",
-                        law_name(law.into())
+                        super::provenance::law_name(law.into())
                     ),
                 ));
             }
@@ -781,7 +722,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
     let mut doc = Document {
         schema: SCHEMA.into(),
         schema_version: SCHEMA_VERSION,
-        provenance: provenance(
+        provenance: super::provenance::provenance(
             &model,
             &args.model,
             (args.from, args.to),

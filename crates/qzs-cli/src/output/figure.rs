@@ -8,13 +8,10 @@
 
 use crate::error::CliError;
 use crate::output::json::{BranchKind, Stability};
+pub use crate::output::json::{FIGURE_SCHEMA, FIGURE_SCHEMA_VERSION};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// Identifier of the document type.
-pub const FIGURE_SCHEMA: &str = "qzs-cont/figure";
-/// Version of the figure schema; bumped on any incompatible change.
-pub const FIGURE_SCHEMA_VERSION: u32 = 1;
 /// Significant digits of curve coordinates.
 pub const SIGNIFICANT: usize = 7;
 

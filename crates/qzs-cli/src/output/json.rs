@@ -22,6 +22,11 @@ pub const SCHEMA_VERSION: u32 = 2;
 /// Versions this tool reads: version 1 files read as version 2 ones with the fields version 2
 /// added absent (docs/schema.md, "Versions").
 pub const READABLE_VERSIONS: [u32; 2] = [1, 2];
+/// Identifier of the figure document type ([`crate::output::figure`]); here so that
+/// [`file_kind`] tells the documents apart without importing the figure module.
+pub const FIGURE_SCHEMA: &str = "qzs-cont/figure";
+/// Version of the figure schema; bumped on any incompatible change.
+pub const FIGURE_SCHEMA_VERSION: u32 = 1;
 
 /// The whole file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -350,7 +355,7 @@ impl Provenance {
     /// The model in one phrase, for headers and titles: "cubic law (γ = 0.067100), ζ = 0.01,
     /// η = 1 %" or "strut model k₁ = 0, k₃ = 1, F = 0.05, ζ = 0.01".
     pub fn model_phrase(&self) -> String {
-        let short = crate::output::summary::short;
+        let short = crate::output::format::short;
         if let Some(m) = &self.strut_model {
             return format!(
                 "strut model k₁ = {}, k₃ = {}, F = {}, ζ = {}",
@@ -632,7 +637,7 @@ pub fn file_kind(text: &str) -> Option<&'static str> {
     let object = value.as_object()?;
     match object.get("schema").and_then(|s| s.as_str()) {
         Some(SCHEMA) => return Some("trace file"),
-        Some(crate::output::figure::FIGURE_SCHEMA) => return Some("figure file"),
+        Some(FIGURE_SCHEMA) => return Some("figure file"),
         _ => {}
     }
     let has = |keys: &[&str]| keys.iter().any(|k| object.contains_key(*k));

@@ -2,6 +2,7 @@
 //! print the same text): per DOF the peak transmissibility, the isolation onset, the folds, the
 //! jump frequencies of slow sweeps, and the stop reason of each branch.
 
+use crate::output::format::{short, sig};
 use crate::output::json::{
     BranchDoc, Document, IsolaSearchDoc, JumpDoc, SpecialType, Stability, StopKind, SweepEndDoc,
     TimeDomain, SEGMENT_MATCH_DB,
@@ -348,28 +349,6 @@ fn stability_line(doc: &Document) -> Option<String> {
         }
     }
     Some(text)
-}
-
-/// A parameter value as given: shortest form, at most 6 decimals, trailing zeros dropped.
-pub fn short(v: f64) -> String {
-    if v != 0.0 && (v.abs() < 1e-4 || v.abs() >= 1e6) || !v.is_finite() {
-        return format!("{v:e}");
-    }
-    let s = format!("{v:.6}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
-}
-
-/// Ω or another quantity with 5 significant digits.
-pub fn sig(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let e = v.abs().log10().floor() as i32;
-    if (-3..5).contains(&e) {
-        format!("{:.*}", (4 - e).max(0) as usize, v)
-    } else {
-        format!("{v:.4e}")
-    }
 }
 
 /// Why a branch stopped; for a main branch that stopped before the end of the range (`to`), where
@@ -1013,16 +992,5 @@ mod tests {
         let f = |s: f64| 1.0 - (s - 0.3) * (s - 0.3);
         let (d, v, _) = refine_max([0.0, 0.5, 1.0], [f(0.0), f(0.5), f(1.0)]).unwrap();
         assert!((d + 0.2).abs() < 1e-12 && (v - 1.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn sig_formats() {
-        assert_eq!(sig(10.0), "10.000");
-        assert_eq!(sig(0.01), "0.010000");
-        assert_eq!(sig(0.7393), "0.73930");
-        assert_eq!(sig(1234.5), "1234.5");
-        assert_eq!(short(0.01), "0.01");
-        assert_eq!(short(0.07 * 100.0), "7");
-        assert_eq!(short(10.0), "10");
     }
 }

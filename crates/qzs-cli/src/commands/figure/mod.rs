@@ -423,7 +423,7 @@ fn check_dir(dir: &Path) -> Result<(), CliError> {
 
 /// Short text of a number for the terminal.
 fn num(v: f64) -> String {
-    crate::output::summary::sig(v)
+    crate::output::format::sig(v)
 }
 
 /// The terminal summary: one line per curve with its key numbers.
