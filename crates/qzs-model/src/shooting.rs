@@ -34,8 +34,8 @@ impl Shooting {
         let mut integrator = Integrator::new(&self.dynamics, &x0[..n], &x0[n..]);
         integrator.set_steps(self.steps);
         integrator.period(&self.dynamics, omega, None);
-        let mut out = integrator.u.clone();
-        out.extend_from_slice(&integrator.v);
+        let (mut out, v) = integrator.into_state();
+        out.extend_from_slice(&v);
         out
     }
 }

@@ -3,15 +3,16 @@
 //! The periodic orbit ū_p(t̄) = Σ_j U_j e_j(Ωt̄) is rebuilt from its HB coefficients, and the
 //! variational equations z' = A(t̄) z, z = (y, y'), A = [0 I; −K(t̄) −2ζ], K = ∂F̄_R/∂ū(ū_p(t̄))
 //! ([`StrutSystem::restoring_jacobian`]), are integrated from Φ(0) = I over one period T = 2π/Ω
-//! with the classical fixed-step RK4 scheme (the linear counterpart of the stepping in
-//! `time_domain`'s integrator, which integrates the nonlinear equations and cannot be reused for
-//! a matrix ODE). The 2n eigenvalues of Φ(T) are the Floquet multipliers; the RK4 error is
-//! O((T/N)⁴), so N = 2000 steps per period makes it negligible against the HB truncation.
+//! with the crate's fixed-step RK4 (`time_domain`'s `Rk4`), in their second-order form: with
+//! Φ = [Y; Y'], Y (n × 2n) obeys Y'' = −K(t̄) Y − 2ζ Y' from Y(0) = [I 0], Y'(0) = [0 I]. The 2n
+//! eigenvalues of Φ(T) are the Floquet multipliers; the RK4 error is O((T/N)⁴), so N = 2000 steps
+//! per period makes it negligible against the HB truncation.
 
 use crate::harmonics::{Coefficient, HarmonicLayout};
 use crate::hb::Operating;
 use crate::strut::StrutLaw;
 use crate::system::StrutSystem;
+use crate::time_domain::integrator::{Node, Rk4};
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;
 
@@ -52,32 +53,42 @@ pub fn monodromy_matrix(
     let two_zeta: Vec<f64> = (0..n)
         .map(|d| 2.0 * operating.zeta.unwrap_or(system.zeta[d]))
         .collect();
-    let a_at = |t: f64| -> DMatrix<f64> {
-        let k = system.restoring_jacobian(&orbit(layout, n, x, omega, t));
-        let mut a = DMatrix::zeros(2 * n, 2 * n);
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-            a[(n + i, n + i)] = -two_zeta[i];
-            for j in 0..n {
-                a[(n + i, j)] = -k[(i, j)];
-            }
-        }
-        a
-    };
-    let mut phi = DMatrix::<f64>::identity(2 * n, 2 * n);
-    let mut a_start = a_at(0.0);
-    for step in 0..steps {
-        let t = step as f64 * h;
-        let a_mid = a_at(t + 0.5 * h);
-        let a_end = a_at(t + h);
-        let k1 = &a_start * &phi;
-        let k2 = &a_mid * (&phi + 0.5 * h * &k1);
-        let k3 = &a_mid * (&phi + 0.5 * h * &k2);
-        let k4 = &a_end * (&phi + h * &k3);
-        phi += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-        a_start = a_end;
+    // Y and Y' column-major (entry (i, c) at i + n c), K(t̄) cached by node: the end of one step
+    // is the start of the next, and both midpoint stages share theirs.
+    let columns = 2 * n;
+    let mut y = vec![0.0; n * columns];
+    let mut dy = vec![0.0; n * columns];
+    for i in 0..n {
+        y[i + n * i] = 1.0;
+        dy[i + n * (n + i)] = 1.0;
     }
-    phi
+    let mut rk4 = Rk4::new(&y, &dy);
+    let (mut k, mut k_at) = (DMatrix::zeros(n, n), usize::MAX);
+    for step in 0..steps {
+        rk4.step(
+            h,
+            step,
+            &mut |node: Node, y: &[f64], dy: &[f64], a: &mut [f64]| {
+                if node.half_steps() != k_at {
+                    k_at = node.half_steps();
+                    k = system.restoring_jacobian(&orbit(layout, n, x, omega, node.time(h)));
+                }
+                for c in 0..columns {
+                    for i in 0..n {
+                        let coupled: f64 = (0..n).map(|j| k[(i, j)] * y[j + n * c]).sum();
+                        a[i + n * c] = -coupled - two_zeta[i] * dy[i + n * c];
+                    }
+                }
+            },
+        );
+    }
+    DMatrix::from_fn(columns, columns, |r, c| {
+        if r < n {
+            rk4.u[r + n * c]
+        } else {
+            rk4.v[r - n + n * c]
+        }
+    })
 }
 
 /// The Floquet multipliers (re, im) of the HB solution `x`: eigenvalues of [`monodromy_matrix`].

@@ -1,5 +1,5 @@
 //! Time-domain checks of harmonic-balance orbits: the equations of motion integrated with
-//! fixed-step RK4 from a (perturbed) point of the HB orbit, and the deviation from that orbit
+//! the crate's fixed-step RK4 (the time-domain sweeps' integrator) from a (perturbed) point of the HB orbit, and the deviation from that orbit
 //! period after period. Used to confirm Hill's labels (a stable orbit attracts, an unstable one is
 //! left) and by [`crate::stability::jumps`] to let a jump settle.
 //!
@@ -11,8 +11,7 @@ use crate::harmonics::Coefficient;
 use crate::hb::{HarmonicBalance, Operating};
 use crate::strut::StrutLaw;
 use crate::system::StrutSystem;
-use crate::time_domain::integrator::Dynamics;
-use nalgebra::DVector;
+use crate::time_domain::integrator::{Dynamics, Integrator};
 use std::f64::consts::TAU;
 
 /// The strut system with the parameter values of `operating` (ζ override, η, cubic γ).
@@ -49,8 +48,9 @@ pub fn steps_per_period(hb: &HarmonicBalance, x: &[f64], operating: &Operating) 
 }
 
 /// Integrates ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ from (u, v) at t̄ = 0 over `periods` forcing
-/// periods of `steps` RK4 steps; calls `observe(period, step, u, v)` at every step start and once
-/// more at the end (period = `periods`, step = 0). Returns the final (u, v).
+/// periods of `steps` RK4 steps (the time-domain sweeps' integrator); calls
+/// `observe(period, step, u, v)` at every step start and once more at the end (period =
+/// `periods`, step = 0). Returns the final (u, v).
 pub fn integrate(
     system: &StrutSystem,
     omega: f64,
@@ -60,33 +60,18 @@ pub fn integrate(
     steps: usize,
     mut observe: impl FnMut(usize, usize, &[f64], &[f64]),
 ) -> (Vec<f64>, Vec<f64>) {
-    let n = system.dofs();
-    let f0 = system.excitation();
-    let two_zeta: Vec<f64> = system.zeta.iter().map(|z| 2.0 * z).collect();
+    let dynamics = Dynamics::new(system);
+    let mut integrator = Integrator::new(&dynamics, u, v);
+    integrator.set_steps(steps);
     let h = TAU / omega / steps as f64;
-    let accel = |t: f64, u: &DVector<f64>, v: &DVector<f64>| -> DVector<f64> {
-        let c = (omega * t).cos();
-        let r = system.restoring_force(u);
-        DVector::from_fn(n, |d, _| f0[d] * c - two_zeta[d] * v[d] - r[d])
-    };
-    let (mut u, mut v) = (DVector::from_column_slice(u), DVector::from_column_slice(v));
     for p in 0..periods {
         for s in 0..steps {
-            observe(p, s, u.as_slice(), v.as_slice());
-            let t = s as f64 * h;
-            let a1 = accel(t, &u, &v);
-            let (u2, v2) = (&u + 0.5 * h * &v, &v + 0.5 * h * &a1);
-            let a2 = accel(t + 0.5 * h, &u2, &v2);
-            let (u3, v3) = (&u + 0.5 * h * &v2, &v + 0.5 * h * &a2);
-            let a3 = accel(t + 0.5 * h, &u3, &v3);
-            let (u4, v4) = (&u + h * &v3, &v + h * &a3);
-            let a4 = accel(t + h, &u4, &v4);
-            u += h / 6.0 * (&v + 2.0 * &v2 + 2.0 * &v3 + &v4);
-            v += h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+            observe(p, s, integrator.u(), integrator.v());
+            integrator.step(&dynamics, h, s);
         }
     }
-    observe(periods, 0, u.as_slice(), v.as_slice());
-    (u.as_slice().to_vec(), v.as_slice().to_vec())
+    observe(periods, 0, integrator.u(), integrator.v());
+    integrator.into_state()
 }
 
 /// Deviation of a time integration from an HB orbit, period by period.

@@ -1,5 +1,8 @@
-//! Classical RK4 for ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ (docs/model.md §5), with a
-//! whole number of steps per forcing period and no allocation per step.
+//! The one time integrator of the crate: fixed-step classical RK4 for second-order systems
+//! ü = a(t, u, u̇) of any size ([`Rk4`], no allocation per step), and its use for
+//! ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ (docs/model.md §5) with a whole number of steps per forcing
+//! period ([`Integrator`]). The time-domain sweeps, shooting, the time checks of HB orbits and the
+//! monodromy matrix all step with [`Rk4`].
 
 use crate::strut::StrutLaw;
 use crate::system::StrutSystem;
@@ -150,18 +153,111 @@ impl Moments {
     }
 }
 
-/// The RK4 state and its reused buffers.
+/// Where [`Rk4`] evaluates the right-hand side: stage `stage` (0 to 3) of step `step`, at
+/// t = t₀ + (step + c_stage) h with the classical nodes c = (0, ½, ½, 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Node {
+    /// Step index from t₀.
+    pub(crate) step: usize,
+    /// Stage index, 0 to 3.
+    pub(crate) stage: usize,
+}
+
+impl Node {
+    /// The node as a number of half steps from t₀: 2·step + 2c_stage.
+    pub(crate) fn half_steps(self) -> usize {
+        2 * self.step + [0, 1, 1, 2][self.stage]
+    }
+
+    /// t − t₀ = (step + c_stage) h.
+    pub(crate) fn time(self, h: f64) -> f64 {
+        self.half_steps() as f64 * 0.5 * h
+    }
+}
+
+/// The right-hand side a(t, u, u̇) of a second-order system ü = a(t, u, u̇) as [`Rk4`] calls it:
+/// the acceleration at `node` and state (u, u̇) into `a`. Closures
+/// `FnMut(Node, &[f64], &[f64], &mut [f64])` are right-hand sides.
+pub(crate) trait Acceleration {
+    /// Writes a(t, u, u̇) at the time of `node` into `a`.
+    fn acceleration(&mut self, node: Node, u: &[f64], v: &[f64], a: &mut [f64]);
+}
+
+impl<F: FnMut(Node, &[f64], &[f64], &mut [f64])> Acceleration for F {
+    fn acceleration(&mut self, node: Node, u: &[f64], v: &[f64], a: &mut [f64]) {
+        self(node, u, v, a)
+    }
+}
+
+/// Classical fixed-step RK4 for ü = a(t, u, u̇) with u ∈ Rᵐ, any m: the state (u, u̇) and the
+/// stage buffers, reused from step to step.
 #[derive(Debug, Clone)]
-pub(crate) struct Integrator {
-    /// Displacements ū.
+pub(crate) struct Rk4 {
+    /// Positions u.
     pub(crate) u: Vec<f64>,
-    /// Velocities ū'.
+    /// Velocities u̇.
     pub(crate) v: Vec<f64>,
-    /// Mean of ū over the last period (at its N step starts).
-    pub(crate) mean_u: Vec<f64>,
     stage_u: Vec<f64>,
     stage_v: Vec<f64>,
     accel: [Vec<f64>; 4],
+}
+
+impl Rk4 {
+    /// The integrator at state (u, v) (equal lengths).
+    pub(crate) fn new(u: &[f64], v: &[f64]) -> Self {
+        let m = u.len();
+        Rk4 {
+            u: u.to_vec(),
+            v: v.to_vec(),
+            stage_u: vec![0.0; m],
+            stage_v: vec![0.0; m],
+            accel: std::array::from_fn(|_| vec![0.0; m]),
+        }
+    }
+
+    /// The stage-1 acceleration a₁ = a(t, u, u̇) at the start of the last step.
+    pub(crate) fn start_acceleration(&self) -> &[f64] {
+        &self.accel[0]
+    }
+
+    /// Step `step` of length h: classical RK4 applied to (u, u̇)' = (u̇, a), written for the
+    /// second-order form. With a_k the stage accelerations from `rhs` (at the nodes of [`Node`]),
+    /// u ← u + h u̇ + h²/6 (a₁ + a₂ + a₃), u̇ ← u̇ + h/6 (a₁ + 2a₂ + 2a₃ + a₄). Allocates nothing.
+    #[inline(always)]
+    pub(crate) fn step(&mut self, h: f64, step: usize, rhs: &mut impl Acceleration) {
+        let node = |stage| Node { step, stage };
+        let [a1, a2, a3, a4] = &mut self.accel;
+        let (u, v, su, sv) = (&self.u, &self.v, &mut self.stage_u, &mut self.stage_v);
+        rhs.acceleration(node(0), u, v, a1);
+        for d in 0..u.len() {
+            su[d] = u[d] + 0.5 * h * v[d];
+            sv[d] = v[d] + 0.5 * h * a1[d];
+        }
+        rhs.acceleration(node(1), su, sv, a2);
+        for d in 0..u.len() {
+            su[d] = u[d] + 0.5 * h * v[d] + 0.25 * h * h * a1[d];
+            sv[d] = v[d] + 0.5 * h * a2[d];
+        }
+        rhs.acceleration(node(2), su, sv, a3);
+        for d in 0..u.len() {
+            su[d] = u[d] + h * v[d] + 0.5 * h * h * a2[d];
+            sv[d] = v[d] + h * a3[d];
+        }
+        rhs.acceleration(node(3), su, sv, a4);
+        for d in 0..self.u.len() {
+            self.u[d] += h * self.v[d] + h * h / 6.0 * (a1[d] + a2[d] + a3[d]);
+            self.v[d] += h / 6.0 * (a1[d] + 2.0 * a2[d] + 2.0 * a3[d] + a4[d]);
+        }
+    }
+}
+
+/// RK4 for the strut system's equations of motion over whole forcing periods: the state, the
+/// tabulated forcing phase and the strut-force buffer, reused.
+#[derive(Debug, Clone)]
+pub(crate) struct Integrator {
+    rk4: Rk4,
+    /// Mean of ū over the last period (at its N step starts).
+    pub(crate) mean_u: Vec<f64>,
     forces: Vec<f64>,
     /// cos(π j / N), j = 0..=2N: the forcing phase at step starts, midpoints and ends.
     cos_half: Vec<f64>,
@@ -173,19 +269,29 @@ pub(crate) struct Integrator {
 impl Integrator {
     /// An integrator at state (u, v) for `dynamics`.
     pub(crate) fn new(dynamics: &Dynamics, u: &[f64], v: &[f64]) -> Self {
-        let n = dynamics.n;
         Integrator {
-            u: u.to_vec(),
-            v: v.to_vec(),
-            mean_u: vec![0.0; n],
-            stage_u: vec![0.0; n],
-            stage_v: vec![0.0; n],
-            accel: std::array::from_fn(|_| vec![0.0; n]),
+            rk4: Rk4::new(u, v),
+            mean_u: vec![0.0; dynamics.n],
             forces: vec![0.0; dynamics.struts()],
             cos_half: Vec::new(),
             sin_full: Vec::new(),
             steps: 0,
         }
+    }
+
+    /// Displacements ū.
+    pub(crate) fn u(&self) -> &[f64] {
+        &self.rk4.u
+    }
+
+    /// Velocities ū'.
+    pub(crate) fn v(&self) -> &[f64] {
+        &self.rk4.v
+    }
+
+    /// The state (ū, ū').
+    pub(crate) fn into_state(self) -> (Vec<f64>, Vec<f64>) {
+        (self.rk4.u, self.rk4.v)
     }
 
     /// Steps per period currently tabulated.
@@ -222,14 +328,15 @@ impl Integrator {
         let mut largest: f64 = 0.0;
         self.mean_u.fill(0.0);
         for step in 0..self.steps {
-            for (mean, u) in self.mean_u.iter_mut().zip(&self.u) {
+            for (mean, u) in self.mean_u.iter_mut().zip(&self.rk4.u) {
                 *mean += weight * u;
             }
-            largest = largest.max(self.rk4_step(dynamics, h, step));
+            largest = largest.max(self.step(dynamics, h, step));
             if let Some(m) = moments.as_deref_mut() {
                 let (c, s) = (self.cos_half[2 * step], self.sin_full[step]);
-                for d in 0..dynamics.n {
-                    let transmitted = dynamics.excitation[d] * c - self.accel[0][d];
+                let a1 = self.rk4.start_acceleration();
+                for (d, a) in a1.iter().enumerate() {
+                    let transmitted = dynamics.excitation[d] * c - a;
                     m.square[d] += weight * transmitted * transmitted;
                     m.cos[d] += weight * transmitted * c;
                     m.sin[d] += weight * transmitted * s;
@@ -242,40 +349,82 @@ impl Integrator {
         largest
     }
 
-    /// One classical RK4 step of length h from step index `step` of the period, written for the
-    /// second-order form: with a_k the stage accelerations,
-    /// ū ← ū + h ū' + h²/6 (a₁ + a₂ + a₃), ū' ← ū' + h/6 (a₁ + 2a₂ + 2a₃ + a₄).
-    /// Returns max |δ̄_i| at the step start; a₁ is left in `accel[0]`.
-    fn rk4_step(&mut self, dynamics: &Dynamics, h: f64, step: usize) -> f64 {
-        let [a1, a2, a3, a4] = &mut self.accel;
-        let (u, v, su, sv, f) = (
-            &self.u,
-            &self.v,
-            &mut self.stage_u,
-            &mut self.stage_v,
-            &mut self.forces,
-        );
-        let phase = &self.cos_half[2 * step..2 * step + 3];
-        let largest = dynamics.acceleration(phase[0], u, v, f, a1);
-        for d in 0..u.len() {
-            su[d] = u[d] + 0.5 * h * v[d];
-            sv[d] = v[d] + 0.5 * h * a1[d];
+    /// One RK4 step of length h from step index `step` of the period (0 ≤ step < the tabulated
+    /// steps), the forcing phase taken from the table. Returns max |δ̄_i| at the step start.
+    pub(crate) fn step(&mut self, dynamics: &Dynamics, h: f64, step: usize) -> f64 {
+        let mut forced = Forced {
+            dynamics,
+            phase: &self.cos_half[2 * step..2 * step + 3],
+            forces: &mut self.forces,
+            largest: 0.0,
+        };
+        self.rk4.step(h, step, &mut forced);
+        forced.largest
+    }
+}
+
+/// The strut system's acceleration (Eq. 10) over one step of a period, the forcing phase taken
+/// from the table; keeps max |δ̄_i| at the step start.
+struct Forced<'a> {
+    dynamics: &'a Dynamics,
+    /// cos Ωt̄ at the step's start, midpoint and end.
+    phase: &'a [f64],
+    forces: &'a mut [f64],
+    largest: f64,
+}
+
+impl Acceleration for Forced<'_> {
+    fn acceleration(&mut self, node: Node, u: &[f64], v: &[f64], a: &mut [f64]) {
+        let at = match node.stage {
+            0 => 0,
+            3 => 2,
+            _ => 1,
+        };
+        let delta = self
+            .dynamics
+            .acceleration(self.phase[at], u, v, self.forces, a);
+        if node.stage == 0 {
+            self.largest = delta;
         }
-        dynamics.acceleration(phase[1], su, sv, f, a2);
-        for d in 0..u.len() {
-            su[d] = u[d] + 0.5 * h * v[d] + 0.25 * h * h * a1[d];
-            sv[d] = v[d] + 0.5 * h * a2[d];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// u'' + u = cos 2t from rest: u(t) = (cos t − cos 2t)/3. Returns |u − u_exact| at t = 3
+    /// (not a whole period, where the leading error terms cancel) after `steps` steps; the
+    /// forcing is evaluated at each stage's node time.
+    fn error_at_three(steps: usize) -> f64 {
+        let h = 3.0 / steps as f64;
+        let mut rk4 = Rk4::new(&[0.0], &[0.0]);
+        for step in 0..steps {
+            rk4.step(
+                h,
+                step,
+                &mut |node: Node, u: &[f64], _: &[f64], a: &mut [f64]| {
+                    a[0] = (2.0 * node.time(h)).cos() - u[0];
+                },
+            );
         }
-        dynamics.acceleration(phase[1], su, sv, f, a3);
-        for d in 0..u.len() {
-            su[d] = u[d] + h * v[d] + 0.5 * h * h * a2[d];
-            sv[d] = v[d] + h * a3[d];
+        let t = steps as f64 * h;
+        (rk4.u[0] - ((t.cos() - (2.0 * t).cos()) / 3.0)).abs()
+    }
+
+    #[test]
+    fn rk4_is_fourth_order_on_a_forced_oscillator() {
+        let (coarse, fine) = (error_at_three(50), error_at_three(100));
+        assert!(fine < 1e-6, "error {fine:e} with 100 steps");
+        let order = (coarse / fine).log2();
+        assert!((3.8..4.2).contains(&order), "observed order {order}");
+    }
+
+    #[test]
+    fn nodes_are_the_classical_ones() {
+        for (stage, t) in [0.3, 0.35, 0.35, 0.4].into_iter().enumerate() {
+            let node = Node { step: 3, stage };
+            assert!((node.time(0.1) - t).abs() < 1e-15, "{node:?}");
         }
-        dynamics.acceleration(phase[2], su, sv, f, a4);
-        for d in 0..self.u.len() {
-            self.u[d] += h * self.v[d] + h * h / 6.0 * (a1[d] + a2[d] + a3[d]);
-            self.v[d] += h / 6.0 * (a1[d] + 2.0 * a2[d] + 2.0 * a3[d] + a4[d]);
-        }
-        largest
     }
 }

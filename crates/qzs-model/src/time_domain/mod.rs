@@ -583,9 +583,9 @@ impl<'a> Run<'a> {
         self.steps += self.integrator.steps() as u64;
         if self
             .integrator
-            .u
+            .u()
             .iter()
-            .chain(&self.integrator.v)
+            .chain(self.integrator.v())
             .all(|x| x.is_finite())
         {
             Ok(())
@@ -609,12 +609,12 @@ impl<'a> Run<'a> {
             .expect("history holds at least one state");
         for ((s, u), mean) in newest[..n]
             .iter_mut()
-            .zip(&self.integrator.u)
+            .zip(self.integrator.u())
             .zip(&self.integrator.mean_u)
         {
             *s = u - mean;
         }
-        for (s, v) in newest[n..].iter_mut().zip(&self.integrator.v) {
+        for (s, v) in newest[n..].iter_mut().zip(self.integrator.v()) {
             *s = v / omega;
         }
     }
@@ -723,9 +723,9 @@ impl<'a> Run<'a> {
             fundamental_db,
             final_state: self
                 .integrator
-                .u
+                .u()
                 .iter()
-                .chain(&self.integrator.v)
+                .chain(self.integrator.v())
                 .copied()
                 .collect(),
         }
