@@ -100,6 +100,14 @@ pub enum StopReason {
     MinStep,
     /// The branch came back to its first point.
     ClosedLoop,
+    /// The last point lies on the segment from `points[over_point]` to `points[over_point + 1]`,
+    /// traced the other way: the path turned back over states it had already passed (it
+    /// crossed from one segment to another it then followed backwards). The points before the
+    /// turn are valid; the range beyond was not reached.
+    Retraced {
+        /// Index of the earlier point where the retraced segment begins.
+        over_point: usize,
+    },
 }
 
 /// Where and why a run stopped.

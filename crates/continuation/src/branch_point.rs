@@ -5,6 +5,8 @@
 //! (null) vector of [J_x J_λ]; φ passes through zero, and flips, at a simple branch point, but not
 //! at a fold. Location: the shared arclength locator ([`crate::events`]) on
 //! f(s) = sign·exp(ln|det| − ln|det(0)|), the determinant scaled to avoid overflow at large n.
+//! A sign change the locator does not converge on is no branch point but a step onto another
+//! segment; the stepping loop rejects that step.
 //!
 //! Switching: at the branch point [J_x J_λ] has a two-dimensional null space; its basis comes from
 //! the SVD of [J_x J_λ; 0] (the two smallest singular values). The second tangent is the null

@@ -5,6 +5,16 @@
 //! y + ds·t and corrects on F(y) = 0, W t·(y − y_old) = ds. The next tangent solves
 //! [J_x J_λ; (W t_old)ᵀ] t = e_{n+1} with the matrix the corrector left at the converged point,
 //! so the orientation follows t_old and the same LU gives the branch-point test determinant.
+//!
+//! That orientation is geometric: it cannot tell a step that stays on its segment from one that
+//! lands on a neighbouring, nearly parallel segment of the branch traced the other way (a close
+//! pair of legs), which the angle tests pass. Such a step reverses the tangent against the
+//! branch's own orientation and so flips the sign of det [J_x J_λ; (W t)ᵀ] with no zero of it
+//! between (at H = 17, ζ = 0.01 the 0.3 → 0.045 trace did this at Ω ≈ 0.1188 with a step of
+//! 6.1e-3, and retraced the branch back to 0.3). Every sign change is therefore located (whether
+//! or not branch points are reported), and a step whose sign change the locator does not converge
+//! on is rejected and halved. A path that still runs back over a segment it traced, against it,
+//! stops with [`StopReason::Retraced`].
 
 use crate::branch::{Branch, Point, SpecialPoint, StabilityChange, Stop, StopReason};
 use crate::branch_point::{locate_branch_point, second_tangent, Side};
@@ -12,7 +22,7 @@ use crate::events::{locate_events, locate_on_arc, Arc};
 use crate::floquet::{locate_changes, Floquet};
 use crate::fold::locate_fold;
 use crate::linalg::dot_w;
-use crate::newton::{Corrector, NewtonOptions, NewtonReport};
+use crate::newton::{Corrector, IterStatus, NewtonOptions, NewtonReport};
 use crate::settings::SettingsError;
 use crate::{step, Problem, Settings, SpecialKind};
 use serde::{Deserialize, Serialize};
@@ -280,6 +290,13 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         let mut stability_changes: Vec<StabilityChange> = Vec::new();
         let mut ds = s.ds_initial;
         let mut left_start = false;
+        // The segments [points[k], points[k + 1]] traced so far, by the sign of the determinant at
+        // their end (index 0: negative, 1: positive). Running back over a segment reverses the
+        // tangent against the branch's own orientation, which flips that sign: only the segments
+        // of the other sign can be retraced.
+        let mut segments: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
+        let first_side = usize::from(det_sign > 0.0);
+        segments[first_side].extend(0..points.len() - 1);
         let mut steps = 0;
         let finish =
             |points: Vec<Point>, special_points, stability_changes, reason, residual_norm| {
@@ -330,7 +347,25 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                     .for_each(|((v, a), b)| *v = a - b);
                 step::acceptable(angle, step::angle_w(&t, &secant, w), &s)
             };
-            let Some(det_new) = det_new.filter(|_| accepted) else {
+            let arc = Arc {
+                y: &y,
+                t: &t,
+                ds: h,
+                index: points.len() - 1,
+            };
+            // A sign change of det [J_x J_λ; (W t)ᵀ] is a branch point only if det vanishes on the
+            // arc; a step that lands on a neighbouring segment traced the other way (a close pair
+            // of legs) flips it too, with no zero between. Such a step is rejected and halved.
+            let crossing = match det_new {
+                Some(d) if accepted && d.sign != det_sign => {
+                    let located = locate_branch_point(problem, &mut self.corr, &arc, &s);
+                    Some(located).filter(|l| l.1.status == IterStatus::Converged)
+                }
+                _ => None,
+            };
+            let jumped =
+                accepted && det_new.is_some_and(|d| d.sign != det_sign) && crossing.is_none();
+            let Some(det_new) = det_new.filter(|_| accepted && !jumped) else {
                 match step::halved(h, &s) {
                     Some(d) => ds = d,
                     None => {
@@ -346,19 +381,13 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                 continue;
             };
             steps += 1;
-            let arc = Arc {
-                y: &y,
-                t: &t,
-                ds: h,
-                index: points.len() - 1,
-            };
             let mut found: Vec<(f64, SpecialPoint)> = Vec::new();
             let fold_on_arc = t[n] * t_new[n] < 0.0;
             if s.detect_folds && fold_on_arc {
                 found.push(locate_fold(problem, &mut self.corr, &arc, &s));
             }
-            if s.detect_branch_points && det_new.sign != det_sign {
-                found.push(locate_branch_point(problem, &mut self.corr, &arc, &s));
+            if let Some(bp) = crossing.filter(|_| s.detect_branch_points) {
+                found.push(bp);
             }
             if m > 0 {
                 problem.monitors(&y_new[..n], y_new[n], &mut g_new);
@@ -399,6 +428,18 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             stability_changes.extend(changes.into_iter().map(|f| f.1));
             let index = points.len();
             points.push(self.point(&y_new, h, &report, index, Some(floquet_new)));
+            let side = usize::from(det_new.sign > 0.0);
+            if let Some(over_point) = retraced(&points, &segments[1 - side], &y_new, &t_new, w) {
+                let res = report.residual_norm;
+                return finish(
+                    points,
+                    special_points,
+                    stability_changes,
+                    StopReason::Retraced { over_point },
+                    res,
+                );
+            }
+            segments[side].push(index - 1);
             if s.detect_closed_loop {
                 if !left_start {
                     left_start = dist_w(&y_new, &y0, w) > 3.0 * h;
@@ -476,6 +517,24 @@ fn check_bounds((lo, hi): (f64, f64), lambda0: f64) -> Result<(), ContinuationEr
     Ok(())
 }
 
+/// The earlier segment k, from `points[k]` to `points[k + 1]` (one of `segments`), that the new
+/// point `y` lies on, within a quarter of the segment's length (W-norm), while its tangent `t`
+/// points against the segment: the path is running back over states it already passed.
+fn retraced(points: &[Point], segments: &[usize], y: &[f64], t: &[f64], w: f64) -> Option<usize> {
+    let n = y.len() - 1;
+    let lambda = y[n];
+    let flat = |p: &Point| -> Vec<f64> { p.x.iter().copied().chain([p.lambda]).collect() };
+    segments.iter().copied().find(|&k| {
+        let (p, q) = (&points[k], &points[k + 1]);
+        if lambda < p.lambda.min(q.lambda) || lambda > p.lambda.max(q.lambda) {
+            return false;
+        }
+        let (a, b) = (flat(p), flat(q));
+        let d: Vec<f64> = b.iter().zip(&a).map(|(u, v)| u - v).collect();
+        dot_w(&d, t, w) < 0.0 && passes_near(y, &a, &b, w)
+    })
+}
+
 /// W-distance ‖a − b‖_W.
 fn dist_w(a: &[f64], b: &[f64], w: f64) -> f64 {
     let n = a.len() - 1;
@@ -501,4 +560,46 @@ fn passes_near(p: &[f64], a: &[f64], b: &[f64], w: f64) -> bool {
     }
     let tau = de / dd;
     (0.0..=1.0).contains(&tau) && ee - tau * de <= 0.0625 * dd
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(x: f64, lambda: f64) -> Point {
+        Point {
+            lambda,
+            x: vec![x],
+            ds: 0.0,
+            newton_iterations: 0,
+            residual_norm: 0.0,
+            stable: None,
+            floquet: None,
+        }
+    }
+
+    /// Points along x = 2λ for λ = 0, 0.1, …, 0.5: a new point on the segment from λ = 0.2 to 0.3
+    /// is a retrace when its tangent points back along the line, not when it points forward (a
+    /// closed loop comes back that way) or when it lies beside the segment (a neighbouring leg).
+    #[test]
+    fn a_point_on_an_earlier_segment_moving_back_along_it_is_a_retrace() {
+        let points: Vec<Point> = (0..6)
+            .map(|i| point(0.2 * i as f64, 0.1 * i as f64))
+            .collect();
+        let segments: Vec<usize> = (0..5).collect();
+        let norm = 5.0_f64.sqrt();
+        let back = [-2.0 / norm, -1.0 / norm];
+        let forward = [2.0 / norm, 1.0 / norm];
+        let on = [0.5, 0.25];
+        assert_eq!(retraced(&points, &segments, &on, &back, 1.0), Some(2));
+        assert_eq!(retraced(&points, &segments, &on, &forward, 1.0), None);
+        // Across the line, along the unit normal (1, −2)/√5: 0.04 is within a quarter of the
+        // segment length √0.05/4 ≈ 0.056, 0.08 is not.
+        let across = |d: f64| [0.5 + d / norm, 0.25 - 2.0 * d / norm];
+        let (beside, off) = (across(0.04), across(0.08));
+        assert_eq!(retraced(&points, &segments, &beside, &back, 1.0), Some(2));
+        assert_eq!(retraced(&points, &segments, &off, &back, 1.0), None);
+        // Only the segments handed in are candidates.
+        assert_eq!(retraced(&points, &[0, 1, 3, 4], &on, &back, 1.0), None);
+    }
 }

@@ -456,3 +456,98 @@ fn print_hexapod_fold_table() {
         println!("  {}", text.join(" "));
     }
 }
+
+/// Traces the hexapod (odd harmonics 1..`h`, ζ = `zeta`, η = `eta`) over Ω 0.045 → 0.3 from the
+/// harmonic-enrichment start, then 0.3 → 0.045 from the upward trace's end state, with the
+/// CLI's `--no-stability` semantics (no Floquet data: the balance problem reports none).
+fn both_directions(zeta: f64, eta: f64, h: usize) -> (Branch, Branch) {
+    let mut p = params(zeta);
+    p.excitation.eta = eta;
+    let hb = HarmonicBalance::new(platform(&p), odd(h)).unwrap();
+    let (lo, hi) = (0.045, 0.3);
+    let op = hb.operating_at(lo);
+    let start = hb
+        .enriched_start(&op)
+        .unwrap_or_else(|| hb.low_frequency_guess(&op));
+    let trace = |x: &[f64], from: f64, to: f64| {
+        Continuation::new(&hb, Settings::default())
+            .unwrap()
+            .run(x, from, to)
+            .unwrap()
+    };
+    let up = trace(&start, lo, hi);
+    let down = trace(&up.stop.x, hi, lo);
+    (up, down)
+}
+
+/// Largest difference of the sorted fold lists of `up` and `down`, after checking that both
+/// reached the far end of the range (no retrace, no early stop) with the same number of folds.
+fn fold_list_difference(up: &Branch, down: &Branch, case: &str) -> f64 {
+    assert_eq!(up.stop.reason, StopReason::ParameterBound(0.3), "{case} up");
+    assert_eq!(
+        down.stop.reason,
+        StopReason::ParameterBound(0.045),
+        "{case} down"
+    );
+    let sorted = |b: &Branch| {
+        let mut f = common::fold_frequencies(b);
+        f.sort_by(f64::total_cmp);
+        f
+    };
+    let (a, b) = (sorted(up), sorted(down));
+    assert_eq!(a.len(), b.len(), "{case}: {a:?} vs {b:?}");
+    a.iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Issue 16: at H = 17, ζ = 0.01, η = 1 % the downward trace used to step (at Ω ≈ 0.1188, step
+/// 6.1e-3) from one leg of a close pair onto the other leg, traced the other way; it followed that
+/// leg back, turned and retraced the branch to Ω = 0.3 (21 folds as a palindrome) while claiming
+/// the range. Both directions must give the same 40 folds (upward: the reference).
+#[test]
+fn hexapod_h17_folds_are_the_same_traced_up_and_down() {
+    let (up, down) = both_directions(0.01, 0.01, 17);
+    assert_eq!(up.folds().count(), 40);
+    let worst = fold_list_difference(&up, &down, "H = 17, ζ = 0.01, η = 1 %");
+    println!(
+        "H = 17: {} and {} points, max fold difference {worst:.1e}",
+        up.points.len(),
+        down.points.len()
+    );
+    assert!(worst < 1e-8, "{worst:e}");
+}
+
+/// The wider sweep of issue 16: H ∈ {1, 5, 9, 13, 17, 21} × (ζ, η) ∈ {(0.01, 1 %), (0.005, 1 %),
+/// (0.01, 10 %), (0.02, 5 %)}, both directions, the same folds to 1e-8. Slow (minutes): run with
+/// `cargo test --release -p qzs-model --test multi_harmonic -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn hexapod_folds_are_the_same_traced_up_and_down_over_h_and_damping() {
+    let mut failures = Vec::new();
+    let mut cases = 0;
+    for (zeta, eta) in [(0.01, 0.01), (0.005, 0.01), (0.01, 0.1), (0.02, 0.05)] {
+        for h in [1, 5, 9, 13, 17, 21] {
+            cases += 1;
+            let case = format!("H = {h}, ζ = {zeta}, η = {eta}");
+            let (up, down) = both_directions(zeta, eta, h);
+            let outcome = std::panic::catch_unwind(|| fold_list_difference(&up, &down, &case));
+            match outcome {
+                Ok(worst) if worst < 1e-8 => {
+                    println!("{case}: {} folds, agree to {worst:.1e}", up.folds().count())
+                }
+                Ok(worst) => failures.push(format!("{case}: folds differ by {worst:e}")),
+                Err(_) => failures.push(format!(
+                    "{case}: up {:?} {} folds, down {:?} {} folds",
+                    up.stop.reason,
+                    up.folds().count(),
+                    down.stop.reason,
+                    down.folds().count()
+                )),
+            }
+        }
+    }
+    println!("{} of {cases} cases agree", cases - failures.len());
+    assert!(failures.is_empty(), "{failures:#?}");
+}

@@ -387,6 +387,7 @@ fn stop_kind(reason: StopReason) -> StopKind {
         StopReason::MaxSteps => StopKind::MaxSteps,
         StopReason::MinStep => StopKind::MinStep,
         StopReason::ClosedLoop => StopKind::ClosedLoop,
+        StopReason::Retraced { .. } => StopKind::Retraced,
     }
 }
 

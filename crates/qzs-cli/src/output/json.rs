@@ -487,6 +487,9 @@ pub enum StopKind {
     MinStep,
     /// The branch came back to its start.
     ClosedLoop,
+    /// The path turned back over states it had already passed (it crossed onto a neighbouring
+    /// segment and followed it backwards); it stops there, before the end of the range.
+    Retraced,
 }
 
 /// Stability label of a point.

@@ -390,6 +390,9 @@ fn stop_text(b: &BranchDoc, to: f64) -> String {
             "step fell below --ds-min at Ω = {at}{early}: the branch could not be followed ({advice})"
         ),
         StopKind::ClosedLoop => format!("closed loop: back at its start, Ω = {at}"),
+        StopKind::Retraced => format!(
+            "retraced at Ω = {at}{early}: the path turned back over states it had already passed ({advice})"
+        ),
     }
 }
 
@@ -597,6 +600,10 @@ fn stop_advice(reason: StopKind) -> (&'static str, &'static str) {
         ),
         StopKind::ParameterBound => ("end of the range", ""),
         StopKind::ClosedLoop => ("closed loop", ""),
+        StopKind::Retraced => (
+            "retraced",
+            "try a smaller --ds-max, or trace the range in the other direction",
+        ),
     }
 }
 
