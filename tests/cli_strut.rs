@@ -246,7 +246,7 @@ fn a_jump_lands_only_where_the_motion_settles_on_a_stable_solution() {
         "{out}"
     );
     assert!(
-        out.contains("down sweep leaves at Ω = 0.28030 (branch_point): no landing: the motion settles period-1 at Ω = 0.28002 after"),
+        out.contains("down sweep leaves at Ω = 0.28030 (branch point): no landing: the motion settles period-1 at Ω = 0.28002 after"),
         "{out}"
     );
     assert!(
@@ -293,7 +293,7 @@ fn a_jump_lands_only_where_the_motion_settles_on_a_stable_solution() {
         &[&base[..], &["--even", "--out", "even.json"]].concat(),
     );
     assert!(
-        out.contains("down sweep leaves at Ω = 0.28030 (branch_point): lands at Ω = 0.28002 (stable, period-1 after"),
+        out.contains("down sweep leaves at Ω = 0.28030 (branch point): lands at Ω = 0.28002 (stable, period-1 after"),
         "{out}"
     );
     let even = json(&dir.path().join("even.json"));

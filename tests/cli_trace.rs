@@ -227,9 +227,11 @@ fn light_damping_stores_predicted_jumps_and_how_they_settle() {
     );
 }
 
-/// ζ = 1e-6 stops at the step limit at Ω = 3.9826: the summary says where, why and what to try,
-/// and no down-sweep jump is predicted from the cut end (before: "down sweep leaves at
-/// Ω = 3.9826 (fold)", a fold that was never located).
+/// ζ = 1e-6 stops at the step limit at Ω = 0.085928 (on the way back down from the fold at
+/// Ω = 4.5817): the summary says where, why and what to try, and no down-sweep jump is predicted
+/// from the cut end (before: "down sweep leaves at Ω = 3.9826 (fold)", a fold that was never
+/// located). Until issue 16 the branch stopped at Ω = 3.9826, after a step of 5.3e-2 at Ω = 0.0512
+/// that crossed onto another leg (a determinant sign change with no zero between, now rejected).
 #[test]
 fn a_branch_cut_at_the_step_limit_gets_no_invented_jump() {
     let dir = tempfile::tempdir().unwrap();
@@ -240,11 +242,11 @@ fn a_branch_cut_at_the_step_limit_gets_no_invented_jump() {
         ],
     );
     assert!(
-        out.contains("stop: step limit (--max-steps) reached at Ω = 3.9826, before the end of the range (Ω = 10); raise --max-steps"),
+        out.contains("stop: step limit (--max-steps) reached at Ω = 0.085928, before the end of the range (Ω = 10); raise --max-steps"),
         "{out}"
     );
     assert!(
-        out.contains("down-sweep (decreasing Ω) jumps at: none predicted: the branch stopped at Ω = 3.9826 (step limit, --max-steps) and does not reach Ω = 10, where this sweep starts; raise --max-steps"),
+        out.contains("down-sweep (decreasing Ω) jumps at: none predicted: the branch stopped at Ω = 0.085928 (step limit, --max-steps) and does not reach Ω = 10, where this sweep starts; raise --max-steps"),
         "{out}"
     );
     assert!(!out.contains("down sweep leaves"), "{out}");

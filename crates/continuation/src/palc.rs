@@ -11,9 +11,10 @@
 //! pair of legs), which the angle tests pass. Such a step reverses the tangent against the
 //! branch's own orientation and so flips the sign of det [J_x J_λ; (W t)ᵀ] with no zero of it
 //! between (at H = 17, ζ = 0.01 the 0.3 → 0.045 trace did this at Ω ≈ 0.1188 with a step of
-//! 6.1e-3, and retraced the branch back to 0.3). Every sign change is therefore located (whether
-//! or not branch points are reported), and a step whose sign change the locator does not converge
-//! on is rejected and halved. A path that still runs back over a segment it traced, against it,
+//! 6.1e-3, and retraced the branch back to 0.3). With branch-point detection on (the default),
+//! a step whose sign change the locator does not converge on is therefore rejected and halved;
+//! with it off (a system whose determinant is not a branch-point test, e.g. a fold curve) sign
+//! changes are ignored. Either way a path that runs back over a segment it traced, against it,
 //! stops with [`StopReason::Retraced`].
 
 use crate::branch::{Branch, Point, SpecialPoint, StabilityChange, Stop, StopReason};
@@ -357,14 +358,16 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             // arc; a step that lands on a neighbouring segment traced the other way (a close pair
             // of legs) flips it too, with no zero between. Such a step is rejected and halved.
             let crossing = match det_new {
-                Some(d) if accepted && d.sign != det_sign => {
+                Some(d) if s.detect_branch_points && accepted && d.sign != det_sign => {
                     let located = locate_branch_point(problem, &mut self.corr, &arc, &s);
                     Some(located).filter(|l| l.1.status == IterStatus::Converged)
                 }
                 _ => None,
             };
-            let jumped =
-                accepted && det_new.is_some_and(|d| d.sign != det_sign) && crossing.is_none();
+            let jumped = s.detect_branch_points
+                && accepted
+                && det_new.is_some_and(|d| d.sign != det_sign)
+                && crossing.is_none();
             let Some(det_new) = det_new.filter(|_| accepted && !jumped) else {
                 match step::halved(h, &s) {
                     Some(d) => ds = d,
@@ -386,7 +389,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             if s.detect_folds && fold_on_arc {
                 found.push(locate_fold(problem, &mut self.corr, &arc, &s));
             }
-            if let Some(bp) = crossing.filter(|_| s.detect_branch_points) {
+            if let Some(bp) = crossing {
                 found.push(bp);
             }
             if m > 0 {

@@ -63,7 +63,9 @@ pub struct Settings {
     pub param_floor: f64,
     /// Detect and locate folds (sign change of dλ/ds). Default true.
     pub detect_folds: bool,
-    /// Detect and locate branch points (sign change of det [J_x J_λ; tᵀ]). Default true.
+    /// Detect and locate branch points (sign change of det [J_x J_λ; tᵀ]); a step with a sign
+    /// change the locator does not converge on (no zero of det on the step: it crossed onto
+    /// another segment) is then rejected and halved. Default true.
     pub detect_branch_points: bool,
     /// Detect and locate zeros of [`crate::Problem::monitors`]. Default true.
     pub detect_events: bool,
