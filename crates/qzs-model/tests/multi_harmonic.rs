@@ -459,8 +459,13 @@ fn print_hexapod_fold_table() {
 
 /// Traces the hexapod (odd harmonics 1..`h`, ζ = `zeta`, η = `eta`) over Ω 0.045 → 0.3 from the
 /// harmonic-enrichment start, then 0.3 → 0.045 from the upward trace's end state, with the
-/// CLI's `--no-stability` semantics (no Floquet data: the balance problem reports none).
-fn both_directions(zeta: f64, eta: f64, h: usize) -> (Branch, Branch) {
+/// CLI's `--no-stability` semantics (no Floquet data: the balance problem reports none). `Err`
+/// when the upward trace cannot be started at Ω = 0.045.
+fn both_directions(
+    zeta: f64,
+    eta: f64,
+    h: usize,
+) -> Result<(Branch, Branch), continuation::ContinuationError> {
     let mut p = params(zeta);
     p.excitation.eta = eta;
     let hb = HarmonicBalance::new(platform(&p), odd(h)).unwrap();
@@ -470,14 +475,11 @@ fn both_directions(zeta: f64, eta: f64, h: usize) -> (Branch, Branch) {
         .enriched_start(&op)
         .unwrap_or_else(|| hb.low_frequency_guess(&op));
     let trace = |x: &[f64], from: f64, to: f64| {
-        Continuation::new(&hb, Settings::default())
-            .unwrap()
-            .run(x, from, to)
-            .unwrap()
+        Continuation::new(&hb, Settings::default())?.run(x, from, to)
     };
-    let up = trace(&start, lo, hi);
-    let down = trace(&up.stop.x, hi, lo);
-    (up, down)
+    let up = trace(&start, lo, hi)?;
+    let down = trace(&up.stop.x, hi, lo)?;
+    Ok((up, down))
 }
 
 /// Largest difference of the sorted fold lists of `up` and `down`, after checking that both
@@ -508,7 +510,7 @@ fn fold_list_difference(up: &Branch, down: &Branch, case: &str) -> f64 {
 /// the range. Both directions must give the same 40 folds (upward: the reference).
 #[test]
 fn hexapod_h17_folds_are_the_same_traced_up_and_down() {
-    let (up, down) = both_directions(0.01, 0.01, 17);
+    let (up, down) = both_directions(0.01, 0.01, 17).unwrap();
     assert_eq!(up.folds().count(), 40);
     let worst = fold_list_difference(&up, &down, "H = 17, ζ = 0.01, η = 1 %");
     println!(
@@ -531,7 +533,13 @@ fn hexapod_folds_are_the_same_traced_up_and_down_over_h_and_damping() {
         for h in [1, 5, 9, 13, 17, 21] {
             cases += 1;
             let case = format!("H = {h}, ζ = {zeta}, η = {eta}");
-            let (up, down) = both_directions(zeta, eta, h);
+            let (up, down) = match both_directions(zeta, eta, h) {
+                Ok(pair) => pair,
+                Err(e) => {
+                    failures.push(format!("{case}: {e}"));
+                    continue;
+                }
+            };
             let outcome = std::panic::catch_unwind(|| fold_list_difference(&up, &down, &case));
             match outcome {
                 Ok(worst) if worst < 1e-8 => {
