@@ -120,9 +120,11 @@ fn a_branch_cut_by_max_steps_gives_no_invented_jump() {
     assert!(down.jumps[0].landing().is_some());
 }
 
-/// The hexapod at ζ = 1e-6 (H = 1, 0.01 → 10) stops at the step limit at Ω = 3.9826, on a stable
-/// segment where Ω falls: before, the down-sweep entered there and "left" at once at an invented
-/// fold at Ω = 3.9826. Now it is not entered, and every jump is at a located point.
+/// The hexapod at ζ = 1e-6 (H = 1, 0.01 → 10) never reaches Ω = 10: it turns at the fold at
+/// Ω = 4.5817 and stops at the step limit at Ω = 0.085928 (before the retrace fix of the engine it
+/// jumped legs early and stopped at 3.9826, where the down-sweep entered and "left" at once at an
+/// invented fold). The down-sweep, which starts at Ω = 10, is not entered, and every jump is at a
+/// located point.
 #[test]
 fn the_hexapod_cut_at_the_step_limit_gives_no_down_sweep_jump() {
     let mut params = Params::paper();
@@ -136,7 +138,7 @@ fn the_hexapod_cut_at_the_step_limit_gives_no_down_sweep_jump() {
         .unwrap();
     assert_eq!(branch.stop.reason, StopReason::MaxSteps);
     assert!(
-        (branch.stop.lambda - 3.9826).abs() < 1e-4,
+        (branch.stop.lambda - 0.085928).abs() < 1e-5,
         "{}",
         branch.stop.lambda
     );
