@@ -40,16 +40,6 @@ impl fmt::Display for CliError {
     }
 }
 
-/// A number as a message shows it: plainly (`0`, `0.01`, `-1`) in the usual range, in exponent
-/// form (`1e300`, `1e-12`) outside it, so no value prints as hundreds of digits.
-pub fn number(v: f64) -> String {
-    if v.is_finite() && v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
-        format!("{v:?}")
-    } else {
-        format!("{v}")
-    }
-}
-
 /// Collapses any line breaks so an error always fits on one line.
 pub fn one_line(text: &str) -> String {
     text.split_whitespace().collect::<Vec<_>>().join(" ")
@@ -58,16 +48,6 @@ pub fn one_line(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_never_print_hundreds_of_digits() {
-        assert_eq!(number(0.0), "0");
-        assert_eq!(number(0.01), "0.01");
-        assert_eq!(number(-1.0), "-1");
-        assert_eq!(number(1e300), "1e300");
-        assert_eq!(number(-2.5e-12), "-2.5e-12");
-        assert_eq!(number(f64::NAN), "NaN");
-    }
 
     #[test]
     fn messages_are_one_line() {

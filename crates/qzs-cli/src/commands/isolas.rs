@@ -4,7 +4,8 @@
 //! from a connected configuration, branch switching at the main branch's branch points.
 
 use super::trace::{self, branch_doc, start_guesses, Computed};
-use crate::error::{number, CliError};
+use crate::error::CliError;
+use crate::output::format::number;
 use crate::output::json::{BranchKind, Document, FoldCurveDoc, IsolaSearchDoc};
 use crate::progress::Progress;
 use crate::IsolasArgs;

@@ -8,7 +8,8 @@ pub mod summary;
 pub mod sweep;
 pub mod trace;
 
-use crate::error::{number, CliError, USAGE};
+use crate::error::{CliError, USAGE};
+use crate::output::format::number;
 use crate::{Cli, Command, ModelArgs, ModelKind};
 use clap::error::ErrorKind;
 use clap::Parser;

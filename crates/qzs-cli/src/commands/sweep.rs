@@ -2,7 +2,8 @@
 //! `trace --validate` shares.
 
 use crate::atomic::Staged;
-use crate::error::{number, CliError};
+use crate::error::CliError;
+use crate::output::format::number;
 use crate::output::json::{Document, TimeDomain, SCHEMA, SCHEMA_VERSION};
 use crate::{SweepArgs, SweepDirection};
 use continuation::Settings;

@@ -5,7 +5,8 @@
 
 use super::Model;
 use crate::atomic::Staged;
-use crate::error::{number, CliError};
+use crate::error::CliError;
+use crate::output::format::number;
 use crate::output::json::{
     finite, BranchDoc, BranchKind, Document, Floquet, HarmonicSelection, JumpDoc, LinearCurve,
     PointDoc, PredictionEndDoc, SegmentExitDoc, SettledDoc, SpecialDoc, SpecialType, Stability,

@@ -1,4 +1,5 @@
-//! Number formatting shared by the JSON document's phrases, the terminal summary and the figures.
+//! Number formatting shared by the JSON document's phrases, the terminal summary, the figures and
+//! the error messages.
 
 /// A parameter value as given: shortest form, at most 6 decimals, trailing zeros dropped.
 pub fn short(v: f64) -> String {
@@ -22,10 +23,29 @@ pub fn sig(v: f64) -> String {
     }
 }
 
+/// A number as a message shows it: plainly (`0`, `0.01`, `-1`) in the usual range, in exponent
+/// form (`1e300`, `1e-12`) outside it, so no value prints as hundreds of digits.
+pub fn number(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-5..1e16).contains(&v.abs()) {
+        format!("{v:?}")
+    } else {
+        format!("{v}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    #[test]
+    fn numbers_never_print_hundreds_of_digits() {
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(0.01), "0.01");
+        assert_eq!(number(-1.0), "-1");
+        assert_eq!(number(1e300), "1e300");
+        assert_eq!(number(-2.5e-12), "-2.5e-12");
+        assert_eq!(number(f64::NAN), "NaN");
+    }
     #[test]
     fn sig_formats() {
         assert_eq!(sig(10.0), "10.000");
