@@ -2,6 +2,8 @@
 //! not the end of the range, and a landing only where the time integration settles period-1 on a
 //! stable solution of the balance (docs/stability.md, "Jumps").
 
+mod common;
+
 use continuation::{Branch, ChangeKind, Continuation, Settings, Stability, StopReason};
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::hb::HarmonicBalance;
@@ -130,12 +132,7 @@ fn the_hexapod_cut_at_the_step_limit_gives_no_down_sweep_jump() {
     let mut params = Params::paper();
     params.zeta = [1e-6; 6];
     let hb = HarmonicBalance::new(platform(&params), HarmonicLayout::FIRST).unwrap();
-    let p = WithStability::new(&hb).unwrap();
-    let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
-    let branch = Continuation::new(&p, Settings::default())
-        .unwrap()
-        .run(&x0, 0.01, 10.0)
-        .unwrap();
+    let branch = common::trace_with_stability(&hb);
     assert_eq!(branch.stop.reason, StopReason::MaxSteps);
     assert!(
         (branch.stop.lambda - 0.085928).abs() < 1e-5,

@@ -33,12 +33,7 @@ fn hexapod(zeta: f64, layout: HarmonicLayout) -> HarmonicBalance {
 /// The hexapod at ζ = 0.01, H = 1, traced over Ω 0.01 → 10 with Hill's stability at every point.
 fn light_damping_h1() -> (HarmonicBalance, continuation::Branch) {
     let hb = hexapod(0.01, HarmonicLayout::FIRST);
-    let p = WithStability::new(&hb).unwrap();
-    let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
-    let branch = Continuation::new(&p, Settings::default())
-        .unwrap()
-        .run(&x0, 0.01, 10.0)
-        .unwrap();
+    let branch = common::trace_with_stability(&hb);
     (hb, branch)
 }
 

@@ -95,6 +95,18 @@ pub fn trace_hexapod_range(
         .unwrap()
 }
 
+/// Traces `hb` in Ω from 0.01 to 10 from its low-frequency guess with Hill's stability at every
+/// point (default settings).
+#[allow(dead_code)]
+pub fn trace_with_stability(hb: &qzs_model::hb::HarmonicBalance) -> continuation::Branch {
+    let p = qzs_model::stability::WithStability::new(hb).unwrap();
+    let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
+    continuation::Continuation::new(&p, continuation::Settings::default())
+        .unwrap()
+        .run(&x0, 0.01, 10.0)
+        .unwrap()
+}
+
 /// The Ω of every located fold of `branch`, in arclength order.
 #[allow(dead_code)]
 pub fn fold_frequencies(branch: &continuation::Branch) -> Vec<f64> {
