@@ -171,7 +171,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         staged.stage(
             "--plot",
             p,
-            &crate::plot::render(&doc, &dofs, false, format)?,
+            &crate::plot::Figure::of_document(&doc, &dofs, false).render(format)?,
         )?;
     }
     staged.commit()?;
