@@ -8,6 +8,7 @@ use crate::output::json::{
     TimeDomain, SEGMENT_MATCH_DB,
 };
 use qzs_model::harmonics::HarmonicLayout;
+use qzs_model::stability::{leaving, Leaving};
 use qzs_model::time_domain::{
     match_jumps, Confirmation, Direction, Jump, JumpKind, Settle, Status,
 };
@@ -234,8 +235,11 @@ fn labelled(b: &BranchDoc) -> bool {
     b.points.iter().all(|p| p.stability != Stability::Unknown)
 }
 
-/// Predicted jump frequencies (up-sweep, down-sweep) on the first open main branch: by
-/// [`STABLE_JUMP_RULE`] when its points are labelled, else by [`JUMP_RULE`].
+/// Predicted jump frequencies (up-sweep, down-sweep): the document's predicted jumps, else on the
+/// first open main branch by the model's rule ([`qzs_model::stability::leaving`]; it states
+/// [`STABLE_JUMP_RULE`] when the points carry labels, [`JUMP_RULE`] when not): a sweep enters at
+/// the branch's first point when Ω rises along it (the up-sweep; the down-sweep at the last),
+/// none when that point is unstable.
 pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
     use crate::output::json::BranchKind;
     if let Some(predicted) = &doc.predicted_jumps {
@@ -255,57 +259,35 @@ pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
         return (None, None);
     };
     let rising = b.points.first().map(|p| p.omega) <= b.points.last().map(|p| p.omega);
-    if labelled(b) {
-        return (leaves_stable(b, rising), leaves_stable(b, !rising));
-    }
-    let folds: Vec<(f64, Turn)> = b
-        .special_points
-        .iter()
-        .filter(|s| s.kind == SpecialType::Fold)
-        .map(|s| (s.omega, turn(b, s.after_point, s.omega)))
-        .collect();
-    let first = |turn_kind: Turn, forward: bool| -> Option<f64> {
-        let mut it: Box<dyn Iterator<Item = &(f64, Turn)>> = if forward {
-            Box::new(folds.iter())
-        } else {
-            Box::new(folds.iter().rev())
-        };
-        it.find(|f| f.1 == turn_kind).map(|f| f.0)
-    };
     (
-        first(Turn::MaxOmega, rising),
-        first(Turn::MinOmega, !rising),
+        leaves(b, rising, Direction::Up),
+        leaves(b, !rising, Direction::Down),
     )
 }
 
-/// Where a sweep entering `b` at its first point (`forward`) or its last leaves the stable part:
-/// the located bifurcation between the last stable point and the first unstable one (their
-/// midpoint in Ω if none was located); `None` if the branch starts unstable or never becomes so.
-fn leaves_stable(b: &BranchDoc, forward: bool) -> Option<f64> {
+/// Ω where a sweep in `direction` entering `b` at its first point (`forward`) or its last leaves
+/// it: the located fold or bifurcation of [`leaving`]; None at the branch end, where nothing was
+/// located, or when the entry point is unstable.
+fn leaves(b: &BranchDoc, forward: bool, direction: Direction) -> Option<f64> {
     let n = b.points.len();
-    let order: Vec<usize> = if forward {
-        (0..n).collect()
-    } else {
-        (0..n).rev().collect()
-    };
-    if b.points[*order.first()?].stability == Stability::Unstable {
+    let start = if forward { 0 } else { n.checked_sub(1)? };
+    let unstable = |i: usize| b.points[i].stability == Stability::Unstable;
+    if unstable(start) {
         return None;
     }
-    let k = order
-        .iter()
-        .position(|&i| b.points[i].stability == Stability::Unstable)?;
-    let (a, c) = (order[k - 1], order[k]);
-    let after = a.min(c);
-    let mut located = b
-        .special_points
-        .iter()
-        .filter(|s| s.after_point == after && s.kind.is_bifurcation());
-    let pick = if forward {
-        located.next()
-    } else {
-        located.next_back()
-    };
-    Some(pick.map_or(0.5 * (b.points[a].omega + b.points[c].omega), |s| s.omega))
+    let walk = leaving(
+        n,
+        start,
+        forward,
+        direction,
+        |i| b.points[i].omega,
+        unstable,
+    );
+    let located = b.special_points.iter().filter(|s| match walk {
+        Leaving::Turns { .. } => s.kind == SpecialType::Fold,
+        _ => s.kind.is_bifurcation(),
+    });
+    walk.pick(forward, located.map(|s| (s.after_point, s.omega)))
 }
 
 /// Located stability changes other than folds, as one summary line.

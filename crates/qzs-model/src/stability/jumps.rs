@@ -21,6 +21,7 @@
 //! settled motion. When the sweep lands stable on another segment of the branch it goes on from
 //! there, up to `max_jumps` jumps per direction.
 
+use super::leaving::{leaving, Leaving};
 use super::time_check::{self, fourier_coefficients};
 use super::Hill;
 use crate::hb::HarmonicBalance;
@@ -209,8 +210,8 @@ fn end_reason(branch: &Branch, i: usize) -> Option<StopReason> {
 }
 
 /// Where a sweep walking the branch from point `start` (forward or backward in arclength) in
-/// `direction` leaves it: Ok((after_point, Ω, x, cause)) at a located point, Err at the branch end
-/// or at an unlocated change.
+/// `direction` leaves it ([`leaving`]): Ok((after_point, Ω, x, cause)) at the located fold or
+/// stability change, Err at the branch end or where none was located.
 fn exit(
     branch: &Branch,
     range: (f64, f64),
@@ -218,64 +219,54 @@ fn exit(
     forward: bool,
     direction: Direction,
 ) -> Result<(usize, f64, Vec<f64>, ChangeKind), SweepEnd> {
-    let n = branch.points.len();
-    let mut i = start;
-    loop {
-        let next = if forward {
-            (i + 1 < n).then_some(i + 1)
-        } else {
-            i.checked_sub(1)
-        };
-        let Some(j) = next else {
-            let omega = branch.points[i].lambda;
+    let points = &branch.points;
+    let walk = leaving(
+        points.len(),
+        start,
+        forward,
+        direction,
+        |i| points[i].lambda,
+        |i| label(branch, i) == Stability::Unstable,
+    );
+    let (located, (a, b), turn) = match walk {
+        Leaving::Ends { last } => {
+            let omega = points[last].lambda;
             return Err(if on(omega, range.0) || on(omega, range.1) {
                 SweepEnd::RangeEnd { omega }
             } else {
                 SweepEnd::BranchStopped {
                     omega,
-                    reason: end_reason(branch, i),
+                    reason: end_reason(branch, last),
                 }
             });
-        };
-        let after = i.min(j);
-        let (li, lj) = (branch.points[i].lambda, branch.points[j].lambda);
-        let turns = match direction {
-            Direction::Up => lj < li,
-            Direction::Down => lj > li,
-        };
-        let pick = |v: Vec<(f64, Vec<f64>, ChangeKind)>| {
-            if forward {
-                v.into_iter().next()
-            } else {
-                v.into_iter().next_back()
-            }
-        };
-        let unstable = label(branch, j) == Stability::Unstable;
-        let located = if unstable {
-            branch
-                .stability_changes
-                .iter()
-                .filter(|c| c.at.after_point == after)
-                .map(|c| (c.at.lambda, c.at.x.clone(), c.at.kind))
-                .collect()
-        } else if turns {
-            branch
+        }
+        Leaving::Turns { at, next } => {
+            let folds = branch
                 .special_points
                 .iter()
-                .filter(|s| s.after_point == after && s.kind == SpecialKind::Fold)
-                .map(|s| (s.lambda, s.x.clone(), ChangeKind::Fold))
-                .collect()
-        } else {
-            i = j;
-            continue;
-        };
-        return match pick(located) {
-            Some((l, x, kind)) => Ok((after, l, x, kind)),
-            None => Err(SweepEnd::Unlocated {
-                between: (li, lj),
-                turn: !unstable,
-            }),
-        };
+                .filter(|s| s.kind == SpecialKind::Fold)
+                .map(|s| {
+                    (
+                        s.after_point,
+                        (s.after_point, s.lambda, &s.x, ChangeKind::Fold),
+                    )
+                });
+            (walk.pick(forward, folds), (at, next), true)
+        }
+        Leaving::LosesStability { last, next } => {
+            let changes = branch.stability_changes.iter().map(|c| {
+                let at = &c.at;
+                (at.after_point, (at.after_point, at.lambda, &at.x, at.kind))
+            });
+            (walk.pick(forward, changes), (last, next), false)
+        }
+    };
+    match located {
+        Some((after, lambda, x, kind)) => Ok((after, lambda, x.clone(), kind)),
+        None => Err(SweepEnd::Unlocated {
+            between: (points[a].lambda, points[b].lambda),
+            turn,
+        }),
     }
 }
 

@@ -2,10 +2,12 @@
 //! by the monodromy matrix of the variational equations ([`monodromy`]), and the continuation
 //! problem that reports them at every accepted point ([`WithStability`]), time-domain checks of
 //! the orbits ([`time_check`]), the predicted jumps of slow sweeps ([`jumps`]) and where a sweep
-//! measured on a branch segment leaves it ([`sweep_exit`]). docs/stability.md.
+//! measured on a branch segment leaves it ([`sweep_exit`]), both by the one rule of where a slow
+//! sweep leaves a branch ([`mod@leaving`]). docs/stability.md.
 
 pub mod hill;
 pub mod jumps;
+pub mod leaving;
 pub mod monodromy;
 pub mod sweep_exit;
 pub mod time_check;
@@ -14,6 +16,7 @@ pub use hill::{Hill, HillResult, Selection};
 pub use jumps::{
     predict, JumpSettings, JumpState, PredictedJump, Settled, SweepEnd, SweepPrediction,
 };
+pub use leaving::{leaving, turns_back, Leaving};
 pub use monodromy::{monodromy_matrix, monodromy_multipliers};
 pub use sweep_exit::{jump_exits, sweep_exit, JumpExit, SweepExit};
 pub use time_check::{orbit_deviation, OrbitDeviation};

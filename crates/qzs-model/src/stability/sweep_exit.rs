@@ -7,10 +7,11 @@
 //! point (its Ω and fundamental transmissibility per DOF), [`sweep_exit`] finds the segment it is
 //! on and follows that segment, with Hill's method point by point, to where it ends.
 
+use super::leaving::{leaving, turns_back, Leaving};
 use super::Hill;
 use crate::hb::HarmonicBalance;
 use crate::time_domain::{match_jumps, Direction, Status, SweepResult};
-use continuation::{Branch, ChangeKind, Stability};
+use continuation::{Branch, ChangeKind, SpecialKind, Stability};
 
 /// Where a sweep leaves the branch segment it was found on.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,7 +97,8 @@ fn largest_modulus(multipliers: &[(f64, f64)]) -> (f64, (f64, f64)) {
 /// interpolated T₁ is within `match_db` (max over DOFs), the nearest whose interpolated state is
 /// not unstable; from there the branch is followed in the sweep direction while Ω moves that way,
 /// Hill's labels point by point, to the first unstable point (Marginal counts as stable) or the
-/// fold where Ω turns. None when no stable segment matches or when the branch ends first.
+/// fold where Ω turns ([`leaving`]). None when no stable segment matches or when the branch ends
+/// first.
 pub fn sweep_exit(
     hb: &HarmonicBalance,
     hill: &Hill,
@@ -139,45 +141,65 @@ pub fn sweep_exit(
     })?;
     let up = direction == Direction::Up;
     let forward = (points[segment + 1].lambda > points[segment].lambda) == up;
-    let ahead = |i: usize| if forward { i + 1 } else { i.wrapping_sub(1) };
-    let moves_on = |from: f64, to: f64| if up { to >= from } else { to <= from };
-    let (mut next, mut last) = if forward {
-        (segment + 1, segment)
-    } else {
-        (segment, segment + 1)
+    let first = if forward { segment } else { segment + 1 };
+    // Hill at each point the walk reaches: the largest multiplier modulus and that multiplier.
+    let mut hill_at: Vec<Option<(f64, (f64, f64))>> = vec![None; points.len()];
+    let walk = leaving(
+        points.len(),
+        first,
+        forward,
+        direction,
+        |i| points[i].lambda,
+        |i| {
+            let floquet = hill.floquet(&points[i].x, &hb.operating_at(points[i].lambda));
+            hill_at[i] = Some(largest_modulus(&floquet.multipliers));
+            floquet.label() == Stability::Unstable
+        },
+    );
+    // The exit at the located fold next to turning point `turn` (Ω there if none was located).
+    let fold_at = |turn: Leaving, omega: f64, last: usize| SweepExit {
+        segment,
+        match_db: matched,
+        omega: turn
+            .pick(
+                forward,
+                branch
+                    .special_points
+                    .iter()
+                    .filter(|s| s.kind == SpecialKind::Fold)
+                    .map(|s| (s.after_point, s.lambda)),
+            )
+            .unwrap_or(omega),
+        cause: ChangeKind::Fold,
+        last_point: last,
     };
-    let (mut last_omega, mut last_modulus) = (omega, largest_modulus(&start.multipliers).0);
-    loop {
-        let p = points.get(next)?;
-        // Ω turns at point `turn`: the located fold lies on one of its two segments.
-        let fold_at = |turn: usize, omega: f64| SweepExit {
-            segment,
-            match_db: matched,
-            omega: branch
-                .folds()
-                .find(|f| f.after_point + 1 >= turn && f.after_point <= turn)
-                .map_or(omega, |f| f.lambda),
-            cause: ChangeKind::Fold,
-            last_point: last,
-        };
-        if !moves_on(last_omega, p.lambda) {
-            return Some(fold_at(last, last_omega));
-        }
-        let floquet = hill.floquet(&p.x, &hb.operating_at(p.lambda));
-        let (modulus, (re, im)) = largest_modulus(&floquet.multipliers);
-        let turns_next = points
-            .get(ahead(next))
-            .is_some_and(|q| !moves_on(p.lambda, q.lambda));
-        if floquet.label() == Stability::Unstable
-            && re > 0.0
-            && im.abs() <= 1e-6 * modulus
-            && turns_next
-        {
-            // The real multiplier crosses +1 on the last segment before a turn: the fold itself.
-            return Some(fold_at(next, p.lambda));
-        }
-        if floquet.label() == Stability::Unstable {
-            // The crossing of |μ| = 1; at the last point when it is already there (marginal).
+    match walk {
+        Leaving::Ends { .. } => None,
+        Leaving::Turns { at, .. } => Some(fold_at(walk, points[at].lambda, at)),
+        Leaving::LosesStability { last, next } => {
+            let (modulus, (re, im)) = hill_at[next]?;
+            let ahead = if forward {
+                next + 1
+            } else {
+                next.wrapping_sub(1)
+            };
+            let turn = Leaving::Turns {
+                at: next,
+                next: ahead,
+            };
+            let turns_next = points
+                .get(ahead)
+                .is_some_and(|q| turns_back(direction, points[next].lambda, q.lambda));
+            if re > 0.0 && im.abs() <= 1e-6 * modulus && turns_next {
+                // The real multiplier crosses +1 on the last segment before a turn: the fold itself.
+                return Some(fold_at(turn, points[next].lambda, last));
+            }
+            // The crossing of |μ| = 1 from the measured point or the last point followed; at the
+            // last one when it is already there (marginal).
+            let (last_omega, last_modulus) = match hill_at[last] {
+                Some((m, _)) if last != first => (points[last].lambda, m),
+                _ => (omega, largest_modulus(&start.multipliers).0),
+            };
             let s = if last_modulus >= 1.0 {
                 0.0
             } else {
@@ -190,15 +212,13 @@ pub fn sweep_exit(
             } else {
                 ChangeKind::BranchPoint
             };
-            return Some(SweepExit {
+            Some(SweepExit {
                 segment,
                 match_db: matched,
-                omega: last_omega + s * (p.lambda - last_omega),
+                omega: last_omega + s * (points[next].lambda - last_omega),
                 cause,
                 last_point: last,
-            });
+            })
         }
-        (last, last_omega, last_modulus) = (next, p.lambda, modulus);
-        next = ahead(next);
     }
 }
