@@ -1,7 +1,7 @@
 //! Line classes by stability label, colours, and the split of a branch into segments of one class.
 
 use crate::output::json::{SpecialType, Stability};
-use plotters::chart::{ChartContext, SeriesAnno};
+use plotters::chart::ChartContext;
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
@@ -48,22 +48,25 @@ where
 }
 
 /// Draws one run of a split curve: solid, dashed ([`DASH`]) or dotted ([`DOT`]).
-pub fn draw_run<'a, 'c, DB, X, Y>(
-    chart: &'c mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+pub fn draw_run<'a, DB, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     pts: Vec<(f64, f64)>,
     class: LineClass,
     style: ShapeStyle,
-) -> Result<&'c mut SeriesAnno<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>>
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
 where
     DB: DrawingBackend + 'a,
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
 {
     match class {
-        LineClass::Solid => chart.draw_series(LineSeries::new(pts, style)),
-        LineClass::Dashed => chart.draw_series(DashedLineSeries::new(pts, DASH.0, DASH.1, style)),
-        LineClass::Dotted => chart.draw_series(DashedLineSeries::new(pts, DOT.0, DOT.1, style)),
-    }
+        LineClass::Solid => chart.draw_series(LineSeries::new(pts, style))?,
+        LineClass::Dashed => {
+            chart.draw_series(DashedLineSeries::new(pts, DASH.0, DASH.1, style))?
+        }
+        LineClass::Dotted => chart.draw_series(DashedLineSeries::new(pts, DOT.0, DOT.1, style))?,
+    };
+    Ok(())
 }
 
 /// The class a stability label is drawn with.
