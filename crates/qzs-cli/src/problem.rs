@@ -9,8 +9,10 @@
 use crate::progress::Progress;
 use continuation::{Floquet, Problem};
 use nalgebra::DMatrix;
-use qzs_model::hb::HarmonicBalance;
-use qzs_model::stability::Hill;
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::hill::Hill;
+use qzs_model::strut::StrutLaw;
+use qzs_model::transmissibility::Transmissibility;
 
 /// Monitor name of the 0 dB crossing of DOF `d` (its index in the state); [`dof_of_monitor`]
 /// inverts it.
@@ -31,11 +33,11 @@ pub fn dof_of_monitor(name: &str) -> Option<usize> {
 /// Harmonic balance with transmissibility monitors and a progress hook.
 pub struct Traced<'a> {
     /// The model's problem, to which residual and Jacobians are delegated.
-    pub hb: &'a HarmonicBalance,
+    pub hb: &'a HarmonicBalance<StrutLaw>,
     /// Spinner ticked at every accepted point, when stderr is a terminal.
     pub progress: &'a Progress,
     /// Hill's method for the Floquet multipliers of each point (`None`: no stability).
-    pub hill: Option<Hill>,
+    pub hill: Option<Hill<StrutLaw>>,
 }
 
 impl Problem for Traced<'_> {

@@ -3,15 +3,17 @@
 
 use continuation::{Continuation, Settings};
 use criterion::{criterion_group, criterion_main, Criterion};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::hill::Hill;
+use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
-use qzs_model::stability::{Hill, WithStability};
+use qzs_model::stability::WithStability;
+use qzs_model::strut::StrutLaw;
 use std::hint::black_box;
 use std::time::Instant;
 
-fn hexapod(zeta: f64, h: usize) -> HarmonicBalance {
+fn hexapod(zeta: f64, h: usize) -> HarmonicBalance<StrutLaw> {
     let mut params = Params::paper();
     params.zeta = [zeta; 6];
     let layout = HarmonicLayout {

@@ -14,10 +14,12 @@
 //! ([`HarmonicBalance::transmissibility_rms`]); a point whose correction fails counts as an
 //! infinite change. The first H with e(H) < T is chosen; each H tried is recorded with its e(H).
 
-use crate::harmonics::HarmonicLayout;
-use crate::hb::{HarmonicBalance, HbError};
-use crate::kinematics::Kinematics;
-use crate::system::StrutSystem;
+use crate::periodic::balance::{HarmonicBalance, HbError};
+use crate::periodic::elongation::Kinematics;
+use crate::periodic::layout::HarmonicLayout;
+use crate::periodic::system::SecondOrderSystem;
+use crate::strut::StrutLaw;
+use crate::transmissibility::Transmissibility;
 use continuation::{Branch, Continuation, ContinuationError, Problem, Settings};
 use nalgebra::{DMatrix, DVector};
 
@@ -79,7 +81,7 @@ pub struct HarmonicOrder {
     /// Every H tried, in order, with its change.
     pub history: Vec<OrderStep>,
     /// The chosen balance and its branch.
-    pub balance: HarmonicBalance,
+    pub balance: HarmonicBalance<StrutLaw>,
     /// The branch traced with the chosen H.
     pub branch: Branch,
 }
@@ -97,7 +99,7 @@ pub enum OrderError {
 
 /// Raises H until the response changes by less than `settings.tolerance_db` (module docs).
 pub fn select_harmonics(
-    system: &StrutSystem,
+    system: &SecondOrderSystem<StrutLaw>,
     kinematics: &Kinematics,
     settings: &OrderSettings,
 ) -> Result<HarmonicOrder, OrderError> {
@@ -109,7 +111,7 @@ pub fn select_harmonics(
     let build = |h: usize| {
         HarmonicBalance::with_kinematics(system.clone(), layout_of(h), kinematics.clone())
     };
-    let trace = |hb: &HarmonicBalance| -> Result<Branch, OrderError> {
+    let trace = |hb: &HarmonicBalance<StrutLaw>| -> Result<Branch, OrderError> {
         let start = hb.low_frequency_guess(&hb.operating_at(settings.from));
         Ok(Continuation::new(hb, settings.continuation.clone())?.run(
             &start,
@@ -150,9 +152,9 @@ pub fn select_harmonics(
 
 /// e(H) of `branch` (traced with `hb`) against `richer`: (max change in dB, its Ω, failures).
 pub fn change(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     branch: &Branch,
-    richer: &HarmonicBalance,
+    richer: &HarmonicBalance<StrutLaw>,
 ) -> (f64, f64, usize) {
     let points = &branch.points;
     let (mut worst, mut worst_omega, mut failed) = (0.0_f64, f64::NAN, 0);
@@ -195,7 +197,7 @@ pub fn change(
 /// Newton on R(x, λ) = 0, tᵀ(x − x₀) + t_λ(λ − λ₀) = 0 from (x₀, λ₀); `None` unless the residual
 /// falls below 1e-10 (relative to the forcing) within 30 iterations.
 fn bordered_newton(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     x0: &[f64],
     lambda0: f64,
     tangent_x: &[f64],

@@ -7,46 +7,19 @@
 //! δ̄_i(ū) = |R(θ) b̄_i + p − l̄_i| − L̄_i,  L̄_i = |b̄_i − l̄_i|,
 //!
 //! with b̄_i the upper and l̄_i the lower joint. For small ū, ∂δ̄_i/∂ū = [s_iᵀ, (b̄_i × s_i)ᵀ] = J_i,
-//! so the exact form reduces to the paper's. The restoring force keeps the structure of Eq. 10,
-//! F̄_R(ū) = D (∂δ̄/∂ū)ᵀ f̄(δ̄(ū)) (virtual work with θ as generalised coordinates; the inertia
-//! stays the paper's diagonal one), and its Jacobian is
-//! ∂F̄_R/∂ū = D Σ_i [f̄'(δ̄_i) ∇δ̄_i ∇δ̄_iᵀ + f̄(δ̄_i) ∇²δ̄_i], all in closed form.
+//! so the exact form reduces to the paper's. [`ExactKinematics`] is an [`Elongation`]: the
+//! restoring force keeps the structure of Eq. 10, F̄_R(ū) = D (∂δ̄/∂ū)ᵀ f̄(δ̄(ū)) (virtual work with θ
+//! as generalised coordinates; the inertia stays the paper's diagonal one), and its Jacobian is
+//! ∂F̄_R/∂ū = D Σ_i [f̄'(δ̄_i) ∇δ̄_i ∇δ̄_iᵀ + f̄(δ̄_i) ∇²δ̄_i] ([`crate::periodic::elongation::restoring`]),
+//! with ∇δ̄_i and ∇²δ̄_i in closed form.
 //!
 //! δ̄ is not odd in ū (the length is quadratic in the joint displacement), so the exact
 //! kinematics excite the mean and the even harmonics: balance them with a full layout.
 
 use crate::hexapod::{Hexapod, N};
 use crate::params::Params;
-use crate::strut::StrutLaw;
+use crate::periodic::elongation::Elongation;
 use nalgebra::{Matrix3, Vector3};
-
-/// Which strut kinematics the restoring force uses.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Kinematics {
-    /// δ̄ = J ū (the paper's small-displacement form; any [`crate::system::StrutSystem`]).
-    Small,
-    /// Strut lengths from the rotated and translated joints (the hexapod only).
-    Exact(ExactKinematics),
-}
-
-impl Kinematics {
-    /// Short name: `small` or `exact`.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Kinematics::Small => "small",
-            Kinematics::Exact(_) => "exact",
-        }
-    }
-
-    /// The kinematics named `small` or `exact` for the platform of `params`.
-    pub fn by_name(name: &str, params: &Params) -> Option<Self> {
-        match name {
-            "small" => Some(Kinematics::Small),
-            "exact" => Some(Kinematics::Exact(ExactKinematics::platform(params))),
-            _ => None,
-        }
-    }
-}
 
 /// The joints of a six-strut platform, for the exact strut lengths.
 #[derive(Debug, Clone, PartialEq)]
@@ -161,29 +134,23 @@ impl ExactKinematics {
             .map(|i| self.strut(i, u).elongation)
             .collect()
     }
+}
 
-    /// Restoring force F̄_R(ū) = D (∂δ̄/∂ū)ᵀ f̄(δ̄(ū)) into `force` (6) and its Jacobian into
-    /// `jacobian` (6 × 6, row-major), for strut law `law` and scaling D = diag(`scaling`).
-    pub fn restoring(
-        &self,
-        law: &StrutLaw,
-        scaling: &[f64],
-        u: &[f64],
-        force: &mut [f64],
-        jacobian: &mut [f64],
-    ) {
-        force.fill(0.0);
-        jacobian.fill(0.0);
-        for i in 0..self.struts() {
-            let g = self.strut(i, u);
-            let (f, k) = (law.force(g.elongation), law.stiffness(g.elongation));
-            for d in 0..N {
-                force[d] += scaling[d] * f * g.gradient[d];
-                for e in 0..N {
-                    jacobian[d * N + e] +=
-                        scaling[d] * (k * g.gradient[d] * g.gradient[e] + f * g.hessian[d][e]);
-                }
-            }
+impl Elongation for ExactKinematics {
+    fn dofs(&self) -> usize {
+        N
+    }
+
+    fn elements(&self) -> usize {
+        self.struts()
+    }
+
+    fn element(&self, i: usize, u: &[f64], gradient: &mut [f64], hessian: &mut [f64]) -> f64 {
+        let g = self.strut(i, u);
+        gradient.copy_from_slice(&g.gradient);
+        for (row, values) in hessian.chunks_exact_mut(N).zip(&g.hessian) {
+            row.copy_from_slice(values);
         }
+        g.elongation
     }
 }

@@ -1,8 +1,9 @@
-//! The hexapod platform as a [`StrutSystem`] (docs/model.md §4-6), and its DOF names.
+//! The hexapod platform as a [`SecondOrderSystem`] (docs/model.md §4-6), and its DOF names.
 
 use crate::hexapod::{Hexapod, N};
 use crate::params::Params;
-use crate::system::StrutSystem;
+use crate::periodic::system::SecondOrderSystem;
+use crate::strut::StrutLaw;
 use nalgebra::DMatrix;
 
 /// Names of the six DOFs, in the order of ū and of the transmissibilities T (Eq. 16).
@@ -10,10 +11,10 @@ pub const DOF_NAMES: [&str; N] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
 
 /// The platform a validated parameter set describes:
 /// J from the cubic hexapod, D = diag(1/2, 1/2, 1/2, 1/(2Ī_x), 1/(2Ī_y), 1/(2Ī_z)).
-pub fn platform(params: &Params) -> StrutSystem {
+pub fn platform(params: &Params) -> SecondOrderSystem<StrutLaw> {
     let hexapod = Hexapod::cubic(params.hexapod);
     let [ix, iy, iz] = params.payload.inertia;
-    StrutSystem {
+    SecondOrderSystem {
         elongation: DMatrix::from_fn(N, N, |i, j| hexapod.jacobian[(i, j)]),
         scaling: vec![0.5, 0.5, 0.5, 0.5 / ix, 0.5 / iy, 0.5 / iz],
         zeta: params.zeta.to_vec(),

@@ -2,6 +2,7 @@
 //!
 //! Lengths are in units of the inner magnet radius R, forces in units of k_v R.
 
+use crate::periodic::law::{ForceLaw, LawShape};
 use serde::{Deserialize, Serialize};
 
 /// Magnet dimensions of one strut, nondimensional (paper Fig. 1(c)): air gap ḡ, height h̄, width l̄.
@@ -132,7 +133,7 @@ impl MagnetStrut {
     }
 }
 
-/// The force law of one strut as the equations of motion use it.
+/// The force law of every strut as the equations of motion use it (the same for all struts).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "law")]
 pub enum StrutLaw {
@@ -156,11 +157,6 @@ pub enum StrutLaw {
 }
 
 impl StrutLaw {
-    /// Whether f̄ is a polynomial of degree ≤ 3, whose AFT balance is exact with 4H + 1 samples.
-    pub fn is_cubic_polynomial(&self) -> bool {
-        !matches!(self, StrutLaw::Exact(_))
-    }
-
     /// Strut force f̄(x̄).
     pub fn force(&self, x: f64) -> f64 {
         match self {
@@ -180,14 +176,78 @@ impl StrutLaw {
             StrutLaw::Duffing { k1, k3 } => k1 + 3.0 * k3 * x * x,
         }
     }
+}
 
-    /// Short name used in messages and output: `cubic`, `exact`, `linear` or `duffing`.
-    pub fn name(&self) -> &'static str {
+impl ForceLaw for StrutLaw {
+    fn force(&self, _element: usize, delta: f64) -> f64 {
+        StrutLaw::force(self, delta)
+    }
+
+    fn stiffness(&self, _element: usize, delta: f64) -> f64 {
+        StrutLaw::stiffness(self, delta)
+    }
+
+    /// The law's formula chosen once for all struts.
+    fn force_in_place(&self, values: &mut [f64]) {
+        fn apply(values: &mut [f64], law: impl Fn(f64) -> f64) {
+            for v in values {
+                *v = law(*v);
+            }
+        }
+        match *self {
+            StrutLaw::Linear => {}
+            StrutLaw::Cubic { gamma } => apply(values, |x| gamma * x * x * x),
+            StrutLaw::Exact(strut) => apply(values, |x| strut.force(x)),
+            StrutLaw::Duffing { k1, k3 } => apply(values, |x| x * (k1 + k3 * x * x)),
+        }
+    }
+
+    /// Every strut has the same law: one evaluation.
+    fn stiffness_bound(&self, _elements: usize, delta: f64) -> f64 {
+        StrutLaw::stiffness(self, delta)
+            .abs()
+            .max(StrutLaw::stiffness(self, -delta).abs())
+    }
+
+    /// 3 for the cubic and Duffing laws, 1 for the linear one, none for the magnet law.
+    fn degree(&self) -> Option<usize> {
+        match self {
+            StrutLaw::Cubic { .. } | StrutLaw::Duffing { .. } => Some(3),
+            StrutLaw::Linear => Some(1),
+            StrutLaw::Exact(_) => None,
+        }
+    }
+
+    /// `cubic`, `exact`, `linear` or `duffing`.
+    fn name(&self) -> &'static str {
         match self {
             StrutLaw::Cubic { .. } => "cubic",
             StrutLaw::Exact(_) => "exact",
             StrutLaw::Linear => "linear",
             StrutLaw::Duffing { .. } => "duffing",
+        }
+    }
+
+    fn shape(&self) -> LawShape {
+        match self {
+            StrutLaw::Linear => LawShape::Identity,
+            StrutLaw::Cubic { .. } => LawShape::PureCubic,
+            _ => LawShape::General,
+        }
+    }
+
+    /// γ of the cubic law f̄ = γ x̄³ (Eq. 5); the other laws have none.
+    fn gamma(&self) -> Option<f64> {
+        match self {
+            StrutLaw::Cubic { gamma } => Some(*gamma),
+            _ => None,
+        }
+    }
+
+    fn with_gamma(&self, gamma: f64) -> Self {
+        match self {
+            StrutLaw::Cubic { .. } => StrutLaw::Cubic { gamma },
+            other => *other,
         }
     }
 }

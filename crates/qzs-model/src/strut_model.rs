@@ -1,7 +1,7 @@
 //! The 1-DOF strut model x'' + 2ζx' + k₁x + k₃x³ = F cos Ωt (`qzs-cont trace --model strut`): the
 //! Duffing oscillator, for cross-checks with the literature and with other tools.
 //!
-//! It is a [`StrutSystem`] with one DOF, one strut (J = D = 1) and the law
+//! It is a [`SecondOrderSystem<StrutLaw>`] with one DOF, one strut (J = D = 1) and the law
 //! [`StrutLaw::Duffing`]; everything that works for the platform (harmonic balance with any H,
 //! continuation, time-domain sweeps, shooting) works for it. The first approximation (H = 1) has
 //! the closed-form amplitude equation
@@ -10,11 +10,11 @@
 //!
 //! a cubic in y = A² whose discriminant vanishes at the folds ([`StrutModel::first_harmonic_folds`]).
 
-use crate::harmonics::HarmonicLayout;
-use crate::hb::{HarmonicBalance, HbError};
 use crate::params::ParamError;
+use crate::periodic::balance::{HarmonicBalance, HbError};
+use crate::periodic::layout::HarmonicLayout;
+use crate::periodic::system::SecondOrderSystem;
 use crate::strut::StrutLaw;
-use crate::system::StrutSystem;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -95,12 +95,12 @@ impl StrutModel {
     }
 
     /// The model as a one-DOF strut system.
-    pub fn system(&self) -> StrutSystem {
-        StrutSystem::single_dof(self.zeta, self.force, self.law())
+    pub fn system(&self) -> SecondOrderSystem<StrutLaw> {
+        SecondOrderSystem::single_dof(self.zeta, self.force, self.law())
     }
 
     /// Its harmonic balance over `layout` (AFT, exact with 4H + 1 samples), continued in Ω.
-    pub fn balance(&self, layout: HarmonicLayout) -> Result<HarmonicBalance, HbError> {
+    pub fn balance(&self, layout: HarmonicLayout) -> Result<HarmonicBalance<StrutLaw>, HbError> {
         HarmonicBalance::new(self.system(), layout)
     }
 

@@ -1,7 +1,10 @@
-//! Force/moment transmissibility (paper Eqs. 15-16) and the linear counterpart in closed form.
+//! Force/moment transmissibility (paper Eqs. 15-16) of harmonic-balance solutions
+//! ([`Transmissibility`]) and of the linear counterpart in closed form.
 
-use crate::system::StrutSystem;
-use nalgebra::{Complex, DMatrix, DVector};
+use crate::periodic::balance::{HarmonicBalance, Operating};
+use crate::periodic::law::ForceLaw;
+use crate::periodic::layout::Coefficient;
+use crate::periodic::system::SecondOrderSystem;
 
 /// Eq. 16: T(i) = 20 log10( |(F̄_0(i) + Ω² a₁(i), Ω² b₁(i))| / F̄_0(i) ), from the fundamental
 /// coefficients a₁ (cos) and b₁ (sin) of ū. By Eq. 15 the transmitted force's fundamental is
@@ -15,42 +18,56 @@ pub fn fundamental_db(cos: &[f64], sin: &[f64], omega: f64, excitation: &[f64]) 
         .collect()
 }
 
-/// Complex amplitudes Û of the linear counterpart (f̄ = x̄), ū = Re(Û e^{iΩt̄}):
-/// (K̄ − Ω² I + 2iΩ diag ζ) Û = η F̄_0/η. `zeta`, when set, replaces every ζ_i.
-pub fn linear_response(
-    system: &StrutSystem,
+/// Transmissibility in dB of the linear counterpart: 20 log10 |F̄_0 + Ω² Û| / F̄_0 per DOF.
+pub fn linear_db<L: ForceLaw>(
+    system: &SecondOrderSystem<L>,
     omega: f64,
     eta: f64,
     zeta: Option<f64>,
-) -> Vec<Complex<f64>> {
-    let n = system.dofs();
-    let stiffness = system.linear_stiffness();
-    let dynamic = DMatrix::from_fn(n, n, |r, c| {
-        let mut entry = Complex::new(stiffness[(r, c)], 0.0);
-        if r == c {
-            entry += Complex::new(-omega * omega, 2.0 * omega * zeta.unwrap_or(system.zeta[r]));
-        }
-        entry
-    });
-    let load = DVector::from_iterator(
-        n,
-        system
-            .excitation_per_eta
-            .iter()
-            .map(|f| Complex::new(f * eta, 0.0)),
-    );
-    dynamic
-        .lu()
-        .solve(&load)
-        .map(|u| u.iter().copied().collect())
-        .unwrap_or_else(|| vec![Complex::new(f64::NAN, f64::NAN); n])
-}
-
-/// Transmissibility in dB of the linear counterpart: 20 log10 |F̄_0 + Ω² Û| / F̄_0 per DOF.
-pub fn linear_db(system: &StrutSystem, omega: f64, eta: f64, zeta: Option<f64>) -> Vec<f64> {
-    let response = linear_response(system, omega, eta, zeta);
+) -> Vec<f64> {
+    let response = system.linear_response(omega, eta, zeta);
     let cos: Vec<f64> = response.iter().map(|z| z.re).collect();
     let sin: Vec<f64> = response.iter().map(|z| -z.im).collect();
     let excitation: Vec<f64> = system.excitation_per_eta.iter().map(|f| f * eta).collect();
     fundamental_db(&cos, &sin, omega, &excitation)
+}
+
+/// Transmissibilities of a harmonic-balance solution of the platform (Eqs. 15-17).
+pub trait Transmissibility {
+    /// Fundamental transmissibility in dB per DOF (Eq. 16) of the solution `u` at `operating`.
+    fn transmissibility(&self, u: &[f64], operating: &Operating) -> Vec<f64>;
+
+    /// Transmissibility in dB per DOF from the RMS of the transmitted force over a period
+    /// (comparable to Eq. 17): T_RMS = 20 log10(RMS[F̄_T] / RMS[F̄_0 cos Ωt̄]), with
+    /// F̄_T = 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ − ū'' on the balanced orbit. By Parseval, with the
+    /// harmonic k of F̄_T equal to (F̄_0 δ_k1 + (kΩ)² a_k, (kΩ)² b_k) and its mean zero (R_0 = 0),
+    /// RMS² = ½ Σ_k |·|². For H = 1 it equals [`Transmissibility::transmissibility`].
+    fn transmissibility_rms(&self, u: &[f64], operating: &Operating) -> Vec<f64>;
+}
+
+impl<L: ForceLaw> Transmissibility for HarmonicBalance<L> {
+    fn transmissibility(&self, u: &[f64], operating: &Operating) -> Vec<f64> {
+        let cos = self.block(u, Coefficient::Cos(1)).unwrap_or(&[]);
+        let sin = self.block(u, Coefficient::Sin(1)).unwrap_or(&[]);
+        fundamental_db(cos, sin, operating.omega, &self.excitation(operating))
+    }
+
+    fn transmissibility_rms(&self, u: &[f64], operating: &Operating) -> Vec<f64> {
+        let n = self.dofs();
+        let excitation = self.excitation(operating);
+        let mut power = vec![0.0; n];
+        for (j, k) in self.harmonic_pairs() {
+            let w2 = (k as f64 * operating.omega).powi(2);
+            for (d, p) in power.iter_mut().enumerate() {
+                let forcing = if k == 1 { excitation[d] } else { 0.0 };
+                let (c, s) = (forcing + w2 * u[j * n + d], w2 * u[(j + 1) * n + d]);
+                *p += c * c + s * s;
+            }
+        }
+        power
+            .iter()
+            .zip(&excitation)
+            .map(|(p, f0)| 10.0 * (p / (f0 * f0)).log10())
+            .collect()
+    }
 }

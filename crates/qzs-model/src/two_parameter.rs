@@ -2,21 +2,22 @@
 //! and fold-curve continuation: λ = Ω and μ one of ζ (uniform over the DOFs), η or γ, the others
 //! at the balance's operating values. Stability, when asked for, by Hill's method.
 
-use crate::hb::{HarmonicBalance, HbError, HbParameter, Operating};
-use crate::stability::Hill;
+use crate::periodic::balance::{HarmonicBalance, HbError, HbParameter, Operating};
+use crate::periodic::hill::Hill;
+use crate::strut::StrutLaw;
 use continuation::{Floquet, TwoParameterProblem};
 use nalgebra::DMatrix;
 
 /// R(U; Ω, μ) of a [`HarmonicBalance`].
 pub struct FrequencyAnd<'a> {
-    hb: &'a HarmonicBalance,
+    hb: &'a HarmonicBalance<StrutLaw>,
     second: HbParameter,
-    hill: Option<Hill>,
+    hill: Option<Hill<StrutLaw>>,
 }
 
 impl<'a> FrequencyAnd<'a> {
     /// λ = Ω and μ = `second`, which must not be Ω (γ only for the cubic law).
-    pub fn new(hb: &'a HarmonicBalance, second: HbParameter) -> Result<Self, HbError> {
+    pub fn new(hb: &'a HarmonicBalance<StrutLaw>, second: HbParameter) -> Result<Self, HbError> {
         if second == HbParameter::Omega {
             return Err(HbError::SameParameter);
         }

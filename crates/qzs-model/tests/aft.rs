@@ -5,9 +5,10 @@ mod common;
 
 use common::{central_difference, relative_error, Lcg};
 use nalgebra::Complex;
-use qzs_model::aft::Aft;
-use qzs_model::harmonics::{Coefficient, HarmonicLayout};
-use qzs_model::hb::StrutBalance;
+use qzs_model::periodic::aft::Aft;
+use qzs_model::periodic::balance::{ElementBalance, HbError};
+use qzs_model::periodic::law::ForceLaw;
+use qzs_model::periodic::layout::{Coefficient, HarmonicLayout};
 use qzs_model::strut::{MagnetGeometry, MagnetStrut, StrutLaw};
 
 /// Exact Fourier coefficients of γδ³ by convolution of the complex exponential coefficients
@@ -51,10 +52,10 @@ fn cubic_polynomial_balance(layout: HarmonicLayout, delta: &[f64], gamma: f64) -
         .collect()
 }
 
-fn evaluate(balance: &StrutBalance, gamma: f64, delta: &[f64]) -> (Vec<f64>, Vec<f64>) {
+fn evaluate(balance: &ElementBalance<StrutLaw>, gamma: f64, delta: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let m = delta.len();
     let (mut force, mut dforce) = (vec![0.0; m], vec![0.0; m * m]);
-    balance.evaluate(gamma, delta, &mut force, &mut dforce);
+    balance.evaluate(gamma, 0, delta, &mut force, &mut dforce);
     (force, dforce)
 }
 
@@ -68,7 +69,7 @@ fn cubic_aft_equals_the_polynomial_balance() {
             odd_only,
         };
         let law = StrutLaw::Cubic { gamma };
-        let balance = StrutBalance::aft(&law, layout, Aft::exact_cubic_samples(layout)).unwrap();
+        let balance = ElementBalance::aft(&law, layout, Aft::exact_cubic_samples(layout)).unwrap();
         for _ in 0..4 {
             let delta = rng.vector(layout.len(), 0.8);
             let (force, _) = evaluate(&balance, gamma, &delta);
@@ -89,7 +90,20 @@ fn too_few_samples_alias_the_cubic_balance() {
         max_harmonic: 3,
         odd_only: false,
     };
-    let balance = StrutBalance::aft(&StrutLaw::Cubic { gamma: 1.0 }, layout, 4 * 3).unwrap();
+    // The balance refuses it (the aliasing rule N >= (p + 1)H + 1); built by hand to show why.
+    assert_eq!(
+        ElementBalance::aft(&StrutLaw::Cubic { gamma: 1.0 }, layout, 4 * 3).unwrap_err(),
+        HbError::Aliasing {
+            field: "samples",
+            samples: 12,
+            minimum: 13,
+            degree: 3
+        }
+    );
+    let balance = ElementBalance::Aft {
+        law: StrutLaw::Cubic { gamma: 1.0 },
+        aft: Aft::new(layout, 4 * 3).unwrap(),
+    };
     let delta = Lcg(2).vector(layout.len(), 1.0);
     let (force, _) = evaluate(&balance, 1.0, &delta);
     assert!(
@@ -99,18 +113,18 @@ fn too_few_samples_alias_the_cubic_balance() {
             1e-12
         ) > 1e-6
     );
-    assert!(StrutBalance::aft(&StrutLaw::Cubic { gamma: 1.0 }, layout, 6).is_err());
+    assert!(ElementBalance::aft(&StrutLaw::Cubic { gamma: 1.0 }, layout, 6).is_err());
 }
 
 #[test]
 fn first_harmonic_aft_equals_the_closed_form() {
     let gamma = 0.0671;
-    let aft = StrutBalance::aft(&StrutLaw::Cubic { gamma }, HarmonicLayout::FIRST, 5).unwrap();
+    let aft = ElementBalance::aft(&StrutLaw::Cubic { gamma }, HarmonicLayout::FIRST, 5).unwrap();
     let mut rng = Lcg(8);
     for _ in 0..10 {
         let delta = rng.vector(2, 2.0);
         let (force, dforce) = evaluate(&aft, gamma, &delta);
-        let (closed, dclosed) = evaluate(&StrutBalance::CubicFirstHarmonic, gamma, &delta);
+        let (closed, dclosed) = evaluate(&ElementBalance::CubicFirstHarmonic, gamma, &delta);
         assert!(relative_error(&force, &closed, 1e-12) < 1e-13);
         assert!(relative_error(&dforce, &dclosed, 1e-12) < 1e-13);
     }
@@ -136,7 +150,7 @@ fn aft_jacobian_equals_finite_differences_for_every_law() {
             },
         ] {
             let balance =
-                StrutBalance::aft(&law, layout, StrutBalance::default_samples(&law, layout))
+                ElementBalance::aft(&law, layout, ElementBalance::default_samples(&law, layout))
                     .unwrap();
             let m = layout.len();
             let delta = rng.vector(m, 0.7);
@@ -166,8 +180,9 @@ fn exact_law_default_sampling_has_negligible_aliasing() {
             odd_only: false,
         };
         let default =
-            StrutBalance::aft(&law, layout, StrutBalance::default_samples(&law, layout)).unwrap();
-        let dense = StrutBalance::aft(&law, layout, 256 * h + 1).unwrap();
+            ElementBalance::aft(&law, layout, ElementBalance::default_samples(&law, layout))
+                .unwrap();
+        let dense = ElementBalance::aft(&law, layout, 256 * h + 1).unwrap();
         for _ in 0..3 {
             // Elongation within |x̄| ≲ 2, the range the platform explores at ζ = 0.01.
             let delta: Vec<f64> = rng.vector(layout.len(), 2.0 / layout.len() as f64);
@@ -184,12 +199,12 @@ fn exact_law_default_sampling_has_negligible_aliasing() {
 #[test]
 fn hexapod_balance_through_aft_equals_the_closed_form_residual_and_jacobian() {
     use nalgebra::DMatrix;
-    use qzs_model::hb::HarmonicBalance;
     use qzs_model::params::Params;
+    use qzs_model::periodic::balance::HarmonicBalance;
     use qzs_model::platform::platform;
     let system = platform(&Params::paper());
     let closed = HarmonicBalance::new(system.clone(), HarmonicLayout::FIRST).unwrap();
-    let aft = StrutBalance::aft(&system.law, HarmonicLayout::FIRST, 5).unwrap();
+    let aft = ElementBalance::aft(&system.law, HarmonicLayout::FIRST, 5).unwrap();
     let sampled = HarmonicBalance::with_balance(system, HarmonicLayout::FIRST, aft).unwrap();
     let mut rng = Lcg(17);
     for _ in 0..5 {

@@ -8,12 +8,13 @@ use approx::assert_abs_diff_eq;
 use common::{newton, Lcg};
 use continuation::Problem;
 use nalgebra::{Complex, DMatrix, SymmetricEigen};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::{HarmonicBalance, HbParameter, Operating};
 use qzs_model::params::Params;
+use qzs_model::periodic::balance::{HarmonicBalance, HbParameter, Operating};
+use qzs_model::periodic::layout::HarmonicLayout;
+use qzs_model::periodic::system::SecondOrderSystem;
 use qzs_model::platform::platform;
 use qzs_model::strut::StrutLaw;
-use qzs_model::system::StrutSystem;
+use qzs_model::transmissibility::Transmissibility;
 
 /// x'' + 2ζx' + γx³ = F cos Ωt with x = a cos Ωt + b sin Ωt: balancing cos and sin gives
 /// R₁ = −Ω²a + 2ζΩb + ¾γa(a²+b²) − F, R₂ = −Ω²b − 2ζΩa + ¾γb(a²+b²),
@@ -22,7 +23,7 @@ use qzs_model::system::StrutSystem;
 fn single_dof_cubic_residual_is_the_closed_form_amplitude_equation() {
     let (zeta, gamma, force) = (0.01, 1.0, 0.05);
     let hb = HarmonicBalance::new(
-        StrutSystem::single_dof(zeta, force, StrutLaw::Cubic { gamma }),
+        SecondOrderSystem::single_dof(zeta, force, StrutLaw::Cubic { gamma }),
         HarmonicLayout::FIRST,
     )
     .unwrap();
@@ -79,7 +80,12 @@ fn single_dof_cubic_residual_is_the_closed_form_amplitude_equation() {
 
 /// Modal superposition, independent of the library's direct complex solve: for uniform ζ,
 /// K = D JᵀJ = D^{1/2} S D^{-1/2} with S symmetric, so Û = Σ_r φ_r (ψ_rᵀ F̄_0) / (λ_r − Ω² + 2iζΩ).
-fn modal_response(system: &StrutSystem, omega: f64, eta: f64, zeta: f64) -> Vec<Complex<f64>> {
+fn modal_response(
+    system: &SecondOrderSystem<StrutLaw>,
+    omega: f64,
+    eta: f64,
+    zeta: f64,
+) -> Vec<Complex<f64>> {
     let root: Vec<f64> = system.scaling.iter().map(|d| d.sqrt()).collect();
     let j = &system.elongation;
     let s = DMatrix::from_fn(6, 6, |r, c| root[r] * (j.transpose() * j)[(r, c)] * root[c]);
@@ -104,7 +110,7 @@ fn linear_transmissibility_equals_modal_closed_form_and_the_linear_hb_solution()
     let system = platform(&params).with_law(StrutLaw::Linear);
     let hb = HarmonicBalance::new(system.clone(), HarmonicLayout::FIRST).unwrap();
     for omega in [0.01, 0.3, 0.7393, 1.0, 2.0, 3.5355, 10.0] {
-        let direct = qzs_model::transmissibility::linear_response(&system, omega, 0.01, None);
+        let direct = system.linear_response(omega, 0.01, None);
         let modal = modal_response(&system, omega, 0.01, 0.1);
         for (x, y) in direct.iter().zip(&modal) {
             assert!(

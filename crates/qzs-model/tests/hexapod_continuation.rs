@@ -7,12 +7,13 @@ mod common;
 
 use continuation::{Continuation, Problem, Settings, StopReason};
 use nalgebra::DMatrix;
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::{HarmonicBalance, HbParameter};
 use qzs_model::params::Params;
+use qzs_model::periodic::balance::{HarmonicBalance, HbParameter};
+use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
+use qzs_model::strut::StrutLaw;
 
-fn hexapod(zeta: f64) -> HarmonicBalance {
+fn hexapod(zeta: f64) -> HarmonicBalance<StrutLaw> {
     let mut params = Params::paper();
     params.zeta = [zeta; 6];
     HarmonicBalance::new(platform(&params), HarmonicLayout::FIRST).unwrap()

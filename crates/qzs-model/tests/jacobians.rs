@@ -5,9 +5,10 @@ mod common;
 use common::{central_difference, relative_error, Lcg};
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::{HarmonicBalance, HbParameter, Operating};
 use qzs_model::params::Params;
+use qzs_model::periodic::balance::{HarmonicBalance, HbParameter, Operating};
+use qzs_model::periodic::law::ForceLaw;
+use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use qzs_model::strut::{MagnetGeometry, MagnetStrut, StrutLaw};
 
@@ -66,7 +67,7 @@ fn restoring_force_jacobian_equals_finite_differences() {
     }
 }
 
-fn check_hb_jacobians(hb: &HarmonicBalance, u: &[f64], operating: &Operating) {
+fn check_hb_jacobians(hb: &HarmonicBalance<StrutLaw>, u: &[f64], operating: &Operating) {
     let n = hb.dim();
     let residual = |x: &[f64], op: &Operating| {
         let mut r = vec![0.0; n];

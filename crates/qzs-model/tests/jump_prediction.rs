@@ -5,19 +5,19 @@
 mod common;
 
 use continuation::{Branch, ChangeKind, Continuation, Settings, Stability, StopReason};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::layout::HarmonicLayout;
+use qzs_model::periodic::system::SecondOrderSystem;
 use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
 use qzs_model::strut_model::StrutModel;
-use qzs_model::system::StrutSystem;
 use qzs_model::time_domain::{sweep, Direction, Status, SweepSettings};
 
 /// x'' + 0.1x' + x³ = cos Ωt at H = 1 with Hill, traced from `from` towards `to`.
-fn cubic(from: f64, to: f64, settings: Settings) -> (HarmonicBalance, Branch) {
-    let system = StrutSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 });
+fn cubic(from: f64, to: f64, settings: Settings) -> (HarmonicBalance<StrutLaw>, Branch) {
+    let system = SecondOrderSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 });
     let hb = HarmonicBalance::new(system, HarmonicLayout::FIRST).unwrap();
     let branch = {
         let p = WithStability::new(&hb).unwrap();

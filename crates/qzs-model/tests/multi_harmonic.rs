@@ -8,13 +8,16 @@ use common::{central_difference, relative_error, Lcg};
 use continuation::{Branch, Continuation, Problem, Settings, StopReason};
 use nalgebra::DMatrix;
 use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
-use qzs_model::kinematics::{ExactKinematics, Kinematics};
+use qzs_model::kinematics::ExactKinematics;
 use qzs_model::params::{LawKind, Params};
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::elongation::Kinematics;
+use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
+use qzs_model::strut::StrutLaw;
 use qzs_model::strut_model::StrutModel;
 use qzs_model::time_domain::{sweep, Direction, SweepSettings};
+use qzs_model::transmissibility::Transmissibility;
 
 fn odd(h: usize) -> HarmonicLayout {
     HarmonicLayout {
@@ -208,7 +211,7 @@ fn dof_level_aft_equals_the_strut_level_balance_for_small_kinematics() {
         let strut = HarmonicBalance::new(system.clone(), layout).unwrap();
         let dof = HarmonicBalance::new(system, layout)
             .unwrap()
-            .with_dof_level_aft(HarmonicBalance::default_dof_samples(layout))
+            .with_dof_level_aft(HarmonicBalance::<StrutLaw>::default_dof_samples(layout))
             .unwrap();
         let mut rng = Lcg(5);
         let n = strut.dim();
@@ -260,7 +263,12 @@ fn exact_kinematics_reduce_to_j_and_have_exact_derivatives() {
         }
     }
     // The balance's analytic Jacobian against finite differences.
-    let hb = HarmonicBalance::with_kinematics(system, full(3), Kinematics::Exact(exact)).unwrap();
+    let hb = HarmonicBalance::with_kinematics(
+        system,
+        full(3),
+        Kinematics::Exact(std::sync::Arc::new(exact)),
+    )
+    .unwrap();
     let n = hb.dim();
     let x = rng.vector(n, 0.3);
     let operating = hb.operating_at(0.4);
@@ -295,7 +303,7 @@ fn exact_law_and_exact_kinematics_trace_at_heavy_damping() {
     let p = params(0.1);
     let mut exact_law = p.clone();
     exact_law.strut.law = LawKind::Exact;
-    let exact_kinematics = || Kinematics::Exact(ExactKinematics::platform(&p));
+    let exact_kinematics = || Kinematics::Exact(std::sync::Arc::new(ExactKinematics::platform(&p)));
     let paper = HarmonicBalance::new(platform(&p), HarmonicLayout::FIRST).unwrap();
     let cases = [
         (
@@ -381,7 +389,7 @@ fn exact_law_and_exact_kinematics_trace_at_heavy_damping() {
 }
 
 /// Four Newton steps on `hb` at Ω from `x`; the residual must end below 1e-13.
-fn polish(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> Vec<f64> {
+fn polish(hb: &HarmonicBalance<StrutLaw>, mut x: Vec<f64>, omega: f64) -> Vec<f64> {
     let n = hb.dim();
     let (mut r, mut jx, mut jl) = (vec![0.0; n], DMatrix::zeros(n, n), vec![0.0; n]);
     for _ in 0..4 {
@@ -403,9 +411,9 @@ fn polish(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> Vec<f64> {
 /// max over Ω of |T₁(variant) − T₁(reference)| per DOF, the reference interpolated linearly in
 /// ln Ω (both branches single-valued at ζ = 0.1).
 fn max_difference_db(
-    reference: &HarmonicBalance,
+    reference: &HarmonicBalance<StrutLaw>,
     base: &Branch,
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     branch: &Branch,
 ) -> Vec<f64> {
     let table: Vec<(f64, Vec<f64>)> = base

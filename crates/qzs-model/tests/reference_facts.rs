@@ -3,11 +3,12 @@
 mod common;
 
 use approx::assert_abs_diff_eq;
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use qzs_model::strut::{MagnetGeometry, MagnetStrut};
+use qzs_model::transmissibility::Transmissibility;
 
 #[test]
 fn alpha_qzs_matches_model_md() {

@@ -2,15 +2,17 @@
 //! criteria, the perturbation layout (trap 1) and the labels along a traced branch.
 
 use continuation::{Branch, ChangeKind, Continuation, Settings, Stability};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::hill::*;
+use qzs_model::periodic::layout::HarmonicLayout;
+use qzs_model::periodic::monodromy::*;
+use qzs_model::periodic::system::SecondOrderSystem;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
-use qzs_model::system::StrutSystem;
 
 /// x'' + 0.1x' + x³ = cos Ωt: folds near Ω = 1.31 and 2.95.
-fn cubic() -> StrutSystem {
-    StrutSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 })
+fn cubic() -> SecondOrderSystem<StrutLaw> {
+    SecondOrderSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 })
 }
 
 fn odd(h: usize) -> HarmonicLayout {
@@ -21,7 +23,7 @@ fn odd(h: usize) -> HarmonicLayout {
 }
 
 /// Traces `hb` with Hill stability from Ω = 0.5 to `to`.
-fn trace(hb: &HarmonicBalance, to: f64) -> Branch {
+fn trace(hb: &HarmonicBalance<StrutLaw>, to: f64) -> Branch {
     let p = WithStability::new(hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(0.5));
     Continuation::new(&p, Settings::default())
@@ -46,7 +48,7 @@ fn distance(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
 
 #[test]
 fn linear_oscillator_exponents_are_exact() {
-    let system = StrutSystem::single_dof(0.05, 1.0, StrutLaw::Linear);
+    let system = SecondOrderSystem::single_dof(0.05, 1.0, StrutLaw::Linear);
     let hb = HarmonicBalance::new(system, odd(3)).unwrap();
     let op = hb.operating_at(1.7);
     let x = hb.low_frequency_guess(&op);

@@ -6,13 +6,15 @@ mod common;
 
 use common::Lcg;
 use continuation::{ChangeKind, Continuation, Settings, Stability};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::hill::*;
+use qzs_model::periodic::layout::HarmonicLayout;
+use qzs_model::periodic::monodromy::*;
+use qzs_model::periodic::system::SecondOrderSystem;
 use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
-use qzs_model::system::StrutSystem;
 use qzs_model::time_domain::{
     log_spaced, match_jumps, sweep_both, Direction, Status, SweepSettings,
 };
@@ -24,14 +26,14 @@ fn odd(h: usize) -> HarmonicLayout {
     }
 }
 
-fn hexapod(zeta: f64, layout: HarmonicLayout) -> HarmonicBalance {
+fn hexapod(zeta: f64, layout: HarmonicLayout) -> HarmonicBalance<StrutLaw> {
     let mut params = Params::paper();
     params.zeta = [zeta; 6];
     HarmonicBalance::new(platform(&params), layout).unwrap()
 }
 
 /// The hexapod at ζ = 0.01, H = 1, traced over Ω 0.01 → 10 with Hill's stability at every point.
-fn light_damping_h1() -> (HarmonicBalance, continuation::Branch) {
+fn light_damping_h1() -> (HarmonicBalance<StrutLaw>, continuation::Branch) {
     let hb = hexapod(0.01, HarmonicLayout::FIRST);
     let branch = common::trace_with_stability(&hb);
     (hb, branch)
@@ -45,7 +47,13 @@ fn max_modulus(f: &continuation::Floquet) -> f64 {
 }
 
 /// A perturbation of relative size `size` (of max |ū_HB|) in ū and ū'/Ω.
-fn perturbation(hb: &HarmonicBalance, x: &[f64], omega: f64, size: f64, seed: u64) -> Vec<f64> {
+fn perturbation(
+    hb: &HarmonicBalance<StrutLaw>,
+    x: &[f64],
+    omega: f64,
+    size: f64,
+    seed: u64,
+) -> Vec<f64> {
     let n = hb.dofs();
     let scale = (0..32)
         .flat_map(|j| {
@@ -204,7 +212,7 @@ fn all_jumps(sweeps: Vec<SweepPrediction>) -> Vec<PredictedJump> {
 /// states solve the balance, are stable and lie on the traced branch.
 #[test]
 fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
-    let system = StrutSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 });
+    let system = SecondOrderSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 });
     let hb = HarmonicBalance::new(system, HarmonicLayout::FIRST).unwrap();
     let p = WithStability::new(&hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(1.0));

@@ -3,9 +3,10 @@
 //! folds against shooting on the RK4 period map (the exact periodic orbit).
 
 use continuation::{Branch, Continuation, Settings, StopReason};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
-use qzs_model::shooting::Shooting;
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::layout::HarmonicLayout;
+use qzs_model::periodic::shooting::Shooting;
+use qzs_model::strut::StrutLaw;
 use qzs_model::strut_model::StrutModel;
 
 const LO: f64 = 0.2;
@@ -18,7 +19,7 @@ fn odd(h: usize) -> HarmonicLayout {
     }
 }
 
-fn trace(hb: &HarmonicBalance) -> Branch {
+fn trace(hb: &HarmonicBalance<StrutLaw>) -> Branch {
     let start = hb.low_frequency_guess(&hb.operating_at(LO));
     Continuation::new(hb, Settings::default())
         .unwrap()
@@ -119,7 +120,7 @@ fn parameter_file_reads_and_validates() {
 }
 
 /// Plain Newton at fixed Ω, at most 50 updates (the engine's start budget): the residual reached.
-fn newton_residual(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> f64 {
+fn newton_residual(hb: &HarmonicBalance<StrutLaw>, mut x: Vec<f64>, omega: f64) -> f64 {
     let n = x.len();
     let (mut r, mut jx, mut jl) = (vec![0.0; n], nalgebra::DMatrix::zeros(n, n), vec![0.0; n]);
     let mut norm = f64::INFINITY;
@@ -172,7 +173,7 @@ fn harmonic_enrichment_starts_where_the_low_frequency_guess_fails() {
         / samples as f64;
     let cos1 = hb
         .layout()
-        .index_of(qzs_model::harmonics::Coefficient::Cos(1))
+        .index_of(qzs_model::periodic::layout::Coefficient::Cos(1))
         .unwrap();
     println!("a1 = {} vs quasi-static {a1}", enriched[cos1]);
     assert!(

@@ -7,13 +7,14 @@ mod common;
 use common::newton;
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
+use qzs_model::periodic::balance::HarmonicBalance;
+use qzs_model::periodic::layout::HarmonicLayout;
+use qzs_model::periodic::system::SecondOrderSystem;
 use qzs_model::platform::platform;
 use qzs_model::strut::StrutLaw;
-use qzs_model::system::StrutSystem;
 use qzs_model::time_domain::*;
+use qzs_model::transmissibility::Transmissibility;
 use qzs_model::transmissibility::{fundamental_db, linear_db};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -24,7 +25,7 @@ fn max_abs_difference(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn with_zeta(mut system: StrutSystem, zeta: f64) -> StrutSystem {
+fn with_zeta(mut system: SecondOrderSystem<StrutLaw>, zeta: f64) -> SecondOrderSystem<StrutLaw> {
     system.zeta = vec![zeta; system.dofs()];
     system
 }
@@ -89,7 +90,7 @@ fn halving_the_step_changes_the_linear_sweep_by_less_than_1e4_db() {
 /// for the cubic law while 4H < 128) and a central-difference Jacobian. Unknowns are
 /// coefficient-major like the library's: blocks a₁, b₁, a₃, b₃, … of n values.
 struct OddBalance {
-    system: StrutSystem,
+    system: SecondOrderSystem<StrutLaw>,
     harmonics: Vec<usize>,
 }
 
@@ -155,7 +156,11 @@ impl Problem for OddBalance {
 /// Fundamental transmissibility (Eq. 16) per Ω of the H = 1 balance (the library's residual,
 /// continued from `low_frequency_guess`) and of the independent odd balance up to each H in
 /// `higher` (started at each Ω from the H = 1 solution), by plain Newton.
-fn hb_curves(system: &StrutSystem, omegas: &[f64], higher: &[usize]) -> Vec<Vec<Vec<f64>>> {
+fn hb_curves(
+    system: &SecondOrderSystem<StrutLaw>,
+    omegas: &[f64],
+    higher: &[usize],
+) -> Vec<Vec<Vec<f64>>> {
     let n = system.dofs();
     let hb = HarmonicBalance::new(system.clone(), HarmonicLayout::FIRST).unwrap();
     let balances: Vec<OddBalance> = higher
@@ -326,7 +331,7 @@ fn uedas_chaotic_duffing_is_reported_not_periodic_and_the_sweep_terminates() {
         nonperiodic_window: 100,
         ..SweepSettings::default()
     };
-    let chaotic = StrutSystem::single_dof(0.025, 7.5, StrutLaw::Cubic { gamma: 1.0 });
+    let chaotic = SecondOrderSystem::single_dof(0.025, 7.5, StrutLaw::Cubic { gamma: 1.0 });
     let result = sweep(&chaotic, &[1.0], Direction::Up, &settings, None).unwrap();
     let point = &result.points[0];
     assert_eq!(
@@ -338,7 +343,7 @@ fn uedas_chaotic_duffing_is_reported_not_periodic_and_the_sweep_terminates() {
         (300, 100)
     );
     assert!(point.t_ns_db[0].is_finite() && point.strobe_change > 1e-3);
-    let gentle = StrutSystem::single_dof(0.025, 0.75, StrutLaw::Cubic { gamma: 1.0 });
+    let gentle = SecondOrderSystem::single_dof(0.025, 0.75, StrutLaw::Cubic { gamma: 1.0 });
     let point = &sweep(&gentle, &[1.0], Direction::Up, &settings, None)
         .unwrap()
         .points[0];

@@ -13,7 +13,8 @@ use continuation::{
     search_isolas, AtFixedMu, Branch, Continuation, FoldCurve, FoundBranch, Homotopy, SearchInput,
     SearchProgress, SearchSettings, Settings, SpecialPoint,
 };
-use qzs_model::hb::{HarmonicBalance, HbParameter};
+use qzs_model::periodic::balance::{HarmonicBalance, HbParameter};
+use qzs_model::strut::StrutLaw;
 use qzs_model::two_parameter::FrequencyAnd;
 use std::time::Instant;
 
@@ -245,7 +246,7 @@ fn fold_curve(
 /// The main branch at another ζ, without stability (only its states are used, as seeds), or
 /// `None` when it cannot be started from either guess.
 fn response_at(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     zeta: f64,
     (lo, hi): (f64, f64),
     settings: &Settings,

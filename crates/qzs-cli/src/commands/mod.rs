@@ -14,9 +14,10 @@ use crate::{Cli, Command, ModelArgs, ModelKind};
 use clap::error::ErrorKind;
 use clap::Parser;
 use qzs_model::params::{LawKind, ParamError, Params};
+use qzs_model::periodic::system::SecondOrderSystem;
 use qzs_model::platform::{platform, DOF_NAMES};
+use qzs_model::strut::StrutLaw;
 use qzs_model::strut_model::StrutModel;
-use qzs_model::system::StrutSystem;
 use std::ffi::OsString;
 use std::path::Path;
 
@@ -154,7 +155,7 @@ const STRUT_DOF: &str = "x";
 
 impl Model {
     /// The equations of motion.
-    pub fn system(&self) -> StrutSystem {
+    pub fn system(&self) -> SecondOrderSystem<StrutLaw> {
         match self {
             Model::Hexapod { params, .. } => platform(params),
             Model::Strut { model, .. } => model.system(),

@@ -7,8 +7,9 @@ use crate::output::format::number;
 use crate::output::json::{Document, TimeDomain, SCHEMA, SCHEMA_VERSION};
 use crate::{SweepArgs, SweepDirection};
 use continuation::Settings;
-use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::system::StrutSystem;
+use qzs_model::periodic::layout::HarmonicLayout;
+use qzs_model::periodic::system::SecondOrderSystem;
+use qzs_model::strut::StrutLaw;
 use qzs_model::time_domain::{log_spaced, sweep, sweep_both, Direction, SweepError, SweepSettings};
 
 /// Most frequencies of one sweep: each costs at least one settled steady state.
@@ -70,7 +71,7 @@ pub fn first_direction(
 /// An explicit up or down must agree with the order ([`first_direction`]). A progress bar shows on
 /// stderr when it is a terminal.
 pub fn run_sweeps(
-    system: &StrutSystem,
+    system: &SecondOrderSystem<StrutLaw>,
     (start, end): (f64, f64),
     points: usize,
     direction: SweepDirection,

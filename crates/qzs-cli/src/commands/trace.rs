@@ -21,14 +21,18 @@ use continuation::{
     SpecialKind, SpecialPoint, Stability as FloquetLabel, StopReason,
 };
 use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
-use qzs_model::harmonics::{Coefficient, HarmonicLayout};
-use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
-use qzs_model::kinematics::{ExactKinematics, Kinematics};
+use qzs_model::kinematics::ExactKinematics;
 use qzs_model::params::{LawKind, Params};
+use qzs_model::periodic::balance::{HarmonicBalance, HbError, HbParameter};
+use qzs_model::periodic::elongation::Kinematics;
+use qzs_model::periodic::hill::Hill;
+use qzs_model::periodic::layout::{Coefficient, HarmonicLayout};
 use qzs_model::platform::platform;
-use qzs_model::stability::{jump_exits, predict, Hill, JumpSettings, PredictedJump, SweepEnd};
+use qzs_model::stability::{jump_exits, predict, JumpSettings, PredictedJump, SweepEnd};
+use qzs_model::strut::StrutLaw;
 use qzs_model::time_domain::Direction;
 use qzs_model::transmissibility::linear_db;
+use qzs_model::transmissibility::Transmissibility;
 
 /// Points of the linear-counterpart overlay (log-spaced).
 const LINEAR_SAMPLES: usize = 400;
@@ -120,7 +124,7 @@ fn residual_norm(p: &impl Problem, x: &[f64], lambda: f64) -> f64 {
 
 /// Start guesses at Ω₀, the better first: the model's low-frequency guess, and the mass-dominated
 /// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`--from` > `--to`).
-pub(crate) fn start_guesses(hb: &HarmonicBalance, omega: f64) -> Vec<Vec<f64>> {
+pub(crate) fn start_guesses(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Vec<Vec<f64>> {
     let op = hb.operating_at(omega);
     let low = hb.low_frequency_guess(&op);
     let mut high = vec![0.0; hb.dim()];
@@ -170,7 +174,7 @@ fn engine_error(e: ContinuationError, args: &TraceArgs) -> CliError {
 /// first start failure when all do.
 pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
     problem: &P,
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     settings: &Settings,
     (from, to): (f64, f64),
 ) -> Result<Branch, ContinuationError> {
@@ -205,7 +209,7 @@ fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
 /// The document of a located point: what it is (type, DOF, event name), where, of how many
 /// coinciding crossings, and T there; `last` is the index of the branch's last point.
 fn special_doc<K>(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     at: &Located<K>,
     (kind, dof, name): (SpecialType, Option<String>, Option<String>),
     (multiplicity, last): (usize, usize),
@@ -225,7 +229,11 @@ fn special_doc<K>(
 }
 
 /// The document of `branch`; `names` are the DOF names (for the 0 dB crossings).
-pub(crate) fn branch_doc(hb: &HarmonicBalance, branch: &Branch, names: &[String]) -> BranchDoc {
+pub(crate) fn branch_doc(
+    hb: &HarmonicBalance<StrutLaw>,
+    branch: &Branch,
+    names: &[String],
+) -> BranchDoc {
     let n = hb.dofs();
     let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
     let points = branch
@@ -341,7 +349,7 @@ fn change_name(kind: ChangeKind) -> &'static str {
 /// For every jump of the sweeps out of periodic motion: where the segment of `branch` that the
 /// periodic point lies on ends, in frequency steps from the jump (qzs_model::stability::jump_exits).
 fn segment_exits(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     branch: &Branch,
     td: &TimeDomain,
 ) -> Result<Vec<SegmentExitDoc>, CliError> {
@@ -447,7 +455,7 @@ fn end_doc(end: SweepEnd) -> SweepEndDoc {
 /// Slow-sweep jumps over `range` from the stability labels, with their landings, and where each
 /// sweep's prediction ends (qzs_model::stability::jumps).
 fn predicted_jumps(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     branch: &Branch,
     range: (f64, f64),
 ) -> (Vec<JumpDoc>, Vec<PredictionEndDoc>) {
@@ -470,7 +478,7 @@ const STROKE_SAMPLES: usize = 64;
 /// was fitted over (Eq. 5, `strut.gamma_fit_range`), where γx̄³ no longer stands for the magnet
 /// law; it names the worst elongation and where it occurs.
 fn fit_range_warning(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     params: &Params,
     branch: &Branch,
     id: usize,
@@ -562,7 +570,7 @@ pub(crate) struct Computed {
     /// The document of the main branch.
     pub doc: Document,
     /// The balance traced (Ω is its continuation parameter).
-    pub hb: HarmonicBalance,
+    pub hb: HarmonicBalance<StrutLaw>,
     /// The main branch.
     pub branch: Branch,
     /// The continuation settings.
@@ -638,7 +646,9 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
             }
             match args.kinematics {
                 KinematicsArg::Small => Kinematics::Small,
-                KinematicsArg::Exact => Kinematics::Exact(ExactKinematics::platform(params)),
+                KinematicsArg::Exact => {
+                    Kinematics::Exact(std::sync::Arc::new(ExactKinematics::platform(params)))
+                }
             }
         }
         Model::Strut { .. } => {

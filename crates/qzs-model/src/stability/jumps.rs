@@ -23,8 +23,10 @@
 
 use super::time_check::{self, fourier_coefficients};
 use super::Hill;
-use crate::hb::HarmonicBalance;
+use crate::periodic::balance::HarmonicBalance;
+use crate::strut::StrutLaw;
 use crate::time_domain::{self, Direction, Status, SweepError, SweepSettings};
+use crate::transmissibility::Transmissibility;
 use continuation::{Branch, ChangeKind, SpecialKind, Stability, StopReason};
 
 /// Settings of [`predict`].
@@ -310,8 +312,8 @@ fn nearest_segment(branch: &Branch, x: &[f64], omega: f64) -> Option<(usize, f64
 }
 
 fn state(
-    hb: &HarmonicBalance,
-    hill: &Hill,
+    hb: &HarmonicBalance<StrutLaw>,
+    hill: &Hill<StrutLaw>,
     branch: &Branch,
     x: Vec<f64>,
     omega: f64,
@@ -338,7 +340,7 @@ fn state(
 /// one time-domain sweep frequency, [`time_domain::sweep`]); for period-1 motion also returns the HB
 /// coefficients of one settled period.
 fn settle(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     x: &[f64],
     omega: f64,
     s: &JumpSettings,
@@ -389,7 +391,7 @@ fn settle(
 /// `branch`, traced in Ω (with Floquet data, e.g. by [`super::WithStability`]; a point without it
 /// counts as stable, so only folds end segments) of `hb`. The up-sweep first, then the down-sweep.
 pub fn predict(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     branch: &Branch,
     range: (f64, f64),
     settings: &JumpSettings,
@@ -439,8 +441,8 @@ pub fn predict(
 
 /// One sweep entering the branch at point `entry` (0 or the last).
 fn follow(
-    hb: &HarmonicBalance,
-    hill: &Hill,
+    hb: &HarmonicBalance<StrutLaw>,
+    hill: &Hill<StrutLaw>,
     branch: &Branch,
     range: (f64, f64),
     entry: usize,

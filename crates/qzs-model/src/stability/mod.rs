@@ -1,24 +1,23 @@
-//! Stability of harmonic-balance solutions: Floquet exponents by Hill's method ([`hill`]), checked
-//! by the monodromy matrix of the variational equations ([`monodromy`]), and the continuation
+//! Stability of harmonic-balance solutions: Floquet exponents by Hill's method
+//! ([`crate::periodic::hill`]), checked by the monodromy matrix of the variational equations
+//! ([`crate::periodic::monodromy`]), and the continuation
 //! problem that reports them at every accepted point ([`WithStability`]), time-domain checks of
 //! the orbits ([`time_check`]), the predicted jumps of slow sweeps ([`jumps`]) and where a sweep
 //! measured on a branch segment leaves it ([`sweep_exit`]). docs/stability.md.
 
-pub mod hill;
 pub mod jumps;
-pub mod monodromy;
 pub mod sweep_exit;
 pub mod time_check;
 
-pub use hill::{Hill, HillResult, Selection};
 pub use jumps::{
     predict, JumpSettings, JumpState, PredictedJump, Settled, SweepEnd, SweepPrediction,
 };
-pub use monodromy::{monodromy_matrix, monodromy_multipliers};
 pub use sweep_exit::{jump_exits, sweep_exit, JumpExit, SweepExit};
 pub use time_check::{orbit_deviation, OrbitDeviation};
 
-use crate::hb::HarmonicBalance;
+use crate::periodic::balance::HarmonicBalance;
+use crate::periodic::hill::Hill;
+use crate::strut::StrutLaw;
 use continuation::{Floquet, Problem};
 use nalgebra::DMatrix;
 
@@ -26,14 +25,16 @@ use nalgebra::DMatrix;
 #[derive(Debug, Clone)]
 pub struct WithStability<'a> {
     /// The balance traced (residual and Jacobians are delegated to it).
-    pub hb: &'a HarmonicBalance,
+    pub hb: &'a HarmonicBalance<StrutLaw>,
     /// Hill's method for its solutions.
-    pub hill: Hill,
+    pub hill: Hill<StrutLaw>,
 }
 
 impl<'a> WithStability<'a> {
     /// `hb` with Hill's method over all harmonics 0..=H of its layout, eigenvector selection.
-    pub fn new(hb: &'a HarmonicBalance) -> Result<Self, crate::hb::HbError> {
+    pub fn new(
+        hb: &'a HarmonicBalance<StrutLaw>,
+    ) -> Result<Self, crate::periodic::balance::HbError> {
         Ok(WithStability {
             hb,
             hill: Hill::new(hb)?,

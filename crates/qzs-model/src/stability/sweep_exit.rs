@@ -8,8 +8,10 @@
 //! on and follows that segment, with Hill's method point by point, to where it ends.
 
 use super::Hill;
-use crate::hb::HarmonicBalance;
+use crate::periodic::balance::HarmonicBalance;
+use crate::strut::StrutLaw;
 use crate::time_domain::{match_jumps, Direction, Status, SweepResult};
+use crate::transmissibility::Transmissibility;
 use continuation::{Branch, ChangeKind, Stability};
 
 /// Where a sweep leaves the branch segment it was found on.
@@ -49,8 +51,8 @@ pub struct JumpExit {
 /// exit is from the jump. Jumps out of non-periodic motion are left out (no periodic-orbit
 /// prediction applies). In jump order.
 pub fn jump_exits(
-    hb: &HarmonicBalance,
-    hill: &Hill,
+    hb: &HarmonicBalance<StrutLaw>,
+    hill: &Hill<StrutLaw>,
     branch: &Branch,
     sweep: &SweepResult,
     match_db: f64,
@@ -98,8 +100,8 @@ fn largest_modulus(multipliers: &[(f64, f64)]) -> (f64, (f64, f64)) {
 /// Hill's labels point by point, to the first unstable point (Marginal counts as stable) or the
 /// fold where Ω turns. None when no stable segment matches or when the branch ends first.
 pub fn sweep_exit(
-    hb: &HarmonicBalance,
-    hill: &Hill,
+    hb: &HarmonicBalance<StrutLaw>,
+    hill: &Hill<StrutLaw>,
     branch: &Branch,
     (omega, t_db): (f64, &[f64]),
     direction: Direction,

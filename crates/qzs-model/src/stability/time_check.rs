@@ -7,15 +7,18 @@
 //! law, γ), phase 0 of the forcing F̄_0 cos Ωt̄ at t̄ = 0, the phase convention of the balance, so
 //! ū_HB(t̄) is [`HarmonicBalance::state_at`] at phase Ωt̄.
 
-use crate::harmonics::Coefficient;
-use crate::hb::{HarmonicBalance, Operating};
+use crate::periodic::balance::{HarmonicBalance, Operating};
+use crate::periodic::integrate::{Dynamics, Integrator};
+use crate::periodic::layout::Coefficient;
+use crate::periodic::system::SecondOrderSystem;
 use crate::strut::StrutLaw;
-use crate::system::StrutSystem;
-use crate::time_domain::integrator::{Dynamics, Integrator};
 use std::f64::consts::TAU;
 
 /// The strut system with the parameter values of `operating` (ζ override, η, cubic γ).
-pub fn system_at(hb: &HarmonicBalance, operating: &Operating) -> StrutSystem {
+pub fn system_at(
+    hb: &HarmonicBalance<StrutLaw>,
+    operating: &Operating,
+) -> SecondOrderSystem<StrutLaw> {
     let mut system = hb.system().clone();
     if let Some(z) = operating.zeta {
         system.zeta.iter_mut().for_each(|v| *v = z);
@@ -32,14 +35,14 @@ pub fn system_at(hb: &HarmonicBalance, operating: &Operating) -> StrutSystem {
 /// RK4 steps per forcing period for motion near the HB orbit `x` at `operating`: 60 steps per
 /// period of the fastest linearised rate (tangent stiffness at the orbit's largest strut
 /// elongation, the bound of the time-domain sweeps), at least 64, a multiple of 8.
-pub fn steps_per_period(hb: &HarmonicBalance, x: &[f64], operating: &Operating) -> usize {
+pub fn steps_per_period(hb: &HarmonicBalance<StrutLaw>, x: &[f64], operating: &Operating) -> usize {
     let system = system_at(hb, operating);
     let dynamics = Dynamics::new(&system);
-    let mut forces = vec![0.0; system.struts()];
+    let mut forces = vec![0.0; system.elements()];
     let delta_max = (0..64)
         .map(|j| {
             let (u, _) = hb.state_at(x, operating.omega, TAU * j as f64 / 64.0);
-            dynamics.strut_forces(&u, &mut forces)
+            dynamics.element_forces(&u, &mut forces)
         })
         .fold(0.0, f64::max);
     let rate = dynamics.rate_bound(delta_max.max(1e-3));
@@ -52,7 +55,7 @@ pub fn steps_per_period(hb: &HarmonicBalance, x: &[f64], operating: &Operating) 
 /// `observe(period, step, u, v)` at every step start and once more at the end (period =
 /// `periods`, step = 0). Returns the final (u, v).
 pub fn integrate(
-    system: &StrutSystem,
+    system: &SecondOrderSystem<StrutLaw>,
     omega: f64,
     u: &[f64],
     v: &[f64],
@@ -98,7 +101,7 @@ impl OrbitDeviation {
 /// deviation from the orbit (see [`OrbitDeviation`]). Stops early once the deviation exceeds 10
 /// (the motion has left the orbit for good).
 pub fn orbit_deviation(
-    hb: &HarmonicBalance,
+    hb: &HarmonicBalance<StrutLaw>,
     x: &[f64],
     operating: &Operating,
     perturbation: &[f64],
@@ -158,7 +161,7 @@ pub fn orbit_deviation(
 
 /// HB coefficients over the layout of `hb` of one period sampled at `steps` equally spaced phases
 /// (samples[s] = ū at phase 2πs/steps): the trapezoid rule, exact for harmonics below steps/2.
-pub fn fourier_coefficients(hb: &HarmonicBalance, samples: &[Vec<f64>]) -> Vec<f64> {
+pub fn fourier_coefficients(hb: &HarmonicBalance<StrutLaw>, samples: &[Vec<f64>]) -> Vec<f64> {
     let n = hb.dofs();
     let steps = samples.len() as f64;
     let coefficients = hb.layout().coefficients();

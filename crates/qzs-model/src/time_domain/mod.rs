@@ -1,7 +1,7 @@
 //! Time-domain integration of the equations of motion and frequency sweeps (paper Eq. 17,
 //! docs/model.md §9): the check the paper makes of its harmonic-balance curves.
 //!
-//! The full equations ū'' + 2ζū' + F̄_R(ū) = η F̄_0 cos Ωt̄ of a [`StrutSystem`] (any n, any strut
+//! The full equations ū'' + 2ζū' + F̄_R(ū) = η F̄_0 cos Ωt̄ of a [`SecondOrderSystem<StrutLaw>`] (any n, any strut
 //! law) are integrated with the classical fourth-order Runge-Kutta scheme at a whole number N of
 //! fixed steps per forcing period. N is the larger of [`SweepSettings::min_steps_per_period`] and
 //! [`SweepSettings::steps_per_natural_period`] times the fastest rate of the motion over Ω, where the
@@ -38,15 +38,15 @@
 //! }
 //! ```
 
-pub(crate) mod integrator;
 mod jumps;
 
 pub use jumps::{
     detect_jumps, match_jumps, Confirmation, Jump, JumpKind, JumpMatch, JumpRule, Refinement,
 };
 
-use crate::system::StrutSystem;
-use integrator::{Dynamics, Integrator, Moments};
+use crate::periodic::integrate::{Dynamics, Integrator, Moments};
+use crate::periodic::system::SecondOrderSystem;
+use crate::strut::StrutLaw;
 use serde::{Deserialize, Serialize};
 
 /// Sweep direction.
@@ -274,7 +274,7 @@ pub fn log_spaced(from: f64, to: f64, points: usize) -> Result<Vec<f64>, SweepEr
 /// Sweeps `frequencies` (strictly ascending for [`Direction::Up`], descending for
 /// [`Direction::Down`]), each frequency starting from the last state of the previous one.
 pub fn sweep(
-    system: &StrutSystem,
+    system: &SecondOrderSystem<StrutLaw>,
     frequencies: &[f64],
     direction: Direction,
     settings: &SweepSettings,
@@ -322,7 +322,7 @@ pub fn sweep(
 /// The up sweep over `frequencies` (strictly ascending) and the down sweep over the same values
 /// reversed, run in parallel (rayon::join).
 pub fn sweep_both(
-    system: &StrutSystem,
+    system: &SecondOrderSystem<StrutLaw>,
     frequencies: &[f64],
     settings: &SweepSettings,
     progress: Option<Progress>,
@@ -339,9 +339,9 @@ pub fn sweep_both(
     })
 }
 
-fn validate_system(system: &StrutSystem) -> Result<(), SweepError> {
+fn validate_system(system: &SecondOrderSystem<StrutLaw>) -> Result<(), SweepError> {
     let n = system.dofs();
-    if n == 0 || system.struts() == 0 {
+    if n == 0 || system.elements() == 0 {
         return Err(invalid(
             "system.elongation",
             "must have at least one strut and one DOF",
@@ -517,7 +517,7 @@ fn validate_frequencies(frequencies: &[f64], direction: Direction) -> Result<(),
 
 /// The state carried from frequency to frequency, and the reused buffers.
 struct Run<'a> {
-    dynamics: &'a Dynamics,
+    dynamics: &'a Dynamics<StrutLaw>,
     settings: &'a SweepSettings,
     integrator: Integrator,
     /// Largest strut elongation over the last period: sets the step of the next.
@@ -532,7 +532,7 @@ struct Run<'a> {
 impl<'a> Run<'a> {
     /// A run starting from `state` (ū, ū'), 2n values: rest or `settings.initial_state` for a
     /// sweep, a settled point's `final_state` when refining a jump.
-    fn new(dynamics: &'a Dynamics, settings: &'a SweepSettings, state: &[f64]) -> Self {
+    fn new(dynamics: &'a Dynamics<StrutLaw>, settings: &'a SweepSettings, state: &[f64]) -> Self {
         let n = dynamics.n;
         let integrator = Integrator::new(dynamics, &state[..n], &state[n..]);
         let start_delta = Self::elongation_bound(dynamics, &state[..n]);
@@ -552,9 +552,9 @@ impl<'a> Run<'a> {
 
     /// Elongation bound for the first period: the larger of the initial |J ū|∞ and 1 (the magnet
     /// radius, the scale of the strut law), so that the first step is short enough.
-    fn elongation_bound(dynamics: &Dynamics, u: &[f64]) -> f64 {
-        let mut forces = vec![0.0; dynamics.struts()];
-        dynamics.strut_forces(u, &mut forces).max(1.0)
+    fn elongation_bound(dynamics: &Dynamics<StrutLaw>, u: &[f64]) -> f64 {
+        let mut forces = vec![0.0; dynamics.elements()];
+        dynamics.element_forces(u, &mut forces).max(1.0)
     }
 
     /// Steps per period for Ω from the last period's elongations (see the module doc).

@@ -3,6 +3,7 @@
 
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
+use qzs_model::strut::StrutLaw;
 
 /// Deterministic uniform numbers in [-1, 1) (64-bit LCG, Knuth's constants).
 #[allow(dead_code)]
@@ -82,7 +83,7 @@ pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
 /// low-frequency guess if that fails).
 #[allow(dead_code)]
 pub fn trace_hexapod_range(
-    hb: &qzs_model::hb::HarmonicBalance,
+    hb: &qzs_model::periodic::balance::HarmonicBalance<StrutLaw>,
     settings: continuation::Settings,
 ) -> continuation::Branch {
     let op = hb.operating_at(0.01);
@@ -98,7 +99,9 @@ pub fn trace_hexapod_range(
 /// Traces `hb` in Ω from 0.01 to 10 from its low-frequency guess with Hill's stability at every
 /// point (default settings).
 #[allow(dead_code)]
-pub fn trace_with_stability(hb: &qzs_model::hb::HarmonicBalance) -> continuation::Branch {
+pub fn trace_with_stability(
+    hb: &qzs_model::periodic::balance::HarmonicBalance<StrutLaw>,
+) -> continuation::Branch {
     let p = qzs_model::stability::WithStability::new(hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
     continuation::Continuation::new(&p, continuation::Settings::default())
@@ -116,7 +119,9 @@ pub fn fold_frequencies(branch: &continuation::Branch) -> Vec<f64> {
 /// Fold frequencies of `hb` traced from Ω = 0.01 to 10 with the default maximum step and with one
 /// four times smaller; both traces must reach Ω = 10.
 #[allow(dead_code)]
-pub fn folds_with_refined_step(hb: &qzs_model::hb::HarmonicBalance) -> (Vec<f64>, Vec<f64>) {
+pub fn folds_with_refined_step(
+    hb: &qzs_model::periodic::balance::HarmonicBalance<StrutLaw>,
+) -> (Vec<f64>, Vec<f64>) {
     use continuation::{Settings, StopReason};
     let fine = Settings {
         ds_max: Settings::default().ds_max / 4.0,

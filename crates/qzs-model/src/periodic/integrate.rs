@@ -1,39 +1,39 @@
-//! The one time integrator of the crate: fixed-step classical RK4 for second-order systems
+//! The one time integrator: fixed-step classical RK4 for second-order systems
 //! ü = a(t, u, u̇) of any size ([`Rk4`], no allocation per step), and its use for
 //! ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ (docs/model.md §5) with a whole number of steps per forcing
 //! period ([`Integrator`]). The time-domain sweeps, shooting, the time checks of HB orbits and the
 //! monodromy matrix all step with [`Rk4`].
 
-use crate::strut::StrutLaw;
-use crate::system::StrutSystem;
+use crate::periodic::law::ForceLaw;
+use crate::periodic::system::SecondOrderSystem;
 use std::f64::consts::PI;
 
 /// The equations of motion in the flat form the integrator needs: J row-major, D Jᵀ row-major by
-/// strut, 2ζ and F̄_0 per DOF, and the bound λ_max(D JᵀJ) used to choose the step.
+/// element, 2ζ and F̄_0 per DOF, and the bound λ_max(D JᵀJ) used to choose the step.
 #[derive(Debug, Clone)]
-pub(crate) struct Dynamics {
+pub struct Dynamics<L> {
     /// Number of DOFs n.
-    pub(crate) n: usize,
-    /// J, m × n, row-major: strut i's row at i·n.
+    pub n: usize,
+    /// J, m × n, row-major: element i's row at i·n.
     rows: Vec<f64>,
-    /// Entry (i, d) = d_d J_id: the share of strut i's force on DOF d, m × n row-major.
+    /// Entry (i, d) = d_d J_id: the share of element i's force on DOF d, m × n row-major.
     projections: Vec<f64>,
     /// 2ζ_d.
     two_zeta: Vec<f64>,
     /// F̄_0,d = η · F̄_0,d per unit η.
-    pub(crate) excitation: Vec<f64>,
-    law: StrutLaw,
+    pub excitation: Vec<f64>,
+    law: L,
     /// Largest eigenvalue of D JᵀJ (the square of the linear counterpart's highest Ω).
     lambda_max: f64,
     zeta_max: f64,
 }
 
-impl Dynamics {
+impl<L: ForceLaw> Dynamics<L> {
     /// Flattens a system (validated by the caller: consistent lengths, finite entries).
-    pub(crate) fn new(system: &StrutSystem) -> Self {
+    pub fn new(system: &SecondOrderSystem<L>) -> Self {
         let n = system.dofs();
         let j = &system.elongation;
-        let rows: Vec<f64> = (0..system.struts())
+        let rows: Vec<f64> = (0..system.elements())
             .flat_map(|i| (0..n).map(move |d| j[(i, d)]))
             .collect();
         let projections = rows
@@ -52,34 +52,26 @@ impl Dynamics {
             projections,
             two_zeta: system.zeta.iter().map(|z| 2.0 * z).collect(),
             excitation: system.excitation(),
-            law: system.law,
+            law: system.law.clone(),
             lambda_max: highest * highest,
             zeta_max: system.zeta.iter().copied().fold(0.0, f64::max),
         }
     }
 
-    /// Number of struts m.
-    pub(crate) fn struts(&self) -> usize {
+    /// Number of elements m.
+    pub fn elements(&self) -> usize {
         self.rows.len() / self.n.max(1)
     }
 
-    /// Strut forces f̄(J ū) into `forces`; returns max_i |δ̄_i|.
-    pub(crate) fn strut_forces(&self, u: &[f64], forces: &mut [f64]) -> f64 {
-        match self.law {
-            StrutLaw::Linear => self.fill_forces(u, forces, |x| x),
-            StrutLaw::Cubic { gamma } => self.fill_forces(u, forces, |x| gamma * x * x * x),
-            StrutLaw::Exact(strut) => self.fill_forces(u, forces, |x| strut.force(x)),
-            StrutLaw::Duffing { k1, k3 } => self.fill_forces(u, forces, |x| x * (k1 + k3 * x * x)),
-        }
-    }
-
-    fn fill_forces(&self, u: &[f64], forces: &mut [f64], law: impl Fn(f64) -> f64) -> f64 {
+    /// Element forces f(J ū) into `forces` (m); returns max_i |δ̄_i|.
+    pub fn element_forces(&self, u: &[f64], forces: &mut [f64]) -> f64 {
         let mut largest: f64 = 0.0;
         for (f, row) in forces.iter_mut().zip(self.rows.chunks_exact(self.n)) {
             let delta: f64 = row.iter().zip(u).map(|(j, x)| j * x).sum();
             largest = largest.max(delta.abs());
-            *f = law(delta);
+            *f = delta;
         }
+        self.law.force_in_place(forces);
         largest
     }
 
@@ -92,7 +84,7 @@ impl Dynamics {
         forces: &mut [f64],
         accel: &mut [f64],
     ) -> f64 {
-        let largest = self.strut_forces(u, forces);
+        let largest = self.element_forces(u, forces);
         for (d, a) in accel.iter_mut().enumerate() {
             *a = self.excitation[d] * forcing - self.two_zeta[d] * v[d];
         }
@@ -104,19 +96,15 @@ impl Dynamics {
         largest
     }
 
-    /// Bound on |λ| of the tangent first-order system when every strut elongation stays within
-    /// ±`delta_max`: ω² ≤ max|f̄'| · λ_max(D JᵀJ) (since D^½Jᵀ diag(f̄') J D^½ ≼ max|f̄'| D^½JᵀJD^½),
-    /// and |λ| ≤ ζ + √(ζ² + ω²). max|f̄'| is sampled on 9 points of [0, 1.25 δ_max], both signs.
-    pub(crate) fn rate_bound(&self, delta_max: f64) -> f64 {
+    /// Bound on |λ| of the tangent first-order system when every element elongation stays within
+    /// ±`delta_max`: ω² ≤ max|f'| · λ_max(D JᵀJ) (since D^½Jᵀ diag(f') J D^½ ≼ max|f'| D^½JᵀJD^½),
+    /// and |λ| ≤ ζ + √(ζ² + ω²). max|f'| is sampled on 9 points of [0, 1.25 δ_max], both signs,
+    /// over every element.
+    pub fn rate_bound(&self, delta_max: f64) -> f64 {
         let reach = 1.25 * delta_max;
         let stiffness = (0..=8)
             .map(|k| reach * k as f64 / 8.0)
-            .map(|x| {
-                self.law
-                    .stiffness(x)
-                    .abs()
-                    .max(self.law.stiffness(-x).abs())
-            })
+            .map(|x| self.law.stiffness_bound(self.elements(), x))
             .fold(0.0, f64::max);
         let omega = (stiffness * self.lambda_max).sqrt();
         self.zeta_max + (self.zeta_max * self.zeta_max + omega * omega).sqrt()
@@ -128,15 +116,20 @@ impl Dynamics {
 /// periodic signal sampled uniformly over whole periods this rectangle rule is the trapezoid rule,
 /// exact for harmonics below N/2.
 #[derive(Debug, Clone)]
-pub(crate) struct Moments {
-    pub(crate) square: Vec<f64>,
-    pub(crate) cos: Vec<f64>,
-    pub(crate) sin: Vec<f64>,
-    pub(crate) periods: usize,
+pub struct Moments {
+    /// Mean of F̄_T,d² per DOF d.
+    pub square: Vec<f64>,
+    /// Mean of F̄_T,d cos Ωt̄.
+    pub cos: Vec<f64>,
+    /// Mean of F̄_T,d sin Ωt̄.
+    pub sin: Vec<f64>,
+    /// Periods added.
+    pub periods: usize,
 }
 
 impl Moments {
-    pub(crate) fn new(n: usize) -> Self {
+    /// Zero moments of n DOFs.
+    pub fn new(n: usize) -> Self {
         Moments {
             square: vec![0.0; n],
             cos: vec![0.0; n],
@@ -145,7 +138,8 @@ impl Moments {
         }
     }
 
-    pub(crate) fn clear(&mut self) {
+    /// Back to zero.
+    pub fn clear(&mut self) {
         self.square.fill(0.0);
         self.cos.fill(0.0);
         self.sin.fill(0.0);
@@ -156,21 +150,21 @@ impl Moments {
 /// Where [`Rk4`] evaluates the right-hand side: stage `stage` (0 to 3) of step `step`, at
 /// t = t₀ + (step + c_stage) h with the classical nodes c = (0, ½, ½, 1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) struct Node {
+pub struct Node {
     /// Step index from t₀.
-    pub(crate) step: usize,
+    pub step: usize,
     /// Stage index, 0 to 3.
-    pub(crate) stage: usize,
+    pub stage: usize,
 }
 
 impl Node {
     /// The node as a number of half steps from t₀: 2·step + 2c_stage.
-    pub(crate) fn half_steps(self) -> usize {
+    pub fn half_steps(self) -> usize {
         2 * self.step + [0, 1, 1, 2][self.stage]
     }
 
     /// t − t₀ = (step + c_stage) h.
-    pub(crate) fn time(self, h: f64) -> f64 {
+    pub fn time(self, h: f64) -> f64 {
         self.half_steps() as f64 * 0.5 * h
     }
 }
@@ -178,7 +172,7 @@ impl Node {
 /// The right-hand side a(t, u, u̇) of a second-order system ü = a(t, u, u̇) as [`Rk4`] calls it:
 /// the acceleration at `node` and state (u, u̇) into `a`. Closures
 /// `FnMut(Node, &[f64], &[f64], &mut [f64])` are right-hand sides.
-pub(crate) trait Acceleration {
+pub trait Acceleration {
     /// Writes a(t, u, u̇) at the time of `node` into `a`.
     fn acceleration(&mut self, node: Node, u: &[f64], v: &[f64], a: &mut [f64]);
 }
@@ -192,11 +186,11 @@ impl<F: FnMut(Node, &[f64], &[f64], &mut [f64])> Acceleration for F {
 /// Classical fixed-step RK4 for ü = a(t, u, u̇) with u ∈ Rᵐ, any m: the state (u, u̇) and the
 /// stage buffers, reused from step to step.
 #[derive(Debug, Clone)]
-pub(crate) struct Rk4 {
+pub struct Rk4 {
     /// Positions u.
-    pub(crate) u: Vec<f64>,
+    pub u: Vec<f64>,
     /// Velocities u̇.
-    pub(crate) v: Vec<f64>,
+    pub v: Vec<f64>,
     stage_u: Vec<f64>,
     stage_v: Vec<f64>,
     accel: [Vec<f64>; 4],
@@ -204,7 +198,7 @@ pub(crate) struct Rk4 {
 
 impl Rk4 {
     /// The integrator at state (u, v) (equal lengths).
-    pub(crate) fn new(u: &[f64], v: &[f64]) -> Self {
+    pub fn new(u: &[f64], v: &[f64]) -> Self {
         let m = u.len();
         Rk4 {
             u: u.to_vec(),
@@ -216,7 +210,7 @@ impl Rk4 {
     }
 
     /// The stage-1 acceleration a₁ = a(t, u, u̇) at the start of the last step.
-    pub(crate) fn start_acceleration(&self) -> &[f64] {
+    pub fn start_acceleration(&self) -> &[f64] {
         &self.accel[0]
     }
 
@@ -224,7 +218,7 @@ impl Rk4 {
     /// second-order form. With a_k the stage accelerations from `rhs` (at the nodes of [`Node`]),
     /// u ← u + h u̇ + h²/6 (a₁ + a₂ + a₃), u̇ ← u̇ + h/6 (a₁ + 2a₂ + 2a₃ + a₄). Allocates nothing.
     #[inline(always)]
-    pub(crate) fn step(&mut self, h: f64, step: usize, rhs: &mut impl Acceleration) {
+    pub fn step(&mut self, h: f64, step: usize, rhs: &mut impl Acceleration) {
         let node = |stage| Node { step, stage };
         let [a1, a2, a3, a4] = &mut self.accel;
         let (u, v, su, sv) = (&self.u, &self.v, &mut self.stage_u, &mut self.stage_v);
@@ -251,13 +245,13 @@ impl Rk4 {
     }
 }
 
-/// RK4 for the strut system's equations of motion over whole forcing periods: the state, the
-/// tabulated forcing phase and the strut-force buffer, reused.
+/// RK4 for the system's equations of motion over whole forcing periods: the state, the
+/// tabulated forcing phase and the element-force buffer, reused.
 #[derive(Debug, Clone)]
-pub(crate) struct Integrator {
+pub struct Integrator {
     rk4: Rk4,
     /// Mean of ū over the last period (at its N step starts).
-    pub(crate) mean_u: Vec<f64>,
+    pub mean_u: Vec<f64>,
     forces: Vec<f64>,
     /// cos(π j / N), j = 0..=2N: the forcing phase at step starts, midpoints and ends.
     cos_half: Vec<f64>,
@@ -268,11 +262,11 @@ pub(crate) struct Integrator {
 
 impl Integrator {
     /// An integrator at state (u, v) for `dynamics`.
-    pub(crate) fn new(dynamics: &Dynamics, u: &[f64], v: &[f64]) -> Self {
+    pub fn new<L: ForceLaw>(dynamics: &Dynamics<L>, u: &[f64], v: &[f64]) -> Self {
         Integrator {
             rk4: Rk4::new(u, v),
             mean_u: vec![0.0; dynamics.n],
-            forces: vec![0.0; dynamics.struts()],
+            forces: vec![0.0; dynamics.elements()],
             cos_half: Vec::new(),
             sin_full: Vec::new(),
             steps: 0,
@@ -280,27 +274,27 @@ impl Integrator {
     }
 
     /// Displacements ū.
-    pub(crate) fn u(&self) -> &[f64] {
+    pub fn u(&self) -> &[f64] {
         &self.rk4.u
     }
 
     /// Velocities ū'.
-    pub(crate) fn v(&self) -> &[f64] {
+    pub fn v(&self) -> &[f64] {
         &self.rk4.v
     }
 
     /// The state (ū, ū').
-    pub(crate) fn into_state(self) -> (Vec<f64>, Vec<f64>) {
+    pub fn into_state(self) -> (Vec<f64>, Vec<f64>) {
         (self.rk4.u, self.rk4.v)
     }
 
     /// Steps per period currently tabulated.
-    pub(crate) fn steps(&self) -> usize {
+    pub fn steps(&self) -> usize {
         self.steps
     }
 
     /// Re-tabulates the forcing phase for `steps` steps per period (only when it changes).
-    pub(crate) fn set_steps(&mut self, steps: usize) {
+    pub fn set_steps(&mut self, steps: usize) {
         if steps == self.steps {
             return;
         }
@@ -317,9 +311,9 @@ impl Integrator {
     /// Integrates one forcing period 2π/Ω from phase 0 with the tabulated number of steps; adds the
     /// transmitted-force moments when `moments` is given, and the period mean of ū to `mean_u`.
     /// Returns max |δ̄_i| seen at step starts.
-    pub(crate) fn period(
+    pub fn period<L: ForceLaw>(
         &mut self,
-        dynamics: &Dynamics,
+        dynamics: &Dynamics<L>,
         omega: f64,
         mut moments: Option<&mut Moments>,
     ) -> f64 {
@@ -351,7 +345,7 @@ impl Integrator {
 
     /// One RK4 step of length h from step index `step` of the period (0 ≤ step < the tabulated
     /// steps), the forcing phase taken from the table. Returns max |δ̄_i| at the step start.
-    pub(crate) fn step(&mut self, dynamics: &Dynamics, h: f64, step: usize) -> f64 {
+    pub fn step<L: ForceLaw>(&mut self, dynamics: &Dynamics<L>, h: f64, step: usize) -> f64 {
         let mut forced = Forced {
             dynamics,
             phase: &self.cos_half[2 * step..2 * step + 3],
@@ -363,17 +357,17 @@ impl Integrator {
     }
 }
 
-/// The strut system's acceleration (Eq. 10) over one step of a period, the forcing phase taken
+/// The system's acceleration (Eq. 10) over one step of a period, the forcing phase taken
 /// from the table; keeps max |δ̄_i| at the step start.
-struct Forced<'a> {
-    dynamics: &'a Dynamics,
+struct Forced<'a, L> {
+    dynamics: &'a Dynamics<L>,
     /// cos Ωt̄ at the step's start, midpoint and end.
     phase: &'a [f64],
     forces: &'a mut [f64],
     largest: f64,
 }
 
-impl Acceleration for Forced<'_> {
+impl<L: ForceLaw> Acceleration for Forced<'_, L> {
     fn acceleration(&mut self, node: Node, u: &[f64], v: &[f64], a: &mut [f64]) {
         let at = match node.stage {
             0 => 0,

@@ -1,5 +1,5 @@
-//! Alternating frequency-time (AFT) balance of one strut: the Fourier coefficients of f̄(δ(t̄)) and
-//! their Jacobian for any strut law and any [`HarmonicLayout`].
+//! Alternating frequency-time (AFT) balance of one element: the Fourier coefficients of f(δ(t̄)) and
+//! their Jacobian for any [`ForceLaw`] and any [`HarmonicLayout`].
 //!
 //! δ(θ) = c₀ + Σ_k (a_k cos kθ + b_k sin kθ) is sampled at θ_s = 2πs/N; f̄ and f̄' are evaluated there
 //! and analysed by FFT (rustfft). With ⟨·⟩ the mean over the samples, the force coefficients are
@@ -10,11 +10,12 @@
 //! ∂F_sin,j/∂a_q = G_s[j+q] + sgn(j−q) G_s[|j−q|],   ∂F_sin,j/∂b_q = G_c[|j−q|] − G_c[j+q],
 //! ∂F_cos,j/∂c₀ = 2G_c[j], ∂F_sin,j/∂c₀ = 2G_s[j], ∂F₀/∂c₀ = G_c[0], ∂F₀/∂a_q = G_c[q], ∂F₀/∂b_q = G_s[q].
 //!
-//! For the cubic law, f̄ holds harmonics up to 3H and g up to 2H, so N ≥ 4H + 1 samples make the
-//! balance exact (no aliasing); for the exact magnet law the aliasing error falls with N.
+//! For a polynomial law of degree p, f holds harmonics up to pH and g up to (p − 1)H, so
+//! N ≥ (p + 1)H + 1 samples make the balance exact (no aliasing; 4H + 1 for the cubic law); for a
+//! law that is not a polynomial the aliasing error falls with N.
 
-use crate::harmonics::{Coefficient, HarmonicLayout};
-use crate::strut::StrutLaw;
+use crate::periodic::law::ForceLaw;
+use crate::periodic::layout::{Coefficient, HarmonicLayout};
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 use std::cell::RefCell;
@@ -56,7 +57,13 @@ thread_local! {
 impl Aft {
     /// The fewest samples that make the cubic law's balance exact: 4H + 1.
     pub fn exact_cubic_samples(layout: HarmonicLayout) -> usize {
-        4 * layout.max_harmonic + 1
+        Self::exact_samples(layout, 3)
+    }
+
+    /// The fewest samples that make the balance of a polynomial of degree p exact (no aliasing):
+    /// (p + 1)H + 1.
+    pub fn exact_samples(layout: HarmonicLayout, degree: usize) -> usize {
+        (degree + 1) * layout.max_harmonic + 1
     }
 
     /// AFT over `layout` with `samples` points per period; `None` when `samples < 2H + 1`, too few
@@ -85,9 +92,16 @@ impl Aft {
         self.samples
     }
 
-    /// Strut force coefficients `force` (layout order) and their Jacobian `dforce` (row-major,
-    /// m × m) for elongation coefficients `delta` under `law`.
-    pub fn evaluate(&self, law: &StrutLaw, delta: &[f64], force: &mut [f64], dforce: &mut [f64]) {
+    /// Force coefficients `force` (layout order) of element `element` and their Jacobian `dforce`
+    /// (row-major, m × m) for elongation coefficients `delta` under `law`.
+    pub fn evaluate<L: ForceLaw>(
+        &self,
+        law: &L,
+        element: usize,
+        delta: &[f64],
+        force: &mut [f64],
+        dforce: &mut [f64],
+    ) {
         let n = self.samples;
         BUFFERS.with(|cell| {
             let Buffers {
@@ -100,8 +114,8 @@ impl Aft {
             scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());
             for s in 0..n {
                 let x = self.synthesize(delta, s);
-                values[s] = Complex::new(law.force(x), 0.0);
-                slopes[s] = Complex::new(law.stiffness(x), 0.0);
+                values[s] = Complex::new(law.force(element, x), 0.0);
+                slopes[s] = Complex::new(law.stiffness(element, x), 0.0);
             }
             self.fft.process_with_scratch(values, scratch);
             self.fft.process_with_scratch(slopes, scratch);

@@ -1,4 +1,5 @@
-//! Harmonic balance of a [`StrutSystem`] (paper Eqs. 11-14), for any [`HarmonicLayout`].
+//! Harmonic balance of a [`SecondOrderSystem`] (paper Eqs. 11-14), for any [`ForceLaw`] and any
+//! [`HarmonicLayout`].
 //!
 //! With ū = Σ_j U_j e_j(t̄) over the layout's coefficients, balancing each coefficient of
 //! ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ gives, for every harmonic k and DOF d (Eq. 14 for k = 1):
@@ -6,16 +7,16 @@
 //! R_cos = −(kΩ)² a_k + 2ζ_d kΩ b_k + Γ_cos,k − F̄_0 δ_k1,
 //! R_sin = −(kΩ)² b_k − 2ζ_d kΩ a_k + Γ_sin,k,   R_0 = Γ_0,
 //!
-//! where Γ are the Fourier coefficients of F̄_R(ū(t̄)) = D Jᵀ f̄(J ū(t̄)). Per strut i, the elongation
-//! coefficients are δ_i = J_i U_j and the strut force coefficients come from a [`StrutBalance`]; hence
-//! ∂Γ/∂U = Σ_i D J_iᵀ (∂f_i/∂δ_i) J_i, block by block. More harmonics extend this through another
-//! strut balance (alternating frequency-time), not another residual.
+//! where Γ are the Fourier coefficients of F̄_R(ū(t̄)) = D Jᵀ f(J ū(t̄)). Per element i, the elongation
+//! coefficients are δ_i = J_i U_j and the element force coefficients come from an
+//! [`ElementBalance`]; hence ∂Γ/∂U = Σ_i D J_iᵀ (∂f_i/∂δ_i) J_i, block by block. More harmonics
+//! extend this through another element balance (alternating frequency-time), not another residual.
 
-use crate::aft::Aft;
-use crate::harmonics::{Coefficient, HarmonicLayout};
-use crate::kinematics::Kinematics;
-use crate::strut::StrutLaw;
-use crate::system::StrutSystem;
+use crate::periodic::aft::Aft;
+use crate::periodic::elongation::{restoring, ElementBuffers, Kinematics};
+use crate::periodic::law::{ForceLaw, LawShape};
+use crate::periodic::layout::{Coefficient, HarmonicLayout};
+use crate::periodic::system::SecondOrderSystem;
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
 use rustfft::num_complex::Complex;
@@ -36,18 +37,34 @@ pub enum HbError {
     /// The layout lacks the first harmonic, which carries the excitation.
     #[error("the harmonic layout must hold the first harmonic, which carries the excitation")]
     NoFundamental,
-    /// γ can be a continuation parameter only for the cubic law.
+    /// Too few AFT samples for a polynomial law: its balance would alias.
+    #[error("{field}: {samples} per period alias the degree-{degree} law; must be >= {minimum} ((degree + 1)H + 1)")]
+    Aliasing {
+        /// The input that sets the samples, e.g. `samples`.
+        field: &'static str,
+        /// Samples asked for.
+        samples: usize,
+        /// The least allowed, (degree + 1)H + 1.
+        minimum: usize,
+        /// Polynomial degree of the law.
+        degree: usize,
+    },
+    /// γ can be a continuation parameter only for a law proportional to γ (the cubic law).
     #[error("gamma is a parameter of the cubic strut law only, not of the '{0}' law")]
     NoGamma(&'static str),
     /// A two-parameter problem needs a second parameter other than Ω.
     #[error("the second parameter must differ from the frequency omega")]
     SameParameter,
-    /// Exact kinematics need the six struts and six DOFs of the platform.
-    #[error("exact kinematics need the 6-DOF, 6-strut platform; the system has {dofs} DOFs and {struts} struts")]
+    /// The exact kinematics and the system disagree in DOFs or elements.
+    #[error("exact kinematics have {kinematics_dofs} DOFs and {kinematics_elements} elements; the system has {dofs} DOFs and {struts} elements")]
     KinematicsMismatch {
+        /// DOFs of the kinematics.
+        kinematics_dofs: usize,
+        /// Elements of the kinematics.
+        kinematics_elements: usize,
         /// DOFs of the system.
         dofs: usize,
-        /// Struts of the system.
+        /// Elements of the system.
         struts: usize,
     },
 }
@@ -62,7 +79,7 @@ pub enum HbParameter {
     Zeta,
     /// Forcing scale η (F̄_0 = η · F̄_0 per unit η).
     Eta,
-    /// Cubic coefficient γ of the strut law (Eq. 5).
+    /// The law's coefficient γ ([`ForceLaw::gamma`]; the cubic strut law's, Eq. 5).
     Gamma,
 }
 
@@ -87,7 +104,7 @@ pub struct Operating {
     pub zeta: Option<f64>,
     /// Forcing scale η.
     pub eta: f64,
-    /// Cubic coefficient γ (unused by the linear law).
+    /// The law's coefficient γ ([`ForceLaw::gamma`]; unused by laws without one).
     pub gamma: f64,
 }
 
@@ -104,7 +121,7 @@ impl Operating {
     }
 
     /// The value of `parameter`; for ζ with no uniform override, the first DOF's ζ of `system`.
-    pub fn get(&self, parameter: HbParameter, system: &StrutSystem) -> f64 {
+    pub fn get<L>(&self, parameter: HbParameter, system: &SecondOrderSystem<L>) -> f64 {
         match parameter {
             HbParameter::Omega => self.omega,
             HbParameter::Zeta => self.zeta.unwrap_or(system.zeta[0]),
@@ -114,74 +131,93 @@ impl Operating {
     }
 }
 
-/// Fourier coefficients of one strut's force f̄(δ(t̄)) from those of its elongation δ(t̄).
+/// Fourier coefficients of one element's force f(δ(t̄)) from those of its elongation δ(t̄).
 #[derive(Debug, Clone)]
-pub enum StrutBalance {
-    /// f̄ = δ: the coefficients pass through unchanged (any layout).
+pub enum ElementBalance<L> {
+    /// f = δ: the coefficients pass through unchanged (any layout).
     Linear,
-    /// f̄ = γδ³ with δ = a cos + b sin and the first harmonic only (docs/model.md §7):
+    /// f = γδ³ with δ = a cos + b sin and the first harmonic only (docs/model.md §7):
     /// f_cos = ¾γ a (a² + b²), f_sin = ¾γ b (a² + b²).
     CubicFirstHarmonic,
-    /// Alternating frequency-time balance of any law over any layout ([`Aft`]); for the cubic law
-    /// its γ is the operating γ.
+    /// Alternating frequency-time balance of any law over any layout ([`Aft`]); for a law with a
+    /// γ, its γ is the operating γ.
     Aft {
-        /// The strut law sampled.
-        law: StrutLaw,
+        /// The law sampled.
+        law: L,
         /// The sampling.
         aft: Aft,
     },
 }
 
-impl StrutBalance {
-    /// Samples per period used by default: 4H + 1 (exact) for the cubic and Duffing laws; for the exact magnet
-    /// law, whose harmonics never end, 16H + 1, where the aliasing error of the paper's strut at
-    /// |x̄| ≲ 2 is below 5e-10 of the force (measured 1.5e-10 at H = 1, below 3e-12 for H ≥ 3 against
-    /// 256H + 1 samples; see the AFT tests).
-    pub fn default_samples(law: &StrutLaw, layout: HarmonicLayout) -> usize {
-        match law {
-            StrutLaw::Exact(_) => 16 * layout.max_harmonic + 1,
-            _ => Aft::exact_cubic_samples(layout),
+impl<L: ForceLaw> ElementBalance<L> {
+    /// Samples per period used by default: for a polynomial law of degree p the exact
+    /// (p + 1)H + 1 (4H + 1 for the cubic and Duffing laws); for a law that is not a polynomial
+    /// (the exact magnet law, whose harmonics never end) 16H + 1, where the aliasing error of the
+    /// paper's strut at |x̄| ≲ 2 is below 5e-10 of the force (measured 1.5e-10 at H = 1, below
+    /// 3e-12 for H ≥ 3 against 256H + 1 samples; see the AFT tests).
+    pub fn default_samples(law: &L, layout: HarmonicLayout) -> usize {
+        match law.degree() {
+            Some(degree) => Aft::exact_samples(layout, degree),
+            None => 16 * layout.max_harmonic + 1,
         }
     }
 
     /// The cheapest exact balance for a law and layout: closed forms where they exist
-    /// (linear law; cubic law with the first harmonic only), AFT otherwise.
-    pub fn for_law(law: &StrutLaw, layout: HarmonicLayout) -> Result<Self, HbError> {
-        match law {
-            StrutLaw::Linear => Ok(StrutBalance::Linear),
-            StrutLaw::Cubic { .. } if layout == HarmonicLayout::FIRST => {
-                Ok(StrutBalance::CubicFirstHarmonic)
+    /// ([`LawShape::Identity`]; [`LawShape::PureCubic`] with the first harmonic only), AFT
+    /// otherwise.
+    ///
+    /// # Errors
+    /// As [`ElementBalance::aft`].
+    pub fn for_law(law: &L, layout: HarmonicLayout) -> Result<Self, HbError> {
+        match law.shape() {
+            LawShape::Identity => Ok(ElementBalance::Linear),
+            LawShape::PureCubic if layout == HarmonicLayout::FIRST => {
+                Ok(ElementBalance::CubicFirstHarmonic)
             }
             _ => Self::aft(law, layout, Self::default_samples(law, layout)),
         }
     }
 
     /// The AFT balance of `law` over `layout` with `samples` points per period.
-    pub fn aft(law: &StrutLaw, layout: HarmonicLayout, samples: usize) -> Result<Self, HbError> {
+    ///
+    /// # Errors
+    /// [`HbError::TooFewSamples`] below 2H + 1; [`HbError::Aliasing`] for a polynomial law of
+    /// degree p below (p + 1)H + 1.
+    pub fn aft(law: &L, layout: HarmonicLayout, samples: usize) -> Result<Self, HbError> {
+        check_aliasing(law, layout, samples)?;
         let aft = Aft::new(layout, samples).ok_or(HbError::TooFewSamples {
             samples,
             minimum: 2 * layout.max_harmonic + 1,
         })?;
-        Ok(StrutBalance::Aft { law: *law, aft })
+        Ok(ElementBalance::Aft {
+            law: law.clone(),
+            aft,
+        })
     }
 
-    /// Whether the force is γ times a fixed function (the cubic law), so that γ is a parameter.
-    pub fn is_cubic(&self) -> bool {
-        matches!(
-            self,
-            StrutBalance::CubicFirstHarmonic
-                | StrutBalance::Aft {
-                    law: StrutLaw::Cubic { .. },
-                    ..
-                }
-        )
-    }
-
-    /// Force coefficients `force` and their Jacobian `dforce` (row-major, ∂force_p/∂δ_q at p·m + q)
-    /// for elongation coefficients `delta` (length m) and cubic coefficient `gamma`.
-    pub fn evaluate(&self, gamma: f64, delta: &[f64], force: &mut [f64], dforce: &mut [f64]) {
+    /// Whether the force is γ times a fixed function ([`ForceLaw::gamma`]), so that γ is a
+    /// parameter.
+    pub fn has_gamma(&self) -> bool {
         match self {
-            StrutBalance::Linear => {
+            ElementBalance::Linear => false,
+            ElementBalance::CubicFirstHarmonic => true,
+            ElementBalance::Aft { law, .. } => law.gamma().is_some(),
+        }
+    }
+
+    /// Force coefficients `force` of element `element` and their Jacobian `dforce` (row-major,
+    /// ∂force_p/∂δ_q at p·m + q) for elongation coefficients `delta` (length m) and the law's
+    /// coefficient `gamma`.
+    pub fn evaluate(
+        &self,
+        gamma: f64,
+        element: usize,
+        delta: &[f64],
+        force: &mut [f64],
+        dforce: &mut [f64],
+    ) {
+        match self {
+            ElementBalance::Linear => {
                 let m = delta.len();
                 force.copy_from_slice(delta);
                 dforce.fill(0.0);
@@ -189,7 +225,7 @@ impl StrutBalance {
                     dforce[p * m + p] = 1.0;
                 }
             }
-            StrutBalance::CubicFirstHarmonic => {
+            ElementBalance::CubicFirstHarmonic => {
                 let (a, b) = (delta[0], delta[1]);
                 let c = 0.75 * gamma;
                 let r2 = a * a + b * b;
@@ -200,14 +236,32 @@ impl StrutBalance {
                 dforce[2] = dforce[1];
                 dforce[3] = c * (a * a + 3.0 * b * b);
             }
-            StrutBalance::Aft { law, aft } => {
-                let law = match law {
-                    StrutLaw::Cubic { .. } => StrutLaw::Cubic { gamma },
-                    other => *other,
-                };
-                aft.evaluate(&law, delta, force, dforce);
+            ElementBalance::Aft { law, aft } => {
+                if law.gamma().is_some() {
+                    aft.evaluate(&law.with_gamma(gamma), element, delta, force, dforce);
+                } else {
+                    aft.evaluate(law, element, delta, force, dforce);
+                }
             }
         }
+    }
+}
+
+/// [`HbError::Aliasing`] (naming `field` "samples") when `law` is a polynomial of degree p and
+/// `samples` < (p + 1)H + 1.
+fn check_aliasing<L: ForceLaw>(
+    law: &L,
+    layout: HarmonicLayout,
+    samples: usize,
+) -> Result<(), HbError> {
+    match law.degree() {
+        Some(degree) if samples < Aft::exact_samples(layout, degree) => Err(HbError::Aliasing {
+            field: "samples",
+            samples,
+            minimum: Aft::exact_samples(layout, degree),
+            degree,
+        }),
+        _ => Ok(()),
     }
 }
 
@@ -252,6 +306,7 @@ struct DofSamples {
     jacobian: Vec<f64>,
     coefficients: Vec<f64>,
     block: Vec<f64>,
+    elements: ElementBuffers,
 }
 
 /// Runs `f` on a thread-local buffer of `len` zeros; it grows once and is reused, so the
@@ -266,16 +321,16 @@ fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
     })
 }
 
-/// The harmonic-balance equations of a strut system as a continuation [`Problem`] in one parameter.
+/// The harmonic-balance equations of a system as a continuation [`Problem`] in one parameter.
 #[derive(Debug, Clone)]
-pub struct HarmonicBalance {
-    system: StrutSystem,
+pub struct HarmonicBalance<L> {
+    system: SecondOrderSystem<L>,
     layout: HarmonicLayout,
     coefficients: Vec<Coefficient>,
-    balance: StrutBalance,
-    /// Rows J_i of the elongation matrix, strut after strut (m × n, row-major).
+    balance: ElementBalance<L>,
+    /// Rows J_i of the elongation matrix, element after element (m × n, row-major).
     rows: Vec<f64>,
-    /// Rows of (D Jᵀ)ᵀ: entry (i, d) is d_d J_id, the share of strut i's force on DOF d.
+    /// Rows of (D Jᵀ)ᵀ: entry (i, d) is d_d J_id, the share of element i's force on DOF d.
     projections: Vec<f64>,
     operating: Operating,
     parameter: HbParameter,
@@ -285,19 +340,25 @@ pub struct HarmonicBalance {
     dof_aft: Option<Aft>,
 }
 
-impl HarmonicBalance {
-    /// Sets up the balance of `system` over `layout` with the cheapest exact strut balance
-    /// ([`StrutBalance::for_law`]), continued in Ω from the system's own values.
-    pub fn new(system: StrutSystem, layout: HarmonicLayout) -> Result<Self, HbError> {
-        let balance = StrutBalance::for_law(&system.law, layout)?;
+impl<L: ForceLaw> HarmonicBalance<L> {
+    /// Sets up the balance of `system` over `layout` with the cheapest exact element balance
+    /// ([`ElementBalance::for_law`]), continued in Ω from the system's own values.
+    ///
+    /// # Errors
+    /// As [`ElementBalance::for_law`] and [`HarmonicBalance::with_balance`].
+    pub fn new(system: SecondOrderSystem<L>, layout: HarmonicLayout) -> Result<Self, HbError> {
+        let balance = ElementBalance::for_law(&system.law, layout)?;
         Self::with_balance(system, layout, balance)
     }
 
-    /// Sets up the balance of `system` over `layout` with the given strut balance.
+    /// Sets up the balance of `system` over `layout` with the given element balance.
+    ///
+    /// # Errors
+    /// [`HbError::NoFundamental`] when the layout lacks the first harmonic.
     pub fn with_balance(
-        system: StrutSystem,
+        system: SecondOrderSystem<L>,
         layout: HarmonicLayout,
-        balance: StrutBalance,
+        balance: ElementBalance<L>,
     ) -> Result<Self, HbError> {
         let coefficients = layout.coefficients();
         if !coefficients.contains(&Coefficient::Cos(1)) {
@@ -305,7 +366,7 @@ impl HarmonicBalance {
         }
         let n = system.dofs();
         let j = &system.elongation;
-        let rows: Vec<f64> = (0..system.struts())
+        let rows: Vec<f64> = (0..system.elements())
             .flat_map(|i| (0..n).map(move |d| j[(i, d)]))
             .collect();
         let projections: Vec<f64> = rows
@@ -313,10 +374,7 @@ impl HarmonicBalance {
             .enumerate()
             .map(|(k, v)| system.scaling[k % n] * v)
             .collect();
-        let gamma = match system.law {
-            StrutLaw::Cubic { gamma } => gamma,
-            _ => 0.0,
-        };
+        let gamma = system.law.gamma().unwrap_or(0.0);
         let operating = Operating {
             omega: 1.0,
             zeta: None,
@@ -341,17 +399,23 @@ impl HarmonicBalance {
     /// are [`HarmonicBalance::new`]; exact kinematics go through the DOF-level AFT with
     /// [`HarmonicBalance::default_dof_samples`] samples (they excite the mean and even harmonics:
     /// use a layout with `odd_only: false`).
+    ///
+    /// # Errors
+    /// [`HbError::KinematicsMismatch`] when the kinematics' DOFs or elements differ from the
+    /// system's; otherwise as [`HarmonicBalance::new`].
     pub fn with_kinematics(
-        system: StrutSystem,
+        system: SecondOrderSystem<L>,
         layout: HarmonicLayout,
         kinematics: Kinematics,
     ) -> Result<Self, HbError> {
         let exact = matches!(kinematics, Kinematics::Exact(_));
         if let Kinematics::Exact(k) = &kinematics {
-            if system.dofs() != 6 || system.struts() != k.struts() {
+            if system.dofs() != k.dofs() || system.elements() != k.elements() {
                 return Err(HbError::KinematicsMismatch {
+                    kinematics_dofs: k.dofs(),
+                    kinematics_elements: k.elements(),
                     dofs: system.dofs(),
-                    struts: system.struts(),
+                    struts: system.elements(),
                 });
             }
         }
@@ -364,14 +428,21 @@ impl HarmonicBalance {
     }
 
     /// Samples per period of the DOF-level AFT by default: 16H + 1 (the exact strut length and
-    /// the exact magnet law are not polynomials; see [`StrutBalance::default_samples`]).
+    /// the exact magnet law are not polynomials; see [`ElementBalance::default_samples`]).
     pub fn default_dof_samples(layout: HarmonicLayout) -> usize {
         16 * layout.max_harmonic + 1
     }
 
     /// Computes Γ through the DOF-level AFT with `samples` points per period, whatever the
-    /// kinematics (for small kinematics this equals the strut-level balance; a check).
+    /// kinematics (for small kinematics this equals the element-level balance; a check).
+    ///
+    /// # Errors
+    /// [`HbError::TooFewSamples`] below 2H + 1; [`HbError::Aliasing`] for a polynomial law with
+    /// small kinematics below (p + 1)H + 1.
     pub fn with_dof_level_aft(mut self, samples: usize) -> Result<Self, HbError> {
+        if let Kinematics::Small = self.kinematics {
+            check_aliasing(&self.system.law, self.layout, samples)?;
+        }
         let aft = Aft::new(self.layout, samples).ok_or(HbError::TooFewSamples {
             samples,
             minimum: 2 * self.layout.max_harmonic + 1,
@@ -386,6 +457,9 @@ impl HarmonicBalance {
     }
 
     /// Chooses the continuation parameter; the others keep the values in `operating`.
+    ///
+    /// # Errors
+    /// As [`HarmonicBalance::check_parameter`].
     pub fn with_parameter(
         mut self,
         parameter: HbParameter,
@@ -397,16 +471,19 @@ impl HarmonicBalance {
         Ok(self)
     }
 
-    /// Whether `parameter` is one of this balance's parameters (γ only for the cubic law).
+    /// Whether `parameter` is one of this balance's parameters (γ only for a law with a γ).
+    ///
+    /// # Errors
+    /// [`HbError::NoGamma`] for γ when the law has none.
     pub fn check_parameter(&self, parameter: HbParameter) -> Result<(), HbError> {
-        if parameter == HbParameter::Gamma && !self.balance.is_cubic() {
+        if parameter == HbParameter::Gamma && !self.balance.has_gamma() {
             return Err(HbError::NoGamma(self.system.law.name()));
         }
         Ok(())
     }
 
     /// The system balanced.
-    pub fn system(&self) -> &StrutSystem {
+    pub fn system(&self) -> &SecondOrderSystem<L> {
         &self.system
     }
 
@@ -447,8 +524,8 @@ impl HarmonicBalance {
         operating.zeta.unwrap_or(self.system.zeta[dof])
     }
 
-    /// Pairs (index of a_k, k): b_k is stored right after a_k.
-    fn harmonic_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+    /// Pairs (index of a_k, k) of the layout's harmonics: b_k is stored right after a_k.
+    pub fn harmonic_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         self.coefficients
             .iter()
             .enumerate()
@@ -512,7 +589,7 @@ impl HarmonicBalance {
         }
     }
 
-    /// Γ and ∂Γ/∂U of the small-kinematics balance, strut by strut ([`StrutBalance`]).
+    /// Γ and ∂Γ/∂U of the small-kinematics balance, element by element ([`ElementBalance`]).
     fn assemble_small(
         &self,
         u: &[f64],
@@ -528,31 +605,42 @@ impl HarmonicBalance {
         });
     }
 
-    /// The strut law with the operating γ for the cubic law.
-    fn operating_law(&self, operating: &Operating) -> StrutLaw {
-        match self.system.law {
-            StrutLaw::Cubic { .. } => StrutLaw::Cubic {
-                gamma: operating.gamma,
-            },
-            other => other,
+    /// The law with the operating γ, for a law with a γ.
+    fn operating_law(&self, operating: &Operating) -> L {
+        match self.system.law.gamma() {
+            Some(_) => self.system.law.with_gamma(operating.gamma),
+            None => self.system.law.clone(),
         }
     }
 
     /// F̄_R(ū) and ∂F̄_R/∂ū (n × n row-major) at one state ū, for the balance's kinematics.
-    fn restoring_at(&self, law: &StrutLaw, u: &[f64], force: &mut [f64], jacobian: &mut [f64]) {
+    fn restoring_at(
+        &self,
+        law: &L,
+        u: &[f64],
+        buffers: &mut ElementBuffers,
+        force: &mut [f64],
+        jacobian: &mut [f64],
+    ) {
         match &self.kinematics {
-            Kinematics::Exact(exact) => {
-                exact.restoring(law, &self.system.scaling, u, force, jacobian)
-            }
+            Kinematics::Exact(exact) => restoring(
+                exact.as_ref(),
+                law,
+                &self.system.scaling,
+                u,
+                buffers,
+                force,
+                jacobian,
+            ),
             Kinematics::Small => {
                 let n = u.len();
                 force.fill(0.0);
                 jacobian.fill(0.0);
-                for i in 0..self.system.struts() {
+                for i in 0..self.system.elements() {
                     let row = &self.rows[i * n..(i + 1) * n];
                     let projection = &self.projections[i * n..(i + 1) * n];
                     let delta: f64 = row.iter().zip(u).map(|(j, x)| j * x).sum();
-                    let (f, k) = (law.force(delta), law.stiffness(delta));
+                    let (f, k) = (law.force(i, delta), law.stiffness(i, delta));
                     for d in 0..n {
                         force[d] += projection[d] * f;
                         for e in 0..n {
@@ -596,6 +684,7 @@ impl HarmonicBalance {
                 self.restoring_at(
                     &law,
                     &buffers.state,
+                    &mut buffers.elements,
                     &mut buffers.force,
                     &mut buffers.jacobian,
                 );
@@ -637,7 +726,8 @@ impl HarmonicBalance {
         });
     }
 
-    /// Adds Γ (the struts' share of Eq. 14) to `residual` and ∂Γ/∂U to `jacobian`, strut by strut.
+    /// Adds Γ (the elements' share of Eq. 14) to `residual` and ∂Γ/∂U to `jacobian`, element by
+    /// element.
     /// `width` is n, known at compile time for the hexapod so the length-n loops unroll.
     fn assemble_struts<W: Width>(
         &self,
@@ -653,14 +743,15 @@ impl HarmonicBalance {
         let dim = n * m;
         let (delta, rest) = scratch.split_at_mut(m);
         let (force, dforce) = rest.split_at_mut(m);
-        for i in 0..self.system.struts() {
+        for i in 0..self.system.elements() {
             let row = &self.rows[i * n..(i + 1) * n];
             let projection = &self.projections[i * n..(i + 1) * n];
             for (j, dj) in delta.iter_mut().enumerate() {
                 let uj = &u[j * n..(j + 1) * n];
                 *dj = (0..n).fold(0.0, |sum, d| sum + row[d] * uj[d]);
             }
-            self.balance.evaluate(operating.gamma, delta, force, dforce);
+            self.balance
+                .evaluate(operating.gamma, i, delta, force, dforce);
             if let Some(r) = residual.as_deref_mut() {
                 for (j, fj) in force.iter().enumerate() {
                     let rj = &mut r[j * n..(j + 1) * n];
@@ -699,7 +790,7 @@ impl HarmonicBalance {
         out.fill(0.0);
         if parameter == HbParameter::Gamma {
             // Γ is linear in γ; at Ω = 0 and η = 0 the residual is Γ alone.
-            if self.balance.is_cubic() {
+            if self.balance.has_gamma() {
                 let unit_gamma = Operating {
                     gamma: 1.0,
                     eta: 0.0,
@@ -735,21 +826,18 @@ impl HarmonicBalance {
 
     /// A starting guess at Ω → 0, where inertia and damping vanish and each strut carries a static
     /// share f = J⁻ᵀ D⁻¹ F̄_0 of the load: the linear law's exact frequency response; otherwise
-    /// per strut the first-harmonic amplitude a with F_cos,1(a cos θ) = f (for the cubic law
+    /// per element the first-harmonic amplitude a with F_cos,1(a cos θ) = f (for the cubic law
     /// a = ∛(4f/(3γ))), found by safeguarded Newton on the balance itself; zeros when J is not
     /// square and invertible.
     pub fn low_frequency_guess(&self, operating: &Operating) -> Vec<f64> {
         let n = self.dofs();
         let mut u = vec![0.0; n * self.coefficients.len()];
         let cos = self.layout.index_of(Coefficient::Cos(1)).unwrap_or(0);
-        if let StrutBalance::Linear = self.balance {
+        if let ElementBalance::Linear = self.balance {
             let sin = self.layout.index_of(Coefficient::Sin(1)).unwrap_or(cos);
-            let response = crate::transmissibility::linear_response(
-                &self.system,
-                operating.omega,
-                operating.eta,
-                operating.zeta,
-            );
+            let response =
+                self.system
+                    .linear_response(operating.omega, operating.eta, operating.zeta);
             for (d, z) in response.iter().enumerate() {
                 u[cos * n + d] = z.re;
                 u[sin * n + d] = -z.im;
@@ -766,7 +854,10 @@ impl HarmonicBalance {
         let Some(forces) = j.transpose().lu().solve(&load) else {
             return u;
         };
-        let amplitudes = forces.map(|f| self.fundamental_amplitude(f, cos, operating.gamma));
+        let mut amplitudes = forces;
+        for (i, a) in amplitudes.iter_mut().enumerate() {
+            *a = self.fundamental_amplitude(i, *a, cos, operating.gamma);
+        }
         if let Some(displacement) = j.clone().lu().solve(&amplitudes) {
             u[cos * n..(cos + 1) * n].copy_from_slice(displacement.as_slice());
         }
@@ -849,9 +940,9 @@ impl HarmonicBalance {
         self.solve_at(guess, operating).map(|(x, _)| x)
     }
 
-    /// The amplitude a ≥ 0 (sign of f) with F_cos,1(a cos θ) = f for one strut
+    /// The amplitude a ≥ 0 (sign of f) with F_cos,1(a cos θ) = f for element `element`
     /// ([`increasing_root`]; zero if the balance never reaches f).
-    fn fundamental_amplitude(&self, target: f64, cos: usize, gamma: f64) -> f64 {
+    fn fundamental_amplitude(&self, element: usize, target: f64, cos: usize, gamma: f64) -> f64 {
         let m = self.coefficients.len();
         let (sign, target) = (target.signum(), target.abs());
         with_scratch(2 * m + m * m, |scratch| {
@@ -860,47 +951,11 @@ impl HarmonicBalance {
             let balance = |a: f64| {
                 delta.fill(0.0);
                 delta[cos] = a;
-                self.balance.evaluate(gamma, delta, force, dforce);
+                self.balance.evaluate(gamma, element, delta, force, dforce);
                 (force[cos] - target, dforce[cos * m + cos])
             };
             sign * increasing_root(balance).unwrap_or(0.0)
         })
-    }
-
-    /// Fundamental transmissibility in dB per DOF (Eq. 16) of the solution `u` at `operating`.
-    pub fn transmissibility(&self, u: &[f64], operating: &Operating) -> Vec<f64> {
-        let cos = self.block(u, Coefficient::Cos(1)).unwrap_or(&[]);
-        let sin = self.block(u, Coefficient::Sin(1)).unwrap_or(&[]);
-        crate::transmissibility::fundamental_db(
-            cos,
-            sin,
-            operating.omega,
-            &self.excitation(operating),
-        )
-    }
-
-    /// Transmissibility in dB per DOF from the RMS of the transmitted force over a period
-    /// (comparable to Eq. 17): T_RMS = 20 log10(RMS[F̄_T] / RMS[F̄_0 cos Ωt̄]), with
-    /// F̄_T = 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ − ū'' on the balanced orbit. By Parseval, with the
-    /// harmonic k of F̄_T equal to (F̄_0 δ_k1 + (kΩ)² a_k, (kΩ)² b_k) and its mean zero (R_0 = 0),
-    /// RMS² = ½ Σ_k |·|². For H = 1 it equals [`HarmonicBalance::transmissibility`].
-    pub fn transmissibility_rms(&self, u: &[f64], operating: &Operating) -> Vec<f64> {
-        let n = self.dofs();
-        let excitation = self.excitation(operating);
-        let mut power = vec![0.0; n];
-        for (j, k) in self.harmonic_pairs() {
-            let w2 = (k as f64 * operating.omega).powi(2);
-            for (d, p) in power.iter_mut().enumerate() {
-                let forcing = if k == 1 { excitation[d] } else { 0.0 };
-                let (c, s) = (forcing + w2 * u[j * n + d], w2 * u[(j + 1) * n + d]);
-                *p += c * c + s * s;
-            }
-        }
-        power
-            .iter()
-            .zip(&excitation)
-            .map(|(p, f0)| 10.0 * (p / (f0 * f0)).log10())
-            .collect()
     }
 
     /// The unknowns of this balance holding the solution `u` of a balance over `from`: shared
@@ -916,9 +971,9 @@ impl HarmonicBalance {
         out
     }
 
-    /// The extreme strut elongations (min, max) of the solution `u` over one period, in the
+    /// The extreme element elongations (min, max) of the solution `u` over one period, in the
     /// small-displacement kinematics δ̄ = J ū(t̄) (Eq. 6), sampled at `samples` equally spaced
-    /// phases: what to compare with the range a strut law holds over (the γ fit, Eq. 5).
+    /// phases: what to compare with the range a law holds over (the γ fit, Eq. 5).
     pub fn strut_stroke(&self, u: &[f64], omega: f64, samples: usize) -> (f64, f64) {
         let j = &self.system.elongation;
         let mut range = (f64::INFINITY, f64::NEG_INFINITY);
@@ -968,7 +1023,7 @@ impl HarmonicBalance {
     }
 }
 
-impl Problem for HarmonicBalance {
+impl<L: ForceLaw> Problem for HarmonicBalance<L> {
     fn dim(&self) -> usize {
         self.dofs() * self.coefficients.len()
     }

@@ -32,8 +32,9 @@
 //! times [`Hill::safety`], is the uncertainty of Re s_i used to decide stability (see
 //! docs/stability.md).
 
-use crate::harmonics::{Coefficient, HarmonicLayout};
-use crate::hb::{HarmonicBalance, HbError, Operating, StrutBalance};
+use crate::periodic::balance::{ElementBalance, HarmonicBalance, HbError, Operating};
+use crate::periodic::law::ForceLaw;
+use crate::periodic::layout::{Coefficient, HarmonicLayout};
 use continuation::Floquet;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
@@ -94,9 +95,9 @@ impl HillResult {
 
 /// Hill's method over a perturbation layout for the solutions of one harmonic balance.
 #[derive(Debug, Clone)]
-pub struct Hill {
+pub struct Hill<L> {
     /// The balance over the perturbation layout (its Jacobian is J_P).
-    perturbation: HarmonicBalance,
+    perturbation: HarmonicBalance<L>,
     /// Solution layout block j goes to perturbation block `embed[j]`.
     embed: Vec<usize>,
     /// Index of the constant block in the perturbation layout (None for an odd-only perturbation).
@@ -105,10 +106,13 @@ pub struct Hill {
     safety: f64,
 }
 
-impl Hill {
+impl<L: ForceLaw> Hill<L> {
     /// Hill's method for the solutions of `hb`, perturbations over all harmonics 0..=H of its
     /// layout, eigenvector selection.
-    pub fn new(hb: &HarmonicBalance) -> Result<Self, HbError> {
+    ///
+    /// # Errors
+    /// As [`Hill::with_layout`].
+    pub fn new(hb: &HarmonicBalance<L>) -> Result<Self, HbError> {
         let h = hb.layout().max_harmonic;
         Self::with_layout(
             hb,
@@ -122,9 +126,13 @@ impl Hill {
     /// Hill's method with the perturbation expanded over `layout`, which must hold every
     /// coefficient of the solution's layout. An odd-only layout is allowed only to demonstrate
     /// what it misses (symmetry-breaking instabilities).
-    pub fn with_layout(hb: &HarmonicBalance, layout: HarmonicLayout) -> Result<Self, HbError> {
+    ///
+    /// # Errors
+    /// [`HbError::NoFundamental`] when `layout` misses a coefficient of the solution's layout;
+    /// otherwise as [`HarmonicBalance::with_balance`].
+    pub fn with_layout(hb: &HarmonicBalance<L>, layout: HarmonicLayout) -> Result<Self, HbError> {
         let system = hb.system().clone();
-        let balance = StrutBalance::for_law(&system.law, layout)?;
+        let balance = ElementBalance::for_law(&system.law, layout)?;
         let perturbation = HarmonicBalance::with_balance(system, layout, balance)?
             .with_parameter(hb.parameter(), hb.operating())?;
         let embed = hb
@@ -463,6 +471,7 @@ mod tests {
     use super::*;
     use crate::params::Params;
     use crate::platform::platform;
+    use crate::strut::StrutLaw;
 
     /// A chain of |m̄| values 0.6e-9 apart (each within 1e-9 of its neighbour, not of the next but
     /// one), with secondary keys that contradict the chain: runs start at the smallest |m̄|, and
@@ -483,7 +492,7 @@ mod tests {
 
     /// The eigenvalues of the full 2N × 2N companion matrix, assembled here entry by entry from
     /// J_P, ζ and Ω.
-    fn full_spectrum(hill: &Hill, x: &[f64], op: &Operating) -> Vec<(f64, f64)> {
+    fn full_spectrum(hill: &Hill<StrutLaw>, x: &[f64], op: &Operating) -> Vec<(f64, f64)> {
         let hp = &hill.perturbation;
         let (n, coefficients) = (hp.dofs(), hp.layout().coefficients());
         let big = n * coefficients.len();
@@ -511,7 +520,7 @@ mod tests {
     }
 
     /// A hexapod solution at ζ = 0.01, Ω = 0.3 (single-valued there) for the layout `h`.
-    fn hexapod_point(h: usize) -> (HarmonicBalance, Vec<f64>, Operating) {
+    fn hexapod_point(h: usize) -> (HarmonicBalance<StrutLaw>, Vec<f64>, Operating) {
         let mut params = Params::paper();
         params.zeta = [0.01; 6];
         let layout = HarmonicLayout {

@@ -1,5 +1,5 @@
 //! The exact periodic orbit by shooting: Newton on the period map, x(T) − x(0) = 0 with
-//! T = 2π/Ω, using the project's fixed-step RK4 integrator ([`crate::time_domain`]).
+//! T = 2π/Ω, using the fixed-step RK4 integrator ([`crate::periodic::integrate`]).
 //!
 //! [`Shooting`] is a continuation [`Problem`] in x₀ = (ū(0), ū'(0)) ∈ R²ⁿ and λ = Ω: its residual
 //! is Φ_Ω(x₀) − x₀ with Φ_Ω the RK4 map over one forcing period at `steps` steps (phase 0 at
@@ -7,21 +7,22 @@
 //! branch's folds are those of the periodic orbit itself, independent of any harmonic truncation;
 //! the only discretisation is RK4's O((Ωh)⁴) error, h = T/steps.
 
-use crate::system::StrutSystem;
-use crate::time_domain::integrator::{Dynamics, Integrator};
+use crate::periodic::integrate::{Dynamics, Integrator};
+use crate::periodic::law::ForceLaw;
+use crate::periodic::system::SecondOrderSystem;
 use continuation::Problem;
 use nalgebra::DMatrix;
 
-/// Shooting on the RK4 period map of a strut system.
+/// Shooting on the RK4 period map of a system.
 #[derive(Debug, Clone)]
-pub struct Shooting {
-    dynamics: Dynamics,
+pub struct Shooting<L> {
+    dynamics: Dynamics<L>,
     steps: usize,
 }
 
-impl Shooting {
+impl<L: ForceLaw> Shooting<L> {
     /// Shooting for `system` with `steps` RK4 steps per forcing period.
-    pub fn new(system: &StrutSystem, steps: usize) -> Self {
+    pub fn new(system: &SecondOrderSystem<L>, steps: usize) -> Self {
         Shooting {
             dynamics: Dynamics::new(system),
             steps,
@@ -40,7 +41,7 @@ impl Shooting {
     }
 }
 
-impl Problem for Shooting {
+impl<L: ForceLaw> Problem for Shooting<L> {
     fn dim(&self) -> usize {
         2 * self.dynamics.n
     }

@@ -2,17 +2,17 @@
 //!
 //! The periodic orbit ū_p(t̄) = Σ_j U_j e_j(Ωt̄) is rebuilt from its HB coefficients, and the
 //! variational equations z' = A(t̄) z, z = (y, y'), A = [0 I; −K(t̄) −2ζ], K = ∂F̄_R/∂ū(ū_p(t̄))
-//! ([`StrutSystem::restoring_jacobian`]), are integrated from Φ(0) = I over one period T = 2π/Ω
-//! with the crate's fixed-step RK4 (`time_domain`'s `Rk4`), in their second-order form: with
+//! ([`SecondOrderSystem::restoring_jacobian`]), are integrated from Φ(0) = I over one period T = 2π/Ω
+//! with the fixed-step RK4 ([`Rk4`]), in their second-order form: with
 //! Φ = [Y; Y'], Y (n × 2n) obeys Y'' = −K(t̄) Y − 2ζ Y' from Y(0) = [I 0], Y'(0) = [0 I]. The 2n
 //! eigenvalues of Φ(T) are the Floquet multipliers; the RK4 error is O((T/N)⁴), so N = 2000 steps
 //! per period makes it negligible against the HB truncation.
 
-use crate::harmonics::{Coefficient, HarmonicLayout};
-use crate::hb::Operating;
-use crate::strut::StrutLaw;
-use crate::system::StrutSystem;
-use crate::time_domain::integrator::{Node, Rk4};
+use crate::periodic::balance::Operating;
+use crate::periodic::integrate::{Node, Rk4};
+use crate::periodic::law::ForceLaw;
+use crate::periodic::layout::{Coefficient, HarmonicLayout};
+use crate::periodic::system::SecondOrderSystem;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;
 
@@ -33,20 +33,18 @@ fn orbit(layout: HarmonicLayout, n: usize, x: &[f64], omega: f64, t: f64) -> DVe
 }
 
 /// Φ(T), the monodromy matrix (2n × 2n, state (y, y')) of the HB solution `x` over `layout` of
-/// `system` at `operating` (its Ω, ζ override and, for the cubic law, γ), by `steps` RK4 steps.
-pub fn monodromy_matrix(
-    system: &StrutSystem,
+/// `system` at `operating` (its Ω, ζ override and, for a law with a γ, γ), by `steps` RK4 steps.
+pub fn monodromy_matrix<L: ForceLaw>(
+    system: &SecondOrderSystem<L>,
     layout: HarmonicLayout,
     x: &[f64],
     operating: &Operating,
     steps: usize,
 ) -> DMatrix<f64> {
     let n = system.dofs();
-    let system = match system.law {
-        StrutLaw::Cubic { .. } => system.with_law(StrutLaw::Cubic {
-            gamma: operating.gamma,
-        }),
-        _ => system.clone(),
+    let system = match system.law.gamma() {
+        Some(_) => system.with_law(system.law.with_gamma(operating.gamma)),
+        None => system.clone(),
     };
     let omega = operating.omega;
     let h = TAU / omega / steps as f64;
@@ -92,8 +90,8 @@ pub fn monodromy_matrix(
 }
 
 /// The Floquet multipliers (re, im) of the HB solution `x`: eigenvalues of [`monodromy_matrix`].
-pub fn monodromy_multipliers(
-    system: &StrutSystem,
+pub fn monodromy_multipliers<L: ForceLaw>(
+    system: &SecondOrderSystem<L>,
     layout: HarmonicLayout,
     x: &[f64],
     operating: &Operating,

@@ -1,0 +1,77 @@
+//! The force law of the elements of a [`crate::periodic::system::SecondOrderSystem`].
+//!
+//! Element i of m carries the scalar force f_i(δ_i) of its elongation δ_i (δ = J u for small
+//! kinematics, δ(u) for [`crate::periodic::elongation::Elongation`]); the balance, Hill's method,
+//! the monodromy matrix and the integrator need f_i and its slope f_i' = df_i/dδ only. A law may
+//! carry one coefficient γ that every element force is proportional to (f_i = γ g_i(δ)), which
+//! then is the continuation parameter `gamma`.
+//!
+//! The law depends on the elongation only. A velocity-dependent law f_i(δ, δ̇) would add a slope
+//! ∂f_i/∂δ̇ and a sampled δ̇ to the balance; this trait is where it goes (not implemented yet).
+
+use std::fmt::Debug;
+
+/// Laws whose balance has a closed form the balance uses instead of sampling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawShape {
+    /// f_i(δ) = δ for every element: the balance of the force is the elongation's.
+    Identity,
+    /// f_i(δ) = γ δ³ for every element, γ = [`ForceLaw::gamma`].
+    PureCubic,
+    /// Anything else: balanced by alternating frequency-time sampling.
+    General,
+}
+
+/// The scalar force law of every element: value and slope, and what the balance may exploit.
+pub trait ForceLaw: Debug + Clone + Send + Sync {
+    /// Force f_i(δ) of element `element` at elongation δ.
+    fn force(&self, element: usize, delta: f64) -> f64;
+
+    /// Slope f_i'(δ) = df_i/dδ of element `element`.
+    fn stiffness(&self, element: usize, delta: f64) -> f64;
+
+    /// The polynomial degree of f_i in δ (the largest over the elements), or `None` when f is not a
+    /// polynomial. A degree p makes the AFT balance over harmonics 0..=H exact with
+    /// (p + 1)H + 1 samples per period, and fewer are refused (aliasing).
+    fn degree(&self) -> Option<usize>;
+
+    /// Short name used in messages, e.g. `cubic`.
+    fn name(&self) -> &'static str;
+
+    /// Replaces each elongation δ_i in `values` (element i at index i) by f_i(δ_i). A law may
+    /// override it to choose its formula once for all elements (the integrator's inner loop).
+    fn force_in_place(&self, values: &mut [f64]) {
+        for (i, v) in values.iter_mut().enumerate() {
+            *v = self.force(i, *v);
+        }
+    }
+
+    /// max_i max(|f_i'(δ)|, |f_i'(−δ)|) over the `elements` elements (the integrator's step
+    /// bound). A law alike in every element may evaluate one.
+    fn stiffness_bound(&self, elements: usize, delta: f64) -> f64 {
+        (0..elements)
+            .map(|i| {
+                self.stiffness(i, delta)
+                    .abs()
+                    .max(self.stiffness(i, -delta).abs())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Whether a closed-form balance applies ([`LawShape`]); `General` unless overridden.
+    fn shape(&self) -> LawShape {
+        LawShape::General
+    }
+
+    /// The coefficient γ every element force is proportional to, when the law has one; it is
+    /// then a continuation parameter. `None` unless overridden.
+    fn gamma(&self) -> Option<f64> {
+        None
+    }
+
+    /// The same law with γ replaced (called once per evaluation of a balance continued in γ, so
+    /// keep it cheap); laws without γ return themselves.
+    fn with_gamma(&self, _gamma: f64) -> Self {
+        self.clone()
+    }
+}

@@ -1,0 +1,30 @@
+//! Periodic orbits of any harmonically forced second-order system
+//!
+//! ū'' + 2ζū' + D Jᵀ f(δ(ū)) = F̄_0 cos Ωt̄,  δ = J ū or δ(ū),
+//!
+//! (the mass-normalised form of M ü + C u̇ + Jᵀ f(J u) = F cos Ωt with diagonal M and C), with a
+//! user-supplied element force law. Nothing here knows the hexapod:
+//!
+//! - [`law`]: the [`law::ForceLaw`] trait (value and slope per element, polynomial degree, γ).
+//! - [`system`]: the system [`system::SecondOrderSystem`], its linear counterpart.
+//! - [`elongation`]: small (δ = J u) or model-supplied ([`elongation::Elongation`]) kinematics.
+//! - [`layout`]: harmonic layouts of the balance unknowns.
+//! - [`aft`]: alternating frequency-time balance of one element, aliasing-free sample counts.
+//! - [`balance`]: the harmonic-balance residual and analytic Jacobian as a continuation problem.
+//! - [`hill`]: Floquet exponents by Hill's method.
+//! - [`monodromy`]: the monodromy matrix of a balanced orbit (a check of Hill).
+//! - [`shooting`]: the exact periodic orbit by shooting on the RK4 period map.
+//! - [`integrate`]: the one RK4 integrator.
+
+#![warn(missing_docs)]
+
+pub mod aft;
+pub mod balance;
+pub mod elongation;
+pub mod hill;
+pub mod integrate;
+pub mod law;
+pub mod layout;
+pub mod monodromy;
+pub mod shooting;
+pub mod system;
