@@ -1,7 +1,7 @@
 //! The 1-DOF strut model x'' + 2ζx' + k₁x + k₃x³ = F cos Ωt (`qzs-cont trace --model strut`): the
 //! Duffing oscillator, for cross-checks with the literature and with other tools.
 //!
-//! It is a [`SecondOrderSystem<StrutLaw>`] with one DOF, one strut (J = D = 1) and the law
+//! It is a [`SecondOrderSystem`] with one DOF, one strut (J = D = 1) and the law
 //! [`StrutLaw::Duffing`]; everything that works for the platform (harmonic balance with any H,
 //! continuation, time-domain sweeps, shooting) works for it. The first approximation (H = 1) has
 //! the closed-form amplitude equation

@@ -1,7 +1,7 @@
 //! Time-domain integration of the equations of motion and frequency sweeps (paper Eq. 17,
 //! docs/model.md §9): the check the paper makes of its harmonic-balance curves.
 //!
-//! The full equations ū'' + 2ζū' + F̄_R(ū) = η F̄_0 cos Ωt̄ of a [`SecondOrderSystem<StrutLaw>`] (any n, any strut
+//! The full equations ū'' + 2ζū' + F̄_R(ū) = η F̄_0 cos Ωt̄ of a [`SecondOrderSystem`] (any n, any strut
 //! law) are integrated with the classical fourth-order Runge-Kutta scheme at a whole number N of
 //! fixed steps per forcing period. N is the larger of [`SweepSettings::min_steps_per_period`] and
 //! [`SweepSettings::steps_per_natural_period`] times the fastest rate of the motion over Ω, where the
