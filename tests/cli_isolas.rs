@@ -87,7 +87,8 @@ fn paper_case_isolas_are_real_detached_closed_and_partly_stable() {
         // Real solutions of the balance, independently of the engine.
         for p in pts.iter().step_by(7) {
             let omega = p["omega"].as_f64().unwrap();
-            hb.residual(&state(p), omega, &mut r);
+            let parameters = hb.parameters_of(&hb.operating_at(omega));
+            hb.residual(&state(p), &parameters, &mut r);
             let worst = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             assert!(worst < 1e-8, "residual {worst} at Ω = {omega}");
         }

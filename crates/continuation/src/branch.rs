@@ -20,7 +20,7 @@ pub struct Point {
     /// Stability from [`Point::floquet`]: `Some(true)` stable, `Some(false)` unstable, `None`
     /// marginal or not computed.
     pub stable: Option<bool>,
-    /// Floquet data from [`crate::Problem::floquet`], if the problem implements it.
+    /// Floquet data from the run's [`crate::FloquetProvider`], if it has one.
     #[serde(default)]
     pub floquet: Option<Floquet>,
 }
@@ -34,9 +34,9 @@ pub enum SpecialKind {
     BranchPoint,
     /// Zero of the monitor function with this index and name.
     Event {
-        /// Index k of g_k in [`crate::Problem::monitors`].
+        /// Index k of g_k in the run's [`crate::Monitors`].
         index: usize,
-        /// [`crate::Problem::monitor_name`] of it.
+        /// [`crate::Monitors::name`] of it.
         name: String,
     },
 }
@@ -108,6 +108,8 @@ pub enum StopReason {
         /// Index of the earlier point where the retraced segment begins.
         over_point: usize,
     },
+    /// An [`crate::Observer`] asked to stop after the last point.
+    Observer,
 }
 
 /// Where and why a run stopped.
@@ -131,7 +133,7 @@ pub struct Branch {
     /// Located special points in arclength order.
     pub special_points: Vec<SpecialPoint>,
     /// Located changes of the unstable multiplier count, in arclength order (empty when the
-    /// problem reports no Floquet data).
+    /// run has no Floquet provider).
     #[serde(default)]
     pub stability_changes: Vec<StabilityChange>,
     /// Why and where the run stopped.

@@ -17,6 +17,7 @@ use crate::events::{locate_on_arc, Arc};
 use crate::linalg::dot_w;
 use crate::newton::Corrector;
 use crate::{Problem, Settings};
+use faer::MatMut;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -49,19 +50,24 @@ pub(crate) fn locate_branch_point<P: Problem + ?Sized>(
     )
 }
 
-/// The unit (W-norm) tangent of the other branch through the branch point `bp`.
+/// The unit (W-norm) tangent of the other branch through the branch point `bp` (parameters `p`
+/// with λ = p[lens] = bp.lambda).
 pub(crate) fn second_tangent<P: Problem + ?Sized>(
     problem: &P,
     bp: &SpecialPoint,
+    (p, lens): (&[f64], usize),
     w: f64,
     side: Side,
 ) -> Option<Vec<f64>> {
     let n = bp.x.len();
-    let mut jx = DMatrix::zeros(n, n);
-    let mut jl = vec![0.0; n];
-    problem.jacobian(&bp.x, bp.lambda, &mut jx, &mut jl);
     let mut a = DMatrix::zeros(n + 1, n + 1);
-    a.view_mut((0, 0), (n, n)).copy_from(&jx);
+    let mut jl = vec![0.0; n];
+    problem.jacobian(
+        &bp.x,
+        p,
+        MatMut::from_column_major_slice_with_stride_mut(a.as_mut_slice(), n, n, n + 1),
+    );
+    problem.parameter_derivative(&bp.x, p, lens, &mut jl);
     for (i, &v) in jl.iter().enumerate() {
         a[(i, n)] = v;
     }

@@ -1,4 +1,4 @@
-//! Deflated Newton at fixed λ: finds solutions of F(x, λ) = 0 other than the known ones.
+//! Deflated Newton at fixed parameters: finds solutions of F(x, λ) = 0 other than the known ones.
 //!
 //! Farrell, Birkisson & Funke, "Deflation techniques for finding distinct solutions of nonlinear
 //! partial differential equations", SIAM J. Sci. Comput. 37 (2015) A2026: Newton on
@@ -8,7 +8,7 @@
 //! Newton. The norm is scaled per component, ‖y‖_s² = Σ (y_i / s_i)².
 
 use crate::linalg::{norm_inf, DenseLu};
-use crate::Problem;
+use crate::{ContinuationError, Problem};
 use serde::{Deserialize, Serialize};
 
 /// Tolerances and the deflation operator's constants.
@@ -68,10 +68,11 @@ pub enum DeflatedOutcome {
     Diverged,
 }
 
-/// Deflated Newton for one problem at one λ; owns its buffers and the list of known roots.
+/// Deflated Newton for one problem at fixed parameters; owns its buffers and the list of known
+/// roots.
 pub struct Deflated<'a, P: Problem + ?Sized> {
     problem: &'a P,
-    lambda: f64,
+    parameters: Vec<f64>,
     scale: Vec<f64>,
     roots: Vec<Vec<f64>>,
     settings: DeflationSettings,
@@ -82,14 +83,36 @@ pub struct Deflated<'a, P: Problem + ?Sized> {
 }
 
 impl<'a, P: Problem + ?Sized> Deflated<'a, P> {
-    /// Deflated Newton for `problem` at `lambda`, distances scaled by `scale` (positive, one per
-    /// unknown).
-    pub fn new(problem: &'a P, lambda: f64, scale: Vec<f64>, settings: DeflationSettings) -> Self {
+    /// Deflated Newton for `problem` at the parameters `parameters`, distances scaled by `scale`
+    /// (positive, one per unknown).
+    ///
+    /// # Errors
+    /// [`ContinuationError::Dimension`] when `scale` does not have one entry per unknown,
+    /// [`ContinuationError::Parameters`] when `parameters` does not fit the problem.
+    pub fn new(
+        problem: &'a P,
+        parameters: Vec<f64>,
+        scale: Vec<f64>,
+        settings: DeflationSettings,
+    ) -> Result<Self, ContinuationError> {
         let n = problem.dim();
-        assert_eq!(scale.len(), n, "one scale per unknown");
-        Self {
+        if scale.len() != n {
+            return Err(ContinuationError::Dimension {
+                expected: n,
+                got: scale.len(),
+            });
+        }
+        let expected = problem.parameter_names().len();
+        if parameters.len() != expected {
+            return Err(ContinuationError::Parameters {
+                expected,
+                got: parameters.len(),
+                lens: 0,
+            });
+        }
+        Ok(Self {
             problem,
-            lambda,
+            parameters,
             scale,
             roots: Vec::new(),
             settings,
@@ -97,7 +120,7 @@ impl<'a, P: Problem + ?Sized> Deflated<'a, P> {
             f: vec![0.0; n],
             jl: vec![0.0; n],
             d: vec![0.0; n],
-        }
+        })
     }
 
     /// Known roots so far.
@@ -151,7 +174,8 @@ impl<'a, P: Problem + ?Sized> Deflated<'a, P> {
         for it in 0..s.max_iter {
             self.problem.residual_and_jacobian(
                 x,
-                self.lambda,
+                &self.parameters,
+                0,
                 &mut self.f,
                 self.lu.matrix_mut(),
                 &mut self.jl,

@@ -11,7 +11,7 @@
 use crate::branch::{SpecialKind, SpecialPoint};
 use crate::linalg::Determinant;
 use crate::newton::{Corrector, IterStatus, NewtonOptions};
-use crate::{Problem, Settings};
+use crate::{Monitors, Problem, Settings};
 
 /// One accepted step: start point, its unit tangent and the arclength to the next point.
 pub(crate) struct Arc<'a> {
@@ -25,6 +25,8 @@ pub(crate) struct Arc<'a> {
 /// A corrected trial point handed to a test function.
 pub(crate) struct Trial<'a> {
     pub y: &'a [f64],
+    /// The parameter vector at the trial (λ = y[n] in its lens entry).
+    pub p: &'a [f64],
     pub tangent: &'a [f64],
     pub det: Determinant,
 }
@@ -125,8 +127,17 @@ where
     let opts = NewtonOptions::corrector(s);
     let m = arc.y.len();
     let (mut y, mut t) = (vec![0.0; m], vec![0.0; m]);
+    let n = m - 1;
     let mut eval = |sv: f64, y: &mut [f64], t: &mut [f64]| {
-        trial(problem, corr, arc, sv, &opts, y, t).map(|det| test(&Trial { y, tangent: t, det }))
+        trial(problem, corr, arc, sv, &opts, y, t).map(|det| {
+            let p = corr.params_at(y[n]);
+            test(&Trial {
+                y,
+                p,
+                tangent: t,
+                det,
+            })
+        })
     };
     let fail = |status, y: Vec<f64>, t: Vec<f64>, iterations| Located {
         status,
@@ -194,6 +205,7 @@ where
 /// Locates every monitor g_k whose values `g_a`, `g_b` at the ends of the arc differ in sign.
 pub(crate) fn locate_events<P: Problem + ?Sized>(
     problem: &P,
+    monitors: &dyn Monitors,
     corr: &mut Corrector,
     arc: &Arc,
     g_a: &[f64],
@@ -206,12 +218,12 @@ pub(crate) fn locate_events<P: Problem + ?Sized>(
         .filter(|&k| g_a[k] * g_b[k] < 0.0)
         .map(|k| {
             let located = locate_on_arc(problem, corr, arc, s, s.event_tol, |tr| {
-                problem.monitors(&tr.y[..n], tr.y[n], &mut g);
+                monitors.values(&tr.y[..n], tr.p, &mut g);
                 g[k]
             });
             let kind = SpecialKind::Event {
                 index: k,
-                name: problem.monitor_name(k),
+                name: monitors.name(k),
             };
             (located.s, located.into_special(kind, arc.index))
         })

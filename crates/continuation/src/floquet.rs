@@ -1,7 +1,7 @@
 //! Floquet data of accepted points and the detection and location of stability changes.
 //!
 //! A problem that knows the stability of its solutions (periodic orbits, equilibria) returns a
-//! [`Floquet`] for every accepted point from [`crate::Problem::floquet`]: its multipliers μ_i, the
+//! [`Floquet`] for every accepted point from its [`crate::FloquetProvider`]: its multipliers μ_i, the
 //! uncertainty τ_i of each ln|μ_i|, and from them the count of unstable multipliers
 //! (ln|μ_i| > τ_i) and a marginal flag (|ln|μ_i|| ≤ τ_i for some i). The engine sees numbers only.
 //!
@@ -24,9 +24,9 @@
 
 use crate::branch::{Located, SpecialPoint, StabilityChange};
 use crate::events::{locate_on_arc, point_on_arc, Arc};
-pub use crate::multipliers::{ChangeKind, Floquet, Stability};
+pub use crate::multipliers::{ChangeKind, Floquet, Stability, ToleranceCount};
 use crate::newton::Corrector;
-use crate::{Problem, Settings};
+use crate::{FloquetProvider, Problem, Settings};
 
 /// Largest angle (rad) of a multiplier from the real axis that still counts as real.
 const REAL_ANGLE: f64 = 1e-4;
@@ -51,13 +51,14 @@ pub(crate) fn classify(mu: (f64, f64), fold_on_arc: bool) -> ChangeKind {
 /// multiplier at the fold is real and within its tolerance of +1: the fold is the change (a real
 /// multiplier through +1 where the Jacobian is singular), located already by Moore–Spence, so
 /// no further Floquet evaluations are spent on it.
-fn at_fold<P: Problem + ?Sized>(
-    problem: &P,
+fn at_fold(
+    floquet: &dyn FloquetProvider,
+    p: &[f64],
     (s_fold, fold): &(f64, SpecialPoint),
     arc: &Arc,
     (fa, fb): (&Floquet, &Floquet),
 ) -> Option<(f64, StabilityChange)> {
-    let at = problem.floquet(&fold.x, fold.lambda)?;
+    let at = floquet.floquet(&fold.x, p)?;
     let (i, &mu) = at.multipliers.iter().enumerate().min_by(|a, b| {
         let d = |m: &(f64, f64)| (m.0 - 1.0).hypot(m.1);
         d(a.1).total_cmp(&d(b.1))
@@ -96,6 +97,7 @@ const FOLD_MULTIPLIER_TOL: f64 = 1e-6;
 /// returns each with its arclength along the arc.
 pub(crate) fn locate_changes<P: Problem + ?Sized>(
     problem: &P,
+    floquet: &dyn FloquetProvider,
     corr: &mut Corrector,
     arc: &Arc,
     (fa, fb): (&Floquet, &Floquet),
@@ -106,7 +108,7 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
     let (lo, hi) = (fa.unstable.min(fb.unstable), fa.unstable.max(fb.unstable));
     if let Some(change) = fold
         .filter(|_| hi - lo == 1)
-        .and_then(|f| at_fold(problem, f, arc, (fa, fb)))
+        .and_then(|f| at_fold(floquet, corr.params_at(f.1.lambda), f, arc, (fa, fb)))
     {
         return vec![change];
     }
@@ -114,11 +116,11 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
     let mut j = lo;
     while j < hi {
         let located = locate_on_arc(problem, corr, arc, s, s.stability_tol, |tr| {
-            problem
-                .floquet(&tr.y[..n], tr.y[n])
+            floquet
+                .floquet(&tr.y[..n], tr.p)
                 .map_or(0.0, |f| f.sorted_margin(j))
         });
-        let at = problem.floquet(&located.y[..n], located.y[n]);
+        let at = floquet.floquet(&located.y[..n], corr.params_at(located.y[n]));
         let mu = at
             .as_ref()
             .map_or((f64::NAN, f64::NAN), |f| f.critical(0.0));
@@ -155,7 +157,7 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
     out.sort_by(|a, b| a.0.total_cmp(&b.0));
     let count_at = |sv: f64| {
         point_on_arc(problem, corr, arc, sv, s)
-            .and_then(|y| problem.floquet(&y[..n], y[n]))
+            .and_then(|y| floquet.floquet(&y[..n], corr.params_at(y[n])))
             .map(|f| f.unstable)
     };
     let mut out = merge_coincident(

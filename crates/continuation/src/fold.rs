@@ -17,34 +17,42 @@ use crate::events::{locate_on_arc, Arc};
 use crate::linalg::{norm_inf, DenseLu};
 use crate::newton::{newton, Corrector, IterStatus, NewtonOptions, NewtonSystem};
 use crate::{Problem, Settings};
-use nalgebra::DMatrix;
+use faer::{Mat, MatMut};
 
-/// The Moore–Spence system and its buffers.
+/// The Moore–Spence system and its buffers; λ = p[lens].
 struct MooreSpence<'a, P: ?Sized> {
     problem: &'a P,
+    p: Vec<f64>,
+    lens: usize,
     l: Vec<f64>,
     fd_step: f64,
-    jx: DMatrix<f64>,
+    jx: Mat<f64>,
     jl: Vec<f64>,
-    jx_plus: DMatrix<f64>,
+    jx_plus: Mat<f64>,
     jl_plus: Vec<f64>,
     x_shift: Vec<f64>,
 }
 
 impl<P: Problem + ?Sized> NewtonSystem for MooreSpence<'_, P> {
-    fn eval(&mut self, y: &[f64], r: &mut [f64], jac: &mut DMatrix<f64>) {
+    fn eval(&mut self, y: &[f64], r: &mut [f64], mut jac: MatMut<'_, f64>) {
         let n = self.l.len();
         let (x, lambda, v) = (&y[..n], y[n], &y[n + 1..]);
-        self.problem.residual(x, lambda, &mut r[..n]);
-        self.problem.jacobian(x, lambda, &mut self.jx, &mut self.jl);
+        let k = self.lens;
+        self.p[k] = lambda;
+        self.problem.residual(x, &self.p, &mut r[..n]);
+        self.problem.jacobian(x, &self.p, self.jx.as_mut());
+        self.problem
+            .parameter_derivative(x, &self.p, k, &mut self.jl);
         for i in 0..n {
             r[n + i] = (0..n).map(|j| self.jx[(i, j)] * v[j]).sum();
         }
         r[2 * n] = self.l.iter().zip(v).map(|(a, b)| a * b).sum::<f64>() - 1.0;
 
         jac.fill(0.0);
-        jac.view_mut((0, 0), (n, n)).copy_from(&self.jx);
-        jac.view_mut((n, n + 1), (n, n)).copy_from(&self.jx);
+        jac.as_mut().submatrix_mut(0, 0, n, n).copy_from(&self.jx);
+        jac.as_mut()
+            .submatrix_mut(n, n + 1, n, n)
+            .copy_from(&self.jx);
         for i in 0..n {
             jac[(i, n)] = self.jl[i];
             jac[(2 * n, n + 1 + i)] = self.l[i];
@@ -55,7 +63,9 @@ impl<P: Problem + ?Sized> NewtonSystem for MooreSpence<'_, P> {
                 self.x_shift[i] = x[i] + sign * h * v[i];
             }
             self.problem
-                .jacobian(&self.x_shift, lambda, &mut self.jx_plus, &mut self.jl_plus);
+                .jacobian(&self.x_shift, &self.p, self.jx_plus.as_mut());
+            self.problem
+                .parameter_derivative(&self.x_shift, &self.p, k, &mut self.jl_plus);
             for j in 0..n {
                 for i in 0..n {
                     jac[(n + i, j)] += scale * self.jx_plus[(i, j)];
@@ -88,11 +98,13 @@ pub(crate) fn locate_fold<P: Problem + ?Sized>(
     let mut y: Vec<f64> = bracketed.y.iter().chain(&l).copied().collect();
     let mut sys = MooreSpence {
         problem,
+        p: corr.params_at(arc.y[n]).to_vec(),
+        lens: corr.lens(),
         l,
         fd_step: s.fd_step,
-        jx: DMatrix::zeros(n, n),
+        jx: Mat::zeros(n, n),
         jl: vec![0.0; n],
-        jx_plus: DMatrix::zeros(n, n),
+        jx_plus: Mat::zeros(n, n),
         jl_plus: vec![0.0; n],
         x_shift: vec![0.0; n],
     };

@@ -1,4 +1,5 @@
-//! Two-parameter continuation of folds: the curve of limit points in (λ, μ).
+//! Two-parameter continuation of folds: the curve of limit points in (λ, μ), two entries of
+//! one problem's parameter vector.
 //!
 //! Minimally augmented system (Govaerts, *Numerical Methods for Bifurcations of Dynamical
 //! Equilibria*, SIAM 2000, §4.3): unknowns z = (x, λ), parameter μ,
@@ -17,15 +18,18 @@
 
 use crate::branch::{SpecialKind, SpecialPoint};
 use crate::linalg::DenseLu;
-use crate::two_parameter::TwoParameterProblem;
 use crate::{ContinuationError, Problem};
-use nalgebra::DMatrix;
+use faer::{Mat, MatMut};
 use std::sync::Mutex;
 
-/// The fold curve of a [`TwoParameterProblem`] as a one-parameter [`Problem`] in μ with state
-/// (x, λ) of dimension n + 1.
-pub struct FoldCurve<'a, Q: TwoParameterProblem + ?Sized> {
+/// The fold curve of a [`Problem`] in two of its parameters, λ = p[`lambda`] and μ = p[`mu`],
+/// as a [`Problem`] with state (x, λ) of dimension n + 1 and the same parameter vector (its λ
+/// entry is ignored: λ is part of the state). Continue it in μ with the lens `mu`.
+pub struct FoldCurve<'a, Q: Problem + ?Sized> {
     problem: &'a Q,
+    lambda: usize,
+    mu: usize,
+    parameters: Vec<f64>,
     b: Vec<f64>,
     c: Vec<f64>,
     start: Vec<f64>,
@@ -37,7 +41,9 @@ pub struct FoldCurve<'a, Q: TwoParameterProblem + ?Sized> {
 struct Work {
     bordered: DenseLu,
     transposed: DenseLu,
-    jx: DMatrix<f64>,
+    /// The problem's parameters with λ from the state.
+    p: Vec<f64>,
+    jx: Mat<f64>,
     jl: Vec<f64>,
     jm: Vec<f64>,
     v: Vec<f64>,
@@ -47,24 +53,42 @@ struct Work {
     row_minus: Vec<f64>,
 }
 
-impl<'a, Q: TwoParameterProblem + ?Sized> FoldCurve<'a, Q> {
-    /// The fold curve through `fold`, a fold located on a branch of `problem` traced in λ at
-    /// μ = `mu`; `fd_step` as [`crate::Settings::fd_step`].
+impl<'a, Q: Problem + ?Sized> FoldCurve<'a, Q> {
+    /// The fold curve through `fold`, a fold located on a branch of `problem` traced in
+    /// λ = p[`lambda`] at the parameters `p`; μ = p[`mu`]; `fd_step` as
+    /// [`crate::Settings::fd_step`].
+    ///
+    /// # Errors
+    /// [`ContinuationError::Parameters`] when `p` or the lenses do not fit the problem (or the
+    /// lenses coincide), [`ContinuationError::BranchSwitch`] when `fold` is not a fold of it or
+    /// has no null vector or F_λ = 0 there.
     pub fn new(
         problem: &'a Q,
         fold: &SpecialPoint,
-        mu: f64,
+        p: &[f64],
+        (lambda, mu): (usize, usize),
         fd_step: f64,
     ) -> Result<Self, ContinuationError> {
         let n = problem.dim();
+        let count = problem.parameter_names().len();
+        if p.len() != count || lambda >= count || mu >= count || lambda == mu {
+            return Err(ContinuationError::Parameters {
+                expected: count,
+                got: p.len(),
+                lens: mu,
+            });
+        }
         if fold.kind != SpecialKind::Fold || fold.x.len() != n || fold.tangent.len() != n + 1 {
             return Err(ContinuationError::BranchSwitch(
                 "not a fold of this problem",
             ));
         }
-        let mut jx = DMatrix::zeros(n, n);
+        let mut parameters = p.to_vec();
+        parameters[lambda] = fold.lambda;
+        let mut jx = Mat::zeros(n, n);
         let mut b = vec![0.0; n];
-        problem.jacobian(&fold.x, fold.lambda, mu, &mut jx, &mut b);
+        problem.jacobian(&fold.x, &parameters, jx.as_mut());
+        problem.parameter_derivative(&fold.x, &parameters, lambda, &mut b);
         let unit = |v: &mut Vec<f64>| {
             let norm = v.iter().map(|a| a * a).sum::<f64>().sqrt();
             v.iter_mut().for_each(|a| *a /= norm);
@@ -79,6 +103,7 @@ impl<'a, Q: TwoParameterProblem + ?Sized> FoldCurve<'a, Q> {
         let work = Work {
             bordered: DenseLu::new(n + 1),
             transposed: DenseLu::new(n + 1),
+            p: parameters.clone(),
             jx,
             jl: vec![0.0; n],
             jm: vec![0.0; n],
@@ -90,6 +115,9 @@ impl<'a, Q: TwoParameterProblem + ?Sized> FoldCurve<'a, Q> {
         };
         Ok(Self {
             problem,
+            lambda,
+            mu,
+            parameters,
             b,
             c,
             start: fold.x.iter().copied().chain([fold.lambda]).collect(),
@@ -102,6 +130,96 @@ impl<'a, Q: TwoParameterProblem + ?Sized> FoldCurve<'a, Q> {
     pub fn start(&self) -> &[f64] {
         &self.start
     }
+
+    /// The lens of μ, the parameter the curve is continued in.
+    pub fn mu_lens(&self) -> usize {
+        self.mu
+    }
+
+    /// [F; g] into `out`, its Jacobian [F_x F_λ; g_x g_λ] into `jz` and [F_k; g_k] into `jk`,
+    /// each when given. g = NaN where the bordered matrix is singular (the corrector then
+    /// rejects the step).
+    fn evaluate(
+        &self,
+        z: &[f64],
+        p: &[f64],
+        out: Option<&mut [f64]>,
+        jz: Option<MatMut<'_, f64>>,
+        jk: Option<(usize, &mut [f64])>,
+    ) {
+        let n = self.problem.dim();
+        let (x, lambda) = (&z[..n], z[n]);
+        let mut guard = self.work.lock().expect("fold-curve workspace");
+        let work = &mut *guard;
+        work.p.copy_from_slice(p);
+        work.p[self.lambda] = lambda;
+        let mut out = out;
+        match out.as_deref_mut() {
+            Some(r) => self.problem.residual_and_jacobian(
+                x,
+                &work.p,
+                self.lambda,
+                &mut r[..n],
+                work.jx.as_mut(),
+                &mut work.jl,
+            ),
+            None => {
+                self.problem.jacobian(x, &work.p, work.jx.as_mut());
+                self.problem
+                    .parameter_derivative(x, &work.p, self.lambda, &mut work.jl);
+            }
+        }
+        let derivatives = jz.is_some() || jk.is_some();
+        let solved = work.solve(&self.b, &self.c, derivatives);
+        if let Some(r) = out {
+            r[n] = if solved { work.v[n] } else { f64::NAN };
+        }
+        if !derivatives {
+            return;
+        }
+        let mut jz = jz;
+        if let Some(jz) = jz.as_mut() {
+            for j in 0..n {
+                for i in 0..n {
+                    jz[(i, j)] = work.jx[(i, j)];
+                }
+                jz[(j, n)] = work.jl[j];
+            }
+        }
+        // ∂/∂p_k: the curve does not depend on its λ entry, which the state replaces.
+        let mut jk = jk.map(|(k, jk)| (k, k == self.lambda, jk));
+        if let Some((k, ignored, jk)) = jk.as_mut() {
+            match ignored {
+                true => jk.fill(0.0),
+                false => self
+                    .problem
+                    .parameter_derivative(x, &work.p, *k, &mut jk[..n]),
+            }
+        }
+        if !solved {
+            if let Some(jz) = jz.as_mut() {
+                (0..=n).for_each(|j| jz[(n, j)] = f64::NAN);
+            }
+            if let Some((_, false, jk)) = jk.as_mut() {
+                jk[n] = f64::NAN;
+            }
+            return;
+        }
+        let vmax = work.v[..n].iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        let xmax = x.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        let eps = self.fd_step * (1.0 + xmax) / vmax.max(f64::MIN_POSITIVE);
+        let k = jk.as_ref().map_or(self.mu, |(k, ..)| *k);
+        work.left_row(self.problem, x, (self.lambda, k), eps, true);
+        work.left_row(self.problem, x, (self.lambda, k), eps, false);
+        if let Some(jz) = jz.as_mut() {
+            for j in 0..=n {
+                jz[(n, j)] = -(work.row_plus[j] - work.row_minus[j]) / (2.0 * eps);
+            }
+        }
+        if let Some((_, false, jk)) = jk.as_mut() {
+            jk[n] = -(work.row_plus[n + 1] - work.row_minus[n + 1]) / (2.0 * eps);
+        }
+    }
 }
 
 impl Work {
@@ -113,7 +231,7 @@ impl Work {
             if transpose && !left {
                 continue;
             }
-            let m = lu.matrix_mut();
+            let mut m = lu.matrix_mut();
             for j in 0..n {
                 for i in 0..n {
                     m[(i, j)] = if transpose {
@@ -143,11 +261,12 @@ impl Work {
         true
     }
 
-    /// wᵀ[F_x F_λ F_μ] at (x ± εv, λ, μ) into `row_plus` (`plus`) or `row_minus`.
-    fn left_row<Q: TwoParameterProblem + ?Sized>(
+    /// wᵀ[F_x F_λ F_k] at (x ± εv, p) (λ = p[`lambda`]) into `row_plus` (`plus`) or `row_minus`.
+    fn left_row<Q: Problem + ?Sized>(
         &mut self,
         problem: &Q,
-        (x, lambda, mu): (&[f64], f64, f64),
+        x: &[f64],
+        (lambda, k): (usize, usize),
         eps: f64,
         plus: bool,
     ) {
@@ -156,8 +275,9 @@ impl Work {
         for ((s, a), v) in self.shifted.iter_mut().zip(x).zip(&self.v) {
             *s = a + shift * v;
         }
-        problem.jacobian(&self.shifted, lambda, mu, &mut self.jx, &mut self.jl);
-        problem.mu_derivative(&self.shifted, lambda, mu, &mut self.jm);
+        problem.jacobian(&self.shifted, &self.p, self.jx.as_mut());
+        problem.parameter_derivative(&self.shifted, &self.p, lambda, &mut self.jl);
+        problem.parameter_derivative(&self.shifted, &self.p, k, &mut self.jm);
         let row = if plus {
             &mut self.row_plus
         } else {
@@ -167,7 +287,7 @@ impl Work {
         for (j, r) in row[..n].iter_mut().enumerate() {
             *r = w
                 .iter()
-                .zip(self.jx.column(j).iter())
+                .zip(self.jx.col_as_slice(j))
                 .map(|(a, b)| a * b)
                 .sum();
         }
@@ -176,60 +296,42 @@ impl Work {
     }
 }
 
-impl<Q: TwoParameterProblem + ?Sized> Problem for FoldCurve<'_, Q> {
+impl<Q: Problem + ?Sized> Problem for FoldCurve<'_, Q> {
     fn dim(&self) -> usize {
         self.problem.dim() + 1
     }
 
-    /// [F; g]; g = NaN where the bordered matrix is singular (the corrector then rejects the step).
-    fn residual(&self, z: &[f64], mu: f64, out: &mut [f64]) {
-        let n = self.problem.dim();
-        let (x, lambda) = (&z[..n], z[n]);
-        let mut guard = self.work.lock().expect("fold-curve workspace");
-        let work = &mut *guard;
-        self.problem.residual_and_jacobian(
-            x,
-            lambda,
-            mu,
-            &mut out[..n],
-            &mut work.jx,
-            &mut work.jl,
-        );
-        out[n] = if work.solve(&self.b, &self.c, false) {
-            work.v[n]
-        } else {
-            f64::NAN
-        };
+    fn parameter_names(&self) -> &[&str] {
+        self.problem.parameter_names()
     }
 
-    fn jacobian(&self, z: &[f64], mu: f64, jz: &mut DMatrix<f64>, jm: &mut [f64]) {
-        let n = self.problem.dim();
-        let (x, lambda) = (&z[..n], z[n]);
-        let mut guard = self.work.lock().expect("fold-curve workspace");
-        let work = &mut *guard;
-        self.problem
-            .jacobian(x, lambda, mu, &mut work.jx, &mut work.jl);
-        for j in 0..n {
-            for i in 0..n {
-                jz[(i, j)] = work.jx[(i, j)];
-            }
-            jz[(j, n)] = work.jl[j];
-        }
-        self.problem.mu_derivative(x, lambda, mu, &mut jm[..n]);
-        if !work.solve(&self.b, &self.c, true) {
-            (0..=n).for_each(|j| jz[(n, j)] = f64::NAN);
-            jm[n] = f64::NAN;
-            return;
-        }
-        let vmax = work.v[..n].iter().fold(0.0f64, |m, a| m.max(a.abs()));
-        let xmax = x.iter().fold(0.0f64, |m, a| m.max(a.abs()));
-        let eps = self.fd_step * (1.0 + xmax) / vmax.max(f64::MIN_POSITIVE);
-        let point = (x, lambda, mu);
-        work.left_row(self.problem, point, eps, true);
-        work.left_row(self.problem, point, eps, false);
-        for j in 0..=n {
-            jz[(n, j)] = -(work.row_plus[j] - work.row_minus[j]) / (2.0 * eps);
-        }
-        jm[n] = -(work.row_plus[n + 1] - work.row_minus[n + 1]) / (2.0 * eps);
+    fn parameters(&self) -> Vec<f64> {
+        self.parameters.clone()
+    }
+
+    /// [F; g]; g = NaN where the bordered matrix is singular (the corrector then rejects the step).
+    fn residual(&self, z: &[f64], p: &[f64], out: &mut [f64]) {
+        self.evaluate(z, p, Some(out), None, None);
+    }
+
+    fn jacobian(&self, z: &[f64], p: &[f64], jz: MatMut<'_, f64>) {
+        self.evaluate(z, p, None, Some(jz), None);
+    }
+
+    fn parameter_derivative(&self, z: &[f64], p: &[f64], k: usize, out: &mut [f64]) {
+        self.evaluate(z, p, None, None, Some((k, out)));
+    }
+
+    /// One evaluation of the problem's Jacobian and one pair of bordered solves for all three.
+    fn residual_and_jacobian(
+        &self,
+        z: &[f64],
+        p: &[f64],
+        k: usize,
+        out: &mut [f64],
+        jz: MatMut<'_, f64>,
+        jk: &mut [f64],
+    ) {
+        self.evaluate(z, p, Some(out), Some(jz), Some((k, jk)));
     }
 }

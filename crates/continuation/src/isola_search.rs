@@ -33,8 +33,8 @@
 //! counts it sees never decrease within a round) and as each root has been traced or dismissed.
 
 use crate::deflation::{Deflated, DeflatedOutcome, DeflationSettings};
-use crate::two_parameter::{AtFixedLambda, AtFixedMu, TwoParameterProblem};
 use crate::{Branch, Continuation, ContinuationError, Direction, Settings, Side, SpecialKind};
+use crate::{FloquetProvider, Monitors, Problem};
 use crate::{SettingsError, StopReason};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -94,7 +94,10 @@ impl Default for SearchSettings {
 }
 
 impl SearchSettings {
-    /// Checks every field; the first violation is returned.
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// The first field out of its range, as a [`SettingsError`].
     pub fn validate(&self) -> Result<(), SettingsError> {
         let err = |field, reason| Err(SettingsError { field, reason });
         if self.grid_points < 2 {
@@ -147,6 +150,11 @@ pub struct Homotopy<'a> {
 
 /// What the search is given besides the problem.
 pub struct SearchInput<'a> {
+    /// The problem's parameter vector (its λ and μ entries are overwritten).
+    pub parameters: &'a [f64],
+    /// The lenses: λ = p[lenses.0], the parameter the branches are traced in, and
+    /// μ = p[lenses.1], the one held at `mu`.
+    pub lenses: (usize, usize),
     /// The target μ.
     pub mu: f64,
     /// The λ range [λ_lo, λ_hi].
@@ -158,6 +166,8 @@ pub struct SearchInput<'a> {
     /// Branches traced at neighbouring values of μ: their crossings of each probe are seeds (an
     /// isola at μ is often a piece of the main branch at a nearby μ that pinched off).
     pub neighbours: &'a [Branch],
+    /// The stability of the traced branches' points, when given.
+    pub floquet: Option<&'a (dyn FloquetProvider + Sync)>,
     /// Problem-specific seeds at a given λ (linear modes, backbones); may return none.
     pub seeds: &'a (dyn Fn(f64) -> Vec<Vec<f64>> + Sync),
     /// Called as the search advances (see the module documentation); `None`: silent.
@@ -348,8 +358,75 @@ struct Probe {
     homotopy_paths: usize,
 }
 
+/// The problem at μ = p[lenses.1] fixed: engines continuing it in λ = p[lenses.0], and its
+/// parameter vector at a given λ.
+struct Fixed<'q, Q: ?Sized> {
+    problem: &'q Q,
+    p: Vec<f64>,
+    lenses: (usize, usize),
+    floquet: Option<&'q (dyn FloquetProvider + Sync)>,
+}
+
+impl<'q, Q: Problem + ?Sized> Fixed<'q, Q> {
+    /// `input`'s parameters with μ at its target.
+    fn new(problem: &'q Q, input: &SearchInput<'q>) -> Self {
+        let mut p = input.parameters.to_vec();
+        p[input.lenses.1] = input.mu;
+        Self {
+            problem,
+            p,
+            lenses: input.lenses,
+            floquet: input.floquet,
+        }
+    }
+
+    /// The parameter vector at `lambda`.
+    fn at(&self, lambda: f64) -> Vec<f64> {
+        let mut p = self.p.clone();
+        p[self.lenses.0] = lambda;
+        p
+    }
+
+    /// A continuation in λ at the fixed μ, with the stability of its points when given.
+    fn engine(&self, s: &Settings) -> Result<Continuation<'q, Q>, ContinuationError> {
+        let engine = Continuation::new(self.problem, s.clone())?
+            .with_parameters(&self.p)
+            .with_lens(self.lenses.0);
+        Ok(match self.floquet {
+            Some(f) => engine.with_floquet(f),
+            None => engine,
+        })
+    }
+}
+
+/// The monitor p[lens] − target, whose zeros along the homotopy in μ are the solutions at the
+/// target μ.
+struct Target {
+    lens: usize,
+    value: f64,
+}
+
+impl Monitors for Target {
+    fn count(&self) -> usize {
+        1
+    }
+
+    fn values(&self, _x: &[f64], p: &[f64], out: &mut [f64]) {
+        out[0] = p[self.lens] - self.value;
+    }
+
+    fn name(&self, _k: usize) -> String {
+        "mu=target".into()
+    }
+}
+
 /// Runs the search described in the module documentation.
-pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
+///
+/// # Errors
+/// [`ContinuationError::Settings`] for settings out of range, [`ContinuationError::InvalidRange`]
+/// for a bad λ range, [`ContinuationError::Parameters`] when the parameter vector or the lenses
+/// do not fit the problem (or coincide), and the errors of starting a branch-point switch.
+pub fn search_isolas<Q: Problem + ?Sized>(
     problem: &Q,
     input: &SearchInput,
     settings: &SearchSettings,
@@ -359,17 +436,23 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
         return Err(ContinuationError::InvalidRange("need finite λ_min < λ_max"));
     }
-    let fixed = AtFixedMu {
-        problem,
-        mu: input.mu,
-    };
+    let count = problem.parameter_names().len();
+    let (l, m) = input.lenses;
+    if input.parameters.len() != count || l >= count || m >= count || l == m {
+        return Err(ContinuationError::Parameters {
+            expected: count,
+            got: input.parameters.len(),
+            lens: m,
+        });
+    }
+    let fixed = Fixed::new(problem, input);
     let mut switched = Vec::new();
     let mut branch_points = 0;
     if settings.switch_branch_points {
         for bp in input.known.iter().flat_map(Branch::branch_points) {
             branch_points += 1;
             for side in [Side::Positive, Side::Negative] {
-                let mut engine = Continuation::new(&fixed, settings.continuation.clone())?;
+                let mut engine = fixed.engine(&settings.continuation)?;
                 if let Ok(b) = engine.switch_branch(bp, side, input.bounds) {
                     switched.push(FoundBranch {
                         origin: Origin::BranchPoint { lambda: bp.lambda },
@@ -393,7 +476,7 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
     let probes: Vec<Probe> = (0..grid.len())
         .into_par_iter()
         .map(|k| {
-            let found = probe(problem, input, &known, &grid, k, &scale, settings);
+            let found = probe(&fixed, input, &known, &grid, k, &scale, settings);
             report.probe(found.new.len());
             found
         })
@@ -417,7 +500,7 @@ pub fn search_isolas<Q: TwoParameterProblem + ?Sized>(
     let mut rounds = 1;
     // The found branches' crossings at the probe of the root in hand, deflated: kept while the
     // probe stays the same (roots come in probe order), extended by the branches traced since.
-    let mut at: Option<(usize, usize, Deflated<AtFixedMu<Q>>)> = None;
+    let mut at: Option<(usize, usize, Deflated<Q>)> = None;
     loop {
         let before = branches.len();
         for (k, root) in &roots {
@@ -575,20 +658,26 @@ impl SplitMix {
 }
 
 /// Deflated Newton at `lambda` with the crossings of `branches` there, polished, deflated.
-fn deflated_at<'p, Q: TwoParameterProblem + ?Sized>(
-    fixed: &'p AtFixedMu<'p, Q>,
+fn deflated_at<'p, Q: Problem + ?Sized>(
+    fixed: &Fixed<'p, Q>,
     lambda: f64,
     branches: &[&Branch],
     scale: &[f64],
     s: &SearchSettings,
-) -> Deflated<'p, AtFixedMu<'p, Q>> {
-    let mut newton = Deflated::new(fixed, lambda, scale.to_vec(), s.deflation.clone());
+) -> Deflated<'p, Q> {
+    let mut newton = Deflated::new(
+        fixed.problem,
+        fixed.at(lambda),
+        scale.to_vec(),
+        s.deflation.clone(),
+    )
+    .expect("the search checked the parameters and sized the scale");
     deflate_crossings(&mut newton, lambda, branches);
     newton
 }
 
 /// Polishes the crossings of `branches` at `lambda` by Newton and deflates those that converge.
-fn deflate_crossings<P: crate::Problem + ?Sized>(
+fn deflate_crossings<P: Problem + ?Sized>(
     newton: &mut Deflated<P>,
     lambda: f64,
     branches: &[&Branch],
@@ -646,7 +735,7 @@ fn between(roots: &[Vec<f64>]) -> Vec<Vec<f64>> {
 const BETWEEN: [f64; 5] = [-0.5, 0.25, 0.5, 0.75, 1.5];
 
 /// Runs deflated Newton from every seed; returns the new roots and the outcomes.
-fn solve_all<P: crate::Problem + ?Sized>(
+fn solve_all<P: Problem + ?Sized>(
     newton: &mut Deflated<P>,
     seeds: Vec<Vec<f64>>,
 ) -> (Vec<Vec<f64>>, OutcomeCounts) {
@@ -663,8 +752,8 @@ fn solve_all<P: crate::Problem + ?Sized>(
 }
 
 /// Step 3 of the module documentation at probe `k`.
-fn probe<Q: TwoParameterProblem + ?Sized>(
-    problem: &Q,
+fn probe<Q: Problem + ?Sized>(
+    fixed: &Fixed<Q>,
     input: &SearchInput,
     known: &[&Branch],
     grid: &[f64],
@@ -673,20 +762,14 @@ fn probe<Q: TwoParameterProblem + ?Sized>(
     s: &SearchSettings,
 ) -> Probe {
     let lambda = grid[k];
-    let fixed = AtFixedMu {
-        problem,
-        mu: input.mu,
-    };
-    let mut newton = deflated_at(&fixed, lambda, known, scale, s);
+    let mut newton = deflated_at(fixed, lambda, known, scale, s);
     let known_roots = newton.roots().to_vec();
     let mut seeds: Vec<Vec<f64>> = Vec::new();
     let mut homotopy_paths = 0;
     if let Some(h) = input.homotopy {
         for start in h.branch.crossings(lambda) {
             homotopy_paths += 1;
-            seeds.extend(homotopy_ends(
-                problem, lambda, &start, h.mu_from, input.mu, s,
-            ));
+            seeds.extend(homotopy_ends(fixed, lambda, &start, h.mu_from, s));
         }
     }
     seeds.extend(crossing_seeds(
@@ -721,8 +804,8 @@ fn probe<Q: TwoParameterProblem + ?Sized>(
 
 /// A further round at probe `k`: every known and found branch deflated, seeds from the branches
 /// found in the previous round (their crossings at probes k − 1..k + 1, scaled too).
-fn reprobe<Q: TwoParameterProblem + ?Sized>(
-    fixed: &AtFixedMu<Q>,
+fn reprobe<Q: Problem + ?Sized>(
+    fixed: &Fixed<Q>,
     (deflate, fresh): (&[&Branch], &[&Branch]),
     bounds: (f64, f64),
     grid: &[f64],
@@ -740,19 +823,18 @@ fn reprobe<Q: TwoParameterProblem + ?Sized>(
     (new, outcomes, count)
 }
 
-/// The states at μ = `mu` of the homotopy path at fixed λ through (`start`, μ_from).
-fn homotopy_ends<Q: TwoParameterProblem + ?Sized>(
-    problem: &Q,
+/// The states at the target μ of the homotopy path in μ at fixed λ through (`start`, μ_from).
+fn homotopy_ends<Q: Problem + ?Sized>(
+    fixed: &Fixed<Q>,
     lambda: f64,
     start: &[f64],
     mu_from: f64,
-    mu: f64,
     s: &SearchSettings,
 ) -> Vec<Vec<f64>> {
-    let path = AtFixedLambda {
-        problem,
-        lambda,
-        target: mu,
+    let (mu_lens, mu) = (fixed.lenses.1, fixed.p[fixed.lenses.1]);
+    let target = Target {
+        lens: mu_lens,
+        value: mu,
     };
     let margin = s.homotopy_overshoot * (mu - mu_from).abs();
     let bounds = (mu.min(mu_from) - margin, mu.max(mu_from) + margin);
@@ -768,9 +850,13 @@ fn homotopy_ends<Q: TwoParameterProblem + ?Sized>(
         detect_stability_changes: false,
         ..s.continuation.clone()
     };
-    let Ok(mut engine) = Continuation::new(&path, settings) else {
+    let Ok(engine) = Continuation::new(fixed.problem, settings) else {
         return Vec::new();
     };
+    let mut engine = engine
+        .with_parameters(&fixed.at(lambda))
+        .with_lens(mu_lens)
+        .with_monitors(&target);
     match engine.run_bounded(start, mu_from, direction, bounds) {
         Ok(branch) => branch.events().map(|e| e.x.clone()).collect(),
         Err(_) => Vec::new(),
@@ -778,14 +864,14 @@ fn homotopy_ends<Q: TwoParameterProblem + ?Sized>(
 }
 
 /// Traces the branch through the new root `x` at λ = `lambda`.
-fn trace_root<Q: TwoParameterProblem + ?Sized>(
-    fixed: &AtFixedMu<Q>,
+fn trace_root<Q: Problem + ?Sized>(
+    fixed: &Fixed<Q>,
     x: &[f64],
     lambda: f64,
     bounds: (f64, f64),
     s: &SearchSettings,
 ) -> Result<FoundBranch, ContinuationError> {
-    let mut engine = Continuation::new(fixed, s.continuation.clone())?;
+    let mut engine = fixed.engine(&s.continuation)?;
     let up = engine.run_bounded(x, lambda, Direction::Increasing, bounds)?;
     let origin = Origin::Root { lambda };
     let pieces = match up.stop.reason {
@@ -815,8 +901,8 @@ fn trace_root<Q: TwoParameterProblem + ?Sized>(
 
 /// Whether the found branch crosses some probe λ at one of the known roots there, or passes
 /// through a branch point (where it meets another branch).
-fn touches<Q: TwoParameterProblem + ?Sized>(
-    fixed: &AtFixedMu<Q>,
+fn touches<Q: Problem + ?Sized>(
+    fixed: &Fixed<Q>,
     found: &FoundBranch,
     grid: &[f64],
     probes: &[Probe],
@@ -830,7 +916,13 @@ fn touches<Q: TwoParameterProblem + ?Sized>(
     });
     at_branch_point
         || grid.iter().zip(probes).any(|(&l, p)| {
-            let mut newton = Deflated::new(fixed, l, scale.to_vec(), s.deflation.clone());
+            let mut newton = Deflated::new(
+                fixed.problem,
+                fixed.at(l),
+                scale.to_vec(),
+                s.deflation.clone(),
+            )
+            .expect("the search checked the parameters and sized the scale");
             p.known.iter().for_each(|r| {
                 newton.deflate(r);
             });

@@ -1,9 +1,8 @@
 //! Dense LU workspace for the bordered systems  [J_x J_λ; cᵀ] δ = r  (and the larger Moore–Spence
 //! matrix), factorised in place with partial pivoting.
 //!
-//! All storage (matrix, permutations, faer scratch) is allocated once in [`DenseLu::new`]; a
-//! factorisation and a solve allocate nothing. The nalgebra matrix is column-major, so the faer
-//! view over its storage is free.
+//! All storage (the column-major matrix, permutations, faer scratch) is allocated once in
+//! [`DenseLu::new`]; a factorisation and a solve allocate nothing.
 //!
 //! Matrices up to [`SMALL`] rows use a plain right-looking kernel: at the bordered size of the
 //! first-harmonic hexapod (13 × 13) faer's recursive blocked LU spends about 9,000 instructions per
@@ -14,7 +13,6 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
 use faer::{MatMut, MatRef, Par};
-use nalgebra::DMatrix;
 
 /// The matrix was exactly singular (a zero or non-finite pivot).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,7 +32,9 @@ pub const SMALL: usize = 48;
 
 /// An m × m matrix with its in-place LU factors and preallocated scratch.
 pub struct DenseLu {
-    mat: DMatrix<f64>,
+    /// Column-major storage, m² entries.
+    mat: Vec<f64>,
+    m: usize,
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
     transpositions: usize,
@@ -52,7 +52,8 @@ impl DenseLu {
         let req = factor::lu_in_place_scratch::<usize, f64>(m, m, Par::Seq, Default::default())
             .or(solve::solve_in_place_scratch::<usize, f64>(m, 1, Par::Seq));
         Self {
-            mat: DMatrix::zeros(m, m),
+            mat: vec![0.0; m * m],
+            m,
             perm: vec![0; m],
             perm_inv: vec![0; m],
             transpositions: 0,
@@ -64,9 +65,19 @@ impl DenseLu {
 
     /// The matrix to fill before [`DenseLu::factor`] (after it, the storage holds the LU factors).
     /// Any mutable access invalidates the factors.
-    pub fn matrix_mut(&mut self) -> &mut DMatrix<f64> {
+    pub fn matrix_mut(&mut self) -> MatMut<'_, f64> {
         self.factored = false;
-        &mut self.mat
+        MatMut::from_column_major_slice_mut(&mut self.mat, self.m, self.m)
+    }
+
+    /// The matrix last filled in (or its factors after [`DenseLu::factor`]).
+    pub fn matrix(&self) -> MatRef<'_, f64> {
+        MatRef::from_column_major_slice(&self.mat, self.m, self.m)
+    }
+
+    /// Order m of the matrix.
+    pub fn order(&self) -> usize {
+        self.m
     }
 
     /// Whether the storage holds the factors of a successful [`DenseLu::factor`] of the matrix
@@ -79,11 +90,11 @@ impl DenseLu {
     /// a partial elimination, not the matrix).
     pub fn factor(&mut self) -> Result<(), Singular> {
         self.factored = false;
-        let m = self.mat.nrows();
+        let m = self.m;
         if m <= SMALL {
             self.factor_small()?;
         } else {
-            let a = MatMut::from_column_major_slice_mut(self.mat.as_mut_slice(), m, m);
+            let a = MatMut::from_column_major_slice_mut(&mut self.mat, m, m);
             let (info, _) = factor::lu_in_place(
                 a,
                 &mut self.perm,
@@ -95,7 +106,7 @@ impl DenseLu {
             self.transpositions = info.transposition_count;
         }
         match (0..m)
-            .map(|i| self.mat[(i, i)])
+            .map(|i| self.mat[i * m + i])
             .all(|u| u != 0.0 && u.is_finite())
         {
             true => {
@@ -108,7 +119,8 @@ impl DenseLu {
 
     /// det A of the last successful [`DenseLu::factor`]: (−1)^(transpositions) Π U_ii.
     pub fn determinant(&self) -> Determinant {
-        let diagonal = (0..self.mat.nrows()).map(|i| self.mat[(i, i)]);
+        let m = self.m;
+        let diagonal = (0..m).map(|i| self.mat[i * m + i]);
         let sign = diagonal.clone().fold(
             if self.transpositions % 2 == 0 {
                 1.0
@@ -126,7 +138,7 @@ impl DenseLu {
     /// Right-looking partial-pivoting elimination on the column-major storage; `perm[i]` is the
     /// original row now at row i.
     fn factor_small(&mut self) -> Result<(), Singular> {
-        let m = self.mat.nrows();
+        let m = self.m;
         let a = self.mat.as_mut_slice();
         self.perm.iter_mut().enumerate().for_each(|(i, p)| *p = i);
         self.transpositions = 0;
@@ -168,12 +180,12 @@ impl DenseLu {
 
     /// Overwrites `rhs` with A⁻¹ rhs, using the factors of the last successful [`DenseLu::factor`].
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
-        let m = self.mat.nrows();
+        let m = self.m;
         if m <= SMALL {
             self.solve_small(rhs);
             return;
         }
-        let lu = MatRef::from_column_major_slice(self.mat.as_slice(), m, m);
+        let lu = MatRef::from_column_major_slice(&self.mat, m, m);
         let perm = PermRef::new_checked(&self.perm, &self.perm_inv, m);
         let b = MatMut::from_column_major_slice_mut(rhs, m, 1);
         solve::solve_in_place(lu, lu, perm, b, Par::Seq, MemStack::new(&mut self.mem));
@@ -181,7 +193,7 @@ impl DenseLu {
 
     /// P b (into the work buffer and back), then L y = P b (unit lower), then U x = y.
     fn solve_small(&mut self, rhs: &mut [f64]) {
-        let m = self.mat.nrows();
+        let m = self.m;
         let a = self.mat.as_slice();
         for (w, p) in self.work.iter_mut().zip(&self.perm) {
             *w = rhs[*p];
@@ -228,13 +240,23 @@ pub fn dot_w(a: &[f64], b: &[f64], w: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::DMatrix;
+
+    /// Fills the workspace with `a`.
+    fn fill(lu: &mut DenseLu, a: &DMatrix<f64>) {
+        let mut m = lu.matrix_mut();
+        for j in 0..a.ncols() {
+            for i in 0..a.nrows() {
+                m[(i, j)] = a[(i, j)];
+            }
+        }
+    }
 
     #[test]
     fn solves_and_gives_determinant() {
         let mut lu = DenseLu::new(3);
-        lu.matrix_mut()
-            .copy_from_slice(&[0.0, 1.0, 2.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0]);
-        let a = lu.matrix_mut().clone();
+        let a = DMatrix::from_column_slice(3, 3, &[0.0, 1.0, 2.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0]);
+        fill(&mut lu, &a);
         lu.factor().unwrap();
         let det = lu.determinant();
         let exact = a.determinant();
@@ -258,7 +280,7 @@ mod tests {
         for m in [1, 2, 13, SMALL, SMALL + 12] {
             let mut lu = DenseLu::new(m);
             let a = DMatrix::from_fn(m, m, |_, _| next());
-            lu.matrix_mut().copy_from(&a);
+            fill(&mut lu, &a);
             lu.factor().unwrap();
             let exact = a.clone().lu().determinant();
             let det = lu.determinant();
@@ -280,8 +302,8 @@ mod tests {
     #[test]
     fn singular_matrix_is_reported() {
         let mut lu = DenseLu::new(3);
-        lu.matrix_mut()
-            .copy_from_slice(&[1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 5.0]);
+        let a = DMatrix::from_column_slice(3, 3, &[1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 5.0]);
+        fill(&mut lu, &a);
         assert_eq!(lu.factor(), Err(Singular));
     }
 }

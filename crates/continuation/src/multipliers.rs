@@ -30,14 +30,28 @@ pub enum Stability {
     Marginal,
 }
 
+/// [`Floquet::new`] was given a different number of tolerances than multipliers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("{multipliers} multipliers but {tolerances} tolerances")]
+pub struct ToleranceCount {
+    /// Multipliers given.
+    pub multipliers: usize,
+    /// Tolerances given.
+    pub tolerances: usize,
+}
+
 impl Floquet {
     /// Decides the count and the marginal flag from multipliers and the uncertainties of ln|μ_i|.
-    pub fn new(multipliers: Vec<(f64, f64)>, tolerances: Vec<f64>) -> Self {
-        assert_eq!(
-            multipliers.len(),
-            tolerances.len(),
-            "one tolerance per multiplier"
-        );
+    ///
+    /// # Errors
+    /// [`ToleranceCount`] unless there is one tolerance per multiplier.
+    pub fn new(multipliers: Vec<(f64, f64)>, tolerances: Vec<f64>) -> Result<Self, ToleranceCount> {
+        if multipliers.len() != tolerances.len() {
+            return Err(ToleranceCount {
+                multipliers: multipliers.len(),
+                tolerances: tolerances.len(),
+            });
+        }
         let logs = multipliers.iter().map(|&(re, im)| re.hypot(im).ln());
         let (mut unstable, mut marginal) = (0, false);
         for (l, &t) in logs.zip(&tolerances) {
@@ -47,13 +61,13 @@ impl Floquet {
                 marginal = true;
             }
         }
-        Floquet {
+        Ok(Floquet {
             multipliers,
             exponents: Vec::new(),
             tolerances,
             unstable,
             marginal,
-        }
+        })
     }
 
     /// The label: unstable when a multiplier is decidedly outside, else marginal or stable.

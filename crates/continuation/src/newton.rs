@@ -5,7 +5,7 @@
 
 use crate::linalg::{dot_w, norm_inf, DenseLu, Determinant, Singular};
 use crate::{Problem, Settings};
-use nalgebra::DMatrix;
+use faer::{MatMut, MatRef};
 use serde::{Deserialize, Serialize};
 
 /// Why an iterative method (Newton corrector, Moore–Spence Newton, secant locator) stopped.
@@ -24,6 +24,9 @@ pub enum IterStatus {
     Singular,
     /// Non-finite values, or the residual grew past the divergence factor.
     Diverged,
+    /// The update became negligible with the residual still above its tolerance (a damped
+    /// Newton at a local minimum of ‖F‖ that is no root).
+    Stalled,
 }
 
 impl std::fmt::Display for IterStatus {
@@ -35,6 +38,7 @@ impl std::fmt::Display for IterStatus {
             IterStatus::MaxIterations => "iteration limit reached",
             IterStatus::Singular => "singular Jacobian",
             IterStatus::Diverged => "diverged",
+            IterStatus::Stalled => "stalled",
         })
     }
 }
@@ -60,16 +64,21 @@ impl NewtonReport {
     }
 }
 
-/// Stopping rule of a Newton solve.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct NewtonOptions {
+/// Stopping rule of a Newton solve ([`newton`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonOptions {
+    /// Most updates.
     pub max_iter: usize,
+    /// Converged when ‖G‖∞ ≤ this (and the update meets `step_tol`).
     pub residual_tol: f64,
+    /// Converged when the update's ‖δ‖∞ ≤ this (and the residual meets `residual_tol`).
     pub step_tol: f64,
+    /// Diverged when ‖G‖∞ > this factor times max(first ‖G‖∞, `residual_tol`).
     pub divergence_factor: f64,
 }
 
 impl NewtonOptions {
+    /// The corrector's rule from the continuation settings.
     pub fn corrector(s: &Settings) -> Self {
         Self {
             max_iter: s.newton_max_iter,
@@ -88,10 +97,10 @@ impl NewtonOptions {
     }
 }
 
-/// A square system G(y) = 0 with its Jacobian.
-pub(crate) trait NewtonSystem {
+/// A square system G(y) = 0 with its Jacobian, for [`newton`].
+pub trait NewtonSystem {
     /// Writes G(y) into `r` and DG(y) into `jac` (overwriting both completely).
-    fn eval(&mut self, y: &[f64], r: &mut [f64], jac: &mut DMatrix<f64>);
+    fn eval(&mut self, y: &[f64], r: &mut [f64], jac: MatMut<'_, f64>);
 }
 
 /// Newton's method y ← y − DG(y)⁻¹G(y). Converged when ‖G(y)‖∞ ≤ residual_tol and the update
@@ -105,7 +114,7 @@ pub(crate) trait NewtonSystem {
 /// the previous one (Newton's updates shrink, round-off noise does not): that update is not
 /// applied, so y (with ‖G(y)‖∞ known) is returned with `lu` holding the factors of DG(y).
 /// `residual_norm` is ‖G‖∞ at the last evaluated iterate, `iterations` the updates applied.
-pub(crate) fn newton<S: NewtonSystem>(
+pub fn newton<S: NewtonSystem + ?Sized>(
     sys: &mut S,
     y: &mut [f64],
     r: &mut [f64],
@@ -133,7 +142,7 @@ pub(crate) fn newton<S: NewtonSystem>(
         if k == opts.max_iter {
             return report(IterStatus::MaxIterations, k, last_step);
         }
-        let at_round_off = res <= opts.residual_tol && res <= round_off_floor(lu.matrix_mut(), y);
+        let at_round_off = res <= opts.residual_tol && res <= round_off_floor(lu.matrix(), y);
         if lu.factor().is_err() {
             // A singular Jacobian at a point that already meets the residual tolerance (e.g. exactly
             // at a branch point) cannot be improved on: accept it.
@@ -159,65 +168,197 @@ pub(crate) fn newton<S: NewtonSystem>(
     unreachable!("the loop returns at k == max_iter")
 }
 
+/// Rule of [`damped_newton`]; with m = max(‖x‖∞, `stall_floor`) the size of the iterate. The
+/// defaults are the ones documented on the fields.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedOptions {
+    /// Most updates. Default 60.
+    pub max_iter: usize,
+    /// Backtracking halves the update until ‖F‖₂ decreases or the factor is below this, which
+    /// is then taken. Default 1e-4.
+    pub min_damping: f64,
+    /// Converged when ‖F‖₂ < this · max(m, `residual_floor`). Default 1e-12.
+    pub residual_tol: f64,
+    /// See `residual_tol`. Default 1e-3.
+    pub residual_floor: f64,
+    /// Stalled when the applied update is below this · m. Default 1e-14.
+    pub stall_tol: f64,
+    /// Floor of m. Default 1e-8.
+    pub stall_floor: f64,
+    /// A stall is accepted ([`IterStatus::RoundOff`]) when ‖F‖₂ < this · max(m,
+    /// `residual_floor`). Default 1e-8.
+    pub stall_residual_tol: f64,
+    /// After the last update, accepted ([`IterStatus::Converged`]) when ‖F‖₂ < this · max(m,
+    /// `residual_floor`). Default 1e-9.
+    pub final_residual_tol: f64,
+}
+
+impl Default for DampedOptions {
+    fn default() -> Self {
+        Self {
+            max_iter: 60,
+            min_damping: 1e-4,
+            residual_tol: 1e-12,
+            residual_floor: 1e-3,
+            stall_tol: 1e-14,
+            stall_floor: 1e-8,
+            stall_residual_tol: 1e-8,
+            final_residual_tol: 1e-9,
+        }
+    }
+}
+
+/// Damped Newton on F(x, p) = 0 at fixed p from the guess `x`, in place: the update
+/// δ = F_x⁻¹F is applied as x ← x − tδ with t = 1, ½, ¼, … the first factor that decreases
+/// ‖F‖₂ (or the last above `min_damping`). Serves starts far from the solution, where plain
+/// Newton overshoots. `residual_norm` in the report is ‖F‖₂.
+///
+/// # Panics
+/// If `x` does not have `problem.dim()` entries or `p` does not fit the problem.
+pub fn damped_newton<P: Problem + ?Sized>(
+    problem: &P,
+    p: &[f64],
+    x: &mut [f64],
+    opts: &DampedOptions,
+) -> NewtonReport {
+    let n = x.len();
+    let mut r = vec![0.0; n];
+    let mut lu = DenseLu::new(n);
+    let mut step = vec![0.0; n];
+    let mut trial = vec![0.0; n];
+    let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let size = |x: &[f64]| x.iter().map(|v| v.abs()).fold(opts.stall_floor, f64::max);
+    problem.residual(x, p, &mut r);
+    let mut current = norm(&r);
+    let report = |status, iterations, residual_norm, last_step| NewtonReport {
+        status,
+        iterations,
+        residual_norm,
+        last_step,
+    };
+    let mut last_step = f64::INFINITY;
+    for k in 0..opts.max_iter {
+        let scale = size(x);
+        if current < opts.residual_tol * scale.max(opts.residual_floor) {
+            return report(IterStatus::Converged, k, current, last_step);
+        }
+        if !current.is_finite() {
+            return report(IterStatus::Diverged, k, current, last_step);
+        }
+        problem.jacobian(x, p, lu.matrix_mut());
+        if lu.factor().is_err() {
+            return report(IterStatus::Singular, k, current, last_step);
+        }
+        step.copy_from_slice(&r);
+        lu.solve_in_place(&mut step);
+        let mut t = 1.0;
+        loop {
+            for ((v, a), s) in trial.iter_mut().zip(x.iter()).zip(&step) {
+                *v = a - t * s;
+            }
+            problem.residual(&trial, p, &mut r);
+            let next = norm(&r);
+            if next < current || t < opts.min_damping {
+                x.copy_from_slice(&trial);
+                current = next;
+                break;
+            }
+            t *= 0.5;
+        }
+        last_step = t * norm_inf(&step);
+        if last_step < opts.stall_tol * scale {
+            let accepted = current < opts.stall_residual_tol * scale.max(opts.residual_floor);
+            let status = match accepted {
+                true => IterStatus::RoundOff,
+                false => IterStatus::Stalled,
+            };
+            return report(status, k + 1, current, last_step);
+        }
+    }
+    let scale = size(x);
+    let status = match current < opts.final_residual_tol * scale.max(opts.residual_floor) {
+        true => IterStatus::Converged,
+        false => IterStatus::MaxIterations,
+    };
+    report(status, opts.max_iter, current, last_step)
+}
+
 /// The size of round-off in G(y): 64 m ε ‖DG(y)‖∞ ‖y‖∞ (m unknowns; the terms of G are of the
 /// order of DG·y). A residual above it is not noise, so a stalled update there means no root
 /// nearby (e.g. past a cusp), not an ill-conditioned one.
-fn round_off_floor(jac: &DMatrix<f64>, y: &[f64]) -> f64 {
+fn round_off_floor(jac: MatRef<'_, f64>, y: &[f64]) -> f64 {
     let m = y.len() as f64;
     let row_sum = (0..jac.nrows())
-        .map(|i| jac.row(i).iter().map(|v| v.abs()).sum::<f64>())
+        .map(|i| (0..jac.ncols()).map(|j| jac[(i, j)].abs()).sum::<f64>())
         .fold(0.0_f64, f64::max);
     64.0 * m * f64::EPSILON * row_sum * norm_inf(y)
 }
 
-/// F(x, λ) = 0 bordered by the hyperplane cᵀy = σ, y = (x, λ):
-/// Jacobian [J_x J_λ; cᵀ].
+/// F(x, p) = 0 with λ = p[k] = y[n], bordered by the hyperplane cᵀy = σ, y = (x, λ):
+/// Jacobian [J_x J_λ; cᵀ]. J_x and J_λ are written straight into the bordered matrix.
 struct Bordered<'a, P: ?Sized> {
     problem: &'a P,
-    jx: &'a mut DMatrix<f64>,
-    jl: &'a mut [f64],
+    p: &'a mut [f64],
+    lens: usize,
     row: &'a [f64],
     sigma: f64,
 }
 
 impl<P: Problem + ?Sized> NewtonSystem for Bordered<'_, P> {
-    fn eval(&mut self, y: &[f64], r: &mut [f64], jac: &mut DMatrix<f64>) {
-        let n = self.jl.len();
+    fn eval(&mut self, y: &[f64], r: &mut [f64], jac: MatMut<'_, f64>) {
+        let n = y.len() - 1;
         let (x, lambda) = (&y[..n], y[n]);
-        self.problem
-            .residual_and_jacobian(x, lambda, &mut r[..n], self.jx, self.jl);
+        self.p[self.lens] = lambda;
+        let (mut left, mut right) = jac.split_at_col_mut(n);
+        let jl = right
+            .as_mut()
+            .col_mut(0)
+            .subrows_mut(0, n)
+            .try_as_col_major_mut()
+            .expect("the workspace is column-major")
+            .as_slice_mut();
+        self.problem.residual_and_jacobian(
+            x,
+            self.p,
+            self.lens,
+            &mut r[..n],
+            left.as_mut().subrows_mut(0, n),
+            jl,
+        );
         r[n] = self.row.iter().zip(y).map(|(c, v)| c * v).sum::<f64>() - self.sigma;
-        jac.view_mut((0, 0), (n, n)).copy_from(self.jx);
-        for i in 0..n {
-            jac[(i, n)] = self.jl[i];
+        for (j, &c) in self.row[..n].iter().enumerate() {
+            left[(n, j)] = c;
         }
-        for (j, &c) in self.row.iter().enumerate() {
-            jac[(n, j)] = c;
-        }
+        right[(n, 0)] = self.row[n];
     }
 }
 
-/// Preallocated workspace of the bordered corrector and tangent solve (size n + 1).
-pub(crate) struct Corrector {
+/// The bordered corrector: Newton ([`newton`]) on F(x, p) = 0 with λ = p[lens] bordered by a
+/// hyperplane cᵀ(x, λ) = σ, and the tangent solve at its converged point, with preallocated
+/// workspace (size n + 1). The stepping loop, every locator and any caller that corrects a
+/// point onto a curve (a natural-parameter or pseudo-arclength constraint) use it.
+pub struct Corrector {
     n: usize,
     w: f64,
-    jx: DMatrix<f64>,
-    jl: Vec<f64>,
+    /// The parameter vector; entry `lens` is λ, written at every evaluation.
+    p: Vec<f64>,
+    lens: usize,
     r: Vec<f64>,
     /// Border row c of the hyperplane cᵀy = σ.
-    pub row: Vec<f64>,
+    row: Vec<f64>,
     /// Right-hand side σ of the hyperplane.
-    pub sigma: f64,
+    sigma: f64,
     lu: DenseLu,
 }
 
 impl Corrector {
-    pub fn new(n: usize, state_weight: f64) -> Self {
+    /// Workspace for n unknowns, parameters `p` continued in p[`lens`].
+    pub fn new(n: usize, state_weight: f64, p: Vec<f64>, lens: usize) -> Self {
         Self {
             n,
             w: state_weight,
-            jx: DMatrix::zeros(n, n),
-            jl: vec![0.0; n],
+            p,
+            lens,
             r: vec![0.0; n + 1],
             row: vec![0.0; n + 1],
             sigma: 0.0,
@@ -243,7 +384,28 @@ impl Corrector {
         self.sigma = lambda;
     }
 
-    /// Newton on the bordered system from the guess in `y`.
+    /// Evaluates at parameters `p`, continued in p[`lens`].
+    pub fn set_parameters(&mut self, p: &[f64], lens: usize) {
+        self.p.clear();
+        self.p.extend_from_slice(p);
+        self.lens = lens;
+    }
+
+    /// The parameter vector with λ = p[lens] set to `lambda`.
+    pub fn params_at(&mut self, lambda: f64) -> &[f64] {
+        self.p[self.lens] = lambda;
+        &self.p
+    }
+
+    /// The index of λ in the parameter vector.
+    pub fn lens(&self) -> usize {
+        self.lens
+    }
+
+    /// Newton on the bordered system from the guess `y` = (x, λ), in place.
+    ///
+    /// # Panics
+    /// If `y` does not have n + 1 entries or the parameter vector does not fit `problem`.
     pub fn correct<P: Problem + ?Sized>(
         &mut self,
         problem: &P,
@@ -252,8 +414,8 @@ impl Corrector {
     ) -> NewtonReport {
         let mut sys = Bordered {
             problem,
-            jx: &mut self.jx,
-            jl: &mut self.jl,
+            p: &mut self.p,
+            lens: self.lens,
             row: &self.row,
             sigma: self.sigma,
         };
@@ -294,11 +456,14 @@ mod tests {
     }
 
     impl NewtonSystem for IllConditioned {
-        fn eval(&mut self, y: &[f64], r: &mut [f64], jac: &mut DMatrix<f64>) {
+        fn eval(&mut self, y: &[f64], r: &mut [f64], mut jac: MatMut<'_, f64>) {
             let (u, v) = (y[0] - 1.0, y[1] - 1.0);
             r[0] = u + v + self.noise * (1e12 * y[0]).sin();
             r[1] = u + (1.0 + 1e-8) * v;
-            jac.copy_from_slice(&[1.0, 1.0, 1.0, 1.0 + 1e-8]);
+            jac[(0, 0)] = 1.0;
+            jac[(1, 0)] = 1.0;
+            jac[(0, 1)] = 1.0;
+            jac[(1, 1)] = 1.0 + 1e-8;
         }
     }
 
@@ -329,7 +494,9 @@ mod tests {
         assert!(report.last_step > 1e-10, "{report:?}");
         // The returned iterate is the evaluated one: its residual is the one reported.
         let mut r = [0.0; 2];
-        IllConditioned { noise: 1e-16 }.eval(&y, &mut r, &mut DMatrix::zeros(2, 2));
+        let mut jac = [0.0; 4];
+        let jac = MatMut::from_column_major_slice_mut(&mut jac, 2, 2);
+        IllConditioned { noise: 1e-16 }.eval(&y, &mut r, jac);
         assert_eq!(r[0].abs().max(r[1].abs()), report.residual_norm);
         assert!(y.iter().all(|v| (v - 1.0).abs() < 1e-6), "{y:?}");
         // A residual below tolerance but far above round-off keeps iterating: no acceptance.

@@ -22,11 +22,13 @@ use crate::branch_point::{locate_branch_point, second_tangent, Side};
 use crate::events::{locate_events, locate_on_arc, Arc};
 use crate::floquet::{locate_changes, Floquet};
 use crate::fold::locate_fold;
+use crate::hooks::{Control, FloquetProvider, Monitors, Observer};
 use crate::linalg::dot_w;
 use crate::newton::{Corrector, IterStatus, NewtonOptions, NewtonReport};
 use crate::settings::SettingsError;
 use crate::{step, Problem, Settings, SpecialKind};
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
 use thiserror::Error;
 
 /// Initial direction of travel in λ.
@@ -72,33 +74,120 @@ pub enum ContinuationError {
     /// Branch switching was asked from something that is not a usable branch point.
     #[error("branch switching failed: {0}")]
     BranchSwitch(&'static str),
+    /// The parameter vector does not have one entry per parameter of the problem, or the lens
+    /// is not one of them.
+    #[error(
+        "parameter vector of {got} entries with lens {lens}; the problem has {expected} parameters"
+    )]
+    Parameters {
+        /// Number of parameters of the problem.
+        expected: usize,
+        /// Length of the vector given.
+        got: usize,
+        /// The lens given.
+        lens: usize,
+    },
+    /// A branch cannot be resumed.
+    #[error("cannot resume the branch: {0}")]
+    Resume(&'static str),
 }
 
 /// A continuation engine bound to one problem and one set of settings; owns the workspace.
+///
+/// The problem's parameter vector starts as [`Problem::parameters`] and the lens at 0; the
+/// builder methods choose others and hand in the hooks the run reports to: monitor functions
+/// whose zeros become events, a Floquet provider for the stability of every point, an observer
+/// of every accepted point.
 pub struct Continuation<'a, P: Problem + ?Sized> {
     problem: &'a P,
     settings: Settings,
     corr: Corrector,
+    parameters: Vec<f64>,
+    lens: usize,
+    monitors: Option<&'a dyn Monitors>,
+    floquet: Option<&'a dyn FloquetProvider>,
+    observer: Option<&'a dyn Observer>,
 }
 
-/// Where tracing begins: the points so far, the last one's y, tangent and determinant sign.
+/// What a [`Trace`] yields: accepted points and located special points in arclength order, and
+/// last the stop.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Event {
+    /// An accepted point of the branch.
+    Point(Point),
+    /// A fold, branch point or monitor zero, located between the previous point and the next.
+    Special(SpecialPoint),
+    /// A change of the unstable multiplier count, located between the previous point and the next.
+    StabilityChange(StabilityChange),
+    /// The run ended: why and where. Nothing follows.
+    Stop(Stop),
+}
+
+/// Where tracing begins: the branch so far as flat (x, λ) vectors, the last one's tangent,
+/// determinant sign and Floquet data, and which of its segments may not be retraced.
 struct Start {
-    points: Vec<Point>,
-    y: Vec<f64>,
+    path: Vec<Vec<f64>>,
     t: Vec<f64>,
     det_sign: f64,
+    floquet: Option<Floquet>,
+    residual_norm: f64,
+    /// Indices of the earlier segments to check for retracing (all of the start's sign).
+    checked: std::ops::Range<usize>,
+    /// Closed-loop reference: the point and tangent the loop must come back to, and whether the
+    /// path has left it already.
+    origin: (Vec<f64>, Vec<f64>, bool),
 }
 
 impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
     /// Validates the settings and allocates the workspace for `problem.dim()` unknowns.
+    ///
+    /// # Errors
+    /// [`ContinuationError::Settings`] when a setting is out of range.
     pub fn new(problem: &'a P, settings: Settings) -> Result<Self, ContinuationError> {
         settings.validate()?;
-        let corr = Corrector::new(problem.dim(), settings.state_weight);
+        let parameters = problem.parameters();
+        let corr = Corrector::new(problem.dim(), settings.state_weight, parameters.clone(), 0);
         Ok(Self {
             problem,
             settings,
             corr,
+            parameters,
+            lens: 0,
+            monitors: None,
+            floquet: None,
+            observer: None,
         })
+    }
+
+    /// The parameter vector p to evaluate the problem at (its lens entry is overwritten by λ).
+    pub fn with_parameters(mut self, p: &[f64]) -> Self {
+        self.parameters = p.to_vec();
+        self
+    }
+
+    /// Continues in p[`lens`].
+    pub fn with_lens(mut self, lens: usize) -> Self {
+        self.lens = lens;
+        self
+    }
+
+    /// Locates the zeros of `monitors` along the branch as events.
+    pub fn with_monitors(mut self, monitors: &'a dyn Monitors) -> Self {
+        self.monitors = Some(monitors);
+        self
+    }
+
+    /// Computes the Floquet data of every accepted point with `floquet` (and locates the
+    /// changes of stability).
+    pub fn with_floquet(mut self, floquet: &'a dyn FloquetProvider) -> Self {
+        self.floquet = Some(floquet);
+        self
+    }
+
+    /// Shows every accepted point to `observer`, which may stop the run.
+    pub fn with_observer(mut self, observer: &'a dyn Observer) -> Self {
+        self.observer = Some(observer);
+        self
     }
 
     /// The settings in use.
@@ -106,8 +195,20 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         &self.settings
     }
 
+    /// The parameter vector with λ = `lambda` in its lens entry.
+    pub fn parameters_at(&self, lambda: f64) -> Vec<f64> {
+        let mut p = self.parameters.clone();
+        if let Some(v) = p.get_mut(self.lens) {
+            *v = lambda;
+        }
+        p
+    }
+
     /// Traces from λ₀ towards λ_end (the direction follows the sign of λ_end − λ₀) and stops on
     /// leaving the interval between them. `x0` is a guess, corrected at fixed λ₀ first.
+    ///
+    /// # Errors
+    /// As [`Continuation::trace`].
     pub fn run(
         &mut self,
         x0: &[f64],
@@ -119,15 +220,14 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         } else {
             Direction::Decreasing
         };
-        self.run_bounded(
-            x0,
-            lambda0,
-            direction,
-            (lambda0.min(lambda_end), lambda0.max(lambda_end)),
-        )
+        let bounds = (lambda0.min(lambda_end), lambda0.max(lambda_end));
+        self.run_bounded(x0, lambda0, direction, bounds)
     }
 
     /// Traces from λ₀ in `direction`, stopping when λ leaves `bounds = (λ_min, λ_max)`.
+    ///
+    /// # Errors
+    /// As [`Continuation::trace`].
     pub fn run_bounded(
         &mut self,
         x0: &[f64],
@@ -135,6 +235,26 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         direction: Direction,
         bounds: (f64, f64),
     ) -> Result<Branch, ContinuationError> {
+        Ok(self.trace(x0, lambda0, direction, bounds)?.branch())
+    }
+
+    /// The stepping loop from λ₀ in `direction` within `bounds`, as an iterator of [`Event`]s
+    /// ending with [`Event::Stop`]. `x0` is a guess, corrected at fixed λ₀ first; the first
+    /// event is that point.
+    ///
+    /// # Errors
+    /// [`ContinuationError::InvalidRange`] for empty or non-finite bounds or λ₀ outside them,
+    /// [`ContinuationError::Dimension`] / [`ContinuationError::Parameters`] for a guess or
+    /// parameter vector of the wrong length or a lens out of range,
+    /// [`ContinuationError::StartFailed`] when Newton at λ₀ does not converge and
+    /// [`ContinuationError::SingularStart`] when the start point is singular.
+    pub fn trace(
+        &mut self,
+        x0: &[f64],
+        lambda0: f64,
+        direction: Direction,
+        bounds: (f64, f64),
+    ) -> Result<Trace<'_, 'a, P>, ContinuationError> {
         check_bounds(bounds, lambda0)?;
         let n = self.problem.dim();
         if x0.len() != n {
@@ -143,6 +263,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                 got: x0.len(),
             });
         }
+        self.prepare()?;
         let mut y: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
         self.corr.set_lambda(lambda0);
         let report = self
@@ -164,26 +285,45 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             Direction::Decreasing => -1.0,
         };
         t.iter_mut().for_each(|v| *v *= orientation);
-        let points = vec![self.point(&y, 0.0, &report, 0, None)];
-        Ok(self.trace(
-            Start {
-                points,
-                y,
-                t,
-                det_sign: orientation * det.sign,
-            },
-            bounds,
-        ))
+        let (first, control) = self.point(&y, 0.0, &report, 0, None);
+        let start = Start {
+            path: vec![y.clone()],
+            origin: (y, t.clone(), false),
+            t,
+            det_sign: orientation * det.sign,
+            floquet: first.floquet.clone(),
+            residual_norm: first.residual_norm,
+            checked: 0..0,
+        };
+        Ok(Trace::new(self, start, bounds, vec![first], control))
     }
 
     /// Starts on the other branch through the branch point `bp` (found by a previous run), along
     /// its tangent oriented by `side`, and traces it within `bounds`. The first point is `bp`.
+    ///
+    /// # Errors
+    /// As [`Continuation::trace_switched`].
     pub fn switch_branch(
         &mut self,
         bp: &SpecialPoint,
         side: Side,
         bounds: (f64, f64),
     ) -> Result<Branch, ContinuationError> {
+        Ok(self.trace_switched(bp, side, bounds)?.branch())
+    }
+
+    /// [`Continuation::switch_branch`] as an iterator of [`Event`]s.
+    ///
+    /// # Errors
+    /// [`ContinuationError::InvalidRange`] for bad bounds, [`ContinuationError::Parameters`]
+    /// for a bad parameter vector or lens, [`ContinuationError::BranchSwitch`] when `bp` is not
+    /// a branch point of this problem, has no second null vector, or no step off it converges.
+    pub fn trace_switched(
+        &mut self,
+        bp: &SpecialPoint,
+        side: Side,
+        bounds: (f64, f64),
+    ) -> Result<Trace<'_, 'a, P>, ContinuationError> {
         check_bounds(bounds, bp.lambda)?;
         let n = self.problem.dim();
         if bp.kind != SpecialKind::BranchPoint || bp.x.len() != n || bp.tangent.len() != n + 1 {
@@ -191,7 +331,10 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                 "not a branch point of this problem",
             ));
         }
-        let phi = second_tangent(self.problem, bp, self.settings.state_weight, side)
+        self.prepare()?;
+        let p = self.parameters_at(bp.lambda);
+        let w = self.settings.state_weight;
+        let phi = second_tangent(self.problem, bp, (&p, self.lens), w, side)
             .ok_or(ContinuationError::BranchSwitch("no second null vector"))?;
         let y_bp: Vec<f64> = bp.x.iter().copied().chain([bp.lambda]).collect();
         let opts = NewtonOptions::corrector(&self.settings);
@@ -207,27 +350,30 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             let report = self.corr.correct(self.problem, &mut y, &opts);
             if report.converged() {
                 if let Ok(det) = self.corr.tangent(&mut t) {
-                    let floquet = self.problem.floquet(&bp.x, bp.lambda);
-                    self.problem.accepted(0, &bp.x, bp.lambda);
-                    let first = Point {
-                        lambda: bp.lambda,
-                        x: bp.x.clone(),
-                        ds: 0.0,
-                        newton_iterations: 0,
+                    let start_report = NewtonReport {
+                        status: IterStatus::Converged,
+                        iterations: 0,
                         residual_norm: 0.0,
-                        stable: floquet.as_ref().and_then(Floquet::stable),
-                        floquet,
+                        last_step: 0.0,
                     };
-                    let second = self.point(&y, ds, &report, 1, None);
-                    let points = vec![first, second];
-                    return Ok(self.trace(
-                        Start {
-                            points,
-                            y,
-                            t,
-                            det_sign: det.sign,
-                        },
+                    let (first, c0) = self.point(&y_bp, 0.0, &start_report, 0, None);
+                    let (second, c1) = self.point(&y, ds, &report, 1, None);
+                    let control = if c0 == Control::Stop { c0 } else { c1 };
+                    let start = Start {
+                        path: vec![y_bp, y.clone()],
+                        origin: (y, t.clone(), false),
+                        t,
+                        det_sign: det.sign,
+                        floquet: second.floquet.clone(),
+                        residual_norm: second.residual_norm,
+                        checked: 0..1,
+                    };
+                    return Ok(Trace::new(
+                        self,
+                        start,
                         bounds,
+                        vec![first, second],
+                        control,
                     ));
                 }
             }
@@ -237,19 +383,131 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         }
     }
 
-    /// The point at `y`, the `index`-th of its branch; `floquet` when already computed there.
+    /// Continues `branch` (traced by this engine's problem, parameters and lens) from its last
+    /// point within `bounds`, in the direction it was going, and appends what it finds to it:
+    /// points, special points, stability changes, and the new stop.
+    ///
+    /// # Errors
+    /// As [`Continuation::resume`].
+    pub fn extend(
+        &mut self,
+        branch: &mut Branch,
+        bounds: (f64, f64),
+    ) -> Result<(), ContinuationError> {
+        let trace = self.resume(branch, bounds)?;
+        for event in trace {
+            match event {
+                Event::Point(p) => branch.points.push(p),
+                Event::Special(s) => branch.special_points.push(s),
+                Event::StabilityChange(c) => branch.stability_changes.push(c),
+                Event::Stop(s) => branch.stop = s,
+            }
+        }
+        Ok(())
+    }
+
+    /// The stepping loop continuing `branch` from its last point, oriented by the secant of its
+    /// last two points; yields the new points (indexed after the branch's own) and events. The
+    /// closed-loop test refers to the branch's first point; only segments traced after the
+    /// resumption are checked for retracing.
+    ///
+    /// # Errors
+    /// [`ContinuationError::InvalidRange`] for bad bounds or a last point outside them,
+    /// [`ContinuationError::Dimension`] / [`ContinuationError::Parameters`] for a branch of
+    /// another problem or a bad parameter vector, [`ContinuationError::Resume`] when the branch
+    /// has fewer than two distinct points or its last point does not correct.
+    pub fn resume(
+        &mut self,
+        branch: &Branch,
+        bounds: (f64, f64),
+    ) -> Result<Trace<'_, 'a, P>, ContinuationError> {
+        let n = self.problem.dim();
+        let flat = |p: &Point| -> Vec<f64> { p.x.iter().copied().chain([p.lambda]).collect() };
+        let path: Vec<Vec<f64>> = branch.points.iter().map(flat).collect();
+        if let Some(bad) = path.iter().find(|y| y.len() != n + 1) {
+            return Err(ContinuationError::Dimension {
+                expected: n,
+                got: bad.len() - 1,
+            });
+        }
+        let [.., before, last] = path.as_slice() else {
+            return Err(ContinuationError::Resume("fewer than two points"));
+        };
+        check_bounds(bounds, last[n])?;
+        self.prepare()?;
+        let w = self.settings.state_weight;
+        let secant: Vec<f64> = last.iter().zip(before).map(|(a, b)| a - b).collect();
+        let length = dot_w(&secant, &secant, w).sqrt();
+        if !(length > 0.0 && length.is_finite()) {
+            return Err(ContinuationError::Resume("the last two points coincide"));
+        }
+        let unit: Vec<f64> = secant.iter().map(|v| v / length).collect();
+        self.corr.set_arclength(before, &unit, length);
+        let mut y = last.clone();
+        let report = self.corr.correct(
+            self.problem,
+            &mut y,
+            &NewtonOptions::corrector(&self.settings),
+        );
+        let mut t = vec![0.0; n + 1];
+        let det = match report.converged() {
+            true => self.corr.tangent(&mut t).ok(),
+            false => None,
+        }
+        .ok_or(ContinuationError::Resume("the last point does not correct"))?;
+        let last_point = branch.points.last().expect("two points at least");
+        let first = path[0].clone();
+        let left = dist_w(&y, &first, w) > 3.0 * length;
+        let first_tangent = unit_secant(&path[0], &path[1], w);
+        let start = Start {
+            path,
+            origin: (first, first_tangent, left),
+            t,
+            det_sign: det.sign,
+            floquet: last_point.floquet.clone(),
+            residual_norm: last_point.residual_norm,
+            checked: 0..0,
+        };
+        Ok(Trace::new(
+            self,
+            start,
+            bounds,
+            Vec::new(),
+            Control::Continue,
+        ))
+    }
+
+    /// Checks the parameter vector and lens, and hands them to the corrector.
+    fn prepare(&mut self) -> Result<(), ContinuationError> {
+        let expected = self.problem.parameter_names().len();
+        if self.parameters.len() != expected || self.lens >= expected {
+            return Err(ContinuationError::Parameters {
+                expected,
+                got: self.parameters.len(),
+                lens: self.lens,
+            });
+        }
+        self.corr.set_parameters(&self.parameters, self.lens);
+        Ok(())
+    }
+
+    /// The point at `y`, the `index`-th of its branch, shown to the observer; `floquet` when
+    /// already computed there.
     fn point(
-        &self,
+        &mut self,
         y: &[f64],
         ds: f64,
         report: &NewtonReport,
         index: usize,
         floquet: Option<Option<Floquet>>,
-    ) -> Point {
+    ) -> (Point, Control) {
         let n = y.len() - 1;
-        let floquet = floquet.unwrap_or_else(|| self.problem.floquet(&y[..n], y[n]));
-        self.problem.accepted(index, &y[..n], y[n]);
-        Point {
+        let floquet = match (floquet, self.floquet) {
+            (Some(f), _) => f,
+            (None, Some(provider)) => provider.floquet(&y[..n], self.corr.params_at(y[n])),
+            (None, None) => None,
+        };
+        let point = Point {
             lambda: y[n],
             x: y[..n].to_vec(),
             ds,
@@ -257,212 +515,11 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             residual_norm: report.residual_norm,
             stable: floquet.as_ref().and_then(Floquet::stable),
             floquet,
-        }
-    }
-
-    /// The stepping loop.
-    fn trace(&mut self, start: Start, (lo, hi): (f64, f64)) -> Branch {
-        let Start {
-            mut points,
-            mut y,
-            mut t,
-            mut det_sign,
-        } = start;
-        let s = self.settings.clone();
-        let problem = self.problem;
-        let n = y.len() - 1;
-        let w = s.state_weight;
-        let opts = NewtonOptions::corrector(&s);
-        let y0 = y.clone();
-        let t0 = t.clone();
-        let mut y_new = vec![0.0; n + 1];
-        let mut t_new = vec![0.0; n + 1];
-        let mut secant = vec![0.0; n + 1];
-        let m = if s.detect_events {
-            problem.monitor_count()
-        } else {
-            0
         };
-        let (mut g, mut g_new) = (vec![0.0; m], vec![0.0; m]);
-        if m > 0 {
-            problem.monitors(&y[..n], y[n], &mut g);
-        }
-        let mut special_points = Vec::new();
-        let mut stability_changes: Vec<StabilityChange> = Vec::new();
-        let mut ds = s.ds_initial;
-        let mut left_start = false;
-        // The segments [points[k], points[k + 1]] traced so far, by the sign of the determinant at
-        // their end (index 0: negative, 1: positive). Running back over a segment reverses the
-        // tangent against the branch's own orientation, which flips that sign: only the segments
-        // of the other sign can be retraced.
-        let mut segments: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
-        let first_side = usize::from(det_sign > 0.0);
-        segments[first_side].extend(0..points.len() - 1);
-        let mut steps = 0;
-        let finish =
-            |points: Vec<Point>, special_points, stability_changes, reason, residual_norm| {
-                let last: &Point = points.last().expect("a branch has its start point");
-                let stop = Stop {
-                    reason,
-                    lambda: last.lambda,
-                    x: last.x.clone(),
-                    residual_norm,
-                };
-                Branch {
-                    points,
-                    special_points,
-                    stability_changes,
-                    stop,
-                }
-            };
-        loop {
-            if steps == s.max_steps {
-                let res = points.last().map_or(0.0, |p| p.residual_norm);
-                return finish(
-                    points,
-                    special_points,
-                    stability_changes,
-                    StopReason::MaxSteps,
-                    res,
-                );
-            }
-            let h = step::capped(ds, &y, &t, &s);
-            y_new
-                .iter_mut()
-                .zip(&y)
-                .zip(&t)
-                .for_each(|((v, a), b)| *v = a + h * b);
-            self.corr.set_arclength(&y, &t, h);
-            let report = self.corr.correct(problem, &mut y_new, &opts);
-            let mut angle = 0.0;
-            let det_new = report
-                .converged()
-                .then(|| self.corr.tangent(&mut t_new).ok())
-                .flatten();
-            let accepted = det_new.is_some() && {
-                angle = step::angle_w(&t, &t_new, w);
-                secant
-                    .iter_mut()
-                    .zip(&y_new)
-                    .zip(&y)
-                    .for_each(|((v, a), b)| *v = a - b);
-                step::acceptable(angle, step::angle_w(&t, &secant, w), &s)
-            };
-            let arc = Arc {
-                y: &y,
-                t: &t,
-                ds: h,
-                index: points.len() - 1,
-            };
-            // A sign change of det [J_x J_λ; (W t)ᵀ] is a branch point only if det vanishes on the
-            // arc; a step that lands on a neighbouring segment traced the other way (a close pair
-            // of legs) flips it too, with no zero between. Such a step is rejected and halved.
-            let crossing = match det_new {
-                Some(d) if s.detect_branch_points && accepted && d.sign != det_sign => {
-                    let located = locate_branch_point(problem, &mut self.corr, &arc, &s);
-                    Some(located).filter(|l| l.1.status == IterStatus::Converged)
-                }
-                _ => None,
-            };
-            let jumped = s.detect_branch_points
-                && accepted
-                && det_new.is_some_and(|d| d.sign != det_sign)
-                && crossing.is_none();
-            let Some(det_new) = det_new.filter(|_| accepted && !jumped) else {
-                match step::halved(h, &s) {
-                    Some(d) => ds = d,
-                    None => {
-                        return finish(
-                            points,
-                            special_points,
-                            stability_changes,
-                            StopReason::MinStep,
-                            report.residual_norm,
-                        )
-                    }
-                }
-                continue;
-            };
-            steps += 1;
-            let mut found: Vec<(f64, SpecialPoint)> = Vec::new();
-            let fold_on_arc = t[n] * t_new[n] < 0.0;
-            if s.detect_folds && fold_on_arc {
-                found.push(locate_fold(problem, &mut self.corr, &arc, &s));
-            }
-            if let Some(bp) = crossing {
-                found.push(bp);
-            }
-            if m > 0 {
-                problem.monitors(&y_new[..n], y_new[n], &mut g_new);
-                found.extend(locate_events(problem, &mut self.corr, &arc, &g, &g_new, &s));
-            }
-            found.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let floquet_new = problem.floquet(&y_new[..n], y_new[n]);
-            let mut changes = Vec::new();
-            if s.detect_stability_changes {
-                let previous = points.last().and_then(|p| p.floquet.as_ref());
-                if let (Some(fa), Some(fb)) = (previous, floquet_new.as_ref()) {
-                    if fa.unstable != fb.unstable {
-                        let ends = (fa, fb);
-                        let corr = &mut self.corr;
-                        let fold = found.iter().find(|f| f.1.kind == SpecialKind::Fold);
-                        let on_arc = (fold_on_arc, fold);
-                        changes = locate_changes(problem, corr, &arc, ends, on_arc, &s);
-                    }
-                }
-            }
-            let lambda = y_new[n];
-            if lambda > hi || lambda < lo {
-                let bound = if lambda > hi { hi } else { lo };
-                let (at, point) = self.bound_point(&arc, bound, points.len());
-                special_points.extend(found.into_iter().filter(|f| f.0 <= at).map(|f| f.1));
-                stability_changes.extend(changes.into_iter().filter(|f| f.0 <= at).map(|f| f.1));
-                let res = point.residual_norm;
-                points.push(point);
-                return finish(
-                    points,
-                    special_points,
-                    stability_changes,
-                    StopReason::ParameterBound(bound),
-                    res,
-                );
-            }
-            special_points.extend(found.into_iter().map(|f| f.1));
-            stability_changes.extend(changes.into_iter().map(|f| f.1));
-            let index = points.len();
-            points.push(self.point(&y_new, h, &report, index, Some(floquet_new)));
-            let side = usize::from(det_new.sign > 0.0);
-            if let Some(over_point) = retraced(&points, &segments[1 - side], &y_new, &t_new, w) {
-                let res = report.residual_norm;
-                return finish(
-                    points,
-                    special_points,
-                    stability_changes,
-                    StopReason::Retraced { over_point },
-                    res,
-                );
-            }
-            segments[side].push(index - 1);
-            if s.detect_closed_loop {
-                if !left_start {
-                    left_start = dist_w(&y_new, &y0, w) > 3.0 * h;
-                } else if dot_w(&t_new, &t0, w) > 0.0 && passes_near(&y0, &y, &y_new, w) {
-                    let res = report.residual_norm;
-                    return finish(
-                        points,
-                        special_points,
-                        stability_changes,
-                        StopReason::ClosedLoop,
-                        res,
-                    );
-                }
-            }
-            ds = step::adapted(h, report.iterations, angle, &s);
-            std::mem::swap(&mut y, &mut y_new);
-            std::mem::swap(&mut t, &mut t_new);
-            std::mem::swap(&mut g, &mut g_new);
-            det_sign = det_new.sign;
-        }
+        let control = self
+            .observer
+            .map_or(Control::Continue, |o| o.accepted(index, &point));
+        (point, control)
     }
 
     /// The point where `arc` crosses λ = `bound`: located on the arclength, then corrected at
@@ -481,23 +538,328 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             .correct(self.problem, &mut y, &NewtonOptions::corrector(s));
         if report.converged() {
             y[n] = bound;
-            (located.s, self.point(&y, located.s, &report, index, None))
+            (located.s, self.point(&y, located.s, &report, index, None).0)
         } else {
             let mut r = vec![0.0; n];
-            self.problem.residual(&located.y[..n], located.y[n], &mut r);
+            let p = self.corr.params_at(located.y[n]);
+            self.problem.residual(&located.y[..n], p, &mut r);
             let fallback = NewtonReport {
                 residual_norm: crate::linalg::norm_inf(&r),
                 ..report
             };
-            (
-                located.s,
-                self.point(&located.y, located.s, &fallback, index, None),
-            )
+            let point = self.point(&located.y, located.s, &fallback, index, None).0;
+            (located.s, point)
         }
     }
 }
 
-/// Convenience: `Continuation::new(problem, settings)?.switch_branch(bp, side, bounds)`.
+/// The stepping loop of a [`Continuation`] as an iterator of [`Event`]s; the last is
+/// [`Event::Stop`]. Dropping it early leaves the branch where it is.
+pub struct Trace<'c, 'a, P: Problem + ?Sized> {
+    engine: &'c mut Continuation<'a, P>,
+    bounds: (f64, f64),
+    pending: VecDeque<Event>,
+    done: bool,
+    path: Vec<Vec<f64>>,
+    y: Vec<f64>,
+    t: Vec<f64>,
+    det_sign: f64,
+    floquet: Option<Floquet>,
+    residual_norm: f64,
+    y_new: Vec<f64>,
+    t_new: Vec<f64>,
+    secant: Vec<f64>,
+    g: Vec<f64>,
+    g_new: Vec<f64>,
+    ds: f64,
+    steps: usize,
+    origin: (Vec<f64>, Vec<f64>, bool),
+    /// The segments [path[k], path[k + 1]] traced so far, by the sign of the determinant at
+    /// their end (index 0: negative, 1: positive). Running back over a segment reverses the
+    /// tangent against the branch's own orientation, which flips that sign: only the segments
+    /// of the other sign can be retraced.
+    segments: [Vec<usize>; 2],
+}
+
+impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
+    fn new(
+        engine: &'c mut Continuation<'a, P>,
+        start: Start,
+        bounds: (f64, f64),
+        first: Vec<Point>,
+        control: Control,
+    ) -> Self {
+        let Start {
+            path,
+            t,
+            det_sign,
+            floquet,
+            residual_norm,
+            checked,
+            origin,
+        } = start;
+        let y = path.last().expect("a trace starts at a point").clone();
+        let n = y.len() - 1;
+        let m = match (engine.settings.detect_events, engine.monitors) {
+            (true, Some(monitors)) => monitors.count(),
+            _ => 0,
+        };
+        let (mut g, g_new) = (vec![0.0; m], vec![0.0; m]);
+        if let (true, Some(monitors)) = (m > 0, engine.monitors) {
+            monitors.values(&y[..n], engine.corr.params_at(y[n]), &mut g);
+        }
+        let mut segments: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
+        segments[usize::from(det_sign > 0.0)].extend(checked);
+        let ds = engine.settings.ds_initial;
+        let mut trace = Trace {
+            engine,
+            bounds,
+            pending: first.into_iter().map(Event::Point).collect(),
+            done: false,
+            path,
+            y,
+            t,
+            det_sign,
+            floquet,
+            residual_norm,
+            y_new: vec![0.0; n + 1],
+            t_new: vec![0.0; n + 1],
+            secant: vec![0.0; n + 1],
+            g,
+            g_new,
+            ds,
+            steps: 0,
+            origin,
+            segments,
+        };
+        if control == Control::Stop {
+            trace.finish(StopReason::Observer, residual_norm);
+        }
+        trace
+    }
+
+    /// Runs to the end and collects the branch (the points this trace yields).
+    pub fn branch(self) -> Branch {
+        let mut points = Vec::new();
+        let mut special_points = Vec::new();
+        let mut stability_changes = Vec::new();
+        let mut stop = None;
+        for event in self {
+            match event {
+                Event::Point(p) => points.push(p),
+                Event::Special(s) => special_points.push(s),
+                Event::StabilityChange(c) => stability_changes.push(c),
+                Event::Stop(s) => stop = Some(s),
+            }
+        }
+        Branch {
+            points,
+            special_points,
+            stability_changes,
+            stop: stop.expect("a trace ends with its stop"),
+        }
+    }
+
+    /// Queues the stop at the last point.
+    fn finish(&mut self, reason: StopReason, residual_norm: f64) {
+        let last = self.path.last().expect("a branch has its start point");
+        let n = last.len() - 1;
+        self.pending.push_back(Event::Stop(Stop {
+            reason,
+            lambda: last[n],
+            x: last[..n].to_vec(),
+            residual_norm,
+        }));
+        self.done = true;
+    }
+
+    /// Steps until one step is accepted (its events queued) or the run stops.
+    fn advance(&mut self) {
+        let s = self.engine.settings.clone();
+        let problem = self.engine.problem;
+        let n = self.y.len() - 1;
+        let w = s.state_weight;
+        let opts = NewtonOptions::corrector(&s);
+        let (lo, hi) = self.bounds;
+        loop {
+            if self.steps == s.max_steps {
+                self.finish(StopReason::MaxSteps, self.residual_norm);
+                return;
+            }
+            let (y, t) = (&self.y, &self.t);
+            let h = step::capped(self.ds, y, t, &s);
+            self.y_new
+                .iter_mut()
+                .zip(y)
+                .zip(t)
+                .for_each(|((v, a), b)| *v = a + h * b);
+            let corr = &mut self.engine.corr;
+            corr.set_arclength(y, t, h);
+            let report = corr.correct(problem, &mut self.y_new, &opts);
+            let mut angle = 0.0;
+            let det_new = report
+                .converged()
+                .then(|| corr.tangent(&mut self.t_new).ok())
+                .flatten();
+            let accepted = det_new.is_some() && {
+                angle = step::angle_w(t, &self.t_new, w);
+                self.secant
+                    .iter_mut()
+                    .zip(&self.y_new)
+                    .zip(y)
+                    .for_each(|((v, a), b)| *v = a - b);
+                step::acceptable(angle, step::angle_w(t, &self.secant, w), &s)
+            };
+            let arc = Arc {
+                y,
+                t,
+                ds: h,
+                index: self.path.len() - 1,
+            };
+            // A sign change of det [J_x J_λ; (W t)ᵀ] is a branch point only if det vanishes on the
+            // arc; a step that lands on a neighbouring segment traced the other way (a close pair
+            // of legs) flips it too, with no zero between. Such a step is rejected and halved.
+            let crossing = match det_new {
+                Some(d) if s.detect_branch_points && accepted && d.sign != self.det_sign => {
+                    let located = locate_branch_point(problem, corr, &arc, &s);
+                    Some(located).filter(|l| l.1.status == IterStatus::Converged)
+                }
+                _ => None,
+            };
+            let jumped = s.detect_branch_points
+                && accepted
+                && det_new.is_some_and(|d| d.sign != self.det_sign)
+                && crossing.is_none();
+            let Some(det_new) = det_new.filter(|_| accepted && !jumped) else {
+                match step::halved(h, &s) {
+                    Some(d) => self.ds = d,
+                    None => self.finish(StopReason::MinStep, report.residual_norm),
+                }
+                if self.done {
+                    return;
+                }
+                continue;
+            };
+            self.steps += 1;
+            let mut found: Vec<(f64, SpecialPoint)> = Vec::new();
+            let fold_on_arc = t[n] * self.t_new[n] < 0.0;
+            if s.detect_folds && fold_on_arc {
+                found.push(locate_fold(problem, corr, &arc, &s));
+            }
+            if let Some(bp) = crossing {
+                found.push(bp);
+            }
+            if let (false, Some(monitors)) = (self.g.is_empty(), self.engine.monitors) {
+                let p = corr.params_at(self.y_new[n]);
+                monitors.values(&self.y_new[..n], p, &mut self.g_new);
+                let (ga, gb) = (&self.g, &self.g_new);
+                found.extend(locate_events(problem, monitors, corr, &arc, ga, gb, &s));
+            }
+            found.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let floquet_new = self
+                .engine
+                .floquet
+                .and_then(|f| f.floquet(&self.y_new[..n], corr.params_at(self.y_new[n])));
+            let mut changes = Vec::new();
+            if let (true, Some(provider)) = (s.detect_stability_changes, self.engine.floquet) {
+                if let (Some(fa), Some(fb)) = (self.floquet.as_ref(), floquet_new.as_ref()) {
+                    if fa.unstable != fb.unstable {
+                        let fold = found.iter().find(|f| f.1.kind == SpecialKind::Fold);
+                        let on_arc = (fold_on_arc, fold);
+                        changes =
+                            locate_changes(problem, provider, corr, &arc, (fa, fb), on_arc, &s);
+                    }
+                }
+            }
+            let index = self.path.len();
+            let lambda = self.y_new[n];
+            if lambda > hi || lambda < lo {
+                let bound = if lambda > hi { hi } else { lo };
+                let arc = Arc {
+                    y: &self.y,
+                    t: &self.t,
+                    ds: h,
+                    index: index - 1,
+                };
+                let (at, point) = self.engine.bound_point(&arc, bound, index);
+                let specials = found.into_iter().filter(|f| f.0 <= at);
+                self.pending.extend(specials.map(|f| Event::Special(f.1)));
+                let changes = changes.into_iter().filter(|f| f.0 <= at);
+                self.pending
+                    .extend(changes.map(|f| Event::StabilityChange(f.1)));
+                let res = point.residual_norm;
+                self.path
+                    .push(point.x.iter().copied().chain([point.lambda]).collect());
+                self.pending.push_back(Event::Point(point));
+                self.finish(StopReason::ParameterBound(bound), res);
+                return;
+            }
+            self.pending
+                .extend(found.into_iter().map(|f| Event::Special(f.1)));
+            self.pending
+                .extend(changes.into_iter().map(|f| Event::StabilityChange(f.1)));
+            let (point, control) =
+                self.engine
+                    .point(&self.y_new, h, &report, index, Some(floquet_new));
+            self.floquet = point.floquet.clone();
+            self.residual_norm = point.residual_norm;
+            self.pending.push_back(Event::Point(point));
+            self.path.push(self.y_new.clone());
+            let side = usize::from(det_new.sign > 0.0);
+            let (y_new, t_new) = (&self.y_new, &self.t_new);
+            if let Some(over_point) =
+                retraced(&self.path, &self.segments[1 - side], y_new, t_new, w)
+            {
+                self.finish(StopReason::Retraced { over_point }, report.residual_norm);
+                return;
+            }
+            self.segments[side].push(index - 1);
+            if s.detect_closed_loop {
+                let (y0, t0, left) = &mut self.origin;
+                if !*left {
+                    *left = dist_w(y_new, y0, w) > 3.0 * h;
+                } else if dot_w(t_new, t0, w) > 0.0 && passes_near(y0, &self.y, y_new, w) {
+                    self.finish(StopReason::ClosedLoop, report.residual_norm);
+                    return;
+                }
+            }
+            if control == Control::Stop {
+                self.finish(StopReason::Observer, report.residual_norm);
+                return;
+            }
+            self.ds = step::adapted(h, report.iterations, angle, &s);
+            std::mem::swap(&mut self.y, &mut self.y_new);
+            std::mem::swap(&mut self.t, &mut self.t_new);
+            std::mem::swap(&mut self.g, &mut self.g_new);
+            self.det_sign = det_new.sign;
+            return;
+        }
+    }
+}
+
+impl<P: Problem + ?Sized> Iterator for Trace<'_, '_, P> {
+    type Item = Event;
+
+    fn next(&mut self) -> Option<Event> {
+        while self.pending.is_empty() && !self.done {
+            self.advance();
+        }
+        self.pending.pop_front()
+    }
+}
+
+/// The unit (W-norm) secant from `a` to `b`.
+fn unit_secant(a: &[f64], b: &[f64], w: f64) -> Vec<f64> {
+    let d: Vec<f64> = b.iter().zip(a).map(|(p, q)| p - q).collect();
+    let norm = dot_w(&d, &d, w).sqrt();
+    d.iter().map(|v| v / norm).collect()
+}
+
+/// Convenience: `Continuation::new(problem, settings)?.switch_branch(bp, side, bounds)`, for a
+/// problem continued in its first parameter at its own parameter values.
+///
+/// # Errors
+/// As [`Continuation::trace_switched`].
 pub fn switch_branch<P: Problem + ?Sized>(
     problem: &P,
     bp: &SpecialPoint,
@@ -523,18 +885,22 @@ fn check_bounds((lo, hi): (f64, f64), lambda0: f64) -> Result<(), ContinuationEr
 /// The earlier segment k, from `points[k]` to `points[k + 1]` (one of `segments`), that the new
 /// point `y` lies on, within a quarter of the segment's length (W-norm), while its tangent `t`
 /// points against the segment: the path is running back over states it already passed.
-fn retraced(points: &[Point], segments: &[usize], y: &[f64], t: &[f64], w: f64) -> Option<usize> {
+fn retraced(
+    points: &[Vec<f64>],
+    segments: &[usize],
+    y: &[f64],
+    t: &[f64],
+    w: f64,
+) -> Option<usize> {
     let n = y.len() - 1;
     let lambda = y[n];
-    let flat = |p: &Point| -> Vec<f64> { p.x.iter().copied().chain([p.lambda]).collect() };
     segments.iter().copied().find(|&k| {
-        let (p, q) = (&points[k], &points[k + 1]);
-        if lambda < p.lambda.min(q.lambda) || lambda > p.lambda.max(q.lambda) {
+        let (a, b) = (&points[k], &points[k + 1]);
+        if lambda < a[n].min(b[n]) || lambda > a[n].max(b[n]) {
             return false;
         }
-        let (a, b) = (flat(p), flat(q));
-        let d: Vec<f64> = b.iter().zip(&a).map(|(u, v)| u - v).collect();
-        dot_w(&d, t, w) < 0.0 && passes_near(y, &a, &b, w)
+        let d: Vec<f64> = b.iter().zip(a).map(|(u, v)| u - v).collect();
+        dot_w(&d, t, w) < 0.0 && passes_near(y, a, b, w)
     })
 }
 
@@ -569,16 +935,8 @@ fn passes_near(p: &[f64], a: &[f64], b: &[f64], w: f64) -> bool {
 mod tests {
     use super::*;
 
-    fn point(x: f64, lambda: f64) -> Point {
-        Point {
-            lambda,
-            x: vec![x],
-            ds: 0.0,
-            newton_iterations: 0,
-            residual_norm: 0.0,
-            stable: None,
-            floquet: None,
-        }
+    fn point(x: f64, lambda: f64) -> Vec<f64> {
+        vec![x, lambda]
     }
 
     /// Points along x = 2λ for λ = 0, 0.1, …, 0.5: a new point on the segment from λ = 0.2 to 0.3
@@ -586,7 +944,7 @@ mod tests {
     /// closed loop comes back that way) or when it lies beside the segment (a neighbouring leg).
     #[test]
     fn a_point_on_an_earlier_segment_moving_back_along_it_is_a_retrace() {
-        let points: Vec<Point> = (0..6)
+        let points: Vec<Vec<f64>> = (0..6)
             .map(|i| point(0.2 * i as f64, 0.1 * i as f64))
             .collect();
         let segments: Vec<usize> = (0..5).collect();

@@ -1,63 +1,57 @@
 //! The problem trait every continuation problem implements.
 
-use crate::multipliers::Floquet;
-use nalgebra::DMatrix;
+use faer::MatMut;
 
-/// A smooth system F(x, λ) = 0 with state x ∈ Rⁿ and one scalar continuation parameter λ.
+/// A smooth system F(x, p) = 0 with state x ∈ Rⁿ and a parameter vector p ∈ Rᵐ.
 ///
-/// Which physical parameter λ stands for is the implementor's business (a frequency, a damping
-/// ratio, a forcing scale): the engine only ever sees a scalar.
+/// The runner continues in one entry of p, λ = p[k] (the lens k,
+/// [`crate::Continuation::with_lens`]), holding the others fixed; a two-parameter computation
+/// (the fold curve, [`crate::FoldCurve`]) uses two lenses on the same problem. What the entries
+/// stand for (a frequency, a damping ratio, a forcing scale) is the implementor's business: the
+/// engine sees numbers and [`Problem::parameter_names`].
 ///
 /// Buffers are supplied by the caller and have the right size (`out.len() == dim()`,
-/// `jx` is `dim() × dim()`, `jl.len() == dim()`); implementations overwrite them completely and
-/// must not allocate, since they run inside the corrector loop.
+/// `p.len() == parameter_names().len()`, `jx` is `dim() × dim()`, `jp.len() == dim()`);
+/// implementations overwrite them completely and must not allocate, since they run inside the
+/// corrector loop. The engine hands `jx` as a view of column-major storage (contiguous columns).
 pub trait Problem: Sync {
     /// Number of state unknowns n.
     fn dim(&self) -> usize;
 
-    /// Residual F(x, λ), written to `out`.
-    fn residual(&self, x: &[f64], lambda: f64, out: &mut [f64]);
+    /// Names of the parameters p₀, p₁, …; their count is m. Default: one parameter, `lambda`.
+    fn parameter_names(&self) -> &[&str] {
+        &["lambda"]
+    }
 
-    /// Jacobians ∂F/∂x (into `jx`, n × n) and ∂F/∂λ (into `jl`) at (x, λ).
-    fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]);
+    /// The problem's own parameter values, where the runner starts from (the lens entry is then
+    /// overwritten by the start λ). Default: zeros.
+    fn parameters(&self) -> Vec<f64> {
+        vec![0.0; self.parameter_names().len()]
+    }
 
-    /// F(x, λ), ∂F/∂x and ∂F/∂λ together, as the corrector needs them at every iteration. The
-    /// default calls [`Problem::residual`] and [`Problem::jacobian`]; a problem whose two share
-    /// work (one pass over its elements) overrides it.
+    /// Residual F(x, p), written to `out`.
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]);
+
+    /// State Jacobian ∂F/∂x at (x, p), written to `jx` (n × n).
+    fn jacobian(&self, x: &[f64], p: &[f64], jx: MatMut<'_, f64>);
+
+    /// Parameter derivative ∂F/∂p_k at (x, p), written to `out`.
+    fn parameter_derivative(&self, x: &[f64], p: &[f64], k: usize, out: &mut [f64]);
+
+    /// F(x, p), ∂F/∂x and ∂F/∂p_k together, as the corrector needs them at every iteration. The
+    /// default calls [`Problem::residual`], [`Problem::jacobian`] and
+    /// [`Problem::parameter_derivative`]; a problem whose three share work overrides it.
     fn residual_and_jacobian(
         &self,
         x: &[f64],
-        lambda: f64,
+        p: &[f64],
+        k: usize,
         out: &mut [f64],
-        jx: &mut DMatrix<f64>,
-        jl: &mut [f64],
+        jx: MatMut<'_, f64>,
+        jp: &mut [f64],
     ) {
-        self.residual(x, lambda, out);
-        self.jacobian(x, lambda, jx, jl);
+        self.residual(x, p, out);
+        self.jacobian(x, p, jx);
+        self.parameter_derivative(x, p, k, jp);
     }
-
-    /// Number of user monitor functions g_k(x, λ) whose zero crossings are located as events.
-    fn monitor_count(&self) -> usize {
-        0
-    }
-
-    /// Values of the monitor functions at (x, λ), written to `out` (length [`Problem::monitor_count`]).
-    fn monitors(&self, _x: &[f64], _lambda: f64, _out: &mut [f64]) {}
-
-    /// Names of the monitor functions, used to label located events.
-    fn monitor_name(&self, k: usize) -> String {
-        format!("monitor{k}")
-    }
-
-    /// Optional stability hook: the Floquet multipliers of the solution (x, λ), their
-    /// uncertainties and the decision made from them ([`Floquet::new`]), or `None` when the
-    /// problem does not say. Called once per accepted point, outside the corrector loop, and at
-    /// the trial points of the stability-change locator.
-    fn floquet(&self, _x: &[f64], _lambda: f64) -> Option<Floquet> {
-        None
-    }
-
-    /// Progress callback: the `index`-th point (x, λ) of the branch was accepted. Called once per
-    /// point of the result, after [`Problem::floquet`]; the default does nothing.
-    fn accepted(&self, _index: usize, _x: &[f64], _lambda: f64) {}
 }

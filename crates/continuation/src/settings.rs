@@ -136,7 +136,10 @@ pub struct SettingsError {
 }
 
 impl Settings {
-    /// Checks every field; the first violation is returned.
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// The first field out of its range, as a [`SettingsError`].
     pub fn validate(&self) -> Result<(), SettingsError> {
         let positive = [
             ("ds_initial", self.ds_initial),

@@ -3,7 +3,15 @@ use continuation::{
     switch_branch, Branch, Continuation, ContinuationError, Direction, Problem, Settings, Side,
     SpecialKind, StopReason,
 };
-use nalgebra::DMatrix;
+use continuation::{MatMut, Monitors};
+
+/// Writes the column-major entries `v` into the 2 × 2 `jx`.
+fn fill(mut jx: MatMut<'_, f64>, v: [f64; 4]) {
+    jx[(0, 0)] = v[0];
+    jx[(1, 0)] = v[1];
+    jx[(0, 1)] = v[2];
+    jx[(1, 1)] = v[3];
+}
 
 /// Pitchfork x(λ − x²) = 0 with 2y − x² = 0: trivial branch x = y = 0, BP at λ* = 0, second
 /// branch λ = x², y = x²/2.
@@ -12,12 +20,16 @@ impl Problem for Pitchfork {
     fn dim(&self) -> usize {
         2
     }
-    fn residual(&self, x: &[f64], l: f64, out: &mut [f64]) {
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let l = p[0];
         out[0] = x[0] * (l - x[0] * x[0]);
         out[1] = 2.0 * x[1] - x[0] * x[0];
     }
-    fn jacobian(&self, x: &[f64], l: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
-        jx.copy_from_slice(&[l - 3.0 * x[0] * x[0], -2.0 * x[0], 0.0, 2.0]);
+    fn jacobian(&self, x: &[f64], p: &[f64], jx: MatMut<'_, f64>) {
+        let l = p[0];
+        fill(jx, [l - 3.0 * x[0] * x[0], -2.0 * x[0], 0.0, 2.0]);
+    }
+    fn parameter_derivative(&self, x: &[f64], _p: &[f64], _k: usize, jl: &mut [f64]) {
         jl.copy_from_slice(&[x[0], 0.0]);
     }
 }
@@ -30,19 +42,28 @@ impl Problem for Circle {
     fn dim(&self) -> usize {
         2
     }
-    fn residual(&self, x: &[f64], l: f64, out: &mut [f64]) {
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let l = p[0];
         out[0] = x[0] * x[0] + l * l - 1.0;
         out[1] = 2.0 * x[1] - x[0];
     }
-    fn jacobian(&self, x: &[f64], l: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
-        jx.copy_from_slice(&[2.0 * x[0], -1.0, 0.0, 2.0]);
+    fn jacobian(&self, x: &[f64], _p: &[f64], jx: MatMut<'_, f64>) {
+        fill(jx, [2.0 * x[0], -1.0, 0.0, 2.0]);
+    }
+    fn parameter_derivative(&self, _x: &[f64], p: &[f64], _k: usize, jl: &mut [f64]) {
+        let l = p[0];
         jl.copy_from_slice(&[2.0 * l, 0.0]);
     }
-    fn monitor_count(&self) -> usize {
+}
+impl Monitors for Circle {
+    fn count(&self) -> usize {
         1
     }
-    fn monitors(&self, x: &[f64], _l: f64, out: &mut [f64]) {
+    fn values(&self, x: &[f64], _p: &[f64], out: &mut [f64]) {
         out[0] = x[0] - self.c;
+    }
+    fn name(&self, k: usize) -> String {
+        format!("monitor{k}")
     }
 }
 
@@ -52,12 +73,16 @@ impl Problem for Cusp {
     fn dim(&self) -> usize {
         2
     }
-    fn residual(&self, x: &[f64], l: f64, out: &mut [f64]) {
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let l = p[0];
         out[0] = x[0] * x[0] - l * l * l;
         out[1] = 2.0 * x[1] - x[0];
     }
-    fn jacobian(&self, x: &[f64], l: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
-        jx.copy_from_slice(&[2.0 * x[0], -1.0, 0.0, 2.0]);
+    fn jacobian(&self, x: &[f64], _p: &[f64], jx: MatMut<'_, f64>) {
+        fill(jx, [2.0 * x[0], -1.0, 0.0, 2.0]);
+    }
+    fn parameter_derivative(&self, _x: &[f64], p: &[f64], _k: usize, jl: &mut [f64]) {
+        let l = p[0];
         jl.copy_from_slice(&[-3.0 * l * l, 0.0]);
     }
 }
@@ -117,7 +142,9 @@ fn switching_from_a_fold_is_refused() {
 #[test]
 fn circle_closes_after_one_revolution() {
     let p = Circle { c: 0.3 };
-    let mut cont = Continuation::new(&p, Settings::default()).unwrap();
+    let mut cont = Continuation::new(&p, Settings::default())
+        .unwrap()
+        .with_monitors(&p);
     let branch = cont
         .run_bounded(&[1.0, 0.5], 0.0, Direction::Increasing, (-2.0, 2.0))
         .unwrap();

@@ -3,7 +3,9 @@
 mod common;
 
 use common::Duffing;
-use continuation::{Continuation, IterStatus, Settings, SpecialKind, StopReason};
+use continuation::{
+    Continuation, Control, Direction, Event, IterStatus, Settings, SpecialKind, StopReason,
+};
 
 /// With u = Ω², k = (3/4)γA²:  u±(A) = k − 2ζ² ± √D,  D = 4ζ⁴ − 4ζ²k + F²/A².
 fn u_roots(p: &Duffing, amp: f64) -> Option<(f64, f64)> {
@@ -75,6 +77,7 @@ fn reference_folds(p: &Duffing) -> Vec<f64> {
 fn trace(p: &Duffing) -> continuation::Branch {
     Continuation::new(p, Settings::default())
         .unwrap()
+        .with_monitors(p)
         .run(&[0.4, 0.0], 0.01, 10.0)
         .unwrap()
 }
@@ -159,4 +162,74 @@ fn amplitude_events_match_closed_form() {
         println!("event Ω = {:.15}, error {err:.2e}", e.lambda);
         assert!(err < 1e-10);
     }
+}
+
+/// A run cut short by the step limit, resumed from its last point again and again, reaches the
+/// bound with the same two folds as one run (closed form, to 1e-9) and points in one sequence.
+#[test]
+fn a_resumed_branch_continues_where_it_stopped() {
+    let p = Duffing::standard();
+    let settings = Settings {
+        max_steps: 40,
+        ..Settings::default()
+    };
+    let mut engine = Continuation::new(&p, settings).unwrap();
+    let mut branch = engine.run(&[0.4, 0.0], 0.01, 10.0).unwrap();
+    assert_eq!(branch.stop.reason, StopReason::MaxSteps);
+    let mut resumptions = 0;
+    while branch.stop.reason == StopReason::MaxSteps {
+        let before = branch.points.len();
+        engine.extend(&mut branch, (0.01, 10.0)).unwrap();
+        assert!(branch.points.len() > before);
+        resumptions += 1;
+        assert!(resumptions < 100);
+    }
+    assert!(resumptions > 1, "{resumptions}");
+    assert_eq!(branch.stop.reason, StopReason::ParameterBound(10.0));
+    assert_eq!(branch.points.last().unwrap().lambda, 10.0);
+    let reference = reference_folds(&p);
+    let mut lambdas: Vec<f64> = branch.folds().map(|f| f.lambda).collect();
+    lambdas.sort_by(f64::total_cmp);
+    assert_eq!(lambdas.len(), 2);
+    for (got, want) in lambdas.iter().zip(&reference) {
+        assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+    }
+    assert!(branch
+        .special_points
+        .iter()
+        .all(|f| f.after_point + 1 < branch.points.len()));
+}
+
+/// The stepping loop as an iterator: points and folds in arclength order, the stop last; an
+/// observer that asks to stop after the 10th point ends the run there.
+#[test]
+fn the_trace_yields_points_and_ends_with_the_observers_stop() {
+    let p = Duffing::standard();
+    let stop_at_ten = |index: usize, _: &continuation::Point| {
+        if index == 10 {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    };
+    let mut engine = Continuation::new(&p, Settings::default())
+        .unwrap()
+        .with_observer(&stop_at_ten);
+    let events: Vec<Event> = engine
+        .trace(&[0.4, 0.0], 0.01, Direction::Increasing, (0.01, 10.0))
+        .unwrap()
+        .collect();
+    let points = events
+        .iter()
+        .filter(|e| matches!(e, Event::Point(_)))
+        .count();
+    assert_eq!(points, 11);
+    let Some(Event::Stop(stop)) = events.last() else {
+        panic!("the last event is the stop");
+    };
+    assert_eq!(stop.reason, StopReason::Observer);
+    let Some(Event::Point(last)) = events.iter().rev().nth(1) else {
+        panic!("the stop follows the last point");
+    };
+    assert_eq!((stop.lambda, &stop.x), (last.lambda, &last.x));
 }

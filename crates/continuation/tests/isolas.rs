@@ -12,11 +12,14 @@
 //! on (G, G_u, G_Ω) with central differences.
 
 use continuation::{
-    search_isolas, AtFixedMu, Branch, Continuation, Deflated, DeflatedOutcome, DeflationSettings,
-    Floquet, FoldCurve, Homotopy, SearchInput, SearchProgress, SearchSettings, Settings,
-    StopReason, TwoParameterProblem,
+    search_isolas, Branch, Continuation, Deflated, DeflatedOutcome, DeflationSettings, Floquet,
+    FloquetProvider, FoldCurve, Homotopy, MatMut, Problem, SearchInput, SearchProgress,
+    SearchSettings, Settings, StopReason,
 };
 use nalgebra::DMatrix;
+
+/// The lenses of Ω and F in the parameter vector p = (Ω, F).
+const LENSES: (usize, usize) = (0, 1);
 
 /// The oscillator; λ = Ω, μ = F.
 struct DampedDuffing {
@@ -68,21 +71,9 @@ impl DampedDuffing {
     }
 }
 
-impl TwoParameterProblem for DampedDuffing {
-    fn dim(&self) -> usize {
-        2
-    }
-
-    fn residual(&self, x: &[f64], w: f64, f: f64, out: &mut [f64]) {
-        let (a, b) = (x[0], x[1]);
-        let u = a * a + b * b;
-        let kappa = self.k1 - w * w + 0.75 * self.k3 * u;
-        let c = self.damping(u);
-        out[0] = kappa * a + w * c * b - f;
-        out[1] = kappa * b - w * c * a;
-    }
-
-    fn jacobian(&self, x: &[f64], w: f64, _f: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+impl DampedDuffing {
+    /// ∂R/∂(a, b) into `jx`.
+    fn state_jacobian(&self, x: &[f64], w: f64, mut jx: MatMut<'_, f64>) {
         let (a, b) = (x[0], x[1]);
         let u = a * a + b * b;
         let kappa = self.k1 - w * w + 0.75 * self.k3 * u;
@@ -93,21 +84,55 @@ impl TwoParameterProblem for DampedDuffing {
         jx[(0, 1)] = dk * a * b + w * c + w * dc * b * b;
         jx[(1, 0)] = dk * a * b - w * c - w * dc * a * a;
         jx[(1, 1)] = kappa + dk * b * b - w * dc * a * b;
-        jl[0] = -2.0 * w * a + c * b;
-        jl[1] = -2.0 * w * b - c * a;
+    }
+}
+
+impl Problem for DampedDuffing {
+    fn dim(&self) -> usize {
+        2
     }
 
-    fn mu_derivative(&self, _x: &[f64], _w: f64, _f: f64, out: &mut [f64]) {
-        out[0] = -1.0;
-        out[1] = 0.0;
+    fn parameter_names(&self) -> &[&str] {
+        &["omega", "force"]
     }
 
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let (a, b, w, f) = (x[0], x[1], p[0], p[1]);
+        let u = a * a + b * b;
+        let kappa = self.k1 - w * w + 0.75 * self.k3 * u;
+        let c = self.damping(u);
+        out[0] = kappa * a + w * c * b - f;
+        out[1] = kappa * b - w * c * a;
+    }
+
+    fn jacobian(&self, x: &[f64], p: &[f64], jx: MatMut<'_, f64>) {
+        self.state_jacobian(x, p[0], jx);
+    }
+
+    fn parameter_derivative(&self, x: &[f64], p: &[f64], k: usize, out: &mut [f64]) {
+        let (a, b, w) = (x[0], x[1], p[0]);
+        if k == 0 {
+            let c = self.damping(a * a + b * b);
+            out[0] = -2.0 * w * a + c * b;
+            out[1] = -2.0 * w * b - c * a;
+        } else {
+            out[0] = -1.0;
+            out[1] = 0.0;
+        }
+    }
+}
+
+impl FloquetProvider for DampedDuffing {
     /// Slow-flow (averaging) stability: ȧ = R_s/Ω, ḃ = −R_c/Ω; exponents σ are the eigenvalues of
     /// its Jacobian, multipliers exp(2πσ/Ω).
-    fn floquet(&self, x: &[f64], w: f64, f: f64) -> Option<Floquet> {
+    fn floquet(&self, x: &[f64], p: &[f64]) -> Option<Floquet> {
+        let w = p[0];
         let mut jx = DMatrix::zeros(2, 2);
-        let mut jl = [0.0; 2];
-        self.jacobian(x, w, f, &mut jx, &mut jl);
+        self.state_jacobian(
+            x,
+            w,
+            MatMut::from_column_major_slice_mut(jx.as_mut_slice(), 2, 2),
+        );
         let (p, q, r, s) = (
             jx[(1, 0)] / w,
             jx[(1, 1)] / w,
@@ -132,15 +157,16 @@ impl TwoParameterProblem for DampedDuffing {
                 (m * (im * period).cos(), m * (im * period).sin())
             })
             .collect();
-        Some(Floquet::new(multipliers, vec![1e-9; 2]))
+        Floquet::new(multipliers, vec![1e-9; 2]).ok()
     }
 }
 
 fn main_branch(problem: &DampedDuffing, force: f64, bounds: (f64, f64)) -> Branch {
-    let fixed = AtFixedMu { problem, mu: force };
     let guess = [force / (problem.k1 - bounds.0 * bounds.0), 0.0];
-    Continuation::new(&fixed, Settings::default())
+    Continuation::new(problem, Settings::default())
         .unwrap()
+        .with_parameters(&[bounds.0, force])
+        .with_floquet(problem)
         .run(&guess, bounds.0, bounds.1)
         .unwrap()
 }
@@ -150,13 +176,16 @@ fn no_seeds(_: f64) -> Vec<Vec<f64>> {
 }
 
 /// The search at F = `force` over [`BOUNDS`] around `main`, without homotopy or extra seeds.
-fn plain_input(main: &Branch, force: f64) -> SearchInput<'_> {
+fn plain_input<'a>(problem: &'a DampedDuffing, main: &'a Branch, force: f64) -> SearchInput<'a> {
     SearchInput {
+        parameters: &[0.0; 2],
+        lenses: LENSES,
         mu: force,
         bounds: BOUNDS,
         known: std::slice::from_ref(main),
         homotopy: None,
         neighbours: &[],
+        floquet: Some(problem),
         seeds: &no_seeds,
         progress: None,
     }
@@ -190,7 +219,7 @@ fn independent_root_count_proves_the_isola_exists() {
 #[test]
 fn search_finds_the_isola_traces_it_closed_and_labels_it() {
     let main = main_branch(&ISOLA, FORCE, BOUNDS);
-    let input = plain_input(&main, FORCE);
+    let input = plain_input(&ISOLA, &main, FORCE);
     let report = search_isolas(&ISOLA, &input, &settings()).unwrap();
     let isolas: Vec<_> = report.isolas().collect();
     assert_eq!(isolas.len(), 1, "{report:#?}");
@@ -208,11 +237,13 @@ fn search_finds_the_isola_traces_it_closed_and_labels_it() {
     // At Ω = 1.1 it passes the two upper roots of the amplitude equation: the upper one stable,
     // the lower one (between the isola's folds, a saddle) unstable.
     let amplitudes = ISOLA.amplitudes(1.1, FORCE);
-    let fixed = AtFixedMu {
-        problem: &ISOLA,
-        mu: FORCE,
-    };
-    let mut newton = Deflated::new(&fixed, 1.1, vec![1.0; 2], DeflationSettings::default());
+    let mut newton = Deflated::new(
+        &ISOLA,
+        vec![1.1, FORCE],
+        vec![1.0; 2],
+        DeflationSettings::default(),
+    )
+    .unwrap();
     let mut on_isola: Vec<(f64, Option<bool>)> = isola
         .crossings(1.1)
         .into_iter()
@@ -221,7 +252,7 @@ fn search_finds_the_isola_traces_it_closed_and_labels_it() {
                 newton.polish(&mut x),
                 DeflatedOutcome::Converged(_)
             ));
-            let label = ISOLA.floquet(&x, 1.1, FORCE).unwrap().stable();
+            let label = ISOLA.floquet(&x, &[1.1, FORCE]).unwrap().stable();
             (x[0].hypot(x[1]), label)
         })
         .collect();
@@ -250,7 +281,7 @@ fn linear_damping_has_no_isola_even_with_a_folded_main_branch() {
         2,
         "hysteresis: the main branch folds twice"
     );
-    let input = plain_input(&main, force);
+    let input = plain_input(&PLAIN, &main, force);
     let report = search_isolas(&PLAIN, &input, &settings()).unwrap();
     assert_eq!(report.isolas().count(), 0, "{report:#?}");
     assert!(report.branches.is_empty(), "{:#?}", report.branches);
@@ -267,7 +298,7 @@ fn progress_counts_every_probe_root_and_isola_in_order() {
     let record = |p: &SearchProgress| seen.lock().unwrap().push(*p);
     let input = SearchInput {
         progress: Some(&record),
-        ..plain_input(&main, FORCE)
+        ..plain_input(&ISOLA, &main, FORCE)
     };
     let report = search_isolas(&ISOLA, &input, &settings()).unwrap();
     let seen = seen.into_inner().unwrap();
@@ -305,7 +336,7 @@ fn progress_counts_every_probe_root_and_isola_in_order() {
 #[test]
 fn the_search_is_deterministic() {
     let main = main_branch(&ISOLA, FORCE, BOUNDS);
-    let input = plain_input(&main, FORCE);
+    let input = plain_input(&ISOLA, &main, FORCE);
     let s = SearchSettings {
         grid_points: 20,
         ..settings()
@@ -324,6 +355,8 @@ fn homotopy_from_a_connected_forcing_alone_reaches_the_isola() {
     let connected = main_branch(&ISOLA, 0.09, BOUNDS);
     let main = main_branch(&ISOLA, FORCE, BOUNDS);
     let input = SearchInput {
+        parameters: &[0.0; 2],
+        lenses: LENSES,
         mu: FORCE,
         bounds: BOUNDS,
         known: std::slice::from_ref(&main),
@@ -332,6 +365,7 @@ fn homotopy_from_a_connected_forcing_alone_reaches_the_isola() {
             branch: &connected,
         }),
         neighbours: &[],
+        floquet: Some(&ISOLA),
         seeds: &no_seeds,
         progress: None,
     };
@@ -348,14 +382,15 @@ fn homotopy_from_a_connected_forcing_alone_reaches_the_isola() {
 #[test]
 fn fold_curve_minimum_is_where_the_isola_is_born() {
     let main = main_branch(&ISOLA, FORCE, BOUNDS);
-    let input = plain_input(&main, FORCE);
+    let input = plain_input(&ISOLA, &main, FORCE);
     let report = search_isolas(&ISOLA, &input, &settings()).unwrap();
     let isola = &report.isolas().next().unwrap().pieces[0];
     let fold = isola.folds().next().unwrap();
     let s = Settings::default();
-    let curve = FoldCurve::new(&ISOLA, fold, FORCE, s.fd_step).unwrap();
+    let curve = FoldCurve::new(&ISOLA, fold, &[fold.lambda, FORCE], LENSES, s.fd_step).unwrap();
     let traced = Continuation::new(&curve, s)
         .unwrap()
+        .with_lens(curve.mu_lens())
         .run(curve.start(), FORCE, 0.01)
         .unwrap();
     // The curve turns at the singular point G = G_u = G_Ω = 0 (the reference script's Newton):
@@ -382,9 +417,9 @@ fn fold_curve_minimum_is_where_the_isola_is_born() {
     );
     // Along the whole curve F_x is singular: det F_x = 0 to the corrector tolerance.
     let mut jx = DMatrix::zeros(2, 2);
-    let mut jl = [0.0; 2];
     for p in &traced.points {
-        ISOLA.jacobian(&p.x[..2], p.x[2], p.lambda, &mut jx, &mut jl);
+        let view = MatMut::from_column_major_slice_mut(jx.as_mut_slice(), 2, 2);
+        ISOLA.jacobian(&p.x[..2], &[p.x[2], p.lambda], view);
         assert!(jx.determinant().abs() < 1e-8, "{p:?}");
     }
 }
@@ -393,49 +428,58 @@ fn fold_curve_minimum_is_where_the_isola_is_born() {
 /// the symmetric pair x₀ = ±√(λ/(1 + μ²)) branches off. Neither is detached.
 struct Pitchfork;
 
-impl TwoParameterProblem for Pitchfork {
+impl Problem for Pitchfork {
     fn dim(&self) -> usize {
         2
     }
 
-    fn residual(&self, x: &[f64], l: f64, mu: f64, out: &mut [f64]) {
+    fn parameter_names(&self) -> &[&str] {
+        &["lambda", "mu"]
+    }
+
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let (l, mu) = (p[0], p[1]);
         out[0] = x[0] * (l - x[0] * x[0] - x[1] * x[1]);
         out[1] = x[1] - mu * x[0];
     }
 
-    fn jacobian(&self, x: &[f64], l: f64, mu: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+    fn jacobian(&self, x: &[f64], p: &[f64], mut jx: MatMut<'_, f64>) {
+        let (l, mu) = (p[0], p[1]);
         jx[(0, 0)] = l - 3.0 * x[0] * x[0] - x[1] * x[1];
         jx[(0, 1)] = -2.0 * x[0] * x[1];
         jx[(1, 0)] = -mu;
         jx[(1, 1)] = 1.0;
-        jl[0] = x[0];
-        jl[1] = 0.0;
     }
 
-    fn mu_derivative(&self, x: &[f64], _l: f64, _mu: f64, out: &mut [f64]) {
-        out[0] = 0.0;
-        out[1] = -x[0];
+    fn parameter_derivative(&self, x: &[f64], _p: &[f64], k: usize, out: &mut [f64]) {
+        if k == 0 {
+            out[0] = x[0];
+            out[1] = 0.0;
+        } else {
+            out[0] = 0.0;
+            out[1] = -x[0];
+        }
     }
 }
 
 #[test]
 fn branches_off_a_branch_point_are_traced_and_not_called_isolas() {
     let mu = 0.5;
-    let fixed = AtFixedMu {
-        problem: &Pitchfork,
-        mu,
-    };
-    let main = Continuation::new(&fixed, Settings::default())
+    let main = Continuation::new(&Pitchfork, Settings::default())
         .unwrap()
+        .with_parameters(&[0.0, mu])
         .run(&[0.0, 0.0], -1.0, 1.0)
         .unwrap();
     assert_eq!(main.branch_points().count(), 1);
     let input = SearchInput {
+        parameters: &[0.0; 2],
+        lenses: LENSES,
         mu,
         bounds: (-1.0, 1.0),
         known: std::slice::from_ref(&main),
         homotopy: None,
         neighbours: &[],
+        floquet: None,
         seeds: &no_seeds,
         progress: None,
     };
@@ -477,7 +521,7 @@ fn branches_off_a_branch_point_are_traced_and_not_called_isolas() {
 #[test]
 fn invalid_search_settings_name_the_field() {
     let main = main_branch(&ISOLA, FORCE, BOUNDS);
-    let input = plain_input(&main, FORCE);
+    let input = plain_input(&ISOLA, &main, FORCE);
     let cases: [(SearchSettings, &str); 4] = [
         (
             SearchSettings {

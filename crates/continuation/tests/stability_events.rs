@@ -1,8 +1,9 @@
 //! Stability changes: detection by the unstable count, location to 1e-8 and classification, on
 //! problems whose Floquet multipliers are given functions of the branch.
 
-use continuation::{ChangeKind, Continuation, Floquet, Problem, Settings, Stability};
-use nalgebra::DMatrix;
+use continuation::{
+    ChangeKind, Continuation, Floquet, FloquetProvider, MatMut, Problem, Settings, Stability,
+};
 
 /// x = λ (x = λ² − ... no fold) with multipliers: a real one crossing +1 at λ = 0.3, one crossing
 /// −1 at λ = 0.5, and two complex pairs crossing the unit circle at λ = 0.7 and 0.7 + 1e-6.
@@ -16,14 +17,19 @@ impl Problem for Scripted {
     fn dim(&self) -> usize {
         1
     }
-    fn residual(&self, x: &[f64], l: f64, out: &mut [f64]) {
-        out[0] = x[0] - l;
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        out[0] = x[0] - p[0];
     }
-    fn jacobian(&self, _x: &[f64], _l: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+    fn jacobian(&self, _x: &[f64], _p: &[f64], mut jx: MatMut<'_, f64>) {
         jx[(0, 0)] = 1.0;
+    }
+    fn parameter_derivative(&self, _x: &[f64], _p: &[f64], _k: usize, jl: &mut [f64]) {
         jl[0] = -1.0;
     }
-    fn floquet(&self, x: &[f64], _l: f64) -> Option<Floquet> {
+}
+
+impl FloquetProvider for Scripted {
+    fn floquet(&self, x: &[f64], _p: &[f64]) -> Option<Floquet> {
         let l = x[0];
         let ns1 = (l - 0.7).exp();
         let ns2 = (l - 0.7 - 1e-6).exp();
@@ -35,7 +41,7 @@ impl Problem for Scripted {
             polar(ns2, 2.0),
             polar(ns2, -2.0),
         ];
-        Some(Floquet::new(m, vec![1e-13; 6]))
+        Floquet::new(m, vec![1e-13; 6]).ok()
     }
 }
 
@@ -43,6 +49,7 @@ impl Problem for Scripted {
 fn every_change_is_located_and_classified() {
     let b = Continuation::new(&Scripted, Settings::default())
         .unwrap()
+        .with_floquet(&Scripted)
         .run(&[0.0], 0.0, 1.0)
         .unwrap();
     let got: Vec<_> = b
@@ -81,18 +88,20 @@ impl Problem for FoldProblem {
     fn dim(&self) -> usize {
         1
     }
-    fn residual(&self, x: &[f64], l: f64, out: &mut [f64]) {
-        out[0] = x[0] * x[0] - l;
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        out[0] = x[0] * x[0] - p[0];
     }
-    fn jacobian(&self, x: &[f64], _l: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+    fn jacobian(&self, x: &[f64], _p: &[f64], mut jx: MatMut<'_, f64>) {
         jx[(0, 0)] = 2.0 * x[0];
+    }
+    fn parameter_derivative(&self, _x: &[f64], _p: &[f64], _k: usize, jl: &mut [f64]) {
         jl[0] = -1.0;
     }
-    fn floquet(&self, x: &[f64], _l: f64) -> Option<Floquet> {
-        Some(Floquet::new(
-            vec![(x[0].exp(), 0.0), (0.5, 0.0)],
-            vec![1e-13; 2],
-        ))
+}
+
+impl FloquetProvider for FoldProblem {
+    fn floquet(&self, x: &[f64], _p: &[f64]) -> Option<Floquet> {
+        Floquet::new(vec![(x[0].exp(), 0.0), (0.5, 0.0)], vec![1e-13; 2]).ok()
     }
 }
 
@@ -100,6 +109,7 @@ impl Problem for FoldProblem {
 fn a_multiplier_through_one_at_a_tangent_fold_is_a_fold() {
     let b = Continuation::new(&FoldProblem, Settings::default())
         .unwrap()
+        .with_floquet(&FoldProblem)
         .run(&[0.9], 1.0, -1.0)
         .unwrap();
     assert_eq!(b.stability_changes.len(), 1);
@@ -113,7 +123,7 @@ fn a_multiplier_through_one_at_a_tangent_fold_is_a_fold() {
 /// Marginal multipliers are neither stable nor unstable.
 #[test]
 fn marginal_within_tolerance() {
-    let f = Floquet::new(vec![(1.0 + 1e-12, 0.0), (0.5, 0.0)], vec![1e-10, 1e-10]);
+    let f = Floquet::new(vec![(1.0 + 1e-12, 0.0), (0.5, 0.0)], vec![1e-10, 1e-10]).unwrap();
     assert_eq!(
         (f.unstable, f.marginal, f.label()),
         (0, true, Stability::Marginal)
@@ -133,28 +143,36 @@ impl Problem for TwoDofs {
     fn dim(&self) -> usize {
         2
     }
-    fn residual(&self, x: &[f64], l: f64, out: &mut [f64]) {
-        out[0] = x[0] - l;
-        out[1] = x[1] - l;
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        out[0] = x[0] - p[0];
+        out[1] = x[1] - p[0];
     }
-    fn jacobian(&self, _x: &[f64], _l: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
-        jx.copy_from_slice(&[1.0, 0.0, 0.0, 1.0]);
+    fn jacobian(&self, _x: &[f64], _p: &[f64], mut jx: MatMut<'_, f64>) {
+        jx.fill(0.0);
+        jx[(0, 0)] = 1.0;
+        jx[(1, 1)] = 1.0;
+    }
+    fn parameter_derivative(&self, _x: &[f64], _p: &[f64], _k: usize, jl: &mut [f64]) {
         jl.copy_from_slice(&[-1.0, -1.0]);
     }
-    fn floquet(&self, x: &[f64], _l: f64) -> Option<Floquet> {
+}
+
+impl FloquetProvider for TwoDofs {
+    fn floquet(&self, x: &[f64], _p: &[f64]) -> Option<Floquet> {
         let mut m = Vec::new();
         for ((xi, real_at), pair_at) in x.iter().zip(self.real_at).zip(self.pair_at) {
             m.push(((xi - real_at).exp(), 0.0));
             let r = (xi - pair_at).exp();
             m.extend([polar(r, 1.0), polar(r, -1.0)]);
         }
-        Some(Floquet::new(m, vec![1e-13; 6]))
+        Floquet::new(m, vec![1e-13; 6]).ok()
     }
 }
 
 fn changes(p: &TwoDofs) -> Vec<(ChangeKind, f64, usize, usize, usize)> {
     let b = Continuation::new(p, Settings::default())
         .unwrap()
+        .with_floquet(p)
         .run(&[0.0, 0.0], 0.0, 1.0)
         .unwrap();
     b.stability_changes

@@ -5,9 +5,9 @@
 mod atomic;
 mod commands;
 mod error;
+mod hooks;
 mod output;
 mod plot;
-mod problem;
 mod progress;
 
 use clap::{Args, Parser, Subcommand};

@@ -3,7 +3,7 @@
 
 use continuation::Problem;
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::DMatrix;
+use faer::Mat;
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
@@ -16,12 +16,15 @@ fn residual_and_jacobian(c: &mut Criterion) {
     let n = hb.dim();
     let u: Vec<f64> = (0..n).map(|i| 0.3 * ((i as f64) * 0.7).sin()).collect();
     let mut r = vec![0.0; n];
-    let mut jx = DMatrix::zeros(n, n);
+    let mut jx = Mat::zeros(n, n);
     let mut jl = vec![0.0; n];
+    let mut p = hb.parameters();
+    p[0] = 0.3;
     c.bench_function("hexapod HB H=1 residual + jacobian", |b| {
         b.iter(|| {
-            hb.residual(black_box(&u), black_box(0.3), &mut r);
-            hb.jacobian(black_box(&u), black_box(0.3), &mut jx, &mut jl);
+            hb.residual(black_box(&u), black_box(&p), &mut r);
+            hb.jacobian(black_box(&u), black_box(&p), jx.as_mut());
+            Problem::parameter_derivative(&hb, black_box(&u), black_box(&p), 0, &mut jl);
             black_box((&r, &jx, &jl));
         })
     });

@@ -7,7 +7,7 @@ use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
 use qzs_model::platform::platform;
-use qzs_model::stability::{Hill, WithStability};
+use qzs_model::stability::Hill;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -39,10 +39,11 @@ fn stability(c: &mut Criterion) {
         });
     }
     let hb = hexapod(0.01, 1);
-    let problem = WithStability::new(&hb).expect("hill");
+    let hill = Hill::new(&hb).expect("hill");
     let start = hb.low_frequency_guess(&hb.operating_at(0.01));
     let run = || {
-        Continuation::new(&problem, Settings::default())
+        Continuation::new(&hb, Settings::default())
+            .map(|engine| engine.with_floquet(&hill))
             .and_then(|mut engine| engine.run(&start, 0.01, 10.0))
             .expect("trace")
     };

@@ -15,11 +15,12 @@
 //! infinite change. The first H with e(H) < T is chosen; each H tried is recorded with its e(H).
 
 use crate::harmonics::HarmonicLayout;
-use crate::hb::{HarmonicBalance, HbError};
+use crate::hb::{HarmonicBalance, HbError, HbParameter};
 use crate::kinematics::Kinematics;
 use crate::system::StrutSystem;
-use continuation::{Branch, Continuation, ContinuationError, Problem, Settings};
-use nalgebra::{DMatrix, DVector};
+use continuation::{
+    Branch, Continuation, ContinuationError, Corrector, NewtonOptions, Problem, Settings,
+};
 
 /// What [`select_harmonics`] needs besides the system.
 #[derive(Debug, Clone, PartialEq)]
@@ -192,8 +193,9 @@ pub fn change(
     (worst, worst_omega, failed)
 }
 
-/// Newton on R(x, λ) = 0, tᵀ(x − x₀) + t_λ(λ − λ₀) = 0 from (x₀, λ₀); `None` unless the residual
-/// falls below 1e-10 (relative to the forcing) within 30 iterations.
+/// The engine's bordered corrector on R(x, Ω) = 0, tᵀ(x − x₀) + t_λ(Ω − Ω₀) = 0 from (x₀, Ω₀);
+/// `None` unless the residual falls below 1e-10 (relative to the forcing, ∞-norm) within 30
+/// iterations.
 fn bordered_newton(
     hb: &HarmonicBalance,
     x0: &[f64],
@@ -206,44 +208,20 @@ fn bordered_newton(
         .excitation(&hb.operating_at(lambda0))
         .iter()
         .fold(0.0_f64, |m, f| m.max(f.abs()));
-    let (mut x, mut lambda) = (x0.to_vec(), lambda0);
-    let mut r = vec![0.0; n];
-    let (mut jx, mut jl) = (DMatrix::zeros(n, n), vec![0.0; n]);
-    let mut bordered = DMatrix::zeros(n + 1, n + 1);
-    for _ in 0..30 {
-        hb.residual(&x, lambda, &mut r);
-        let constraint = tangent_x
-            .iter()
-            .zip(x.iter().zip(x0))
-            .map(|(t, (a, b))| t * (a - b))
-            .sum::<f64>()
-            + tangent_l * (lambda - lambda0);
-        let norm = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        if !norm.is_finite() {
-            return None;
-        }
-        if norm < 1e-10 * forcing.max(1e-300) {
-            return Some((x, lambda));
-        }
-        hb.jacobian(&x, lambda, &mut jx, &mut jl);
-        bordered.view_mut((0, 0), (n, n)).copy_from(&jx);
-        for i in 0..n {
-            bordered[(i, n)] = jl[i];
-            bordered[(n, i)] = tangent_x[i];
-        }
-        bordered[(n, n)] = tangent_l;
-        let mut rhs = DVector::from_iterator(n + 1, r.iter().copied().chain([constraint]));
-        if !bordered.clone().lu().solve_mut(&mut rhs) {
-            return None;
-        }
-        for (xi, d) in x.iter_mut().zip(rhs.iter()) {
-            *xi -= d;
-        }
-        lambda -= rhs[n];
-        let scale = x.iter().fold(lambda.abs(), |m, v| m.max(v.abs()));
-        if rhs.amax() < 1e-13 * scale {
-            return Some((x, lambda));
-        }
-    }
-    None
+    let mut corrector = Corrector::new(n, 1.0, hb.parameters(), HbParameter::Omega.index());
+    let y0: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
+    let tangent: Vec<f64> = tangent_x.iter().copied().chain([tangent_l]).collect();
+    corrector.set_arclength(&y0, &tangent, 0.0);
+    let mut y = y0;
+    let options = NewtonOptions {
+        max_iter: 30,
+        residual_tol: 1e-10 * forcing.max(1e-300),
+        step_tol: f64::INFINITY,
+        divergence_factor: f64::INFINITY,
+    };
+    let report = corrector.correct(hb, &mut y, &options);
+    report.converged().then(|| {
+        let lambda = y.pop().expect("the state and Ω");
+        (y, lambda)
+    })
 }

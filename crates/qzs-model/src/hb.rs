@@ -16,8 +16,8 @@ use crate::harmonics::{Coefficient, HarmonicLayout};
 use crate::kinematics::Kinematics;
 use crate::strut::StrutLaw;
 use crate::system::StrutSystem;
-use continuation::Problem;
-use nalgebra::{DMatrix, DVector};
+use continuation::{damped_newton, DampedOptions, MatMut, Problem};
+use nalgebra::DVector;
 use rustfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -36,12 +36,6 @@ pub enum HbError {
     /// The layout lacks the first harmonic, which carries the excitation.
     #[error("the harmonic layout must hold the first harmonic, which carries the excitation")]
     NoFundamental,
-    /// γ can be a continuation parameter only for the cubic law.
-    #[error("gamma is a parameter of the cubic strut law only, not of the '{0}' law")]
-    NoGamma(&'static str),
-    /// A two-parameter problem needs a second parameter other than Ω.
-    #[error("the second parameter must differ from the frequency omega")]
-    SameParameter,
     /// Exact kinematics need the six struts and six DOFs of the platform.
     #[error("exact kinematics need the 6-DOF, 6-strut platform; the system has {dofs} DOFs and {struts} struts")]
     KinematicsMismatch {
@@ -52,7 +46,8 @@ pub enum HbError {
     },
 }
 
-/// The model parameter a continuation parameter λ stands for.
+/// A model parameter: an entry of the balance's parameter vector p = (Ω, ζ, η, γ), which the
+/// engine continues in through its index ([`HbParameter::index`]) as the lens.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HbParameter {
@@ -66,7 +61,15 @@ pub enum HbParameter {
     Gamma,
 }
 
+/// Names of the entries of the parameter vector, in order (γ only for the cubic law).
+const PARAMETER_NAMES: [&str; 4] = ["omega", "zeta", "eta", "gamma"];
+
 impl HbParameter {
+    /// Its index in the parameter vector p = (Ω, ζ, η, γ).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
     /// Name used in output: `omega`, `zeta`, `eta`, `gamma`.
     pub fn name(self) -> &'static str {
         match self {
@@ -101,6 +104,29 @@ impl Operating {
             HbParameter::Gamma => self.gamma = value,
         }
         self
+    }
+
+    /// The parameter vector p = (Ω, ζ, η, γ) of these values; ζ is NaN when each DOF keeps its
+    /// own ζ_i. γ is left out for a law without it (`with_gamma` false).
+    pub fn parameters(&self, with_gamma: bool) -> Vec<f64> {
+        let all = [
+            self.omega,
+            self.zeta.unwrap_or(f64::NAN),
+            self.eta,
+            self.gamma,
+        ];
+        all[..if with_gamma { 4 } else { 3 }].to_vec()
+    }
+
+    /// The values of the parameter vector `p` ([`Operating::parameters`]): a NaN ζ keeps each
+    /// DOF's own ζ_i; a missing γ is 0.
+    pub fn from_parameters(p: &[f64]) -> Self {
+        Operating {
+            omega: p[0],
+            zeta: Some(p[1]).filter(|z| !z.is_nan()),
+            eta: p[2],
+            gamma: p.get(3).copied().unwrap_or(0.0),
+        }
     }
 
     /// The value of `parameter`; for ζ with no uniform override, the first DOF's ζ of `system`.
@@ -254,6 +280,13 @@ struct DofSamples {
     block: Vec<f64>,
 }
 
+/// The faer view of an nalgebra matrix's column-major storage, to hand to [`HarmonicBalance::evaluate`]
+/// or [`Problem::jacobian`] (the model keeps nalgebra for its small dense algebra).
+pub fn faer_view(m: &mut nalgebra::DMatrix<f64>) -> MatMut<'_, f64> {
+    let (rows, cols) = m.shape();
+    MatMut::from_column_major_slice_mut(m.as_mut_slice(), rows, cols)
+}
+
 /// Runs `f` on a thread-local buffer of `len` zeros; it grows once and is reused, so the
 /// corrector loop does not allocate.
 fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
@@ -277,8 +310,8 @@ pub struct HarmonicBalance {
     rows: Vec<f64>,
     /// Rows of (D Jᵀ)ᵀ: entry (i, d) is d_d J_id, the share of strut i's force on DOF d.
     projections: Vec<f64>,
+    /// The system's own parameter values (Ω = 1), the default parameter vector.
     operating: Operating,
-    parameter: HbParameter,
     kinematics: Kinematics,
     /// When set, Γ is computed at the DOF level: ū(t̄) is sampled, F̄_R(ū) and ∂F̄_R/∂ū are
     /// evaluated at every sample and Fourier-analysed (needed by exact kinematics).
@@ -287,7 +320,7 @@ pub struct HarmonicBalance {
 
 impl HarmonicBalance {
     /// Sets up the balance of `system` over `layout` with the cheapest exact strut balance
-    /// ([`StrutBalance::for_law`]), continued in Ω from the system's own values.
+    /// ([`StrutBalance::for_law`]), at the system's own parameter values.
     pub fn new(system: StrutSystem, layout: HarmonicLayout) -> Result<Self, HbError> {
         let balance = StrutBalance::for_law(&system.law, layout)?;
         Self::with_balance(system, layout, balance)
@@ -331,7 +364,6 @@ impl HarmonicBalance {
             rows,
             projections,
             operating,
-            parameter: HbParameter::Omega,
             kinematics: Kinematics::Small,
             dof_aft: None,
         })
@@ -385,26 +417,6 @@ impl HarmonicBalance {
         &self.kinematics
     }
 
-    /// Chooses the continuation parameter; the others keep the values in `operating`.
-    pub fn with_parameter(
-        mut self,
-        parameter: HbParameter,
-        operating: Operating,
-    ) -> Result<Self, HbError> {
-        self.check_parameter(parameter)?;
-        self.parameter = parameter;
-        self.operating = operating;
-        Ok(self)
-    }
-
-    /// Whether `parameter` is one of this balance's parameters (γ only for the cubic law).
-    pub fn check_parameter(&self, parameter: HbParameter) -> Result<(), HbError> {
-        if parameter == HbParameter::Gamma && !self.balance.is_cubic() {
-            return Err(HbError::NoGamma(self.system.law.name()));
-        }
-        Ok(())
-    }
-
     /// The system balanced.
     pub fn system(&self) -> &StrutSystem {
         &self.system
@@ -415,19 +427,19 @@ impl HarmonicBalance {
         self.layout
     }
 
-    /// The continuation parameter.
-    pub fn parameter(&self) -> HbParameter {
-        self.parameter
-    }
-
-    /// The fixed parameter values (the continuation parameter's entry is replaced by λ).
+    /// The system's own parameter values (at Ω = 1).
     pub fn operating(&self) -> Operating {
         self.operating
     }
 
-    /// The parameter values at continuation parameter λ.
-    pub fn operating_at(&self, lambda: f64) -> Operating {
-        self.operating.with(self.parameter, lambda)
+    /// The system's own parameter values at frequency Ω = `omega`.
+    pub fn operating_at(&self, omega: f64) -> Operating {
+        self.operating.with(HbParameter::Omega, omega)
+    }
+
+    /// The parameter vector ([`Operating::parameters`]) of `operating` for this balance.
+    pub fn parameters_of(&self, operating: &Operating) -> Vec<f64> {
+        operating.parameters(self.balance.is_cubic())
     }
 
     /// Number of DOFs n.
@@ -459,19 +471,22 @@ impl HarmonicBalance {
     }
 
     /// Residual R(U) (Eq. 14 and its multi-harmonic form) and, when asked, ∂R/∂U, at `operating`.
+    ///
+    /// # Panics
+    /// If `jacobian` does not have contiguous columns (the engine's and faer's own matrices do).
     pub fn evaluate(
         &self,
         u: &[f64],
         operating: &Operating,
         mut residual: Option<&mut [f64]>,
-        mut jacobian: Option<&mut DMatrix<f64>>,
+        mut jacobian: Option<MatMut<'_, f64>>,
     ) {
         let n = self.dofs();
         if let Some(r) = residual.as_deref_mut() {
             r.fill(0.0);
         }
-        if let Some(jx) = jacobian.as_deref_mut() {
-            jx.as_mut_slice().fill(0.0);
+        if let Some(jx) = jacobian.as_mut() {
+            jx.fill(0.0);
         }
         if let Some(aft) = &self.dof_aft {
             self.assemble_dof_level(
@@ -479,14 +494,14 @@ impl HarmonicBalance {
                 u,
                 operating,
                 residual.as_deref_mut(),
-                jacobian.as_deref_mut(),
+                jacobian.as_mut().map(|j| j.as_mut()),
             );
         } else {
             self.assemble_small(
                 u,
                 operating,
                 residual.as_deref_mut(),
-                jacobian.as_deref_mut(),
+                jacobian.as_mut().map(|j| j.as_mut()),
             );
         }
         for (j, k) in self.harmonic_pairs() {
@@ -502,7 +517,7 @@ impl HarmonicBalance {
                         r[cos_row] -= operating.eta * self.system.excitation_per_eta[d];
                     }
                 }
-                if let Some(jx) = jacobian.as_deref_mut() {
+                if let Some(jx) = jacobian.as_mut() {
                     jx[(cos_row, cos_row)] -= w * w;
                     jx[(sin_row, sin_row)] -= w * w;
                     jx[(cos_row, sin_row)] += damping;
@@ -518,7 +533,7 @@ impl HarmonicBalance {
         u: &[f64],
         operating: &Operating,
         residual: Option<&mut [f64]>,
-        jacobian: Option<&mut DMatrix<f64>>,
+        jacobian: Option<MatMut<'_, f64>>,
     ) {
         let n = self.dofs();
         let m = self.coefficients.len();
@@ -574,7 +589,7 @@ impl HarmonicBalance {
         u: &[f64],
         operating: &Operating,
         residual: Option<&mut [f64]>,
-        jacobian: Option<&mut DMatrix<f64>>,
+        jacobian: Option<MatMut<'_, f64>>,
     ) {
         let n = self.dofs();
         let m = self.coefficients.len();
@@ -616,7 +631,7 @@ impl HarmonicBalance {
                     }
                 }
             }
-            if let Some(jx) = jacobian {
+            if let Some(mut jx) = jacobian {
                 aft.transform(&mut buffers.slopes, &mut buffers.scratch);
                 for d in 0..n {
                     for e in 0..n {
@@ -646,11 +661,10 @@ impl HarmonicBalance {
         operating: &Operating,
         scratch: &mut [f64],
         mut residual: Option<&mut [f64]>,
-        mut jacobian: Option<&mut DMatrix<f64>>,
+        mut jacobian: Option<MatMut<'_, f64>>,
     ) {
         let n = width.get();
         let m = self.coefficients.len();
-        let dim = n * m;
         let (delta, rest) = scratch.split_at_mut(m);
         let (force, dforce) = rest.split_at_mut(m);
         for i in 0..self.system.struts() {
@@ -669,14 +683,17 @@ impl HarmonicBalance {
                     }
                 }
             }
-            if let Some(jx) = jacobian.as_deref_mut() {
+            if let Some(jx) = jacobian.as_mut() {
                 // Block (j, q) gains c·P_i with P_i = (D J_i) J_iᵀ: column e of it is (c J_ie)·D J_i.
-                let storage = jx.as_mut_slice();
                 for (jq, &c) in dforce.iter().enumerate().filter(|(_, c)| **c != 0.0) {
                     let (j, q) = (jq / m, jq % m);
                     for (e, row_e) in row.iter().enumerate() {
-                        let start = (q * n + e) * dim + j * n;
-                        let column = &mut storage[start..start + n];
+                        let column = &mut jx
+                            .as_mut()
+                            .col_mut(q * n + e)
+                            .try_as_col_major_mut()
+                            .expect("the Jacobian has contiguous columns")
+                            .as_slice_mut()[j * n..(j + 1) * n];
                         let weight = c * row_e;
                         for d in 0..n {
                             column[d] += weight * projection[d];
@@ -773,43 +790,15 @@ impl HarmonicBalance {
         u
     }
 
-    /// Damped Newton on the balance at fixed `operating`: backtracking (halving, down to 1e-4) on
-    /// ‖G‖₂, at most 60 updates. With m = max|x|, returns the solution and ‖G‖₂ when
-    /// ‖G‖₂ < 1e-12 max(m, 1e-3), or when the update has stalled below 1e-14 max(m, 1e-8) with
-    /// ‖G‖₂ < 1e-8 max(m, 1e-3), or after the last update with ‖G‖₂ < 1e-9 max(m, 1e-3); None
-    /// otherwise.
+    /// The engine's damped Newton ([`damped_newton`], default [`DampedOptions`]) on the balance
+    /// at fixed `operating`: backtracking (halving, down to 1e-4) on ‖G‖₂, at most 60 updates.
+    /// With m = max|x|, returns the solution and ‖G‖₂ when ‖G‖₂ < 1e-12 max(m, 1e-3), or when
+    /// the update has stalled below 1e-14 max(m, 1e-8) with ‖G‖₂ < 1e-8 max(m, 1e-3), or after
+    /// the last update with ‖G‖₂ < 1e-9 max(m, 1e-3); None otherwise.
     pub fn solve_at(&self, mut x: Vec<f64>, operating: &Operating) -> Option<(Vec<f64>, f64)> {
-        let dim = x.len();
-        let mut r = vec![0.0; dim];
-        let mut jx = DMatrix::zeros(dim, dim);
-        let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
-        self.evaluate(&x, operating, Some(&mut r), None);
-        let mut current = norm(&r);
-        for _ in 0..60 {
-            let scale = x.iter().map(|v| v.abs()).fold(1e-8, f64::max);
-            if current < 1e-12 * scale.max(1e-3) {
-                return Some((x, current));
-            }
-            self.evaluate(&x, operating, None, Some(&mut jx));
-            let step = jx.clone().lu().solve(&DVector::from_column_slice(&r))?;
-            let mut t = 1.0;
-            loop {
-                let trial: Vec<f64> = x.iter().zip(step.iter()).map(|(a, s)| a - t * s).collect();
-                self.evaluate(&trial, operating, Some(&mut r), None);
-                let next = norm(&r);
-                if next < current || t < 1e-4 {
-                    x = trial;
-                    current = next;
-                    break;
-                }
-                t *= 0.5;
-            }
-            if t * step.amax() < 1e-14 * scale {
-                return Some((x, current)).filter(|_| current < 1e-8 * scale.max(1e-3));
-            }
-        }
-        let scale = x.iter().map(|v| v.abs()).fold(1e-8, f64::max);
-        (current < 1e-9 * scale.max(1e-3)).then_some((x, current))
+        let p = self.parameters_of(operating);
+        let report = damped_newton(self, &p, &mut x, &DampedOptions::default());
+        report.converged().then_some((x, report.residual_norm))
     }
 
     /// A start at `operating` by harmonic enrichment: the first approximation solved from
@@ -968,33 +957,53 @@ impl HarmonicBalance {
     }
 }
 
+/// The balance over p = (Ω, ζ, η, γ) ([`Operating::from_parameters`]; γ for the cubic law only):
+/// every model parameter is continued in by its [`HbParameter::index`] as the lens.
 impl Problem for HarmonicBalance {
     fn dim(&self) -> usize {
         self.dofs() * self.coefficients.len()
     }
 
-    fn residual(&self, x: &[f64], lambda: f64, out: &mut [f64]) {
-        self.evaluate(x, &self.operating_at(lambda), Some(out), None);
+    fn parameter_names(&self) -> &[&str] {
+        &PARAMETER_NAMES[..if self.balance.is_cubic() { 4 } else { 3 }]
     }
 
-    fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
-        let operating = self.operating_at(lambda);
-        self.evaluate(x, &operating, None, Some(jx));
-        self.parameter_derivative(x, &operating, self.parameter, jl);
+    fn parameters(&self) -> Vec<f64> {
+        self.parameters_of(&self.operating)
+    }
+
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        self.evaluate(x, &Operating::from_parameters(p), Some(out), None);
+    }
+
+    fn jacobian(&self, x: &[f64], p: &[f64], jx: MatMut<'_, f64>) {
+        self.evaluate(x, &Operating::from_parameters(p), None, Some(jx));
+    }
+
+    fn parameter_derivative(&self, x: &[f64], p: &[f64], k: usize, out: &mut [f64]) {
+        let parameter = [
+            HbParameter::Omega,
+            HbParameter::Zeta,
+            HbParameter::Eta,
+            HbParameter::Gamma,
+        ][k];
+        let operating = Operating::from_parameters(p);
+        self.parameter_derivative(x, &operating, parameter, out);
     }
 
     /// One pass over the struts for the residual and both Jacobians.
     fn residual_and_jacobian(
         &self,
         x: &[f64],
-        lambda: f64,
+        p: &[f64],
+        k: usize,
         out: &mut [f64],
-        jx: &mut DMatrix<f64>,
-        jl: &mut [f64],
+        jx: MatMut<'_, f64>,
+        jp: &mut [f64],
     ) {
-        let operating = self.operating_at(lambda);
+        let operating = Operating::from_parameters(p);
         self.evaluate(x, &operating, Some(out), Some(jx));
-        self.parameter_derivative(x, &operating, self.parameter, jl);
+        Problem::parameter_derivative(self, x, p, k, jp);
     }
 }
 

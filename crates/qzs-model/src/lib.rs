@@ -15,7 +15,6 @@
 //! - [`harmonic_order`]: automatic choice of the number of harmonics H (`--harmonics auto`).
 //! - [`transmissibility`]: Eqs. 15-16 and the linear counterpart in closed form.
 //! - [`stability`]: Floquet exponents and multipliers (Hill's method, monodromy matrix) of HB solutions.
-//! - [`two_parameter`]: the balance as R(U; Ω, μ) for isola search and fold-curve continuation.
 //! - [`time_domain`]: integration of the equations of motion and frequency sweeps (Eq. 17).
 
 pub mod aft;
@@ -33,4 +32,3 @@ pub mod strut_model;
 pub mod system;
 pub mod time_domain;
 pub mod transmissibility;
-pub mod two_parameter;

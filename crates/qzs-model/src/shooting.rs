@@ -9,8 +9,7 @@
 
 use crate::system::StrutSystem;
 use crate::time_domain::integrator::{Dynamics, Integrator};
-use continuation::Problem;
-use nalgebra::DMatrix;
+use continuation::{MatMut, Problem};
 
 /// Shooting on the RK4 period map of a strut system.
 #[derive(Debug, Clone)]
@@ -45,15 +44,20 @@ impl Problem for Shooting {
         2 * self.dynamics.n
     }
 
-    fn residual(&self, x: &[f64], lambda: f64, out: &mut [f64]) {
-        let image = self.period_map(x, lambda);
+    fn parameter_names(&self) -> &[&str] {
+        &["omega"]
+    }
+
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let image = self.period_map(x, p[0]);
         for ((o, y), x) in out.iter_mut().zip(&image).zip(x) {
             *o = y - x;
         }
     }
 
-    fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+    fn jacobian(&self, x: &[f64], p: &[f64], mut jx: MatMut<'_, f64>) {
         let m = self.dim();
+        let lambda = p[0];
         let scale = x.iter().fold(1e-3_f64, |s, v| s.max(v.abs()));
         let mut shifted = x.to_vec();
         for q in 0..m {
@@ -67,6 +71,10 @@ impl Problem for Shooting {
                 jx[(p, q)] = (plus[p] - minus[p]) / (2.0 * h) - if p == q { 1.0 } else { 0.0 };
             }
         }
+    }
+
+    fn parameter_derivative(&self, x: &[f64], p: &[f64], _k: usize, jl: &mut [f64]) {
+        let lambda = p[0];
         let h = 1e-6 * lambda.abs().max(1e-3);
         let (plus, minus) = (
             self.period_map(x, lambda + h),

@@ -184,6 +184,7 @@ fn exact_law_default_sampling_has_negligible_aliasing() {
 #[test]
 fn hexapod_balance_through_aft_equals_the_closed_form_residual_and_jacobian() {
     use nalgebra::DMatrix;
+    use qzs_model::hb::faer_view;
     use qzs_model::hb::HarmonicBalance;
     use qzs_model::params::Params;
     use qzs_model::platform::platform;
@@ -197,8 +198,8 @@ fn hexapod_balance_through_aft_equals_the_closed_form_residual_and_jacobian() {
         let operating = closed.operating_at(0.2 + rng.next().abs());
         let (mut r1, mut r2) = (vec![0.0; 12], vec![0.0; 12]);
         let (mut j1, mut j2) = (DMatrix::zeros(12, 12), DMatrix::zeros(12, 12));
-        closed.evaluate(&u, &operating, Some(&mut r1), Some(&mut j1));
-        sampled.evaluate(&u, &operating, Some(&mut r2), Some(&mut j2));
+        closed.evaluate(&u, &operating, Some(&mut r1), Some(faer_view(&mut j1)));
+        sampled.evaluate(&u, &operating, Some(&mut r2), Some(faer_view(&mut j2)));
         assert!(relative_error(&r2, &r1, 1e-12) < 1e-13);
         assert!(relative_error(j2.as_slice(), j1.as_slice(), 1e-12) < 1e-13);
     }

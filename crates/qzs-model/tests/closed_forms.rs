@@ -30,7 +30,7 @@ fn single_dof_cubic_residual_is_the_closed_form_amplitude_equation() {
     for _ in 0..20 {
         let (a, b, omega) = (rng.next(), rng.next(), 0.1 + 2.0 * rng.next().abs());
         let mut r = [0.0; 2];
-        hb.residual(&[a, b], omega, &mut r);
+        hb.residual(&[a, b], &common::at_omega(&hb, omega), &mut r);
         let r2 = a * a + b * b;
         assert_abs_diff_eq!(
             r[0],
@@ -66,7 +66,7 @@ fn single_dof_cubic_residual_is_the_closed_form_amplitude_equation() {
             );
             assert_abs_diff_eq!(a.hypot(b), amplitude, epsilon = 1e-12);
             let mut r = [0.0; 2];
-            hb.residual(&[a, b], omega, &mut r);
+            hb.residual(&[a, b], &common::at_omega(&hb, omega), &mut r);
             // Terms are O(max(A³, Ω²A)); the tolerance is a few ulps of them.
             let tolerance = 1e-14 * (0.75 * gamma * amplitude.powi(3) + s * amplitude).max(force);
             assert!(
@@ -118,7 +118,7 @@ fn linear_transmissibility_equals_modal_closed_form_and_the_linear_hb_solution()
             .chain(direct.iter().map(|z| -z.im))
             .collect();
         let mut r = vec![0.0; 12];
-        hb.residual(&u, omega, &mut r);
+        hb.residual(&u, &common::at_omega(&hb, omega), &mut r);
         assert!(
             r.iter().all(|v| v.abs() < 1e-15),
             "Ω = {omega}: HB residual {r:?}"
@@ -181,11 +181,10 @@ fn similarity_law_of_the_pure_cubic_law() {
         }
         // A real solution and its image, each found by Newton from independent guesses.
         let solve = |op: Operating| {
-            let problem = hb.clone().with_parameter(HbParameter::Omega, op).unwrap();
             newton(
-                &problem,
-                problem.low_frequency_guess(&op.with(HbParameter::Omega, 1e-3)),
-                op.omega,
+                &hb,
+                hb.low_frequency_guess(&op.with(HbParameter::Omega, 1e-3)),
+                &hb.parameters_of(&op),
             )
         };
         let base = Operating { omega: 2.0, ..base };

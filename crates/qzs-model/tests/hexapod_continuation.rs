@@ -8,7 +8,7 @@ mod common;
 use continuation::{Continuation, Problem, Settings, StopReason};
 use nalgebra::DMatrix;
 use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::{HarmonicBalance, HbParameter};
+use qzs_model::hb::{faer_view, HarmonicBalance, HbParameter};
 use qzs_model::params::Params;
 use qzs_model::platform::platform;
 
@@ -33,7 +33,7 @@ fn heavy_damping_branch_is_monotone_in_omega_and_solves_the_balance() {
     }
     // Each point against an independent Newton solve at its Ω (the branch is single-valued).
     for point in branch.points.iter().step_by(7) {
-        let solution = common::newton(&hb, point.x.clone(), point.lambda);
+        let solution = common::newton(&hb, point.x.clone(), &common::at_omega(&hb, point.lambda));
         let scale = solution.iter().map(|v| v.abs()).fold(0.0, f64::max);
         let error = point
             .x
@@ -72,21 +72,23 @@ fn light_damping_folds_are_the_same_with_a_four_times_smaller_maximum_step() {
 /// J_x, relative to the largest, vanishes (an independent check of the located points).
 #[test]
 fn located_folds_satisfy_the_fold_conditions() {
-    let hb = hexapod(0.01)
-        .with_parameter(HbParameter::Omega, hexapod(0.01).operating())
-        .unwrap();
+    let hb = hexapod(0.01);
     let branch = common::trace_hexapod_range(&hb, Settings::default());
     let n = hb.dim();
     for fold in branch.folds() {
         let mut r = vec![0.0; n];
-        hb.residual(&fold.x, fold.lambda, &mut r);
+        hb.residual(&fold.x, &common::at_omega(&hb, fold.lambda), &mut r);
         assert!(
             r.iter().all(|v| v.abs() < 1e-12),
             "residual at fold Ω = {}: {r:?}",
             fold.lambda
         );
-        let (mut jx, mut jl) = (DMatrix::zeros(n, n), vec![0.0; n]);
-        hb.jacobian(&fold.x, fold.lambda, &mut jx, &mut jl);
+        let mut jx = DMatrix::zeros(n, n);
+        hb.jacobian(
+            &fold.x,
+            &common::at_omega(&hb, fold.lambda),
+            faer_view(&mut jx),
+        );
         let singular = jx.clone().singular_values();
         let ratio = singular.min() / singular.max();
         assert!(
@@ -108,10 +110,14 @@ fn continuation_in_eta_zeta_and_gamma_at_fixed_omega() {
         (HbParameter::Zeta, 0.1, 0.02),
         (HbParameter::Gamma, 0.0671, 0.2),
     ] {
-        let hb = base.clone().with_parameter(parameter, fixed).unwrap();
-        let start = common::newton(&hb, hb.low_frequency_guess(&hb.operating_at(from)), from);
-        let branch = Continuation::new(&hb, Settings::default())
+        let hb = &base;
+        let at_from = fixed.with(parameter, from);
+        let p = hb.parameters_of(&at_from);
+        let start = common::newton(hb, hb.low_frequency_guess(&at_from), &p);
+        let branch = Continuation::new(hb, Settings::default())
             .unwrap()
+            .with_parameters(&p)
+            .with_lens(parameter.index())
             .run(&start, from, to)
             .unwrap();
         assert_eq!(

@@ -6,7 +6,7 @@ use common::{central_difference, relative_error, Lcg};
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
 use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::{HarmonicBalance, HbParameter, Operating};
+use qzs_model::hb::{faer_view, HarmonicBalance, HbParameter, Operating};
 use qzs_model::params::Params;
 use qzs_model::platform::platform;
 use qzs_model::strut::{MagnetGeometry, MagnetStrut, StrutLaw};
@@ -74,7 +74,7 @@ fn check_hb_jacobians(hb: &HarmonicBalance, u: &[f64], operating: &Operating) {
         r
     };
     let mut jx = DMatrix::zeros(n, n);
-    hb.evaluate(u, operating, None, Some(&mut jx));
+    hb.evaluate(u, operating, None, Some(faer_view(&mut jx)));
     let scale = u.iter().map(|v| v.abs()).fold(1e-3, f64::max);
     for k in 0..n {
         let fd = central_difference(|x| residual(x, operating), u, k, 1e-6 * scale);
@@ -177,14 +177,19 @@ fn problem_trait_jacobian_matches_the_active_parameter() {
         omega: 0.4,
         ..hb.operating()
     };
-    let hb = hb.with_parameter(HbParameter::Eta, operating).unwrap();
+    let lens = HbParameter::Eta.index();
+    let at = |eta: f64| {
+        let mut p = hb.parameters_of(&operating);
+        p[lens] = eta;
+        p
+    };
     let u = Lcg(9).vector(hb.dim(), 0.2);
     let n = hb.dim();
-    let (mut jx, mut jl) = (DMatrix::zeros(n, n), vec![0.0; n]);
-    hb.jacobian(&u, 0.02, &mut jx, &mut jl);
+    let mut jl = vec![0.0; n];
+    Problem::parameter_derivative(&hb, &u, &at(0.02), lens, &mut jl);
     let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
-    hb.residual(&u, 0.02 + 1e-7, &mut rp);
-    hb.residual(&u, 0.02 - 1e-7, &mut rm);
+    hb.residual(&u, &at(0.02 + 1e-7), &mut rp);
+    hb.residual(&u, &at(0.02 - 1e-7), &mut rm);
     for i in 0..n {
         assert!((jl[i] - (rp[i] - rm[i]) / 2e-7).abs() < 1e-8);
     }

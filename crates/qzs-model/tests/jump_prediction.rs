@@ -20,10 +20,11 @@ fn cubic(from: f64, to: f64, settings: Settings) -> (HarmonicBalance, Branch) {
     let system = StrutSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 });
     let hb = HarmonicBalance::new(system, HarmonicLayout::FIRST).unwrap();
     let branch = {
-        let p = WithStability::new(&hb).unwrap();
+        let hill = Hill::new(&hb).unwrap();
         let x0 = hb.low_frequency_guess(&hb.operating_at(from));
-        Continuation::new(&p, settings)
+        Continuation::new(&hb, settings)
             .unwrap()
+            .with_floquet(&hill)
             .run(&x0, from, to)
             .unwrap()
     };
@@ -170,10 +171,11 @@ fn the_strut_landing_past_its_branch_point_is_the_settled_motion() {
     let model = StrutModel::default();
     let landing_at = |layout: HarmonicLayout| {
         let hb = model.balance(layout).unwrap();
-        let p = WithStability::new(&hb).unwrap();
+        let hill = Hill::new(&hb).unwrap();
         let x0 = hb.enriched_start(&hb.operating_at(3.0)).unwrap();
-        let branch = Continuation::new(&p, Settings::default())
+        let branch = Continuation::new(&hb, Settings::default())
             .unwrap()
+            .with_floquet(&hill)
             .run(&x0, 3.0, 0.2)
             .unwrap();
         let sweeps = predict(&hb, &branch, (0.2, 3.0), &JumpSettings::default());

@@ -9,7 +9,7 @@ use continuation::{Branch, Continuation, Problem, Settings, StopReason};
 use nalgebra::DMatrix;
 use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
 use qzs_model::harmonics::HarmonicLayout;
-use qzs_model::hb::HarmonicBalance;
+use qzs_model::hb::{faer_view, HarmonicBalance};
 use qzs_model::kinematics::{ExactKinematics, Kinematics};
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::platform;
@@ -217,8 +217,8 @@ fn dof_level_aft_equals_the_strut_level_balance_for_small_kinematics() {
             let operating = strut.operating_at(0.3);
             let (mut r1, mut r2) = (vec![0.0; n], vec![0.0; n]);
             let (mut j1, mut j2) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-            strut.evaluate(&u, &operating, Some(&mut r1), Some(&mut j1));
-            dof.evaluate(&u, &operating, Some(&mut r2), Some(&mut j2));
+            strut.evaluate(&u, &operating, Some(&mut r1), Some(faer_view(&mut j1)));
+            dof.evaluate(&u, &operating, Some(&mut r2), Some(faer_view(&mut j2)));
             assert!(relative_error(&r2, &r1, 1e-12) < 1e-9, "{law:?}");
             assert!(relative_error(j2.as_slice(), j1.as_slice(), 1e-12) < 1e-9);
         }
@@ -265,7 +265,7 @@ fn exact_kinematics_reduce_to_j_and_have_exact_derivatives() {
     let x = rng.vector(n, 0.3);
     let operating = hb.operating_at(0.4);
     let mut jx = DMatrix::zeros(n, n);
-    hb.evaluate(&x, &operating, None, Some(&mut jx));
+    hb.evaluate(&x, &operating, None, Some(faer_view(&mut jx)));
     for q in 0..n {
         let fd = central_difference(
             |y| {
@@ -385,7 +385,8 @@ fn polish(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> Vec<f64> {
     let n = hb.dim();
     let (mut r, mut jx, mut jl) = (vec![0.0; n], DMatrix::zeros(n, n), vec![0.0; n]);
     for _ in 0..4 {
-        hb.residual_and_jacobian(&x, omega, &mut r, &mut jx, &mut jl);
+        let p = common::at_omega(hb, omega);
+        hb.residual_and_jacobian(&x, &p, 0, &mut r, faer_view(&mut jx), &mut jl);
         let step = jx
             .clone()
             .lu()
@@ -394,7 +395,7 @@ fn polish(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> Vec<f64> {
             *xi -= si;
         }
     }
-    hb.residual(&x, omega, &mut r);
+    hb.residual(&x, &common::at_omega(hb, omega), &mut r);
     let norm = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     assert!(norm < 1e-13, "residual {norm:e} at Ω = {omega}");
     x

@@ -130,7 +130,11 @@ fn high_frequency_asymptote_is_damping_dominated() {
     let params = Params::paper();
     let hb = HarmonicBalance::new(platform(&params), HarmonicLayout::FIRST).unwrap();
     let operating = hb.operating_at(10.0);
-    let u = common::newton(&hb, hb.low_frequency_guess(&operating), 10.0);
+    let u = common::newton(
+        &hb,
+        hb.low_frequency_guess(&operating),
+        &hb.parameters_of(&operating),
+    );
     let expected = 20.0 * (2.0 * 0.1f64 / 10.0).log10();
     assert_abs_diff_eq!(expected, -33.98, epsilon = 0.01);
     for t in hb.transmissibility(&u, &operating) {

@@ -22,10 +22,11 @@ fn odd(h: usize) -> HarmonicLayout {
 
 /// Traces `hb` with Hill stability from Ω = 0.5 to `to`.
 fn trace(hb: &HarmonicBalance, to: f64) -> Branch {
-    let p = WithStability::new(hb).unwrap();
+    let hill = Hill::new(hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(0.5));
-    Continuation::new(&p, Settings::default())
+    Continuation::new(hb, Settings::default())
         .unwrap()
+        .with_floquet(&hill)
         .run(&x0, 0.5, to)
         .unwrap()
 }

@@ -206,10 +206,11 @@ fn all_jumps(sweeps: Vec<SweepPrediction>) -> Vec<PredictedJump> {
 fn cubic_oscillator_jumps_land_on_the_other_stable_branch() {
     let system = StrutSystem::single_dof(0.05, 1.0, StrutLaw::Cubic { gamma: 1.0 });
     let hb = HarmonicBalance::new(system, HarmonicLayout::FIRST).unwrap();
-    let p = WithStability::new(&hb).unwrap();
+    let hill = Hill::new(&hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(1.0));
-    let branch = Continuation::new(&p, Settings::default())
+    let branch = Continuation::new(&hb, Settings::default())
         .unwrap()
+        .with_floquet(&hill)
         .run(&x0, 1.0, 3.2)
         .unwrap();
     let folds: Vec<f64> = branch.folds().map(|f| f.lambda).collect();

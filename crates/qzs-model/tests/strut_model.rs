@@ -124,7 +124,9 @@ fn newton_residual(hb: &HarmonicBalance, mut x: Vec<f64>, omega: f64) -> f64 {
     let (mut r, mut jx, mut jl) = (vec![0.0; n], nalgebra::DMatrix::zeros(n, n), vec![0.0; n]);
     let mut norm = f64::INFINITY;
     for _ in 0..50 {
-        continuation::Problem::residual_and_jacobian(hb, &x, omega, &mut r, &mut jx, &mut jl);
+        let p = hb.parameters_of(&hb.operating_at(omega));
+        let view = qzs_model::hb::faer_view(&mut jx);
+        continuation::Problem::residual_and_jacobian(hb, &x, &p, 0, &mut r, view, &mut jl);
         norm = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         if !norm.is_finite() || norm < 1e-13 {
             break;

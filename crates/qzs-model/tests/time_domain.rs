@@ -5,8 +5,8 @@
 mod common;
 
 use common::newton;
-use continuation::Problem;
-use nalgebra::{DMatrix, DVector};
+use continuation::{MatMut, Problem};
+use nalgebra::DVector;
 use qzs_model::harmonics::HarmonicLayout;
 use qzs_model::hb::HarmonicBalance;
 use qzs_model::params::Params;
@@ -100,8 +100,8 @@ impl Problem for OddBalance {
         2 * self.harmonics.len() * self.system.dofs()
     }
 
-    fn residual(&self, x: &[f64], omega: f64, out: &mut [f64]) {
-        let n = self.system.dofs();
+    fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+        let (n, omega) = (self.system.dofs(), p[0]);
         let excitation = self.system.excitation();
         out.fill(0.0);
         for j in 0..SAMPLES {
@@ -134,20 +134,23 @@ impl Problem for OddBalance {
         }
     }
 
-    fn jacobian(&self, x: &[f64], omega: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
+    fn jacobian(&self, x: &[f64], p: &[f64], mut jx: MatMut<'_, f64>) {
         let dim = self.dim();
         let (mut plus, mut minus) = (vec![0.0; dim], vec![0.0; dim]);
         for q in 0..dim {
             let step = 1e-6 * (x[q].abs() + 1e-4);
             let mut y = x.to_vec();
             y[q] = x[q] + step;
-            self.residual(&y, omega, &mut plus);
+            self.residual(&y, p, &mut plus);
             y[q] = x[q] - step;
-            self.residual(&y, omega, &mut minus);
+            self.residual(&y, p, &mut minus);
             for p in 0..dim {
                 jx[(p, q)] = (plus[p] - minus[p]) / (2.0 * step);
             }
         }
+    }
+
+    fn parameter_derivative(&self, _x: &[f64], _p: &[f64], _k: usize, jl: &mut [f64]) {
         jl.fill(0.0);
     }
 }
@@ -169,12 +172,12 @@ fn hb_curves(system: &StrutSystem, omegas: &[f64], higher: &[usize]) -> Vec<Vec<
     let mut u = hb.low_frequency_guess(&hb.operating_at(omegas[0]));
     let mut curves = vec![Vec::new(); 1 + higher.len()];
     for &omega in omegas {
-        u = newton(&hb, u.clone(), omega);
+        u = newton(&hb, u.clone(), &common::at_omega(&hb, omega));
         curves[0].push(hb.transmissibility(&u, &hb.operating_at(omega)));
         for (curve, balance) in curves[1..].iter_mut().zip(&balances) {
             let mut start = vec![0.0; balance.dim()];
             start[..2 * n].copy_from_slice(&u);
-            let w = newton(balance, start, omega);
+            let w = newton(balance, start, &[omega]);
             curve.push(fundamental_db(&w[..n], &w[n..2 * n], omega, &excitation));
         }
     }

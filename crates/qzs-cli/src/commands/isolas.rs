@@ -10,11 +10,11 @@ use crate::output::json::{BranchKind, Document, FoldCurveDoc, IsolaSearchDoc};
 use crate::progress::Progress;
 use crate::IsolasArgs;
 use continuation::{
-    search_isolas, AtFixedMu, Branch, Continuation, FoldCurve, FoundBranch, Homotopy, SearchInput,
+    search_isolas, Branch, Continuation, FoldCurve, FoundBranch, Homotopy, Problem, SearchInput,
     SearchProgress, SearchSettings, Settings, SpecialPoint,
 };
 use qzs_model::hb::{HarmonicBalance, HbParameter};
-use qzs_model::two_parameter::FrequencyAnd;
+use qzs_model::stability::Hill;
 use std::time::Instant;
 
 /// Default of `--homotopy-from`: a ζ at which the paper's response is connected.
@@ -85,12 +85,10 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
             "the homotopy in ζ needs the same ζ in every DOF; set --zeta or add --no-homotopy",
         ));
     }
-    let mut problem = FrequencyAnd::new(hb, HbParameter::Zeta).map_err(CliError::failure)?;
-    if !args.trace.no_stability {
-        problem = problem
-            .with_stability()
-            .map_err(|e| CliError::arg("--harmonics", e))?;
-    }
+    let hill = match args.trace.no_stability {
+        true => None,
+        false => Some(Hill::new(hb).map_err(|e| CliError::arg("--harmonics", e))?),
+    };
     let bounds = (
         args.trace.from.min(args.trace.to),
         args.trace.from.max(args.trace.to),
@@ -121,7 +119,10 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
         continuation: computed.settings.clone(),
         ..SearchSettings::default()
     };
+    let parameters = hb.parameters();
     let input = SearchInput {
+        parameters: &parameters,
+        lenses: LENSES,
         mu: target,
         bounds,
         known: std::slice::from_ref(&computed.branch),
@@ -130,15 +131,15 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
             branch,
         }),
         neighbours: &neighbours,
+        floquet: hill.as_ref().map(|h| h as _),
         seeds: &seeds,
         progress: Some(&show),
     };
-    let report = search_isolas(&problem, &input, &settings);
+    let report = search_isolas(hb, &input, &settings);
     progress.finish();
     let report = report.map_err(CliError::failure)?;
 
     let fold_limit = homotopy_from.unwrap_or(HOMOTOPY_FROM).max(2.0 * target);
-    let plain = FrequencyAnd::new(hb, HbParameter::Zeta).map_err(CliError::failure)?;
     let doc = &mut computed.doc;
     let mut fold_curves = Vec::new();
     for found in &report.branches {
@@ -156,8 +157,7 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
                     {
                         continue;
                     }
-                    let curve =
-                        fold_curve(&plain, b.id, fold, target, fold_limit, &computed.settings)?;
+                    let curve = fold_curve(hb, b.id, fold, target, fold_limit, &computed.settings)?;
                     ends.extend(curve.end.map(|e| e[1]));
                     fold_curves.push(curve);
                 }
@@ -190,6 +190,10 @@ fn compute(args: &IsolasArgs) -> Result<(Computed, (f64, f64)), CliError> {
     Ok((computed, (main_time, search_time)))
 }
 
+/// The lenses of the search: Ω, the frequency the branches are traced in, and ζ, uniform over
+/// the DOFs, held at the target.
+const LENSES: (usize, usize) = (HbParameter::Omega as usize, HbParameter::Zeta as usize);
+
 /// The main branch is also traced at these multiples of the target ζ; its crossings of every
 /// probe are seeds.
 const NEIGHBOURS: [f64; 4] = [0.8, 0.9, 1.1, 1.25];
@@ -206,15 +210,17 @@ fn kind(found: &FoundBranch) -> BranchKind {
 /// the target ζ up to `limit`: where ζ turns, this fold meets another one of the isola and both
 /// cease to exist.
 fn fold_curve(
-    problem: &FrequencyAnd,
+    hb: &HarmonicBalance,
     id: usize,
     fold: &SpecialPoint,
     target: f64,
     limit: f64,
     settings: &Settings,
 ) -> Result<FoldCurveDoc, CliError> {
+    let mut p = hb.parameters();
+    p[LENSES.1] = target;
     let curve =
-        FoldCurve::new(problem, fold, target, settings.fd_step).map_err(CliError::failure)?;
+        FoldCurve::new(hb, fold, &p, LENSES, settings.fd_step).map_err(CliError::failure)?;
     let s = Settings {
         detect_branch_points: false,
         detect_events: false,
@@ -223,6 +229,7 @@ fn fold_curve(
     let n = curve.start().len() - 1;
     let traced = Continuation::new(&curve, s)
         .map_err(CliError::failure)?
+        .with_lens(curve.mu_lens())
         .run(curve.start(), target, limit);
     Ok(match traced {
         Ok(b) => FoldCurveDoc {
@@ -250,10 +257,8 @@ fn response_at(
     (lo, hi): (f64, f64),
     settings: &Settings,
 ) -> Option<Branch> {
-    let problem = FrequencyAnd::new(hb, HbParameter::Zeta).ok()?;
-    let fixed = AtFixedMu {
-        problem: &problem,
-        mu: zeta,
-    };
-    trace::run_from_guesses(&fixed, hb, settings, (lo, hi)).ok()
+    let mut p = hb.parameters();
+    p[LENSES.1] = zeta;
+    let engine = || Ok(Continuation::new(hb, settings.clone())?.with_parameters(&p));
+    trace::run_from_guesses(hb, engine, (lo, hi)).ok()
 }

@@ -6,6 +6,7 @@
 use super::Model;
 use crate::atomic::Staged;
 use crate::error::CliError;
+use crate::hooks::{dof_of_monitor, Transmissibility};
 use crate::output::format::number;
 use crate::output::json::{
     finite, BranchDoc, BranchKind, Document, Floquet, HarmonicSelection, JumpDoc, LinearCurve,
@@ -13,7 +14,6 @@ use crate::output::json::{
     StopDoc, StopKind, SweepEndDoc, TimeDomain, WarningDoc, SCHEMA, SCHEMA_VERSION,
     SEGMENT_MATCH_DB,
 };
-use crate::problem::{dof_of_monitor, Traced};
 use crate::{KinematicsArg, LawArg, TraceArgs};
 use continuation::floquet::COINCIDENT;
 use continuation::{
@@ -22,7 +22,7 @@ use continuation::{
 };
 use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
 use qzs_model::harmonics::{Coefficient, HarmonicLayout};
-use qzs_model::hb::{HarmonicBalance, HbError, HbParameter};
+use qzs_model::hb::{HarmonicBalance, HbError};
 use qzs_model::kinematics::{ExactKinematics, Kinematics};
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::platform;
@@ -105,10 +105,10 @@ impl From<LawArg> for LawKind {
     }
 }
 
-/// ∞-norm of the residual of `x` at λ.
-fn residual_norm(p: &impl Problem, x: &[f64], lambda: f64) -> f64 {
-    let mut r = vec![0.0; p.dim()];
-    p.residual(x, lambda, &mut r);
+/// ∞-norm of the residual of `x` at Ω.
+fn residual_norm(hb: &HarmonicBalance, x: &[f64], omega: f64) -> f64 {
+    let mut r = vec![0.0; hb.dim()];
+    hb.evaluate(x, &hb.operating_at(omega), Some(&mut r), None);
     r.iter().fold(0.0_f64, |m, v| {
         if v.is_finite() {
             m.max(v.abs())
@@ -164,14 +164,14 @@ fn engine_error(e: ContinuationError, args: &TraceArgs) -> CliError {
     }
 }
 
-/// Traces `problem` from `from` to `to`, starting from the better of `hb`'s two start guesses
-/// and falling back to the other when the start fails, then (H > 1) to the start by harmonic
-/// enrichment (H = 1, 3, … solved in turn, which serves many harmonics at light damping); the
-/// first start failure when all do.
-pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
-    problem: &P,
-    hb: &HarmonicBalance,
-    settings: &Settings,
+/// Traces `hb` in Ω from `from` to `to` with the engine `engine` makes (its parameters, hooks
+/// and settings), starting from the better of `hb`'s two start guesses and falling back to the
+/// other when the start fails, then (H > 1) to the start by harmonic enrichment (H = 1, 3, …
+/// solved in turn, which serves many harmonics at light damping); the first start failure when
+/// all do.
+pub(crate) fn run_from_guesses<'a>(
+    hb: &'a HarmonicBalance,
+    engine: impl Fn() -> Result<Continuation<'a, HarmonicBalance>, ContinuationError>,
     (from, to): (f64, f64),
 ) -> Result<Branch, ContinuationError> {
     let mut first_error = None;
@@ -184,7 +184,7 @@ pub(crate) fn run_from_guesses<P: Problem + ?Sized>(
         .into_iter()
         .chain(std::iter::once_with(enriched).flatten())
     {
-        match Continuation::new(problem, settings.clone())?.run(&guess, from, to) {
+        match engine()?.run(&guess, from, to) {
             Ok(branch) => return Ok(branch),
             Err(
                 e @ (ContinuationError::StartFailed { .. }
@@ -380,6 +380,9 @@ fn stop_kind(reason: StopReason) -> StopKind {
         StopReason::MinStep => StopKind::MinStep,
         StopReason::ClosedLoop => StopKind::ClosedLoop,
         StopReason::Retraced { .. } => StopKind::Retraced,
+        StopReason::Observer => {
+            unreachable!("the CLI's observer, the progress spinner, never stops a run")
+        }
     }
 }
 
@@ -686,10 +689,6 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
     };
     let hb = HarmonicBalance::with_kinematics(system, layout, kinematics)
         .map_err(|e: HbError| CliError::arg("--harmonics", e))?;
-    let operating = hb.operating().with(HbParameter::Omega, args.from);
-    let hb = hb
-        .with_parameter(HbParameter::Omega, operating)
-        .map_err(CliError::failure)?;
 
     // The continuation, with a spinner on a terminal and heartbeat lines otherwise.
     let progress = crate::progress::Progress::counter("tracing", "points")?;
@@ -697,13 +696,18 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         true => None,
         false => Some(Hill::new(&hb).map_err(|e| CliError::arg("--harmonics", e))?),
     };
-    let problem = Traced {
-        hb: &hb,
-        progress: &progress,
-        hill,
+    let monitors = Transmissibility { hb: &hb };
+    let engine = || {
+        let engine = Continuation::new(&hb, settings.clone())?
+            .with_monitors(&monitors)
+            .with_observer(&progress);
+        Ok(match &hill {
+            Some(hill) => engine.with_floquet(hill),
+            None => engine,
+        })
     };
-    let branch = run_from_guesses(&problem, &hb, &settings, (args.from, args.to))
-        .map_err(|e| engine_error(e, args));
+    let branch =
+        run_from_guesses(&hb, engine, (args.from, args.to)).map_err(|e| engine_error(e, args));
     progress.finish();
     let branch = branch?;
 
@@ -754,7 +758,7 @@ pub(crate) fn compute(args: &TraceArgs) -> Result<Computed, CliError> {
         .map(|td| segment_exits(&hb, &branch, td))
         .transpose()?;
     doc.provenance.kinematics = hb.kinematics().name().into();
-    if problem.hill.is_some() {
+    if hill.is_some() {
         let (jumps, ends) = predicted_jumps(&hb, &branch, (args.from, args.to));
         doc.predicted_jumps = Some(jumps);
         doc.prediction_ends = Some(ends);

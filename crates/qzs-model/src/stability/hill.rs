@@ -33,7 +33,7 @@
 //! docs/stability.md).
 
 use crate::harmonics::{Coefficient, HarmonicLayout};
-use crate::hb::{HarmonicBalance, HbError, Operating, StrutBalance};
+use crate::hb::{faer_view, HarmonicBalance, HbError, Operating, StrutBalance};
 use continuation::Floquet;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
@@ -125,8 +125,7 @@ impl Hill {
     pub fn with_layout(hb: &HarmonicBalance, layout: HarmonicLayout) -> Result<Self, HbError> {
         let system = hb.system().clone();
         let balance = StrutBalance::for_law(&system.law, layout)?;
-        let perturbation = HarmonicBalance::with_balance(system, layout, balance)?
-            .with_parameter(hb.parameter(), hb.operating())?;
+        let perturbation = HarmonicBalance::with_balance(system, layout, balance)?;
         let embed = hb
             .layout()
             .coefficients()
@@ -188,7 +187,7 @@ impl Hill {
         let big = n * coefficients.len();
         let u = self.embed(x);
         let mut jp = DMatrix::zeros(big, big);
-        hp.evaluate(&u, operating, None, Some(&mut jp));
+        hp.evaluate(&u, operating, None, Some(faer_view(&mut jp)));
         let omega = operating.omega;
         let zeta = |d: usize| operating.zeta.unwrap_or(hp.system().zeta[d]);
 
@@ -302,7 +301,8 @@ impl Hill {
             .iter()
             .map(|&i| self.safety * result.errors[i] * result.period)
             .collect();
-        let mut floquet = Floquet::new(result.multipliers(), tolerances);
+        let mut floquet =
+            Floquet::new(result.multipliers(), tolerances).expect("one tolerance per multiplier");
         floquet.exponents = result.exponents();
         floquet
     }
@@ -488,7 +488,7 @@ mod tests {
         let (n, coefficients) = (hp.dofs(), hp.layout().coefficients());
         let big = n * coefficients.len();
         let mut jp = DMatrix::zeros(big, big);
-        hp.evaluate(&hill.embed(x), op, None, Some(&mut jp));
+        hp.evaluate(&hill.embed(x), op, None, Some(faer_view(&mut jp)));
         let a = Mat::<f64>::from_fn(2 * big, 2 * big, |i, j| {
             if i < big {
                 return f64::from(u8::from(j == big + i));
@@ -524,7 +524,7 @@ mod tests {
         let mut r = vec![0.0; x.len()];
         let mut jx = DMatrix::zeros(x.len(), x.len());
         for _ in 0..30 {
-            hb.evaluate(&x, &op, Some(&mut r), Some(&mut jx));
+            hb.evaluate(&x, &op, Some(&mut r), Some(faer_view(&mut jx)));
             let dx = jx
                 .clone()
                 .lu()
@@ -547,7 +547,7 @@ mod tests {
             let hp = &hill.perturbation;
             let big = hp.dofs() * hp.layout().coefficients().len();
             let mut jp = DMatrix::zeros(big, big);
-            hp.evaluate(&hill.embed(&x), &op, None, Some(&mut jp));
+            hp.evaluate(&hill.embed(&x), &op, None, Some(faer_view(&mut jp)));
             let classes = parity_classes(&jp, &hp.layout().coefficients(), hp.dofs());
             assert_eq!(classes.len(), 2, "H = {h}: the odd solution decouples");
             let split = hill.analyse(&x, &op).eigenvalues;

@@ -386,7 +386,7 @@ fn settle(
 }
 
 /// Predicted jumps of a slow up-sweep and a slow down-sweep over `range` (Ω_lo, Ω_hi) along
-/// `branch`, traced in Ω (with Floquet data, e.g. by [`super::WithStability`]; a point without it
+/// `branch`, traced in Ω (with Floquet data, e.g. from [`super::Hill`] as the run's Floquet provider; a point without it
 /// counts as stable, so only folds end segments) of `hb`. The up-sweep first, then the down-sweep.
 pub fn predict(
     hb: &HarmonicBalance,

@@ -1,6 +1,6 @@
 //! Stability of harmonic-balance solutions: Floquet exponents by Hill's method ([`hill`]), checked
-//! by the monodromy matrix of the variational equations ([`monodromy`]), and the continuation
-//! problem that reports them at every accepted point ([`WithStability`]), time-domain checks of
+//! by the monodromy matrix of the variational equations ([`monodromy`]), reported to the engine at
+//! every accepted point by [`Hill`] as its [`FloquetProvider`], time-domain checks of
 //! the orbits ([`time_check`]), the predicted jumps of slow sweeps ([`jumps`]) and where a sweep
 //! measured on a branch segment leaves it ([`sweep_exit`]). docs/stability.md.
 
@@ -18,54 +18,13 @@ pub use monodromy::{monodromy_matrix, monodromy_multipliers};
 pub use sweep_exit::{jump_exits, sweep_exit, JumpExit, SweepExit};
 pub use time_check::{orbit_deviation, OrbitDeviation};
 
-use crate::hb::HarmonicBalance;
-use continuation::{Floquet, Problem};
-use nalgebra::DMatrix;
+use crate::hb::Operating;
+use continuation::{Floquet, FloquetProvider};
 
-/// A harmonic balance that also reports Hill's Floquet data of each accepted point to the engine.
-#[derive(Debug, Clone)]
-pub struct WithStability<'a> {
-    /// The balance traced (residual and Jacobians are delegated to it).
-    pub hb: &'a HarmonicBalance,
-    /// Hill's method for its solutions.
-    pub hill: Hill,
-}
-
-impl<'a> WithStability<'a> {
-    /// `hb` with Hill's method over all harmonics 0..=H of its layout, eigenvector selection.
-    pub fn new(hb: &'a HarmonicBalance) -> Result<Self, crate::hb::HbError> {
-        Ok(WithStability {
-            hb,
-            hill: Hill::new(hb)?,
-        })
-    }
-}
-
-impl Problem for WithStability<'_> {
-    fn dim(&self) -> usize {
-        self.hb.dim()
-    }
-
-    fn residual(&self, x: &[f64], lambda: f64, out: &mut [f64]) {
-        self.hb.residual(x, lambda, out)
-    }
-
-    fn jacobian(&self, x: &[f64], lambda: f64, jx: &mut DMatrix<f64>, jl: &mut [f64]) {
-        self.hb.jacobian(x, lambda, jx, jl)
-    }
-
-    fn residual_and_jacobian(
-        &self,
-        x: &[f64],
-        lambda: f64,
-        out: &mut [f64],
-        jx: &mut DMatrix<f64>,
-        jl: &mut [f64],
-    ) {
-        self.hb.residual_and_jacobian(x, lambda, out, jx, jl)
-    }
-
-    fn floquet(&self, x: &[f64], lambda: f64) -> Option<Floquet> {
-        Some(self.hill.floquet(x, &self.hb.operating_at(lambda)))
+/// Hill's method as the engine's stability hook: the Floquet data of the solution `x` at the
+/// balance's parameter vector `p` ([`Operating::from_parameters`]).
+impl FloquetProvider for Hill {
+    fn floquet(&self, x: &[f64], p: &[f64]) -> Option<Floquet> {
+        Some(Hill::floquet(self, x, &Operating::from_parameters(p)))
     }
 }

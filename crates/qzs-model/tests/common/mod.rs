@@ -3,6 +3,7 @@
 
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
+use qzs_model::hb::{faer_view, HarmonicBalance};
 
 /// Deterministic uniform numbers in [-1, 1) (64-bit LCG, Knuth's constants).
 #[allow(dead_code)]
@@ -23,21 +24,26 @@ impl Lcg {
     }
 }
 
-/// Plain Newton on F(x, λ) = 0 at fixed λ; panics if it does not converge to |F| < 1e-13·scale.
+/// The balance's parameter vector at its own values and frequency Ω = `omega`.
 #[allow(dead_code)]
-pub fn newton<P: Problem>(problem: &P, mut x: Vec<f64>, lambda: f64) -> Vec<f64> {
+pub fn at_omega(hb: &HarmonicBalance, omega: f64) -> Vec<f64> {
+    hb.parameters_of(&hb.operating_at(omega))
+}
+
+/// Plain Newton on F(x, p) = 0 at fixed p; panics if it does not converge to |F| < 1e-13·scale.
+#[allow(dead_code)]
+pub fn newton<P: Problem>(problem: &P, mut x: Vec<f64>, p: &[f64]) -> Vec<f64> {
     let n = problem.dim();
     let mut r = vec![0.0; n];
     let mut jx = DMatrix::zeros(n, n);
-    let mut jl = vec![0.0; n];
     for _ in 0..100 {
-        problem.residual(&x, lambda, &mut r);
+        problem.residual(&x, p, &mut r);
         let norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
         let scale = x.iter().map(|v| v.abs()).fold(1e-6, f64::max);
         if norm < 1e-15 * scale.max(1e-3) {
             return x;
         }
-        problem.jacobian(&x, lambda, &mut jx, &mut jl);
+        problem.jacobian(&x, p, faer_view(&mut jx));
         let step = jx
             .clone()
             .lu()
@@ -50,7 +56,7 @@ pub fn newton<P: Problem>(problem: &P, mut x: Vec<f64>, lambda: f64) -> Vec<f64>
             return x;
         }
     }
-    panic!("Newton did not converge at lambda = {lambda}");
+    panic!("Newton did not converge at p = {p:?}");
 }
 
 /// Central difference of a vector function along coordinate `k` with step `h`.
@@ -99,10 +105,11 @@ pub fn trace_hexapod_range(
 /// point (default settings).
 #[allow(dead_code)]
 pub fn trace_with_stability(hb: &qzs_model::hb::HarmonicBalance) -> continuation::Branch {
-    let p = qzs_model::stability::WithStability::new(hb).unwrap();
+    let hill = qzs_model::stability::Hill::new(hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
-    continuation::Continuation::new(&p, continuation::Settings::default())
+    continuation::Continuation::new(hb, continuation::Settings::default())
         .unwrap()
+        .with_floquet(&hill)
         .run(&x0, 0.01, 10.0)
         .unwrap()
 }
