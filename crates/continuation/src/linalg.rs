@@ -70,9 +70,16 @@ impl DenseLu {
         MatMut::from_column_major_slice_mut(&mut self.mat, self.m, self.m)
     }
 
-    /// The matrix last filled in (or its factors after [`DenseLu::factor`]).
-    pub fn matrix(&self) -> MatRef<'_, f64> {
-        MatRef::from_column_major_slice(&self.mat, self.m, self.m)
+    /// ‖A‖∞ = max_i Σ_j |a_ij| of the matrix last filled in (before it is factorised).
+    pub fn norm_inf(&mut self) -> f64 {
+        let sums = &mut self.work;
+        sums.fill(0.0);
+        for column in self.mat.chunks_exact(self.m) {
+            for (s, a) in sums.iter_mut().zip(column) {
+                *s += a.abs();
+            }
+        }
+        sums.iter().fold(0.0_f64, |m, &s| m.max(s))
     }
 
     /// Order m of the matrix.
@@ -191,27 +198,28 @@ impl DenseLu {
         solve::solve_in_place(lu, lu, perm, b, Par::Seq, MemStack::new(&mut self.mem));
     }
 
-    /// P b (into the work buffer and back), then L y = P b (unit lower), then U x = y.
+    /// P b into the work buffer, L y = P b (unit lower) there, then U x = y back into `rhs`
+    /// (entry by entry: no copy of the vector).
     fn solve_small(&mut self, rhs: &mut [f64]) {
         let m = self.m;
         let a = self.mat.as_slice();
-        for (w, p) in self.work.iter_mut().zip(&self.perm) {
+        let y = &mut self.work;
+        for (w, p) in y.iter_mut().zip(&self.perm) {
             *w = rhs[*p];
         }
-        rhs.copy_from_slice(&self.work);
         for k in 0..m {
-            let y = rhs[k];
-            if y != 0.0 {
-                for (r, l) in rhs[k + 1..].iter_mut().zip(&a[k * m + k + 1..(k + 1) * m]) {
-                    *r -= l * y;
+            let v = y[k];
+            if v != 0.0 {
+                for (r, l) in y[k + 1..].iter_mut().zip(&a[k * m + k + 1..(k + 1) * m]) {
+                    *r -= l * v;
                 }
             }
         }
         for k in (0..m).rev() {
-            rhs[k] /= a[k * m + k];
-            let x = rhs[k];
+            let x = y[k] / a[k * m + k];
+            rhs[k] = x;
             if x != 0.0 {
-                for (r, u) in rhs[..k].iter_mut().zip(&a[k * m..k * m + k]) {
+                for (r, u) in y[..k].iter_mut().zip(&a[k * m..k * m + k]) {
                     *r -= u * x;
                 }
             }

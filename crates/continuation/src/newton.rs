@@ -5,7 +5,7 @@
 
 use crate::linalg::{dot_w, norm_inf, DenseLu, Determinant, Singular};
 use crate::{Problem, Settings};
-use faer::{MatMut, MatRef};
+use faer::MatMut;
 use serde::{Deserialize, Serialize};
 
 /// Why an iterative method (Newton corrector, Moore–Spence Newton, secant locator) stopped.
@@ -142,7 +142,7 @@ pub fn newton<S: NewtonSystem + ?Sized>(
         if k == opts.max_iter {
             return report(IterStatus::MaxIterations, k, last_step);
         }
-        let at_round_off = res <= opts.residual_tol && res <= round_off_floor(lu.matrix(), y);
+        let at_round_off = res <= opts.residual_tol && res <= round_off_floor(lu, y);
         if lu.factor().is_err() {
             // A singular Jacobian at a point that already meets the residual tolerance (e.g. exactly
             // at a branch point) cannot be improved on: accept it.
@@ -286,12 +286,9 @@ pub fn damped_newton<P: Problem + ?Sized>(
 /// The size of round-off in G(y): 64 m ε ‖DG(y)‖∞ ‖y‖∞ (m unknowns; the terms of G are of the
 /// order of DG·y). A residual above it is not noise, so a stalled update there means no root
 /// nearby (e.g. past a cusp), not an ill-conditioned one.
-fn round_off_floor(jac: MatRef<'_, f64>, y: &[f64]) -> f64 {
+fn round_off_floor(jac: &mut DenseLu, y: &[f64]) -> f64 {
     let m = y.len() as f64;
-    let row_sum = (0..jac.nrows())
-        .map(|i| (0..jac.ncols()).map(|j| jac[(i, j)].abs()).sum::<f64>())
-        .fold(0.0_f64, f64::max);
-    64.0 * m * f64::EPSILON * row_sum * norm_inf(y)
+    64.0 * m * f64::EPSILON * jac.norm_inf() * norm_inf(y)
 }
 
 /// F(x, p) = 0 with λ = p[k] = y[n], bordered by the hyperplane cᵀy = σ, y = (x, λ):

@@ -29,6 +29,7 @@ use crate::settings::SettingsError;
 use crate::{step, Problem, Settings, SpecialKind};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
+use std::rc::Rc;
 use thiserror::Error;
 
 /// Initial direction of travel in λ.
@@ -123,10 +124,44 @@ pub enum Event {
     Stop(Stop),
 }
 
-/// Where tracing begins: the branch so far as flat (x, λ) vectors, the last one's tangent,
-/// determinant sign and Floquet data, and which of its segments may not be retraced.
+/// The points of a branch so far as (x, λ) vectors of length m, stored one after another.
+struct Path {
+    m: usize,
+    data: Vec<f64>,
+}
+
+impl Path {
+    /// The path of the points `ys`, each of length `m`.
+    fn new<'y>(m: usize, ys: impl IntoIterator<Item = &'y [f64]>) -> Self {
+        let mut path = Path {
+            m,
+            data: Vec::new(),
+        };
+        ys.into_iter().for_each(|y| path.push(y));
+        path
+    }
+
+    fn len(&self) -> usize {
+        self.data.len() / self.m
+    }
+
+    fn get(&self, k: usize) -> &[f64] {
+        &self.data[k * self.m..(k + 1) * self.m]
+    }
+
+    fn last(&self) -> &[f64] {
+        self.get(self.len() - 1)
+    }
+
+    fn push(&mut self, y: &[f64]) {
+        self.data.extend_from_slice(y);
+    }
+}
+
+/// Where tracing begins: the branch so far, the last point's tangent, determinant sign and
+/// Floquet data, and which of its segments may not be retraced.
 struct Start {
-    path: Vec<Vec<f64>>,
+    path: Path,
     t: Vec<f64>,
     det_sign: f64,
     floquet: Option<Floquet>,
@@ -287,7 +322,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         t.iter_mut().for_each(|v| *v *= orientation);
         let (first, control) = self.point(&y, 0.0, &report, 0, None);
         let start = Start {
-            path: vec![y.clone()],
+            path: Path::new(n + 1, [y.as_slice()]),
             origin: (y, t.clone(), false),
             t,
             det_sign: orientation * det.sign,
@@ -360,7 +395,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                     let (second, c1) = self.point(&y, ds, &report, 1, None);
                     let control = if c0 == Control::Stop { c0 } else { c1 };
                     let start = Start {
-                        path: vec![y_bp, y.clone()],
+                        path: Path::new(n + 1, [y_bp.as_slice(), y.as_slice()]),
                         origin: (y, t.clone(), false),
                         t,
                         det_sign: det.sign,
@@ -423,14 +458,14 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
     ) -> Result<Trace<'_, 'a, P>, ContinuationError> {
         let n = self.problem.dim();
         let flat = |p: &Point| -> Vec<f64> { p.x.iter().copied().chain([p.lambda]).collect() };
-        let path: Vec<Vec<f64>> = branch.points.iter().map(flat).collect();
-        if let Some(bad) = path.iter().find(|y| y.len() != n + 1) {
+        let ys: Vec<Vec<f64>> = branch.points.iter().map(flat).collect();
+        if let Some(bad) = ys.iter().find(|y| y.len() != n + 1) {
             return Err(ContinuationError::Dimension {
                 expected: n,
                 got: bad.len() - 1,
             });
         }
-        let [.., before, last] = path.as_slice() else {
+        let [.., before, last] = ys.as_slice() else {
             return Err(ContinuationError::Resume("fewer than two points"));
         };
         check_bounds(bounds, last[n])?;
@@ -456,11 +491,11 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         }
         .ok_or(ContinuationError::Resume("the last point does not correct"))?;
         let last_point = branch.points.last().expect("two points at least");
-        let first = path[0].clone();
+        let first = ys[0].clone();
         let left = dist_w(&y, &first, w) > 3.0 * length;
-        let first_tangent = unit_secant(&path[0], &path[1], w);
+        let first_tangent = unit_secant(&ys[0], &ys[1], w);
         let start = Start {
-            path,
+            path: Path::new(n + 1, ys.iter().map(Vec::as_slice)),
             origin: (first, first_tangent, left),
             t,
             det_sign: det.sign,
@@ -557,10 +592,12 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
 /// [`Event::Stop`]. Dropping it early leaves the branch where it is.
 pub struct Trace<'c, 'a, P: Problem + ?Sized> {
     engine: &'c mut Continuation<'a, P>,
+    /// The engine's settings, shared with each step (they do not change during a run).
+    settings: Rc<Settings>,
     bounds: (f64, f64),
     pending: VecDeque<Event>,
     done: bool,
-    path: Vec<Vec<f64>>,
+    path: Path,
     y: Vec<f64>,
     t: Vec<f64>,
     det_sign: f64,
@@ -598,7 +635,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
             checked,
             origin,
         } = start;
-        let y = path.last().expect("a trace starts at a point").clone();
+        let y = path.last().to_vec();
         let n = y.len() - 1;
         let m = match (engine.settings.detect_events, engine.monitors) {
             (true, Some(monitors)) => monitors.count(),
@@ -611,7 +648,9 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
         let mut segments: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
         segments[usize::from(det_sign > 0.0)].extend(checked);
         let ds = engine.settings.ds_initial;
+        let settings = Rc::new(engine.settings.clone());
         let mut trace = Trace {
+            settings,
             engine,
             bounds,
             pending: first.into_iter().map(Event::Point).collect(),
@@ -662,7 +701,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
 
     /// Queues the stop at the last point.
     fn finish(&mut self, reason: StopReason, residual_norm: f64) {
-        let last = self.path.last().expect("a branch has its start point");
+        let last = self.path.last();
         let n = last.len() - 1;
         self.pending.push_back(Event::Stop(Stop {
             reason,
@@ -675,7 +714,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
 
     /// Steps until one step is accepted (its events queued) or the run stops.
     fn advance(&mut self) {
-        let s = self.engine.settings.clone();
+        let s = Rc::clone(&self.settings);
         let problem = self.engine.problem;
         let n = self.y.len() - 1;
         let w = s.state_weight;
@@ -788,8 +827,8 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                 self.pending
                     .extend(changes.map(|f| Event::StabilityChange(f.1)));
                 let res = point.residual_norm;
-                self.path
-                    .push(point.x.iter().copied().chain([point.lambda]).collect());
+                let y_bound: Vec<f64> = point.x.iter().copied().chain([point.lambda]).collect();
+                self.path.push(&y_bound);
                 self.pending.push_back(Event::Point(point));
                 self.finish(StopReason::ParameterBound(bound), res);
                 return;
@@ -804,7 +843,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
             self.floquet = point.floquet.clone();
             self.residual_norm = point.residual_norm;
             self.pending.push_back(Event::Point(point));
-            self.path.push(self.y_new.clone());
+            self.path.push(&self.y_new);
             let side = usize::from(det_new.sign > 0.0);
             let (y_new, t_new) = (&self.y_new, &self.t_new);
             if let Some(over_point) =
@@ -885,17 +924,11 @@ fn check_bounds((lo, hi): (f64, f64), lambda0: f64) -> Result<(), ContinuationEr
 /// The earlier segment k, from `points[k]` to `points[k + 1]` (one of `segments`), that the new
 /// point `y` lies on, within a quarter of the segment's length (W-norm), while its tangent `t`
 /// points against the segment: the path is running back over states it already passed.
-fn retraced(
-    points: &[Vec<f64>],
-    segments: &[usize],
-    y: &[f64],
-    t: &[f64],
-    w: f64,
-) -> Option<usize> {
+fn retraced(points: &Path, segments: &[usize], y: &[f64], t: &[f64], w: f64) -> Option<usize> {
     let n = y.len() - 1;
     let lambda = y[n];
     segments.iter().copied().find(|&k| {
-        let (a, b) = (&points[k], &points[k + 1]);
+        let (a, b) = (points.get(k), points.get(k + 1));
         if lambda < a[n].min(b[n]) || lambda > a[n].max(b[n]) {
             return false;
         }
@@ -944,9 +977,10 @@ mod tests {
     /// closed loop comes back that way) or when it lies beside the segment (a neighbouring leg).
     #[test]
     fn a_point_on_an_earlier_segment_moving_back_along_it_is_a_retrace() {
-        let points: Vec<Vec<f64>> = (0..6)
+        let ys: Vec<Vec<f64>> = (0..6)
             .map(|i| point(0.2 * i as f64, 0.1 * i as f64))
             .collect();
+        let points = Path::new(2, ys.iter().map(Vec::as_slice));
         let segments: Vec<usize> = (0..5).collect();
         let norm = 5.0_f64.sqrt();
         let back = [-2.0 / norm, -1.0 / norm];
