@@ -8,7 +8,6 @@ use qzs_model::periodic::balance::HarmonicBalance;
 use qzs_model::periodic::hill::Hill;
 use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
-use qzs_model::stability::WithStability;
 use qzs_model::strut::StrutLaw;
 use std::hint::black_box;
 use std::time::Instant;
@@ -41,10 +40,11 @@ fn stability(c: &mut Criterion) {
         });
     }
     let hb = hexapod(0.01, 1);
-    let problem = WithStability::new(&hb).expect("hill");
+    let hill = Hill::new(&hb).expect("hill");
     let start = hb.low_frequency_guess(&hb.operating_at(0.01));
     let run = || {
-        Continuation::new(&problem, Settings::default())
+        Continuation::new(&hb, Settings::default())
+            .map(|engine| engine.with_floquet(&hill))
             .and_then(|mut engine| engine.run(&start, 0.01, 10.0))
             .expect("trace")
     };

@@ -13,7 +13,6 @@
 //! - [`harmonic_order`]: automatic choice of the number of harmonics H (`--harmonics auto`).
 //! - [`transmissibility`]: Eqs. 15-16 and the linear counterpart in closed form.
 //! - [`stability`]: Hill's data reported to the engine, time checks, predicted jumps of sweeps.
-//! - [`two_parameter`]: the balance as R(U; Ω, μ) for isola search and fold-curve continuation.
 //! - [`time_domain`]: integration of the equations of motion and frequency sweeps (Eq. 17).
 
 pub mod harmonic_order;
@@ -27,4 +26,3 @@ pub mod strut;
 pub mod strut_model;
 pub mod time_domain;
 pub mod transmissibility;
-pub mod two_parameter;

@@ -7,7 +7,6 @@ use qzs_model::periodic::hill::*;
 use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::periodic::monodromy::*;
 use qzs_model::periodic::system::SecondOrderSystem;
-use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;
 
 /// x'' + 0.1x' + x³ = cos Ωt: folds near Ω = 1.31 and 2.95.
@@ -24,10 +23,11 @@ fn odd(h: usize) -> HarmonicLayout {
 
 /// Traces `hb` with Hill stability from Ω = 0.5 to `to`.
 fn trace(hb: &HarmonicBalance<StrutLaw>, to: f64) -> Branch {
-    let p = WithStability::new(hb).unwrap();
+    let hill = Hill::new(hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(0.5));
-    Continuation::new(&p, Settings::default())
+    Continuation::new(hb, Settings::default())
         .unwrap()
+        .with_floquet(&hill)
         .run(&x0, 0.5, to)
         .unwrap()
 }

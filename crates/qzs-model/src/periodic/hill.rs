@@ -32,10 +32,10 @@
 //! times [`Hill::safety`], is the uncertainty of Re s_i used to decide stability (see
 //! docs/stability.md).
 
-use crate::periodic::balance::{ElementBalance, HarmonicBalance, HbError, Operating};
+use crate::periodic::balance::{faer_view, ElementBalance, HarmonicBalance, HbError, Operating};
 use crate::periodic::law::ForceLaw;
 use crate::periodic::layout::{Coefficient, HarmonicLayout};
-use continuation::Floquet;
+use continuation::{Floquet, FloquetProvider};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
 use faer::{Mat, Par};
@@ -133,8 +133,7 @@ impl<L: ForceLaw> Hill<L> {
     pub fn with_layout(hb: &HarmonicBalance<L>, layout: HarmonicLayout) -> Result<Self, HbError> {
         let system = hb.system().clone();
         let balance = ElementBalance::for_law(&system.law, layout)?;
-        let perturbation = HarmonicBalance::with_balance(system, layout, balance)?
-            .with_parameter(hb.parameter(), hb.operating())?;
+        let perturbation = HarmonicBalance::with_balance(system, layout, balance)?;
         let embed = hb
             .layout()
             .coefficients()
@@ -196,7 +195,7 @@ impl<L: ForceLaw> Hill<L> {
         let big = n * coefficients.len();
         let u = self.embed(x);
         let mut jp = DMatrix::zeros(big, big);
-        hp.evaluate(&u, operating, None, Some(&mut jp));
+        hp.evaluate(&u, operating, None, Some(faer_view(&mut jp)));
         let omega = operating.omega;
         let zeta = |d: usize| operating.zeta.unwrap_or(hp.system().zeta[d]);
 
@@ -310,7 +309,8 @@ impl<L: ForceLaw> Hill<L> {
             .iter()
             .map(|&i| self.safety * result.errors[i] * result.period)
             .collect();
-        let mut floquet = Floquet::new(result.multipliers(), tolerances);
+        let mut floquet =
+            Floquet::new(result.multipliers(), tolerances).expect("one tolerance per multiplier");
         floquet.exponents = result.exponents();
         floquet
     }
@@ -466,6 +466,14 @@ fn eigen(a: &Mat<f64>) -> (Vec<(f64, f64)>, ComplexVectors, ComplexVectors) {
     (values, left, right)
 }
 
+/// Hill's method as the engine's stability hook: the Floquet data of the solution `x` at the
+/// balance's parameter vector `p` ([`Operating::from_parameters`]).
+impl<L: ForceLaw> FloquetProvider for Hill<L> {
+    fn floquet(&self, x: &[f64], p: &[f64]) -> Option<Floquet> {
+        Some(Hill::floquet(self, x, &Operating::from_parameters(p)))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -497,7 +505,7 @@ mod tests {
         let (n, coefficients) = (hp.dofs(), hp.layout().coefficients());
         let big = n * coefficients.len();
         let mut jp = DMatrix::zeros(big, big);
-        hp.evaluate(&hill.embed(x), op, None, Some(&mut jp));
+        hp.evaluate(&hill.embed(x), op, None, Some(faer_view(&mut jp)));
         let a = Mat::<f64>::from_fn(2 * big, 2 * big, |i, j| {
             if i < big {
                 return f64::from(u8::from(j == big + i));
@@ -533,7 +541,7 @@ mod tests {
         let mut r = vec![0.0; x.len()];
         let mut jx = DMatrix::zeros(x.len(), x.len());
         for _ in 0..30 {
-            hb.evaluate(&x, &op, Some(&mut r), Some(&mut jx));
+            hb.evaluate(&x, &op, Some(&mut r), Some(faer_view(&mut jx)));
             let dx = jx
                 .clone()
                 .lu()
@@ -556,7 +564,7 @@ mod tests {
             let hp = &hill.perturbation;
             let big = hp.dofs() * hp.layout().coefficients().len();
             let mut jp = DMatrix::zeros(big, big);
-            hp.evaluate(&hill.embed(&x), &op, None, Some(&mut jp));
+            hp.evaluate(&hill.embed(&x), &op, None, Some(faer_view(&mut jp)));
             let classes = parity_classes(&jp, &hp.layout().coefficients(), hp.dofs());
             assert_eq!(classes.len(), 2, "H = {h}: the odd solution decouples");
             let split = hill.analyse(&x, &op).eigenvalues;

@@ -23,8 +23,8 @@
 
 use super::leaving::{leaving, Leaving};
 use super::time_check::{self, fourier_coefficients};
-use super::Hill;
 use crate::periodic::balance::HarmonicBalance;
+use crate::periodic::hill::Hill;
 use crate::strut::StrutLaw;
 use crate::time_domain::{self, Direction, Status, SweepError, SweepSettings};
 use crate::transmissibility::Transmissibility;
@@ -379,7 +379,7 @@ fn settle(
 }
 
 /// Predicted jumps of a slow up-sweep and a slow down-sweep over `range` (Ω_lo, Ω_hi) along
-/// `branch`, traced in Ω (with Floquet data, e.g. by [`super::WithStability`]; a point without it
+/// `branch`, traced in Ω (with Floquet data, e.g. from [`Hill`] as the run's Floquet provider; a point without it
 /// counts as stable, so only folds end segments) of `hb`. The up-sweep first, then the down-sweep.
 pub fn predict(
     hb: &HarmonicBalance<StrutLaw>,

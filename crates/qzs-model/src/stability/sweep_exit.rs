@@ -8,8 +8,8 @@
 //! on and follows that segment, with Hill's method point by point, to where it ends.
 
 use super::leaving::{leaving, turns_back, Leaving};
-use super::Hill;
 use crate::periodic::balance::HarmonicBalance;
+use crate::periodic::hill::Hill;
 use crate::strut::StrutLaw;
 use crate::time_domain::{match_jumps, Direction, Status, SweepResult};
 use crate::transmissibility::Transmissibility;
