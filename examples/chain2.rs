@@ -4,11 +4,11 @@
 //! generic periodic-orbit layer and the continuation engine. `cargo run --release --example chain2`
 use continuation::{Continuation, Settings};
 use nalgebra::DMatrix;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::hill::Hill;
-use qzs_model::periodic::law::ForceLaw;
-use qzs_model::periodic::layout::HarmonicLayout;
-use qzs_model::periodic::system::SecondOrderSystem;
+use periodic::balance::HarmonicBalance;
+use periodic::hill::Hill;
+use periodic::law::ForceLaw;
+use periodic::layout::HarmonicLayout;
+use periodic::system::SecondOrderSystem;
 
 /// Elements 0 and 1: the ground springs k δ; element 2: the coupling k_c δ + k₃ δ³.
 #[derive(Debug, Clone)]
@@ -20,18 +20,10 @@ pub struct Chain {
 
 impl ForceLaw for Chain {
     fn force(&self, element: usize, d: f64) -> f64 {
-        if element < 2 {
-            self.k * d
-        } else {
-            d * (self.kc + self.k3 * d * d)
-        }
+        [self.k * d, self.k * d, d * (self.kc + self.k3 * d * d)][element]
     }
     fn stiffness(&self, element: usize, d: f64) -> f64 {
-        if element < 2 {
-            self.k
-        } else {
-            self.kc + 3.0 * self.k3 * d * d
-        }
+        [self.k, self.k, self.kc + 3.0 * self.k3 * d * d][element]
     }
     fn degree(&self) -> Option<usize> {
         Some(3)
@@ -42,7 +34,8 @@ impl ForceLaw for Chain {
 }
 
 /// The folds (Ω, fundamental amplitude of the stretch u₁ − u₂) of the branch traced over
-/// Ω ∈ [0.5, 2.5] with `harmonics` (odd) harmonics, and the number of Hill-unstable points.
+/// Ω ∈ [0.5, 2.5] with `harmonics` (odd) harmonics, Hill's method handed to the engine as its
+/// stability provider, and the number of unstable points.
 pub fn folds(law: Chain, damping: f64, forcing: f64, harmonics: usize) -> (Vec<(f64, f64)>, usize) {
     let j = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 1.0, -1.0]);
     let system =
@@ -62,20 +55,14 @@ pub fn folds(law: Chain, damping: f64, forcing: f64, harmonics: usize) -> (Vec<(
         ..Settings::default()
     };
     let branch = Continuation::new(&hb, settings)
-        .and_then(|mut c| c.run(&start, 0.5, 2.5))
+        .map(|engine| engine.with_floquet(&hill))
+        .and_then(|mut engine| engine.run(&start, 0.5, 2.5))
         .expect("trace");
     let stretch = |x: &[f64]| (x[0] - x[1]).hypot(x[2] - x[3]); // blocks a₁, b₁ of (u₁, u₂)
-    let unstable = branch.points.iter().filter(|p| {
-        let result = hill.analyse(&p.x, &hb.operating_at(p.lambda));
-        result
-            .multipliers()
-            .iter()
-            .any(|(re, im)| re.hypot(*im) > 1.0 + 1e-6)
-    });
-    let unstable = unstable.count();
+    let unstable = branch.points.iter().filter(|p| p.stable == Some(false));
     (
         branch.folds().map(|f| (f.lambda, stretch(&f.x))).collect(),
-        unstable,
+        unstable.count(),
     )
 }
 

@@ -2,9 +2,9 @@
 //! (H = 1) from Ω = 0.01 to 10, its folds and the peak fundamental transmissibility of each DOF.
 //! `cargo run --release --example hexapod [zeta]` (default ζ = 0.01; the paper's is 0.1).
 use continuation::{Continuation, Settings};
+use periodic::balance::HarmonicBalance;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::{platform, DOF_NAMES};
 use qzs_model::transmissibility::Transmissibility;
 

@@ -4,9 +4,9 @@
 
 mod common;
 use common::*;
+use periodic::balance::HarmonicBalance;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 
 fn fold_count(doc: &serde_json::Value) -> usize {

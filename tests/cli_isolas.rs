@@ -8,9 +8,9 @@
 mod common;
 use common::*;
 use continuation::Problem;
+use periodic::balance::HarmonicBalance;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use serde_json::Value;
 

@@ -9,7 +9,7 @@
 
 use crate::progress::Progress;
 use continuation::{Control, Monitors, Observer, Point};
-use qzs_model::periodic::balance::{HarmonicBalance, Operating};
+use periodic::balance::{HarmonicBalance, Operating};
 use qzs_model::strut::StrutLaw;
 use qzs_model::transmissibility::Transmissibility;
 

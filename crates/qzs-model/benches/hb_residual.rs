@@ -4,9 +4,9 @@
 use continuation::Problem;
 use criterion::{criterion_group, criterion_main, Criterion};
 use faer::Mat;
+use periodic::balance::HarmonicBalance;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use std::hint::black_box;
 

@@ -3,10 +3,10 @@
 
 use continuation::{Continuation, Settings};
 use criterion::{criterion_group, criterion_main, Criterion};
+use periodic::balance::HarmonicBalance;
+use periodic::hill::Hill;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::hill::Hill;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use qzs_model::strut::StrutLaw;
 use std::hint::black_box;

@@ -3,7 +3,7 @@
 
 use continuation::{Continuation, Settings};
 use criterion::{criterion_group, criterion_main, Criterion};
-use qzs_model::periodic::layout::HarmonicLayout;
+use periodic::layout::HarmonicLayout;
 use qzs_model::strut_model::StrutModel;
 use std::hint::black_box;
 use std::time::Instant;

@@ -3,9 +3,9 @@
 
 use continuation::{Continuation, Settings};
 use criterion::{criterion_group, criterion_main, Criterion};
+use periodic::balance::HarmonicBalance;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use std::hint::black_box;
 use std::time::Instant;

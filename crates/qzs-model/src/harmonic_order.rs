@@ -14,15 +14,15 @@
 //! ([`HarmonicBalance::transmissibility_rms`]); a point whose correction fails counts as an
 //! infinite change. The first H with e(H) < T is chosen; each H tried is recorded with its e(H).
 
-use crate::periodic::balance::{HarmonicBalance, HbError, HbParameter};
-use crate::periodic::elongation::Kinematics;
-use crate::periodic::layout::HarmonicLayout;
-use crate::periodic::system::SecondOrderSystem;
 use crate::strut::StrutLaw;
 use crate::transmissibility::Transmissibility;
 use continuation::{
     Branch, Continuation, ContinuationError, Corrector, NewtonOptions, Problem, Settings,
 };
+use periodic::balance::{HarmonicBalance, HbError, HbParameter};
+use periodic::elongation::Kinematics;
+use periodic::layout::HarmonicLayout;
+use periodic::system::SecondOrderSystem;
 
 /// What [`select_harmonics`] needs besides the system.
 #[derive(Debug, Clone, PartialEq)]

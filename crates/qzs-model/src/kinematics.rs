@@ -10,7 +10,7 @@
 //! so the exact form reduces to the paper's. [`ExactKinematics`] is an [`Elongation`]: the
 //! restoring force keeps the structure of Eq. 10, F̄_R(ū) = D (∂δ̄/∂ū)ᵀ f̄(δ̄(ū)) (virtual work with θ
 //! as generalised coordinates; the inertia stays the paper's diagonal one), and its Jacobian is
-//! ∂F̄_R/∂ū = D Σ_i [f̄'(δ̄_i) ∇δ̄_i ∇δ̄_iᵀ + f̄(δ̄_i) ∇²δ̄_i] ([`crate::periodic::elongation::restoring`]),
+//! ∂F̄_R/∂ū = D Σ_i [f̄'(δ̄_i) ∇δ̄_i ∇δ̄_iᵀ + f̄(δ̄_i) ∇²δ̄_i] ([`periodic::elongation::restoring`]),
 //! with ∇δ̄_i and ∇²δ̄_i in closed form.
 //!
 //! δ̄ is not odd in ū (the length is quadratic in the joint displacement), so the exact
@@ -18,8 +18,8 @@
 
 use crate::hexapod::{Hexapod, N};
 use crate::params::Params;
-use crate::periodic::elongation::Elongation;
 use nalgebra::{Matrix3, Vector3};
+use periodic::elongation::Elongation;
 
 /// The joints of a six-strut platform, for the exact strut lengths.
 #[derive(Debug, Clone, PartialEq)]

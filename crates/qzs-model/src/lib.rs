@@ -1,7 +1,7 @@
 //! The six-DOF vibration isolation platform on a hexapod of quasi-zero-stiffness struts
 //! (Zhou et al., ASME J. Vib. Acoust. 139, 034502, 2017), with the conventions of docs/model.md.
 //!
-//! The periodic-orbit layer ([`periodic`]: harmonic balance with AFT, Hill, monodromy, shooting,
+//! The periodic-orbit crate ([`periodic`]: harmonic balance with AFT, Hill, monodromy, shooting,
 //! RK4) is generic over the system and its force law; this crate makes the platform one instance:
 //!
 //! - [`strut`]: the magnet strut law (Eqs. 1-5), α_QZS and the cubic fit γ, a [`periodic::law::ForceLaw`].
@@ -19,7 +19,6 @@ pub mod harmonic_order;
 pub mod hexapod;
 pub mod kinematics;
 pub mod params;
-pub mod periodic;
 pub mod platform;
 pub mod stability;
 pub mod strut;

@@ -2,9 +2,9 @@
 
 use crate::hexapod::{Hexapod, N};
 use crate::params::Params;
-use crate::periodic::system::SecondOrderSystem;
 use crate::strut::StrutLaw;
 use nalgebra::DMatrix;
+use periodic::system::SecondOrderSystem;
 
 /// Names of the six DOFs, in the order of ū and of the transmissibilities T (Eq. 16).
 pub const DOF_NAMES: [&str; N] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];

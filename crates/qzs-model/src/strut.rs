@@ -2,7 +2,7 @@
 //!
 //! Lengths are in units of the inner magnet radius R, forces in units of k_v R.
 
-use crate::periodic::law::{ForceLaw, LawShape};
+use periodic::law::{ForceLaw, LawShape};
 use serde::{Deserialize, Serialize};
 
 /// Magnet dimensions of one strut, nondimensional (paper Fig. 1(c)): air gap ḡ, height h̄, width l̄.

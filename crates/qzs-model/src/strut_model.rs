@@ -11,10 +11,10 @@
 //! a cubic in y = A² whose discriminant vanishes at the folds ([`StrutModel::first_harmonic_folds`]).
 
 use crate::params::ParamError;
-use crate::periodic::balance::{HarmonicBalance, HbError};
-use crate::periodic::layout::HarmonicLayout;
-use crate::periodic::system::SecondOrderSystem;
 use crate::strut::StrutLaw;
+use periodic::balance::{HarmonicBalance, HbError};
+use periodic::layout::HarmonicLayout;
+use periodic::system::SecondOrderSystem;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

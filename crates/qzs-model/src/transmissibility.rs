@@ -1,10 +1,10 @@
 //! Force/moment transmissibility (paper Eqs. 15-16) of harmonic-balance solutions
 //! ([`Transmissibility`]) and of the linear counterpart in closed form.
 
-use crate::periodic::balance::{HarmonicBalance, Operating};
-use crate::periodic::law::ForceLaw;
-use crate::periodic::layout::Coefficient;
-use crate::periodic::system::SecondOrderSystem;
+use periodic::balance::{HarmonicBalance, Operating};
+use periodic::law::ForceLaw;
+use periodic::layout::Coefficient;
+use periodic::system::SecondOrderSystem;
 
 /// Eq. 16: T(i) = 20 log10( |(F̄_0(i) + Ω² a₁(i), Ω² b₁(i))| / F̄_0(i) ), from the fundamental
 /// coefficients a₁ (cos) and b₁ (sin) of ū. By Eq. 15 the transmitted force's fundamental is

@@ -5,10 +5,10 @@ mod common;
 
 use common::{central_difference, relative_error, Lcg};
 use nalgebra::Complex;
-use qzs_model::periodic::aft::Aft;
-use qzs_model::periodic::balance::{ElementBalance, HbError};
-use qzs_model::periodic::law::ForceLaw;
-use qzs_model::periodic::layout::{Coefficient, HarmonicLayout};
+use periodic::aft::Aft;
+use periodic::balance::{ElementBalance, HbError};
+use periodic::law::ForceLaw;
+use periodic::layout::{Coefficient, HarmonicLayout};
 use qzs_model::strut::{MagnetGeometry, MagnetStrut, StrutLaw};
 
 /// Exact Fourier coefficients of γδ³ by convolution of the complex exponential coefficients
@@ -199,9 +199,9 @@ fn exact_law_default_sampling_has_negligible_aliasing() {
 #[test]
 fn hexapod_balance_through_aft_equals_the_closed_form_residual_and_jacobian() {
     use nalgebra::DMatrix;
+    use periodic::balance::faer_view;
+    use periodic::balance::HarmonicBalance;
     use qzs_model::params::Params;
-    use qzs_model::periodic::balance::faer_view;
-    use qzs_model::periodic::balance::HarmonicBalance;
     use qzs_model::platform::platform;
     let system = platform(&Params::paper());
     let closed = HarmonicBalance::new(system.clone(), HarmonicLayout::FIRST).unwrap();

@@ -86,7 +86,8 @@ fn hexapod_example_traces_the_paper_s_platform() {
     assert!(paper.peaks.iter().all(|(db, _)| (0.0..2.0).contains(db)));
     // ζ = 0.01: the folds lie between Ω ≈ 0.06 and 0.17 (tests/hexapod_continuation.rs), in pairs.
     let light = hexapod::trace(0.01);
-    assert!(!light.folds.is_empty() && light.folds.len() % 2 == 0);
+    // H = 1 over 0.01 → 10: 18 folds (docs/multi-harmonic.md §2), in pairs.
+    assert_eq!(light.folds.len(), 18, "{:?}", light.folds);
     assert!(
         light.folds.iter().all(|o| (0.05..0.17).contains(o)),
         "{:?}",

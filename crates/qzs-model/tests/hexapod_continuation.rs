@@ -7,10 +7,10 @@ mod common;
 
 use continuation::{Continuation, Problem, Settings, StopReason};
 use nalgebra::DMatrix;
+use periodic::balance::faer_view;
+use periodic::balance::{HarmonicBalance, HbParameter};
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::faer_view;
-use qzs_model::periodic::balance::{HarmonicBalance, HbParameter};
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use qzs_model::strut::StrutLaw;
 

@@ -5,11 +5,11 @@ mod common;
 use common::{central_difference, relative_error, Lcg};
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
+use periodic::balance::faer_view;
+use periodic::balance::{HarmonicBalance, HbParameter, Operating};
+use periodic::law::ForceLaw;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::faer_view;
-use qzs_model::periodic::balance::{HarmonicBalance, HbParameter, Operating};
-use qzs_model::periodic::law::ForceLaw;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use qzs_model::strut::{MagnetGeometry, MagnetStrut, StrutLaw};
 

@@ -5,11 +5,11 @@
 mod common;
 
 use continuation::{Branch, ChangeKind, Continuation, Settings, Stability, StopReason};
+use periodic::balance::HarmonicBalance;
+use periodic::hill::Hill;
+use periodic::layout::HarmonicLayout;
+use periodic::system::SecondOrderSystem;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::hill::Hill;
-use qzs_model::periodic::layout::HarmonicLayout;
-use qzs_model::periodic::system::SecondOrderSystem;
 use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;

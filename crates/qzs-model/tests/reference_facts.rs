@@ -3,9 +3,9 @@
 mod common;
 
 use approx::assert_abs_diff_eq;
+use periodic::balance::HarmonicBalance;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 use qzs_model::strut::{MagnetGeometry, MagnetStrut};
 use qzs_model::transmissibility::Transmissibility;

@@ -2,11 +2,11 @@
 //! criteria, the perturbation layout (trap 1) and the labels along a traced branch.
 
 use continuation::{Branch, ChangeKind, Continuation, Settings, Stability};
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::hill::*;
-use qzs_model::periodic::layout::HarmonicLayout;
-use qzs_model::periodic::monodromy::*;
-use qzs_model::periodic::system::SecondOrderSystem;
+use periodic::balance::HarmonicBalance;
+use periodic::hill::*;
+use periodic::layout::HarmonicLayout;
+use periodic::monodromy::*;
+use periodic::system::SecondOrderSystem;
 use qzs_model::strut::StrutLaw;
 
 /// x'' + 0.1x' + x³ = cos Ωt: folds near Ω = 1.31 and 2.95.

@@ -6,12 +6,12 @@ mod common;
 
 use common::Lcg;
 use continuation::{ChangeKind, Continuation, Settings, Stability};
+use periodic::balance::HarmonicBalance;
+use periodic::hill::*;
+use periodic::layout::HarmonicLayout;
+use periodic::monodromy::*;
+use periodic::system::SecondOrderSystem;
 use qzs_model::params::Params;
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::hill::*;
-use qzs_model::periodic::layout::HarmonicLayout;
-use qzs_model::periodic::monodromy::*;
-use qzs_model::periodic::system::SecondOrderSystem;
 use qzs_model::platform::platform;
 use qzs_model::stability::*;
 use qzs_model::strut::StrutLaw;

@@ -3,9 +3,9 @@
 //! folds against shooting on the RK4 period map (the exact periodic orbit).
 
 use continuation::{Branch, Continuation, Settings, StopReason};
-use qzs_model::periodic::balance::HarmonicBalance;
-use qzs_model::periodic::layout::HarmonicLayout;
-use qzs_model::periodic::shooting::Shooting;
+use periodic::balance::HarmonicBalance;
+use periodic::layout::HarmonicLayout;
+use periodic::shooting::Shooting;
 use qzs_model::strut::StrutLaw;
 use qzs_model::strut_model::StrutModel;
 
@@ -126,7 +126,7 @@ fn newton_residual(hb: &HarmonicBalance<StrutLaw>, mut x: Vec<f64>, omega: f64) 
     let mut norm = f64::INFINITY;
     for _ in 0..50 {
         let p = hb.parameters_of(&hb.operating_at(omega));
-        let view = qzs_model::periodic::balance::faer_view(&mut jx);
+        let view = periodic::balance::faer_view(&mut jx);
         continuation::Problem::residual_and_jacobian(hb, &x, &p, 0, &mut r, view, &mut jl);
         norm = r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         if !norm.is_finite() || norm < 1e-13 {
@@ -175,7 +175,7 @@ fn harmonic_enrichment_starts_where_the_low_frequency_guess_fails() {
         / samples as f64;
     let cos1 = hb
         .layout()
-        .index_of(qzs_model::periodic::layout::Coefficient::Cos(1))
+        .index_of(periodic::layout::Coefficient::Cos(1))
         .unwrap();
     println!("a1 = {} vs quasi-static {a1}", enriched[cos1]);
     assert!(

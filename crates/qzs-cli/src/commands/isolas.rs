@@ -13,8 +13,8 @@ use continuation::{
     search_isolas, Branch, Continuation, FoldCurve, FoundBranch, Homotopy, Problem, SearchInput,
     SearchProgress, SearchSettings, Settings, SpecialPoint,
 };
-use qzs_model::periodic::balance::{HarmonicBalance, HbParameter};
-use qzs_model::periodic::hill::Hill;
+use periodic::balance::{HarmonicBalance, HbParameter};
+use periodic::hill::Hill;
 use qzs_model::strut::StrutLaw;
 use std::time::Instant;
 

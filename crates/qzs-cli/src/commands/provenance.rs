@@ -4,9 +4,9 @@ use super::Model;
 use crate::output::json::{ContinuationInfo, Derived, Overrides, Provenance};
 use crate::ModelArgs;
 use continuation::Settings;
+use periodic::balance::HbParameter;
+use periodic::layout::HarmonicLayout;
 use qzs_model::params::LawKind;
-use qzs_model::periodic::balance::HbParameter;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::platform::platform;
 
 /// The name of a strut law as documents and messages spell it.

@@ -7,8 +7,8 @@ use crate::output::format::number;
 use crate::output::json::{Document, TimeDomain, SCHEMA, SCHEMA_VERSION};
 use crate::{SweepArgs, SweepDirection};
 use continuation::Settings;
-use qzs_model::periodic::layout::HarmonicLayout;
-use qzs_model::periodic::system::SecondOrderSystem;
+use periodic::layout::HarmonicLayout;
+use periodic::system::SecondOrderSystem;
 use qzs_model::strut::StrutLaw;
 use qzs_model::time_domain::{log_spaced, sweep, sweep_both, Direction, SweepError, SweepSettings};
 

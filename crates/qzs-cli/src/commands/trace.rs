@@ -20,13 +20,13 @@ use continuation::{
     Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Located, Problem, Settings,
     SpecialKind, SpecialPoint, Stability as FloquetLabel, StopReason,
 };
+use periodic::balance::{HarmonicBalance, HbError};
+use periodic::elongation::Kinematics;
+use periodic::hill::Hill;
+use periodic::layout::{Coefficient, HarmonicLayout};
 use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
 use qzs_model::kinematics::ExactKinematics;
 use qzs_model::params::{LawKind, Params};
-use qzs_model::periodic::balance::{HarmonicBalance, HbError};
-use qzs_model::periodic::elongation::Kinematics;
-use qzs_model::periodic::hill::Hill;
-use qzs_model::periodic::layout::{Coefficient, HarmonicLayout};
 use qzs_model::platform::platform;
 use qzs_model::stability::{jump_exits, predict, JumpSettings, PredictedJump, SweepEnd};
 use qzs_model::strut::StrutLaw;

@@ -7,9 +7,9 @@
 
 use crate::error::CliError;
 use continuation::Settings;
+use periodic::layout::HarmonicLayout;
 use qzs_model::harmonic_order::OrderStep;
 use qzs_model::params::Params;
-use qzs_model::periodic::layout::HarmonicLayout;
 use qzs_model::strut_model::StrutModel;
 use qzs_model::time_domain::{Status, SweepResult};
 use serde::{Deserialize, Serialize};

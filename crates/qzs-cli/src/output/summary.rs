@@ -7,7 +7,7 @@ use crate::output::json::{
     BranchDoc, Document, IsolaSearchDoc, JumpDoc, SpecialType, Stability, StopKind, SweepEndDoc,
     TimeDomain, SEGMENT_MATCH_DB,
 };
-use qzs_model::periodic::layout::HarmonicLayout;
+use periodic::layout::HarmonicLayout;
 use qzs_model::stability::{leaving, Leaving};
 use qzs_model::time_domain::{
     match_jumps, Confirmation, Direction, Jump, JumpKind, Settle, Status,

@@ -23,12 +23,12 @@
 
 use super::leaving::{leaving, Leaving};
 use super::time_check::{self, fourier_coefficients};
-use crate::periodic::balance::HarmonicBalance;
-use crate::periodic::hill::Hill;
 use crate::strut::StrutLaw;
 use crate::time_domain::{self, Direction, Status, SweepError, SweepSettings};
 use crate::transmissibility::Transmissibility;
 use continuation::{Branch, ChangeKind, SpecialKind, Stability, StopReason};
+use periodic::balance::HarmonicBalance;
+use periodic::hill::Hill;
 
 /// Settings of [`predict`].
 #[derive(Debug, Clone, PartialEq)]

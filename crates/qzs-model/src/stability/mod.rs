@@ -1,7 +1,7 @@
 //! Stability of harmonic-balance solutions: Floquet exponents by Hill's method
-//! ([`crate::periodic::hill`], reported to the engine at every accepted point as its
+//! ([`periodic::hill`], reported to the engine at every accepted point as its
 //! [`continuation::FloquetProvider`]), checked by the monodromy matrix of the variational
-//! equations ([`crate::periodic::monodromy`]), time-domain checks of
+//! equations ([`periodic::monodromy`]), time-domain checks of
 //! the orbits ([`time_check`]), the predicted jumps of slow sweeps ([`jumps`]) and where a sweep
 //! measured on a branch segment leaves it ([`sweep_exit`]), both by the one rule of where a slow
 //! sweep leaves a branch ([`mod@leaving`]). docs/stability.md.

@@ -8,12 +8,12 @@
 //! on and follows that segment, with Hill's method point by point, to where it ends.
 
 use super::leaving::{leaving, turns_back, Leaving};
-use crate::periodic::balance::HarmonicBalance;
-use crate::periodic::hill::Hill;
 use crate::strut::StrutLaw;
 use crate::time_domain::{match_jumps, Direction, Status, SweepResult};
 use crate::transmissibility::Transmissibility;
 use continuation::{Branch, ChangeKind, SpecialKind, Stability};
+use periodic::balance::HarmonicBalance;
+use periodic::hill::Hill;
 
 /// Where a sweep leaves the branch segment it was found on.
 #[derive(Debug, Clone, PartialEq)]

@@ -7,11 +7,11 @@
 //! law, γ), phase 0 of the forcing F̄_0 cos Ωt̄ at t̄ = 0, the phase convention of the balance, so
 //! ū_HB(t̄) is [`HarmonicBalance::state_at`] at phase Ωt̄.
 
-use crate::periodic::balance::{HarmonicBalance, Operating};
-use crate::periodic::integrate::{Dynamics, Integrator};
-use crate::periodic::layout::Coefficient;
-use crate::periodic::system::SecondOrderSystem;
 use crate::strut::StrutLaw;
+use periodic::balance::{HarmonicBalance, Operating};
+use periodic::integrate::{Dynamics, Integrator};
+use periodic::layout::Coefficient;
+use periodic::system::SecondOrderSystem;
 use std::f64::consts::TAU;
 
 /// The strut system with the parameter values of `operating` (ζ override, η, cubic γ).

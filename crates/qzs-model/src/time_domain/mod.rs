@@ -44,9 +44,9 @@ pub use jumps::{
     detect_jumps, match_jumps, Confirmation, Jump, JumpKind, JumpMatch, JumpRule, Refinement,
 };
 
-use crate::periodic::integrate::{Dynamics, Integrator, Moments};
-use crate::periodic::system::SecondOrderSystem;
 use crate::strut::StrutLaw;
+use periodic::integrate::{Dynamics, Integrator, Moments};
+use periodic::system::SecondOrderSystem;
 use serde::{Deserialize, Serialize};
 
 /// Sweep direction.

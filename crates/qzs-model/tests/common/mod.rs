@@ -3,7 +3,7 @@
 
 use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
-use qzs_model::periodic::balance::faer_view;
+use periodic::balance::faer_view;
 use qzs_model::strut::StrutLaw;
 
 /// Deterministic uniform numbers in [-1, 1) (64-bit LCG, Knuth's constants).
@@ -27,10 +27,7 @@ impl Lcg {
 
 /// The balance's parameter vector at its own values and frequency Ω = `omega`.
 #[allow(dead_code)]
-pub fn at_omega(
-    hb: &qzs_model::periodic::balance::HarmonicBalance<StrutLaw>,
-    omega: f64,
-) -> Vec<f64> {
+pub fn at_omega(hb: &periodic::balance::HarmonicBalance<StrutLaw>, omega: f64) -> Vec<f64> {
     hb.parameters_of(&hb.operating_at(omega))
 }
 
@@ -92,7 +89,7 @@ pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
 /// low-frequency guess if that fails).
 #[allow(dead_code)]
 pub fn trace_hexapod_range(
-    hb: &qzs_model::periodic::balance::HarmonicBalance<StrutLaw>,
+    hb: &periodic::balance::HarmonicBalance<StrutLaw>,
     settings: continuation::Settings,
 ) -> continuation::Branch {
     let op = hb.operating_at(0.01);
@@ -109,9 +106,9 @@ pub fn trace_hexapod_range(
 /// point (default settings).
 #[allow(dead_code)]
 pub fn trace_with_stability(
-    hb: &qzs_model::periodic::balance::HarmonicBalance<StrutLaw>,
+    hb: &periodic::balance::HarmonicBalance<StrutLaw>,
 ) -> continuation::Branch {
-    let hill = qzs_model::periodic::hill::Hill::new(hb).unwrap();
+    let hill = periodic::hill::Hill::new(hb).unwrap();
     let x0 = hb.low_frequency_guess(&hb.operating_at(0.01));
     continuation::Continuation::new(hb, continuation::Settings::default())
         .unwrap()
@@ -130,7 +127,7 @@ pub fn fold_frequencies(branch: &continuation::Branch) -> Vec<f64> {
 /// four times smaller; both traces must reach Ω = 10.
 #[allow(dead_code)]
 pub fn folds_with_refined_step(
-    hb: &qzs_model::periodic::balance::HarmonicBalance<StrutLaw>,
+    hb: &periodic::balance::HarmonicBalance<StrutLaw>,
 ) -> (Vec<f64>, Vec<f64>) {
     use continuation::{Settings, StopReason};
     let fine = Settings {

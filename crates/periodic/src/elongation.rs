@@ -4,7 +4,7 @@
 //! With δ(u) the restoring force keeps the virtual-work form F̄_R(ū) = D (∂δ/∂ū)ᵀ f(δ(ū)), and its
 //! Jacobian is ∂F̄_R/∂ū = D Σ_i [f_i'(δ_i) ∇δ_i ∇δ_iᵀ + f_i(δ_i) ∇²δ_i] ([`restoring`]).
 
-use crate::periodic::law::ForceLaw;
+use crate::law::ForceLaw;
 use std::fmt::Debug;
 use std::sync::Arc;
 

@@ -32,9 +32,9 @@
 //! times [`Hill::safety`], is the uncertainty of Re s_i used to decide stability (see
 //! docs/stability.md).
 
-use crate::periodic::balance::{faer_view, ElementBalance, HarmonicBalance, HbError, Operating};
-use crate::periodic::law::ForceLaw;
-use crate::periodic::layout::{Coefficient, HarmonicLayout};
+use crate::balance::{faer_view, ElementBalance, HarmonicBalance, HbError, Operating};
+use crate::law::ForceLaw;
+use crate::layout::{Coefficient, HarmonicLayout};
 use continuation::{Floquet, FloquetProvider};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{self, ComputeEigenvectors};
@@ -477,9 +477,35 @@ impl<L: ForceLaw> FloquetProvider for Hill<L> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::Params;
-    use crate::platform::platform;
-    use crate::strut::StrutLaw;
+    use crate::system::SecondOrderSystem;
+
+    /// Two unit masses on unit ground springs (elements 0, 1), coupled by 0.5 δ + 0.3 δ³
+    /// (element 2): an odd law, so its odd-harmonic solutions have half-wave symmetry.
+    #[derive(Debug, Clone)]
+    struct Chain;
+
+    impl ForceLaw for Chain {
+        fn force(&self, element: usize, d: f64) -> f64 {
+            if element < 2 {
+                d
+            } else {
+                d * (0.5 + 0.3 * d * d)
+            }
+        }
+        fn stiffness(&self, element: usize, d: f64) -> f64 {
+            if element < 2 {
+                1.0
+            } else {
+                0.5 + 0.9 * d * d
+            }
+        }
+        fn degree(&self) -> Option<usize> {
+            Some(3)
+        }
+        fn name(&self) -> &'static str {
+            "chain"
+        }
+    }
 
     /// A chain of |m̄| values 0.6e-9 apart (each within 1e-9 of its neighbour, not of the next but
     /// one), with secondary keys that contradict the chain: runs start at the smallest |m̄|, and
@@ -500,7 +526,7 @@ mod tests {
 
     /// The eigenvalues of the full 2N × 2N companion matrix, assembled here entry by entry from
     /// J_P, ζ and Ω.
-    fn full_spectrum(hill: &Hill<StrutLaw>, x: &[f64], op: &Operating) -> Vec<(f64, f64)> {
+    fn full_spectrum<L: ForceLaw>(hill: &Hill<L>, x: &[f64], op: &Operating) -> Vec<(f64, f64)> {
         let hp = &hill.perturbation;
         let (n, coefficients) = (hp.dofs(), hp.layout().coefficients());
         let big = n * coefficients.len();
@@ -527,15 +553,17 @@ mod tests {
         eigen(&a).0
     }
 
-    /// A hexapod solution at ζ = 0.01, Ω = 0.3 (single-valued there) for the layout `h`.
-    fn hexapod_point(h: usize) -> (HarmonicBalance<StrutLaw>, Vec<f64>, Operating) {
-        let mut params = Params::paper();
-        params.zeta = [0.01; 6];
+    /// A solution of the chain forced on mass 1 (amplitude 0.5, damping 0.02) at Ω = 0.3, below
+    /// both resonances (1 and √2), where it is single-valued, for the layout `h`.
+    fn chain_point(h: usize) -> (HarmonicBalance<Chain>, Vec<f64>, Operating) {
+        let j = DMatrix::from_row_slice(3, 2, &[1.0, 0.0, 0.0, 1.0, 1.0, -1.0]);
+        let system =
+            SecondOrderSystem::from_physical(&[1.0; 2], &[0.02; 2], j, &[0.5, 0.0], Chain).unwrap();
         let layout = HarmonicLayout {
             max_harmonic: h,
             odd_only: true,
         };
-        let hb = HarmonicBalance::new(platform(&params), layout).unwrap();
+        let hb = HarmonicBalance::new(system, layout).unwrap();
         let op = hb.operating_at(0.3);
         let mut x = hb.low_frequency_guess(&op);
         let mut r = vec![0.0; x.len()];
@@ -559,7 +587,7 @@ mod tests {
     #[test]
     fn parity_split_gives_the_full_spectrum() {
         for h in [1, 3] {
-            let (hb, x, op) = hexapod_point(h);
+            let (hb, x, op) = chain_point(h);
             let hill = Hill::new(&hb).unwrap();
             let hp = &hill.perturbation;
             let big = hp.dofs() * hp.layout().coefficients().len();

@@ -1,5 +1,5 @@
 //! The exact periodic orbit by shooting: Newton on the period map, x(T) − x(0) = 0 with
-//! T = 2π/Ω, using the fixed-step RK4 integrator ([`crate::periodic::integrate`]).
+//! T = 2π/Ω, using the fixed-step RK4 integrator ([`crate::integrate`]).
 //!
 //! [`Shooting`] is a continuation [`Problem`] in x₀ = (ū(0), ū'(0)) ∈ R²ⁿ and λ = Ω: its residual
 //! is Φ_Ω(x₀) − x₀ with Φ_Ω the RK4 map over one forcing period at `steps` steps (phase 0 at
@@ -7,9 +7,9 @@
 //! branch's folds are those of the periodic orbit itself, independent of any harmonic truncation;
 //! the only discretisation is RK4's O((Ωh)⁴) error, h = T/steps.
 
-use crate::periodic::integrate::{Dynamics, Integrator};
-use crate::periodic::law::ForceLaw;
-use crate::periodic::system::SecondOrderSystem;
+use crate::integrate::{Dynamics, Integrator};
+use crate::law::ForceLaw;
+use crate::system::SecondOrderSystem;
 use continuation::{MatMut, Problem};
 
 /// Shooting on the RK4 period map of a system.

@@ -12,11 +12,11 @@
 //! [`ElementBalance`]; hence ∂Γ/∂U = Σ_i D J_iᵀ (∂f_i/∂δ_i) J_i, block by block. More harmonics
 //! extend this through another element balance (alternating frequency-time), not another residual.
 
-use crate::periodic::aft::Aft;
-use crate::periodic::elongation::{restoring, ElementBuffers, Kinematics};
-use crate::periodic::law::{ForceLaw, LawShape};
-use crate::periodic::layout::{Coefficient, HarmonicLayout};
-use crate::periodic::system::SecondOrderSystem;
+use crate::aft::Aft;
+use crate::elongation::{restoring, ElementBuffers, Kinematics};
+use crate::law::{ForceLaw, LawShape};
+use crate::layout::{Coefficient, HarmonicLayout};
+use crate::system::SecondOrderSystem;
 use continuation::{damped_newton, DampedOptions, MatMut, Problem};
 use nalgebra::DVector;
 use rustfft::num_complex::Complex;
@@ -856,6 +856,9 @@ impl<L: ForceLaw> HarmonicBalance<L> {
             return u;
         }
         let j = &self.system.elongation;
+        if !j.is_square() {
+            return u;
+        }
         let load = DVector::from_iterator(
             n,
             (0..n).map(|d| {

@@ -4,8 +4,8 @@
 //! period ([`Integrator`]). The time-domain sweeps, shooting, the time checks of HB orbits and the
 //! monodromy matrix all step with [`Rk4`].
 
-use crate::periodic::law::ForceLaw;
-use crate::periodic::system::SecondOrderSystem;
+use crate::law::ForceLaw;
+use crate::system::SecondOrderSystem;
 use std::f64::consts::PI;
 
 /// The equations of motion in the flat form the integrator needs: J row-major, D Jᵀ row-major by

@@ -14,8 +14,8 @@
 //! N ≥ (p + 1)H + 1 samples make the balance exact (no aliasing; 4H + 1 for the cubic law); for a
 //! law that is not a polynomial the aliasing error falls with N.
 
-use crate::periodic::law::ForceLaw;
-use crate::periodic::layout::{Coefficient, HarmonicLayout};
+use crate::law::ForceLaw;
+use crate::layout::{Coefficient, HarmonicLayout};
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 use std::cell::RefCell;

@@ -8,11 +8,11 @@
 //! eigenvalues of Φ(T) are the Floquet multipliers; the RK4 error is O((T/N)⁴), so N = 2000 steps
 //! per period makes it negligible against the HB truncation.
 
-use crate::periodic::balance::Operating;
-use crate::periodic::integrate::{Node, Rk4};
-use crate::periodic::law::ForceLaw;
-use crate::periodic::layout::{Coefficient, HarmonicLayout};
-use crate::periodic::system::SecondOrderSystem;
+use crate::balance::Operating;
+use crate::integrate::{Node, Rk4};
+use crate::law::ForceLaw;
+use crate::layout::{Coefficient, HarmonicLayout};
+use crate::system::SecondOrderSystem;
 use nalgebra::{DMatrix, DVector};
 use std::f64::consts::TAU;
 

@@ -1,7 +1,7 @@
-//! The force law of the elements of a [`crate::periodic::system::SecondOrderSystem`].
+//! The force law of the elements of a [`crate::system::SecondOrderSystem`].
 //!
 //! Element i of m carries the scalar force f_i(δ_i) of its elongation δ_i (δ = J u for small
-//! kinematics, δ(u) for [`crate::periodic::elongation::Elongation`]); the balance, Hill's method,
+//! kinematics, δ(u) for [`crate::elongation::Elongation`]); the balance, Hill's method,
 //! the monodromy matrix and the integrator need f_i and its slope f_i' = df_i/dδ only. A law may
 //! carry one coefficient γ that every element force is proportional to (f_i = γ g_i(δ)), which
 //! then is the continuation parameter `gamma`.

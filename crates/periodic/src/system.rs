@@ -8,7 +8,7 @@
 //! diagonal M and C is this form with D = M⁻¹, 2ζ = M⁻¹C and F̄_0 = M⁻¹F
 //! ([`SecondOrderSystem::from_physical`]); a linear spring is an element with f_i = k_i δ.
 
-use crate::periodic::law::ForceLaw;
+use crate::law::ForceLaw;
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 
 /// Why a system cannot be built from its physical matrices.
