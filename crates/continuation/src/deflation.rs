@@ -7,8 +7,10 @@
 //! deflated step is d / (1 − d·∇ln M) (Sherman–Morrison), one LU per iteration as for plain
 //! Newton. The norm is scaled per component, ‖y‖_s² = Σ (y_i / s_i)².
 
-use crate::linalg::{norm_inf, DenseLu};
+use crate::linalg::DenseLu;
+use crate::newton::{newton, NewtonOptions, NewtonReport, NewtonSystem, Stall};
 use crate::{ContinuationError, Problem};
+use faer::MatMut;
 use serde::{Deserialize, Serialize};
 
 /// Tolerances and the deflation operator's constants.
@@ -24,7 +26,7 @@ pub struct DeflationSettings {
     pub residual_tol: f64,
     /// See `residual_tol`. Default 1e-9.
     pub step_tol: f64,
-    /// A deflated solve gives up ([`DeflatedOutcome::Stalled`]) when after this many iterations
+    /// A deflated solve gives up ([`crate::IterStatus::Stalled`]) when after this many iterations
     /// the residual is still above `stall_ratio` times that of the seed. Default 8.
     pub stall_iter: usize,
     /// See `stall_iter`. Default 0.1.
@@ -51,21 +53,20 @@ impl Default for DeflationSettings {
     }
 }
 
-/// Why a deflated Newton solve stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum DeflatedOutcome {
-    /// A new root, after this many iterations.
-    Converged(usize),
-    /// Converged onto a known root despite the deflation.
-    KnownRoot,
-    /// The iteration budget ran out.
-    MaxIterations,
-    /// No progress after `stall_iter` iterations.
-    Stalled,
-    /// Singular F_x.
-    Singular,
-    /// Non-finite values, or the residual grew past the divergence factor.
-    Diverged,
+/// How a deflated solve ([`Deflated::solve`]) ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DeflatedReport {
+    /// Why the Newton iteration stopped.
+    pub newton: NewtonReport,
+    /// It converged onto a known root despite the deflation (which is then not added again).
+    pub known_root: bool,
+}
+
+impl DeflatedReport {
+    /// True when the solve found a root not known before.
+    pub fn new_root(&self) -> bool {
+        self.newton.converged() && !self.known_root
+    }
 }
 
 /// Deflated Newton for one problem at fixed parameters; owns its buffers and the list of known
@@ -79,7 +80,6 @@ pub struct Deflated<'a, P: Problem + ?Sized> {
     lu: DenseLu,
     f: Vec<f64>,
     jl: Vec<f64>,
-    d: Vec<f64>,
 }
 
 impl<'a, P: Problem + ?Sized> Deflated<'a, P> {
@@ -119,7 +119,6 @@ impl<'a, P: Problem + ?Sized> Deflated<'a, P> {
             lu: DenseLu::new(n),
             f: vec![0.0; n],
             jl: vec![0.0; n],
-            d: vec![0.0; n],
         })
     }
 
@@ -130,12 +129,7 @@ impl<'a, P: Problem + ?Sized> Deflated<'a, P> {
 
     /// Scaled distance ‖a − b‖_s.
     pub fn distance(&self, a: &[f64], b: &[f64]) -> f64 {
-        a.iter()
-            .zip(b)
-            .zip(&self.scale)
-            .map(|((p, q), s)| ((p - q) / s).powi(2))
-            .sum::<f64>()
-            .sqrt()
+        distance(&self.scale, a, b)
     }
 
     /// Whether `x` lies within `same_root_tol` of a known root.
@@ -154,84 +148,97 @@ impl<'a, P: Problem + ?Sized> Deflated<'a, P> {
         new
     }
 
-    /// Plain Newton (no deflation) from `x` in place: polishes an approximate root.
-    pub fn polish(&mut self, x: &mut [f64]) -> DeflatedOutcome {
+    /// Plain Newton (no deflation, no stall rule) from `x` in place: polishes an approximate
+    /// root.
+    pub fn polish(&mut self, x: &mut [f64]) -> NewtonReport {
         self.iterate(x, false)
     }
 
-    /// Deflated Newton from the seed `x`, in place. A new root is added to the known roots.
-    pub fn solve(&mut self, x: &mut [f64]) -> DeflatedOutcome {
-        let outcome = self.iterate(x, true);
-        if let DeflatedOutcome::Converged(_) = outcome {
+    /// Deflated Newton from the seed `x`, in place, stalled by the rule of `stall_iter` and
+    /// `stall_ratio`. A new root is added to the known roots.
+    pub fn solve(&mut self, x: &mut [f64]) -> DeflatedReport {
+        let newton = self.iterate(x, true);
+        let known_root = newton.converged() && self.is_known(x);
+        if newton.converged() && !known_root {
             self.roots.push(x.to_vec());
         }
-        outcome
+        DeflatedReport { newton, known_root }
     }
 
-    fn iterate(&mut self, x: &mut [f64], deflated: bool) -> DeflatedOutcome {
-        let s = self.settings.clone();
-        let (mut limit, mut first) = (f64::INFINITY, f64::INFINITY);
-        for it in 0..s.max_iter {
-            self.problem.residual_and_jacobian(
-                x,
-                &self.parameters,
-                0,
-                &mut self.f,
-                self.lu.matrix_mut(),
-                &mut self.jl,
-            );
-            let r = norm_inf(&self.f);
-            if !r.is_finite() || r > limit {
-                return DeflatedOutcome::Diverged;
-            }
-            if it == 0 {
-                limit = s.divergence_factor * r.max(1.0);
-                first = r;
-            }
-            if deflated && it == s.stall_iter && r > s.stall_ratio * first {
-                return DeflatedOutcome::Stalled;
-            }
-            if self.lu.factor().is_err() {
-                return DeflatedOutcome::Singular;
-            }
-            self.d.iter_mut().zip(&self.f).for_each(|(d, f)| *d = -f);
-            self.lu.solve_in_place(&mut self.d);
-            if r <= s.residual_tol && norm_inf(&self.d) <= s.step_tol {
-                x.iter_mut().zip(&self.d).for_each(|(a, d)| *a += d);
-                return if deflated && self.is_known(x) {
-                    DeflatedOutcome::KnownRoot
-                } else {
-                    DeflatedOutcome::Converged(it + 1)
-                };
-            }
-            let factor = if deflated { self.step_factor(x) } else { 1.0 };
-            if !factor.is_finite() {
-                return DeflatedOutcome::Diverged;
-            }
-            x.iter_mut()
-                .zip(&self.d)
-                .for_each(|(a, d)| *a += factor * d);
-        }
-        DeflatedOutcome::MaxIterations
+    /// Newton ([`newton`]) on F from `x`, deflated by the known roots when `deflated`.
+    fn iterate(&mut self, x: &mut [f64], deflated: bool) -> NewtonReport {
+        let s = &self.settings;
+        let opts = NewtonOptions {
+            max_iter: s.max_iter,
+            residual_tol: s.residual_tol,
+            step_tol: s.step_tol,
+            divergence_factor: s.divergence_factor,
+            divergence_floor: 1.0,
+            stall: deflated.then_some(Stall {
+                after: s.stall_iter,
+                ratio: s.stall_ratio,
+            }),
+            evaluate_last: false,
+        };
+        let mut system = System {
+            problem: self.problem,
+            parameters: &self.parameters,
+            jl: &mut self.jl,
+            scale: &self.scale,
+            roots: if deflated { &self.roots } else { &[] },
+            power: s.power,
+            shift: s.shift,
+        };
+        newton(&mut system, x, &mut self.f, &mut self.lu, &opts)
+    }
+}
+
+/// ‖a − b‖_s.
+fn distance(scale: &[f64], a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .zip(scale)
+        .map(|((p, q), s)| ((p - q) / s).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// G(x) = M(x) F(x, λ) at fixed parameters, M(x) = Π_i (‖x − r_i‖_s^(−p) + σ) over `roots`
+/// (none: G = F), as a [`NewtonSystem`] that evaluates F and F_x and scales the update.
+struct System<'s, P: ?Sized> {
+    problem: &'s P,
+    parameters: &'s [f64],
+    jl: &'s mut [f64],
+    scale: &'s [f64],
+    roots: &'s [Vec<f64>],
+    power: f64,
+    shift: f64,
+}
+
+impl<P: Problem + ?Sized> NewtonSystem for System<'_, P> {
+    fn eval(&mut self, x: &[f64], r: &mut [f64], jac: MatMut<'_, f64>) {
+        self.problem
+            .residual_and_jacobian(x, self.parameters, 0, r, jac, self.jl);
     }
 
-    /// 1 / (1 − d·∇ln M(x)) with ∇ln M = Σ_i −p ρ_i^(−p−2) S⁻²(x − r_i) / (ρ_i^(−p) + σ).
-    fn step_factor(&self, x: &[f64]) -> f64 {
-        let (p, sigma) = (self.settings.power, self.settings.shift);
+    /// 1 / (1 + δ·∇ln M(x)) with ∇ln M = Σ_i −p ρ_i^(−p−2) S⁻²(x − r_i) / (ρ_i^(−p) + σ),
+    /// ρ_i = ‖x − r_i‖_s.
+    fn update_factor(&mut self, x: &[f64], delta: &[f64]) -> f64 {
+        let (p, sigma) = (self.power, self.shift);
         let mut dot = 0.0;
-        for r in &self.roots {
-            let rho = self.distance(x, r);
+        for r in self.roots {
+            let rho = distance(self.scale, x, r);
             let rp = rho.powf(-p);
             let weight = -p * rp / (rho * rho * (rp + sigma));
             let directional: f64 = x
                 .iter()
                 .zip(r)
-                .zip(&self.d)
-                .zip(&self.scale)
+                .zip(delta)
+                .zip(self.scale)
                 .map(|(((a, b), d), s)| (a - b) * d / (s * s))
                 .sum();
             dot += weight * directional;
         }
-        1.0 / (1.0 - dot)
+        1.0 / (1.0 + dot)
     }
 }

@@ -32,10 +32,10 @@
 //! round starts, as each probe finishes (from the rayon threads, one call at a time, so the
 //! counts it sees never decrease within a round) and as each root has been traced or dismissed.
 
-use crate::deflation::{Deflated, DeflatedOutcome, DeflationSettings};
+use crate::deflation::{Deflated, DeflatedReport, DeflationSettings};
 use crate::{Branch, Continuation, ContinuationError, Direction, Settings, Side, SpecialKind};
 use crate::{FloquetProvider, Monitors, Problem};
-use crate::{SettingsError, StopReason};
+use crate::{IterStatus, SettingsError, StopReason};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::{Mutex, PoisonError};
@@ -287,14 +287,14 @@ pub struct OutcomeCounts {
 }
 
 impl OutcomeCounts {
-    fn add(&mut self, o: DeflatedOutcome) {
-        match o {
-            DeflatedOutcome::Converged(_) => self.new_roots += 1,
-            DeflatedOutcome::KnownRoot => self.known_root += 1,
-            DeflatedOutcome::MaxIterations => self.max_iterations += 1,
-            DeflatedOutcome::Stalled => self.stalled += 1,
-            DeflatedOutcome::Singular => self.singular += 1,
-            DeflatedOutcome::Diverged => self.diverged += 1,
+    fn add(&mut self, o: DeflatedReport) {
+        match o.newton.status {
+            IterStatus::Converged | IterStatus::RoundOff if o.known_root => self.known_root += 1,
+            IterStatus::Converged | IterStatus::RoundOff => self.new_roots += 1,
+            IterStatus::MaxIterations => self.max_iterations += 1,
+            IterStatus::Stalled => self.stalled += 1,
+            IterStatus::Singular => self.singular += 1,
+            IterStatus::Diverged => self.diverged += 1,
         }
     }
 
@@ -683,7 +683,7 @@ fn deflate_crossings<P: Problem + ?Sized>(
     branches: &[&Branch],
 ) {
     for mut x in branches.iter().flat_map(|b| b.crossings(lambda)) {
-        if let DeflatedOutcome::Converged(_) = newton.polish(&mut x) {
+        if newton.polish(&mut x).converged() {
             newton.deflate(&x);
         }
     }
@@ -744,7 +744,7 @@ fn solve_all<P: Problem + ?Sized>(
     for mut x in seeds {
         let o = newton.solve(&mut x);
         outcomes.add(o);
-        if let DeflatedOutcome::Converged(_) = o {
+        if o.new_root() {
             new.push(x);
         }
     }
@@ -930,9 +930,6 @@ fn touches<Q: Problem + ?Sized>(
                 .pieces
                 .iter()
                 .flat_map(|b| b.crossings(l))
-                .any(|mut x| {
-                    matches!(newton.polish(&mut x), DeflatedOutcome::Converged(_))
-                        && newton.is_known(&x)
-                })
+                .any(|mut x| newton.polish(&mut x).converged() && newton.is_known(&x))
         })
 }

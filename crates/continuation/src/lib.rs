@@ -73,7 +73,7 @@ pub use branch::{
     Branch, Located, Point, SpecialKind, SpecialPoint, StabilityChange, Stop, StopReason,
 };
 pub use branch_point::Side;
-pub use deflation::{Deflated, DeflatedOutcome, DeflationSettings};
+pub use deflation::{Deflated, DeflatedReport, DeflationSettings};
 pub use faer::MatMut;
 pub use floquet::{ChangeKind, Floquet, Stability, ToleranceCount};
 pub use fold_curve::FoldCurve;
@@ -84,7 +84,7 @@ pub use isola_search::{
 pub use linalg::{DenseLu, Determinant, Singular};
 pub use newton::{
     damped_newton, newton, Corrector, DampedOptions, IterStatus, NewtonOptions, NewtonReport,
-    NewtonSystem,
+    NewtonSystem, Stall,
 };
 pub use palc::{switch_branch, Continuation, ContinuationError, Direction, Event, Trace};
 pub use problem::Problem;

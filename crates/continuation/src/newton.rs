@@ -24,8 +24,9 @@ pub enum IterStatus {
     Singular,
     /// Non-finite values, or the residual grew past the divergence factor.
     Diverged,
-    /// The update became negligible with the residual still above its tolerance (a damped
-    /// Newton at a local minimum of ‖F‖ that is no root).
+    /// No progress: the update became negligible with the residual still above its tolerance
+    /// (a damped Newton at a local minimum of ‖F‖ that is no root), or the residual had not
+    /// fallen by the ratio of a [`Stall`] rule after its number of updates.
     Stalled,
 }
 
@@ -73,8 +74,25 @@ pub struct NewtonOptions {
     pub residual_tol: f64,
     /// Converged when the update's ‖δ‖∞ ≤ this (and the residual meets `residual_tol`).
     pub step_tol: f64,
-    /// Diverged when ‖G‖∞ > this factor times max(first ‖G‖∞, `residual_tol`).
+    /// Diverged when ‖G‖∞ > `divergence_factor` · max(first ‖G‖∞, `divergence_floor`).
     pub divergence_factor: f64,
+    /// See `divergence_factor`.
+    pub divergence_floor: f64,
+    /// Gives up early when the residual does not fall ([`IterStatus::Stalled`]); none: never.
+    pub stall: Option<Stall>,
+    /// Evaluates the iterate after the `max_iter`-th update (which can then still be accepted,
+    /// or be found diverged); false: the budget ends with that update, unevaluated.
+    pub evaluate_last: bool,
+}
+
+/// Stalled when, after `after` updates, ‖G‖∞ > `ratio` · (first ‖G‖∞): a start that Newton
+/// does not bring nearer to a root in that many updates is abandoned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stall {
+    /// Updates before the test.
+    pub after: usize,
+    /// Largest accepted ratio of the residual to the first one.
+    pub ratio: f64,
 }
 
 impl NewtonOptions {
@@ -85,6 +103,9 @@ impl NewtonOptions {
             residual_tol: s.residual_tol,
             step_tol: s.step_tol,
             divergence_factor: s.divergence_factor,
+            divergence_floor: s.residual_tol,
+            stall: None,
+            evaluate_last: true,
         }
     }
 
@@ -99,8 +120,17 @@ impl NewtonOptions {
 
 /// A square system G(y) = 0 with its Jacobian, for [`newton`].
 pub trait NewtonSystem {
-    /// Writes G(y) into `r` and DG(y) into `jac` (overwriting both completely).
+    /// Writes G(y) into `r` and DG(y) into `jac` (overwriting both completely); for a system
+    /// with an [`NewtonSystem::update_factor`], F(y) and DF(y) instead.
     fn eval(&mut self, y: &[f64], r: &mut [f64], jac: MatMut<'_, f64>);
+
+    /// For G = m(y) F(y), m a nonzero scalar function, whose `eval` writes F and DF: the factor
+    /// 1 / (1 + δ·∇ln m(y)) that turns δ = DF⁻¹F into the Newton update DG⁻¹G
+    /// (Sherman–Morrison on DG = m DF + F ∇mᵀ), sparing a second factorisation; the residual
+    /// tests then apply to F. Default 1: `eval` wrote G and DG.
+    fn update_factor(&mut self, _y: &[f64], _delta: &[f64]) -> f64 {
+        1.0
+    }
 }
 
 /// Newton's method y ← y − DG(y)⁻¹G(y). Converged when ‖G(y)‖∞ ≤ residual_tol and the update
@@ -113,6 +143,8 @@ pub trait NewtonSystem {
 /// level of its own terms ([`round_off_floor`]), and the update computed at y is no smaller than
 /// the previous one (Newton's updates shrink, round-off noise does not): that update is not
 /// applied, so y (with ‖G(y)‖∞ known) is returned with `lu` holding the factors of DG(y).
+/// A non-converged update is scaled by the system's [`NewtonSystem::update_factor`] (a
+/// non-finite factor: [`IterStatus::Diverged`]); the converged one is applied unscaled.
 /// `residual_norm` is ‖G‖∞ at the last evaluated iterate, `iterations` the updates applied.
 pub fn newton<S: NewtonSystem + ?Sized>(
     sys: &mut S,
@@ -133,8 +165,13 @@ pub fn newton<S: NewtonSystem + ?Sized>(
             last_step,
         };
         let r0: f64 = *first.get_or_insert(res);
-        if !res.is_finite() || res > opts.divergence_factor * r0.max(opts.residual_tol) {
+        if !res.is_finite() || res > opts.divergence_factor * r0.max(opts.divergence_floor) {
             return report(IterStatus::Diverged, k, last_step);
+        }
+        if let Some(stall) = opts.stall {
+            if k == stall.after && res > stall.ratio * r0 {
+                return report(IterStatus::Stalled, k, last_step);
+            }
         }
         if res <= opts.residual_tol && last_step <= opts.step_tol {
             return report(IterStatus::Converged, k, last_step);
@@ -159,10 +196,20 @@ pub fn newton<S: NewtonSystem + ?Sized>(
         if at_round_off && step > opts.step_tol && step >= last_step {
             return report(IterStatus::RoundOff, k, step);
         }
-        y.iter_mut().zip(r.iter()).for_each(|(yi, di)| *yi -= di);
-        last_step = step;
-        if res <= opts.residual_tol && last_step <= opts.step_tol {
-            return report(IterStatus::Converged, k + 1, last_step);
+        if res <= opts.residual_tol && step <= opts.step_tol {
+            y.iter_mut().zip(r.iter()).for_each(|(yi, di)| *yi -= di);
+            return report(IterStatus::Converged, k + 1, step);
+        }
+        let factor = sys.update_factor(y, r);
+        if !factor.is_finite() {
+            return report(IterStatus::Diverged, k, last_step);
+        }
+        y.iter_mut()
+            .zip(r.iter())
+            .for_each(|(yi, di)| *yi -= factor * di);
+        last_step = factor.abs() * step;
+        if k + 1 == opts.max_iter && !opts.evaluate_last {
+            return report(IterStatus::MaxIterations, k + 1, last_step);
         }
     }
     unreachable!("the loop returns at k == max_iter")
@@ -470,6 +517,9 @@ mod tests {
             residual_tol: 1e-10,
             step_tol: 1e-10,
             divergence_factor: 1e4,
+            divergence_floor: 1e-10,
+            stall: None,
+            evaluate_last: true,
         };
         let (mut y, mut r, mut lu) = ([3.0, -2.0], [0.0; 2], DenseLu::new(2));
         let report = newton(
@@ -480,6 +530,62 @@ mod tests {
             &opts,
         );
         (report, y)
+    }
+
+    /// G(y) = e^y (y − 2) through F(y) = y − 2 and m = e^y: the update factor is 1 / (1 + δ), and
+    /// Newton on G is y ← y − (y − 2) / (y − 1) (G / G' with G' = e^y (y − 1)).
+    struct Weighted;
+
+    impl NewtonSystem for Weighted {
+        fn eval(&mut self, y: &[f64], r: &mut [f64], mut jac: MatMut<'_, f64>) {
+            r[0] = y[0] - 2.0;
+            jac[(0, 0)] = 1.0;
+        }
+
+        fn update_factor(&mut self, _y: &[f64], delta: &[f64]) -> f64 {
+            1.0 / (1.0 + delta[0])
+        }
+    }
+
+    fn weighted(y0: f64, max_iter: usize, stall: Option<Stall>) -> (NewtonReport, f64) {
+        let opts = NewtonOptions {
+            max_iter,
+            residual_tol: 1e-12,
+            step_tol: 1e-12,
+            divergence_factor: 1e6,
+            divergence_floor: 1.0,
+            stall,
+            evaluate_last: false,
+        };
+        let (mut y, mut r, mut lu) = ([y0], [0.0], DenseLu::new(1));
+        let report = newton(&mut Weighted, &mut y, &mut r, &mut lu, &opts);
+        (report, y[0])
+    }
+
+    #[test]
+    fn a_scaled_update_is_newton_on_the_weighted_system_and_the_stall_rule_stops_it() {
+        // From 0: y₁ = 0 − (0 − 2)/(0 − 1) = −2, the budget ends there unevaluated.
+        let (report, y) = weighted(0.0, 1, None);
+        assert_eq!(report.status, IterStatus::MaxIterations);
+        assert_eq!((report.iterations, y, report.last_step), (1, -2.0, 2.0));
+        assert_eq!(
+            report.residual_norm, 2.0,
+            "the residual of the last evaluated iterate"
+        );
+        // |F(−2)| = 4 > 0.1 |F(0)|: stalled after one update.
+        let stall = Some(Stall {
+            after: 1,
+            ratio: 0.1,
+        });
+        let (report, y) = weighted(0.0, 40, stall);
+        assert_eq!(
+            (report.status, report.iterations, y),
+            (IterStatus::Stalled, 1, -2.0)
+        );
+        // From 3: y ← y − (y − 2)/(y − 1) converges to the root 2.
+        let (report, y) = weighted(3.0, 40, None);
+        assert_eq!(report.status, IterStatus::Converged, "{report:?}");
+        assert!((y - 2.0).abs() <= 1e-12, "{y}");
     }
 
     #[test]

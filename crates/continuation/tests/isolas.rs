@@ -12,9 +12,9 @@
 //! on (G, G_u, G_Ω) with central differences.
 
 use continuation::{
-    search_isolas, Branch, Continuation, Deflated, DeflatedOutcome, DeflationSettings, Floquet,
-    FloquetProvider, FoldCurve, Homotopy, MatMut, Problem, SearchInput, SearchProgress,
-    SearchSettings, Settings, StopReason,
+    search_isolas, Branch, Continuation, Deflated, DeflationSettings, Floquet, FloquetProvider,
+    FoldCurve, Homotopy, IterStatus, MatMut, Problem, SearchInput, SearchProgress, SearchSettings,
+    Settings, StopReason,
 };
 use nalgebra::DMatrix;
 
@@ -248,10 +248,7 @@ fn search_finds_the_isola_traces_it_closed_and_labels_it() {
         .crossings(1.1)
         .into_iter()
         .map(|mut x| {
-            assert!(matches!(
-                newton.polish(&mut x),
-                DeflatedOutcome::Converged(_)
-            ));
+            assert_eq!(newton.polish(&mut x).status, IterStatus::Converged);
             let label = ISOLA.floquet(&x, &[1.1, FORCE]).unwrap().stable();
             (x[0].hypot(x[1]), label)
         })

@@ -220,6 +220,9 @@ fn bordered_newton(
         residual_tol: 1e-10 * forcing.max(1e-300),
         step_tol: f64::INFINITY,
         divergence_factor: f64::INFINITY,
+        divergence_floor: 1e-10 * forcing.max(1e-300),
+        stall: None,
+        evaluate_last: true,
     };
     let report = corrector.correct(hb, &mut y, &options);
     report.converged().then(|| {
