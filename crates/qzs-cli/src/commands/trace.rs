@@ -388,9 +388,7 @@ fn stop_kind(reason: StopReason) -> StopKind {
         StopReason::MinStep => StopKind::MinStep,
         StopReason::ClosedLoop => StopKind::ClosedLoop,
         StopReason::Retraced { .. } => StopKind::Retraced,
-        StopReason::Observer => {
-            unreachable!("the CLI's observer, the progress spinner, never stops a run")
-        }
+        StopReason::Observer => StopKind::Observer,
     }
 }
 

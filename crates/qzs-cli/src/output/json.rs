@@ -495,6 +495,9 @@ pub enum StopKind {
     /// The path turned back over states it had already passed (it crossed onto a neighbouring
     /// segment and followed it backwards); it stops there, before the end of the range.
     Retraced,
+    /// An observer of the accepted points stopped the run (the engine's
+    /// `StopReason::Observer`); the points up to there are valid.
+    Observer,
 }
 
 /// Stability label of a point.

@@ -354,6 +354,7 @@ fn stop_text(b: &BranchDoc, to: f64) -> String {
         StopKind::Retraced => format!(
             "retraced at Ω = {at}{early}: the path turned back over states it had already passed ({advice})"
         ),
+        StopKind::Observer => format!("stopped by an observer at Ω = {at}{early}"),
     }
 }
 
@@ -565,6 +566,7 @@ fn stop_advice(reason: StopKind) -> (&'static str, &'static str) {
             "retraced",
             "try a smaller --ds-max, or trace the range in the other direction",
         ),
+        StopKind::Observer => ("stopped by an observer", ""),
     }
 }
 
