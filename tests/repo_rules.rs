@@ -441,7 +441,7 @@ fn find_cycle(edges: &[(String, String)]) -> Option<Vec<String>> {
 #[test]
 fn modules_import_each_other_in_one_direction_only() {
     let mut found = Vec::new();
-    for krate in ["continuation", "qzs-model", "qzs-cli"] {
+    for krate in ["continuation", "periodic", "qzs-model", "qzs-cli"] {
         let src = root().join("crates").join(krate).join("src");
         let edges = module_graph(&src);
         assert!(edges.len() > 10, "{krate}: only {} edges", edges.len());
