@@ -15,6 +15,8 @@
 //! - [`stability`]: Hill's data reported to the engine, time checks, predicted jumps of sweeps.
 //! - [`time_domain`]: integration of the equations of motion and frequency sweeps (Eq. 17).
 
+#![warn(missing_docs)]
+
 pub mod harmonic_order;
 pub mod hexapod;
 pub mod kinematics;
