@@ -429,15 +429,11 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         branch: &mut Branch,
         bounds: (f64, f64),
     ) -> Result<(), ContinuationError> {
-        let trace = self.resume(branch, bounds)?;
-        for event in trace {
-            match event {
-                Event::Point(p) => branch.points.push(p),
-                Event::Special(s) => branch.special_points.push(s),
-                Event::StabilityChange(c) => branch.stability_changes.push(c),
-                Event::Stop(s) => branch.stop = s,
-            }
-        }
+        let tail = self.resume(branch, bounds)?.branch();
+        branch.points.extend(tail.points);
+        branch.special_points.extend(tail.special_points);
+        branch.stability_changes.extend(tail.stability_changes);
+        branch.stop = tail.stop;
         Ok(())
     }
 

@@ -82,6 +82,14 @@ pub enum HbParameter {
 const PARAMETER_NAMES: [&str; 4] = ["omega", "zeta", "eta", "gamma"];
 
 impl HbParameter {
+    /// Every parameter, in the order of the parameter vector p = (Ω, ζ, η, γ).
+    pub const ALL: [HbParameter; 4] = [
+        HbParameter::Omega,
+        HbParameter::Zeta,
+        HbParameter::Eta,
+        HbParameter::Gamma,
+    ];
+
     /// Its index in the parameter vector p = (Ω, ζ, η, γ).
     pub fn index(self) -> usize {
         self as usize
@@ -89,12 +97,7 @@ impl HbParameter {
 
     /// Name used in output: `omega`, `zeta`, `eta`, `gamma`.
     pub fn name(self) -> &'static str {
-        match self {
-            HbParameter::Omega => "omega",
-            HbParameter::Zeta => "zeta",
-            HbParameter::Eta => "eta",
-            HbParameter::Gamma => "gamma",
-        }
+        PARAMETER_NAMES[self.index()]
     }
 }
 
@@ -1033,14 +1036,8 @@ impl<L: ForceLaw> Problem for HarmonicBalance<L> {
     }
 
     fn parameter_derivative(&self, x: &[f64], p: &[f64], k: usize, out: &mut [f64]) {
-        let parameter = [
-            HbParameter::Omega,
-            HbParameter::Zeta,
-            HbParameter::Eta,
-            HbParameter::Gamma,
-        ][k];
         let operating = Operating::from_parameters(p);
-        self.parameter_derivative(x, &operating, parameter, out);
+        self.parameter_derivative(x, &operating, HbParameter::ALL[k], out);
     }
 
     /// One pass over the struts for the residual and both Jacobians.
