@@ -60,10 +60,8 @@ pub fn folds(law: Chain, damping: f64, forcing: f64, harmonics: usize) -> (Vec<(
         .expect("trace");
     let stretch = |x: &[f64]| (x[0] - x[1]).hypot(x[2] - x[3]); // blocks a₁, b₁ of (u₁, u₂)
     let unstable = branch.points.iter().filter(|p| p.stable == Some(false));
-    (
-        branch.folds().map(|f| (f.lambda, stretch(&f.x))).collect(),
-        unstable.count(),
-    )
+    let folds = branch.folds().map(|f| (f.lambda, stretch(&f.x)));
+    (folds.collect(), unstable.count())
 }
 
 fn main() {
@@ -73,10 +71,8 @@ fn main() {
         k3: 0.2,
     };
     let (folds, unstable) = folds(law, 0.02, 0.05, 5);
-    println!(
-        "2-DOF chain, H = 5: {} folds, {unstable} Hill-unstable points",
-        folds.len()
-    );
+    let count = folds.len();
+    println!("2-DOF chain, H = 5: {count} folds, {unstable} Hill-unstable points");
     for (omega, amplitude) in folds {
         println!("fold at omega = {omega:.6}, stretch amplitude = {amplitude:.6}");
     }

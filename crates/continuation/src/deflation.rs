@@ -8,7 +8,7 @@
 //! Newton. The norm is scaled per component, ‖y‖_s² = Σ (y_i / s_i)².
 
 use crate::linalg::DenseLu;
-use crate::newton::{newton, NewtonOptions, NewtonReport, NewtonSystem, Stall};
+use crate::newton::{newton, NewtonOptions, NewtonReport, NewtonSystem, ResidualNorm, Stall};
 use crate::{ContinuationError, Problem};
 use faer::MatMut;
 use serde::{Deserialize, Serialize};
@@ -174,11 +174,13 @@ impl<'a, P: Problem + ?Sized> Deflated<'a, P> {
             step_tol: s.step_tol,
             divergence_factor: s.divergence_factor,
             divergence_floor: 1.0,
-            stall: deflated.then_some(Stall {
+            stall: deflated.then_some(Stall::Slow {
                 after: s.stall_iter,
                 ratio: s.stall_ratio,
             }),
+            accept: None,
             evaluate_last: false,
+            norm: ResidualNorm::Max,
         };
         let mut system = System {
             problem: self.problem,

@@ -84,7 +84,7 @@ pub use isola_search::{
 pub use linalg::{DenseLu, Determinant, Singular};
 pub use newton::{
     damped_newton, newton, Corrector, DampedOptions, IterStatus, NewtonOptions, NewtonReport,
-    NewtonSystem, Stall,
+    NewtonSystem, ResidualNorm, Stall,
 };
 pub use palc::{switch_branch, Continuation, ContinuationError, Direction, Event, Trace};
 pub use problem::Problem;

@@ -238,6 +238,11 @@ pub fn norm_inf(v: &[f64]) -> f64 {
     })
 }
 
+/// Euclidean norm of a vector.
+pub fn norm_2(v: &[f64]) -> f64 {
+    v.iter().map(|a| a * a).sum::<f64>().sqrt()
+}
+
 /// Weighted inner product  w·Σ aᵢbᵢ (i < n) + a_n b_n  of two (x, λ) vectors of length n + 1.
 pub fn dot_w(a: &[f64], b: &[f64], w: f64) -> f64 {
     let n = a.len() - 1;

@@ -3,7 +3,7 @@
 //! that serves the natural-parameter start (c = e_λ), the pseudo-arclength step (c = W t_old,
 //! σ = cᵀy_old + ds) and every locator trial on the arclength.
 
-use crate::linalg::{dot_w, norm_inf, DenseLu, Determinant, Singular};
+use crate::linalg::{dot_w, norm_2, norm_inf, DenseLu, Determinant, Singular};
 use crate::{Problem, Settings};
 use faer::MatMut;
 use serde::{Deserialize, Serialize};
@@ -24,9 +24,9 @@ pub enum IterStatus {
     Singular,
     /// Non-finite values, or the residual grew past the divergence factor.
     Diverged,
-    /// No progress: the update became negligible with the residual still above its tolerance
-    /// (a damped Newton at a local minimum of ‖F‖ that is no root), or the residual had not
-    /// fallen by the ratio of a [`Stall`] rule after its number of updates.
+    /// No progress by a [`Stall`] rule: the residual had not fallen by its ratio after its number
+    /// of updates, or an update became negligible with the residual still above its tolerance
+    /// (a damped Newton at a local minimum of ‖G‖ that is no root).
     Stalled,
 }
 
@@ -51,7 +51,7 @@ pub struct NewtonReport {
     pub status: IterStatus,
     /// Newton updates performed.
     pub iterations: usize,
-    /// ∞-norm of the residual at the returned iterate.
+    /// The residual at the returned iterate, in the solve's [`ResidualNorm`].
     pub residual_norm: f64,
     /// ∞-norm of the last update (∞ if none was made).
     pub last_step: f64,
@@ -65,34 +65,70 @@ impl NewtonReport {
     }
 }
 
-/// Stopping rule of a Newton solve ([`newton`]).
+/// Stopping rule of a Newton solve ([`newton`]). ‖G‖ is measured in `norm`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonOptions {
     /// Most updates.
     pub max_iter: usize,
-    /// Converged when ‖G‖∞ ≤ this (and the update meets `step_tol`).
+    /// Converged when ‖G‖ ≤ this (and the update meets `step_tol`).
     pub residual_tol: f64,
     /// Converged when the update's ‖δ‖∞ ≤ this (and the residual meets `residual_tol`).
     pub step_tol: f64,
-    /// Diverged when ‖G‖∞ > `divergence_factor` · max(first ‖G‖∞, `divergence_floor`).
+    /// Diverged when ‖G‖ > `divergence_factor` · max(first ‖G‖, `divergence_floor`).
     pub divergence_factor: f64,
     /// See `divergence_factor`.
     pub divergence_floor: f64,
-    /// Gives up early when the residual does not fall ([`IterStatus::Stalled`]); none: never.
+    /// Gives up early when Newton makes no progress ([`IterStatus::Stalled`]); none: never.
     pub stall: Option<Stall>,
+    /// A solve that ends unconverged, at its budget or by a stall, is still accepted
+    /// ([`IterStatus::RoundOff`]) when ‖G‖ ≤ this; none: never.
+    pub accept: Option<f64>,
     /// Evaluates the iterate after the `max_iter`-th update (which can then still be accepted,
     /// or be found diverged); false: the budget ends with that update, unevaluated.
     pub evaluate_last: bool,
+    /// How ‖G‖ is measured.
+    pub norm: ResidualNorm,
 }
 
-/// Stalled when, after `after` updates, ‖G‖∞ > `ratio` · (first ‖G‖∞): a start that Newton
-/// does not bring nearer to a root in that many updates is abandoned.
+/// The measure ‖G‖ of a residual at the iterate y in the tests of [`NewtonOptions`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Stall {
-    /// Updates before the test.
-    pub after: usize,
-    /// Largest accepted ratio of the residual to the first one.
-    pub ratio: f64,
+pub enum ResidualNorm {
+    /// ‖G(y)‖∞.
+    Max,
+    /// ‖G(y)‖₂ / max(‖y‖∞, `floor`): relative to the size of the iterate.
+    Relative {
+        /// Smallest size of the iterate.
+        floor: f64,
+    },
+}
+
+impl ResidualNorm {
+    /// ‖r‖ at the iterate y.
+    fn of(self, r: &[f64], y: &[f64]) -> f64 {
+        match self {
+            ResidualNorm::Max => norm_inf(r),
+            ResidualNorm::Relative { floor } => norm_2(r) / norm_inf(y).max(floor),
+        }
+    }
+}
+
+/// When a Newton solve that does not converge is abandoned ([`IterStatus::Stalled`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stall {
+    /// After `after` updates, ‖G‖ > `ratio` · (first ‖G‖): a start that Newton does not bring
+    /// nearer to a root in that many updates.
+    Slow {
+        /// Updates before the test.
+        after: usize,
+        /// Largest accepted ratio of the residual to the first one.
+        ratio: f64,
+    },
+    /// An applied update with ‖δ‖∞ ≤ `relative` · ‖y‖∞ (y after it) and ‖G(y)‖ still above its
+    /// tolerance: a damped Newton at a local minimum of ‖G‖, or at its round-off floor.
+    Negligible {
+        /// Largest negligible update relative to the iterate.
+        relative: f64,
+    },
 }
 
 impl NewtonOptions {
@@ -105,7 +141,9 @@ impl NewtonOptions {
             divergence_factor: s.divergence_factor,
             divergence_floor: s.residual_tol,
             stall: None,
+            accept: None,
             evaluate_last: true,
+            norm: ResidualNorm::Max,
         }
     }
 
@@ -133,19 +171,22 @@ pub trait NewtonSystem {
     }
 }
 
-/// Newton's method y ← y − DG(y)⁻¹G(y). Converged when ‖G(y)‖∞ ≤ residual_tol and the update
-/// δ = DG(y)⁻¹G(y) computed there has ‖δ‖∞ ≤ step_tol: y − δ is returned with `lu` holding the
-/// factors of DG(y) (so a following solve with the same matrix needs no factorisation; they
-/// differ from DG(y − δ) by O(δ)). Also converged, as before, when ‖G‖∞ ≤ residual_tol after an
-/// update with ‖δ‖∞ ≤ step_tol (`lu`'s matrix then holds DG at the returned y, unfactorised), or
-/// when ‖G‖∞ ≤ residual_tol and DG is exactly singular (`lu` then holds a partial elimination).
-/// Stops with [`IterStatus::RoundOff`] when ‖G(y)‖∞ ≤ residual_tol, ‖G(y)‖∞ is at the round-off
+/// Newton's method y ← y − DG(y)⁻¹G(y), ‖G‖ measured in the options' [`ResidualNorm`].
+/// Converged when ‖G(y)‖ ≤ residual_tol and the update δ = DG(y)⁻¹G(y) computed there has
+/// ‖δ‖∞ ≤ step_tol: y − δ is returned with `lu` holding the factors of DG(y) (so a following
+/// solve with the same matrix needs no factorisation; they differ from DG(y − δ) by O(δ)). Also
+/// converged, as before, when ‖G‖ ≤ residual_tol after an update with ‖δ‖∞ ≤ step_tol (`lu`'s
+/// matrix then holds DG at the returned y, unfactorised), or when ‖G‖ ≤ residual_tol and DG is
+/// exactly singular (`lu` then holds a partial elimination).
+/// Stops with [`IterStatus::RoundOff`] when ‖G(y)‖ ≤ residual_tol, ‖G(y)‖∞ is at the round-off
 /// level of its own terms ([`round_off_floor`]), and the update computed at y is no smaller than
 /// the previous one (Newton's updates shrink, round-off noise does not): that update is not
-/// applied, so y (with ‖G(y)‖∞ known) is returned with `lu` holding the factors of DG(y).
+/// applied, so y (with ‖G(y)‖ known) is returned with `lu` holding the factors of DG(y).
 /// A non-converged update is scaled by the system's [`NewtonSystem::update_factor`] (a
 /// non-finite factor: [`IterStatus::Diverged`]); the converged one is applied unscaled.
-/// `residual_norm` is ‖G‖∞ at the last evaluated iterate, `iterations` the updates applied.
+/// A solve that ends at its budget or by a [`Stall`] rule is accepted as
+/// [`IterStatus::RoundOff`] when ‖G‖ ≤ `accept`.
+/// `residual_norm` is ‖G‖ at the last evaluated iterate, `iterations` the updates applied.
 pub fn newton<S: NewtonSystem + ?Sized>(
     sys: &mut S,
     y: &mut [f64],
@@ -157,29 +198,38 @@ pub fn newton<S: NewtonSystem + ?Sized>(
     let mut first = None;
     for k in 0..=opts.max_iter {
         sys.eval(y, r, lu.matrix_mut());
-        let res = norm_inf(r);
+        let res = opts.norm.of(r, y);
         let report = |status, iterations, last_step| NewtonReport {
             status,
             iterations,
             residual_norm: res,
             last_step,
         };
+        let unconverged = |status| match opts.accept {
+            Some(accept) if res <= accept => IterStatus::RoundOff,
+            _ => status,
+        };
         let r0: f64 = *first.get_or_insert(res);
         if !res.is_finite() || res > opts.divergence_factor * r0.max(opts.divergence_floor) {
             return report(IterStatus::Diverged, k, last_step);
         }
-        if let Some(stall) = opts.stall {
-            if k == stall.after && res > stall.ratio * r0 {
-                return report(IterStatus::Stalled, k, last_step);
+        let stalled = match opts.stall {
+            Some(Stall::Slow { after, ratio }) => k == after && res > ratio * r0,
+            Some(Stall::Negligible { relative }) => {
+                k > 0 && res > opts.residual_tol && last_step <= relative * norm_inf(y)
             }
+            None => false,
+        };
+        if stalled {
+            return report(unconverged(IterStatus::Stalled), k, last_step);
         }
         if res <= opts.residual_tol && last_step <= opts.step_tol {
             return report(IterStatus::Converged, k, last_step);
         }
         if k == opts.max_iter {
-            return report(IterStatus::MaxIterations, k, last_step);
+            return report(unconverged(IterStatus::MaxIterations), k, last_step);
         }
-        let at_round_off = res <= opts.residual_tol && res <= round_off_floor(lu, y);
+        let at_round_off = res <= opts.residual_tol && norm_inf(r) <= round_off_floor(lu, y);
         if lu.factor().is_err() {
             // A singular Jacobian at a point that already meets the residual tolerance (e.g. exactly
             // at a branch point) cannot be improved on: accept it.
@@ -215,50 +265,76 @@ pub fn newton<S: NewtonSystem + ?Sized>(
     unreachable!("the loop returns at k == max_iter")
 }
 
-/// Rule of [`damped_newton`]; with m = max(‖x‖∞, `stall_floor`) the size of the iterate. The
-/// defaults are the ones documented on the fields.
+/// A damped Newton ([`damped_newton`]): Newton's stopping rule and the smallest step factor of
+/// its line search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DampedOptions {
-    /// Most updates. Default 60.
-    pub max_iter: usize,
+    /// The stopping rule.
+    pub newton: NewtonOptions,
     /// Backtracking halves the update until ‖F‖₂ decreases or the factor is below this, which
-    /// is then taken. Default 1e-4.
+    /// is then taken.
     pub min_damping: f64,
-    /// Converged when ‖F‖₂ < this · max(m, `residual_floor`). Default 1e-12.
-    pub residual_tol: f64,
-    /// See `residual_tol`. Default 1e-3.
-    pub residual_floor: f64,
-    /// Stalled when the applied update is below this · m. Default 1e-14.
-    pub stall_tol: f64,
-    /// Floor of m. Default 1e-8.
-    pub stall_floor: f64,
-    /// A stall is accepted ([`IterStatus::RoundOff`]) when ‖F‖₂ < this · max(m,
-    /// `residual_floor`). Default 1e-8.
-    pub stall_residual_tol: f64,
-    /// After the last update, accepted ([`IterStatus::Converged`]) when ‖F‖₂ < this · max(m,
-    /// `residual_floor`). Default 1e-9.
-    pub final_residual_tol: f64,
 }
 
 impl Default for DampedOptions {
+    /// At most 60 updates, halving down to 1e-4; with ‖G‖ = ‖F‖₂ / max(‖x‖∞, 1e-3): converged
+    /// when ‖G‖ ≤ 1e-12; an update below 1e-14 ‖x‖∞, or the last one, accepted when ‖G‖ ≤ 1e-9.
     fn default() -> Self {
         Self {
-            max_iter: 60,
+            newton: NewtonOptions {
+                max_iter: 60,
+                residual_tol: 1e-12,
+                step_tol: f64::INFINITY,
+                divergence_factor: f64::INFINITY,
+                divergence_floor: 1.0,
+                stall: Some(Stall::Negligible { relative: 1e-14 }),
+                accept: Some(1e-9),
+                evaluate_last: true,
+                norm: ResidualNorm::Relative { floor: 1e-3 },
+            },
             min_damping: 1e-4,
-            residual_tol: 1e-12,
-            residual_floor: 1e-3,
-            stall_tol: 1e-14,
-            stall_floor: 1e-8,
-            stall_residual_tol: 1e-8,
-            final_residual_tol: 1e-9,
         }
     }
 }
 
-/// Damped Newton on F(x, p) = 0 at fixed p from the guess `x`, in place: the update
-/// δ = F_x⁻¹F is applied as x ← x − tδ with t = 1, ½, ¼, … the first factor that decreases
+/// F(x, p) = 0 at fixed p with a backtracking line search as its update factor: t = 1, ½, ¼, …
+/// the first that decreases ‖F‖₂ (or the last above `min_damping`).
+struct LineSearch<'a, P: ?Sized> {
+    problem: &'a P,
+    p: &'a [f64],
+    min_damping: f64,
+    /// ‖F‖₂ at the last evaluated iterate.
+    current: f64,
+    trial: Vec<f64>,
+    r: Vec<f64>,
+}
+
+impl<P: Problem + ?Sized> NewtonSystem for LineSearch<'_, P> {
+    fn eval(&mut self, y: &[f64], r: &mut [f64], jac: MatMut<'_, f64>) {
+        self.problem.residual(y, self.p, r);
+        self.problem.jacobian(y, self.p, jac);
+        self.current = norm_2(r);
+    }
+
+    fn update_factor(&mut self, y: &[f64], delta: &[f64]) -> f64 {
+        let mut t = 1.0;
+        loop {
+            for ((v, a), s) in self.trial.iter_mut().zip(y).zip(delta) {
+                *v = a - t * s;
+            }
+            self.problem.residual(&self.trial, self.p, &mut self.r);
+            if norm_2(&self.r) < self.current || t < self.min_damping {
+                return t;
+            }
+            t *= 0.5;
+        }
+    }
+}
+
+/// Damped Newton on F(x, p) = 0 at fixed p from the guess `x`, in place: [`newton`] with the
+/// update δ = F_x⁻¹F applied as x ← x − tδ, t = 1, ½, ¼, … the first factor that decreases
 /// ‖F‖₂ (or the last above `min_damping`). Serves starts far from the solution, where plain
-/// Newton overshoots. `residual_norm` in the report is ‖F‖₂.
+/// Newton overshoots.
 ///
 /// # Panics
 /// If `x` does not have `problem.dim()` entries or `p` does not fit the problem.
@@ -269,65 +345,21 @@ pub fn damped_newton<P: Problem + ?Sized>(
     opts: &DampedOptions,
 ) -> NewtonReport {
     let n = x.len();
-    let mut r = vec![0.0; n];
-    let mut lu = DenseLu::new(n);
-    let mut step = vec![0.0; n];
-    let mut trial = vec![0.0; n];
-    let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let size = |x: &[f64]| x.iter().map(|v| v.abs()).fold(opts.stall_floor, f64::max);
-    problem.residual(x, p, &mut r);
-    let mut current = norm(&r);
-    let report = |status, iterations, residual_norm, last_step| NewtonReport {
-        status,
-        iterations,
-        residual_norm,
-        last_step,
+    let mut sys = LineSearch {
+        problem,
+        p,
+        min_damping: opts.min_damping,
+        current: f64::INFINITY,
+        trial: vec![0.0; n],
+        r: vec![0.0; n],
     };
-    let mut last_step = f64::INFINITY;
-    for k in 0..opts.max_iter {
-        let scale = size(x);
-        if current < opts.residual_tol * scale.max(opts.residual_floor) {
-            return report(IterStatus::Converged, k, current, last_step);
-        }
-        if !current.is_finite() {
-            return report(IterStatus::Diverged, k, current, last_step);
-        }
-        problem.jacobian(x, p, lu.matrix_mut());
-        if lu.factor().is_err() {
-            return report(IterStatus::Singular, k, current, last_step);
-        }
-        step.copy_from_slice(&r);
-        lu.solve_in_place(&mut step);
-        let mut t = 1.0;
-        loop {
-            for ((v, a), s) in trial.iter_mut().zip(x.iter()).zip(&step) {
-                *v = a - t * s;
-            }
-            problem.residual(&trial, p, &mut r);
-            let next = norm(&r);
-            if next < current || t < opts.min_damping {
-                x.copy_from_slice(&trial);
-                current = next;
-                break;
-            }
-            t *= 0.5;
-        }
-        last_step = t * norm_inf(&step);
-        if last_step < opts.stall_tol * scale {
-            let accepted = current < opts.stall_residual_tol * scale.max(opts.residual_floor);
-            let status = match accepted {
-                true => IterStatus::RoundOff,
-                false => IterStatus::Stalled,
-            };
-            return report(status, k + 1, current, last_step);
-        }
-    }
-    let scale = size(x);
-    let status = match current < opts.final_residual_tol * scale.max(opts.residual_floor) {
-        true => IterStatus::Converged,
-        false => IterStatus::MaxIterations,
-    };
-    report(status, opts.max_iter, current, last_step)
+    newton(
+        &mut sys,
+        x,
+        &mut vec![0.0; n],
+        &mut DenseLu::new(n),
+        &opts.newton,
+    )
 }
 
 /// The size of round-off in G(y): 64 m ε ‖DG(y)‖∞ ‖y‖∞ (m unknowns; the terms of G are of the
@@ -519,7 +551,9 @@ mod tests {
             divergence_factor: 1e4,
             divergence_floor: 1e-10,
             stall: None,
+            accept: None,
             evaluate_last: true,
+            norm: ResidualNorm::Max,
         };
         let (mut y, mut r, mut lu) = ([3.0, -2.0], [0.0; 2], DenseLu::new(2));
         let report = newton(
@@ -555,7 +589,9 @@ mod tests {
             divergence_factor: 1e6,
             divergence_floor: 1.0,
             stall,
+            accept: None,
             evaluate_last: false,
+            norm: ResidualNorm::Max,
         };
         let (mut y, mut r, mut lu) = ([y0], [0.0], DenseLu::new(1));
         let report = newton(&mut Weighted, &mut y, &mut r, &mut lu, &opts);
@@ -573,7 +609,7 @@ mod tests {
             "the residual of the last evaluated iterate"
         );
         // |F(−2)| = 4 > 0.1 |F(0)|: stalled after one update.
-        let stall = Some(Stall {
+        let stall = Some(Stall::Slow {
             after: 1,
             ratio: 0.1,
         });
@@ -606,5 +642,78 @@ mod tests {
         assert_eq!(solve(1e-12).0.status, IterStatus::MaxIterations);
         // Without the noise the same system converges to both tolerances.
         assert_eq!(solve(0.0).0.status, IterStatus::Converged);
+    }
+
+    /// F(x, p) = arctan(x − p₀): plain Newton diverges from |x − p₀| > 1.3917 (the root of
+    /// 2x = (1 + x²) arctan x), the damped one converges.
+    struct Arctan;
+
+    impl Problem for Arctan {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn residual(&self, x: &[f64], p: &[f64], out: &mut [f64]) {
+            out[0] = (x[0] - p[0]).atan();
+        }
+        fn jacobian(&self, x: &[f64], p: &[f64], mut jx: MatMut<'_, f64>) {
+            jx[(0, 0)] = 1.0 / (1.0 + (x[0] - p[0]).powi(2));
+        }
+        fn parameter_derivative(&self, x: &[f64], p: &[f64], _k: usize, out: &mut [f64]) {
+            out[0] = -1.0 / (1.0 + (x[0] - p[0]).powi(2));
+        }
+    }
+
+    /// [`Arctan`] as a plain Newton system (update factor 1).
+    struct Plain;
+
+    impl NewtonSystem for Plain {
+        fn eval(&mut self, y: &[f64], r: &mut [f64], jac: MatMut<'_, f64>) {
+            Arctan.residual(y, &[2.0], r);
+            Arctan.jacobian(y, &[2.0], jac);
+        }
+    }
+
+    #[test]
+    fn the_damped_newton_converges_where_plain_newton_diverges() {
+        let opts = DampedOptions::default();
+        let (mut x, mut r, mut lu) = ([12.0], [0.0], DenseLu::new(1));
+        let absolute = NewtonOptions {
+            norm: ResidualNorm::Max,
+            ..opts.newton
+        };
+        // |x − 2| grows roughly as (π/2)|x − 2|² per update, until F_x = 1/(1 + (x − 2)²)
+        // underflows to an exactly singular Jacobian.
+        let plain = newton(&mut Plain, &mut x, &mut r, &mut lu, &absolute);
+        assert_eq!(plain.status, IterStatus::Singular, "{plain:?}");
+        assert!((x[0] - 2.0).abs() > 1e150, "{x:?}");
+        let mut x = [12.0];
+        let damped = damped_newton(&Arctan, &[2.0], &mut x, &opts);
+        assert_eq!(damped.status, IterStatus::Converged, "{damped:?}");
+        assert!((x[0] - 2.0).abs() <= 1e-12 * 2.0, "{x:?}");
+        // ‖G‖ = |arctan(x − 2)| / max(|x|, 1e-3) ≤ 1e-12 at the returned x.
+        assert!(damped.residual_norm <= 1e-12, "{damped:?}");
+        assert_eq!(damped.residual_norm, (x[0] - 2.0).atan().abs() / x[0]);
+        // From inside the basin no update is damped: the iterates are Newton's, which converge
+        // quadratically (|e₊| ≈ (2/3)|e|³ for arctan), so few updates suffice.
+        let mut x = [2.5];
+        let near = damped_newton(&Arctan, &[2.0], &mut x, &opts);
+        assert_eq!(near.status, IterStatus::Converged);
+        assert!(near.iterations <= 4, "{near:?}");
+    }
+
+    #[test]
+    fn an_exhausted_budget_is_accepted_only_below_the_acceptance_tolerance() {
+        // Two updates from 12 do not reach 1e-12 but do reach a loose acceptance.
+        let mut opts = DampedOptions::default();
+        opts.newton.max_iter = 2;
+        let mut x = [12.0];
+        let tight = damped_newton(&Arctan, &[2.0], &mut x, &opts);
+        assert_eq!(tight.status, IterStatus::MaxIterations, "{tight:?}");
+        opts.newton.accept = Some(tight.residual_norm);
+        let mut x = [12.0];
+        let loose = damped_newton(&Arctan, &[2.0], &mut x, &opts);
+        assert_eq!(loose.status, IterStatus::RoundOff, "{loose:?}");
+        assert!(loose.converged());
+        assert_eq!(loose.iterations, 2);
     }
 }

@@ -883,13 +883,18 @@ impl<L: ForceLaw> HarmonicBalance<L> {
 
     /// The engine's damped Newton ([`damped_newton`], default [`DampedOptions`]) on the balance
     /// at fixed `operating`: backtracking (halving, down to 1e-4) on ‖G‖₂, at most 60 updates.
-    /// With m = max|x|, returns the solution and ‖G‖₂ when ‖G‖₂ < 1e-12 max(m, 1e-3), or when
-    /// the update has stalled below 1e-14 max(m, 1e-8) with ‖G‖₂ < 1e-8 max(m, 1e-3), or after
-    /// the last update with ‖G‖₂ < 1e-9 max(m, 1e-3); None otherwise.
+    /// With m = max(max|x|, 1e-3), returns the solution and ‖G‖₂ when ‖G‖₂ ≤ 1e-12 m, or when
+    /// the update has stalled below 1e-14 max|x| or the budget is spent with ‖G‖₂ ≤ 1e-9 m;
+    /// None otherwise.
     pub fn solve_at(&self, mut x: Vec<f64>, operating: &Operating) -> Option<(Vec<f64>, f64)> {
         let p = self.parameters_of(operating);
         let report = damped_newton(self, &p, &mut x, &DampedOptions::default());
-        report.converged().then_some((x, report.residual_norm))
+        report.converged().then(|| {
+            let mut r = vec![0.0; x.len()];
+            self.residual(&x, &p, &mut r);
+            let norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+            (x, norm)
+        })
     }
 
     /// A start at `operating` by harmonic enrichment: the first approximation solved from

@@ -17,7 +17,8 @@
 use crate::strut::StrutLaw;
 use crate::transmissibility::Transmissibility;
 use continuation::{
-    Branch, Continuation, ContinuationError, Corrector, NewtonOptions, Problem, Settings,
+    Branch, Continuation, ContinuationError, Corrector, NewtonOptions, Problem, ResidualNorm,
+    Settings,
 };
 use periodic::balance::{HarmonicBalance, HbError, HbParameter};
 use periodic::elongation::Kinematics;
@@ -222,7 +223,9 @@ fn bordered_newton(
         divergence_factor: f64::INFINITY,
         divergence_floor: 1e-10 * forcing.max(1e-300),
         stall: None,
+        accept: None,
         evaluate_last: true,
+        norm: ResidualNorm::Max,
     };
     let report = corrector.correct(hb, &mut y, &options);
     report.converged().then(|| {
