@@ -467,26 +467,26 @@ fn print_hexapod_fold_table() {
     }
 }
 
-/// Traces the hexapod (odd harmonics 1..`h`, ζ = `zeta`, η = `eta`) over Ω 0.045 → 0.3 from the
+/// Traces the hexapod (harmonics `layout`, ζ = `zeta`, η = `eta`, `settings`) over Ω 0.045 → 0.3 from the
 /// harmonic-enrichment start, then 0.3 → 0.045 from the upward trace's end state, with the
 /// CLI's `--no-stability` semantics (no Floquet data: the balance problem reports none). `Err`
 /// when the upward trace cannot be started at Ω = 0.045.
 fn both_directions(
     zeta: f64,
     eta: f64,
-    h: usize,
+    layout: HarmonicLayout,
+    settings: Settings,
 ) -> Result<(Branch, Branch), continuation::ContinuationError> {
     let mut p = params(zeta);
     p.excitation.eta = eta;
-    let hb = HarmonicBalance::new(platform(&p), odd(h)).unwrap();
+    let hb = HarmonicBalance::new(platform(&p), layout).unwrap();
     let (lo, hi) = (0.045, 0.3);
     let op = hb.operating_at(lo);
     let start = hb
         .enriched_start(&op)
         .unwrap_or_else(|| hb.low_frequency_guess(&op));
-    let trace = |x: &[f64], from: f64, to: f64| {
-        Continuation::new(&hb, Settings::default())?.run(x, from, to)
-    };
+    let trace =
+        |x: &[f64], from: f64, to: f64| Continuation::new(&hb, settings.clone())?.run(x, from, to);
     let up = trace(&start, lo, hi)?;
     let down = trace(&up.stop.x, hi, lo)?;
     Ok((up, down))
@@ -520,11 +520,62 @@ fn fold_list_difference(up: &Branch, down: &Branch, case: &str) -> f64 {
 /// the range. Both directions must give the same 40 folds (upward: the reference).
 #[test]
 fn hexapod_h17_folds_are_the_same_traced_up_and_down() {
-    let (up, down) = both_directions(0.01, 0.01, 17).unwrap();
+    let (up, down) = both_directions(0.01, 0.01, odd(17), Settings::default()).unwrap();
     assert_eq!(up.folds().count(), 40);
     let worst = fold_list_difference(&up, &down, "H = 17, ζ = 0.01, η = 1 %");
     println!(
         "H = 17: {} and {} points, max fold difference {worst:.1e}",
+        up.points.len(),
+        down.points.len()
+    );
+    assert!(worst < 1e-8, "{worst:e}");
+}
+
+/// Issue 16, the backstop: with branch-point detection off the determinant's sign is not checked,
+/// the downward H = 17 trace crosses at Ω ≈ 0.1188 onto the neighbouring leg and follows it back
+/// through the folds 0.0975 … 0.1180 and up the first leg, over the points it traced there. It
+/// must stop as a retrace, short of the range's end, not claim Ω = 0.045 or Ω = 0.3 (measured:
+/// Ω = 0.11900 at point 608, over the segment of points 416-417, Ω 0.12265 → 0.11882).
+#[test]
+fn hexapod_h17_crossing_without_the_determinant_check_stops_as_a_retrace() {
+    let unchecked = Settings {
+        detect_branch_points: false,
+        ..Settings::default()
+    };
+    let (up, down) = both_directions(0.01, 0.01, odd(17), unchecked).unwrap();
+    assert_eq!(up.stop.reason, StopReason::ParameterBound(0.3));
+    let StopReason::Retraced { over_point } = down.stop.reason else {
+        panic!("{:?}", down.stop.reason);
+    };
+    let (a, b) = (&down.points[over_point], &down.points[over_point + 1]);
+    println!(
+        "retraced at Ω = {} ({} points) over points {over_point}, {} (Ω {} … {})",
+        down.stop.lambda,
+        down.points.len(),
+        over_point + 1,
+        a.lambda,
+        b.lambda
+    );
+    let lambda = down.stop.lambda;
+    assert!(a.lambda.min(b.lambda) <= lambda && lambda <= a.lambda.max(b.lambda));
+    assert!((0.1..0.13).contains(&lambda), "{lambda}");
+    assert!(
+        a.lambda > b.lambda,
+        "a segment traced downwards, now climbed"
+    );
+}
+
+/// Issue 16 with the even harmonics too (`trace --even`, H = 17: 0, 1, …, 17): the odd branch
+/// is the same, so are its 40 folds, traced up and down; the even harmonics only add its
+/// symmetry-breaking branch points (not compared: a pair closer than one step is invisible to
+/// the determinant's sign).
+#[test]
+fn hexapod_h17_with_even_harmonics_folds_are_the_same_traced_up_and_down() {
+    let (up, down) = both_directions(0.01, 0.01, full(17), Settings::default()).unwrap();
+    assert_eq!(up.folds().count(), 40);
+    let worst = fold_list_difference(&up, &down, "H = 17 (all), ζ = 0.01, η = 1 %");
+    println!(
+        "H = 17 (all): {} and {} points, max fold difference {worst:.1e}",
         up.points.len(),
         down.points.len()
     );
@@ -543,7 +594,7 @@ fn hexapod_folds_are_the_same_traced_up_and_down_over_h_and_damping() {
         for h in [1, 5, 9, 13, 17, 21] {
             cases += 1;
             let case = format!("H = {h}, ζ = {zeta}, η = {eta}");
-            let (up, down) = match both_directions(zeta, eta, h) {
+            let (up, down) = match both_directions(zeta, eta, odd(h), Settings::default()) {
                 Ok(pair) => pair,
                 Err(e) => {
                     failures.push(format!("{case}: {e}"));
