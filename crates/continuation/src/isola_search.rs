@@ -308,19 +308,10 @@ impl OutcomeCounts {
     }
 }
 
-/// What was searched and what was found.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct IsolaSearch {
-    /// The target μ.
-    pub mu: f64,
-    /// The λ range.
-    pub bounds: (f64, f64),
-    /// The probe λ values, increasing.
-    pub grid: Vec<f64>,
-    /// Folds of the known branches around which the grid was refined.
-    pub refined_at: Vec<f64>,
-    /// Smallest and largest relative spacing Δλ/λ of the grid (absolute when λ_lo ≤ 0).
-    pub spacing: (f64, f64),
+/// The counters of a search: seeds, their outcomes, paths, roots and rounds. Serialisable, so
+/// that a record of the search (the qzs-model response document) embeds them as they are.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SearchCounts {
     /// Seeds tried in total.
     pub seeds: usize,
     /// Their outcomes.
@@ -338,6 +329,24 @@ pub struct IsolaSearch {
     /// Rounds of probing run (the first, and each further one seeded by the branches the
     /// previous one found).
     pub rounds: usize,
+}
+
+/// What was searched and what was found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct IsolaSearch {
+    /// The target μ.
+    pub mu: f64,
+    /// The λ range.
+    pub bounds: (f64, f64),
+    /// The probe λ values, increasing.
+    pub grid: Vec<f64>,
+    /// Folds of the known branches around which the grid was refined.
+    pub refined_at: Vec<f64>,
+    /// Smallest and largest relative spacing Δλ/λ of the grid (absolute when λ_lo ≤ 0).
+    pub spacing: (f64, f64),
+    /// How much was tried and how it ended (flattened into this record's serde form).
+    #[serde(flatten)]
+    pub counts: SearchCounts,
     /// Traced branches: branch-point branches first, then those traced from roots.
     pub branches: Vec<FoundBranch>,
 }
@@ -568,14 +577,16 @@ pub fn search_isolas<Q: Problem + ?Sized>(
         grid,
         refined_at,
         spacing,
-        seeds,
-        outcomes,
-        homotopy_paths,
-        known_roots,
-        duplicates,
-        untraced,
-        branch_points,
-        rounds,
+        counts: SearchCounts {
+            seeds,
+            outcomes,
+            homotopy_paths,
+            known_roots,
+            duplicates,
+            untraced,
+            branch_points,
+            rounds,
+        },
         branches: switched.into_iter().chain(branches).collect(),
     })
 }

@@ -265,8 +265,8 @@ fn search_finds_the_isola_traces_it_closed_and_labels_it() {
     assert!(isola.points.iter().any(|p| p.stable == Some(false)));
 
     // What was searched is reported.
-    assert!(report.grid.len() >= 60 && report.seeds > 60 * 64);
-    assert!(report.outcomes.new_roots >= 2);
+    assert!(report.grid.len() >= 60 && report.counts.seeds > 60 * 64);
+    assert!(report.counts.outcomes.new_roots >= 2);
 }
 
 #[test]
@@ -284,8 +284,8 @@ fn linear_damping_has_no_isola_even_with_a_folded_main_branch() {
     assert!(report.branches.is_empty(), "{:#?}", report.branches);
     // Between the folds every probe deflated three known roots, and the refinement hit the folds.
     assert_eq!(report.refined_at.len(), 2);
-    assert!(report.known_roots > report.grid.len());
-    assert!(report.seeds > 0 && report.outcomes.new_roots == 0);
+    assert!(report.counts.known_roots > report.grid.len());
+    assert!(report.counts.seeds > 0 && report.counts.outcomes.new_roots == 0);
 }
 
 #[test]
@@ -301,7 +301,7 @@ fn progress_counts_every_probe_root_and_isola_in_order() {
     let seen = seen.into_inner().unwrap();
     let n = report.grid.len();
     // Every round starts at 0 of n probes and counts each probe once, in order, up to n.
-    for round in 1..=report.rounds {
+    for round in 1..=report.counts.rounds {
         let done: Vec<usize> = seen
             .iter()
             .filter(|p| p.round == round)
@@ -312,7 +312,10 @@ fn progress_counts_every_probe_root_and_isola_in_order() {
         assert_eq!(probing, (0..=n).collect::<Vec<_>>(), "round {round}");
         assert!(done[n..].iter().all(|&d| d == n), "round {round}");
     }
-    assert_eq!(seen.iter().map(|p| p.round).max(), Some(report.rounds));
+    assert_eq!(
+        seen.iter().map(|p| p.round).max(),
+        Some(report.counts.rounds)
+    );
     // Roots, roots handled and isolas never decrease, and end at the report's totals.
     for w in seen.windows(2) {
         let (a, b) = (&w[0], &w[1]);
@@ -324,7 +327,7 @@ fn progress_counts_every_probe_root_and_isola_in_order() {
         assert!(b.roots_done <= b.roots, "{b:?}");
     }
     let last = seen.last().unwrap();
-    assert_eq!(last.roots, report.outcomes.new_roots);
+    assert_eq!(last.roots, report.counts.outcomes.new_roots);
     assert_eq!(last.roots_done, last.roots);
     assert_eq!(last.isolas, report.isolas().count());
     assert_eq!(last.isolas, 1);
@@ -372,7 +375,7 @@ fn homotopy_from_a_connected_forcing_alone_reaches_the_isola() {
         ..settings()
     };
     let report = search_isolas(&ISOLA, &input, &s).unwrap();
-    assert!(report.homotopy_paths >= report.grid.len());
+    assert!(report.counts.homotopy_paths >= report.grid.len());
     assert_eq!(report.isolas().count(), 1, "{report:#?}");
 }
 
@@ -481,7 +484,7 @@ fn branches_off_a_branch_point_are_traced_and_not_called_isolas() {
         progress: None,
     };
     let report = search_isolas(&Pitchfork, &input, &settings()).unwrap();
-    assert_eq!(report.branch_points, 1);
+    assert_eq!(report.counts.branch_points, 1);
     assert_eq!(report.isolas().count(), 0, "{report:#?}");
     // Both sides of the pitchfork, each on x₀²(1 + μ²) = λ.
     let switched: Vec<_> = report

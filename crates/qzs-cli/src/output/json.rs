@@ -119,6 +119,10 @@ pub struct SegmentExitDoc {
 }
 
 /// The extent of an isola search (continuation::isola_search), so that "none found" is evidence.
+///
+/// Its keys are checked as everywhere else: serde's `deny_unknown_fields` on a struct with a
+/// flattened member rejects every key that neither this struct nor the engine's `SearchCounts`
+/// takes (the engine's struct itself cannot deny unknown keys, as it only sees its own).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IsolaSearchDoc {
@@ -140,22 +144,11 @@ pub struct IsolaSearchDoc {
     pub random_seeds_per_probe: usize,
     /// Seed of the random streams.
     pub seed: u64,
-    /// Deflated Newton solves in all.
-    pub seeds: usize,
-    /// How they ended.
-    pub outcomes: continuation::isola_search::OutcomeCounts,
-    /// Homotopy paths continued.
-    pub homotopy_paths: usize,
-    /// Known roots (main-branch crossings) deflated over all probes.
-    pub known_roots: usize,
-    /// New roots that lay on a branch already traced.
-    pub duplicates: usize,
-    /// New roots from which continuation could not start.
-    pub untraced: usize,
-    /// Branch points of the main branch switched at.
-    pub branch_points: usize,
-    /// Rounds of probing (each after the first seeded by the branches the previous one found).
-    pub rounds: usize,
+    /// The engine's counters as it reports them, flattened here: deflated Newton solves
+    /// (`seeds`) and how they ended (`outcomes`), homotopy paths, known (main-branch) roots
+    /// deflated, duplicates, untraced roots, branch points switched at, rounds of probing.
+    #[serde(flatten)]
+    pub counts: continuation::isola_search::SearchCounts,
     /// Branches traced at neighbouring ζ whose crossings were seeds.
     pub neighbour_branches: usize,
     /// For each isola, the curve of its folds continued in ζ upward from the target.

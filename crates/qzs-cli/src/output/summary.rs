@@ -942,7 +942,7 @@ fn render_isola_search(o: &mut String, doc: &Document, s: &IsolaSearchDoc, dofs:
             );
         }
     }
-    let c = &s.outcomes;
+    let c = &s.counts.outcomes;
     let _ = writeln!(
         o,
         "searched: {} probe frequencies ({} log-spaced, refined at {} folds; ΔΩ/Ω from {:.1e} to {:.1e}); {} deflated Newton solves ({} random per probe, seed {}): {} new roots, {} back on known roots, {} stalled, {} out of iterations, {} singular, {} diverged; {} homotopy paths in {}{}; seeds from {} responses at neighbouring {}; {} main-branch roots deflated; {} branch points switched at; {} rounds; {} duplicates",
@@ -951,7 +951,7 @@ fn render_isola_search(o: &mut String, doc: &Document, s: &IsolaSearchDoc, dofs:
         s.refined_at.len(),
         s.spacing[0],
         s.spacing[1],
-        s.seeds,
+        s.counts.seeds,
         s.random_seeds_per_probe,
         s.seed,
         c.new_roots,
@@ -960,16 +960,16 @@ fn render_isola_search(o: &mut String, doc: &Document, s: &IsolaSearchDoc, dofs:
         c.max_iterations,
         c.singular,
         c.diverged,
-        s.homotopy_paths,
+        s.counts.homotopy_paths,
         s.parameter,
         s.homotopy_from
             .map_or_else(String::new, |f| format!(" from {}", short(f))),
         s.neighbour_branches,
         s.parameter,
-        s.known_roots,
-        s.branch_points,
-        s.rounds,
-        s.duplicates
+        s.counts.known_roots,
+        s.counts.branch_points,
+        s.counts.rounds,
+        s.counts.duplicates
     );
 }
 
