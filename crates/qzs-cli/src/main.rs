@@ -5,7 +5,6 @@
 mod atomic;
 mod commands;
 mod error;
-mod hooks;
 mod output;
 mod plot;
 mod progress;

@@ -4,6 +4,7 @@
 //! line at every update, which is what the tests use). Stdout is never touched.
 
 use crate::error::CliError;
+use continuation::{Control, Observer, Point};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::sync::{Mutex, PoisonError};
@@ -134,4 +135,13 @@ fn heartbeat_interval() -> Result<Duration, CliError> {
                 format!("must be a number of seconds ≥ 0, got `{text}`"),
             )
         })
+}
+
+/// The spinner ticks at every accepted point; it never stops the run.
+impl Observer for Progress {
+    fn accepted(&self, index: usize, point: &Point) -> Control {
+        let lambda = point.lambda;
+        self.update(index + 1, None, || format!("Ω = {lambda:.5}"));
+        Control::Continue
+    }
 }

@@ -14,6 +14,8 @@
 //! - [`transmissibility`]: Eqs. 15-16 and the linear counterpart in closed form.
 //! - [`stability`]: Hill's data reported to the engine, time checks, predicted jumps of sweeps.
 //! - [`time_domain`]: integration of the equations of motion and frequency sweeps (Eq. 17).
+//! - [`response`]: the frequency-response workflow: a typed request traced (and searched, swept)
+//!   into the versioned JSON document, and the summary numbers of a document.
 
 #![warn(missing_docs)]
 
@@ -22,6 +24,7 @@ pub mod hexapod;
 pub mod kinematics;
 pub mod params;
 pub mod platform;
+pub mod response;
 pub mod stability;
 pub mod strut;
 pub mod strut_model;

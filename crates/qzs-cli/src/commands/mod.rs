@@ -3,7 +3,6 @@
 pub mod figure;
 pub mod isolas;
 pub mod plot;
-pub mod provenance;
 pub mod summary;
 pub mod sweep;
 pub mod trace;
@@ -13,11 +12,12 @@ use crate::output::format::number;
 use crate::{Cli, Command, ModelArgs, ModelKind};
 use clap::error::ErrorKind;
 use clap::Parser;
-use periodic::system::SecondOrderSystem;
 use qzs_model::params::{LawKind, ParamError, Params};
-use qzs_model::platform::{platform, DOF_NAMES};
-use qzs_model::strut::StrutLaw;
+use qzs_model::response::document::{file_kind, Document, Overrides};
+use qzs_model::response::error::ResponseError;
+use qzs_model::response::request::{check_range, Model};
 use qzs_model::strut_model::StrutModel;
+use qzs_model::time_domain::SweepError;
 use std::ffi::OsString;
 use std::path::Path;
 
@@ -122,7 +122,7 @@ pub fn parameters(args: &ModelArgs) -> Result<(Params, String), CliError> {
 fn params_error(path: &Path, e: ParamError, model: &str) -> CliError {
     let kind = std::fs::read_to_string(path)
         .ok()
-        .and_then(|text| crate::output::json::file_kind(&text));
+        .and_then(|text| file_kind(&text));
     let wanted = format!("{model} parameter file");
     match kind {
         Some(kind) if kind != wanted => CliError::arg(
@@ -138,36 +138,6 @@ fn params_error(path: &Path, e: ParamError, model: &str) -> CliError {
             CliError::arg("--params", format!("{}: {}", path.display(), e.message))
         }
         _ => CliError::arg("--params", format!("{}: {e}", path.display())),
-    }
-}
-
-/// The model a command runs on, with where its parameters came from (`paper`, `default` or the
-/// `--params` path).
-pub enum Model {
-    /// The paper's platform.
-    Hexapod { params: Params, source: String },
-    /// The 1-DOF strut model.
-    Strut { model: StrutModel, source: String },
-}
-
-/// Name of the single DOF of the strut model.
-const STRUT_DOF: &str = "x";
-
-impl Model {
-    /// The equations of motion.
-    pub fn system(&self) -> SecondOrderSystem<StrutLaw> {
-        match self {
-            Model::Hexapod { params, .. } => platform(params),
-            Model::Strut { model, .. } => model.system(),
-        }
-    }
-
-    /// The DOF names, in the order of the state.
-    pub fn dof_names(&self) -> Vec<String> {
-        match self {
-            Model::Hexapod { .. } => DOF_NAMES.iter().map(|s| s.to_string()).collect(),
-            Model::Strut { .. } => vec![STRUT_DOF.to_string()],
-        }
     }
 }
 
@@ -242,26 +212,88 @@ fn strut_model(args: &ModelArgs) -> Result<Model, CliError> {
     Ok(Model::Strut { model, source })
 }
 
-/// Checks `--from` and `--to`: finite, > 0 and different.
+/// Checks `--from` and `--to`: finite, > 0 and different ([`check_range`]).
 pub fn frequency_range(from: f64, to: f64) -> Result<(), CliError> {
-    for (arg, v) in [("--from", from), ("--to", to)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(CliError::arg(
-                arg,
-                format!("{} is not allowed; Ω must be finite and > 0", number(v)),
-            ));
-        }
+    check_range(from, to).map_err(|e| response_error(e, (from, to)))
+}
+
+/// The overrides of `args` as the document records them.
+pub fn overrides(args: &ModelArgs) -> Overrides {
+    Overrides {
+        zeta: args.zeta,
+        eta: args.eta,
+        linear: args.linear,
+        k1: args.k1,
+        k3: args.k3,
+        force: args.force,
     }
-    if from == to {
-        return Err(CliError::arg(
+}
+
+/// A library error as the CLI reports it: naming the option behind the request field, or the
+/// stage that failed; `(from, to)` are `--from` and `--to` as given.
+pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
+    match e {
+        ResponseError::Frequency { end, value } => CliError::arg(
+            if end == "from" { "--from" } else { "--to" },
+            format!("{} is not allowed; Ω must be finite and > 0", number(value)),
+        ),
+        ResponseError::EmptyRange(at) => CliError::arg(
             "--from/--to",
             format!(
                 "empty range: --from equals --to ({}); give two different frequencies",
-                number(from)
+                number(at)
             ),
-        ));
+        ),
+        ResponseError::ExactKinematicsOdd => CliError::arg(
+            "--kinematics",
+            "exact kinematics are not odd: they excite the mean and the even harmonics; add --even",
+        ),
+        ResponseError::HexapodOnly { field } => CliError::arg(
+            if field == "kinematics" {
+                "--kinematics"
+            } else {
+                "--compare-linear"
+            },
+            "only for --model hexapod (the strut model's law is k₁x + k₃x³; set --k1, --k3)",
+        ),
+        ResponseError::DirectionAgainstRange { asked, start, end } => {
+            let needed = if asked == "up" { "below" } else { "above" };
+            CliError::arg(
+                "--direction",
+                format!(
+                    "{asked} contradicts --from {} --to {}, which sweeps the other way; give --from {needed} --to, or leave --direction out (default both: --from to --to, then back)",
+                    number(start),
+                    number(end)
+                ),
+            )
+        }
+        ResponseError::HomotopyFrom(v) => CliError::arg(
+            "--homotopy-from",
+            format!("must be finite and > 0, got {}", number(v)),
+        ),
+        ResponseError::NonUniformZeta => CliError::arg(
+            "--homotopy-from",
+            "the homotopy in ζ needs the same ζ in every DOF; set --zeta or add --no-homotopy",
+        ),
+        ResponseError::Balance(e) => CliError::arg("--harmonics", e),
+        ResponseError::HarmonicSelection(e) => CliError::failure(format!("--harmonics auto: {e}")),
+        ResponseError::Trace(e) => trace::engine_error(e, (from, to)),
+        ResponseError::Sweep(e @ SweepError::Invalid { .. }) => CliError::arg("sweep", e),
+        ResponseError::Sweep(e) => CliError::failure(e),
+        ResponseError::Search(e) => CliError::failure(e),
     }
-    Ok(())
+}
+
+/// Reads and parses the document file `path`; errors name the argument `arg`.
+pub fn read_document(arg: &str, path: &Path) -> Result<Document, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::arg(arg, format!("cannot read: {e}")))?;
+    parse_document(arg, &text)
+}
+
+/// Parses a document text; errors name the argument `arg` and the JSON field.
+pub fn parse_document(arg: &str, text: &str) -> Result<Document, CliError> {
+    Document::from_json(text).map_err(|e| CliError::arg(arg, e))
 }
 
 /// The figure format of an optional `--plot` path (by its extension), checked writable.
@@ -335,6 +367,16 @@ mod tests {
         assert_eq!(
             e.message,
             "--dof: unknown DOF 'Fq'; allowed: Fx, Fy, Fz, Mx, My, Mz"
+        );
+    }
+
+    #[test]
+    fn document_errors_name_the_argument_and_the_field() {
+        let e = parse_document("FILE", "{\"bogus\": 1}").unwrap_err();
+        assert!(
+            e.message.contains("FILE") && e.message.contains("bogus"),
+            "{}",
+            e.message
         );
     }
 

@@ -3,8 +3,8 @@
 
 use crate::atomic::Staged;
 use crate::error::CliError;
-use crate::output::json::Document;
 use crate::PlotArgs;
+use qzs_model::response::document::{Document, TimeDomain};
 
 /// Runs the command.
 pub fn run(args: PlotArgs) -> Result<(), CliError> {
@@ -17,14 +17,56 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         .inputs
         .iter()
         .map(|path| {
-            let doc = Document::from_file(&format!("FILE {}", path.display()), path)?;
+            let doc = super::read_document(&format!("FILE {}", path.display()), path)?;
             Ok((path.display().to_string(), doc))
         })
         .collect::<Result<Vec<_>, CliError>>()?;
-    let doc = Document::merge("FILE", docs)?;
+    let doc = merge("FILE", docs)?;
     let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
     let bytes = crate::plot::Figure::of_document(&doc, &dofs, !args.no_linear).render(format)?;
     let mut staged = Staged::default();
     staged.stage("--out", &args.out, &bytes)?;
     staged.commit()
+}
+
+/// Draws several documents as one: the provenance of the first that holds branches, every
+/// branch (renumbered) and every sweep. The documents must have the same DOFs, and those with
+/// branches the same coefficients. Each document comes with the name of its file, for errors.
+fn merge(arg: &str, mut docs: Vec<(String, Document)>) -> Result<Document, CliError> {
+    docs.sort_by_key(|(_, d)| d.branches.is_empty());
+    let (first, mut merged) = docs.remove(0);
+    for (name, doc) in docs {
+        if doc.dofs != merged.dofs {
+            return Err(CliError::arg(
+                arg,
+                format!(
+                    "{first} and {name} have different DOFs ({} against {})",
+                    merged.dofs.join(", "),
+                    doc.dofs.join(", ")
+                ),
+            ));
+        }
+        if !doc.branches.is_empty() && doc.coefficients != merged.coefficients {
+            return Err(CliError::arg(
+                arg,
+                format!("the branches of {first} and {name} have different harmonics"),
+            ));
+        }
+        let first_id = merged.branches.len();
+        merged
+            .branches
+            .extend(doc.branches.into_iter().enumerate().map(|(k, mut b)| {
+                b.id = first_id + k;
+                b
+            }));
+        if let Some(t) = doc.time_domain {
+            merged
+                .time_domain
+                .get_or_insert(TimeDomain { sweeps: Vec::new() })
+                .sweeps
+                .extend(t.sweeps);
+        }
+        merged.linear_counterpart = merged.linear_counterpart.or(doc.linear_counterpart);
+    }
+    Ok(merged)
 }

@@ -1,6 +1,6 @@
 //! CSV export of the points: one row per point of every branch, for the chosen DOFs.
 
-use crate::output::json::Document;
+use qzs_model::response::document::Document;
 use std::fmt::Write;
 
 /// Columns `branch,point,omega,stability,T_<dof>_dB…,<coef>_<dof>…`; floats in shortest round-trip form.

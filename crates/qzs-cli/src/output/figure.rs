@@ -7,8 +7,7 @@
 //! key numbers are kept at full precision. Output is deterministic (no timestamps, no timings).
 
 use crate::error::CliError;
-use crate::output::json::{BranchKind, Stability};
-pub use crate::output::json::{FIGURE_SCHEMA, FIGURE_SCHEMA_VERSION};
+use qzs_model::response::document::{BranchKind, Stability};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -19,9 +18,9 @@ pub const SIGNIFICANT: usize = 7;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FigureDoc {
-    /// Always [`FIGURE_SCHEMA`].
+    /// Always `qzs-cont/figure` (qzs_model::response::document::FIGURE_SCHEMA).
     pub schema: String,
-    /// Always [`FIGURE_SCHEMA_VERSION`].
+    /// Always qzs_model::response::document::FIGURE_SCHEMA_VERSION.
     pub schema_version: u32,
     /// The paper's figure number (2 to 5).
     pub figure: u32,

@@ -1,5 +1,7 @@
-//! Number formatting shared by the JSON document's phrases, the terminal summary, the figures and
+//! Number formatting shared by the document's phrases, the terminal summary, the figures and
 //! the error messages.
+
+use qzs_model::response::document::Provenance;
 
 /// A parameter value as given: shortest form, at most 6 decimals, trailing zeros dropped.
 pub fn short(v: f64) -> String {
@@ -31,6 +33,36 @@ pub fn number(v: f64) -> String {
     } else {
         format!("{v}")
     }
+}
+
+/// The model in one phrase, for headers and titles: "cubic law (γ = 0.067100), ζ = 0.01,
+/// η = 1 %" or "strut model k₁ = 0, k₃ = 1, F = 0.05, ζ = 0.01".
+pub fn model_phrase(p: &Provenance) -> String {
+    if let Some(m) = &p.strut_model {
+        return format!(
+            "strut model k₁ = {}, k₃ = {}, F = {}, ζ = {}",
+            short(m.k1),
+            short(m.k3),
+            short(m.force),
+            short(m.zeta)
+        );
+    }
+    let (Some(params), Some(derived)) = (&p.parameters, &p.derived) else {
+        return "hexapod".into();
+    };
+    let zeta = if params.zeta.iter().all(|z| *z == params.zeta[0]) {
+        format!("{}", params.zeta[0])
+    } else {
+        format!("{:?}", params.zeta)
+    };
+    let law = match derived.law.as_str() {
+        "cubic" => format!("cubic law (γ = {:.6})", derived.gamma),
+        other => format!("{other} law"),
+    };
+    format!(
+        "{law}, ζ = {zeta}, η = {} %",
+        short(params.excitation.eta * 100.0)
+    )
 }
 
 #[cfg(test)]

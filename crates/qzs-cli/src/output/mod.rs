@@ -1,8 +1,8 @@
-//! What the tool writes: the JSON document ([`json`]), CSV ([`csv`]) and the terminal summary
-//! ([`summary`]), with number formatting shared by them ([`format`]).
+//! What the tool writes beside the JSON document (qzs_model::response::document): CSV ([`csv`]),
+//! the figure document ([`figure`]) and the terminal summary ([`summary`]), with number
+//! formatting shared by them ([`format`]).
 
 pub mod csv;
 pub mod figure;
 pub mod format;
-pub mod json;
 pub mod summary;

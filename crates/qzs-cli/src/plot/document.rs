@@ -4,7 +4,7 @@
 
 use super::model::{self, Entry, Figure, Layer, LegendPosition, Marker, Panel, Sample, Scale};
 use super::styles::{self, class_of, LineClass, Vertex};
-use crate::output::json::{Document, SpecialType};
+use qzs_model::response::document::{Document, SpecialType};
 use qzs_model::time_domain::{Direction, SweepPoint};
 
 /// Panel size in pixels.
@@ -252,7 +252,7 @@ fn title(doc: &Document) -> String {
     };
     format!(
         "{what} · {} · H = {}",
-        p.model_phrase(),
+        crate::output::format::model_phrase(p),
         p.harmonics.max_harmonic
     )
 }

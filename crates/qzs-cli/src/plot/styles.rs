@@ -1,6 +1,5 @@
 //! Line classes by stability label, colours, and the split of a branch into segments of one class.
 
-use crate::output::json::{SpecialType, Stability};
 use plotters::chart::ChartContext;
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
@@ -8,6 +7,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::drawing::DrawingAreaErrorKind;
 use plotters::prelude::{DashedLineSeries, DrawingBackend, LineSeries};
 use plotters::style::{Color, RGBColor, ShapeStyle};
+use qzs_model::response::document::{SpecialType, Stability};
 
 /// How a segment is stroked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

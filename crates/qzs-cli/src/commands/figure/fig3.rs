@@ -3,32 +3,28 @@
 //! (hollow circles, Eq. 17).
 
 use super::{
-    branch_curves, figure, linear_curve, sweep_curves, transmissibility_panel, Context, Run, BLUE,
-    ORANGE,
+    branch_curves, figure, linear_curve, sweep_curves, transmissibility_panel, Context, Run,
+    RunOptions, BLUE, ORANGE,
 };
 use crate::error::CliError;
 use crate::output::figure::FigureDoc;
 
 /// Time-domain frequencies per sweep direction (log-spaced over the range).
-pub const SWEEP_POINTS: &str = "60";
+pub const SWEEP_POINTS: usize = 60;
 
 const CAPTION: &str = "Fig. 3 Transmissibility of the QZS platform compared with its linear counterpart: (a) T_Fx, (b) T_Fy, (c) T_Fz, (d) T_Mx, (e) T_My, and (f) T_Mz. Solid lines and dashed lines denote theoretical results of the QZS system (QZS-T) and its linear counterpart, respectively, and hollow cycles represent numerical results of the QZS system (QZS-N).";
 
 /// Builds the figure.
 pub fn build(ctx: &Context) -> Result<FigureDoc, CliError> {
-    let run = Run::trace(
+    let run = Run::new(
         ctx,
         "qzs",
         "QZS, harmonic balance H = 1",
-        &[
-            "--zeta",
-            "0.1",
-            "--eta",
-            "0.01",
-            "--compare-linear",
-            "--validate",
-            SWEEP_POINTS,
-        ],
+        RunOptions {
+            compare_linear: true,
+            validate: Some(SWEEP_POINTS),
+            ..RunOptions::new(0.1, 0.01)
+        },
     )?;
     let mut fig = figure(
         ctx,

@@ -1,12 +1,12 @@
 //! Fig. 4: T_Fz and T_Mz at light (ζ = 0.01) and heavy (ζ = 0.1) damping, η = 1 %, harmonic
 //! balance H = 1 with Floquet stability (unstable parts dashed).
 //!
-//! The light-damping run is `qzs-cont isolas`: the main branch and the detached branches (the
+//! The light-damping run is `qzs-cont isolas` (`isolas_grid`): the main branch and the detached branches (the
 //! paper's "bubble" of T_Mz) the search finds; [`branch_curves`] draws each as one more curve of
 //! its run, in the run's colour, solid where stable and dashed where unstable, with its own key
 //! numbers in the JSON.
 
-use super::{comparison_panels, figure, Context, Run};
+use super::{comparison_panels, figure, Context, Run, RunOptions};
 use crate::error::CliError;
 use crate::output::figure::FigureDoc;
 
@@ -15,18 +15,16 @@ const CAPTION: &str = "Fig. 4 Effects of damping on transmissibility (a) T_Fz an
 /// The runs of the figure, light damping first.
 fn runs(ctx: &Context) -> Result<Vec<Run>, CliError> {
     let runs = vec![
-        Run::isolas(
+        Run::new(
             ctx,
             "zeta0.01",
             "ζ = 0.01",
-            &["--zeta", "0.01", "--eta", "0.01", "--grid", "675"],
+            RunOptions {
+                isolas_grid: Some(675),
+                ..RunOptions::new(0.01, 0.01)
+            },
         )?,
-        Run::trace(
-            ctx,
-            "zeta0.1",
-            "ζ = 0.1",
-            &["--zeta", "0.1", "--eta", "0.01"],
-        )?,
+        Run::new(ctx, "zeta0.1", "ζ = 0.1", RunOptions::new(0.1, 0.01))?,
     ];
     Ok(runs)
 }

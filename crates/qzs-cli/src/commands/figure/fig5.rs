@@ -1,7 +1,7 @@
 //! Fig. 5: T_Fx and T_Mx at η = 1 % and η = 10 %, ζ = 0.01, harmonic balance H = 1 with Floquet
 //! stability (unstable parts dashed).
 
-use super::{comparison_panels, figure, Context, Run};
+use super::{comparison_panels, figure, Context, Run, RunOptions};
 use crate::error::CliError;
 use crate::output::figure::FigureDoc;
 
@@ -10,18 +10,8 @@ const CAPTION: &str = "Fig. 5 Effects of excitation amplitude on transmissibilit
 /// Builds the figure.
 pub fn build(ctx: &Context) -> Result<FigureDoc, CliError> {
     let runs = vec![
-        Run::trace(
-            ctx,
-            "eta0.01",
-            "η = 1 %",
-            &["--zeta", "0.01", "--eta", "0.01"],
-        )?,
-        Run::trace(
-            ctx,
-            "eta0.1",
-            "η = 10 %",
-            &["--zeta", "0.01", "--eta", "0.1"],
-        )?,
+        Run::new(ctx, "eta0.01", "η = 1 %", RunOptions::new(0.01, 0.01))?,
+        Run::new(ctx, "eta0.1", "η = 10 %", RunOptions::new(0.01, 0.1))?,
     ];
     let mut fig = figure(
         ctx,

@@ -1,9 +1,10 @@
 //! `qzs-cont figure N --out DIR`: the paper's Figs. 2-5, each as DIR/figN.svg, DIR/figN.png and
 //! DIR/figN.json (schema `qzs-cont/figure`, docs/schema.md).
 //!
-//! Each figure is built in its own module from *runs*: `trace` invocations, parsed by the same
-//! command-line parser and computed by [`super::trace::document`], so the command recorded in the
-//! JSON reproduces a run's full document exactly. Panels are lists of labelled curves; every
+//! Each figure is built in its own module from *runs*: typed options ([`RunOptions`]) that become
+//! the library's requests, as `trace` and `isolas` build them, and the `qzs-cont` command line
+//! recorded in the JSON, which reproduces a run's full document exactly (a test parses it back into
+//! the same requests). Panels are lists of labelled curves; every
 //! branch of a run's document becomes a curve ([`branch_curves`]), drawn solid where stable and
 //! dashed where unstable, so detached branches appended to a run show up with no other change.
 //! The three files are rendered in memory and written atomically together.
@@ -17,20 +18,25 @@ use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::figure::{
     round, CurveDoc, CurveKind, CurveStyle, FigureDoc, JumpKey, KeyNumbers, LegendPosition,
-    PanelDoc, RunDoc, Scale, Xy, FIGURE_SCHEMA, FIGURE_SCHEMA_VERSION,
+    PanelDoc, RunDoc, Scale, Xy,
 };
-use crate::output::json::{BranchDoc, BranchKind, Document, SpecialType};
-use crate::{Cli, Command, FigureArgs, ModelArgs, ModelKind};
-use clap::Parser;
+use crate::progress::Progress;
+use crate::{FigureArgs, ModelArgs, ModelKind};
+use continuation::Settings;
 use qzs_model::params::Params;
+use qzs_model::response::document::{
+    BranchDoc, BranchKind, Document, SpecialType, FIGURE_SCHEMA, FIGURE_SCHEMA_VERSION,
+};
+use qzs_model::response::isolas::{IsolaRequest, HOMOTOPY_FROM};
+use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use qzs_model::time_domain::Direction;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// Frequency range of the transmissibility figures (as the paper's Figs. 3-5).
-pub const FROM: &str = "0.01";
+pub const FROM: f64 = 0.01;
 /// Upper end of the range: the high-frequency asymptote is read here.
-pub const TO: &str = "10";
+pub const TO: f64 = 10.0;
 
 /// Colours: first and second run of a panel, linear counterpart, time-domain sweeps.
 pub const BLUE: &str = "#1F77B4";
@@ -44,6 +50,7 @@ pub const BLACK: &str = "#000000";
 pub const PURPLE: &str = "#8040A0";
 
 /// What every figure needs: the parameter set and where it came from.
+#[derive(Clone)]
 pub struct Context {
     /// `--params`, passed on to every run.
     pub params_path: Option<PathBuf>,
@@ -77,49 +84,132 @@ fn shell_word(w: &str) -> String {
     }
 }
 
-impl Run {
-    /// Runs `qzs-cont trace --from 0.01 --to 10 OPTIONS [--params FILE]`.
-    pub fn trace(ctx: &Context, id: &str, label: &str, options: &[&str]) -> Result<Run, CliError> {
-        Self::command(ctx, "trace", id, label, options)
+/// The options of one run: `qzs-cont trace --from 0.01 --to 10 --zeta Z --eta E` with the
+/// defaults of every other option (H = 1, Floquet stability, the engine's default settings), or
+/// `isolas` with `--grid` when `isolas_grid` is set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// `--zeta`.
+    pub zeta: f64,
+    /// `--eta`.
+    pub eta: f64,
+    /// `--compare-linear`.
+    pub compare_linear: bool,
+    /// `--validate N`.
+    pub validate: Option<usize>,
+    /// `isolas --grid N` instead of `trace`.
+    pub isolas_grid: Option<usize>,
+}
+
+impl RunOptions {
+    /// `--zeta Z --eta E`, nothing else.
+    pub fn new(zeta: f64, eta: f64) -> Self {
+        RunOptions {
+            zeta,
+            eta,
+            compare_linear: false,
+            validate: None,
+            isolas_grid: None,
+        }
     }
 
-    /// Runs `qzs-cont isolas --from 0.01 --to 10 OPTIONS [--params FILE]`: the main branch and
-    /// the detached branches found.
-    pub fn isolas(ctx: &Context, id: &str, label: &str, options: &[&str]) -> Result<Run, CliError> {
-        Self::command(ctx, "isolas", id, label, options)
-    }
-
-    fn command(
-        ctx: &Context,
-        subcommand: &str,
-        id: &str,
-        label: &str,
-        options: &[&str],
-    ) -> Result<Run, CliError> {
-        let mut argv: Vec<String> = ["qzs-cont", subcommand, "--from", FROM, "--to", TO]
-            .iter()
-            .chain(options)
-            .map(|s| s.to_string())
-            .collect();
+    /// The command line, word by word: `qzs-cont trace|isolas --from … --to … OPTIONS`, then
+    /// `--params FILE` of the figure.
+    fn argv(&self, ctx: &Context) -> Vec<String> {
+        let subcommand = match self.isolas_grid {
+            Some(_) => "isolas",
+            None => "trace",
+        };
+        let mut argv: Vec<String> = vec![
+            "qzs-cont".into(),
+            subcommand.into(),
+            "--from".into(),
+            FROM.to_string(),
+            "--to".into(),
+            TO.to_string(),
+            "--zeta".into(),
+            self.zeta.to_string(),
+            "--eta".into(),
+            self.eta.to_string(),
+        ];
+        if self.compare_linear {
+            argv.push("--compare-linear".into());
+        }
+        if let Some(n) = self.validate {
+            argv.extend(["--validate".into(), n.to_string()]);
+        }
+        if let Some(n) = self.isolas_grid {
+            argv.extend(["--grid".into(), n.to_string()]);
+        }
         if let Some(p) = &ctx.params_path {
             argv.push("--params".into());
             argv.push(p.display().to_string());
         }
-        let command = argv
+        argv
+    }
+
+    /// The model options of the command line.
+    fn model_args(&self, ctx: &Context) -> ModelArgs {
+        ModelArgs {
+            kind: ModelKind::Hexapod,
+            params: ctx.params_path.clone(),
+            zeta: Some(self.zeta),
+            eta: Some(self.eta),
+            linear: false,
+            k1: None,
+            k3: None,
+            force: None,
+        }
+    }
+
+    /// The trace request of the command line, as `trace` builds it from these options.
+    fn request(&self, ctx: &Context) -> Result<TraceRequest, CliError> {
+        let model_args = self.model_args(ctx);
+        let (params, source) = super::parameters(&model_args)?;
+        Ok(TraceRequest {
+            model: Model::Hexapod { params, source },
+            overrides: super::overrides(&model_args),
+            from: FROM,
+            to: TO,
+            harmonics: Harmonics::Fixed(1),
+            even: false,
+            kinematics: StrutKinematics::Small,
+            stability: true,
+            linear_counterpart: self.compare_linear,
+            time_domain_points: self.validate,
+            settings: Settings::default(),
+        })
+    }
+
+    /// The search request of `isolas --grid N` with the defaults of its other options.
+    fn isola_request(&self) -> Option<IsolaRequest> {
+        self.isolas_grid.map(|grid| IsolaRequest {
+            grid,
+            random_seeds: 64,
+            seed: 1,
+            homotopy_from: Some(HOMOTOPY_FROM),
+        })
+    }
+}
+
+impl Run {
+    /// Runs `options` (a trace, or the main branch and the detached branches found).
+    pub fn new(ctx: &Context, id: &str, label: &str, options: RunOptions) -> Result<Run, CliError> {
+        let command = options
+            .argv(ctx)
             .iter()
             .map(|w| shell_word(w))
             .collect::<Vec<_>>()
             .join(" ");
-        let cli = Cli::try_parse_from(&argv)
-            .map_err(|e| CliError::failure(format!("internal: `{command}` does not parse: {e}")))?;
-        let doc = match cli.command {
-            Command::Trace(args) => super::trace::document(&args)?,
-            Command::Isolas(args) => super::isolas::document(&args)?,
-            _ => {
-                return Err(CliError::failure(format!(
-                    "internal: `{command}` is neither trace nor isolas"
-                )))
+        let request = options.request(ctx)?;
+        let doc = match options.isola_request() {
+            Some(search) => {
+                let progress = Progress::new("isolas", "probes")?;
+                let mut traced = super::trace::traced(&request)?;
+                super::isolas::searched(&mut traced, &search, &progress)?;
+                traced.document
             }
+            None => super::trace::traced(&request)?.document,
         };
         Ok(Run {
             id: id.into(),
@@ -247,7 +337,7 @@ fn branch_curve(run: &Run, b: &BranchDoc, d: usize, colour: &str) -> CurveDoc {
     c.branch = Some(b.id);
     c.branch_kind = Some(b.kind);
     c.stability = stability;
-    if let Some(peak) = crate::output::summary::branch_peak(b, d) {
+    if let Some(peak) = qzs_model::response::summary::branch_peak(b, d) {
         c.key.peak = Xy {
             x: peak.omega,
             y: peak.t_db,
@@ -559,6 +649,61 @@ mod tests {
         assert_eq!(back.to_json().unwrap(), text);
         assert_eq!(fig.panels.len(), 2);
         assert!(fig.panels.iter().all(|p| p.curves.len() == 2));
+    }
+
+    /// The command a run records parses, by the command-line parser, into the very requests the
+    /// run computes (so the command reproduces the run's document).
+    #[test]
+    fn recorded_commands_parse_back_into_the_runs_requests() {
+        use clap::Parser;
+        let paper = Context {
+            params_path: None,
+            params: Params::paper(),
+            params_source: "paper".into(),
+        };
+        let file = Context {
+            params_path: Some(PathBuf::from("../../data/paper.json")),
+            ..paper.clone()
+        };
+        let validated = RunOptions {
+            compare_linear: true,
+            validate: Some(60),
+            ..RunOptions::new(0.1, 0.01)
+        };
+        let searched = RunOptions {
+            isolas_grid: Some(675),
+            ..RunOptions::new(0.01, 0.01)
+        };
+        let words = |o: RunOptions, ctx: &Context| {
+            let argv = o.argv(ctx);
+            argv.iter()
+                .map(|w| shell_word(w))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        assert_eq!(
+            words(validated, &paper),
+            "qzs-cont trace --from 0.01 --to 10 --zeta 0.1 --eta 0.01 --compare-linear --validate 60"
+        );
+        assert_eq!(
+            words(searched, &file),
+            "qzs-cont isolas --from 0.01 --to 10 --zeta 0.01 --eta 0.01 --grid 675 --params ../../data/paper.json"
+        );
+        for ctx in [&paper, &file] {
+            for options in [validated, searched, RunOptions::new(0.01, 0.1)] {
+                let parsed = crate::Cli::try_parse_from(options.argv(ctx)).unwrap();
+                let (trace, search) = match parsed.command {
+                    crate::Command::Trace(args) => (super::super::trace::request(&args), None),
+                    crate::Command::Isolas(args) => (
+                        super::super::trace::request(&args.trace),
+                        Some(super::super::isolas::request(&args).unwrap()),
+                    ),
+                    _ => unreachable!("figures run trace and isolas"),
+                };
+                assert_eq!(trace.unwrap().0, options.request(ctx).unwrap());
+                assert_eq!(search, options.isola_request());
+            }
+        }
     }
 
     #[test]

@@ -1,17 +1,11 @@
-//! What the CLI hands the engine beside the model's harmonic balance:
-//!
-//! * one monitor function per DOF, g_d = T_d(x, Ω) in dB (Eq. 16), so the engine locates every
-//!   0 dB crossing of the transmissibility as an event (the isolation onsets)
-//!   ([`OnsetMonitors`]), and
-//! * a progress tick at every accepted point ([`Progress`] as the run's observer).
-//!
-//! Floquet data of every accepted point come from the model's Hill's method, when asked for.
+//! The monitors a frequency response hands the engine beside the harmonic balance: one function
+//! per DOF, g_d = T_d(x, Ω) in dB (Eq. 16), so the engine locates every 0 dB crossing of the
+//! transmissibility as an event (the isolation onsets).
 
-use crate::progress::Progress;
-use continuation::{Control, Monitors, Observer, Point};
+use crate::strut::StrutLaw;
+use crate::transmissibility::Transmissibility;
+use continuation::Monitors;
 use periodic::balance::{HarmonicBalance, Operating};
-use qzs_model::strut::StrutLaw;
-use qzs_model::transmissibility::Transmissibility;
 
 /// Monitor name of the 0 dB crossing of DOF `d` (its index in the state); [`dof_of_monitor`]
 /// inverts it.
@@ -50,15 +44,6 @@ impl Monitors for OnsetMonitors<'_> {
 
     fn name(&self, k: usize) -> String {
         monitor_name(k)
-    }
-}
-
-/// The spinner ticks at every accepted point; it never stops the run.
-impl Observer for Progress {
-    fn accepted(&self, index: usize, point: &Point) -> Control {
-        let lambda = point.lambda;
-        self.update(index + 1, None, || format!("Ω = {lambda:.5}"));
-        Control::Continue
     }
 }
 

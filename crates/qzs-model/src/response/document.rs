@@ -1,29 +1,31 @@
-//! The JSON document written by `trace --out` and read by `plot` and `summary` (docs/schema.md).
+//! The versioned JSON document of a frequency response (docs/schema.md): what `trace --out`,
+//! `sweep --out` and `isolas --out` write and `plot` and `summary` read.
 //!
 //! Versioned by [`SCHEMA`] and [`SCHEMA_VERSION`]; every struct denies unknown fields so a file of
-//! another version fails with a message naming the field. Output is deterministic: fields in
-//! declaration order, floats in the shortest form that round-trips (serde_json/ryu, and the
-//! `float_roundtrip` parser so reading and writing again gives the same bytes), no timestamps.
+//! another version fails with a message naming the field (the isola search's engine counters are
+//! flattened into [`IsolaSearchDoc`], which checks its keys itself: see there). Output is
+//! deterministic: fields in declaration order, floats in the shortest form that round-trips
+//! (serde_json/ryu, and the `float_roundtrip` parser so reading and writing again gives the same
+//! bytes), no timestamps.
 
-use crate::error::CliError;
+use crate::harmonic_order::OrderStep;
+use crate::params::{LawKind, Params};
+use crate::strut_model::StrutModel;
+use crate::time_domain::{Status, SweepResult};
+use continuation::isola_search::SearchCounts;
 use continuation::Settings;
 use periodic::layout::HarmonicLayout;
-use qzs_model::harmonic_order::OrderStep;
-use qzs_model::params::Params;
-use qzs_model::strut_model::StrutModel;
-use qzs_model::time_domain::{Status, SweepResult};
 use serde::{Deserialize, Serialize};
-use std::path::Path;
 
 /// Identifier of the document type.
 pub const SCHEMA: &str = "qzs-cont/trace";
 /// Version of the schema; bumped on any incompatible change (docs/schema.md).
 pub const SCHEMA_VERSION: u32 = 2;
-/// Versions this tool reads: version 1 files read as version 2 ones with the fields version 2
-/// added absent (docs/schema.md, "Versions").
+/// Versions [`Document::from_json`] reads: version 1 files read as version 2 ones with the fields
+/// version 2 added absent (docs/schema.md, "Versions").
 pub const READABLE_VERSIONS: [u32; 2] = [1, 2];
-/// Identifier of the figure document type ([`crate::output::figure`]); here so that
-/// [`file_kind`] tells the documents apart without importing the figure module.
+/// Identifier of the figure document type (the CLI's `figure` command writes it); here so that
+/// [`file_kind`] tells the documents apart.
 pub const FIGURE_SCHEMA: &str = "qzs-cont/figure";
 /// Version of the figure schema; bumped on any incompatible change.
 pub const FIGURE_SCHEMA_VERSION: u32 = 1;
@@ -121,8 +123,8 @@ pub struct SegmentExitDoc {
 /// The extent of an isola search (continuation::isola_search), so that "none found" is evidence.
 ///
 /// Its keys are checked as everywhere else: serde's `deny_unknown_fields` on a struct with a
-/// flattened member rejects every key that neither this struct nor the engine's `SearchCounts`
-/// takes (the engine's struct itself cannot deny unknown keys, as it only sees its own).
+/// flattened member rejects every key that neither this struct nor [`SearchCounts`] takes (the
+/// engine's struct itself cannot deny unknown keys, as it only sees its own).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IsolaSearchDoc {
@@ -148,7 +150,7 @@ pub struct IsolaSearchDoc {
     /// (`seeds`) and how they ended (`outcomes`), homotopy paths, known (main-branch) roots
     /// deflated, duplicates, untraced roots, branch points switched at, rounds of probing.
     #[serde(flatten)]
-    pub counts: continuation::isola_search::SearchCounts,
+    pub counts: SearchCounts,
     /// Branches traced at neighbouring ζ whose crossings were seeds.
     pub neighbour_branches: usize,
     /// For each isola, the curve of its folds continued in ζ upward from the target.
@@ -342,39 +344,6 @@ pub struct Provenance {
     pub harmonic_selection: Option<HarmonicSelection>,
     /// Every tolerance and step bound of the continuation engine.
     pub settings: Settings,
-}
-
-impl Provenance {
-    /// The model in one phrase, for headers and titles: "cubic law (γ = 0.067100), ζ = 0.01,
-    /// η = 1 %" or "strut model k₁ = 0, k₃ = 1, F = 0.05, ζ = 0.01".
-    pub fn model_phrase(&self) -> String {
-        let short = crate::output::format::short;
-        if let Some(m) = &self.strut_model {
-            return format!(
-                "strut model k₁ = {}, k₃ = {}, F = {}, ζ = {}",
-                short(m.k1),
-                short(m.k3),
-                short(m.force),
-                short(m.zeta)
-            );
-        }
-        let (Some(params), Some(derived)) = (&self.parameters, &self.derived) else {
-            return "hexapod".into();
-        };
-        let zeta = if params.zeta.iter().all(|z| *z == params.zeta[0]) {
-            format!("{}", params.zeta[0])
-        } else {
-            format!("{:?}", params.zeta)
-        };
-        let law = match derived.law.as_str() {
-            "cubic" => format!("cubic law (γ = {:.6})", derived.gamma),
-            other => format!("{other} law"),
-        };
-        format!(
-            "{law}, ζ = {zeta}, η = {} %",
-            short(params.excitation.eta * 100.0)
-        )
-    }
 }
 
 /// Command-line overrides (`null`/`false` when not given).
@@ -654,70 +623,93 @@ pub fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
+/// The name of a strut law as documents and messages spell it.
+pub fn law_name(law: LawKind) -> &'static str {
+    match law {
+        LawKind::Cubic => "cubic",
+        LawKind::Exact => "exact",
+        LawKind::Linear => "linear",
+    }
+}
+
+/// Why a text is not a readable document; the messages name the JSON field.
+#[derive(Debug, thiserror::Error)]
+pub enum DocumentError {
+    /// The text is another of the tool's files (see [`file_kind`]).
+    #[error("this is a {0}, not a trace file (written by `trace --out`, `sweep --out` or `isolas --out`)")]
+    OtherKind(&'static str),
+    /// The JSON does not match the schema; `at` is the JSON path (empty for the whole text).
+    #[error("malformed trace file{}: {message}", if at.is_empty() { String::new() } else { format!(" at `{at}`") })]
+    Malformed {
+        /// The JSON path of the offending field, empty when the whole text is at fault.
+        at: String,
+        /// What was expected, in the file's terms.
+        message: String,
+    },
+    /// A schema or version this library does not read ([`READABLE_VERSIONS`]).
+    #[error("schema {schema} version {version} is not supported; this tool reads {SCHEMA} versions 1 and {SCHEMA_VERSION}")]
+    Unsupported {
+        /// The document's `schema`.
+        schema: String,
+        /// The document's `schema_version`.
+        version: u32,
+    },
+    /// Array lengths or values that do not fit together.
+    #[error("inconsistent trace file: {0}")]
+    Inconsistent(String),
+    /// serde_json could not write the document.
+    #[error("cannot serialise the JSON document: {0}")]
+    Serialise(serde_json::Error),
+}
+
 impl Document {
     /// The document as pretty-printed JSON with a trailing newline.
-    pub fn to_json(&self) -> Result<String, CliError> {
-        let mut text = serde_json::to_string_pretty(self)
-            .map_err(|e| CliError::failure(format!("cannot serialise the JSON document: {e}")))?;
+    ///
+    /// # Errors
+    /// [`DocumentError::Serialise`] when serde_json fails.
+    pub fn to_json(&self) -> Result<String, DocumentError> {
+        let mut text = serde_json::to_string_pretty(self).map_err(DocumentError::Serialise)?;
         text.push('\n');
         Ok(text)
     }
 
-    /// Parses a document; errors name the JSON field and the argument `arg`, or the kind of file
-    /// it is when it is a figure or parameter file rather than a trace.
-    pub fn from_json(arg: &str, text: &str) -> Result<Self, CliError> {
+    /// Parses a document of a version in [`READABLE_VERSIONS`] and checks its array sizes.
+    ///
+    /// # Errors
+    /// [`DocumentError::OtherKind`] for a figure or parameter file, [`DocumentError::Malformed`]
+    /// naming the JSON field, [`DocumentError::Unsupported`] for another schema or version, and
+    /// [`DocumentError::Inconsistent`] when sizes or values do not fit together.
+    pub fn from_json(text: &str) -> Result<Self, DocumentError> {
         if let Some(kind) = file_kind(text).filter(|k| *k != "trace file") {
-            return Err(CliError::arg(
-                arg,
-                format!("this is a {kind}, not a trace file (written by `trace --out`, `sweep --out` or `isolas --out`)"),
-            ));
+            return Err(DocumentError::OtherKind(kind));
         }
         let de = &mut serde_json::Deserializer::from_str(text);
         let doc: Document = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
-            let at = if matches!(path.as_str(), "?" | ".") {
-                String::new()
-            } else {
-                format!(" at `{path}`")
-            };
-            CliError::arg(
-                arg,
-                format!(
-                    "malformed trace file{at}: {}",
-                    qzs_model::params::plain_json_message(&e.into_inner().to_string())
-                ),
-            )
+            DocumentError::Malformed {
+                at: if matches!(path.as_str(), "?" | ".") {
+                    String::new()
+                } else {
+                    path
+                },
+                message: crate::params::plain_json_message(&e.into_inner().to_string()),
+            }
         })?;
         if doc.schema != SCHEMA || !READABLE_VERSIONS.contains(&doc.schema_version) {
-            return Err(CliError::arg(
-                arg,
-                format!(
-                    "schema {} version {} is not supported; this tool reads {SCHEMA} versions 1 and {SCHEMA_VERSION}",
-                    doc.schema, doc.schema_version
-                ),
-            ));
+            return Err(DocumentError::Unsupported {
+                schema: doc.schema,
+                version: doc.schema_version,
+            });
         }
-        doc.check(arg)?;
+        doc.check()?;
         Ok(doc)
     }
 
-    /// Reads and parses a document file.
-    pub fn from_file(arg: &str, path: &Path) -> Result<Self, CliError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CliError::arg(arg, format!("cannot read: {e}")))?;
-        Self::from_json(arg, &text)
-    }
-
     /// Consistency of array lengths and values, so plotting and summaries cannot index out of range.
-    fn check(&self, arg: &str) -> Result<(), CliError> {
+    fn check(&self) -> Result<(), DocumentError> {
         let n = self.dofs.len();
         let m = self.coefficients.len();
-        let bad = |what: String| {
-            Err(CliError::arg(
-                arg,
-                format!("inconsistent trace file: {what}"),
-            ))
-        };
+        let bad = |what: String| Err(DocumentError::Inconsistent(what));
         if n == 0 {
             return bad("`dofs` is empty".into());
         }
@@ -770,55 +762,13 @@ impl Document {
         }
         Ok(())
     }
-
-    /// Draws several documents as one: the provenance of the first that holds branches, every
-    /// branch (renumbered) and every sweep. The documents must have the same DOFs, and those with
-    /// branches the same coefficients. Each document comes with the name of its file, for errors.
-    pub fn merge(arg: &str, mut docs: Vec<(String, Document)>) -> Result<Document, CliError> {
-        docs.sort_by_key(|(_, d)| d.branches.is_empty());
-        let (first, mut merged) = docs.remove(0);
-        for (name, doc) in docs {
-            if doc.dofs != merged.dofs {
-                return Err(CliError::arg(
-                    arg,
-                    format!(
-                        "{first} and {name} have different DOFs ({} against {})",
-                        merged.dofs.join(", "),
-                        doc.dofs.join(", ")
-                    ),
-                ));
-            }
-            if !doc.branches.is_empty() && doc.coefficients != merged.coefficients {
-                return Err(CliError::arg(
-                    arg,
-                    format!("the branches of {first} and {name} have different harmonics"),
-                ));
-            }
-            let first_id = merged.branches.len();
-            merged
-                .branches
-                .extend(doc.branches.into_iter().enumerate().map(|(k, mut b)| {
-                    b.id = first_id + k;
-                    b
-                }));
-            if let Some(t) = doc.time_domain {
-                merged
-                    .time_domain
-                    .get_or_insert(TimeDomain { sweeps: Vec::new() })
-                    .sweeps
-                    .extend(t.sweeps);
-            }
-            merged.linear_counterpart = merged.linear_counterpart.or(doc.linear_counterpart);
-        }
-        Ok(merged)
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    pub(crate) fn sample() -> Document {
+    fn sample() -> Document {
         let point = |omega: f64, t: f64| PointDoc {
             omega,
             state: vec![vec![0.1, 0.2], vec![-0.3, 1e-17]],
@@ -907,7 +857,7 @@ mod tests {
     fn round_trip_is_exact_and_byte_identical() {
         let doc = sample();
         let text = doc.to_json().unwrap();
-        let back = Document::from_json("FILE", &text).unwrap();
+        let back = Document::from_json(&text).unwrap();
         assert_eq!(back, doc);
         assert_eq!(back.to_json().unwrap(), text);
     }
@@ -916,16 +866,95 @@ mod tests {
     fn unknown_fields_and_versions_are_rejected() {
         let text = sample().to_json().unwrap();
         let extra = text.replacen("\"schema_version\"", "\"bogus\": 1, \"schema_version\"", 1);
-        let e = Document::from_json("FILE", &extra).unwrap_err();
-        assert!(
-            e.message.contains("FILE") && e.message.contains("bogus"),
-            "{}",
-            e.message
-        );
+        let e = Document::from_json(&extra).unwrap_err().to_string();
+        assert!(e.contains("bogus"), "{e}");
         let v3 = text.replacen("\"schema_version\": 2", "\"schema_version\": 3", 1);
-        assert!(Document::from_json("FILE", &v3)
+        assert!(Document::from_json(&v3)
             .unwrap_err()
-            .message
+            .to_string()
             .contains("version 3"));
+    }
+
+    /// A search record with every counter distinct, so a key read into the wrong field shows.
+    fn searched() -> Document {
+        let mut doc = sample();
+        doc.isola_search = Some(IsolaSearchDoc {
+            parameter: "zeta".into(),
+            value: 0.01,
+            homotopy_from: Some(0.1),
+            base_grid_points: 450,
+            grid_points: 470,
+            refined_at: vec![0.7],
+            spacing: [1e-3, 2e-2],
+            random_seeds_per_probe: 64,
+            seed: 1,
+            counts: SearchCounts {
+                seeds: 30_000,
+                outcomes: continuation::isola_search::OutcomeCounts {
+                    new_roots: 1,
+                    known_root: 2,
+                    max_iterations: 3,
+                    stalled: 4,
+                    singular: 5,
+                    diverged: 6,
+                },
+                homotopy_paths: 7,
+                known_roots: 8,
+                duplicates: 9,
+                untraced: 10,
+                branch_points: 11,
+                rounds: 12,
+            },
+            neighbour_branches: 4,
+            fold_curves: Vec::new(),
+        });
+        doc
+    }
+
+    #[test]
+    fn the_engine_counters_sit_flat_in_the_search_record_in_their_order() {
+        let doc = searched();
+        let text = doc.to_json().unwrap();
+        let back = Document::from_json(&text).unwrap();
+        assert_eq!(back, doc);
+        assert_eq!(back.to_json().unwrap(), text);
+        let keys = [
+            "parameter",
+            "value",
+            "homotopy_from",
+            "base_grid_points",
+            "grid_points",
+            "refined_at",
+            "spacing",
+            "random_seeds_per_probe",
+            "\"seed\"",
+            "\"seeds\"",
+            "outcomes",
+            "homotopy_paths",
+            "known_roots",
+            "duplicates",
+            "untraced",
+            "branch_points",
+            "rounds",
+            "neighbour_branches",
+            "fold_curves",
+        ];
+        let search = &text[text.find("\"isola_search\"").unwrap()..];
+        let at: Vec<usize> = keys.iter().map(|k| search.find(k).unwrap()).collect();
+        assert!(at.windows(2).all(|w| w[0] < w[1]), "{search}");
+        assert!(!search.contains("\"counts\""));
+    }
+
+    #[test]
+    fn unknown_keys_in_the_search_record_are_rejected() {
+        let text = searched().to_json().unwrap();
+        for (before, label) in [
+            ("\"rounds\"", "beside the counters"),
+            ("\"neighbour_branches\"", "beside its own keys"),
+        ] {
+            let extra = text.replacen(before, &format!("\"bogus\": 1, {before}"), 1);
+            let e = Document::from_json(&extra).unwrap_err().to_string();
+            assert!(e.contains("bogus"), "{label}: {e}");
+        }
     }
 }

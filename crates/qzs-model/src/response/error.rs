@@ -1,0 +1,64 @@
+//! Why a frequency-response request cannot be computed: a request field outside its domain (named
+//! as the request spells it), or a failure of the balance, the engine or a time-domain sweep.
+
+use crate::harmonic_order::OrderError;
+use crate::time_domain::SweepError;
+use continuation::ContinuationError;
+use periodic::balance::HbError;
+
+/// The error of every function of [`crate::response`].
+#[derive(Debug, thiserror::Error)]
+pub enum ResponseError {
+    /// An end of the frequency range (`from` or `to`) is not finite and > 0.
+    #[error("{end}: Ω = {value} is not allowed; must be finite and > 0")]
+    Frequency {
+        /// `from` or `to`.
+        end: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// `from` equals `to`.
+    #[error("from, to: empty range (both are {0}); give two different frequencies")]
+    EmptyRange(f64),
+    /// `kinematics` is exact while the harmonics are odd only: exact strut lengths excite the mean
+    /// and the even harmonics.
+    #[error("kinematics: exact kinematics are not odd: they excite the mean and the even harmonics; set `even`")]
+    ExactKinematicsOdd,
+    /// A request field that only the hexapod model has (`kinematics` exact, `linear_counterpart`).
+    #[error("{field}: only for the hexapod model")]
+    HexapodOnly {
+        /// The field.
+        field: &'static str,
+    },
+    /// An explicit sweep direction (`up` or `down`) against the order of the range's ends.
+    #[error("directions: {asked} contradicts the range from {start} to {end}, which sweeps the other way")]
+    DirectionAgainstRange {
+        /// `up` or `down`.
+        asked: &'static str,
+        /// Where the first sweep starts.
+        start: f64,
+        /// Where it ends.
+        end: f64,
+    },
+    /// The ζ of the isola search's homotopy start is not finite and > 0.
+    #[error("homotopy_from: {0} is not allowed; must be finite and > 0")]
+    HomotopyFrom(f64),
+    /// The homotopy in ζ continues one uniform ζ; the model's differ between DOFs.
+    #[error("homotopy_from: the homotopy in ζ needs the same ζ in every DOF")]
+    NonUniformZeta,
+    /// The balance (or Hill's method over it) cannot be set up for the harmonics asked for.
+    #[error("harmonics: {0}")]
+    Balance(#[from] HbError),
+    /// The automatic choice of H failed.
+    #[error("harmonics auto: {0}")]
+    HarmonicSelection(#[from] OrderError),
+    /// The main branch could not be traced (its start, the settings or the range).
+    #[error("main branch: {0}")]
+    Trace(ContinuationError),
+    /// A time-domain sweep failed (or its input was invalid).
+    #[error("time-domain sweep: {0}")]
+    Sweep(#[from] SweepError),
+    /// The isola search, or a fold curve of an isola, failed.
+    #[error("isola search: {0}")]
+    Search(ContinuationError),
+}

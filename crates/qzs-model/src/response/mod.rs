@@ -1,0 +1,24 @@
+//! The frequency-response workflow as a library: a typed request in, a versioned document out.
+//!
+//! - [`request`]: the typed request ([`request::TraceRequest`]: model, range, harmonics,
+//!   stability, linear counterpart, time-domain validation, settings) and its validation.
+//! - [`trace`]: the main branch (start guesses, harmonic enrichment, the onset monitors, Hill)
+//!   and its document: special points, predicted jumps, segment exits, warnings.
+//! - [`isolas`]: the search for detached branches over a traced range, and their fold curves.
+//! - [`sweep`]: time-domain sweeps (Eq. 17) as a document; the runner `trace` validates with.
+//! - [`monitors`]: the 0 dB transmissibility monitors (the isolation onsets).
+//! - [`document`]: the versioned serde document (docs/schema.md), its schema constants, and the
+//!   reading of version 1 and 2 files.
+//! - [`summary`]: the summary numbers of a document: peaks, onsets, folds, jumps.
+//! - [`error`]: [`error::ResponseError`], naming the request field or the failing stage.
+//!
+//! The caller shows progress: [`trace::Hooks`] carries an engine observer and a sweep tick.
+
+pub mod document;
+pub mod error;
+pub mod isolas;
+pub mod monitors;
+pub mod request;
+pub mod summary;
+pub mod sweep;
+pub mod trace;

@@ -1,0 +1,202 @@
+//! The typed request of a frequency response: the model, the Ω range, the harmonics, stability,
+//! the linear counterpart and the time-domain validation, with the engine's settings; and its
+//! validation ([`TraceRequest::validate`]).
+
+use super::document::{law_name, ContinuationInfo, Derived, Overrides, Provenance};
+use super::error::ResponseError;
+use crate::params::Params;
+use crate::platform::{platform, DOF_NAMES};
+use crate::strut::StrutLaw;
+use crate::strut_model::StrutModel;
+use continuation::Settings;
+use periodic::balance::HbParameter;
+use periodic::layout::HarmonicLayout;
+use periodic::system::SecondOrderSystem;
+
+/// The model a request runs on, with where its parameters came from (`paper`, `default` or a file
+/// path, as the document records it).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Model {
+    /// The paper's platform.
+    Hexapod {
+        /// The parameter set (validated, overrides applied).
+        params: Params,
+        /// Where it came from.
+        source: String,
+    },
+    /// The 1-DOF strut model.
+    Strut {
+        /// Its parameters (validated, overrides applied).
+        model: StrutModel,
+        /// Where they came from.
+        source: String,
+    },
+}
+
+/// Name of the single DOF of the strut model.
+const STRUT_DOF: &str = "x";
+
+impl Model {
+    /// The equations of motion.
+    pub fn system(&self) -> SecondOrderSystem<StrutLaw> {
+        match self {
+            Model::Hexapod { params, .. } => platform(params),
+            Model::Strut { model, .. } => model.system(),
+        }
+    }
+
+    /// The DOF names, in the order of the state.
+    pub fn dof_names(&self) -> Vec<String> {
+        match self {
+            Model::Hexapod { .. } => DOF_NAMES.iter().map(|s| s.to_string()).collect(),
+            Model::Strut { .. } => vec![STRUT_DOF.to_string()],
+        }
+    }
+
+    /// How a document of this model was made: tool, model and parameters with `overrides`, the Ω
+    /// range, harmonics, settings (small kinematics, no harmonic selection: the trace sets those).
+    pub fn provenance(
+        &self,
+        overrides: &Overrides,
+        (from, to): (f64, f64),
+        harmonics: HarmonicLayout,
+        settings: Settings,
+    ) -> Provenance {
+        let (params_source, parameters, derived, strut_model) = match self {
+            Model::Hexapod { params, source } => {
+                let strut = params.magnet_strut();
+                let derived = Derived {
+                    law: law_name(params.strut.law).into(),
+                    alpha: strut.alpha,
+                    gamma: params.gamma(),
+                    gamma_taylor: strut.gamma_taylor(),
+                    excitation: params.excitation_amplitudes().to_vec(),
+                    linear_natural_frequencies: platform(params).linear_natural_frequencies(),
+                };
+                (source.clone(), Some(params.clone()), Some(derived), None)
+            }
+            Model::Strut { model, source } => (source.clone(), None, None, Some(*model)),
+        };
+        Provenance {
+            tool: "qzs-cont".into(),
+            tool_version: env!("CARGO_PKG_VERSION").into(),
+            params_source,
+            overrides: overrides.clone(),
+            parameters,
+            derived,
+            strut_model,
+            continuation: ContinuationInfo {
+                parameter: HbParameter::Omega.name().into(),
+                from,
+                to,
+            },
+            harmonics,
+            kinematics: "small".into(),
+            harmonic_selection: None,
+            settings,
+        }
+    }
+}
+
+/// The harmonics of the balance: a fixed H, or the automatic choice
+/// ([`crate::harmonic_order::select_harmonics`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Harmonics {
+    /// H itself.
+    Fixed(usize),
+    /// Raise H (in steps of 2 with odd harmonics only) up to `max` until T changes by less than
+    /// `tolerance_db` between H and the next.
+    Auto {
+        /// The highest H tried.
+        max: usize,
+        /// The largest change in T (dB) accepted.
+        tolerance_db: f64,
+    },
+}
+
+/// Default tolerance of [`Harmonics::Auto`] (dB).
+pub const AUTO_TOL_DB: f64 = 0.01;
+/// Default highest H of [`Harmonics::Auto`].
+pub const AUTO_MAX_HARMONICS: usize = 11;
+
+/// The strut kinematics of the hexapod.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StrutKinematics {
+    /// δ̄ = J ū (the paper's).
+    Small,
+    /// Strut lengths from the rotated and translated joints (needs the even harmonics).
+    Exact,
+}
+
+/// A frequency response to trace in Ω from `from` to `to` (downward when `from` > `to`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceRequest {
+    /// The model.
+    pub model: Model,
+    /// The overrides applied to the model's parameter source, as the document records them.
+    pub overrides: Overrides,
+    /// Start frequency Ω₀ (finite, > 0).
+    pub from: f64,
+    /// End frequency Ω₁ (finite, > 0, ≠ `from`).
+    pub to: f64,
+    /// The harmonics of the balance.
+    pub harmonics: Harmonics,
+    /// Include the mean and the even harmonics (else odd ones only, which suffice for the
+    /// symmetric orbits of odd strut laws).
+    pub even: bool,
+    /// Strut kinematics (exact only for the hexapod).
+    pub kinematics: StrutKinematics,
+    /// Floquet stability of every point by Hill's method (and with it the predicted jumps).
+    pub stability: bool,
+    /// The closed-form linear counterpart over the range (hexapod only).
+    pub linear_counterpart: bool,
+    /// Time-domain up and down sweeps at this many log-spaced frequencies over the range.
+    pub time_domain_points: Option<usize>,
+    /// The continuation engine's settings.
+    pub settings: Settings,
+}
+
+/// Checks a frequency range: both ends finite and > 0, and different.
+///
+/// # Errors
+/// [`ResponseError::Frequency`] naming the end, [`ResponseError::EmptyRange`].
+pub fn check_range(from: f64, to: f64) -> Result<(), ResponseError> {
+    for (end, value) in [("from", from), ("to", to)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(ResponseError::Frequency { end, value });
+        }
+    }
+    if from == to {
+        return Err(ResponseError::EmptyRange(from));
+    }
+    Ok(())
+}
+
+impl TraceRequest {
+    /// Checks the request: the range ([`check_range`]), then the kinematics and the linear
+    /// counterpart against the model. The settings are checked by the engine, the harmonics by
+    /// the balance.
+    ///
+    /// # Errors
+    /// The first field outside its domain: [`ResponseError::Frequency`],
+    /// [`ResponseError::EmptyRange`], [`ResponseError::ExactKinematicsOdd`],
+    /// [`ResponseError::HexapodOnly`].
+    pub fn validate(&self) -> Result<(), ResponseError> {
+        check_range(self.from, self.to)?;
+        let exact = self.kinematics == StrutKinematics::Exact;
+        match self.model {
+            Model::Hexapod { .. } if exact && !self.even => Err(ResponseError::ExactKinematicsOdd),
+            Model::Hexapod { .. } => Ok(()),
+            Model::Strut { .. } => {
+                let hexapod_only = [
+                    ("kinematics", exact),
+                    ("linear_counterpart", self.linear_counterpart),
+                ];
+                match hexapod_only.iter().find(|(_, given)| *given) {
+                    Some(&(field, _)) => Err(ResponseError::HexapodOnly { field }),
+                    None => Ok(()),
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,284 @@
+//! The summary numbers of a frequency-response document: per DOF the peak transmissibility and
+//! the isolation onset, the folds with the turn of Ω, and the jump frequencies of slow sweeps by
+//! the model's one rule ([`crate::stability::leaving()`]). The CLI prints them.
+
+use super::document::{BranchDoc, BranchKind, Document, SpecialType, Stability};
+use crate::stability::{leaving, Leaving};
+use crate::time_domain::Direction;
+
+/// Peak of T for one DOF.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// Ω at the peak.
+    pub omega: f64,
+    /// T at the peak, dB.
+    pub t_db: f64,
+}
+
+/// Where T stays below 0 dB.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Onset {
+    /// T < 0 dB for every Ω above this one (the highest 0 dB crossing).
+    At(f64),
+    /// T < 0 dB over the whole traced range.
+    WholeRange,
+    /// T ≥ 0 dB at the top of the traced range: no isolation up to there.
+    NotReached,
+}
+
+/// Which way Ω turns at a fold, along the branch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Turn {
+    /// Ω has a local maximum: an up-sweep jumps here.
+    MaxOmega,
+    /// Ω has a local minimum: a down-sweep jumps here.
+    MinOmega,
+    /// Neighbouring points do not tell.
+    Unclear,
+}
+
+/// A fold with its turn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fold {
+    /// Branch id.
+    pub branch: usize,
+    /// Ω at the fold.
+    pub omega: f64,
+    /// T per DOF at the fold.
+    pub t_db: Vec<f64>,
+    /// Turn of Ω.
+    pub turn: Turn,
+}
+
+/// Quadratic refinement of a discrete maximum at index `i` of values `v` over arclengths `s`:
+/// returns the vertex offset from `s[i]`, clamped to the neighbouring interval, and the value there.
+fn refine_max(s: [f64; 3], v: [f64; 3]) -> Option<(f64, f64, f64)> {
+    let (h1, h2) = (s[1] - s[0], s[2] - s[1]);
+    if !(h1 > 0.0 && h2 > 0.0) {
+        return None;
+    }
+    let c = ((v[2] - v[1]) / h2 + (v[0] - v[1]) / h1) / (h1 + h2);
+    let b = (v[2] - v[1]) / h2 - c * h2;
+    if c.is_nan() || c >= 0.0 {
+        return None;
+    }
+    let d = (-b / (2.0 * c)).clamp(-h1, h2);
+    Some((d, v[1] + b * d + c * d * d, c))
+}
+
+/// Value at offset `d` from `s[1]` of the quadratic through (s, v).
+fn quadratic_at(s: [f64; 3], v: [f64; 3], d: f64) -> f64 {
+    let (h1, h2) = (s[1] - s[0], s[2] - s[1]);
+    let c = ((v[2] - v[1]) / h2 + (v[0] - v[1]) / h1) / (h1 + h2);
+    let b = (v[2] - v[1]) / h2 - c * h2;
+    v[1] + b * d + c * d * d
+}
+
+/// Peak of T_d on one branch: the largest point value, refined by a parabola through it and its
+/// neighbours on the arclength (T and ln Ω both interpolated), or a located special point if higher.
+pub fn branch_peak(b: &BranchDoc, d: usize) -> Option<Peak> {
+    let pts = &b.points;
+    let (i, best) = pts
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.t_db[d].is_finite())
+        .max_by(|a, b| a.1.t_db[d].total_cmp(&b.1.t_db[d]))?;
+    let mut peak = Peak {
+        omega: best.omega,
+        t_db: best.t_db[d],
+    };
+    if i > 0 && i + 1 < pts.len() {
+        let s = [0.0, pts[i].ds, pts[i].ds + pts[i + 1].ds];
+        let v = [pts[i - 1].t_db[d], pts[i].t_db[d], pts[i + 1].t_db[d]];
+        if let Some((off, t, _)) = refine_max(s, v) {
+            let w = [
+                pts[i - 1].omega.ln(),
+                pts[i].omega.ln(),
+                pts[i + 1].omega.ln(),
+            ];
+            let omega = quadratic_at(s, w, off).exp();
+            if t.is_finite() && omega.is_finite() && t >= peak.t_db {
+                peak = Peak { omega, t_db: t };
+            }
+        }
+    }
+    for sp in &b.special_points {
+        if sp.t_db[d] > peak.t_db {
+            peak = Peak {
+                omega: sp.omega,
+                t_db: sp.t_db[d],
+            };
+        }
+    }
+    Some(peak)
+}
+
+/// Every Ω where T_d crosses 0 dB on a branch: located events where the engine found them, else
+/// linear interpolation in ln Ω between the two points whose T differ in sign.
+fn crossings(b: &BranchDoc, d: usize, dof: &str) -> Vec<f64> {
+    let mut out = Vec::new();
+    let located: Vec<_> = b
+        .special_points
+        .iter()
+        .filter(|s| s.kind == SpecialType::ZeroDbCrossing && s.dof.as_deref() == Some(dof))
+        .collect();
+    out.extend(located.iter().map(|s| s.omega));
+    for (i, w) in b.points.windows(2).enumerate() {
+        let (t0, t1) = (w[0].t_db[d], w[1].t_db[d]);
+        if t0 == 0.0 {
+            out.push(w[0].omega);
+        }
+        if t0 * t1 < 0.0 && !located.iter().any(|s| s.after_point == i) {
+            let f = t0 / (t0 - t1);
+            out.push((w[0].omega.ln() + f * (w[1].omega.ln() - w[0].omega.ln())).exp());
+        }
+    }
+    out
+}
+
+/// Isolation onset of DOF `d` over all branches: the highest Ω at which any part of any branch
+/// has T ≥ 0 dB. On a continuous branch that supremum is a 0 dB crossing or a fold inside the
+/// T ≥ 0 region (where a multi-valued response turns back), so both are candidates, with the
+/// points themselves as a discrete fallback. Stability labels are not consulted.
+pub fn onset(doc: &Document, d: usize) -> Onset {
+    let dof = &doc.dofs[d];
+    let top = doc
+        .branches
+        .iter()
+        .flat_map(|b| b.points.iter())
+        .max_by(|a, b| a.omega.total_cmp(&b.omega));
+    match top {
+        Some(p) if p.t_db[d] < 0.0 => {
+            let crossing = doc.branches.iter().flat_map(|b| crossings(b, d, dof));
+            let folds = doc
+                .branches
+                .iter()
+                .flat_map(|b| &b.special_points)
+                .filter(|s| s.kind == SpecialType::Fold && s.t_db[d] >= 0.0)
+                .map(|s| s.omega);
+            let points = doc
+                .branches
+                .iter()
+                .flat_map(|b| &b.points)
+                .filter(|p| p.t_db[d] >= 0.0)
+                .map(|p| p.omega);
+            crossing
+                .chain(folds)
+                .chain(points)
+                .max_by(f64::total_cmp)
+                .map_or(Onset::WholeRange, Onset::At)
+        }
+        _ => Onset::NotReached,
+    }
+}
+
+/// The turn of Ω at a fold from the nearest points before and after it that differ in Ω.
+fn turn(b: &BranchDoc, after: usize, omega: f64) -> Turn {
+    let tol = 1e-12 * omega.abs().max(1e-300);
+    let before = b.points[..=after]
+        .iter()
+        .rev()
+        .map(|p| p.omega - omega)
+        .find(|v| v.abs() > tol);
+    let after = b.points[after + 1..]
+        .iter()
+        .map(|p| p.omega - omega)
+        .find(|v| v.abs() > tol);
+    match (before, after) {
+        (Some(a), Some(c)) if a < 0.0 && c < 0.0 => Turn::MaxOmega,
+        (Some(a), Some(c)) if a > 0.0 && c > 0.0 => Turn::MinOmega,
+        _ => Turn::Unclear,
+    }
+}
+
+/// All folds, in branch then arclength order.
+pub fn folds(doc: &Document) -> Vec<Fold> {
+    let mut out = Vec::new();
+    for b in &doc.branches {
+        for s in b
+            .special_points
+            .iter()
+            .filter(|s| s.kind == SpecialType::Fold)
+        {
+            out.push(Fold {
+                branch: b.id,
+                omega: s.omega,
+                t_db: s.t_db.clone(),
+                turn: turn(b, s.after_point, s.omega),
+            });
+        }
+    }
+    out
+}
+
+/// Whether every point of `b` carries a stability label.
+pub fn labelled(b: &BranchDoc) -> bool {
+    b.points.iter().all(|p| p.stability != Stability::Unknown)
+}
+
+/// Predicted jump frequencies (up-sweep, down-sweep): the document's predicted jumps, else on the
+/// first open main branch by the model's rule ([`crate::stability::leaving()`], with the labels
+/// when the points carry them): a sweep enters at
+/// the branch's first point when Ω rises along it (the up-sweep; the down-sweep at the last),
+/// none when that point is unstable.
+pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
+    if let Some(predicted) = &doc.predicted_jumps {
+        let first = |dir: &str| {
+            predicted
+                .iter()
+                .find(|j| j.direction == dir)
+                .map(|j| j.omega)
+        };
+        return (first("up"), first("down"));
+    }
+    let Some(b) = doc
+        .branches
+        .iter()
+        .find(|b| b.kind == BranchKind::Main && !b.closed)
+    else {
+        return (None, None);
+    };
+    let rising = b.points.first().map(|p| p.omega) <= b.points.last().map(|p| p.omega);
+    (
+        leaves(b, rising, Direction::Up),
+        leaves(b, !rising, Direction::Down),
+    )
+}
+
+/// Ω where a sweep in `direction` entering `b` at its first point (`forward`) or its last leaves
+/// it: the located fold or bifurcation of [`leaving`]; None at the branch end, where nothing was
+/// located, or when the entry point is unstable.
+fn leaves(b: &BranchDoc, forward: bool, direction: Direction) -> Option<f64> {
+    let n = b.points.len();
+    let start = if forward { 0 } else { n.checked_sub(1)? };
+    let unstable = |i: usize| b.points[i].stability == Stability::Unstable;
+    if unstable(start) {
+        return None;
+    }
+    let walk = leaving(
+        n,
+        start,
+        forward,
+        direction,
+        |i| b.points[i].omega,
+        unstable,
+    );
+    let located = b.special_points.iter().filter(|s| match walk {
+        Leaving::Turns { .. } => s.kind == SpecialType::Fold,
+        _ => s.kind.is_bifurcation(),
+    });
+    walk.pick(forward, located.map(|s| (s.after_point, s.omega)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parabola_vertex_is_found() {
+        // v = 1 − (s − 0.3)², sampled at 0, 0.5, 1.
+        let f = |s: f64| 1.0 - (s - 0.3) * (s - 0.3);
+        let (d, v, _) = refine_max([0.0, 0.5, 1.0], [f(0.0), f(0.5), f(1.0)]).unwrap();
+        assert!((d + 0.2).abs() < 1e-12 && (v - 1.0).abs() < 1e-12);
+    }
+}

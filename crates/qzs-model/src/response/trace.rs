@@ -1,0 +1,579 @@
+//! The main-branch workflow: the harmonic balance of a [`TraceRequest`] (with the automatic choice
+//! of H when asked for), traced in Ω from the better of two start guesses (falling back to the
+//! other, then to harmonic enrichment), with the 0 dB onset monitors and Hill's stability; then its
+//! document: the branch with its special points, the predicted jumps of slow sweeps, the
+//! time-domain validation with the segment exits, fit-range warnings and the linear counterpart.
+
+use super::document::{
+    finite, BranchDoc, BranchKind, Document, Floquet, HarmonicSelection, JumpDoc, LinearCurve,
+    PointDoc, PredictionEndDoc, SegmentExitDoc, SettledDoc, SpecialDoc, SpecialType, Stability,
+    StopDoc, StopKind, SweepEndDoc, TimeDomain, WarningDoc, SCHEMA, SCHEMA_VERSION,
+    SEGMENT_MATCH_DB,
+};
+use super::error::ResponseError;
+use super::monitors::{dof_of_monitor, OnsetMonitors};
+use super::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+use super::sweep::{run_sweeps, Directions, SweepTick};
+use crate::harmonic_order::{select_harmonics, OrderSettings};
+use crate::kinematics::ExactKinematics;
+use crate::params::{LawKind, Params};
+use crate::platform::platform;
+use crate::stability::{jump_exits, predict, JumpSettings, PredictedJump, SweepEnd};
+use crate::strut::StrutLaw;
+use crate::time_domain::Direction;
+use crate::transmissibility::{linear_db, Transmissibility};
+use continuation::floquet::COINCIDENT;
+use continuation::{
+    Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Located, Observer, Problem,
+    Settings, SpecialKind, SpecialPoint, Stability as FloquetLabel, StopReason,
+};
+use periodic::balance::HarmonicBalance;
+use periodic::elongation::Kinematics;
+use periodic::hill::Hill;
+use periodic::layout::{Coefficient, HarmonicLayout};
+
+/// Points of the linear-counterpart overlay (log-spaced).
+const LINEAR_SAMPLES: usize = 400;
+
+fn coefficient_name(c: Coefficient) -> String {
+    match c {
+        Coefficient::Constant => "const".into(),
+        Coefficient::Cos(k) => format!("cos{k}"),
+        Coefficient::Sin(k) => format!("sin{k}"),
+    }
+}
+
+/// ∞-norm of the residual of `x` at Ω.
+fn residual_norm(hb: &HarmonicBalance<StrutLaw>, x: &[f64], omega: f64) -> f64 {
+    let mut r = vec![0.0; hb.dim()];
+    hb.evaluate(x, &hb.operating_at(omega), Some(&mut r), None);
+    r.iter().fold(0.0_f64, |m, v| {
+        if v.is_finite() {
+            m.max(v.abs())
+        } else {
+            f64::INFINITY
+        }
+    })
+}
+
+/// Start guesses at Ω₀, the better first: the model's low-frequency guess, and the mass-dominated
+/// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`from` > `to`).
+pub fn start_guesses(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Vec<Vec<f64>> {
+    let op = hb.operating_at(omega);
+    let low = hb.low_frequency_guess(&op);
+    let mut high = vec![0.0; hb.dim()];
+    let n = hb.dofs();
+    if let Some(cos) = hb.layout().index_of(Coefficient::Cos(1)) {
+        for (d, f) in hb.excitation(&op).iter().enumerate() {
+            high[cos * n + d] = -f / (omega * omega);
+        }
+    }
+    let mut guesses = vec![low, high];
+    guesses.sort_by(|a, b| residual_norm(hb, a, omega).total_cmp(&residual_norm(hb, b, omega)));
+    guesses
+}
+
+/// Traces `hb` in Ω from `from` to `to` with the engine `engine` makes (its parameters, hooks
+/// and settings), starting from the better of `hb`'s two start guesses and falling back to the
+/// other when the start fails, then (H > 1) to the start by harmonic enrichment (H = 1, 3, …
+/// solved in turn, which serves many harmonics at light damping); the first start failure when
+/// all do.
+///
+/// # Errors
+/// The first start failure when every guess fails, else the first other engine error.
+pub fn run_from_guesses<'a>(
+    hb: &'a HarmonicBalance<StrutLaw>,
+    engine: impl Fn() -> Result<Continuation<'a, HarmonicBalance<StrutLaw>>, ContinuationError>,
+    (from, to): (f64, f64),
+) -> Result<Branch, ContinuationError> {
+    let mut first_error = None;
+    let enriched = || {
+        (hb.layout().max_harmonic > 1)
+            .then(|| hb.enriched_start(&hb.operating_at(from)))
+            .flatten()
+    };
+    for guess in start_guesses(hb, from)
+        .into_iter()
+        .chain(std::iter::once_with(enriched).flatten())
+    {
+        match engine()?.run(&guess, from, to) {
+            Ok(branch) => return Ok(branch),
+            Err(
+                e @ (ContinuationError::StartFailed { .. }
+                | ContinuationError::SingularStart { .. }),
+            ) => {
+                first_error.get_or_insert(e);
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Err(first_error.expect("two guesses were tried"))
+}
+
+fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
+    x.chunks(n).map(<[f64]>::to_vec).collect()
+}
+
+/// The document of a located point: what it is (type, DOF, event name), where, of how many
+/// coinciding crossings, and T there; `last` is the index of the branch's last point.
+fn special_doc<K>(
+    hb: &HarmonicBalance<StrutLaw>,
+    at: &Located<K>,
+    (kind, dof, name): (SpecialType, Option<String>, Option<String>),
+    (multiplicity, last): (usize, usize),
+) -> SpecialDoc {
+    SpecialDoc {
+        kind,
+        dof,
+        name,
+        omega: at.lambda,
+        state: blocks(&at.x, hb.dofs()),
+        t_db: hb.transmissibility(&at.x, &hb.operating_at(at.lambda)),
+        after_point: at.after_point.min(last),
+        accuracy: finite(at.accuracy),
+        converged: matches!(at.status, IterStatus::Converged | IterStatus::RoundOff),
+        multiplicity,
+    }
+}
+
+/// The document of `branch`; `names` are the DOF names (for the 0 dB crossings).
+pub fn branch_doc(hb: &HarmonicBalance<StrutLaw>, branch: &Branch, names: &[String]) -> BranchDoc {
+    let n = hb.dofs();
+    let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
+    let points = branch
+        .points
+        .iter()
+        .map(|p| PointDoc {
+            omega: p.lambda,
+            state: blocks(&p.x, n),
+            t_db: t(&p.x, p.lambda),
+            stability: p
+                .floquet
+                .as_ref()
+                .map_or(Stability::Unknown, |f| stability_doc(f.label())),
+            floquet: p.floquet.as_ref().map(|f| Floquet {
+                multipliers: f.multipliers.iter().map(|&(re, im)| [re, im]).collect(),
+            }),
+            ds: p.ds,
+            newton_iterations: p.newton_iterations,
+            residual_norm: finite(p.residual_norm),
+        })
+        .collect();
+    let last = branch.points.len().saturating_sub(1);
+    // A branch point that both the tangent test and a Floquet crossing located (a symmetry-breaking
+    // one, which the bordered determinant sees too) is one point: the Floquet one, which carries
+    // the multiplicity.
+    let floquet_located = |s: &SpecialPoint| {
+        branch.stability_changes.iter().any(|c| {
+            let accuracy = s
+                .accuracy
+                .max(c.at.accuracy)
+                .max(f64::EPSILON * s.lambda.abs());
+            c.at.kind == ChangeKind::BranchPoint
+                && c.at.after_point == s.after_point
+                && (c.at.lambda - s.lambda).abs() <= COINCIDENT * accuracy
+        })
+    };
+    let mut special_points: Vec<SpecialDoc> = branch
+        .special_points
+        .iter()
+        .filter(|s| s.lambda.is_finite() && s.lambda > 0.0 && s.x.iter().all(|v| v.is_finite()))
+        .filter(|s| !(s.kind == SpecialKind::BranchPoint && floquet_located(s)))
+        .map(|s| {
+            let what = match &s.kind {
+                SpecialKind::Fold => (SpecialType::Fold, None, None),
+                SpecialKind::BranchPoint => (SpecialType::BranchPoint, None, None),
+                SpecialKind::Event { name, .. } => match dof_of_monitor(name) {
+                    Some(d) => (SpecialType::ZeroDbCrossing, names.get(d).cloned(), None),
+                    None => (SpecialType::Event, None, Some(name.clone())),
+                },
+            };
+            special_doc(hb, s, what, (1, last))
+        })
+        .collect();
+    // Stability changes other than folds (which the tangent test already located).
+    special_points.extend(branch.stability_changes.iter().filter_map(|c| {
+        let kind = match c.at.kind {
+            ChangeKind::Fold => return None,
+            ChangeKind::BranchPoint => SpecialType::BranchPoint,
+            ChangeKind::PeriodDoubling => SpecialType::PeriodDoubling,
+            ChangeKind::NeimarkSacker => SpecialType::NeimarkSacker,
+        };
+        Some(special_doc(
+            hb,
+            &c.at,
+            (kind, None, None),
+            (c.multiplicity, last),
+        ))
+    }));
+    special_points.sort_by_key(|s| s.after_point);
+    let reason = stop_kind(branch.stop.reason);
+    let bound = match branch.stop.reason {
+        StopReason::ParameterBound(b) => Some(b),
+        _ => None,
+    };
+    BranchDoc {
+        id: 0,
+        kind: BranchKind::Main,
+        closed: reason == StopKind::ClosedLoop,
+        stop: StopDoc {
+            reason,
+            bound,
+            omega: branch.stop.lambda,
+            residual_norm: finite(branch.stop.residual_norm),
+        },
+        points,
+        special_points,
+    }
+}
+
+fn linear_curve(params: &Params, from: f64, to: f64) -> LinearCurve {
+    let system = platform(params);
+    let (lo, hi) = (from.min(to).ln(), from.max(to).ln());
+    let omega: Vec<f64> = (0..LINEAR_SAMPLES)
+        .map(|i| (lo + (hi - lo) * i as f64 / (LINEAR_SAMPLES - 1) as f64).exp())
+        .collect();
+    let t_db = omega
+        .iter()
+        .map(|&w| linear_db(&system, w, params.excitation.eta, None))
+        .collect();
+    LinearCurve { omega, t_db }
+}
+
+/// The JSON name of a stability change.
+fn change_name(kind: ChangeKind) -> &'static str {
+    match kind {
+        ChangeKind::Fold => "fold",
+        ChangeKind::BranchPoint => "branch_point",
+        ChangeKind::PeriodDoubling => "period_doubling",
+        ChangeKind::NeimarkSacker => "neimark_sacker",
+    }
+}
+
+/// For every jump of the sweeps out of periodic motion: where the segment of `branch` that the
+/// periodic point lies on ends, in frequency steps from the jump (qzs_model::stability::jump_exits).
+fn segment_exits(
+    hb: &HarmonicBalance<StrutLaw>,
+    branch: &Branch,
+    td: &TimeDomain,
+) -> Result<Vec<SegmentExitDoc>, ResponseError> {
+    let hill = Hill::new(hb)?;
+    let mut out = Vec::new();
+    for sweep in &td.sweeps {
+        for found in jump_exits(hb, &hill, branch, sweep, SEGMENT_MATCH_DB) {
+            let (jump, exit) = (&sweep.jumps[found.jump], found.exit.as_ref());
+            out.push(SegmentExitDoc {
+                direction: direction_name(sweep.direction).into(),
+                jump_before: jump.omega_before,
+                jump_after: jump.omega_after,
+                match_db: exit.map(|e| e.match_db),
+                exit: exit.map(|e| e.omega),
+                cause: exit.map(|e| change_name(e.cause).into()),
+                steps_away: found.steps_away,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// `up` or `down`.
+fn direction_name(direction: Direction) -> &'static str {
+    match direction {
+        Direction::Up => "up",
+        Direction::Down => "down",
+    }
+}
+
+/// The document's stop kind of a branch stop reason.
+fn stop_kind(reason: StopReason) -> StopKind {
+    match reason {
+        StopReason::ParameterBound(_) => StopKind::ParameterBound,
+        StopReason::MaxSteps => StopKind::MaxSteps,
+        StopReason::MinStep => StopKind::MinStep,
+        StopReason::ClosedLoop => StopKind::ClosedLoop,
+        StopReason::Retraced { .. } => StopKind::Retraced,
+        StopReason::Observer => StopKind::Observer,
+    }
+}
+
+/// A Hill label as the document's stability label.
+fn stability_doc(s: FloquetLabel) -> Stability {
+    match s {
+        FloquetLabel::Stable => Stability::Stable,
+        FloquetLabel::Unstable => Stability::Unstable,
+        FloquetLabel::Marginal => Stability::Marginal,
+    }
+}
+
+fn jump_doc(j: PredictedJump) -> JumpDoc {
+    let landing = j.landing();
+    JumpDoc {
+        direction: direction_name(j.direction).into(),
+        omega: j.omega,
+        cause: change_name(j.cause).into(),
+        t_db: j.from.t_db.clone(),
+        lands_at: landing.map(|to| to.omega),
+        landing_stability: landing.map(|to| stability_doc(to.stability)),
+        settled: j.settled.as_ref().ok().map(|s| SettledDoc {
+            omega: s.omega,
+            status: s.status,
+            periods: s.periods,
+            strobe_change: finite(s.strobe_change),
+            t_db: s.t_db.clone(),
+        }),
+        settle_error: j.settled.as_ref().err().map(|e| e.to_string()),
+        balance_stability: j.balance.as_ref().map(|b| stability_doc(b.stability)),
+        delta_t_db: j.delta_t_db,
+    }
+}
+
+fn end_doc(end: SweepEnd) -> SweepEndDoc {
+    match end {
+        SweepEnd::RangeEnd { omega } => SweepEndDoc::RangeEnd { omega },
+        SweepEnd::NotEntered {
+            start,
+            omega,
+            reason,
+        } => SweepEndDoc::NotEntered {
+            start,
+            omega,
+            stop: reason.map(stop_kind),
+        },
+        SweepEnd::UnstableEntry { omega } => SweepEndDoc::UnstableEntry { omega },
+        SweepEnd::BranchStopped { omega, reason } => SweepEndDoc::BranchStopped {
+            omega,
+            stop: reason.map(stop_kind),
+        },
+        SweepEnd::Unlocated {
+            between: (a, b),
+            turn: false,
+        } => SweepEndDoc::UnlocatedChange { between: [a, b] },
+        SweepEnd::Unlocated {
+            between: (a, b),
+            turn: true,
+        } => SweepEndDoc::UnlocatedTurn { between: [a, b] },
+        SweepEnd::NotFollowed => SweepEndDoc::NotFollowed,
+        SweepEnd::MaxJumps => SweepEndDoc::MaxJumps,
+    }
+}
+
+/// Slow-sweep jumps over `range` from the stability labels, with their landings, and where each
+/// sweep's prediction ends (qzs_model::stability::jumps).
+fn predicted_jumps(
+    hb: &HarmonicBalance<StrutLaw>,
+    branch: &Branch,
+    range: (f64, f64),
+) -> (Vec<JumpDoc>, Vec<PredictionEndDoc>) {
+    let mut jumps = Vec::new();
+    let mut ends = Vec::new();
+    for sweep in predict(hb, branch, range, &JumpSettings::default()) {
+        jumps.extend(sweep.jumps.into_iter().map(jump_doc));
+        ends.push(PredictionEndDoc {
+            direction: direction_name(sweep.direction).into(),
+            end: end_doc(sweep.end),
+        });
+    }
+    (jumps, ends)
+}
+
+/// Phases per period at which strut strokes are sampled for [`fit_range_warning`].
+const STROKE_SAMPLES: usize = 64;
+
+/// With the cubic law: a warning when a strut of `branch` (number `id`) leaves the range the cubic
+/// was fitted over (Eq. 5, `strut.gamma_fit_range`), where γx̄³ no longer stands for the magnet
+/// law; it names the worst elongation and where it occurs.
+fn fit_range_warning(
+    hb: &HarmonicBalance<StrutLaw>,
+    params: &Params,
+    branch: &Branch,
+    id: usize,
+) -> Option<WarningDoc> {
+    if params.strut.law != LawKind::Cubic {
+        return None;
+    }
+    let [lo, hi] = params.strut.gamma_fit_range;
+    let (excess, value, omega) = branch
+        .points
+        .iter()
+        .map(|p| {
+            let (min, max) = hb.strut_stroke(&p.x, p.lambda, STROKE_SAMPLES);
+            let (below, above) = (lo - min, max - hi);
+            if above >= below {
+                (above, max, p.lambda)
+            } else {
+                (below, min, p.lambda)
+            }
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))?;
+    (excess > 0.0).then(|| WarningDoc {
+        kind: "fit_range".into(),
+        message: format!(
+            "strut elongation reaches x̄ = {value:.3} at Ω = {omega:.5} (branch {id}), outside [{lo}, {hi}], the range the cubic law γx̄³ was fitted over (Eq. 5); there it no longer stands for the magnet law: compare --law exact"
+        ),
+        branch: id,
+        omega,
+        value,
+        range: [lo, hi],
+    })
+}
+
+/// What a computation reports while it runs (the CLI's progress display); the library knows no
+/// terminal.
+#[derive(Clone, Copy, Default)]
+pub struct Hooks<'a> {
+    /// Sees every accepted point of the main branch, and may stop the run.
+    pub observer: Option<&'a dyn Observer>,
+    /// Called as the frequencies of the time-domain validation settle ([`SweepTick`]).
+    pub sweep: Option<&'a SweepTick<'a>>,
+}
+
+/// A traced frequency response: its document, and what further work on it (the isola search)
+/// starts from.
+pub struct Traced {
+    /// The document of the main branch.
+    pub document: Document,
+    /// The balance traced (Ω is its continuation parameter).
+    pub balance: HarmonicBalance<StrutLaw>,
+    /// The main branch.
+    pub branch: Branch,
+    /// The continuation settings.
+    pub settings: Settings,
+    /// Hill's method over the balance, when stability was asked for.
+    pub hill: Option<Hill<StrutLaw>>,
+}
+
+/// The harmonic layout of `request`, and the record of the automatic choice when it made one.
+fn layout(
+    request: &TraceRequest,
+    system: &periodic::system::SecondOrderSystem<StrutLaw>,
+    kinematics: &Kinematics,
+) -> Result<(HarmonicLayout, Option<HarmonicSelection>), ResponseError> {
+    let odd_only = !request.even;
+    Ok(match request.harmonics {
+        Harmonics::Fixed(h) => (
+            HarmonicLayout {
+                max_harmonic: h,
+                odd_only,
+            },
+            None,
+        ),
+        Harmonics::Auto { max, tolerance_db } => {
+            let order = OrderSettings {
+                max_harmonic: max,
+                odd_only,
+                from: request.from,
+                to: request.to,
+                continuation: request.settings.clone(),
+                ..OrderSettings::new(tolerance_db)
+            };
+            let chosen = select_harmonics(system, kinematics, &order)?;
+            let selection = HarmonicSelection {
+                tolerance_db,
+                converged: chosen.converged,
+                history: chosen.history,
+            };
+            (chosen.layout, Some(selection))
+        }
+    })
+}
+
+/// Traces the main branch of `request` and builds its document (module docs).
+///
+/// # Errors
+/// [`TraceRequest::validate`]'s; [`ResponseError::HarmonicSelection`] when the automatic choice
+/// of H fails, [`ResponseError::Balance`] when the balance or Hill's method cannot be set up,
+/// [`ResponseError::Trace`] when the branch cannot be started or traced, and
+/// [`ResponseError::Sweep`] when a validation sweep fails.
+pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseError> {
+    request.validate()?;
+    let (from, to) = (request.from, request.to);
+    let model = &request.model;
+    let kinematics = match (model, request.kinematics) {
+        (Model::Hexapod { params, .. }, StrutKinematics::Exact) => {
+            Kinematics::Exact(std::sync::Arc::new(ExactKinematics::platform(params)))
+        }
+        _ => Kinematics::Small,
+    };
+    let system = model.system();
+    let (layout, selection) = layout(request, &system, &kinematics)?;
+    let hb = HarmonicBalance::with_kinematics(system, layout, kinematics)?;
+    let settings = request.settings.clone();
+    let hill = match request.stability {
+        true => Some(Hill::new(&hb)?),
+        false => None,
+    };
+    let monitors = OnsetMonitors { hb: &hb };
+    let engine = || {
+        let engine = Continuation::new(&hb, settings.clone())?.with_monitors(&monitors);
+        let engine = match hooks.observer {
+            Some(observer) => engine.with_observer(observer),
+            None => engine,
+        };
+        Ok(match &hill {
+            Some(hill) => engine.with_floquet(hill),
+            None => engine,
+        })
+    };
+    let branch = run_from_guesses(&hb, engine, (from, to)).map_err(ResponseError::Trace)?;
+
+    let names = model.dof_names();
+    let system = hb.system();
+    let mut doc = Document {
+        schema: SCHEMA.into(),
+        schema_version: SCHEMA_VERSION,
+        provenance: model.provenance(&request.overrides, (from, to), layout, settings.clone()),
+        dofs: names.clone(),
+        coefficients: layout
+            .coefficients()
+            .into_iter()
+            .map(coefficient_name)
+            .collect(),
+        branches: vec![branch_doc(&hb, &branch, &names)],
+        linear_counterpart: match model {
+            Model::Hexapod { params, .. } if request.linear_counterpart => {
+                Some(linear_curve(params, from, to))
+            }
+            _ => None,
+        },
+        predicted_jumps: None,
+        prediction_ends: None,
+        isola_search: None,
+        segment_exits: None,
+        warnings: Vec::new(),
+        time_domain: request
+            .time_domain_points
+            .map(|n| {
+                run_sweeps(
+                    system,
+                    (from.min(to), from.max(to)),
+                    n,
+                    Directions::Both,
+                    hooks.sweep,
+                )
+            })
+            .transpose()?,
+    };
+    doc.segment_exits = doc
+        .time_domain
+        .as_ref()
+        .map(|td| segment_exits(&hb, &branch, td))
+        .transpose()?;
+    doc.provenance.kinematics = hb.kinematics().name().into();
+    if hill.is_some() {
+        let (jumps, ends) = predicted_jumps(&hb, &branch, (from, to));
+        doc.predicted_jumps = Some(jumps);
+        doc.prediction_ends = Some(ends);
+    }
+    doc.provenance.harmonic_selection = selection;
+    if let Model::Hexapod { params, .. } = model {
+        doc.warnings
+            .extend(fit_range_warning(&hb, params, &branch, 0));
+    }
+    Ok(Traced {
+        document: doc,
+        balance: hb,
+        branch,
+        settings,
+        hill,
+    })
+}
