@@ -234,9 +234,10 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
             (format!("{:.3}", pk.t_db), format!("{}{end}", sig(pk.omega)))
         });
         let on = match onset(doc, d) {
-            Onset::At(w) => sig(w),
-            Onset::WholeRange => "below 0 dB over the whole range".to_string(),
-            Onset::NotReached => "not reached in the range".to_string(),
+            Some(Onset::At(w)) => sig(w),
+            Some(Onset::WholeRange) => "below 0 dB over the whole range".to_string(),
+            Some(Onset::NotReached) => "not reached in the range".to_string(),
+            None => "-".to_string(),
         };
         let _ = writeln!(o, "{:<5} {:>11}   {:<10}  {on}", doc.dofs[d], pt, pw);
         at_end |= pw.ends_with('*');

@@ -74,6 +74,11 @@ fn quadratic_at(s: [f64; 3], v: [f64; 3], d: f64) -> f64 {
     v[1] + b * d + c * d * d
 }
 
+/// T_d of a per-DOF array; NaN (which no comparison accepts) when `d` is not in it.
+fn at(t_db: &[f64], d: usize) -> f64 {
+    t_db.get(d).copied().unwrap_or(f64::NAN)
+}
+
 /// Peak of T_d on one branch: the largest point value, refined by a parabola through it and its
 /// neighbours on the arclength (T and ln Ω both interpolated), or a located special point if higher.
 pub fn branch_peak(b: &BranchDoc, d: usize) -> Option<Peak> {
@@ -81,15 +86,19 @@ pub fn branch_peak(b: &BranchDoc, d: usize) -> Option<Peak> {
     let (i, best) = pts
         .iter()
         .enumerate()
-        .filter(|(_, p)| p.t_db[d].is_finite())
-        .max_by(|a, b| a.1.t_db[d].total_cmp(&b.1.t_db[d]))?;
+        .filter(|(_, p)| at(&p.t_db, d).is_finite())
+        .max_by(|a, b| at(&a.1.t_db, d).total_cmp(&at(&b.1.t_db, d)))?;
     let mut peak = Peak {
         omega: best.omega,
-        t_db: best.t_db[d],
+        t_db: at(&best.t_db, d),
     };
     if i > 0 && i + 1 < pts.len() {
         let s = [0.0, pts[i].ds, pts[i].ds + pts[i + 1].ds];
-        let v = [pts[i - 1].t_db[d], pts[i].t_db[d], pts[i + 1].t_db[d]];
+        let v = [
+            at(&pts[i - 1].t_db, d),
+            at(&pts[i].t_db, d),
+            at(&pts[i + 1].t_db, d),
+        ];
         if let Some((off, t, _)) = refine_max(s, v) {
             let w = [
                 pts[i - 1].omega.ln(),
@@ -103,10 +112,10 @@ pub fn branch_peak(b: &BranchDoc, d: usize) -> Option<Peak> {
         }
     }
     for sp in &b.special_points {
-        if sp.t_db[d] > peak.t_db {
+        if at(&sp.t_db, d) > peak.t_db {
             peak = Peak {
                 omega: sp.omega,
-                t_db: sp.t_db[d],
+                t_db: at(&sp.t_db, d),
             };
         }
     }
@@ -124,7 +133,7 @@ fn crossings(b: &BranchDoc, d: usize, dof: &str) -> Vec<f64> {
         .collect();
     out.extend(located.iter().map(|s| s.omega));
     for (i, w) in b.points.windows(2).enumerate() {
-        let (t0, t1) = (w[0].t_db[d], w[1].t_db[d]);
+        let (t0, t1) = (at(&w[0].t_db, d), at(&w[1].t_db, d));
         if t0 == 0.0 {
             out.push(w[0].omega);
         }
@@ -139,48 +148,50 @@ fn crossings(b: &BranchDoc, d: usize, dof: &str) -> Vec<f64> {
 /// Isolation onset of DOF `d` over all branches: the highest Ω at which any part of any branch
 /// has T ≥ 0 dB. On a continuous branch that supremum is a 0 dB crossing or a fold inside the
 /// T ≥ 0 region (where a multi-valued response turns back), so both are candidates, with the
-/// points themselves as a discrete fallback. Stability labels are not consulted.
-pub fn onset(doc: &Document, d: usize) -> Onset {
-    let dof = &doc.dofs[d];
+/// points themselves as a discrete fallback. Stability labels are not consulted. None when `d` is
+/// not a DOF of `doc`.
+pub fn onset(doc: &Document, d: usize) -> Option<Onset> {
+    let dof = doc.dofs.get(d)?;
     let top = doc
         .branches
         .iter()
         .flat_map(|b| b.points.iter())
         .max_by(|a, b| a.omega.total_cmp(&b.omega));
-    match top {
-        Some(p) if p.t_db[d] < 0.0 => {
-            let crossing = doc.branches.iter().flat_map(|b| crossings(b, d, dof));
-            let folds = doc
-                .branches
-                .iter()
-                .flat_map(|b| &b.special_points)
-                .filter(|s| s.kind == SpecialType::Fold && s.t_db[d] >= 0.0)
-                .map(|s| s.omega);
-            let points = doc
-                .branches
-                .iter()
-                .flat_map(|b| &b.points)
-                .filter(|p| p.t_db[d] >= 0.0)
-                .map(|p| p.omega);
-            crossing
-                .chain(folds)
-                .chain(points)
-                .max_by(f64::total_cmp)
-                .map_or(Onset::WholeRange, Onset::At)
-        }
-        _ => Onset::NotReached,
+    if !top.is_some_and(|p| at(&p.t_db, d) < 0.0) {
+        return Some(Onset::NotReached);
     }
+    let crossing = doc.branches.iter().flat_map(|b| crossings(b, d, dof));
+    let folds = doc
+        .branches
+        .iter()
+        .flat_map(|b| &b.special_points)
+        .filter(|s| s.kind == SpecialType::Fold && at(&s.t_db, d) >= 0.0)
+        .map(|s| s.omega);
+    let points = doc
+        .branches
+        .iter()
+        .flat_map(|b| &b.points)
+        .filter(|p| at(&p.t_db, d) >= 0.0)
+        .map(|p| p.omega);
+    let highest = crossing.chain(folds).chain(points).max_by(f64::total_cmp);
+    Some(highest.map_or(Onset::WholeRange, Onset::At))
 }
 
 /// The turn of Ω at a fold from the nearest points before and after it that differ in Ω.
 fn turn(b: &BranchDoc, after: usize, omega: f64) -> Turn {
     let tol = 1e-12 * omega.abs().max(1e-300);
-    let before = b.points[..=after]
+    let before = b
+        .points
+        .get(..=after)
+        .unwrap_or_default()
         .iter()
         .rev()
         .map(|p| p.omega - omega)
         .find(|v| v.abs() > tol);
-    let after = b.points[after + 1..]
+    let after = b
+        .points
+        .get(after + 1..)
+        .unwrap_or_default()
         .iter()
         .map(|p| p.omega - omega)
         .find(|v| v.abs() > tol);
@@ -250,7 +261,8 @@ pub fn jumps(doc: &Document) -> (Option<f64>, Option<f64>) {
 /// located, or when the entry point is unstable.
 fn leaves(b: &BranchDoc, forward: bool, direction: Direction) -> Option<f64> {
     let n = b.points.len();
-    let start = if forward { 0 } else { n.checked_sub(1)? };
+    let last = n.checked_sub(1)?;
+    let start = if forward { 0 } else { last };
     let unstable = |i: usize| b.points[i].stability == Stability::Unstable;
     if unstable(start) {
         return None;

@@ -58,7 +58,7 @@ fn residual_norm(hb: &HarmonicBalance<StrutLaw>, x: &[f64], omega: f64) -> f64 {
 
 /// Start guesses at Ω₀, the better first: the model's low-frequency guess, and the mass-dominated
 /// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`from` > `to`).
-pub fn start_guesses(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Vec<Vec<f64>> {
+pub(super) fn start_guesses(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Vec<Vec<f64>> {
     let op = hb.operating_at(omega);
     let low = hb.low_frequency_guess(&op);
     let mut high = vec![0.0; hb.dim()];
@@ -137,7 +137,11 @@ fn special_doc<K>(
 }
 
 /// The document of `branch`; `names` are the DOF names (for the 0 dB crossings).
-pub fn branch_doc(hb: &HarmonicBalance<StrutLaw>, branch: &Branch, names: &[String]) -> BranchDoc {
+pub(super) fn branch_doc(
+    hb: &HarmonicBalance<StrutLaw>,
+    branch: &Branch,
+    names: &[String],
+) -> BranchDoc {
     let n = hb.dofs();
     let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
     let points = branch
