@@ -17,7 +17,8 @@
 //! and monitor events · `fold` fold location (Moore–Spence) · `branch_point` branch points and
 //! branch switching · [`floquet`] Floquet data and stability changes · [`branch`] the
 //! serialisable result · `fold_curve` two-parameter fold continuation ([`FoldCurve`]) ·
-//! [`deflation`] deflated Newton · [`isola_search`] the search for detached branches.
+//! [`deflation`] deflated Newton · [`isola_search`] the search for detached branches ·
+//! [`window`] windowed runs, whose excursions out of the window are kept where they come back.
 //!
 //! ```
 //! use continuation::{Continuation, MatMut, Problem, Settings, StopReason};
@@ -68,6 +69,7 @@ mod palc;
 pub mod problem;
 pub mod settings;
 mod step;
+pub mod window;
 
 pub use branch::{
     Branch, Located, Point, SpecialKind, SpecialPoint, StabilityChange, Stop, StopReason,

@@ -26,6 +26,7 @@ use crate::hooks::{Control, FloquetProvider, Monitors, Observer};
 use crate::linalg::dot_w;
 use crate::newton::{Corrector, IterStatus, NewtonOptions, NewtonReport};
 use crate::settings::SettingsError;
+use crate::window::{self, margin, Excursion};
 use crate::{step, Problem, Settings, SpecialKind};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -290,6 +291,57 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         direction: Direction,
         bounds: (f64, f64),
     ) -> Result<Trace<'_, 'a, P>, ContinuationError> {
+        self.start(x0, lambda0, direction, (bounds, bounds))
+    }
+
+    /// Traces from λ₀ towards λ_end as [`Continuation::run`] does, over the window between them:
+    /// a path that leaves the window and comes back within [`Settings::window_margin`] is kept
+    /// whole, one that does not is cut back to where it left ([`crate::window`]).
+    ///
+    /// # Errors
+    /// As [`Continuation::trace_window`].
+    pub fn run_window(
+        &mut self,
+        x0: &[f64],
+        lambda0: f64,
+        lambda_end: f64,
+    ) -> Result<Branch, ContinuationError> {
+        let direction = if lambda_end > lambda0 {
+            Direction::Increasing
+        } else {
+            Direction::Decreasing
+        };
+        let window = (lambda0.min(lambda_end), lambda0.max(lambda_end));
+        Ok(self.trace_window(x0, lambda0, direction, window)?.branch())
+    }
+
+    /// [`Continuation::trace`] over `window = (λ_min, λ_max)`, with the excursions of
+    /// [`crate::window`]: the path may leave the window up to [`Settings::window_margin`] and
+    /// is kept where it comes back.
+    ///
+    /// # Errors
+    /// As [`Continuation::trace`]; [`ContinuationError::InvalidRange`] also for a window whose
+    /// margin bounds are not finite.
+    pub fn trace_window(
+        &mut self,
+        x0: &[f64],
+        lambda0: f64,
+        direction: Direction,
+        window: (f64, f64),
+    ) -> Result<Trace<'_, 'a, P>, ContinuationError> {
+        check_bounds(window, lambda0)?;
+        let bounds = margin(window, self.settings.window_margin);
+        self.start(x0, lambda0, direction, (window, bounds))
+    }
+
+    /// The stepping loop from the guess `x0` at λ₀ within `window`, cut at `bounds` (its margin).
+    fn start(
+        &mut self,
+        x0: &[f64],
+        lambda0: f64,
+        direction: Direction,
+        (window, bounds): ((f64, f64), (f64, f64)),
+    ) -> Result<Trace<'_, 'a, P>, ContinuationError> {
         check_bounds(bounds, lambda0)?;
         let n = self.problem.dim();
         if x0.len() != n {
@@ -330,7 +382,13 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             residual_norm: first.residual_norm,
             checked: 0..0,
         };
-        Ok(Trace::new(self, start, bounds, vec![first], control))
+        Ok(Trace::new(
+            self,
+            start,
+            (window, bounds),
+            vec![first],
+            control,
+        ))
     }
 
     /// Starts on the other branch through the branch point `bp` (found by a previous run), along
@@ -406,7 +464,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
                     return Ok(Trace::new(
                         self,
                         start,
-                        bounds,
+                        (bounds, bounds),
                         vec![first, second],
                         control,
                     ));
@@ -502,7 +560,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         Ok(Trace::new(
             self,
             start,
-            bounds,
+            (bounds, bounds),
             Vec::new(),
             Control::Continue,
         ))
@@ -590,7 +648,12 @@ pub struct Trace<'c, 'a, P: Problem + ?Sized> {
     engine: &'c mut Continuation<'a, P>,
     /// The engine's settings, shared with each step (they do not change during a run).
     settings: Rc<Settings>,
+    /// The window (λ_min, λ_max), and the margin bounds where an excursion out of it is cut
+    /// ([`crate::window`]; the same for a run without a window).
+    window: (f64, f64),
     bounds: (f64, f64),
+    /// The excursion out of the window under way, its events held.
+    excursion: Option<Excursion>,
     pending: VecDeque<Event>,
     done: bool,
     path: Path,
@@ -618,7 +681,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
     fn new(
         engine: &'c mut Continuation<'a, P>,
         start: Start,
-        bounds: (f64, f64),
+        (window, bounds): ((f64, f64), (f64, f64)),
         first: Vec<Point>,
         control: Control,
     ) -> Self {
@@ -648,7 +711,9 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
         let mut trace = Trace {
             settings,
             engine,
+            window,
             bounds,
+            excursion: None,
             pending: first.into_iter().map(Event::Point).collect(),
             done: false,
             path,
@@ -695,8 +760,24 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
         }
     }
 
-    /// Queues the stop at the last point.
+    /// Queues `event`, or holds it while an excursion is under way.
+    fn emit(&mut self, event: Event) {
+        match &mut self.excursion {
+            Some(excursion) => excursion.held.push(event),
+            None => self.pending.push_back(event),
+        }
+    }
+
+    /// Ends the excursion under way, if any, keeping it: its held events are queued.
+    fn keep_excursion(&mut self) {
+        if let Some(excursion) = self.excursion.take() {
+            self.pending.extend(excursion.held);
+        }
+    }
+
+    /// Queues the stop at the last point (after an excursion under way, which is kept).
     fn finish(&mut self, reason: StopReason, residual_norm: f64) {
+        self.keep_excursion();
         let last = self.path.last();
         let n = last.len() - 1;
         self.pending.push_back(Event::Stop(Stop {
@@ -808,37 +889,63 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
             }
             let index = self.path.len();
             let lambda = self.y_new[n];
+            match window::beyond(self.window, lambda) {
+                Some(bound) if self.excursion.as_ref().is_none_or(|e| e.bound != bound) => {
+                    // The step leaves the window (an excursion out of the other side, crossed
+                    // in one step, is kept): the point on the bound, and what lies before it.
+                    self.keep_excursion();
+                    let arc = Arc {
+                        y: &self.y,
+                        t: &self.t,
+                        ds: h,
+                        index: index - 1,
+                    };
+                    let (at, exit) = self.engine.bound_point(&arc, bound, index);
+                    let (before, after): (Vec<_>, _) = found.into_iter().partition(|f| f.0 <= at);
+                    let (changes_before, changes_after): (Vec<_>, _) =
+                        changes.into_iter().partition(|f| f.0 <= at);
+                    (found, changes) = (after, changes_after);
+                    self.pending
+                        .extend(before.into_iter().map(|f| Event::Special(f.1)));
+                    self.pending.extend(
+                        changes_before
+                            .into_iter()
+                            .map(|f| Event::StabilityChange(f.1)),
+                    );
+                    self.excursion = Some(Excursion {
+                        bound,
+                        exit,
+                        held: Vec::new(),
+                    });
+                }
+                Some(_) => {}
+                None => self.keep_excursion(),
+            }
             if lambda > hi || lambda < lo {
-                let bound = if lambda > hi { hi } else { lo };
-                let arc = Arc {
-                    y: &self.y,
-                    t: &self.t,
-                    ds: h,
-                    index: index - 1,
-                };
-                let (at, point) = self.engine.bound_point(&arc, bound, index);
-                let specials = found.into_iter().filter(|f| f.0 <= at);
-                self.pending.extend(specials.map(|f| Event::Special(f.1)));
-                let changes = changes.into_iter().filter(|f| f.0 <= at);
-                self.pending
-                    .extend(changes.map(|f| Event::StabilityChange(f.1)));
-                let res = point.residual_norm;
-                let y_bound: Vec<f64> = point.x.iter().copied().chain([point.lambda]).collect();
+                // Past the margin: the excursion is cut back to its exit.
+                let Excursion { bound, exit, .. } = self
+                    .excursion
+                    .take()
+                    .expect("a step past the margin leaves the window");
+                let res = exit.residual_norm;
+                let y_bound: Vec<f64> = exit.x.iter().copied().chain([exit.lambda]).collect();
                 self.path.push(&y_bound);
-                self.pending.push_back(Event::Point(point));
+                self.pending.push_back(Event::Point(exit));
                 self.finish(StopReason::ParameterBound(bound), res);
                 return;
             }
-            self.pending
-                .extend(found.into_iter().map(|f| Event::Special(f.1)));
-            self.pending
-                .extend(changes.into_iter().map(|f| Event::StabilityChange(f.1)));
+            for f in found {
+                self.emit(Event::Special(f.1));
+            }
+            for f in changes {
+                self.emit(Event::StabilityChange(f.1));
+            }
             let (point, control) =
                 self.engine
                     .point(&self.y_new, h, &report, index, Some(floquet_new));
             self.floquet = point.floquet.clone();
             self.residual_norm = point.residual_norm;
-            self.pending.push_back(Event::Point(point));
+            self.emit(Event::Point(point));
             self.path.push(&self.y_new);
             let side = usize::from(det_new.sign > 0.0);
             let (y_new, t_new) = (&self.y_new, &self.t_new);

@@ -87,6 +87,16 @@ pub struct Settings {
     /// Relative step h = `fd_step`·(1 + ‖x‖∞) of the central difference (J_x(x+hv) − J_x(x−hv))/2h
     /// that gives the second derivatives in the fold locator. Default 1e-6.
     pub fd_step: f64,
+    /// Windowed runs ([`crate::Continuation::trace_window`], [`crate::window`]): the factor f by
+    /// which a path may leave the window [λ_min, λ_max] and still come back into it, down to
+    /// min(λ_min f, λ_min/f) and up to max(λ_max f, λ_max/f); finite and ≥ 1 (1: no excursions).
+    /// Default 2. Absent in older files: 2.
+    #[serde(default = "default_window_margin")]
+    pub window_margin: f64,
+}
+
+fn default_window_margin() -> f64 {
+    2.0
 }
 
 impl Default for Settings {
@@ -121,6 +131,7 @@ impl Default for Settings {
             stability_tol: 1e-10,
             locator_max_iter: 60,
             fd_step: 1e-6,
+            window_margin: default_window_margin(),
         }
     }
 }
@@ -185,6 +196,9 @@ impl Settings {
         }
         if self.newton_max_iter == 0 || self.newton_target_iter == 0 || self.start_max_iter == 0 {
             return err("newton_max_iter", "iteration counts must be ≥ 1");
+        }
+        if !(self.window_margin.is_finite() && self.window_margin >= 1.0) {
+            return err("window_margin", "must be finite and ≥ 1");
         }
         if self.locator_max_iter == 0 {
             return err("locator_max_iter", "must be ≥ 1");

@@ -24,8 +24,8 @@ use crate::time_domain::Direction;
 use crate::transmissibility::{linear_db, Transmissibility};
 use continuation::floquet::COINCIDENT;
 use continuation::{
-    Branch, ChangeKind, Continuation, ContinuationError, IterStatus, Located, Observer, Problem,
-    Settings, SpecialKind, SpecialPoint, Stability as FloquetLabel, StopReason,
+    Branch, ChangeKind, Continuation, ContinuationError, Event, IterStatus, Located, Observer,
+    Problem, Settings, SpecialKind, SpecialPoint, Stability as FloquetLabel, StopReason,
 };
 use periodic::balance::HarmonicBalance;
 use periodic::elongation::Kinematics;
@@ -73,41 +73,133 @@ pub(super) fn start_guesses(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Vec<V
     guesses
 }
 
-/// Traces `hb` in Ω from `from` to `to` with the engine `engine` makes (its parameters, hooks
-/// and settings), starting from the better of `hb`'s two start guesses and falling back to the
-/// other when the start fails, then (H > 1) to the start by harmonic enrichment (H = 1, 3, …
-/// solved in turn, which serves many harmonics at light damping); the first start failure when
-/// all do.
+/// Most doublings of the distance to `from` tried for the entry start: Ω₀ = `from`/2^j upward,
+/// `from`·2^j downward, j = 1 … `ENTRY_DOUBLINGS`.
+pub const ENTRY_DOUBLINGS: u32 = 4;
+
+/// The start by harmonic enrichment at Ω (H = 1, 3, … solved in turn, which serves many harmonics
+/// at light damping), for H > 1.
+fn enriched(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Option<Vec<f64>> {
+    (hb.layout().max_harmonic > 1)
+        .then(|| hb.enriched_start(&hb.operating_at(omega)))
+        .flatten()
+}
+
+/// The candidate starts at the frequencies `omegas`, cheapest first: [`start_guesses`] at each,
+/// then the enriched start at each (made only when reached).
+fn candidates<'h>(
+    hb: &'h HarmonicBalance<StrutLaw>,
+    omegas: impl Iterator<Item = f64> + Clone + 'h,
+) -> impl Iterator<Item = (f64, Vec<f64>)> + 'h {
+    let plain = omegas
+        .clone()
+        .flat_map(|w| start_guesses(hb, w).into_iter().map(move |g| (w, g)));
+    plain.chain(omegas.filter_map(|w| enriched(hb, w).map(|g| (w, g))))
+}
+
+/// Largest difference max|x − x_entry| (relative to max(max|x_entry|, 1e-3)) at which a direct
+/// start at `from` is the entry's solution.
+const SAME_START: f64 = 1e-6;
+
+/// The windowed run from `entry`, the state where the branch enters the window at `from`: from
+/// the first of [`start_guesses`] at `from` whose start converges, when it converges to `entry`
+/// (to [`SAME_START`]; so a trace whose start at `from` lay on the entry's sheet anyway is the same
+/// to the last digit), else from `entry` itself.
+fn from_entry<'a>(
+    hb: &'a HarmonicBalance<StrutLaw>,
+    engine: &impl Fn() -> Result<Continuation<'a, HarmonicBalance<StrutLaw>>, ContinuationError>,
+    entry: &[f64],
+    (from, to): (f64, f64),
+) -> Result<Branch, ContinuationError> {
+    let direction = if to > from {
+        continuation::Direction::Increasing
+    } else {
+        continuation::Direction::Decreasing
+    };
+    let window = (from.min(to), from.max(to));
+    let scale = entry.iter().fold(1e-3_f64, |m, v| m.max(v.abs()));
+    for guess in start_guesses(hb, from) {
+        let mut direct = engine()?;
+        let mut trace = match direct.trace_window(&guess, from, direction, window) {
+            Ok(trace) => trace,
+            Err(
+                ContinuationError::StartFailed { .. } | ContinuationError::SingularStart { .. },
+            ) => continue,
+            Err(e) => return Err(e),
+        };
+        if let Some(Event::Point(first)) = trace.next() {
+            let gap = first
+                .x
+                .iter()
+                .zip(entry)
+                .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+            if gap <= SAME_START * scale {
+                let mut branch = trace.branch();
+                branch.points.insert(0, first);
+                return Ok(branch);
+            }
+        }
+        break;
+    }
+    engine()?.run_window(entry, from, to)
+}
+
+/// The main branch of `hb` over the window between `from` and `to`, traced from `from` towards
+/// `to` with the engine `engine` makes (its parameters, hooks and settings) as a windowed run
+/// ([`Continuation::run_window`]: excursions out of the window that come back into it are kept,
+/// the path is cut where it leaves for good).
+///
+/// It starts where the branch enters the window, from outside, where the response is
+/// single-valued: at Ω₀ = `from`/2^j for an upward trace, `from`·2^j for a downward one (j = 1 …
+/// [`ENTRY_DOUBLINGS`]), a run of the engine's settings and parameters without hooks goes from a
+/// candidate guess at Ω₀ to `from`; where it reaches `from` (its first crossing, landed on it
+/// exactly) the branch starts ([`from_entry`]). The candidates, in turn until one enters: the better of the low-
+/// and high-frequency guesses ([`start_guesses`]) and the other at each Ω₀, j = 1 first, then
+/// (H > 1) the start by harmonic enrichment at each. A candidate whose start fails, or whose path
+/// does not reach `from` (it began on a sheet that turns back), gives way to the next. Only when
+/// none enters does it start at `from` itself, from the same candidates there: inside a
+/// multivalued range that may begin on any sheet (a superharmonic resonance at `from`), so it is
+/// not tried first.
 ///
 /// # Errors
-/// The first start failure when every guess fails, else the first other engine error.
+/// The first start failure when every start fails, else the first other engine error.
 pub fn run_from_guesses<'a>(
     hb: &'a HarmonicBalance<StrutLaw>,
     engine: impl Fn() -> Result<Continuation<'a, HarmonicBalance<StrutLaw>>, ContinuationError>,
     (from, to): (f64, f64),
 ) -> Result<Branch, ContinuationError> {
     let mut first_error = None;
-    let enriched = || {
-        (hb.layout().max_harmonic > 1)
-            .then(|| hb.enriched_start(&hb.operating_at(from)))
-            .flatten()
+    let mut note = |e: ContinuationError| match e {
+        ContinuationError::StartFailed { .. } | ContinuationError::SingularStart { .. } => {
+            first_error.get_or_insert(e);
+            Ok(())
+        }
+        e => Err(e),
     };
-    for guess in start_guesses(hb, from)
-        .into_iter()
-        .chain(std::iter::once_with(enriched).flatten())
-    {
-        match engine()?.run(&guess, from, to) {
-            Ok(branch) => return Ok(branch),
-            Err(
-                e @ (ContinuationError::StartFailed { .. }
-                | ContinuationError::SingularStart { .. }),
-            ) => {
-                first_error.get_or_insert(e);
+    let factor: f64 = if to > from { 0.5 } else { 2.0 };
+    let entries = (1..=ENTRY_DOUBLINGS).map(|j| from * factor.powi(j as i32));
+    for (omega0, guess) in candidates(hb, entries) {
+        let full = engine()?;
+        let mut approach = Continuation::new(hb, full.settings().clone())?
+            .with_parameters(&full.parameters_at(omega0));
+        match approach.run(&guess, omega0, from) {
+            Ok(entry) if entry.stop.reason == StopReason::ParameterBound(from) => {
+                match from_entry(hb, &engine, &entry.stop.x, (from, to)) {
+                    Ok(branch) => return Ok(branch),
+                    Err(e) => note(e)?,
+                }
             }
-            Err(e) => return Err(e),
+            Ok(_) => {}
+            Err(e) => note(e)?,
         }
     }
-    Err(first_error.expect("two guesses were tried"))
+    for (_, guess) in candidates(hb, std::iter::once(from)) {
+        match engine()?.run_window(&guess, from, to) {
+            Ok(branch) => return Ok(branch),
+            Err(e) => note(e)?,
+        }
+    }
+    Err(first_error.expect("every start was tried"))
 }
 
 fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
