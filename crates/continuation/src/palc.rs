@@ -653,7 +653,7 @@ pub struct Trace<'c, 'a, P: Problem + ?Sized> {
     window: (f64, f64),
     bounds: (f64, f64),
     /// The excursion out of the window under way, its events held.
-    excursion: Option<Excursion>,
+    excursion: Option<Excursion<Event>>,
     pending: VecDeque<Event>,
     done: bool,
     path: Path,

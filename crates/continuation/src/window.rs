@@ -23,7 +23,6 @@
 //! accepted point as it is accepted, an excursion's too.
 
 use crate::branch::Point;
-use crate::palc::Event;
 
 /// The margin bounds of `window` with factor `f` ≥ 1: (min(λ_min f, λ_min/f), max(λ_max f, λ_max/f)).
 pub(crate) fn margin((lo, hi): (f64, f64), f: f64) -> (f64, f64) {
@@ -41,14 +40,14 @@ pub(crate) fn beyond((lo, hi): (f64, f64), lambda: f64) -> Option<f64> {
     }
 }
 
-/// An excursion under way: the bound it left, the point there, and its events held.
-pub(crate) struct Excursion {
+/// An excursion under way: the bound it left, the point there, and its events `E` held.
+pub(crate) struct Excursion<E> {
     /// The bound the path left the window at.
     pub(crate) bound: f64,
     /// The point on it, which ends the branch if the excursion is cut.
     pub(crate) exit: Point,
     /// The excursion's events so far, in arclength order.
-    pub(crate) held: Vec<Event>,
+    pub(crate) held: Vec<E>,
 }
 
 #[cfg(test)]

@@ -162,20 +162,22 @@ fn from_entry<'a>(
 /// not tried first.
 ///
 /// # Errors
-/// The first start failure when every start fails, else the first other engine error.
+/// When every start fails, the first failure of a start at `from` itself; else the first other
+/// engine error.
 pub fn run_from_guesses<'a>(
     hb: &'a HarmonicBalance<StrutLaw>,
     engine: impl Fn() -> Result<Continuation<'a, HarmonicBalance<StrutLaw>>, ContinuationError>,
     (from, to): (f64, f64),
 ) -> Result<Branch, ContinuationError> {
-    let mut first_error = None;
-    let mut note = |e: ContinuationError| match e {
+    // A start failure is kept (the first of each kind), any other error returned.
+    let note = |first: &mut Option<ContinuationError>, e: ContinuationError| match e {
         ContinuationError::StartFailed { .. } | ContinuationError::SingularStart { .. } => {
-            first_error.get_or_insert(e);
+            first.get_or_insert(e);
             Ok(())
         }
         e => Err(e),
     };
+    let (mut entry_error, mut direct_error) = (None, None);
     let factor: f64 = if to > from { 0.5 } else { 2.0 };
     let entries = (1..=ENTRY_DOUBLINGS).map(|j| from * factor.powi(j as i32));
     for (omega0, guess) in candidates(hb, entries) {
@@ -186,20 +188,20 @@ pub fn run_from_guesses<'a>(
             Ok(entry) if entry.stop.reason == StopReason::ParameterBound(from) => {
                 match from_entry(hb, &engine, &entry.stop.x, (from, to)) {
                     Ok(branch) => return Ok(branch),
-                    Err(e) => note(e)?,
+                    Err(e) => note(&mut entry_error, e)?,
                 }
             }
             Ok(_) => {}
-            Err(e) => note(e)?,
+            Err(e) => note(&mut entry_error, e)?,
         }
     }
     for (_, guess) in candidates(hb, std::iter::once(from)) {
         match engine()?.run_window(&guess, from, to) {
             Ok(branch) => return Ok(branch),
-            Err(e) => note(e)?,
+            Err(e) => note(&mut direct_error, e)?,
         }
     }
-    Err(first_error.expect("every start was tried"))
+    Err(direct_error.or(entry_error).expect("every start was tried"))
 }
 
 fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
