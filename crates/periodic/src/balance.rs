@@ -295,12 +295,14 @@ fn check_aliasing<L: ForceLaw>(
 }
 
 /// A loop length known at compile time ([`Fixed`]) or only at run time ([`Dynamic`]).
-trait Width: Copy {
+pub(crate) trait Width: Copy {
+    /// The length.
     fn get(self) -> usize;
 }
 
+/// A length known at compile time.
 #[derive(Clone, Copy)]
-struct Fixed<const N: usize>;
+pub(crate) struct Fixed<const N: usize>;
 
 impl<const N: usize> Width for Fixed<N> {
     #[inline(always)]
@@ -309,8 +311,9 @@ impl<const N: usize> Width for Fixed<N> {
     }
 }
 
+/// A length known at run time.
 #[derive(Clone, Copy)]
-struct Dynamic(usize);
+pub(crate) struct Dynamic(pub(crate) usize);
 
 impl Width for Dynamic {
     #[inline(always)]

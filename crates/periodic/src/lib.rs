@@ -12,7 +12,8 @@
 //! - [`aft`]: alternating frequency-time balance of one element, aliasing-free sample counts.
 //! - [`balance`]: the harmonic-balance residual and analytic Jacobian as a continuation problem.
 //! - [`hill`]: Floquet exponents by Hill's method.
-//! - [`monodromy`]: the monodromy matrix of a balanced orbit (a check of Hill).
+//! - [`monodromy`]: Floquet multipliers from the monodromy matrix of a balanced orbit (a
+//!   Floquet provider, and a check of Hill).
 //! - [`shooting`]: the exact periodic orbit by shooting on the RK4 period map.
 //! - [`integrate`]: the one RK4 integrator.
 

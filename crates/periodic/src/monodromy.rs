@@ -1,105 +1,790 @@
-//! The monodromy matrix of a harmonic-balance orbit: an independent check of Hill's method.
+//! Floquet multipliers of a harmonic-balance orbit from its monodromy matrix: the engine's
+//! [`FloquetProvider`] ([`Monodromy`]), and an independent check of Hill's method.
 //!
 //! The periodic orbit ū_p(t̄) = Σ_j U_j e_j(Ωt̄) is rebuilt from its HB coefficients, and the
 //! variational equations z' = A(t̄) z, z = (y, y'), A = [0 I; −K(t̄) −2ζ], K = ∂F̄_R/∂ū(ū_p(t̄))
-//! ([`SecondOrderSystem::restoring_jacobian`]), are integrated from Φ(0) = I over one period T = 2π/Ω
-//! with the fixed-step RK4 ([`Rk4`]), in their second-order form: with
-//! Φ = [Y; Y'], Y (n × 2n) obeys Y'' = −K(t̄) Y − 2ζ Y' from Y(0) = [I 0], Y'(0) = [0 I]. The 2n
-//! eigenvalues of Φ(T) are the Floquet multipliers; the RK4 error is O((T/N)⁴), so N = 2000 steps
-//! per period makes it negligible against the HB truncation.
+//! (the balance's kinematics, small or exact), are integrated from Φ(0) = I with the fixed-step
+//! RK4 ([`Rk4`]) in their second-order form: with Φ = [Y; Y'], Y (n × 2n) obeys
+//! Y'' = −K(t̄) Y − 2ζ Y' from Y(0) = [I 0], Y'(0) = [0 I]. The 2n eigenvalues of Φ(T),
+//! T = 2π/Ω, are the Floquet multipliers. The RK4 nodes sit at the phases θ = Ωt̄ = πj/N
+//! (N steps per period, j half steps), whatever Ω.
+//!
+//! Half-wave symmetry: for an odd-only orbit (ū_p(t̄ + T/2) = −ū_p(t̄) exactly) with small
+//! kinematics, K(t̄ + T/2) = K(t̄) whenever every slope f_i' is even at the elongations the orbit
+//! passes, and then Φ(T) = Φ(T/2)² exactly: the multipliers are the squares of the eigenvalues of
+//! Φ(T/2), half the integration. [`Monodromy::floquet`] checks the evenness at every node of the
+//! first half period (f_i'(−δ_i) = f_i'(δ_i) to 1e-12 of the node's largest slope) and otherwise
+//! integrates on to T.
+//!
+//! Accuracy ([`Monodromy::analyse`]): the RK4 error of ln|μ| is O(h⁴). N starts from an
+//! a-priori model of that error, e(N) ≈ C (ρT)⁵/N⁴ with ρ = ζ + √(ζ² + ω²), ω² = max ‖K(θ)‖_∞
+//! over 2H + 2 phases (the rate of the fastest linearised motion) and C = [`RK4_CONSTANT`]
+//! (measured, docs/stability.md), and never below [`ASYMPTOTIC`]·ρT (hρ ≤ 1/4) or [`MIN_STEPS`]. The error of each
+//! multiplier is then estimated by Richardson from N and N/r steps (r = 2 at first),
+//! e_i = |ln|λ_i^N| − ln|λ_i^{N/r}||/(r⁴ − 1), λ_i^{N/r} the eigenvalue of the coarser map nearest
+//! λ_i^N. Each must meet its requirement: the target ([`Monodromy::with_target`], times |ln|μ_i||
+//! beyond 1), [`RELATIVE`]·|ln|μ_i|| nearer the unit circle, but not below the floor
+//! ([`Monodromy::with_floor`]): far from the circle only the label matters, near it the location
+//! of a stability change does (the locator's trial points are all near it). Otherwise N grows by
+//! the factor the O(h⁴) law asks for, times 1.2, at least 2 and at most 16, with the previous map
+//! as the coarser one, at most [`MAX_REFINEMENTS`] times. The uncertainty handed to the engine is
+//! τ_i = safety·(e_i + r_i), r_i = 2M·ε·‖Φ‖_F/|λ_i| the rounding of the eigenvalue (M = 2n, κ = 1
+//! assumed: an ill-conditioned eigenvalue shows in e_i, a perturbation 1e6 times larger); both
+//! doubled for a squared half-period eigenvalue.
 
-use crate::balance::Operating;
-use crate::integrate::{Node, Rk4};
+use crate::balance::{Dynamic, Fixed, HarmonicBalance, Operating, Width};
+use crate::elongation::{restoring, ElementBuffers, Kinematics};
+use crate::integrate::{Acceleration, Node, Rk4};
 use crate::law::ForceLaw;
-use crate::layout::{Coefficient, HarmonicLayout};
-use crate::system::SecondOrderSystem;
-use nalgebra::{DMatrix, DVector};
-use std::f64::consts::TAU;
+use crate::layout::Coefficient;
+use continuation::{Floquet, FloquetProvider};
+use nalgebra::DMatrix;
+use std::f64::consts::{PI, TAU};
 
-/// The orbit ū_p(t̄) of the HB coefficients `x` (over `layout`) at frequency `omega`.
-fn orbit(layout: HarmonicLayout, n: usize, x: &[f64], omega: f64, t: f64) -> DVector<f64> {
-    let mut u = DVector::zeros(n);
-    for (j, c) in layout.coefficients().iter().enumerate() {
-        let w = match *c {
-            Coefficient::Constant => 1.0,
-            Coefficient::Cos(k) => (k as f64 * omega * t).cos(),
-            Coefficient::Sin(k) => (k as f64 * omega * t).sin(),
-        };
-        for d in 0..n {
-            u[d] += w * x[j * n + d];
-        }
-    }
-    u
+/// C of the a-priori RK4 error model e(N) ≈ C (ρT)⁵/N⁴ of ln|μ| (measured; docs/stability.md).
+pub const RK4_CONSTANT: f64 = 3e-4;
+
+/// Most refinements of N after the a-priori choice.
+pub const MAX_REFINEMENTS: usize = 3;
+
+/// Near the unit circle a multiplier's error must stay below this fraction of |ln|μ||.
+pub const RELATIVE: f64 = 1e-2;
+
+/// Fewest RK4 steps per period.
+pub const MIN_STEPS: usize = 32;
+
+/// Fewest RK4 steps per period per unit of ρT: hρ ≤ 1/4 on the finer map and 1/2 on the coarser,
+/// where the O(h⁴) term leads (at hρ ≈ 0.6 the error of the linear oscillator was seen to change
+/// sign between N/2 and N, and Richardson to underestimate it 15 times).
+pub const ASYMPTOTIC: f64 = 4.0;
+
+/// Floquet multipliers of the orbits of one harmonic balance by the monodromy matrix.
+#[derive(Debug, Clone)]
+pub struct Monodromy<L> {
+    hb: HarmonicBalance<L>,
+    target: f64,
+    floor: f64,
+    safety: f64,
 }
 
-/// Φ(T), the monodromy matrix (2n × 2n, state (y, y')) of the HB solution `x` over `layout` of
-/// `system` at `operating` (its Ω, ζ override and, for a law with a γ, γ), by `steps` RK4 steps.
-pub fn monodromy_matrix<L: ForceLaw>(
-    system: &SecondOrderSystem<L>,
-    layout: HarmonicLayout,
-    x: &[f64],
-    operating: &Operating,
-    steps: usize,
-) -> DMatrix<f64> {
-    let n = system.dofs();
-    let system = match system.law.gamma() {
-        Some(_) => system.with_law(system.law.with_gamma(operating.gamma)),
-        None => system.clone(),
-    };
-    let omega = operating.omega;
-    let h = TAU / omega / steps as f64;
-    let two_zeta: Vec<f64> = (0..n)
-        .map(|d| 2.0 * operating.zeta.unwrap_or(system.zeta[d]))
-        .collect();
-    // Y and Y' column-major (entry (i, c) at i + n c), K(t̄) cached by node: the end of one step
-    // is the start of the next, and both midpoint stages share theirs.
-    let columns = 2 * n;
-    let mut y = vec![0.0; n * columns];
-    let mut dy = vec![0.0; n * columns];
-    for i in 0..n {
-        y[i + n * i] = 1.0;
-        dy[i + n * (n + i)] = 1.0;
+/// The multipliers of one orbit and how they were obtained.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MonodromyResult {
+    /// The 2n multipliers μ_i (re, im).
+    pub multipliers: Vec<(f64, f64)>,
+    /// Richardson estimate e_i of the RK4 error of ln|μ_i| (N against the last coarser N).
+    pub discretisation: Vec<f64>,
+    /// Rounding term r_i = 2M·ε·‖Φ‖_F/|λ_i| of ln|μ_i| (M = 2n; doubled for the squared
+    /// half-period eigenvalue λ_i).
+    pub rounding: Vec<f64>,
+    /// RK4 steps per period N.
+    pub steps: usize,
+    /// Whether Φ(T) = Φ(T/2)² was used (half-wave symmetry held at every node).
+    pub half_wave: bool,
+    /// Period T = 2π/Ω.
+    pub period: f64,
+    /// The rate ρ of the fastest linearised motion the a-priori choice of N used.
+    pub rate: f64,
+}
+
+impl<L: ForceLaw> Monodromy<L> {
+    /// The monodromy provider for the orbits of `hb`: target 1e-4 on the RK4 error of ln|μ|,
+    /// floor 3e-8 near the unit circle, safety factor 10 on the uncertainty (module
+    /// documentation; the Richardson estimate was found up to 5 times below the error where the
+    /// O(h⁴) term is small).
+    pub fn new(hb: &HarmonicBalance<L>) -> Self {
+        Monodromy {
+            hb: hb.clone(),
+            target: 1e-4,
+            floor: 3e-8,
+            safety: 10.0,
+        }
     }
-    let mut rk4 = Rk4::new(&y, &dy);
-    let (mut k, mut k_at) = (DMatrix::zeros(n, n), usize::MAX);
-    for step in 0..steps {
-        rk4.step(
-            h,
-            step,
-            &mut |node: Node, y: &[f64], dy: &[f64], a: &mut [f64]| {
-                if node.half_steps() != k_at {
-                    k_at = node.half_steps();
-                    k = system.restoring_jacobian(&orbit(layout, n, x, omega, node.time(h)));
-                }
-                for c in 0..columns {
-                    for i in 0..n {
-                        let coupled: f64 = (0..n).map(|j| k[(i, j)] * y[j + n * c]).sum();
-                        a[i + n * c] = -coupled - two_zeta[i] * dy[i + n * c];
-                    }
-                }
-            },
-        );
+
+    /// The same with another target (> 0) on the RK4 error of ln|μ|.
+    pub fn with_target(mut self, target: f64) -> Self {
+        self.target = target;
+        self
     }
-    DMatrix::from_fn(columns, columns, |r, c| {
-        if r < n {
-            rk4.u[r + n * c]
+
+    /// The same with another floor (> 0) on the error required near the unit circle.
+    pub fn with_floor(mut self, floor: f64) -> Self {
+        self.floor = floor;
+        self
+    }
+
+    /// The same with another safety factor on the uncertainty.
+    pub fn with_safety(mut self, safety: f64) -> Self {
+        self.safety = safety;
+        self
+    }
+
+    /// The target on the RK4 error of ln|μ|.
+    pub fn target(&self) -> f64 {
+        self.target
+    }
+
+    /// The floor of the error required near the unit circle.
+    pub fn floor(&self) -> f64 {
+        self.floor
+    }
+
+    /// The safety factor on the uncertainty.
+    pub fn safety(&self) -> f64 {
+        self.safety
+    }
+
+    /// Φ(T), the monodromy matrix (2n × 2n, state (y, y')) of the HB solution `x` at `operating`
+    /// (its Ω, ζ override and, for a law with a γ, γ), integrated over the whole period by `steps`
+    /// RK4 steps (no half-wave shortcut: a check).
+    pub fn matrix(&self, x: &[f64], operating: &Operating, steps: usize) -> DMatrix<f64> {
+        let orbit = Orbit::new(&self.hb, x, operating);
+        let mut run = Propagation::new(&orbit, steps);
+        run.span(&orbit, 0, steps);
+        run.phi()
+    }
+
+    /// The multipliers (re, im) of the HB solution `x`: eigenvalues of [`Monodromy::matrix`].
+    pub fn multipliers(&self, x: &[f64], operating: &Operating, steps: usize) -> Vec<(f64, f64)> {
+        eigenvalues(&self.matrix(x, operating, steps))
+    }
+
+    /// The multipliers of the HB solution `x` at `operating` with their error estimates, N chosen
+    /// as the module documentation says.
+    pub fn analyse(&self, x: &[f64], operating: &Operating) -> MonodromyResult {
+        let orbit = Orbit::new(&self.hb, x, operating);
+        let rate = orbit.rate();
+        let period = TAU / operating.omega;
+        let model = (RK4_CONSTANT * (rate * period).powi(5) / self.target).powf(0.25);
+        let mut steps = (model.max(ASYMPTOTIC * rate * period).ceil() as usize)
+            .max(MIN_STEPS)
+            .next_multiple_of(4);
+        let (coarse, mut half_wave) = orbit.period_map(steps / 2, true);
+        let mut coarse_values = eigenvalues(&coarse);
+        let mut ratio = 2.0;
+        let mut refinements = 0;
+        loop {
+            let (fine, symmetric) = orbit.period_map(steps, half_wave);
+            if symmetric != half_wave {
+                // The symmetry failed at a node only the finer grid has: both over the period.
+                let coarser = (steps as f64 / ratio).round() as usize;
+                coarse_values = eigenvalues(&orbit.period_map(coarser, false).0);
+                half_wave = false;
+            }
+            let values = eigenvalues(&fine);
+            let (multipliers, discretisation, rounding) =
+                richardson(&fine, half_wave, &values, &coarse_values, ratio);
+            // The largest factor by which an error exceeds its requirement.
+            let excess = multipliers
+                .iter()
+                .zip(&discretisation)
+                .map(|(mu, e)| e / self.required(mu.0.hypot(mu.1).ln()))
+                .fold(0.0, f64::max);
+            if excess <= 1.0 || refinements == MAX_REFINEMENTS {
+                return MonodromyResult {
+                    multipliers,
+                    discretisation,
+                    rounding,
+                    steps,
+                    half_wave,
+                    period,
+                    rate,
+                };
+            }
+            // e ∝ N⁻⁴: the N that meets every requirement, with 20 % to spare, 2N to 16N.
+            let next = (steps as f64 * 1.2 * excess.powf(0.25)).ceil() as usize;
+            let next = next.clamp(2 * steps, 16 * steps).next_multiple_of(4);
+            ratio = next as f64 / steps as f64;
+            refinements += 1;
+            steps = next;
+            coarse_values = values;
+        }
+    }
+
+    /// The error a multiplier with ln|μ| = `log` must meet: the target (times |ln|μ|| beyond 1),
+    /// [`RELATIVE`]·|ln|μ|| nearer the unit circle, but not below the floor (or the target, if
+    /// that is lower).
+    fn required(&self, log: f64) -> f64 {
+        (RELATIVE * log.abs())
+            .min(self.target * log.abs().max(1.0))
+            .max(self.floor.min(self.target))
+    }
+
+    /// The engine's Floquet data of the solution `x` at `operating`: multipliers, exponents
+    /// s_i = ln μ_i / T (principal logarithm) and the uncertainties τ_i = safety·(e_i + r_i).
+    pub fn floquet(&self, x: &[f64], operating: &Operating) -> Floquet {
+        let result = self.analyse(x, operating);
+        let tolerances = result
+            .discretisation
+            .iter()
+            .zip(&result.rounding)
+            .map(|(e, r)| self.safety * (e + r))
+            .collect();
+        let exponents = result
+            .multipliers
+            .iter()
+            .map(|&(re, im)| {
+                (
+                    re.hypot(im).ln() / result.period,
+                    im.atan2(re) / result.period,
+                )
+            })
+            .collect();
+        let mut floquet =
+            Floquet::new(result.multipliers, tolerances).expect("one tolerance per multiplier");
+        floquet.exponents = exponents;
+        floquet
+    }
+}
+
+/// The monodromy matrix as the engine's stability hook: the Floquet data of the solution `x` at
+/// the balance's parameter vector `p` ([`Operating::from_parameters`]).
+impl<L: ForceLaw> FloquetProvider for Monodromy<L> {
+    fn floquet(&self, x: &[f64], p: &[f64]) -> Option<Floquet> {
+        Some(Monodromy::floquet(self, x, &Operating::from_parameters(p)))
+    }
+}
+
+/// Multipliers, their Richardson estimates and their rounding terms.
+type Estimates = (Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
+
+/// The multipliers of the map `phi` (eigenvalues `values`; squared when `half_wave`, Φ = Φ(T/2))
+/// with their Richardson estimates against the eigenvalues `coarse` of the map with `ratio` times
+/// fewer steps, e_i = |ln|λ_i| − ln|λ_i^coarse||/(ratio⁴ − 1) (the nearest coarse eigenvalue), and
+/// their rounding terms 2M·ε·‖Φ‖_F/|λ_i|; both doubled for a squared eigenvalue.
+fn richardson(
+    phi: &DMatrix<f64>,
+    half_wave: bool,
+    values: &[(f64, f64)],
+    coarse: &[(f64, f64)],
+    ratio: f64,
+) -> Estimates {
+    let power = if half_wave { 2.0 } else { 1.0 };
+    let m = phi.nrows();
+    let backward = (2 * m) as f64 * f64::EPSILON * phi.norm();
+    let log = |z: (f64, f64)| z.0.hypot(z.1).ln();
+    let mut out: Estimates = (
+        Vec::with_capacity(m),
+        Vec::with_capacity(m),
+        Vec::with_capacity(m),
+    );
+    for &lambda in values {
+        let nearest = coarse
+            .iter()
+            .min_by(|a, b| distance(**a, lambda).total_cmp(&distance(**b, lambda)))
+            .copied()
+            .unwrap_or((f64::NAN, f64::NAN));
+        out.0.push(if half_wave {
+            (
+                lambda.0 * lambda.0 - lambda.1 * lambda.1,
+                2.0 * lambda.0 * lambda.1,
+            )
         } else {
-            rk4.v[r - n + n * c]
-        }
-    })
+            lambda
+        });
+        out.1
+            .push(power * (log(lambda) - log(nearest)).abs() / (ratio.powi(4) - 1.0));
+        out.2.push(power * backward / lambda.0.hypot(lambda.1));
+    }
+    out
 }
 
-/// The Floquet multipliers (re, im) of the HB solution `x`: eigenvalues of [`monodromy_matrix`].
-pub fn monodromy_multipliers<L: ForceLaw>(
-    system: &SecondOrderSystem<L>,
-    layout: HarmonicLayout,
-    x: &[f64],
-    operating: &Operating,
-    steps: usize,
-) -> Vec<(f64, f64)> {
-    monodromy_matrix(system, layout, x, operating, steps)
-        .complex_eigenvalues()
+fn distance(a: (f64, f64), b: (f64, f64)) -> f64 {
+    (a.0 - b.0).hypot(a.1 - b.1)
+}
+
+/// Eigenvalues (re, im) of a small real matrix (nalgebra's real Schur form); NaN for a matrix
+/// with a non-finite entry.
+fn eigenvalues(a: &DMatrix<f64>) -> Vec<(f64, f64)> {
+    if !a.iter().all(|v| v.is_finite()) {
+        return vec![(f64::NAN, f64::NAN); a.nrows()];
+    }
+    a.complex_eigenvalues()
         .iter()
         .map(|z| (z.re, z.im))
         .collect()
+}
+
+/// One orbit of the balance at one operating point: its coefficients, the law at the operating
+/// γ, 2ζ per DOF and Ω.
+struct Orbit<'a, L> {
+    hb: &'a HarmonicBalance<L>,
+    x: &'a [f64],
+    coefficients: Vec<Coefficient>,
+    law: L,
+    two_zeta: Vec<f64>,
+    omega: f64,
+    /// Small kinematics: element i's elongation coefficients J_i·X_j (j over the layout) at
+    /// i·len, and its stiffness pattern D J_i J_iᵀ (n × n, column-major) at i·n², so that
+    /// δ_i(θ) = Σ_j (J_i·X_j) e_j(θ) and K(θ) = Σ_i f_i'(δ_i) D J_i J_iᵀ.
+    elongations: Vec<f64>,
+    patterns: Vec<f64>,
+    /// Index of each a_k (b_k follows it) in the layout.
+    pairs: Vec<usize>,
+}
+
+impl<'a, L: ForceLaw> Orbit<'a, L> {
+    fn new(hb: &'a HarmonicBalance<L>, x: &'a [f64], operating: &Operating) -> Self {
+        let system = hb.system();
+        let law = match system.law.gamma() {
+            Some(_) => system.law.with_gamma(operating.gamma),
+            None => system.law.clone(),
+        };
+        let (n, j) = (hb.dofs(), &system.elongation);
+        let coefficients = hb.layout().coefficients();
+        let elongations = (0..system.elements())
+            .flat_map(|i| {
+                (0..coefficients.len())
+                    .map(move |c| (0..n).map(|d| j[(i, d)] * x[c * n + d]).sum::<f64>())
+            })
+            .collect();
+        let patterns = (0..system.elements())
+            .flat_map(|i| {
+                (0..n * n).map(move |t| system.scaling[t % n] * j[(i, t % n)] * j[(i, t / n)])
+            })
+            .collect();
+        Orbit {
+            pairs: hb.harmonic_pairs().map(|(j, _)| j).collect(),
+            hb,
+            x,
+            elongations,
+            patterns,
+            coefficients,
+            law,
+            two_zeta: (0..hb.dofs())
+                .map(|d| 2.0 * operating.zeta.unwrap_or(system.zeta[d]))
+                .collect(),
+            omega: operating.omega,
+        }
+    }
+
+    /// The basis values e_j(θ) of the layout's coefficients (1, cos kθ, sin kθ) into `basis`.
+    fn basis(&self, theta: f64, basis: &mut [f64]) {
+        basis.fill(1.0);
+        for &j in &self.pairs {
+            let (s, c) = (self.coefficients[j].order() as f64 * theta).sin_cos();
+            basis[j] = c;
+            basis[j + 1] = s;
+        }
+    }
+
+    /// ω² bound max ‖K(θ)‖_∞ sampled at 2H + 2 phases, turned into the rate ρ = ζ + √(ζ² + ω²)
+    /// of the fastest linearised motion.
+    fn rate(&self) -> f64 {
+        let n = self.hb.dofs();
+        let mut k = Stiffness::new(self, n);
+        let samples = 2 * self.hb.layout().max_harmonic + 2;
+        let mut omega2: f64 = 0.0;
+        for s in 0..samples {
+            k.at(Dynamic(n), self, TAU * s as f64 / samples as f64);
+            for r in 0..n {
+                omega2 = omega2.max((0..n).map(|c| k.k[c * n + r].abs()).sum());
+            }
+        }
+        let zeta = self.two_zeta.iter().fold(0.0, |m: f64, z| m.max(0.5 * z));
+        zeta + (zeta * zeta + omega2).sqrt()
+    }
+
+    /// Φ over half a period (when `half_wave` is allowed and the symmetry holds at every node of
+    /// the half; the bool says so) or over the whole period, by `steps` RK4 steps per period.
+    fn period_map(&self, steps: usize, half_wave: bool) -> (DMatrix<f64>, bool) {
+        let mut run = Propagation::new(self, steps);
+        let half = steps / 2;
+        run.rhs.k.check = half_wave && matches!(self.hb.kinematics(), Kinematics::Small);
+        run.span(self, 0, half);
+        let symmetric = run.rhs.k.check && run.rhs.k.symmetric;
+        if !symmetric {
+            run.span(self, half, steps);
+        }
+        (run.phi(), symmetric)
+    }
+}
+
+/// K(θ) = ∂F̄_R/∂ū along the orbit (n × n, column-major), with its buffers; for small
+/// kinematics, optionally the check f_i'(−δ_i) = f_i'(δ_i).
+struct Stiffness {
+    k: Vec<f64>,
+    row_major: Vec<f64>,
+    u: Vec<f64>,
+    /// e_j(θ) of the layout's coefficients at the last phase.
+    basis: Vec<f64>,
+    /// The basis one node on (θ + π/N): the rotation of each (cos kθ, sin kθ) pair.
+    rotation: Vec<f64>,
+    /// The node the basis is at.
+    node: usize,
+    force: Vec<f64>,
+    elements: ElementBuffers,
+    check: bool,
+    symmetric: bool,
+}
+
+/// Nodes between exact recomputations of the rotated basis (its drift stays ~RESYNC·ε).
+const RESYNC: usize = 64;
+
+/// Relative mismatch of f_i'(−δ) and f_i'(δ) below which the slope counts as even.
+const EVEN: f64 = 1e-12;
+
+impl Stiffness {
+    fn new<L: ForceLaw>(orbit: &Orbit<'_, L>, n: usize) -> Self {
+        Stiffness {
+            k: vec![0.0; n * n],
+            row_major: vec![0.0; n * n],
+            u: vec![0.0; n],
+            basis: vec![0.0; orbit.coefficients.len()],
+            rotation: Vec::new(),
+            node: usize::MAX,
+            force: vec![0.0; n],
+            elements: ElementBuffers::default(),
+            check: false,
+            symmetric: true,
+        }
+    }
+
+    /// K at phase θ into `k`; n = `width`.
+    fn at<W: Width, L: ForceLaw>(&mut self, width: W, orbit: &Orbit<'_, L>, theta: f64) {
+        orbit.basis(theta, &mut self.basis);
+        self.node = usize::MAX;
+        self.evaluate(width, orbit);
+    }
+
+    /// K at node j (phase θ = πj/N, N = `steps`, the steps `rotation` was set up for): each
+    /// (cos kθ, sin kθ) of node j − 1 rotated by kπ/N, recomputed from θ every [`RESYNC`] nodes
+    /// and after a jump.
+    fn at_node<W: Width, L: ForceLaw>(
+        &mut self,
+        width: W,
+        orbit: &Orbit<'_, L>,
+        j: usize,
+        steps: usize,
+    ) {
+        if j == self.node.wrapping_add(1) && j % RESYNC != 0 {
+            // (cos, sin) pairs at (j, j + 1) of each harmonic; the constant stays 1.
+            for (pair, by) in orbit.pairs.iter().zip(self.rotation.chunks_exact(2)) {
+                let (c, s) = (self.basis[*pair], self.basis[pair + 1]);
+                self.basis[*pair] = c * by[0] - s * by[1];
+                self.basis[pair + 1] = s * by[0] + c * by[1];
+            }
+        } else {
+            orbit.basis(PI * j as f64 / steps as f64, &mut self.basis);
+        }
+        self.node = j;
+        self.evaluate(width, orbit);
+    }
+
+    /// K at the phase of `basis`.
+    fn evaluate<W: Width, L: ForceLaw>(&mut self, width: W, orbit: &Orbit<'_, L>) {
+        let n = width.get();
+        match orbit.hb.kinematics() {
+            Kinematics::Exact(exact) => {
+                // ū_p(θ) = Σ_j X_j e_j(θ).
+                self.u.fill(0.0);
+                for (xj, b) in orbit.x.chunks_exact(n).zip(&self.basis) {
+                    for (u, x) in self.u.iter_mut().zip(xj) {
+                        *u += b * x;
+                    }
+                }
+                restoring(
+                    exact.as_ref(),
+                    &orbit.law,
+                    &orbit.hb.system().scaling,
+                    &self.u,
+                    &mut self.elements,
+                    &mut self.force,
+                    &mut self.row_major,
+                );
+                for (c, column) in self.k.chunks_exact_mut(n).enumerate() {
+                    for (r, k) in column.iter_mut().enumerate() {
+                        *k = self.row_major[r * n + c];
+                    }
+                }
+            }
+            Kinematics::Small => {
+                let k = &mut self.k[..n * n];
+                k.fill(0.0);
+                let mut largest: f64 = 0.0;
+                let mut mismatch: f64 = 0.0;
+                let len = self.basis.len();
+                let elements = orbit
+                    .elongations
+                    .chunks_exact(len)
+                    .zip(orbit.patterns.chunks_exact(n * n));
+                for (i, (coefficients, pattern)) in elements.enumerate() {
+                    let delta: f64 = coefficients
+                        .iter()
+                        .zip(&self.basis)
+                        .map(|(c, b)| c * b)
+                        .sum();
+                    let slope = orbit.law.stiffness(i, delta);
+                    if self.check {
+                        let mirrored = orbit.law.stiffness(i, -delta);
+                        largest = largest.max(slope.abs()).max(mirrored.abs());
+                        mismatch = mismatch.max((slope - mirrored).abs());
+                    }
+                    for (kt, pt) in k.iter_mut().zip(&pattern[..n * n]) {
+                        *kt += slope * pt;
+                    }
+                }
+                if mismatch > EVEN * largest {
+                    self.symmetric = false;
+                }
+            }
+        }
+    }
+}
+
+/// The RK4 run of Y'' = −K Y − 2ζ Y' over some steps of a period of N steps.
+struct Propagation {
+    rk4: Rk4,
+    rhs: Nodes,
+    h: f64,
+}
+
+/// K cached by node (the end of one step is the start of the next, both midpoint stages share
+/// theirs) for a period of `steps` steps.
+struct Nodes {
+    k: Stiffness,
+    k_at: usize,
+    n: usize,
+    steps: usize,
+}
+
+impl Propagation {
+    fn new<L: ForceLaw>(orbit: &Orbit<'_, L>, steps: usize) -> Self {
+        let n = orbit.hb.dofs();
+        // Y and Y' column-major (entry (i, c) at i + n c).
+        let mut y = vec![0.0; 2 * n * n];
+        let mut dy = vec![0.0; 2 * n * n];
+        for i in 0..n {
+            y[i + n * i] = 1.0;
+            dy[i + n * (n + i)] = 1.0;
+        }
+        let mut k = Stiffness::new(orbit, n);
+        k.rotation = orbit
+            .pairs
+            .iter()
+            .flat_map(|&j| {
+                let order = orbit.coefficients[j].order() as f64;
+                let (s, c) = (order * PI / steps as f64).sin_cos();
+                [c, s]
+            })
+            .collect();
+        Propagation {
+            rk4: Rk4::new(&y, &dy),
+            rhs: Nodes {
+                k,
+                k_at: usize::MAX,
+                n,
+                steps,
+            },
+            h: TAU / orbit.omega / steps as f64,
+        }
+    }
+
+    /// Steps `from..to` of the period (the hexapod's n = 6 and n = 1 with loops of fixed length).
+    fn span<L: ForceLaw>(&mut self, orbit: &Orbit<'_, L>, from: usize, to: usize) {
+        match self.rhs.n {
+            1 => self.span_with(Fixed::<1>, orbit, from, to),
+            6 => self.span_with(Fixed::<6>, orbit, from, to),
+            n => self.span_with(Dynamic(n), orbit, from, to),
+        }
+    }
+
+    fn span_with<W: Width, L: ForceLaw>(
+        &mut self,
+        width: W,
+        orbit: &Orbit<'_, L>,
+        from: usize,
+        to: usize,
+    ) {
+        let mut rhs = Variational {
+            nodes: &mut self.rhs,
+            orbit,
+            width,
+        };
+        for step in from..to {
+            self.rk4.step(self.h, step, &mut rhs);
+        }
+    }
+
+    /// Φ = [Y; Y'] (2n × 2n).
+    fn phi(&self) -> DMatrix<f64> {
+        let n = self.rhs.n;
+        DMatrix::from_fn(2 * n, 2 * n, |r, c| {
+            if r < n {
+                self.rk4.u[r + n * c]
+            } else {
+                self.rk4.v[r - n + n * c]
+            }
+        })
+    }
+}
+
+/// The right-hand side −K(θ) Y − 2ζ Y' for [`Rk4`].
+struct Variational<'r, 'o, 'a, L, W> {
+    nodes: &'r mut Nodes,
+    orbit: &'o Orbit<'a, L>,
+    width: W,
+}
+
+impl<L: ForceLaw, W: Width> Acceleration for Variational<'_, '_, '_, L, W> {
+    fn acceleration(&mut self, node: Node, y: &[f64], dy: &[f64], a: &mut [f64]) {
+        let nodes = &mut *self.nodes;
+        let at = node.half_steps();
+        if at != nodes.k_at {
+            nodes.k_at = at;
+            nodes.k.at_node(self.width, self.orbit, at, nodes.steps);
+        }
+        let n = self.width.get();
+        let two_zeta = &self.orbit.two_zeta[..n];
+        let k = &nodes.k.k[..n * n];
+        for ((ac, yc), dyc) in a
+            .chunks_exact_mut(n)
+            .zip(y.chunks_exact(n))
+            .zip(dy.chunks_exact(n))
+        {
+            for i in 0..n {
+                ac[i] = -two_zeta[i] * dyc[i];
+            }
+            // Column by column of K (column-major): a_c −= K_j y_jc.
+            for (kj, yj) in k.chunks_exact(n).zip(yc) {
+                for i in 0..n {
+                    ac[i] -= kj[i] * yj;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::HarmonicLayout;
+    use crate::system::SecondOrderSystem;
+
+    /// f(δ) = δ + q δ² + c δ³: odd (slope even) when q = 0.
+    #[derive(Debug, Clone)]
+    struct Poly {
+        q: f64,
+        c: f64,
+    }
+
+    impl ForceLaw for Poly {
+        fn force(&self, _: usize, d: f64) -> f64 {
+            d + self.q * d * d + self.c * d * d * d
+        }
+        fn stiffness(&self, _: usize, d: f64) -> f64 {
+            1.0 + 2.0 * self.q * d + 3.0 * self.c * d * d
+        }
+        fn degree(&self) -> Option<usize> {
+            Some(3)
+        }
+        fn name(&self) -> &'static str {
+            "poly"
+        }
+    }
+
+    fn balance(zeta: f64, law: Poly, h: usize) -> HarmonicBalance<Poly> {
+        let layout = HarmonicLayout {
+            max_harmonic: h,
+            odd_only: true,
+        };
+        HarmonicBalance::new(SecondOrderSystem::single_dof(zeta, 0.3, law), layout).unwrap()
+    }
+
+    /// Any coefficients will do: the variational equations only need the curve ū_p(t̄).
+    fn orbit(len: usize) -> Vec<f64> {
+        (0..len).map(|j| 0.8 / (1.0 + j as f64)).collect()
+    }
+
+    fn logs(m: &[(f64, f64)]) -> Vec<f64> {
+        let mut l: Vec<f64> = m.iter().map(|z| z.0.hypot(z.1).ln()).collect();
+        l.sort_by(f64::total_cmp);
+        l
+    }
+
+    /// x'' + 2ζx' + x = 0: μ = exp(sT) with s² + 2ζs + 1 = 0, s = −ζ ± i√(1 − ζ²), so
+    /// ln|μ| = −ζT for both and arg μ = ±√(1 − ζ²)T (mod 2π).
+    #[test]
+    fn linear_oscillator_multipliers_are_the_closed_form() {
+        let (zeta, omega) = (0.05, 0.7);
+        let hb = balance(zeta, Poly { q: 0.0, c: 0.0 }, 3);
+        let x = orbit(hb.layout().len());
+        let op = hb.operating_at(omega);
+        let t = TAU / omega;
+        let wd = (1.0 - zeta * zeta).sqrt();
+        // The phase is not controlled (the RK4 phase error exceeds the modulus error).
+        for (target, bound, phase_bound) in [(1e-4, 1e-4, 3e-3), (1e-9, 3e-9, 1e-5)] {
+            let mono = Monodromy::new(&hb).with_target(target);
+            let result = mono.analyse(&x, &op);
+            let floquet = mono.floquet(&x, &op);
+            assert!(result.half_wave);
+            for (i, &(re, im)) in result.multipliers.iter().enumerate() {
+                let error = (re.hypot(im).ln() + zeta * t).abs();
+                assert!(error < bound, "target {target:e}: ln|μ| error {error:e}");
+                let tau = floquet.tolerances[i];
+                assert!(error <= tau, "{error:e} > τ {tau:e}");
+                let phase = im.atan2(re).abs();
+                let exact = (wd * t).rem_euclid(TAU);
+                let exact = exact.min(TAU - exact);
+                assert!(
+                    (phase - exact).abs() < phase_bound,
+                    "arg μ {phase} vs {exact}"
+                );
+            }
+            assert_eq!(floquet.unstable, 0);
+            assert!(!floquet.marginal);
+        }
+    }
+
+    /// For an odd law (even slope) on an odd-only orbit K(t̄ + T/2) = K(t̄), and Φ(T/2)² is the
+    /// whole-period map of the same RK4 steps; for a law with an even part it is not used.
+    #[test]
+    fn half_wave_shortcut_only_where_exact() {
+        for (q, symmetric) in [(0.0, true), (0.4, false)] {
+            let hb = balance(0.02, Poly { q, c: 0.5 }, 5);
+            let x = orbit(hb.layout().len());
+            let op = hb.operating_at(1.3);
+            let mono = Monodromy::new(&hb);
+            let result = mono.analyse(&x, &op);
+            assert_eq!(result.half_wave, symmetric, "q = {q}");
+            let full = logs(&mono.multipliers(&x, &op, result.steps));
+            for (a, b) in logs(&result.multipliers).iter().zip(&full) {
+                assert!((a - b).abs() < 1e-10, "q = {q}: {a} vs {b}");
+            }
+        }
+    }
+
+    /// The uncertainty covers the RK4 error of ln|μ| against 16 000 steps per period, and the
+    /// estimate meets the floor for a multiplier near the unit circle.
+    #[test]
+    fn uncertainty_covers_the_error() {
+        for omega in [0.4, 1.1, 2.5] {
+            let hb = balance(0.01, Poly { q: 0.0, c: 1.0 }, 5);
+            let x = orbit(hb.layout().len());
+            let op = hb.operating_at(omega);
+            let mono = Monodromy::new(&hb);
+            let floquet = mono.floquet(&x, &op);
+            let reference = logs(&mono.multipliers(&x, &op, 16_000));
+            let got = logs(&floquet.multipliers);
+            let tolerance = floquet.tolerances.iter().fold(0.0, |m: f64, t| m.max(*t));
+            for (a, b) in got.iter().zip(&reference) {
+                assert!(
+                    (a - b).abs() <= tolerance,
+                    "Ω = {omega}: {a} vs {b}, τ {tolerance:e}"
+                );
+            }
+            assert!(tolerance < 2e-3, "Ω = {omega}: τ {tolerance:e}");
+        }
+    }
+
+    /// The requirement: the target far from the unit circle (scaled beyond |ln|μ|| = 1), 1 % of
+    /// |ln|μ|| nearer, never below the floor.
+    #[test]
+    fn requirement_tightens_towards_the_circle() {
+        let mono = Monodromy::new(&balance(0.01, Poly { q: 0.0, c: 1.0 }, 1));
+        assert_eq!(mono.required(-0.5), 1e-4);
+        assert!((mono.required(-20.0) - 2e-3).abs() < 1e-18);
+        assert!((mono.required(1e-4) - 1e-6).abs() < 1e-20);
+        assert_eq!(mono.required(1e-9), 3e-8);
+    }
 }

@@ -1,14 +1,19 @@
 //! Hill stability of the hexapod: time per point for H = 1 and H = 7, and the whole ζ = 0.01,
 //! H = 1 trace from Ω = 0.01 to 10 with stability at every accepted point (goal < 0.3 s).
+//! The monodromy provider in the same run as the traces without stability (issue #16, goals
+//! ≤ 3× and ≤ 2×): the hexapod at ζ = 0.01, H = 17, Ω 0.045 → 0.3, and the strut model at H = 7,
+//! Ω 0.2 → 3. (Hill on the H = 17 run takes ~100 s, too long for a benchmark: docs/stability.md.)
 
 use continuation::{Continuation, Settings};
 use criterion::{criterion_group, criterion_main, Criterion};
 use periodic::balance::HarmonicBalance;
 use periodic::hill::Hill;
 use periodic::layout::HarmonicLayout;
+use periodic::monodromy::Monodromy;
 use qzs_model::params::Params;
 use qzs_model::platform::platform;
 use qzs_model::strut::StrutLaw;
+use qzs_model::strut_model::StrutModel;
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -66,5 +71,77 @@ fn stability(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, stability);
+/// Traces `hb` from `from` to `to` (from `start`) without stability and with the monodromy
+/// provider, in one criterion group.
+fn with_and_without(
+    c: &mut Criterion,
+    name: &str,
+    hb: &HarmonicBalance<StrutLaw>,
+    start: &[f64],
+    (from, to): (f64, f64),
+    settings: &Settings,
+) {
+    let mono = Monodromy::new(hb);
+    let run = |floquet: bool| {
+        Continuation::new(hb, settings.clone())
+            .map(|engine| match floquet {
+                true => engine.with_floquet(&mono),
+                false => engine,
+            })
+            .and_then(|mut engine| engine.run(start, from, to))
+            .expect("trace")
+    };
+    let clock = Instant::now();
+    let plain = run(false);
+    let without = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let branch = run(true);
+    let with = clock.elapsed().as_secs_f64();
+    println!(
+        "{name}: {} points; without stability {:.1} ms, with the monodromy {:.1} ms ({:.2}x), {} stability changes",
+        plain.points.len(),
+        without * 1e3,
+        with * 1e3,
+        with / without,
+        branch.stability_changes.len()
+    );
+    let mut group = c.benchmark_group(name);
+    group.sample_size(10);
+    group.bench_function("without stability", |b| b.iter(|| black_box(run(false))));
+    group.bench_function("monodromy", |b| b.iter(|| black_box(run(true))));
+    group.finish();
+}
+
+fn monodromy(c: &mut Criterion) {
+    let hb = hexapod(0.01, 17);
+    let start = hb.enriched_start(&hb.operating_at(0.045)).expect("start");
+    let settings = Settings {
+        max_steps: 100_000,
+        ..Settings::default()
+    };
+    with_and_without(
+        c,
+        "hexapod zeta = 0.01, H = 17, 0.045..0.3",
+        &hb,
+        &start,
+        (0.045, 0.3),
+        &settings,
+    );
+    let layout = HarmonicLayout {
+        max_harmonic: 7,
+        odd_only: true,
+    };
+    let hb = StrutModel::default().balance(layout).expect("strut model");
+    let start = hb.low_frequency_guess(&hb.operating_at(0.2));
+    with_and_without(
+        c,
+        "strut model H = 7, 0.2..3",
+        &hb,
+        &start,
+        (0.2, 3.0),
+        &Settings::default(),
+    );
+}
+
+criterion_group!(benches, stability, monodromy);
 criterion_main!(benches);

@@ -72,7 +72,7 @@ fn hill_and_monodromy_agree_closer_as_h_grows() {
         let x = &branch.stop.x;
         let op = hb.operating_at(2.0);
         let hill = Hill::new(&hb).unwrap().analyse(x, &op).multipliers();
-        let mono = monodromy_multipliers(hb.system(), hb.layout(), x, &op, 2000);
+        let mono = Monodromy::new(&hb).multipliers(x, &op, 2000);
         let gap = distance(&hill, &mono);
         println!("H = {h}: Hill {hill:?}, monodromy {mono:?}, gap {gap:.3e}");
         gaps.push(gap);
@@ -124,13 +124,7 @@ fn middle_branch_between_the_folds_is_unstable() {
     }
     // Monodromy confirms the middle branch: a real multiplier above 1.
     let mid = &branch.points[(a + b) / 2];
-    let mono = monodromy_multipliers(
-        hb.system(),
-        hb.layout(),
-        &mid.x,
-        &hb.operating_at(mid.lambda),
-        2000,
-    );
+    let mono = Monodromy::new(&hb).multipliers(&mid.x, &hb.operating_at(mid.lambda), 2000);
     assert!(mono.iter().any(|m| m.0 > 1.0 && m.1 == 0.0), "{mono:?}");
     // No flicker: the label changes only across a located change, and no point is marginal.
     let labels: Vec<_> = branch
@@ -148,7 +142,7 @@ fn selection_criteria_differ_and_the_eigenvector_one_is_closer() {
     let hb = HarmonicBalance::new(cubic(), odd(5)).unwrap();
     let branch = trace(&hb, 0.9);
     let (x, op) = (&branch.stop.x, hb.operating_at(0.9));
-    let mono = monodromy_multipliers(hb.system(), hb.layout(), x, &op, 2000);
+    let mono = Monodromy::new(&hb).multipliers(x, &op, 2000);
     let by = |s: Selection| {
         let m = Hill::new(&hb)
             .unwrap()
@@ -178,7 +172,7 @@ fn odd_only_perturbations_misrepresent_the_symmetry_breaking_instability() {
     let x = &branch.points[0].x;
     let full = Hill::new(&hb).unwrap().floquet(x, &op);
     let odd_only = Hill::with_layout(&hb, odd(5)).unwrap().floquet(x, &op);
-    let mono = monodromy_multipliers(hb.system(), hb.layout(), x, &op, 2000);
+    let mono = Monodromy::new(&hb).multipliers(x, &op, 2000);
     println!(
         "full {:?}\nodd only {:?}\nmonodromy {mono:?}",
         full.multipliers, odd_only.multipliers

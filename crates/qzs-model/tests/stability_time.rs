@@ -404,7 +404,7 @@ fn hills_h1_gap_near_0_12_is_unstable_by_monodromy() {
     assert!(!gap.is_empty(), "Hill labels no point of the gap stable");
     for q in gap {
         let op = hb.operating_at(q.lambda);
-        let mono = monodromy_multipliers(hb.system(), hb.layout(), &q.x, &op, 4000);
+        let mono = Monodromy::new(&hb).multipliers(&q.x, &op, 4000);
         let mut moduli: Vec<f64> = mono.iter().map(|&(re, im)| re.hypot(im)).collect();
         moduli.sort_by(|a, b| b.total_cmp(a));
         assert!(
