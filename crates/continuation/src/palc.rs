@@ -251,12 +251,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         lambda0: f64,
         lambda_end: f64,
     ) -> Result<Branch, ContinuationError> {
-        let direction = if lambda_end > lambda0 {
-            Direction::Increasing
-        } else {
-            Direction::Decreasing
-        };
-        let bounds = (lambda0.min(lambda_end), lambda0.max(lambda_end));
+        let (direction, bounds) = towards(lambda0, lambda_end);
         self.run_bounded(x0, lambda0, direction, bounds)
     }
 
@@ -306,12 +301,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         lambda0: f64,
         lambda_end: f64,
     ) -> Result<Branch, ContinuationError> {
-        let direction = if lambda_end > lambda0 {
-            Direction::Increasing
-        } else {
-            Direction::Decreasing
-        };
-        let window = (lambda0.min(lambda_end), lambda0.max(lambda_end));
+        let (direction, window) = towards(lambda0, lambda_end);
         Ok(self.trace_window(x0, lambda0, direction, window)?.branch())
     }
 
@@ -1067,6 +1057,18 @@ fn passes_near(p: &[f64], a: &[f64], b: &[f64], w: f64) -> bool {
     (0.0..=1.0).contains(&tau) && ee - tau * de <= 0.0625 * dd
 }
 
+/// The direction from λ₀ towards λ_end (increasing when λ_end > λ₀) and the interval between them.
+fn towards(lambda0: f64, lambda_end: f64) -> (Direction, (f64, f64)) {
+    let direction = if lambda_end > lambda0 {
+        Direction::Increasing
+    } else {
+        Direction::Decreasing
+    };
+    (
+        direction,
+        (lambda0.min(lambda_end), lambda0.max(lambda_end)),
+    )
+}
 #[cfg(test)]
 mod tests {
     use super::*;
