@@ -42,6 +42,22 @@ pub enum Direction {
     Decreasing,
 }
 
+impl Direction {
+    /// The direction from λ₀ towards λ_end (increasing when λ_end > λ₀) and the interval
+    /// between them.
+    pub fn towards(lambda0: f64, lambda_end: f64) -> (Direction, (f64, f64)) {
+        let direction = if lambda_end > lambda0 {
+            Direction::Increasing
+        } else {
+            Direction::Decreasing
+        };
+        (
+            direction,
+            (lambda0.min(lambda_end), lambda0.max(lambda_end)),
+        )
+    }
+}
+
 /// Why a run could not produce a branch.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ContinuationError {
@@ -251,7 +267,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         lambda0: f64,
         lambda_end: f64,
     ) -> Result<Branch, ContinuationError> {
-        let (direction, bounds) = towards(lambda0, lambda_end);
+        let (direction, bounds) = Direction::towards(lambda0, lambda_end);
         self.run_bounded(x0, lambda0, direction, bounds)
     }
 
@@ -301,7 +317,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         lambda0: f64,
         lambda_end: f64,
     ) -> Result<Branch, ContinuationError> {
-        let (direction, window) = towards(lambda0, lambda_end);
+        let (direction, window) = Direction::towards(lambda0, lambda_end);
         Ok(self.trace_window(x0, lambda0, direction, window)?.branch())
     }
 
@@ -1055,19 +1071,6 @@ fn passes_near(p: &[f64], a: &[f64], b: &[f64], w: f64) -> bool {
     }
     let tau = de / dd;
     (0.0..=1.0).contains(&tau) && ee - tau * de <= 0.0625 * dd
-}
-
-/// The direction from λ₀ towards λ_end (increasing when λ_end > λ₀) and the interval between them.
-fn towards(lambda0: f64, lambda_end: f64) -> (Direction, (f64, f64)) {
-    let direction = if lambda_end > lambda0 {
-        Direction::Increasing
-    } else {
-        Direction::Decreasing
-    };
-    (
-        direction,
-        (lambda0.min(lambda_end), lambda0.max(lambda_end)),
-    )
 }
 #[cfg(test)]
 mod tests {

@@ -621,7 +621,7 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     }
 
     /// The law with the operating γ, for a law with a γ.
-    fn operating_law(&self, operating: &Operating) -> L {
+    pub(crate) fn operating_law(&self, operating: &Operating) -> L {
         match self.system.law.gamma() {
             Some(_) => self.system.law.with_gamma(operating.gamma),
             None => self.system.law.clone(),

@@ -326,10 +326,7 @@ struct Orbit<'a, L> {
 impl<'a, L: ForceLaw> Orbit<'a, L> {
     fn new(hb: &'a HarmonicBalance<L>, x: &'a [f64], operating: &Operating) -> Self {
         let system = hb.system();
-        let law = match system.law.gamma() {
-            Some(_) => system.law.with_gamma(operating.gamma),
-            None => system.law.clone(),
-        };
+        let law = hb.operating_law(operating);
         let (n, j) = (hb.dofs(), &system.elongation);
         let coefficients = hb.layout().coefficients();
         let elongations = (0..system.elements())

@@ -111,12 +111,7 @@ fn from_entry<'a>(
     entry: &[f64],
     (from, to): (f64, f64),
 ) -> Result<Branch, ContinuationError> {
-    let direction = if to > from {
-        continuation::Direction::Increasing
-    } else {
-        continuation::Direction::Decreasing
-    };
-    let window = (from.min(to), from.max(to));
+    let (direction, window) = continuation::Direction::towards(from, to);
     let scale = entry.iter().fold(1e-3_f64, |m, v| m.max(v.abs()));
     for guess in start_guesses(hb, from) {
         let mut direct = engine()?;
