@@ -16,6 +16,7 @@
 //!   Floquet provider, and a check of Hill).
 //! - [`shooting`]: the exact periodic orbit by shooting on the RK4 period map.
 //! - [`integrate`]: the one RK4 integrator.
+//! - [`zero_one`]: the 0-1 test for chaos on a sequence (e.g. stroboscopic samples).
 
 #![warn(missing_docs)]
 
@@ -29,3 +30,4 @@ pub mod layout;
 pub mod monodromy;
 pub mod shooting;
 pub mod system;
+pub mod zero_one;

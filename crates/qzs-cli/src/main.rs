@@ -171,7 +171,7 @@ pub struct TraceArgs {
     /// (default 0.01).
     #[arg(long, value_name = "DB", allow_negative_numbers = true)]
     pub tol: Option<f64>,
-    /// Only with --harmonics auto: the highest H tried (default 11).
+    /// Only with --harmonics auto: the highest H tried (default 21).
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub max_harmonics: Option<i64>,
     /// Strut law: the cubic fit (Eq. 5, the paper's), the exact magnet law (Eq. 4), or linear.

@@ -12,13 +12,18 @@
 //!
 //! T₁ the fundamental transmissibility (Eq. 16) and T_RMS the RMS one
 //! ([`HarmonicBalance::transmissibility_rms`]); a point whose correction fails counts as an
-//! infinite change. The first H with e(H) < T is chosen; each H tried is recorded with its e(H).
+//! infinite change. The branch of H + 2 is traced as well and its fold list compared with that of
+//! H: the **fold change** f(H) is the largest |ΔΩ| between the two ascending fold lists, infinite
+//! when their lengths differ (a fold resonance that only the richer balance resolves, as at light
+//! damping, where the lowest folds belong to the highest harmonic's own resonance until H ≈ 17).
+//! The first H with e(H) < T and f(H) ≤ `fold_tolerance` is chosen; each H tried is recorded with
+//! both. Every branch is traced by the caller's `trace`, so the choice sees the curve the final
+//! trace will (the response workflow passes its windowed start); each H is traced once.
 
 use crate::strut::StrutLaw;
 use crate::transmissibility::Transmissibility;
 use continuation::{
-    Branch, Continuation, ContinuationError, Corrector, NewtonOptions, Problem, ResidualNorm,
-    Settings,
+    Branch, ContinuationError, Corrector, NewtonOptions, Problem, ResidualNorm, Settings,
 };
 use periodic::balance::{HarmonicBalance, HbError, HbParameter};
 use periodic::elongation::Kinematics;
@@ -40,10 +45,13 @@ pub struct OrderSettings {
     pub to: f64,
     /// Continuation settings of every trace.
     pub continuation: Settings,
+    /// Largest move of a fold (in Ω) between H and H + 2 accepted.
+    pub fold_tolerance: f64,
 }
 
 impl OrderSettings {
-    /// Tolerance `tolerance_db`, cap 25, odd harmonics, Ω from 0.01 to 10, default continuation.
+    /// Tolerance `tolerance_db`, cap 25, odd harmonics, Ω from 0.01 to 10, default continuation,
+    /// folds to 1e-5 in Ω (the fold-list convergence of docs/multi-harmonic.md §2).
     pub fn new(tolerance_db: f64) -> Self {
         OrderSettings {
             tolerance_db,
@@ -52,6 +60,7 @@ impl OrderSettings {
             from: 0.01,
             to: 10.0,
             continuation: Settings::default(),
+            fold_tolerance: 1e-5,
         }
     }
 }
@@ -71,6 +80,13 @@ pub struct OrderStep {
     pub worst_omega: f64,
     /// Points whose correction in H' failed.
     pub failed_points: usize,
+    /// Folds of the branch of H + 2 (absent in older files).
+    #[serde(default)]
+    pub richer_folds: Option<usize>,
+    /// f(H): the largest move of a fold between H and H + 2 in Ω; null when the fold counts
+    /// differ (or in older files).
+    #[serde(default)]
+    pub fold_change: Option<f64>,
 }
 
 /// The outcome of [`select_harmonics`].
@@ -78,7 +94,7 @@ pub struct OrderStep {
 pub struct HarmonicOrder {
     /// The layout chosen: the first with e(H) < T, or the cap.
     pub layout: HarmonicLayout,
-    /// Whether e(H) < T was reached (false: the cap was hit).
+    /// Whether both were reached (false: the cap was hit).
     pub converged: bool,
     /// Every H tried, in order, with its change.
     pub history: Vec<OrderStep>,
@@ -99,11 +115,13 @@ pub enum OrderError {
     Continuation(#[from] ContinuationError),
 }
 
-/// Raises H until the response changes by less than `settings.tolerance_db` (module docs).
+/// Raises H until the response and its fold list change by less than the tolerances (module
+/// docs); `trace` traces the main branch of a balance over [`OrderSettings::from`, `to`].
 pub fn select_harmonics(
     system: &SecondOrderSystem<StrutLaw>,
     kinematics: &Kinematics,
     settings: &OrderSettings,
+    trace: &dyn Fn(&HarmonicBalance<StrutLaw>) -> Result<Branch, ContinuationError>,
 ) -> Result<HarmonicOrder, OrderError> {
     let step = if settings.odd_only { 2 } else { 1 };
     let layout_of = |h: usize| HarmonicLayout {
@@ -113,14 +131,6 @@ pub fn select_harmonics(
     let build = |h: usize| {
         HarmonicBalance::with_kinematics(system.clone(), layout_of(h), kinematics.clone())
     };
-    let trace = |hb: &HarmonicBalance<StrutLaw>| -> Result<Branch, OrderError> {
-        let start = hb.low_frequency_guess(&hb.operating_at(settings.from));
-        Ok(Continuation::new(hb, settings.continuation.clone())?.run(
-            &start,
-            settings.from,
-            settings.to,
-        )?)
-    };
     let mut history = Vec::new();
     let mut h = 1;
     let mut hb = build(h)?;
@@ -128,6 +138,8 @@ pub fn select_harmonics(
     loop {
         let richer = build(h + step)?;
         let (change_db, worst_omega, failed_points) = change(&hb, &branch, &richer);
+        let richer_branch = trace(&richer)?;
+        let fold_change = fold_list_change(&branch, &richer_branch);
         history.push(OrderStep {
             max_harmonic: h,
             points: branch.points.len(),
@@ -135,8 +147,11 @@ pub fn select_harmonics(
             change_db,
             worst_omega,
             failed_points,
+            richer_folds: Some(richer_branch.folds().count()),
+            fold_change,
         });
-        let converged = change_db < settings.tolerance_db;
+        let converged = change_db < settings.tolerance_db
+            && fold_change.is_some_and(|f| f <= settings.fold_tolerance);
         if converged || h + step > settings.max_harmonic {
             return Ok(HarmonicOrder {
                 layout: layout_of(h),
@@ -148,8 +163,25 @@ pub fn select_harmonics(
         }
         h += step;
         hb = richer;
-        branch = trace(&hb)?;
+        branch = richer_branch;
     }
+}
+
+/// f(H): the largest |ΔΩ| between the ascending fold lists of two branches, None when their
+/// lengths differ.
+pub fn fold_list_change(a: &Branch, b: &Branch) -> Option<f64> {
+    let sorted = |branch: &Branch| {
+        let mut folds: Vec<f64> = branch.folds().map(|f| f.lambda).collect();
+        folds.sort_by(f64::total_cmp);
+        folds
+    };
+    let (a, b) = (sorted(a), sorted(b));
+    (a.len() == b.len()).then(|| {
+        a.iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    })
 }
 
 /// e(H) of `branch` (traced with `hb`) against `richer`: (max change in dB, its Ω, failures).

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{central_difference, relative_error, Lcg};
-use continuation::{Branch, Continuation, Problem, Settings, StopReason};
+use continuation::{Branch, Continuation, ContinuationError, Problem, Settings, StopReason};
 use nalgebra::DMatrix;
 use periodic::balance::faer_view;
 use periodic::balance::HarmonicBalance;
@@ -15,6 +15,7 @@ use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
 use qzs_model::kinematics::ExactKinematics;
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::platform;
+use qzs_model::response::trace::run_from_guesses;
 use qzs_model::strut::StrutLaw;
 use qzs_model::strut_model::StrutModel;
 use qzs_model::time_domain::{sweep, Direction, SweepSettings};
@@ -105,13 +106,29 @@ fn hexapod_fold_list_converges_in_h() {
     assert!(moved < 1e-4, "{moved:e}");
 }
 
+/// The response workflow's trace over the settings' range (its windowed start).
+fn windowed(
+    settings: &OrderSettings,
+) -> impl Fn(&HarmonicBalance<StrutLaw>) -> Result<Branch, ContinuationError> + '_ {
+    move |hb| {
+        let engine = || Continuation::new(hb, settings.continuation.clone());
+        run_from_guesses(hb, engine, (settings.from, settings.to))
+    }
+}
+
 #[test]
 fn auto_harmonics_notices_that_h1_is_not_enough_at_light_damping() {
     let settings = OrderSettings {
         max_harmonic: 3,
         ..OrderSettings::new(0.1)
     };
-    let order = select_harmonics(&platform(&params(0.01)), &Kinematics::Small, &settings).unwrap();
+    let order = select_harmonics(
+        &platform(&params(0.01)),
+        &Kinematics::Small,
+        &settings,
+        &windowed(&settings),
+    )
+    .unwrap();
     println!("{:#?}", order.history);
     let first = &order.history[0];
     assert_eq!(first.max_harmonic, 1);
@@ -119,6 +136,37 @@ fn auto_harmonics_notices_that_h1_is_not_enough_at_light_damping() {
     assert!(first.worst_omega < 0.1, "{first:?}");
     assert_eq!(order.layout.max_harmonic, 3);
     assert!(!order.converged);
+}
+
+/// Issue 16: over Ω 0.045–0.3 at ζ = 0.01 the automatic choice reaches the converged orbit of
+/// docs/multi-harmonic.md §2 (the fold list the same from H = 17 on): with T = 0.05 dB it stops
+/// at H = 17, whose 40 folds are those of H = 19 to 1e-5, and not before (H = 15 changes T by
+/// more). The default T = 0.01 dB goes on to H = 21 (docs).
+#[test]
+fn auto_harmonics_reaches_the_converged_orbit_at_light_damping() {
+    let settings = OrderSettings {
+        from: 0.045,
+        to: 0.3,
+        max_harmonic: 21,
+        ..OrderSettings::new(0.05)
+    };
+    let order = select_harmonics(
+        &platform(&params(0.01)),
+        &Kinematics::Small,
+        &settings,
+        &windowed(&settings),
+    )
+    .unwrap();
+    for step in &order.history {
+        println!("{step:?}");
+    }
+    assert!(order.converged);
+    assert_eq!(order.layout.max_harmonic, 17);
+    let chosen = order.history.last().unwrap();
+    assert_eq!((chosen.folds, chosen.richer_folds), (40, Some(40)));
+    assert!(chosen.fold_change.unwrap() < 1e-5, "{chosen:?}");
+    assert!(chosen.change_db < 0.05, "{chosen:?}");
+    assert_eq!(order.branch.folds().count(), 40);
 }
 
 #[test]
@@ -132,6 +180,7 @@ fn auto_harmonics_converges_on_the_strut_model() {
         &StrutModel::default().system(),
         &Kinematics::Small,
         &settings,
+        &windowed(&settings),
     )
     .unwrap();
     for step in &order.history {

@@ -6,10 +6,11 @@
 use crate::output::format::{model_phrase, short, sig};
 use periodic::layout::HarmonicLayout;
 use qzs_model::response::document::{
-    BranchDoc, BranchKind, Document, IsolaSearchDoc, JumpDoc, SpecialType, Stability, StopKind,
-    SweepEndDoc, TimeDomain, SEGMENT_MATCH_DB,
+    BranchDoc, BranchKind, Document, IsolaSearchDoc, JumpDoc, MotionDoc, SpecialType, Stability,
+    StopKind, SweepEndDoc, TimeDomain, SEGMENT_MATCH_DB,
 };
 use qzs_model::response::summary::{branch_peak, folds, jumps, labelled, onset, Onset, Turn};
+use qzs_model::stability::motion::MotionKind;
 use qzs_model::time_domain::{
     match_jumps, Confirmation, Direction, Jump, JumpKind, Settle, Status,
 };
@@ -173,18 +174,26 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
             .history
             .iter()
             .map(|h| {
+                let folds = match (h.richer_folds, h.fold_change) {
+                    (Some(_), Some(moved)) => format!(", folds moved ≤ {moved:.1e}"),
+                    (Some(richer), None) => format!(", {} → {richer} folds", h.folds),
+                    (None, _) => String::new(),
+                };
                 format!(
-                    "H = {}: {} dB at Ω = {}",
+                    "H = {}: {} dB at Ω = {}{folds}",
                     h.max_harmonic,
                     sig(h.change_db),
                     sig(h.worst_omega)
                 )
             })
             .collect();
-        let _ = writeln!(
+        let _ =
+            writeln!(
             o,
-            "harmonics auto (tolerance {} dB on the change of T to H + 2): chose H = {}{}; {}",
+            "harmonics auto (tolerance {} dB on the change of T{} to H + 2): chose H = {}{}; {}",
             short(sel.tolerance_db),
+            sel.fold_tolerance
+                .map_or_else(String::new, |f| format!(", {} in Ω on the fold list,", short(f))),
             p.harmonics.max_harmonic,
             if sel.converged {
                 ""
@@ -420,8 +429,36 @@ fn landing_text(doc: &Document, j: &JumpDoc, dofs: &[usize]) -> String {
             s.periods
         ),
         Status::NotPeriodic => format!(
-            "no landing: the motion is not periodic after {} periods at Ω = {at} (quasi-periodic or chaotic, or a transient slower than the cap; {measured} over the last 200 periods)",
-            s.periods
+            "no landing: the motion is not periodic after {} periods at Ω = {at}: {} ({measured} over the last 200 periods)",
+            s.periods,
+            s.motion.as_ref().map_or_else(
+                || "quasi-periodic or chaotic, or a transient slower than the cap".into(),
+                motion_text
+            )
+        ),
+    }
+}
+
+/// What the motion past an exit is, from the further periods integrated (stability::motion).
+fn motion_text(m: &MotionDoc) -> String {
+    let further = m.periods;
+    let k =
+        m.k.map_or_else(|| "undefined".into(), |k| format!("{k:.2}"));
+    match m.verdict {
+        MotionKind::Periodic { period } => {
+            format!("period-{period} motion, reached within {further} further periods")
+        }
+        MotionKind::Transient => format!(
+            "a transient slower than the cap (its stroboscopic spread still shrinks over {further} further periods, ratio {})",
+            m.spread_ratio.map_or_else(|| "undefined".into(), |r| format!("{r:.2}"))
+        ),
+        MotionKind::QuasiPeriodic => format!(
+            "quasi-periodic, on a torus (0-1 test K = {k} over {further} further periods; second frequency {} cycles per forcing period)",
+            m.frequency.map_or_else(|| "undefined".into(), |f| format!("{f:.4}"))
+        ),
+        MotionKind::Chaotic => format!("chaotic (0-1 test K = {k} over {further} further periods)"),
+        MotionKind::Undetermined => format!(
+            "quasi-periodic or chaotic, undetermined (0-1 test K = {k} over {further} further periods)"
         ),
     }
 }

@@ -10,6 +10,7 @@
 
 use crate::harmonic_order::OrderStep;
 use crate::params::{LawKind, Params};
+use crate::stability::motion::MotionKind;
 use crate::strut_model::StrutModel;
 use crate::time_domain::{Status, SweepResult};
 use continuation::isola_search::SearchCounts;
@@ -225,6 +226,26 @@ pub struct SettledDoc {
     pub strobe_change: Option<f64>,
     /// Fundamental transmissibility per DOF of the settled motion (dB).
     pub t_db: Vec<f64>,
+    /// With `not_periodic`: what the motion is, from further periods (absent in older files).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motion: Option<MotionDoc>,
+}
+
+/// What motion that settles to no period-k orbit is (qzs_model::stability::motion::Motion).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionDoc {
+    /// `{"kind": "periodic", "period": k}`, `{"kind": "transient"}`, `{"kind": "quasi_periodic"}`,
+    /// `{"kind": "chaotic"}` or `{"kind": "undetermined"}`.
+    pub verdict: MotionKind,
+    /// K of the 0-1 test for chaos (≈ 0 regular, ≈ 1 chaotic); null when not needed.
+    pub k: Option<f64>,
+    /// Strongest stroboscopic frequency, cycles per forcing period; null without the 0-1 test.
+    pub frequency: Option<f64>,
+    /// Stroboscopic spread of the second half of the further periods over the first.
+    pub spread_ratio: Option<f64>,
+    /// Further periods integrated.
+    pub periods: usize,
 }
 
 /// Where the prediction of one slow sweep ends.
@@ -295,9 +316,14 @@ fn small_kinematics() -> String {
 pub struct HarmonicSelection {
     /// The tolerance `--tol` on the change, in dB.
     pub tolerance_db: f64,
-    /// Whether the change fell below the tolerance (false: `--max-harmonics` was reached).
+    /// The tolerance on the largest move of a fold between H and H + 2, in Ω (absent in older
+    /// files, which compared T only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fold_tolerance: Option<f64>,
+    /// Whether both changes fell below their tolerances (false: `--max-harmonics` was reached).
     pub converged: bool,
-    /// Every H tried: points and folds of its branch, the change in dB to H + 2 and where.
+    /// Every H tried: points and folds of its branch, the change in dB to H + 2 and where, the
+    /// fold count of H + 2 and the largest move of a fold.
     pub history: Vec<OrderStep>,
 }
 

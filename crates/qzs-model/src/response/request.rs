@@ -117,7 +117,7 @@ pub enum Harmonics {
 /// Default tolerance of [`Harmonics::Auto`] (dB).
 pub const AUTO_TOL_DB: f64 = 0.01;
 /// Default highest H of [`Harmonics::Auto`].
-pub const AUTO_MAX_HARMONICS: usize = 11;
+pub const AUTO_MAX_HARMONICS: usize = 21;
 
 /// The strut kinematics of the hexapod.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -6,8 +6,8 @@
 
 use super::document::{
     finite, BranchDoc, BranchKind, Document, Floquet, HarmonicSelection, JumpDoc, LinearCurve,
-    PointDoc, PredictionEndDoc, SegmentExitDoc, SettledDoc, SpecialDoc, SpecialType, Stability,
-    StopDoc, StopKind, SweepEndDoc, TimeDomain, WarningDoc, SCHEMA, SCHEMA_VERSION,
+    MotionDoc, PointDoc, PredictionEndDoc, SegmentExitDoc, SettledDoc, SpecialDoc, SpecialType,
+    Stability, StopDoc, StopKind, SweepEndDoc, TimeDomain, WarningDoc, SCHEMA, SCHEMA_VERSION,
     SEGMENT_MATCH_DB,
 };
 use super::error::ResponseError;
@@ -413,6 +413,13 @@ fn jump_doc(j: PredictedJump) -> JumpDoc {
             periods: s.periods,
             strobe_change: finite(s.strobe_change),
             t_db: s.t_db.clone(),
+            motion: s.motion.map(|m| MotionDoc {
+                verdict: m.kind,
+                k: m.k,
+                frequency: m.frequency,
+                spread_ratio: finite(m.spread_ratio),
+                periods: m.periods,
+            }),
         }),
         settle_error: j.settled.as_ref().err().map(|e| e.to_string()),
         balance_stability: j.balance.as_ref().map(|b| stability_doc(b.stability)),
@@ -559,9 +566,15 @@ fn layout(
                 continuation: request.settings.clone(),
                 ..OrderSettings::new(tolerance_db)
             };
-            let chosen = select_harmonics(system, kinematics, &order)?;
+            let settings = &request.settings;
+            let trace = |hb: &HarmonicBalance<StrutLaw>| {
+                let engine = || Continuation::new(hb, settings.clone());
+                run_from_guesses(hb, engine, (request.from, request.to))
+            };
+            let chosen = select_harmonics(system, kinematics, &order, &trace)?;
             let selection = HarmonicSelection {
                 tolerance_db,
+                fold_tolerance: Some(order.fold_tolerance),
                 converged: chosen.converged,
                 history: chosen.history,
             };

@@ -22,6 +22,7 @@
 //! there, up to `max_jumps` jumps per direction.
 
 use super::leaving::{leaving, Leaving};
+use super::motion::{self, Motion, MotionSettings};
 use super::time_check::{self, fourier_coefficients};
 use crate::strut::StrutLaw;
 use crate::time_domain::{self, Direction, Status, SweepError, SweepSettings};
@@ -29,6 +30,7 @@ use crate::transmissibility::Transmissibility;
 use continuation::{Branch, ChangeKind, SpecialKind, Stability, StopReason};
 use periodic::balance::HarmonicBalance;
 use periodic::hill::Hill;
+use rayon::prelude::*;
 
 /// Settings of [`predict`].
 #[derive(Debug, Clone, PartialEq)]
@@ -50,6 +52,8 @@ pub struct JumpSettings {
     pub max_jumps: usize,
     /// A landing solution is on a branch segment when max|x − x_segment| ≤ this · max|x|.
     pub match_tolerance: f64,
+    /// How motion that settles to no period-k orbit is classified ([`motion::classify`]).
+    pub motion: MotionSettings,
 }
 
 impl Default for JumpSettings {
@@ -63,6 +67,7 @@ impl Default for JumpSettings {
             max_subharmonic: sweep.max_subharmonic,
             max_jumps: 8,
             match_tolerance: 2e-2,
+            motion: MotionSettings::default(),
         }
     }
 }
@@ -100,6 +105,8 @@ pub struct Settled {
     /// Fundamental transmissibility per DOF of the settled motion (dB, measured over the
     /// time-domain sweeps' window: 4 periods when periodic, 200 when not).
     pub t_db: Vec<f64>,
+    /// When not periodic: what the motion is (long period, transient, quasi-periodic, chaotic).
+    pub motion: Option<Motion>,
 }
 
 /// A predicted jump of a slow sweep, at a located exit.
@@ -356,18 +363,24 @@ fn settle(
     };
     let run = time_domain::sweep(&system, &[omega], Direction::Up, &settings, None)?;
     let point = &run.points[0];
+    let steps = time_check::steps_per_period(hb, x, &op);
+    // Further periods at the step count the settling integration ended with.
+    let motion = (point.status == Status::NotPeriodic).then(|| {
+        let steps = point.steps_per_period;
+        motion::classify(&system, omega, &point.final_state, steps, &s.motion)
+    });
     let settled = Settled {
         omega,
         status: point.status,
         periods: point.transient_periods,
         strobe_change: point.strobe_change,
         t_db: point.fundamental_db.clone(),
+        motion,
     };
     if point.status != Status::Periodic {
         return Ok((settled, None));
     }
     // One more period from the settled state (phase 0: the window is whole periods), sampled.
-    let steps = time_check::steps_per_period(hb, x, &op);
     let mut samples = vec![vec![0.0; n]; steps];
     let (u0, v0) = point.final_state.split_at(n);
     time_check::integrate(&system, omega, u0, v0, 1, steps, |p, k, u, _| {
@@ -395,8 +408,9 @@ pub fn predict(
         return Vec::new();
     }
     let (lo, hi) = (range.0.min(range.1), range.0.max(range.1));
+    // The two sweeps are independent: in parallel.
     [Direction::Up, Direction::Down]
-        .into_iter()
+        .into_par_iter()
         .map(|direction| {
             let start = if direction == Direction::Up { lo } else { hi };
             let (jumps, end) = match [0, n - 1]

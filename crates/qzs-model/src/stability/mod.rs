@@ -4,10 +4,12 @@
 //! equations ([`periodic::monodromy`]), time-domain checks of
 //! the orbits ([`time_check`]), the predicted jumps of slow sweeps ([`jumps`]) and where a sweep
 //! measured on a branch segment leaves it ([`sweep_exit`]), both by the one rule of where a slow
-//! sweep leaves a branch ([`mod@leaving`]). docs/stability.md.
+//! sweep leaves a branch ([`mod@leaving`]), and what a motion is that settles to no periodic orbit
+//! ([`motion`]). docs/stability.md.
 
 pub mod jumps;
 pub mod leaving;
+pub mod motion;
 pub mod sweep_exit;
 pub mod time_check;
 
