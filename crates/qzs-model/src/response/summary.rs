@@ -3,7 +3,7 @@
 //! the model's one rule ([`crate::stability::leaving()`]). The CLI prints them.
 
 use super::document::{BranchDoc, BranchKind, Document, SpecialType, Stability};
-use crate::stability::{leaving, Leaving};
+use crate::stability::{leaving, sweep_end, Leaving};
 use crate::time_domain::Direction;
 
 /// Peak of T for one DOF.
@@ -271,7 +271,7 @@ fn leaves(b: &BranchDoc, forward: bool, direction: Direction) -> Option<f64> {
         n,
         start,
         forward,
-        direction,
+        (direction, sweep_end(&b.points, |p| p.omega, direction)),
         |i| b.points[i].omega,
         unstable,
     );

@@ -229,11 +229,15 @@ fn exit(
     direction: Direction,
 ) -> Result<(usize, f64, Vec<f64>, ChangeKind), SweepEnd> {
     let points = &branch.points;
+    let end = match direction {
+        Direction::Up => range.1,
+        Direction::Down => range.0,
+    };
     let walk = leaving(
         points.len(),
         start,
         forward,
-        direction,
+        (direction, end),
         |i| points[i].lambda,
         |i| label(branch, i) == Stability::Unstable,
     );
@@ -249,6 +253,7 @@ fn exit(
                 }
             });
         }
+        Leaving::PassesEnd { .. } => return Err(SweepEnd::RangeEnd { omega: end }),
         Leaving::Turns { at, next } => {
             let folds = branch
                 .special_points

@@ -16,6 +16,6 @@ pub mod time_check;
 pub use jumps::{
     predict, JumpSettings, JumpState, PredictedJump, Settled, SweepEnd, SweepPrediction,
 };
-pub use leaving::{leaving, turns_back, Leaving};
+pub use leaving::{leaving, sweep_end, turns_back, Leaving};
 pub use sweep_exit::{jump_exits, sweep_exit, JumpExit, SweepExit};
 pub use time_check::{orbit_deviation, OrbitDeviation};

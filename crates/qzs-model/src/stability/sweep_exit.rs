@@ -7,7 +7,7 @@
 //! point (its Ω and fundamental transmissibility per DOF), [`sweep_exit`] finds the segment it is
 //! on and follows that segment, with Hill's method point by point, to where it ends.
 
-use super::leaving::{leaving, turns_back, Leaving};
+use super::leaving::{leaving, sweep_end, turns_back, Leaving};
 use crate::strut::StrutLaw;
 use crate::time_domain::{match_jumps, Direction, Status, SweepResult};
 use crate::transmissibility::Transmissibility;
@@ -150,7 +150,7 @@ pub fn sweep_exit(
         points.len(),
         first,
         forward,
-        direction,
+        (direction, sweep_end(points, |p| p.lambda, direction)),
         |i| points[i].lambda,
         |i| {
             let floquet = hill.floquet(&points[i].x, &hb.operating_at(points[i].lambda));
@@ -176,7 +176,7 @@ pub fn sweep_exit(
         last_point: last,
     };
     match walk {
-        Leaving::Ends { .. } => None,
+        Leaving::Ends { .. } | Leaving::PassesEnd { .. } => None,
         Leaving::Turns { at, .. } => Some(fold_at(walk, points[at].lambda, at)),
         Leaving::LosesStability { last, next } => {
             let (modulus, (re, im)) = hill_at[next]?;
