@@ -6,12 +6,9 @@
 //! critical multiplier pair e^{±iθ} there. The classifier is also checked on Ueda's chaotic
 //! Duffing oscillator x'' + 0.05x' + x³ = 7.5 cos t (Ueda 1979) and on a periodic motion.
 
-use continuation::{ChangeKind, Continuation, Settings};
-use periodic::balance::HarmonicBalance;
-use periodic::layout::HarmonicLayout;
-use periodic::monodromy::Monodromy;
-use qzs_model::params::Params;
-use qzs_model::platform::platform;
+mod common;
+use common::converged_h17_branch;
+use continuation::ChangeKind;
 use qzs_model::stability::jumps::{predict, JumpSettings};
 use qzs_model::stability::motion::{classify, MotionKind, MotionSettings};
 use qzs_model::strut_model::StrutModel;
@@ -19,24 +16,7 @@ use qzs_model::time_domain::{Direction, Status};
 
 #[test]
 fn converged_branch_exits_lead_to_quasi_periodic_motion_at_the_torus_frequency() {
-    let mut params = Params::paper();
-    params.zeta = [0.01; 6];
-    let layout = HarmonicLayout {
-        max_harmonic: 17,
-        odd_only: true,
-    };
-    let hb = HarmonicBalance::new(platform(&params), layout).unwrap();
-    let mono = Monodromy::new(&hb);
-    let start = hb.enriched_start(&hb.operating_at(0.045)).unwrap();
-    let settings = Settings {
-        max_steps: 100_000,
-        ..Settings::default()
-    };
-    let branch = Continuation::new(&hb, settings)
-        .unwrap()
-        .with_floquet(&mono)
-        .run(&start, 0.045, 0.3)
-        .unwrap();
+    let (hb, branch) = converged_h17_branch();
     let sweeps = predict(&hb, &branch, (0.045, 0.3), &JumpSettings::default());
     for sweep in &sweeps {
         assert!(

@@ -11,14 +11,12 @@
 //! differ by O(1)). Measured: within 1.1e-3, largest next to folds and at Ω = 0.045, where the
 //! 17 harmonics truncate the most.
 
-use continuation::{Branch, Continuation, Problem, Settings};
+mod common;
+use common::converged_h17_branch;
+use continuation::Problem;
 use nalgebra::DMatrix;
 use periodic::balance::HarmonicBalance;
-use periodic::layout::HarmonicLayout;
-use periodic::monodromy::Monodromy;
 use periodic::shooting::Shooting;
-use qzs_model::params::Params;
-use qzs_model::platform::platform;
 use qzs_model::stability::time_check::{steps_per_period, system_at};
 use qzs_model::strut::StrutLaw;
 use rayon::prelude::*;
@@ -91,30 +89,9 @@ fn shoot(hb: &HarmonicBalance<StrutLaw>, x: &[f64], omega: f64) -> Option<Shot> 
     None
 }
 
-fn branch(hb: &HarmonicBalance<StrutLaw>) -> Branch {
-    let start = hb.enriched_start(&hb.operating_at(0.045)).unwrap();
-    let settings = Settings {
-        max_steps: 100_000,
-        ..Settings::default()
-    };
-    Continuation::new(hb, settings)
-        .unwrap()
-        .with_floquet(&Monodromy::new(hb))
-        .run(&start, 0.045, 0.3)
-        .unwrap()
-}
-
 #[test]
 fn converged_balance_labels_agree_with_shooting() {
-    let mut params = Params::paper();
-    params.zeta = [0.01; 6];
-    params.excitation.eta = 0.01;
-    let layout = HarmonicLayout {
-        max_harmonic: 17,
-        odd_only: true,
-    };
-    let hb = HarmonicBalance::new(platform(&params), layout).unwrap();
-    let branch = branch(&hb);
+    let (hb, branch) = converged_h17_branch();
     let n = branch.points.len();
     let changes: Vec<f64> = branch
         .stability_changes

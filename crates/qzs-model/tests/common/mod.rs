@@ -117,6 +117,37 @@ pub fn trace_with_stability(
         .unwrap()
 }
 
+/// The converged orbit of issue 16: the hexapod at ζ = 0.01, η = 1 %, H = 17 (odd), traced from
+/// Ω = 0.045 to 0.3 from the harmonic-enrichment start with the monodromy's stability at every
+/// point. Returns the balance and the branch.
+#[allow(dead_code)]
+pub fn converged_h17_branch() -> (
+    periodic::balance::HarmonicBalance<StrutLaw>,
+    continuation::Branch,
+) {
+    let mut params = qzs_model::params::Params::paper();
+    params.zeta = [0.01; 6];
+    params.excitation.eta = 0.01;
+    let layout = periodic::layout::HarmonicLayout {
+        max_harmonic: 17,
+        odd_only: true,
+    };
+    let hb =
+        periodic::balance::HarmonicBalance::new(qzs_model::platform::platform(&params), layout)
+            .unwrap();
+    let start = hb.enriched_start(&hb.operating_at(0.045)).unwrap();
+    let settings = continuation::Settings {
+        max_steps: 100_000,
+        ..continuation::Settings::default()
+    };
+    let branch = continuation::Continuation::new(&hb, settings)
+        .unwrap()
+        .with_floquet(&periodic::monodromy::Monodromy::new(&hb))
+        .run(&start, 0.045, 0.3)
+        .unwrap();
+    (hb, branch)
+}
+
 /// The Ω of every located fold of `branch`, in arclength order.
 #[allow(dead_code)]
 pub fn fold_frequencies(branch: &continuation::Branch) -> Vec<f64> {
