@@ -832,6 +832,17 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                     .for_each(|((v, a), b)| *v = a - b);
                 step::acceptable(angle, step::angle_w(t, &self.secant, w), &s)
             };
+            // A fold pair inside the step (dλ/ds of one sign at both ends, two zeros between,
+            // step.rs): retried to the pair's middle, unless that is below ds_min.
+            let pair = (s.detect_folds && accepted)
+                .then(|| {
+                    let new = (&self.y_new[..], &self.t_new[..]);
+                    step::fold_pair_on_step((y, t), new, &s)
+                })
+                .flatten()
+                .map(|u| u * h)
+                .filter(|&d| d >= s.ds_min);
+            let accepted = accepted && pair.is_none();
             let arc = Arc {
                 y,
                 t,
@@ -853,7 +864,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                 && det_new.is_some_and(|d| d.sign != self.det_sign)
                 && crossing.is_none();
             let Some(det_new) = det_new.filter(|_| accepted && !jumped) else {
-                match step::halved(h, &s) {
+                match pair.or_else(|| step::halved(h, &s)) {
                     Some(d) => self.ds = d,
                     None => self.finish(StopReason::MinStep, report.residual_norm),
                 }

@@ -12,7 +12,10 @@ use thiserror::Error;
 /// small λ range without jumping between neighbouring segments: a step is rejected (and halved)
 /// when the tangent turns by more than 0.15 rad, when the corrector moves the point by more than
 /// 0.1 rad off the predictor direction, or when the corrector needs more than 8 iterations; and the
-/// predictor is capped so the state and the parameter change by at most 20 % per step. On a branch
+/// predictor is capped so the state and the parameter change by at most 20 % per step. A step
+/// with dλ/ds of one sign at both ends over which a cubic model of λ predicts two folds (a pair
+/// narrower than the step, over which the tangent barely turns) is retried to the pair's middle
+/// (`fold_pair_tol`). On a branch
 /// that bends, the tangent-angle limit sets the step to about a tenth of the local radius of
 /// curvature, which keeps the predicted point well inside the basin of the right segment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -71,6 +74,14 @@ pub struct Settings {
     pub detect_events: bool,
     /// Stop when the branch returns to its start point ([`crate::StopReason::ClosedLoop`]). Default true.
     pub detect_closed_loop: bool,
+    /// Fold pairs inside one step: a step whose ends have dλ/ds of the same sign, over which the
+    /// cubic Hermite model of λ predicts two folds between them at least this far apart in λ,
+    /// is rejected and retried to the middle of the pair (the step control, `step.rs`), so both
+    /// folds are detected whichever way the pair is approached. Checked are the steps with
+    /// |dλ/ds| < sin(`max_tangent_angle`) at both ends; with `detect_folds` off, none. Default
+    /// 1e-12. Absent in older files: 1e-12.
+    #[serde(default = "default_fold_pair_tol")]
+    pub fold_pair_tol: f64,
     /// Fold location: the Moore–Spence Newton stops when its update is below this (so |Δλ| too). Default 1e-10.
     pub fold_tol: f64,
     /// Branch-point location: arclength tolerance of the secant locator (bounds |Δλ|). Default 1e-10.
@@ -99,6 +110,10 @@ fn default_window_margin() -> f64 {
     2.0
 }
 
+fn default_fold_pair_tol() -> f64 {
+    1e-12
+}
+
 impl Default for Settings {
     fn default() -> Self {
         Self {
@@ -124,6 +139,7 @@ impl Default for Settings {
             detect_branch_points: true,
             detect_events: true,
             detect_closed_loop: true,
+            fold_pair_tol: default_fold_pair_tol(),
             fold_tol: 1e-10,
             branch_point_tol: 1e-10,
             event_tol: 1e-10,
@@ -165,6 +181,7 @@ impl Settings {
             ("state_floor", self.state_floor),
             ("max_rel_param_change", self.max_rel_param_change),
             ("param_floor", self.param_floor),
+            ("fold_pair_tol", self.fold_pair_tol),
             ("fold_tol", self.fold_tol),
             ("branch_point_tol", self.branch_point_tol),
             ("event_tol", self.event_tol),

@@ -4,6 +4,24 @@
 //!   so one step changes the state and the parameter by bounded relative amounts.
 //! * Acceptance: the corrector converged within `newton_max_iter`, the tangent turned by at most
 //!   `max_tangent_angle`, and the secant deviates from the predictor by at most `max_corrector_angle`.
+//! * Fold pairs: a step whose end tangents have dλ/ds of the same sign may still cross two folds
+//!   close together (a narrow S of the branch, over which the tangent barely turns). Near such a
+//!   pair the branch is a graph of λ over the state: with σ the coordinate of x along the step's
+//!   state chord δx (σ = δxᵀ(x − x₀)/‖δx‖, 0 to L = ‖δx‖), λ(σ) ≈ cσ³ + bσ² − aσ + λ₀, the
+//!   unfolding of the cusp the pair is born at. Its cubic Hermite model from λ(0), λ(L) and the
+//!   end slopes dλ/dσ = t_λ/(δxᵀt_x/L) has the quadratic slope λ'(uL) = d₀ + B·u + A·u²,
+//!   A = 3(d₀ + d₁ − 2Δ), B = 6Δ − 4d₀ − 2d₁, Δ = (λ(L) − λ(0))/L; when that has two zeros
+//!   u₁ < u₂ inside (0, 1), the pair between them is L·|A|·(u₂ − u₁)³/6 wide in λ (the integral
+//!   of λ' between its zeros). Wider than `fold_pair_tol`, the step is rejected and retried to
+//!   the pair's middle, (u₁ + u₂)/2, so the next point lies between the folds and each following
+//!   step crosses one (a retry shorter than `ds_min` is not made: the step is accepted). Only
+//!   steps with |dλ/ds| < sin(`max_tangent_angle`) at both ends are checked: from a steeper end
+//!   the tangent would have to turn by more than the angle limit inside the step to reach
+//!   dλ/ds = 0, and where the state barely moves (|dλ/ds| ≈ 1) σ is no coordinate of the branch
+//!   (the model then saw pairs on a fold-free hexapod branch and cut its steps to `ds_min`). Over
+//!   the arclength instead of σ, λ(s) is no longer near a cubic once λ itself moves over the step
+//!   (s mixes λ into the parameter): that model missed the pair of x³ − 3e-8·x = λ, 4e-12 wide,
+//!   on a step of 0.09 (`tests/fold_pairs.rs`), which the model over σ finds.
 //! * Rejection halves the step; below `ds_min` the run stops.
 //! * After acceptance ds ← ds·min(growth, N_target/N, (θ_max/2)/θ): fewer corrector iterations
 //!   and a smaller turning angle θ lengthen the step, aiming at half the angle limit.
@@ -36,6 +54,56 @@ pub(crate) fn acceptable(tangent_angle: f64, corrector_angle: f64, s: &Settings)
     tangent_angle <= s.max_tangent_angle && corrector_angle <= s.max_corrector_angle
 }
 
+/// The fold pair inside the step from `y0` (tangent `t0`) to `y1` (tangent `t1`), both (x, λ):
+/// the fraction of the step at its middle, by the model of λ over the state chord (module doc),
+/// when it is wider than `fold_pair_tol` in λ. `None` also when an end is steeper than
+/// sin(`max_tangent_angle`) in λ or the state moves against the chord at an end (λ is not a
+/// graph over σ there).
+pub(crate) fn fold_pair_on_step(
+    (y0, t0): (&[f64], &[f64]),
+    (y1, t1): (&[f64], &[f64]),
+    s: &Settings,
+) -> Option<f64> {
+    let n = y0.len() - 1;
+    let flat = s.max_tangent_angle.sin();
+    if !(t0[n].abs() < flat && t1[n].abs() < flat) {
+        return None;
+    }
+    let chord: Vec<f64> = y1[..n].iter().zip(&y0[..n]).map(|(a, b)| a - b).collect();
+    let length = chord.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let along = |t: &[f64]| chord.iter().zip(t).map(|(c, v)| c * v).sum::<f64>() / length;
+    let (s0, s1) = (along(t0), along(t1));
+    if !(s0 > 0.0 && s1 > 0.0) {
+        return None;
+    }
+    let d = (t0[n] / s0, t1[n] / s1);
+    fold_pair((y0[n], y1[n]), d, length, s.fold_pair_tol)
+}
+
+/// The fraction (u₁ + u₂)/2 of the step at the middle of the fold pair that the cubic Hermite
+/// model of λ(σ) on [0, L] predicts between its ends (module doc), when both end slopes
+/// `d = (λ'(0), λ'(L))` have the same sign and the pair is wider than `tol` in λ; `lambda` are
+/// the end values and `chord` is L.
+pub(crate) fn fold_pair(lambda: (f64, f64), d: (f64, f64), chord: f64, tol: f64) -> Option<f64> {
+    let (d0, d1) = d;
+    if !(d0 * d1 > 0.0 && chord > 0.0) {
+        return None;
+    }
+    let slope = (lambda.1 - lambda.0) / chord;
+    let a = 3.0 * (d0 + d1 - 2.0 * slope);
+    let b = 6.0 * slope - 4.0 * d0 - 2.0 * d1;
+    let disc = b * b - 4.0 * a * d0;
+    if !(disc > 0.0 && a != 0.0) {
+        return None;
+    }
+    // Both zeros on (0, 1): the vertex −B/2A inside, and λ' at the ends of the same sign (given).
+    let vertex = -b / (2.0 * a);
+    let gap = disc.sqrt() / a.abs();
+    let (u1, u2) = (vertex - 0.5 * gap, vertex + 0.5 * gap);
+    let width = chord * a.abs() * gap.powi(3) / 6.0;
+    (u1 > 0.0 && u2 < 1.0 && width > tol).then_some(vertex)
+}
+
 /// Next step after an accepted step of length `ds` that took `iterations` corrector iterations and
 /// turned the tangent by `angle`.
 pub(crate) fn adapted(ds: f64, iterations: usize, angle: f64, s: &Settings) -> f64 {
@@ -56,5 +124,31 @@ pub(crate) fn angle_w(a: &[f64], b: &[f64], w: f64) -> f64 {
         c.clamp(-1.0, 1.0).acos()
     } else {
         std::f64::consts::PI
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// λ(σ) = σ³ − a·σ over σ ∈ [−0.03, 0.07] (chord 0.1): the model is exact for a cubic, so it
+    /// puts the pair's middle at s = 0 (u = 0.3) and its width at 4(a/3)^{3/2}, and sees no pair
+    /// for a < 0 (λ monotone) or when the tolerance exceeds the width.
+    #[test]
+    fn the_hermite_model_finds_the_fold_pair_of_a_cubic() {
+        let (s0, s1) = (-0.03, 0.07);
+        let ends = |a: f64| {
+            let lambda = |s: f64| s * s * s - a * s;
+            let slope = |s: f64| 3.0 * s * s - a;
+            ((lambda(s0), lambda(s1)), (slope(s0), slope(s1)))
+        };
+        let a = 3e-6;
+        let width = 4.0 * (a / 3.0_f64).powf(1.5);
+        let (lambda, d) = ends(a);
+        let u = fold_pair(lambda, d, 0.1, 0.99 * width).expect("a pair");
+        assert!((u - 0.3).abs() < 1e-9, "{u}");
+        assert_eq!(fold_pair(lambda, d, 0.1, 1.01 * width), None);
+        let (lambda, d) = ends(-a);
+        assert_eq!(fold_pair(lambda, d, 0.1, 1e-300), None);
     }
 }

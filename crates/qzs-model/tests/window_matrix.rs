@@ -5,13 +5,14 @@
 //! same curve.
 //!
 //! `the_quick_subset_agrees_up_and_down` runs H ∈ {1, 5} at all four (ζ, η) and H = 17 at
-//! (0.01, 10 %); `the_whole_matrix_agrees_up_and_down` (ignored, 76 s in release on a loaded
+//! (0.01, 10 %); `the_whole_matrix_agrees_up_and_down` (ignored, 90–136 s in release on a loaded
 //! machine) runs all 24 and prints per case the fold counts up and down and the largest
-//! difference. It fails today on two cases, H = 13 and H = 17 at (0.005, 1 %): the upward trace
-//! finds a fold pair 3.2e-8 wide at Ω = 0.0755807 (H = 13; 8.3e-8 wide at Ω = 0.0755719 for
-//! H = 17) that the downward trace steps over in one step (ds 6.1e-3 at H = 13, both ends of the
-//! step on the same side of both folds, so dΩ/ds has the same sign at both): a limit of fold
-//! detection by the sign of dΩ/ds, not of the window. The other 22 agree to 1.7e-15.
+//! difference: all 24 agree, to 1.7e-15. H = 13 and H = 17 at (0.005, 1 %) used to differ: the
+//! upward trace found a fold pair 3.2e-8 wide at Ω = 0.0755807 (H = 13; 8.3e-8 wide at
+//! Ω = 0.0755719 for H = 17) that the downward trace stepped over in one step (ds 6.1e-3 at
+//! H = 13, dΩ/ds of the same sign at both ends); the engine's fold-pair check
+//! (`Settings::fold_pair_tol`, continuation `step.rs`) now rejects such a step and retries it to
+//! the middle of the pair, so both directions find its two folds (114 each).
 use continuation::{Settings, StopReason};
 use qzs_model::params::Params;
 use qzs_model::response::document::Overrides;
@@ -107,7 +108,7 @@ fn the_quick_subset_agrees_up_and_down() {
 }
 
 #[test]
-#[ignore = "the whole matrix, 76 s in release; fails on two cases (module docs)"]
+#[ignore = "the whole matrix, 90-136 s in release on a loaded machine"]
 fn the_whole_matrix_agrees_up_and_down() {
     let cases: Vec<(usize, (f64, f64))> = [1, 5, 9, 13, 17, 21]
         .into_iter()
