@@ -151,4 +151,27 @@ mod tests {
         let (lambda, d) = ends(-a);
         assert_eq!(fold_pair(lambda, d, 0.1, 1e-300), None);
     }
+
+    /// The same cubic as a branch (x, λ) = (1 + σ, σ³ − a·σ), with unit tangents: checked, the
+    /// pair is found at the middle; with the λ axis stretched so that |dλ/ds| exceeds
+    /// sin(`max_tangent_angle`) at an end, the step is not checked.
+    #[test]
+    fn only_steps_flat_in_lambda_at_both_ends_are_checked() {
+        let a = 3e-6;
+        let point = |sig: f64, scale: f64| {
+            let y = vec![1.0 + sig, scale * (sig * sig * sig - a * sig)];
+            let (tx, tl) = (1.0, scale * (3.0 * sig * sig - a));
+            let norm = (tx * tx + tl * tl).sqrt();
+            (y, vec![tx / norm, tl / norm])
+        };
+        let s = Settings::default();
+        let check = |scale: f64| {
+            let ((y0, t0), (y1, t1)) = (point(-0.03, scale), point(0.07, scale));
+            fold_pair_on_step((&y0, &t0), (&y1, &t1), &s)
+        };
+        let u = check(1.0).expect("a pair");
+        assert!((u - 0.3).abs() < 1e-9, "{u}");
+        // dλ/ds = 0.0147·scale/√(1 + …) at σ = 0.07: above sin 0.15 ≈ 0.149 for scale 20.
+        assert_eq!(check(20.0), None);
+    }
 }
