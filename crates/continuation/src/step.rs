@@ -69,9 +69,10 @@ pub(crate) fn fold_pair_on_step(
     if !(t0[n].abs() < flat && t1[n].abs() < flat) {
         return None;
     }
-    let chord: Vec<f64> = y1[..n].iter().zip(&y0[..n]).map(|(a, b)| a - b).collect();
-    let length = chord.iter().map(|c| c * c).sum::<f64>().sqrt();
-    let along = |t: &[f64]| chord.iter().zip(t).map(|(c, v)| c * v).sum::<f64>() / length;
+    // The chord y1 − y0 over the state, formed on the fly (no allocation per step).
+    let chord = || y1[..n].iter().zip(&y0[..n]).map(|(a, b)| a - b);
+    let length = chord().map(|c| c * c).sum::<f64>().sqrt();
+    let along = |t: &[f64]| chord().zip(t).map(|(c, v)| c * v).sum::<f64>() / length;
     let (s0, s1) = (along(t0), along(t1));
     if !(s0 > 0.0 && s1 > 0.0) {
         return None;
