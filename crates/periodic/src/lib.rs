@@ -14,6 +14,8 @@
 //! - [`hill`]: Floquet exponents by Hill's method.
 //! - [`monodromy`]: Floquet multipliers from the monodromy matrix of a balanced orbit (a
 //!   Floquet provider, and a check of Hill).
+//! - [`provider`]: Hill or the monodromy chosen at run time ([`provider::Provider`]), and the
+//!   default rule by H.
 //! - [`shooting`]: the exact periodic orbit by shooting on the RK4 period map.
 //! - [`integrate`]: the one RK4 integrator.
 
@@ -27,5 +29,6 @@ pub mod integrate;
 pub mod law;
 pub mod layout;
 pub mod monodromy;
+pub mod provider;
 pub mod shooting;
 pub mod system;

@@ -38,6 +38,10 @@ use crate::integrate::{Acceleration, Node, Rk4};
 use crate::law::ForceLaw;
 use crate::layout::Coefficient;
 use continuation::{Floquet, FloquetProvider};
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{self, ComputeEigenvectors};
+use faer::{Mat, Par};
 use nalgebra::DMatrix;
 use std::f64::consts::{PI, TAU};
 
@@ -62,6 +66,7 @@ pub const ASYMPTOTIC: f64 = 4.0;
 #[derive(Debug, Clone)]
 pub struct Monodromy<L> {
     hb: HarmonicBalance<L>,
+    shared: Shared,
     target: f64,
     floor: f64,
     safety: f64,
@@ -95,6 +100,7 @@ impl<L: ForceLaw> Monodromy<L> {
     pub fn new(hb: &HarmonicBalance<L>) -> Self {
         Monodromy {
             hb: hb.clone(),
+            shared: Shared::new(hb),
             target: 1e-4,
             floor: 3e-8,
             safety: 10.0,
@@ -138,7 +144,7 @@ impl<L: ForceLaw> Monodromy<L> {
     /// (its Ω, ζ override and, for a law with a γ, γ), integrated over the whole period by `steps`
     /// RK4 steps (no half-wave shortcut: a check).
     pub fn matrix(&self, x: &[f64], operating: &Operating, steps: usize) -> DMatrix<f64> {
-        let orbit = Orbit::new(&self.hb, x, operating);
+        let orbit = Orbit::new(&self.hb, &self.shared, x, operating);
         let mut run = Propagation::new(&orbit, steps);
         run.span(&orbit, 0, steps);
         run.phi()
@@ -152,23 +158,25 @@ impl<L: ForceLaw> Monodromy<L> {
     /// The multipliers of the HB solution `x` at `operating` with their error estimates, N chosen
     /// as the module documentation says.
     pub fn analyse(&self, x: &[f64], operating: &Operating) -> MonodromyResult {
-        let orbit = Orbit::new(&self.hb, x, operating);
+        let orbit = Orbit::new(&self.hb, &self.shared, x, operating);
         let rate = orbit.rate();
         let period = TAU / operating.omega;
         let model = (RK4_CONSTANT * (rate * period).powi(5) / self.target).powf(0.25);
         let mut steps = (model.max(ASYMPTOTIC * rate * period).ceil() as usize)
             .max(MIN_STEPS)
             .next_multiple_of(4);
-        let (coarse, mut half_wave) = orbit.period_map(steps / 2, true);
+        // One propagation (its buffers) for every map of this orbit.
+        let mut run = Propagation::new(&orbit, steps / 2);
+        let (coarse, mut half_wave) = orbit.period_map(&mut run, steps / 2, true);
         let mut coarse_values = eigenvalues(&coarse);
         let mut ratio = 2.0;
         let mut refinements = 0;
         loop {
-            let (fine, symmetric) = orbit.period_map(steps, half_wave);
+            let (fine, symmetric) = orbit.period_map(&mut run, steps, half_wave);
             if symmetric != half_wave {
                 // The symmetry failed at a node only the finer grid has: both over the period.
                 let coarser = (steps as f64 / ratio).round() as usize;
-                coarse_values = eigenvalues(&orbit.period_map(coarser, false).0);
+                coarse_values = eigenvalues(&orbit.period_map(&mut run, coarser, false).0);
                 half_wave = false;
             }
             let values = eigenvalues(&fine);
@@ -293,60 +301,130 @@ fn distance(a: (f64, f64), b: (f64, f64)) -> f64 {
     (a.0 - b.0).hypot(a.1 - b.1)
 }
 
-/// Eigenvalues (re, im) of a small real matrix (nalgebra's real Schur form); NaN for a matrix
-/// with a non-finite entry.
+/// Eigenvalues (re, im) of a small real matrix (faer's real eigen-solver, as Hill's; a 2 × 2
+/// one, the monodromy of one DOF, in closed form); NaN for a matrix with a non-finite entry or
+/// where the solver does not converge. (nalgebra's `complex_eigenvalues` iterates without bound
+/// and did not return on a 12 × 12 monodromy of the hexapod at H = 17, Ω ≈ 6.2.)
 fn eigenvalues(a: &DMatrix<f64>) -> Vec<(f64, f64)> {
+    let m = a.nrows();
+    let nan = vec![(f64::NAN, f64::NAN); m];
     if !a.iter().all(|v| v.is_finite()) {
-        return vec![(f64::NAN, f64::NAN); a.nrows()];
+        return nan;
     }
-    a.complex_eigenvalues()
-        .iter()
-        .map(|z| (z.re, z.im))
-        .collect()
+    if m == 2 {
+        return eigenvalues_2x2(a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)]).to_vec();
+    }
+    let matrix = Mat::<f64>::from_fn(m, m, |r, c| a[(r, c)]);
+    let (mut re, mut im) = (Diag::<f64>::zeros(m), Diag::<f64>::zeros(m));
+    let (no, par) = (ComputeEigenvectors::No, Par::Seq);
+    let mut buffer = MemBuffer::new(evd::evd_scratch::<f64>(m, no, no, par, Default::default()));
+    let solved = evd::evd_real(
+        matrix.as_ref(),
+        re.as_mut(),
+        im.as_mut(),
+        None,
+        None,
+        par,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    );
+    if solved.is_err() {
+        return nan;
+    }
+    // A complex pair is stored at j, j + 1: written as λ, λ̄ (as Hill reads it).
+    let mut values = Vec::with_capacity(m);
+    let mut j = 0;
+    while j < m {
+        values.push((re[j], im[j]));
+        if im[j] != 0.0 && j + 1 < m {
+            values.push((re[j], -im[j]));
+            j += 1;
+        }
+        j += 1;
+    }
+    values
 }
 
-/// One orbit of the balance at one operating point: its coefficients, the law at the operating
-/// γ, 2ζ per DOF and Ω.
+/// Eigenvalues of [a b; c d]: the roots of λ² − tλ + δ, t = a + d, δ = ad − bc. With
+/// m = t/2 and the discriminant q = ((a − d)/2)² + bc (= m² − δ without its cancellation): a
+/// complex pair m ± i√−q for q < 0, else the larger root r = m + sign(m)√q and δ/r (no
+/// cancellation between m and √q, so a multiplier near 0 keeps its relative accuracy).
+fn eigenvalues_2x2(a: f64, b: f64, c: f64, d: f64) -> [(f64, f64); 2] {
+    let m = 0.5 * (a + d);
+    let half = 0.5 * (a - d);
+    let q = half * half + b * c;
+    if q < 0.0 {
+        let w = (-q).sqrt();
+        return [(m, w), (m, -w)];
+    }
+    let r = m + q.sqrt().copysign(m);
+    let other = if r == 0.0 { 0.0 } else { (a * d - b * c) / r };
+    [(r, 0.0), (other, 0.0)]
+}
+
+/// What every orbit of one balance shares: the layout's coefficients, the index of each a_k in
+/// it (b_k follows), and element i's stiffness pattern D J_i J_iᵀ (n × n, column-major) at i·n².
+#[derive(Debug, Clone)]
+struct Shared {
+    coefficients: Vec<Coefficient>,
+    pairs: Vec<usize>,
+    patterns: Vec<f64>,
+}
+
+impl Shared {
+    fn new<L: ForceLaw>(hb: &HarmonicBalance<L>) -> Self {
+        let system = hb.system();
+        let (n, j) = (hb.dofs(), &system.elongation);
+        Shared {
+            coefficients: hb.layout().coefficients(),
+            pairs: hb.harmonic_pairs().map(|(j, _)| j).collect(),
+            patterns: (0..system.elements())
+                .flat_map(|i| {
+                    (0..n * n).map(move |t| system.scaling[t % n] * j[(i, t % n)] * j[(i, t / n)])
+                })
+                .collect(),
+        }
+    }
+}
+
+/// One orbit of the balance at one operating point: the balance's shared data, the law at the
+/// operating γ, 2ζ per DOF and Ω.
 struct Orbit<'a, L> {
     hb: &'a HarmonicBalance<L>,
     x: &'a [f64],
-    coefficients: Vec<Coefficient>,
+    coefficients: &'a [Coefficient],
     law: L,
     two_zeta: Vec<f64>,
     omega: f64,
     /// Small kinematics: element i's elongation coefficients J_i·X_j (j over the layout) at
-    /// i·len, and its stiffness pattern D J_i J_iᵀ (n × n, column-major) at i·n², so that
-    /// δ_i(θ) = Σ_j (J_i·X_j) e_j(θ) and K(θ) = Σ_i f_i'(δ_i) D J_i J_iᵀ.
+    /// i·len, so that δ_i(θ) = Σ_j (J_i·X_j) e_j(θ) and K(θ) = Σ_i f_i'(δ_i) D J_i J_iᵀ
+    /// (`patterns`).
     elongations: Vec<f64>,
-    patterns: Vec<f64>,
-    /// Index of each a_k (b_k follows it) in the layout.
-    pairs: Vec<usize>,
+    patterns: &'a [f64],
+    pairs: &'a [usize],
 }
 
 impl<'a, L: ForceLaw> Orbit<'a, L> {
-    fn new(hb: &'a HarmonicBalance<L>, x: &'a [f64], operating: &Operating) -> Self {
+    fn new(
+        hb: &'a HarmonicBalance<L>,
+        shared: &'a Shared,
+        x: &'a [f64],
+        operating: &Operating,
+    ) -> Self {
         let system = hb.system();
         let law = hb.operating_law(operating);
         let (n, j) = (hb.dofs(), &system.elongation);
-        let coefficients = hb.layout().coefficients();
+        let len = shared.coefficients.len();
         let elongations = (0..system.elements())
-            .flat_map(|i| {
-                (0..coefficients.len())
-                    .map(move |c| (0..n).map(|d| j[(i, d)] * x[c * n + d]).sum::<f64>())
-            })
-            .collect();
-        let patterns = (0..system.elements())
-            .flat_map(|i| {
-                (0..n * n).map(move |t| system.scaling[t % n] * j[(i, t % n)] * j[(i, t / n)])
-            })
+            .flat_map(|i| (0..len).map(move |c| (0..n).map(|d| j[(i, d)] * x[c * n + d]).sum()))
             .collect();
         Orbit {
-            pairs: hb.harmonic_pairs().map(|(j, _)| j).collect(),
+            pairs: &shared.pairs,
             hb,
             x,
             elongations,
-            patterns,
-            coefficients,
+            patterns: &shared.patterns,
+            coefficients: &shared.coefficients,
             law,
             two_zeta: (0..hb.dofs())
                 .map(|d| 2.0 * operating.zeta.unwrap_or(system.zeta[d]))
@@ -358,7 +436,7 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
     /// The basis values e_j(θ) of the layout's coefficients (1, cos kθ, sin kθ) into `basis`.
     fn basis(&self, theta: f64, basis: &mut [f64]) {
         basis.fill(1.0);
-        for &j in &self.pairs {
+        for &j in self.pairs {
             let (s, c) = (self.coefficients[j].order() as f64 * theta).sin_cos();
             basis[j] = c;
             basis[j + 1] = s;
@@ -370,10 +448,12 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
     fn rate(&self) -> f64 {
         let n = self.hb.dofs();
         let mut k = Stiffness::new(self, n);
+        // The phases 2πs/S = πs/(S/2) are the nodes of S/2 steps: rotated from node to node.
         let samples = 2 * self.hb.layout().max_harmonic + 2;
+        self.rotation(samples / 2, &mut k.rotation);
         let mut omega2: f64 = 0.0;
         for s in 0..samples {
-            k.at(Dynamic(n), self, TAU * s as f64 / samples as f64);
+            k.at_node(Dynamic(n), self, s, samples / 2);
             for r in 0..n {
                 omega2 = omega2.max((0..n).map(|c| k.k[c * n + r].abs()).sum());
             }
@@ -382,10 +462,27 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
         zeta + (zeta * zeta + omega2).sqrt()
     }
 
+    /// The rotation of each (cos kθ, sin kθ) pair by one node, kπ/N for N = `steps`, into
+    /// `rotation`: (cos kπ/N, sin kπ/N) per harmonic pair.
+    fn rotation(&self, steps: usize, rotation: &mut Vec<f64>) {
+        rotation.clear();
+        rotation.extend(self.pairs.iter().flat_map(|&j| {
+            let order = self.coefficients[j].order() as f64;
+            let (s, c) = (order * PI / steps as f64).sin_cos();
+            [c, s]
+        }));
+    }
+
     /// Φ over half a period (when `half_wave` is allowed and the symmetry holds at every node of
-    /// the half; the bool says so) or over the whole period, by `steps` RK4 steps per period.
-    fn period_map(&self, steps: usize, half_wave: bool) -> (DMatrix<f64>, bool) {
-        let mut run = Propagation::new(self, steps);
+    /// the half; the bool says so) or over the whole period, by `steps` RK4 steps per period,
+    /// with the buffers of `run`.
+    fn period_map(
+        &self,
+        run: &mut Propagation,
+        steps: usize,
+        half_wave: bool,
+    ) -> (DMatrix<f64>, bool) {
+        run.restart(self, steps);
         let half = steps / 2;
         run.rhs.k.check = half_wave && matches!(self.hb.kinematics(), Kinematics::Small);
         run.span(self, 0, half);
@@ -437,16 +534,10 @@ impl Stiffness {
         }
     }
 
-    /// K at phase θ into `k`; n = `width`.
-    fn at<W: Width, L: ForceLaw>(&mut self, width: W, orbit: &Orbit<'_, L>, theta: f64) {
-        orbit.basis(theta, &mut self.basis);
-        self.node = usize::MAX;
-        self.evaluate(width, orbit);
-    }
-
     /// K at node j (phase θ = πj/N, N = `steps`, the steps `rotation` was set up for): each
     /// (cos kθ, sin kθ) of node j − 1 rotated by kπ/N, recomputed from θ every [`RESYNC`] nodes
     /// and after a jump.
+    #[inline]
     fn at_node<W: Width, L: ForceLaw>(
         &mut self,
         width: W,
@@ -469,6 +560,7 @@ impl Stiffness {
     }
 
     /// K at the phase of `basis`.
+    #[inline]
     fn evaluate<W: Width, L: ForceLaw>(&mut self, width: W, orbit: &Orbit<'_, L>) {
         let n = width.get();
         match orbit.hb.kinematics() {
@@ -548,33 +640,39 @@ struct Nodes {
 impl Propagation {
     fn new<L: ForceLaw>(orbit: &Orbit<'_, L>, steps: usize) -> Self {
         let n = orbit.hb.dofs();
-        // Y and Y' column-major (entry (i, c) at i + n c).
-        let mut y = vec![0.0; 2 * n * n];
-        let mut dy = vec![0.0; 2 * n * n];
-        for i in 0..n {
-            y[i + n * i] = 1.0;
-            dy[i + n * (n + i)] = 1.0;
-        }
-        let mut k = Stiffness::new(orbit, n);
-        k.rotation = orbit
-            .pairs
-            .iter()
-            .flat_map(|&j| {
-                let order = orbit.coefficients[j].order() as f64;
-                let (s, c) = (order * PI / steps as f64).sin_cos();
-                [c, s]
-            })
-            .collect();
-        Propagation {
-            rk4: Rk4::new(&y, &dy),
+        let zero = vec![0.0; 2 * n * n];
+        let mut run = Propagation {
+            rk4: Rk4::new(&zero, &zero),
             rhs: Nodes {
-                k,
+                k: Stiffness::new(orbit, n),
                 k_at: usize::MAX,
                 n,
                 steps,
             },
-            h: TAU / orbit.omega / steps as f64,
+            h: 0.0,
+        };
+        run.restart(orbit, steps);
+        run
+    }
+
+    /// Back to Φ(0) = I for a period of `steps` steps (no check, symmetry not yet broken):
+    /// Y = [I 0], Y' = [0 I], column-major (entry (i, c) at i + n c).
+    fn restart<L: ForceLaw>(&mut self, orbit: &Orbit<'_, L>, steps: usize) {
+        let n = self.rhs.n;
+        self.rk4.u.fill(0.0);
+        self.rk4.v.fill(0.0);
+        for i in 0..n {
+            self.rk4.u[i + n * i] = 1.0;
+            self.rk4.v[i + n * (n + i)] = 1.0;
         }
+        let k = &mut self.rhs.k;
+        orbit.rotation(steps, &mut k.rotation);
+        k.node = usize::MAX;
+        k.check = false;
+        k.symmetric = true;
+        self.rhs.k_at = usize::MAX;
+        self.rhs.steps = steps;
+        self.h = TAU / orbit.omega / steps as f64;
     }
 
     /// Steps `from..to` of the period (the hexapod's n = 6 and n = 1 with loops of fixed length).
@@ -624,6 +722,7 @@ struct Variational<'r, 'o, 'a, L, W> {
 }
 
 impl<L: ForceLaw, W: Width> Acceleration for Variational<'_, '_, '_, L, W> {
+    #[inline(always)]
     fn acceleration(&mut self, node: Node, y: &[f64], dy: &[f64], a: &mut [f64]) {
         let nodes = &mut *self.nodes;
         let at = node.half_steps();
@@ -771,6 +870,41 @@ mod tests {
                 );
             }
             assert!(tolerance < 2e-3, "Ω = {omega}: τ {tolerance:e}");
+        }
+    }
+
+    /// The closed-form 2 × 2 eigenvalues against nalgebra's Schur form: a complex pair, two real
+    /// ones, and a product of 1e-12 (a strongly damped multiplier next to one near 1), whose
+    /// small root keeps its relative accuracy (the determinant over the larger root).
+    #[test]
+    fn two_by_two_eigenvalues_are_the_schur_ones() {
+        let cases = [
+            [0.3, -1.2, 0.9, 0.1],
+            [2.0, 0.5, 0.25, -1.0],
+            [-0.7, 0.0, 0.0, 0.4],
+            [1.0, 1e-6, 1e-6 - 1e-12, 1e-12],
+        ];
+        for [a, b, c, d] in cases {
+            let closed = eigenvalues_2x2(a, b, c, d);
+            let m = DMatrix::from_row_slice(2, 2, &[a, b, c, d]);
+            let schur = m.complex_eigenvalues();
+            for (re, im) in closed {
+                let nearest = schur
+                    .iter()
+                    .map(|z| (z.re - re).hypot(z.im - im))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    nearest < 1e-14,
+                    "{:?}: ({re}, {im}) off by {nearest:e}",
+                    [a, b, c, d]
+                );
+            }
+            let product = closed[0].0 * closed[1].0 - closed[0].1 * closed[1].1;
+            let det = a * d - b * c;
+            assert!(
+                (product - det).abs() <= 1e-15 * det.abs().max(1e-300),
+                "{product} vs {det}"
+            );
         }
     }
 

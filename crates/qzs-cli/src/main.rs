@@ -89,6 +89,18 @@ pub enum LawArg {
     Linear,
 }
 
+/// Floquet method of `trace --floquet`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FloquetArg {
+    /// Hill's method when n(2H + 1) ≤ 30 (the hexapod at H = 1, the strut model up to H = 14),
+    /// else the monodromy matrix.
+    Auto,
+    /// Hill's method over all perturbation harmonics 0..H.
+    Hill,
+    /// The monodromy matrix of the variational equations along the HB orbit (RK4).
+    Monodromy,
+}
+
 /// Strut kinematics of `trace --kinematics`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum KinematicsArg {
@@ -183,10 +195,16 @@ pub struct TraceArgs {
     /// Also compute the linear counterpart in closed form and overlay it on the plot.
     #[arg(long)]
     pub compare_linear: bool,
-    /// Skip the Floquet stability of the points (Hill's method over all harmonics 0..H); without
-    /// it every point is labelled `unknown` and drawn solid.
+    /// Skip the Floquet stability of the points; without it every point is labelled `unknown` and
+    /// drawn solid.
     #[arg(long)]
     pub no_stability: bool,
+    /// Floquet method of the stability: auto is Hill's method while its eigenproblem is small,
+    /// n(2H + 1) ≤ 30 for n DOFs (the hexapod at H = 1, the strut model up to H = 14: the
+    /// balance's own labels), else the monodromy matrix (cheaper and more accurate at large H:
+    /// docs/stability.md).
+    #[arg(long, value_enum, default_value_t = FloquetArg::Auto)]
+    pub floquet: FloquetArg,
     /// Validate with time-domain up and down sweeps at N log-spaced frequencies over the range
     /// (paper Eq. 17): hollow circles on the plot, sweeps in the JSON, jumps in the summary.
     #[arg(long, value_name = "N", allow_negative_numbers = true)]

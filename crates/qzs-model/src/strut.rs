@@ -168,6 +168,7 @@ impl StrutLaw {
     }
 
     /// Strut stiffness df̄/dx̄.
+    #[inline]
     pub fn stiffness(&self, x: f64) -> f64 {
         match self {
             StrutLaw::Cubic { gamma } => 3.0 * gamma * x * x,
@@ -183,6 +184,7 @@ impl ForceLaw for StrutLaw {
         StrutLaw::force(self, delta)
     }
 
+    #[inline]
     fn stiffness(&self, _element: usize, delta: f64) -> f64 {
         StrutLaw::stiffness(self, delta)
     }

@@ -47,6 +47,7 @@ fn folds(h: usize, (zeta, eta): (f64, f64), (from, to): (f64, f64)) -> (Vec<f64>
         even: false,
         kinematics: StrutKinematics::Small,
         stability: false,
+        floquet: None,
         linear_counterpart: false,
         time_domain_points: None,
         settings: Settings::default(),

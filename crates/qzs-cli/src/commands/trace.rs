@@ -8,8 +8,9 @@ use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::format::number;
 use crate::progress::Progress;
-use crate::{KinematicsArg, LawArg, TraceArgs};
+use crate::{FloquetArg, KinematicsArg, LawArg, TraceArgs};
 use continuation::{ContinuationError, Settings};
+use periodic::provider::FloquetMethod;
 use qzs_model::params::LawKind;
 use qzs_model::response::document::law_name;
 use qzs_model::response::request::{
@@ -286,6 +287,11 @@ pub(crate) fn request(
             KinematicsArg::Exact => StrutKinematics::Exact,
         },
         stability: !args.no_stability,
+        floquet: match args.floquet {
+            FloquetArg::Auto => None,
+            FloquetArg::Hill => Some(FloquetMethod::Hill),
+            FloquetArg::Monodromy => Some(FloquetMethod::Monodromy),
+        },
         linear_counterpart: args.compare_linear,
         time_domain_points,
         settings,

@@ -5,6 +5,7 @@
 
 use crate::output::format::{model_phrase, short, sig};
 use periodic::layout::HarmonicLayout;
+use periodic::provider::FloquetMethod;
 use qzs_model::response::document::{
     BranchDoc, BranchKind, Document, IsolaSearchDoc, JumpDoc, SpecialType, Stability, StopKind,
     SweepEndDoc, TimeDomain, SEGMENT_MATCH_DB,
@@ -53,8 +54,13 @@ fn stability_line(doc: &Document) -> Option<String> {
             })
             .collect()
     };
+    // A file from before the provenance field carries Hill's labels.
+    let method = match doc.provenance.floquet {
+        Some(FloquetMethod::Monodromy) => "the monodromy matrix",
+        Some(FloquetMethod::Hill) | None => "Hill's method",
+    };
     let mut text = format!(
-        "stability (Floquet multipliers by Hill's method): {unstable} of {} points unstable, {marginal} marginal",
+        "stability (Floquet multipliers by {method}): {unstable} of {} points unstable, {marginal} marginal",
         b.points.len()
     );
     for (kind, name) in [

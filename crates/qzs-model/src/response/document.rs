@@ -15,6 +15,7 @@ use crate::time_domain::{Status, SweepResult};
 use continuation::isola_search::SearchCounts;
 use continuation::Settings;
 use periodic::layout::HarmonicLayout;
+use periodic::provider::FloquetMethod;
 use serde::{Deserialize, Serialize};
 
 /// Identifier of the document type.
@@ -342,6 +343,10 @@ pub struct Provenance {
     /// How `--harmonics auto` chose H, when it did.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub harmonic_selection: Option<HarmonicSelection>,
+    /// The Floquet method of the points' stability (`hill` or `monodromy`); absent without
+    /// stability, and in files from builds before the field (whose stability is Hill's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floquet: Option<FloquetMethod>,
     /// Every tolerance and step bound of the continuation engine.
     pub settings: Settings,
 }
@@ -812,6 +817,7 @@ mod tests {
                 harmonics: HarmonicLayout::FIRST,
                 kinematics: "small".into(),
                 harmonic_selection: None,
+                floquet: None,
                 settings: Settings::default(),
             },
             dofs: vec!["Fx".into(), "Fy".into()],
@@ -860,6 +866,30 @@ mod tests {
         let back = Document::from_json(&text).unwrap();
         assert_eq!(back, doc);
         assert_eq!(back.to_json().unwrap(), text);
+    }
+
+    /// `provenance.floquet` is written where stability was computed, after `harmonic_selection`
+    /// and before `settings`; a file without it (from a build before the field, or without
+    /// stability) reads as `None` and writes back to the same bytes; an unknown method is an
+    /// error naming the value.
+    #[test]
+    fn the_floquet_method_is_optional_in_the_provenance() {
+        let mut doc = sample();
+        let older = doc.to_json().unwrap();
+        assert!(!older.contains("\"floquet\": \""), "{older}");
+        let read = Document::from_json(&older).unwrap();
+        assert_eq!(read.provenance.floquet, None);
+        assert_eq!(read.to_json().unwrap(), older);
+        doc.provenance.floquet = Some(FloquetMethod::Monodromy);
+        let text = doc.to_json().unwrap();
+        let at = |key: &str| text.find(key).unwrap_or_else(|| panic!("{key} in {text}"));
+        assert!(at("\"kinematics\"") < at("\"floquet\": \"monodromy\""));
+        assert!(at("\"floquet\": \"monodromy\"") < at("\"settings\""));
+        let back = Document::from_json(&text).unwrap();
+        assert_eq!(back.provenance.floquet, Some(FloquetMethod::Monodromy));
+        let bad = text.replacen("\"floquet\": \"monodromy\"", "\"floquet\": \"shooting\"", 1);
+        let e = Document::from_json(&bad).unwrap_err().to_string();
+        assert!(e.contains("shooting"), "{e}");
     }
 
     #[test]

@@ -99,7 +99,7 @@ pub fn search(
             branch,
         }),
         neighbours: &neighbours,
-        floquet: traced.hill.as_ref().map(|h| h as _),
+        floquet: traced.floquet.as_ref().map(|f| f as _),
         seeds: &seeds,
         progress,
     };

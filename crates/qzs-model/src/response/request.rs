@@ -93,6 +93,7 @@ impl Model {
             harmonics,
             kinematics: "small".into(),
             harmonic_selection: None,
+            floquet: None,
             settings,
         }
     }
@@ -146,8 +147,12 @@ pub struct TraceRequest {
     pub even: bool,
     /// Strut kinematics (exact only for the hexapod).
     pub kinematics: StrutKinematics,
-    /// Floquet stability of every point by Hill's method (and with it the predicted jumps).
+    /// Floquet stability of every point (and with it the predicted jumps).
     pub stability: bool,
+    /// The Floquet method of the stability; `None`: the rule by the size n(2H + 1) of Hill's
+    /// eigenproblem ([`periodic::provider::FloquetMethod::for_balance`]: Hill up to 30, the
+    /// hexapod at H = 1; the monodromy above), applied after `--harmonics auto` has chosen H.
+    pub floquet: Option<periodic::provider::FloquetMethod>,
     /// The closed-form linear counterpart over the range (hexapod only).
     pub linear_counterpart: bool,
     /// Time-domain up and down sweeps at this many log-spaced frequencies over the range.

@@ -1,6 +1,8 @@
 //! The main-branch workflow: the harmonic balance of a [`TraceRequest`] (with the automatic choice
 //! of H when asked for), traced in Ω from the better of two start guesses (falling back to the
-//! other, then to harmonic enrichment), with the 0 dB onset monitors and Hill's stability; then its
+//! other, then to harmonic enrichment), with the 0 dB onset monitors and the Floquet stability of
+//! the request's method (by default Hill's for a small eigenproblem, the monodromy above:
+//! [`FloquetMethod::for_balance`]); then its
 //! document: the branch with its special points, the predicted jumps of slow sweeps, the
 //! time-domain validation with the segment exits, fit-range warnings and the linear counterpart.
 
@@ -29,8 +31,8 @@ use continuation::{
 };
 use periodic::balance::HarmonicBalance;
 use periodic::elongation::Kinematics;
-use periodic::hill::Hill;
 use periodic::layout::{Coefficient, HarmonicLayout};
+use periodic::provider::{FloquetMethod, Provider};
 
 /// Points of the linear-counterpart overlay (log-spaced).
 const LINEAR_SAMPLES: usize = 400;
@@ -347,10 +349,11 @@ fn change_name(kind: ChangeKind) -> &'static str {
 /// periodic point lies on ends, in frequency steps from the jump (qzs_model::stability::jump_exits).
 fn segment_exits(
     hb: &HarmonicBalance<StrutLaw>,
+    method: FloquetMethod,
     branch: &Branch,
     td: &TimeDomain,
 ) -> Result<Vec<SegmentExitDoc>, ResponseError> {
-    let hill = Hill::new(hb)?;
+    let hill = Provider::new(method, hb)?;
     let mut out = Vec::new();
     for sweep in &td.sweeps {
         for found in jump_exits(hb, &hill, branch, sweep, SEGMENT_MATCH_DB) {
@@ -451,15 +454,20 @@ fn end_doc(end: SweepEnd) -> SweepEndDoc {
 }
 
 /// Slow-sweep jumps over `range` from the stability labels, with their landings, and where each
-/// sweep's prediction ends (qzs_model::stability::jumps).
+/// sweep's prediction ends (qzs_model::stability::jumps), the landings labelled by `method`.
 fn predicted_jumps(
     hb: &HarmonicBalance<StrutLaw>,
+    method: FloquetMethod,
     branch: &Branch,
     range: (f64, f64),
 ) -> (Vec<JumpDoc>, Vec<PredictionEndDoc>) {
     let mut jumps = Vec::new();
     let mut ends = Vec::new();
-    for sweep in predict(hb, branch, range, &JumpSettings::default()) {
+    let settings = JumpSettings {
+        floquet: method,
+        ..JumpSettings::default()
+    };
+    for sweep in predict(hb, branch, range, &settings) {
         jumps.extend(sweep.jumps.into_iter().map(jump_doc));
         ends.push(PredictionEndDoc {
             direction: direction_name(sweep.direction).into(),
@@ -531,8 +539,8 @@ pub struct Traced {
     pub branch: Branch,
     /// The continuation settings.
     pub settings: Settings,
-    /// Hill's method over the balance, when stability was asked for.
-    pub hill: Option<Hill<StrutLaw>>,
+    /// The Floquet provider over the balance, when stability was asked for.
+    pub floquet: Option<Provider<StrutLaw>>,
 }
 
 /// The harmonic layout of `request`, and the record of the automatic choice when it made one.
@@ -574,7 +582,8 @@ fn layout(
 ///
 /// # Errors
 /// [`TraceRequest::validate`]'s; [`ResponseError::HarmonicSelection`] when the automatic choice
-/// of H fails, [`ResponseError::Balance`] when the balance or Hill's method cannot be set up,
+/// of H fails, [`ResponseError::Balance`] when the balance or Hill's method (when chosen) cannot
+/// be set up,
 /// [`ResponseError::Trace`] when the branch cannot be started or traced, and
 /// [`ResponseError::Sweep`] when a validation sweep fails.
 pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseError> {
@@ -591,8 +600,11 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
     let (layout, selection) = layout(request, &system, &kinematics)?;
     let hb = HarmonicBalance::with_kinematics(system, layout, kinematics)?;
     let settings = request.settings.clone();
-    let hill = match request.stability {
-        true => Some(Hill::new(&hb)?),
+    let method = request
+        .floquet
+        .unwrap_or(FloquetMethod::for_balance(hb.dofs(), layout.max_harmonic));
+    let floquet = match request.stability {
+        true => Some(Provider::new(method, &hb)?),
         false => None,
     };
     let monitors = OnsetMonitors { hb: &hb };
@@ -602,8 +614,8 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
             Some(observer) => engine.with_observer(observer),
             None => engine,
         };
-        Ok(match &hill {
-            Some(hill) => engine.with_floquet(hill),
+        Ok(match &floquet {
+            Some(provider) => engine.with_floquet(provider),
             None => engine,
         })
     };
@@ -649,11 +661,12 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
     doc.segment_exits = doc
         .time_domain
         .as_ref()
-        .map(|td| segment_exits(&hb, &branch, td))
+        .map(|td| segment_exits(&hb, method, &branch, td))
         .transpose()?;
     doc.provenance.kinematics = hb.kinematics().name().into();
-    if hill.is_some() {
-        let (jumps, ends) = predicted_jumps(&hb, &branch, (from, to));
+    doc.provenance.floquet = floquet.as_ref().map(Provider::method);
+    if floquet.is_some() {
+        let (jumps, ends) = predicted_jumps(&hb, method, &branch, (from, to));
         doc.predicted_jumps = Some(jumps);
         doc.prediction_ends = Some(ends);
     }
@@ -667,6 +680,6 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         balance: hb,
         branch,
         settings,
-        hill,
+        floquet,
     })
 }

@@ -28,7 +28,7 @@ use crate::time_domain::{self, Direction, Status, SweepError, SweepSettings};
 use crate::transmissibility::Transmissibility;
 use continuation::{Branch, ChangeKind, SpecialKind, Stability, StopReason};
 use periodic::balance::HarmonicBalance;
-use periodic::hill::Hill;
+use periodic::provider::{FloquetMethod, Provider};
 
 /// Settings of [`predict`].
 #[derive(Debug, Clone, PartialEq)]
@@ -50,6 +50,8 @@ pub struct JumpSettings {
     pub max_jumps: usize,
     /// A landing solution is on a branch segment when max|x − x_segment| ≤ this · max|x|.
     pub match_tolerance: f64,
+    /// The Floquet method that labels the landing solutions.
+    pub floquet: FloquetMethod,
 }
 
 impl Default for JumpSettings {
@@ -63,6 +65,7 @@ impl Default for JumpSettings {
             max_subharmonic: sweep.max_subharmonic,
             max_jumps: 8,
             match_tolerance: 2e-2,
+            floquet: FloquetMethod::Hill,
         }
     }
 }
@@ -304,7 +307,7 @@ fn nearest_segment(branch: &Branch, x: &[f64], omega: f64) -> Option<(usize, f64
 
 fn state(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &Hill<StrutLaw>,
+    hill: &Provider<StrutLaw>,
     branch: &Branch,
     x: Vec<f64>,
     omega: f64,
@@ -379,7 +382,7 @@ fn settle(
 }
 
 /// Predicted jumps of a slow up-sweep and a slow down-sweep over `range` (Ω_lo, Ω_hi) along
-/// `branch`, traced in Ω (with Floquet data, e.g. from [`Hill`] as the run's Floquet provider; a point without it
+/// `branch`, traced in Ω (with Floquet data, e.g. from [`periodic::hill::Hill`] as the run's Floquet provider; a point without it
 /// counts as stable, so only folds end segments) of `hb`. The up-sweep first, then the down-sweep.
 pub fn predict(
     hb: &HarmonicBalance<StrutLaw>,
@@ -387,7 +390,7 @@ pub fn predict(
     range: (f64, f64),
     settings: &JumpSettings,
 ) -> Vec<SweepPrediction> {
-    let Ok(hill) = Hill::new(hb) else {
+    let Ok(hill) = Provider::new(settings.floquet, hb) else {
         return Vec::new();
     };
     let n = branch.points.len();
@@ -433,7 +436,7 @@ pub fn predict(
 /// One sweep entering the branch at point `entry` (0 or the last).
 fn follow(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &Hill<StrutLaw>,
+    hill: &Provider<StrutLaw>,
     branch: &Branch,
     range: (f64, f64),
     entry: usize,

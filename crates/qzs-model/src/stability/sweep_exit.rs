@@ -13,7 +13,7 @@ use crate::time_domain::{match_jumps, Direction, Status, SweepResult};
 use crate::transmissibility::Transmissibility;
 use continuation::{Branch, ChangeKind, SpecialKind, Stability};
 use periodic::balance::HarmonicBalance;
-use periodic::hill::Hill;
+use periodic::provider::OrbitFloquet;
 
 /// Where a sweep leaves the branch segment it was found on.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,7 +53,7 @@ pub struct JumpExit {
 /// prediction applies). In jump order.
 pub fn jump_exits(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &Hill<StrutLaw>,
+    hill: &(impl OrbitFloquet + ?Sized),
     branch: &Branch,
     sweep: &SweepResult,
     match_db: f64,
@@ -103,7 +103,7 @@ fn largest_modulus(multipliers: &[(f64, f64)]) -> (f64, (f64, f64)) {
 /// first.
 pub fn sweep_exit(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &Hill<StrutLaw>,
+    hill: &(impl OrbitFloquet + ?Sized),
     branch: &Branch,
     (omega, t_db): (f64, &[f64]),
     direction: Direction,
@@ -138,7 +138,7 @@ pub fn sweep_exit(
     candidates.sort_by(|a, b| a.1.total_cmp(&b.1));
     // The nearest segment within the tolerance whose interpolated state is not unstable.
     let (segment, matched, start) = candidates.into_iter().find_map(|(k, d)| {
-        let floquet = hill.floquet(&interpolate(k), &hb.operating_at(omega));
+        let floquet = hill.floquet_at(&interpolate(k), &hb.operating_at(omega));
         (floquet.label() != Stability::Unstable).then_some((k, d, floquet))
     })?;
     let up = direction == Direction::Up;
@@ -153,7 +153,7 @@ pub fn sweep_exit(
         direction,
         |i| points[i].lambda,
         |i| {
-            let floquet = hill.floquet(&points[i].x, &hb.operating_at(points[i].lambda));
+            let floquet = hill.floquet_at(&points[i].x, &hb.operating_at(points[i].lambda));
             hill_at[i] = Some(largest_modulus(&floquet.multipliers));
             floquet.label() == Stability::Unstable
         },

@@ -175,6 +175,7 @@ impl RunOptions {
             even: false,
             kinematics: StrutKinematics::Small,
             stability: true,
+            floquet: None,
             linear_counterpart: self.compare_linear,
             time_domain_points: self.validate,
             settings: Settings::default(),
