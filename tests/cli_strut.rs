@@ -357,3 +357,50 @@ fn a_branch_point_seen_by_both_tests_is_stored_once() {
         .expect(&out);
     assert_eq!(line.trim(), "branch points at Ω = 0.28030", "{out}");
 }
+
+/// `--floquet auto` (the default) is Hill's method at H = 7 (n(2H + 1) = 15 ≤ 30) and the
+/// monodromy at H = 15 (31), recorded in `provenance.floquet` and named in the summary; an
+/// explicit method holds; a bad value is a one-line error naming the option and the values;
+/// without stability the field is absent.
+#[test]
+fn the_floquet_method_follows_the_rule_and_is_recorded() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = ["trace", "--model", "strut", "--from", "0.2", "--to", "3"];
+    for (extra, method, phrase) in [
+        (&["--harmonics", "7"][..], "hill", "by Hill's method"),
+        (
+            &["--harmonics", "15"][..],
+            "monodromy",
+            "by the monodromy matrix",
+        ),
+        (
+            &["--harmonics", "7", "--floquet", "monodromy"][..],
+            "monodromy",
+            "by the monodromy matrix",
+        ),
+    ] {
+        let out = ok_in(
+            dir.path(),
+            &[&base[..], extra, &["--out", "o.json"]].concat(),
+        );
+        assert!(out.contains(phrase), "{extra:?}: {out}");
+        let doc = json(&dir.path().join("o.json"));
+        assert_eq!(doc["provenance"]["floquet"], method, "{extra:?}");
+    }
+    let plain = [&base[..], &["--no-stability", "--out", "n.json"]].concat();
+    ok_in(dir.path(), &plain);
+    assert!(json(&dir.path().join("n.json"))["provenance"]
+        .get("floquet")
+        .is_none());
+    let out = run_in(
+        dir.path(),
+        &[&base[..], &["--floquet", "shooting"]].concat(),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("--floquet") && stderr.contains("auto, hill, monodromy"),
+        "{stderr}"
+    );
+}
