@@ -9,6 +9,7 @@
 mod common;
 use common::converged_h17_branch;
 use continuation::ChangeKind;
+use periodic::provider::FloquetMethod;
 use qzs_model::stability::jumps::{predict, JumpSettings};
 use qzs_model::stability::motion::{classify, MotionKind, MotionSettings};
 use qzs_model::strut_model::StrutModel;
@@ -17,7 +18,11 @@ use qzs_model::time_domain::{Direction, Status};
 #[test]
 fn converged_branch_exits_lead_to_quasi_periodic_motion_at_the_torus_frequency() {
     let (hb, branch) = converged_h17_branch();
-    let sweeps = predict(&hb, &branch, (0.045, 0.3), &JumpSettings::default());
+    let settings = JumpSettings {
+        floquet: FloquetMethod::Monodromy,
+        ..JumpSettings::default()
+    };
+    let sweeps = predict(&hb, &branch, (0.045, 0.3), &settings);
     for sweep in &sweeps {
         assert!(
             !sweep.jumps.is_empty(),

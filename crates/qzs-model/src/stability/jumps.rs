@@ -15,11 +15,14 @@
 //! settling of the time-domain sweeps, [`crate::time_domain`]: k ≤ `max_subharmonic`, relative
 //! tolerance `settle_tolerance`, at most `max_settle_periods` periods). Only period-1 motion can be
 //! a landing: one settled period is Fourier-analysed onto the balance's layout and Newton on the HB
-//! equations at that Ω gives a solution, labelled by Hill and matched to the branch segment that
-//! holds it (linear interpolation between consecutive points). It is the landing when Hill calls it
+//! equations at that Ω gives a solution, labelled by [`JumpSettings::floquet`] (the trace passes
+//! its own method) and matched to the branch segment that
+//! holds it (linear interpolation between consecutive points). It is the landing when that calls it
 //! stable or marginal; an unstable one means the balance at this layout does not represent the
-//! settled motion. When the sweep lands stable on another segment of the branch it goes on from
-//! there, up to `max_jumps` jumps per direction.
+//! settled motion. Motion with no period-k return is integrated further and classified
+//! ([`motion::classify`]: period-k after all, transient, quasi-periodic or chaotic). When the
+//! sweep lands stable on another segment of the branch it goes on from there, up to `max_jumps`
+//! jumps per direction.
 
 use super::leaving::{leaving, Leaving};
 use super::motion::{self, Motion, MotionSettings};
@@ -29,7 +32,7 @@ use crate::time_domain::{self, Direction, Status, SweepError, SweepSettings};
 use crate::transmissibility::Transmissibility;
 use continuation::{Branch, ChangeKind, SpecialKind, Stability, StopReason};
 use periodic::balance::HarmonicBalance;
-use periodic::hill::Hill;
+use periodic::provider::{FloquetMethod, Provider};
 use rayon::prelude::*;
 
 /// Settings of [`predict`].
@@ -54,6 +57,8 @@ pub struct JumpSettings {
     pub match_tolerance: f64,
     /// How motion that settles to no period-k orbit is classified ([`motion::classify`]).
     pub motion: MotionSettings,
+    /// The Floquet method that labels the landing solutions.
+    pub floquet: FloquetMethod,
 }
 
 impl Default for JumpSettings {
@@ -68,6 +73,7 @@ impl Default for JumpSettings {
             max_jumps: 8,
             match_tolerance: 2e-2,
             motion: MotionSettings::default(),
+            floquet: FloquetMethod::Hill,
         }
     }
 }
@@ -316,7 +322,7 @@ fn nearest_segment(branch: &Branch, x: &[f64], omega: f64) -> Option<(usize, f64
 
 fn state(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &Hill<StrutLaw>,
+    hill: &Provider<StrutLaw>,
     branch: &Branch,
     x: Vec<f64>,
     omega: f64,
@@ -397,7 +403,7 @@ fn settle(
 }
 
 /// Predicted jumps of a slow up-sweep and a slow down-sweep over `range` (Ω_lo, Ω_hi) along
-/// `branch`, traced in Ω (with Floquet data, e.g. from [`Hill`] as the run's Floquet provider; a point without it
+/// `branch`, traced in Ω (with Floquet data, e.g. from [`periodic::hill::Hill`] as the run's Floquet provider; a point without it
 /// counts as stable, so only folds end segments) of `hb`. The up-sweep first, then the down-sweep.
 pub fn predict(
     hb: &HarmonicBalance<StrutLaw>,
@@ -405,7 +411,7 @@ pub fn predict(
     range: (f64, f64),
     settings: &JumpSettings,
 ) -> Vec<SweepPrediction> {
-    let Ok(hill) = Hill::new(hb) else {
+    let Ok(hill) = Provider::new(settings.floquet, hb) else {
         return Vec::new();
     };
     let n = branch.points.len();
@@ -452,7 +458,7 @@ pub fn predict(
 /// One sweep entering the branch at point `entry` (0 or the last).
 fn follow(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &Hill<StrutLaw>,
+    hill: &Provider<StrutLaw>,
     branch: &Branch,
     range: (f64, f64),
     entry: usize,
