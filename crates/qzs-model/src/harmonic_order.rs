@@ -22,9 +22,7 @@
 
 use crate::strut::StrutLaw;
 use crate::transmissibility::Transmissibility;
-use continuation::{
-    Branch, ContinuationError, Corrector, NewtonOptions, Problem, ResidualNorm, Settings,
-};
+use continuation::{Branch, ContinuationError, Corrector, NewtonOptions, Problem, ResidualNorm};
 use periodic::balance::{HarmonicBalance, HbError, HbParameter};
 use periodic::elongation::Kinematics;
 use periodic::layout::HarmonicLayout;
@@ -39,27 +37,18 @@ pub struct OrderSettings {
     pub max_harmonic: usize,
     /// Odd harmonics only (H = 1, 3, 5, …); otherwise H = 1, 2, 3, … with the mean.
     pub odd_only: bool,
-    /// Frequency range traced, Ω_from → Ω_to.
-    pub from: f64,
-    /// End of the frequency range.
-    pub to: f64,
-    /// Continuation settings of every trace.
-    pub continuation: Settings,
     /// Largest move of a fold (in Ω) between H and H + 2 accepted.
     pub fold_tolerance: f64,
 }
 
 impl OrderSettings {
-    /// Tolerance `tolerance_db`, cap 25, odd harmonics, Ω from 0.01 to 10, default continuation,
-    /// folds to 1e-5 in Ω (the fold-list convergence of docs/multi-harmonic.md §2).
+    /// Tolerance `tolerance_db`, cap 25, odd harmonics, folds to 1e-5 in Ω (the fold-list
+    /// convergence of docs/multi-harmonic.md §2).
     pub fn new(tolerance_db: f64) -> Self {
         OrderSettings {
             tolerance_db,
             max_harmonic: 25,
             odd_only: true,
-            from: 0.01,
-            to: 10.0,
-            continuation: Settings::default(),
             fold_tolerance: 1e-5,
         }
     }
@@ -116,7 +105,8 @@ pub enum OrderError {
 }
 
 /// Raises H until the response and its fold list change by less than the tolerances (module
-/// docs); `trace` traces the main branch of a balance over [`OrderSettings::from`, `to`].
+/// docs); `trace` traces the main branch of a balance (its range and continuation settings are
+/// the caller's).
 pub fn select_harmonics(
     system: &SecondOrderSystem<StrutLaw>,
     kinematics: &Kinematics,

@@ -5,13 +5,14 @@
 mod common;
 
 use common::{central_difference, relative_error, Lcg};
-use continuation::{Branch, Continuation, ContinuationError, Problem, Settings, StopReason};
+use continuation::{Branch, Continuation, Problem, Settings, StopReason};
 use nalgebra::DMatrix;
 use periodic::balance::faer_view;
 use periodic::balance::HarmonicBalance;
 use periodic::elongation::Kinematics;
 use periodic::layout::HarmonicLayout;
-use qzs_model::harmonic_order::{select_harmonics, OrderSettings};
+use periodic::system::SecondOrderSystem;
+use qzs_model::harmonic_order::{select_harmonics, HarmonicOrder, OrderSettings};
 use qzs_model::kinematics::ExactKinematics;
 use qzs_model::params::{LawKind, Params};
 use qzs_model::platform::platform;
@@ -106,14 +107,18 @@ fn hexapod_fold_list_converges_in_h() {
     assert!(moved < 1e-4, "{moved:e}");
 }
 
-/// The response workflow's trace over the settings' range (its windowed start).
-fn windowed(
+/// The automatic choice for `system` over `range`, each H traced as the response workflow traces
+/// (its windowed start, default continuation settings).
+fn auto(
+    system: &SecondOrderSystem<StrutLaw>,
     settings: &OrderSettings,
-) -> impl Fn(&HarmonicBalance<StrutLaw>) -> Result<Branch, ContinuationError> + '_ {
-    move |hb| {
-        let engine = || Continuation::new(hb, settings.continuation.clone());
-        run_from_guesses(hb, engine, (settings.from, settings.to))
-    }
+    range: (f64, f64),
+) -> HarmonicOrder {
+    let trace = |hb: &HarmonicBalance<StrutLaw>| {
+        let engine = || Continuation::new(hb, Settings::default());
+        run_from_guesses(hb, engine, range)
+    };
+    select_harmonics(system, &Kinematics::Small, settings, &trace).unwrap()
 }
 
 #[test]
@@ -122,13 +127,7 @@ fn auto_harmonics_notices_that_h1_is_not_enough_at_light_damping() {
         max_harmonic: 3,
         ..OrderSettings::new(0.1)
     };
-    let order = select_harmonics(
-        &platform(&params(0.01)),
-        &Kinematics::Small,
-        &settings,
-        &windowed(&settings),
-    )
-    .unwrap();
+    let order = auto(&platform(&params(0.01)), &settings, (0.01, 10.0));
     println!("{:#?}", order.history);
     let first = &order.history[0];
     assert_eq!(first.max_harmonic, 1);
@@ -145,18 +144,10 @@ fn auto_harmonics_notices_that_h1_is_not_enough_at_light_damping() {
 #[test]
 fn auto_harmonics_reaches_the_converged_orbit_at_light_damping() {
     let settings = OrderSettings {
-        from: 0.045,
-        to: 0.3,
         max_harmonic: 21,
         ..OrderSettings::new(0.05)
     };
-    let order = select_harmonics(
-        &platform(&params(0.01)),
-        &Kinematics::Small,
-        &settings,
-        &windowed(&settings),
-    )
-    .unwrap();
+    let order = auto(&platform(&params(0.01)), &settings, (0.045, 0.3));
     for step in &order.history {
         println!("{step:?}");
     }
@@ -171,18 +162,11 @@ fn auto_harmonics_reaches_the_converged_orbit_at_light_damping() {
 
 #[test]
 fn auto_harmonics_converges_on_the_strut_model() {
-    let settings = OrderSettings {
-        from: 0.2,
-        to: 3.0,
-        ..OrderSettings::new(1e-4)
-    };
-    let order = select_harmonics(
+    let order = auto(
         &StrutModel::default().system(),
-        &Kinematics::Small,
-        &settings,
-        &windowed(&settings),
-    )
-    .unwrap();
+        &OrderSettings::new(1e-4),
+        (0.2, 3.0),
+    );
     for step in &order.history {
         println!("{step:?}");
     }

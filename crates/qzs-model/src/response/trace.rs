@@ -569,9 +569,6 @@ fn layout(
             let order = OrderSettings {
                 max_harmonic: max,
                 odd_only,
-                from: request.from,
-                to: request.to,
-                continuation: request.settings.clone(),
                 ..OrderSettings::new(tolerance_db)
             };
             let settings = &request.settings;

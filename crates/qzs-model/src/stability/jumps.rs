@@ -87,7 +87,7 @@ pub struct JumpState {
     pub x: Vec<f64>,
     /// Fundamental transmissibility per DOF (dB, Eq. 16).
     pub t_db: Vec<f64>,
-    /// Hill label of the solution.
+    /// Stability label of the solution (by [`JumpSettings::floquet`]).
     pub stability: Stability,
     /// Branch segment holding it: it lies between `points[k]` and `points[k + 1]`.
     pub segment: Option<usize>,
@@ -139,7 +139,7 @@ pub struct PredictedJump {
 }
 
 impl PredictedJump {
-    /// Where the sweep lands: the balance's solution from period-1 motion, when Hill calls it
+    /// Where the sweep lands: the balance's solution from period-1 motion, when its label is
     /// stable or marginal. None when the motion is not period-1, Newton failed, or the balance's
     /// solution is unstable (the balance does not represent the settled motion).
     pub fn landing(&self) -> Option<&JumpState> {
@@ -322,7 +322,7 @@ fn nearest_segment(branch: &Branch, x: &[f64], omega: f64) -> Option<(usize, f64
 
 fn state(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &Provider<StrutLaw>,
+    provider: &Provider<StrutLaw>,
     branch: &Branch,
     x: Vec<f64>,
     omega: f64,
@@ -337,7 +337,7 @@ fn state(
     JumpState {
         omega,
         t_db: hb.transmissibility(&x, &op),
-        stability: hill.floquet(&x, &op).label(),
+        stability: provider.floquet(&x, &op).label(),
         x,
         segment,
         distance,
@@ -374,7 +374,6 @@ fn settle(
     };
     let run = time_domain::sweep(&system, &[omega], Direction::Up, &settings, None)?;
     let point = &run.points[0];
-    let steps = time_check::steps_per_period(hb, x, &op);
     // Further periods at the step count the settling integration ended with.
     let motion = (point.status == Status::NotPeriodic).then(|| {
         let steps = point.steps_per_period;
@@ -392,6 +391,7 @@ fn settle(
         return Ok((settled, None));
     }
     // One more period from the settled state (phase 0: the window is whole periods), sampled.
+    let steps = time_check::steps_per_period(hb, x, &op);
     let mut samples = vec![vec![0.0; n]; steps];
     let (u0, v0) = point.final_state.split_at(n);
     time_check::integrate(&system, omega, u0, v0, 1, steps, |p, k, u, _| {
@@ -411,7 +411,7 @@ pub fn predict(
     range: (f64, f64),
     settings: &JumpSettings,
 ) -> Vec<SweepPrediction> {
-    let Ok(hill) = Provider::new(settings.floquet, hb) else {
+    let Ok(provider) = Provider::new(settings.floquet, hb) else {
         return Vec::new();
     };
     let n = branch.points.len();
@@ -428,7 +428,7 @@ pub fn predict(
                 .into_iter()
                 .find(|&i| on(branch.points[i].lambda, start))
             {
-                Some(entry) => follow(hb, &hill, branch, (lo, hi), entry, direction, settings),
+                Some(entry) => follow(hb, &provider, branch, (lo, hi), entry, direction, settings),
                 None => {
                     // The branch end nearest to where the sweep starts.
                     let near = if (branch.points[0].lambda - start).abs()
@@ -458,7 +458,7 @@ pub fn predict(
 /// One sweep entering the branch at point `entry` (0 or the last).
 fn follow(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &Provider<StrutLaw>,
+    provider: &Provider<StrutLaw>,
     branch: &Branch,
     range: (f64, f64),
     entry: usize,
@@ -479,7 +479,7 @@ fn follow(
         };
         let from = JumpState {
             segment: Some(after),
-            ..state(hb, hill, branch, x.clone(), omega, 0.0, f64::INFINITY)
+            ..state(hb, provider, branch, x.clone(), omega, 0.0, f64::INFINITY)
         };
         let landing_omega = match direction {
             Direction::Up => omega * (1.0 + settings.offset),
@@ -491,7 +491,7 @@ fn follow(
                 .solve_at(guess.clone(), &hb.operating_at(landing_omega))
                 .map(|(x, r)| {
                     let tolerance = settings.match_tolerance;
-                    state(hb, hill, branch, x, landing_omega, r, tolerance)
+                    state(hb, provider, branch, x, landing_omega, r, tolerance)
                 }),
             _ => None,
         };

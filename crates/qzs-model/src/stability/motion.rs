@@ -143,8 +143,9 @@ pub fn classify(
         return verdict(MotionKind::Transient, None, None);
     }
     let coordinate = (0..2 * n)
-        .max_by(|&a, &b| variance(&strobe, a).total_cmp(&variance(&strobe, b)))
-        .unwrap_or(0);
+        .map(|c| (c, variance(&strobe, c)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(0, |(c, _)| c);
     let phi: Vec<f64> = strobe.iter().map(|s| s[coordinate]).collect();
     let k = zero_one_k(&phi, 100);
     let kind = match k {

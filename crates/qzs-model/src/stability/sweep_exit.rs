@@ -5,7 +5,7 @@
 //! at the first loss of stability; a real sweep may go on through a band of non-periodic motion
 //! and come back onto another stable segment of the same branch. Given a periodic time-domain
 //! point (its Ω and fundamental transmissibility per DOF), [`sweep_exit`] finds the segment it is
-//! on and follows that segment, with Hill's method point by point, to where it ends.
+//! on and follows that segment, with the caller's Floquet method point by point, to where it ends.
 
 use super::leaving::{leaving, sweep_end, turns_back, Leaving};
 use crate::strut::StrutLaw;
@@ -53,7 +53,7 @@ pub struct JumpExit {
 /// prediction applies). In jump order.
 pub fn jump_exits(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &(impl OrbitFloquet + ?Sized),
+    provider: &(impl OrbitFloquet + ?Sized),
     branch: &Branch,
     sweep: &SweepResult,
     match_db: f64,
@@ -69,7 +69,7 @@ pub fn jump_exits(
                 .find(|p| p.omega == jump.omega_before && p.status == Status::Periodic)?;
             let exit = sweep_exit(
                 hb,
-                hill,
+                provider,
                 branch,
                 (before.omega, &before.fundamental_db),
                 sweep.direction,
@@ -98,12 +98,12 @@ fn largest_modulus(multipliers: &[(f64, f64)]) -> (f64, (f64, f64)) {
 /// its fundamental transmissibility per DOF is `t_db`: of the segments bracketing `omega` whose
 /// interpolated T₁ is within `match_db` (max over DOFs), the nearest whose interpolated state is
 /// not unstable; from there the branch is followed in the sweep direction while Ω moves that way,
-/// Hill's labels point by point, to the first unstable point (Marginal counts as stable) or the
+/// the Floquet labels of `provider` point by point, to the first unstable point (Marginal counts as stable) or the
 /// fold where Ω turns ([`leaving`]). None when no stable segment matches or when the branch ends
 /// first.
 pub fn sweep_exit(
     hb: &HarmonicBalance<StrutLaw>,
-    hill: &(impl OrbitFloquet + ?Sized),
+    provider: &(impl OrbitFloquet + ?Sized),
     branch: &Branch,
     (omega, t_db): (f64, &[f64]),
     direction: Direction,
@@ -138,14 +138,14 @@ pub fn sweep_exit(
     candidates.sort_by(|a, b| a.1.total_cmp(&b.1));
     // The nearest segment within the tolerance whose interpolated state is not unstable.
     let (segment, matched, start) = candidates.into_iter().find_map(|(k, d)| {
-        let floquet = hill.floquet_at(&interpolate(k), &hb.operating_at(omega));
+        let floquet = provider.floquet_at(&interpolate(k), &hb.operating_at(omega));
         (floquet.label() != Stability::Unstable).then_some((k, d, floquet))
     })?;
     let up = direction == Direction::Up;
     let forward = (points[segment + 1].lambda > points[segment].lambda) == up;
     let first = if forward { segment } else { segment + 1 };
-    // Hill at each point the walk reaches: the largest multiplier modulus and that multiplier.
-    let mut hill_at: Vec<Option<(f64, (f64, f64))>> = vec![None; points.len()];
+    // The Floquet data at each point the walk reaches: the largest multiplier modulus and that multiplier.
+    let mut largest_at: Vec<Option<(f64, (f64, f64))>> = vec![None; points.len()];
     let walk = leaving(
         points.len(),
         first,
@@ -153,8 +153,8 @@ pub fn sweep_exit(
         (direction, sweep_end(points, |p| p.lambda, direction)),
         |i| points[i].lambda,
         |i| {
-            let floquet = hill.floquet_at(&points[i].x, &hb.operating_at(points[i].lambda));
-            hill_at[i] = Some(largest_modulus(&floquet.multipliers));
+            let floquet = provider.floquet_at(&points[i].x, &hb.operating_at(points[i].lambda));
+            largest_at[i] = Some(largest_modulus(&floquet.multipliers));
             floquet.label() == Stability::Unstable
         },
     );
@@ -179,7 +179,7 @@ pub fn sweep_exit(
         Leaving::Ends { .. } | Leaving::PassesEnd { .. } => None,
         Leaving::Turns { at, .. } => Some(fold_at(walk, points[at].lambda, at)),
         Leaving::LosesStability { last, next } => {
-            let (modulus, (re, im)) = hill_at[next]?;
+            let (modulus, (re, im)) = largest_at[next]?;
             let ahead = if forward {
                 next + 1
             } else {
@@ -198,7 +198,7 @@ pub fn sweep_exit(
             }
             // The crossing of |μ| = 1 from the measured point or the last point followed; at the
             // last one when it is already there (marginal).
-            let (last_omega, last_modulus) = match hill_at[last] {
+            let (last_omega, last_modulus) = match largest_at[last] {
                 Some((m, _)) if last != first => (points[last].lambda, m),
                 _ => (omega, largest_modulus(&start.multipliers).0),
             };
