@@ -40,9 +40,9 @@ pub(crate) fn locate_branch_point<P: Problem + ?Sized>(
     s: &Settings,
 ) -> (f64, SpecialPoint) {
     let mut reference = None;
-    let located = locate_on_arc(problem, corr, arc, s, s.branch_point_tol, |tr| {
+    let located = locate_on_arc(problem, corr, arc, s, s.branch_point_tol, None, |tr| {
         let r = *reference.get_or_insert(tr.det.log_abs);
-        tr.det.sign * (tr.det.log_abs - r).exp()
+        (tr.det.sign * (tr.det.log_abs - r).exp(), 0.0)
     });
     (
         located.s,

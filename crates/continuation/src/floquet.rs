@@ -115,12 +115,19 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
     let mut out: Vec<(f64, StabilityChange)> = Vec::new();
     let mut j = lo;
     while j < hi {
-        let located = locate_on_arc(problem, corr, arc, s, s.stability_tol, |tr| {
-            floquet
-                .floquet(&tr.y[..n], tr.p)
-                .map_or(0.0, |f| f.sorted_margin(j))
+        // The Floquet data of the last trial: the located point's, when the locator ends on it.
+        let mut last: Option<(Vec<f64>, Option<Floquet>)> = None;
+        let ends = Some((fa.sorted_margin(j).0, fb.sorted_margin(j).0));
+        let located = locate_on_arc(problem, corr, arc, s, s.stability_tol, ends, |tr| {
+            let at = floquet.floquet(&tr.y[..n], tr.p);
+            let margin = at.as_ref().map_or((0.0, 0.0), |f| f.sorted_margin(j));
+            last = Some((tr.y.to_vec(), at));
+            margin
         });
-        let at = floquet.floquet(&located.y[..n], corr.params_at(located.y[n]));
+        let at = match last {
+            Some((y, at)) if y == located.y => at,
+            _ => floquet.floquet(&located.y[..n], corr.params_at(located.y[n])),
+        };
         let mu = at
             .as_ref()
             .map_or((f64::NAN, f64::NAN), |f| f.critical(0.0));

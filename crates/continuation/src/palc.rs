@@ -622,9 +622,15 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
     fn bound_point(&mut self, arc: &Arc, bound: f64, index: usize) -> (f64, Point) {
         let n = arc.y.len() - 1;
         let s = &self.settings;
-        let located = locate_on_arc(self.problem, &mut self.corr, arc, s, s.step_tol, |tr| {
-            tr.y[n] - bound
-        });
+        let located = locate_on_arc(
+            self.problem,
+            &mut self.corr,
+            arc,
+            s,
+            s.step_tol,
+            None,
+            |tr| (tr.y[n] - bound, 0.0),
+        );
         let mut y = located.y.clone();
         y[n] = bound;
         self.corr.set_lambda(bound);
