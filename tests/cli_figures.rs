@@ -9,6 +9,10 @@
 //! | Fig. 2 force and stiffness values (closed forms) | 1e-9 absolute |
 //! | number of curves, of points, of folds and of jumps | exact |
 //!
+//! Each rendered SVG is also checked for what a reader relies on (`common::assert_readable`): one
+//! legend, covering no plot area; every text on the canvas, clear of the others, with no literal
+//! `_`; a detail panel for each panel whose branches fold.
+//!
 //! Those tolerances only absorb floating-point differences between machines: a change of the
 //! model or of the continuation settings fails them, and the committed figures must then be
 //! regenerated (`qzs-cont figure N --out docs/figures`). So that the comparison cannot pass
@@ -54,6 +58,19 @@ fn generate(n: u32) -> (Value, Value) {
         .collect();
     assert_eq!(names.len(), 3, "exactly three files: {names:?}");
     let fresh = json(&out.join(format!("fig{n}.json")));
+    // A detail panel for each panel whose branches fold, from the figure's own data.
+    let folding = fresh["panels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| {
+            p["curves"].as_array().unwrap().iter().any(|c| {
+                c["kind"] == "harmonic_balance"
+                    && c["key"]["folds"].as_array().is_some_and(|f| !f.is_empty())
+            })
+        })
+        .count();
+    assert_readable(&format!("fig{n}.svg"), &svg, folding);
     assert_eq!(fresh["schema"], "qzs-cont/figure");
     assert_eq!(fresh["schema_version"], 1);
     assert_eq!(fresh["figure"], n);

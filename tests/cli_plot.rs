@@ -66,6 +66,11 @@ fn svg_and_png_are_valid_and_solid_for_unknown_labels() {
     );
     assert_eq!(dashes, 0, "no unstable label, so no dashes");
     assert!(svg.contains("T(Fx)") && svg.contains("T(Mz)") && svg.contains("linear counterpart"));
+    assert!(
+        svg.contains("stability not computed") && !svg.contains("not classified"),
+        "the legend says what solid means without stability"
+    );
+    assert_readable("a.svg", &svg, 0);
 
     ok_in(
         dir.path(),
@@ -74,7 +79,12 @@ fn svg_and_png_are_valid_and_solid_for_unknown_labels() {
         ],
     );
     let (w, h, rgb) = decode_png(&dir.path().join("a.png"));
-    assert_eq!((w, h), (1040, 444), "1×2 panels for two DOFs");
+    // 1×2 cells of 500×360 under a 40 px title, and the legend column right of them.
+    assert_eq!(h, 400, "one row of panels");
+    assert!(
+        (1150..1400).contains(&w),
+        "two panels and the legend: {w} px"
+    );
     // The title strip holds only text: with no rendered glyphs it would be blank.
     assert!(
         dark_pixels(w, &rgb, 0..40) > 200,
@@ -113,26 +123,36 @@ fn unstable_labels_are_dashed_and_split_where_the_label_changes() {
     assert!(solid >= 2, "stable and unknown parts are solid: {solid}");
     assert!(dashes >= 5, "the unstable part is dashed: {dashes}");
     assert!(
-        svg.contains("unstable"),
+        svg.contains("unstable (dashed)"),
         "legend entry for the unstable part"
     );
+    assert_readable("l.svg", &svg, 0);
     // The solid runs and the dashes meet: the dashed part starts where the first solid run ends.
-    let lines = polylines(&svg, BRANCH0);
-    let solid_runs: Vec<_> = lines.iter().filter(|p| p.len() > 3).collect();
-    let first_end = *solid_runs[0].last().unwrap();
+    let lines = styled_polylines(&svg, BRANCH0);
+    let first_end = *lines
+        .iter()
+        .find(|p| p.dashes.is_empty() && p.points.len() > 3)
+        .expect("a solid run")
+        .points
+        .last()
+        .unwrap();
     let nearest = lines
         .iter()
-        .filter(|p| p.len() <= 3)
-        .map(|p| (p[0].0 - first_end.0).hypot(p[0].1 - first_end.1))
+        .filter(|p| !p.dashes.is_empty() && p.points.len() > 3)
+        .map(|p| (p.points[0].0 - first_end.0).hypot(p.points[0].1 - first_end.1))
         .fold(f64::INFINITY, f64::min);
     assert!(
         nearest < 1.5,
-        "a dash starts at the end of the solid run ({nearest} px away)"
+        "the dashed run starts at the end of the solid run ({nearest} px away)"
     );
 
     ok_in(dir.path(), &["plot", "labelled.json", "--out", "l.png"]);
     let (w, h, rgb) = decode_png(&dir.path().join("l.png"));
-    assert_eq!((w, h), (1560, 844), "2×3 panels for six DOFs");
+    assert_eq!(h, 40 + 2 * 360, "2×3 panels for six DOFs");
+    assert!(
+        (1650..1900).contains(&w),
+        "three panels a row and the legend: {w} px"
+    );
     assert!(
         dark_pixels(w, &rgb, 0..40) > 200,
         "title text did not render"
@@ -152,5 +172,61 @@ fn plot_redraws_the_same_figure_as_trace() {
     assert_eq!(
         std::fs::read(dir.path().join("t.svg")).unwrap(),
         std::fs::read(dir.path().join("p.svg")).unwrap()
+    );
+}
+
+#[test]
+fn a_folding_branch_gets_a_detail_panel_per_dof_over_its_fold_band() {
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            "trace", "--from", "0.05", "--to", "0.3", "--zeta", "0.01", "--dof", "Fz,Mz", "--out",
+            "f.json", "--plot", "f.svg",
+        ],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("f.svg")).unwrap();
+    let r = assert_readable("f.svg", &svg, 2);
+    assert_eq!(r.panels, (4, 2), "an overview and a detail per DOF");
+    // The detail's caption names its Ω range: the folds' band, widened by 12 % of its width in
+    // ln Ω on each side.
+    let doc = json(&dir.path().join("f.json"));
+    let folds: Vec<f64> = doc["branches"][0]["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "fold")
+        .map(|s| f(&s["omega"]))
+        .collect();
+    assert!(folds.len() >= 4, "{} folds", folds.len());
+    let lo = folds.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = folds.iter().copied().fold(0.0, f64::max);
+    let pad = ((hi / lo).ln() * 0.12).exp();
+    let caption = r
+        .texts
+        .iter()
+        .find(|(t, _)| t.starts_with("T(Fz), detail: Ω "))
+        .expect("the detail's caption")
+        .0
+        .clone();
+    let range: Vec<f64> = caption["T(Fz), detail: Ω ".len()..]
+        .split('–')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(
+        (range[0] / (lo / pad) - 1.0).abs() < 1e-3,
+        "{caption} vs {}",
+        lo / pad
+    );
+    assert!(
+        (range[1] / (hi * pad) - 1.0).abs() < 1e-3,
+        "{caption} vs {}",
+        hi * pad
+    );
+    // One legend line for the folds, though every panel shows them.
+    assert_eq!(
+        r.texts.iter().filter(|(t, _)| t == "fold").count(),
+        1,
+        "fold is in the legend once"
     );
 }

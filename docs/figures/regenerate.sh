@@ -5,8 +5,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release -p qzs-cli
-qzs_cont=target/release/qzs-cont
+qzs_cont="${CARGO_TARGET_DIR:-target}/release/qzs-cont"
 out=docs/figures
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
 
 for n in 2 3 4 5; do
     "$qzs_cont" figure "$n" --out "$out" > /dev/null
@@ -14,5 +16,7 @@ done
 "$qzs_cont" trace --from 0.01 --to 10 --compare-linear --plot "$out/trace-example.svg" > /dev/null
 "$qzs_cont" trace --from 0.01 --to 10 --compare-linear --plot "$out/trace-example.png" > /dev/null
 "$qzs_cont" trace --from 0.01 --to 10 --zeta 0.01 --dof Fz,Mz --validate 200 \
-    --plot "$out/trace-zeta001.png" > /dev/null
+    --out "$tmp/zeta001.json" --plot "$out/trace-zeta001.png" > /dev/null
+# The same trace as the interactive page (redrawn from its JSON: no second computation).
+"$qzs_cont" plot "$tmp/zeta001.json" --dof Fz,Mz --out "$out/trace-zeta001.html"
 echo "regenerated: $(ls "$out" | grep -v regenerate.sh | tr '\n' ' ')"

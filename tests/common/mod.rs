@@ -50,8 +50,16 @@ pub fn json(path: &Path) -> serde_json::Value {
 /// The colour of branch 0 in plots.
 pub const BRANCH0: &str = "#1F77B4";
 
-/// Polylines of stroke `colour` in an SVG: each as its list of points.
-pub fn polylines(svg: &str, colour: &str) -> Vec<Vec<(f64, f64)>> {
+/// A polyline of an SVG: its points and its dash pattern (empty when solid).
+pub struct Polyline {
+    /// Points in pixels.
+    pub points: Vec<(f64, f64)>,
+    /// `stroke-dasharray` values in pixels (dash, gap, …); empty for a solid stroke.
+    pub dashes: Vec<f64>,
+}
+
+/// Polylines of stroke `colour` in an SVG, with their dash patterns.
+pub fn styled_polylines(svg: &str, colour: &str) -> Vec<Polyline> {
     let doc = roxmltree::Document::parse(svg).expect("the SVG parses");
     doc.descendants()
         .filter(|n| n.has_tag_name("polyline"))
@@ -59,33 +67,192 @@ pub fn polylines(svg: &str, colour: &str) -> Vec<Vec<(f64, f64)>> {
             n.attribute("stroke")
                 .is_some_and(|s| s.eq_ignore_ascii_case(colour))
         })
-        .map(|n| {
-            n.attribute("points")
+        .map(|n| Polyline {
+            points: n
+                .attribute("points")
                 .unwrap_or("")
                 .split_whitespace()
                 .filter_map(|p| {
                     let (x, y) = p.split_once(',')?;
                     Some((x.parse().ok()?, y.parse().ok()?))
                 })
-                .collect()
+                .collect(),
+            dashes: n
+                .attribute("stroke-dasharray")
+                .unwrap_or("")
+                .split([' ', ','])
+                .filter_map(|v| v.parse().ok())
+                .collect(),
         })
         .collect()
 }
 
-fn length(p: &[(f64, f64)]) -> f64 {
+/// Polylines of stroke `colour` in an SVG: each as its list of points.
+pub fn polylines(svg: &str, colour: &str) -> Vec<Vec<(f64, f64)>> {
+    styled_polylines(svg, colour)
+        .into_iter()
+        .map(|p| p.points)
+        .collect()
+}
+
+/// Length in pixels of a polyline.
+pub fn length(p: &[(f64, f64)]) -> f64 {
     p.windows(2)
         .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
         .sum()
 }
 
-/// (solid strokes, dash strokes) of a colour: a solid stroke is a polyline longer than 30 px,
-/// a dash one of at most 10 px (the dash length is 9 px).
+/// (solid strokes, dash strokes) of a colour: a solid stroke is an undashed polyline longer than
+/// 30 px; a dashed polyline of length L with dash pattern period P (dash + gap, at most 12 px)
+/// counts as ⌈L / P⌉ dashes, the dashes a reader sees.
 pub fn strokes(svg: &str, colour: &str) -> (usize, usize) {
-    let lines = polylines(svg, colour);
-    let solid = lines.iter().filter(|p| length(p) > 30.0).count();
+    let lines = styled_polylines(svg, colour);
+    let solid = lines
+        .iter()
+        .filter(|p| p.dashes.is_empty() && length(&p.points) > 30.0)
+        .count();
     let dashes = lines
         .iter()
-        .filter(|p| p.len() >= 2 && length(p) <= 10.0)
-        .count();
+        .filter(|p| !p.dashes.is_empty())
+        .map(|p| {
+            let period: f64 = p.dashes.iter().sum();
+            assert!(period > 0.0 && period <= 12.0, "dash period {period} px");
+            (length(&p.points) / period).ceil() as usize
+        })
+        .sum();
     (solid, dashes)
+}
+
+/// What a reader relies on in a plot's SVG, as laid out by resvg's own parser (usvg) with the
+/// shipped font: the canvas, every text with its bounding box, the legends, the panels.
+pub struct Readable {
+    /// Canvas (width, height), px.
+    pub canvas: (f64, f64),
+    /// Every text: its characters and its box (left, top, right, bottom), px.
+    pub texts: Vec<(String, [f64; 4])>,
+    /// Groups of class `legend`.
+    pub legends: usize,
+    /// Groups of class `panel`, and of those the detail panels.
+    pub panels: (usize, usize),
+    /// The legend's box and the panels' plot areas (left, top, right, bottom), px.
+    pub legend_box: Option<[f64; 4]>,
+    /// Plot areas (the clip rectangles), px.
+    pub plot_areas: Vec<[f64; 4]>,
+}
+
+fn rect_of(n: roxmltree::Node) -> [f64; 4] {
+    let a = |k: &str| {
+        n.attribute(k)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    [a("x"), a("y"), a("x") + a("width"), a("y") + a("height")]
+}
+
+fn collect_texts(group: &resvg::usvg::Group, out: &mut Vec<(String, [f64; 4])>) {
+    for node in group.children() {
+        match node {
+            resvg::usvg::Node::Group(g) => collect_texts(g, out),
+            resvg::usvg::Node::Text(t) => {
+                let b = t.abs_bounding_box();
+                let chars: String = t.chunks().iter().map(|c| c.text()).collect();
+                out.push((
+                    chars,
+                    [
+                        b.left().into(),
+                        b.top().into(),
+                        b.right().into(),
+                        b.bottom().into(),
+                    ],
+                ));
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Lays `svg` out and reads the properties of [`Readable`].
+pub fn readable(svg: &str) -> Readable {
+    let doc = roxmltree::Document::parse(svg).expect("the SVG parses");
+    let class_of = |n: &roxmltree::Node| n.attribute("class").unwrap_or("").to_string();
+    let groups: Vec<_> = doc.descendants().filter(|n| n.has_tag_name("g")).collect();
+    let legend_nodes: Vec<_> = groups.iter().filter(|n| class_of(n) == "legend").collect();
+    let legend_box = legend_nodes
+        .first()
+        .and_then(|g| g.children().find(|c| c.has_tag_name("rect")).map(rect_of));
+    let plot_areas = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("clipPath"))
+        .filter_map(|c| c.children().find(|r| r.has_tag_name("rect")).map(rect_of))
+        .collect();
+    let panels = groups
+        .iter()
+        .filter(|n| class_of(n).split(' ').any(|c| c == "panel"))
+        .count();
+    let details = groups
+        .iter()
+        .filter(|n| class_of(n).split(' ').any(|c| c == "detail"))
+        .count();
+    let mut options = resvg::usvg::Options::default();
+    options
+        .fontdb_mut()
+        .load_font_data(dejavu::sans::regular().to_vec());
+    options
+        .fontdb_mut()
+        .load_font_data(dejavu::sans::bold().to_vec());
+    options.fontdb_mut().set_sans_serif_family("DejaVu Sans");
+    let tree = resvg::usvg::Tree::from_str(svg, &options).expect("usvg parses the SVG");
+    let mut texts = Vec::new();
+    collect_texts(tree.root(), &mut texts);
+    Readable {
+        canvas: (tree.size().width().into(), tree.size().height().into()),
+        texts,
+        legends: legend_nodes.len(),
+        panels: (panels, details),
+        legend_box,
+        plot_areas,
+    }
+}
+
+fn overlap(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    let w = (a[2].min(b[2]) - a[0].max(b[0])).max(0.0);
+    let h = (a[3].min(b[3]) - a[1].max(b[1])).max(0.0);
+    w * h
+}
+
+/// Asserts what a reader relies on: one legend, over no plot area; every text on the canvas and
+/// clear of every other text (overlap under 1 px²); no literal `_` (subscripts are set as
+/// such); `details` detail panels. Returns the layout for further checks.
+pub fn assert_readable(what: &str, svg: &str, details: usize) -> Readable {
+    let r = readable(svg);
+    assert_eq!(r.legends, 1, "{what}: one legend per figure");
+    let legend = r.legend_box.expect("the legend has a box");
+    for area in &r.plot_areas {
+        assert!(
+            overlap(&legend, area) == 0.0,
+            "{what}: the legend {legend:?} covers the plot area {area:?}"
+        );
+    }
+    let (w, h) = r.canvas;
+    assert!(!r.texts.is_empty(), "{what}: texts were laid out");
+    for (text, b) in &r.texts {
+        assert!(
+            b[0] >= -0.5 && b[1] >= -0.5 && b[2] <= w + 0.5 && b[3] <= h + 0.5,
+            "{what}: {text:?} at {b:?} leaves the {w}×{h} canvas"
+        );
+        assert!(
+            !text.contains('_'),
+            "{what}: literal underscore in {text:?}"
+        );
+    }
+    for (i, (ta, a)) in r.texts.iter().enumerate() {
+        for (tb, b) in &r.texts[i + 1..] {
+            assert!(
+                overlap(a, b) < 1.0,
+                "{what}: {ta:?} at {a:?} collides with {tb:?} at {b:?}"
+            );
+        }
+    }
+    assert_eq!(r.panels.1, details, "{what}: detail panels");
+    r
 }

@@ -147,7 +147,7 @@ pub struct SweepArgs {
     /// Write the sweeps as JSON (the trace schema with `time_domain` set: docs/schema.md).
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
-    /// Write a plot of the swept transmissibility (.svg or .png).
+    /// Write a plot of the swept transmissibility (.svg, .png, or .html: an interactive page).
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
     /// DOFs to summarise and plot: any of Fx Fy Fz Mx My Mz (x for --model strut; comma-separated or
@@ -212,7 +212,7 @@ pub struct TraceArgs {
     /// Write the branches as JSON (schema: docs/schema.md).
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
-    /// Write a plot; the format follows the extension (.svg or .png).
+    /// Write a plot; the format follows the extension (.svg, .png, or .html: an interactive page).
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub plot: Option<PathBuf>,
     /// Write the points as CSV.
@@ -302,7 +302,7 @@ pub struct PlotArgs {
     /// are drawn together (e.g. `plot branch.json sweep.json`).
     #[arg(required = true, num_args = 1..)]
     pub inputs: Vec<PathBuf>,
-    /// Output figure; the format follows the extension (.svg or .png).
+    /// Output figure; the format follows the extension (.svg, .png, or .html: an interactive page).
     #[arg(long, value_name = "FILE.svg|FILE.png")]
     pub out: PathBuf,
     /// DOFs to plot: any of the file's DOF names (Fx Fy Fz Mx My Mz, or x for the strut model;

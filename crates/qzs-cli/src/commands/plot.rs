@@ -1,4 +1,4 @@
-//! `qzs-cont plot FILE.json [MORE.json …] --out FIG.svg|FIG.png`: redraw from JSON without
+//! `qzs-cont plot FILE.json [MORE.json …] --out FIG.svg|FIG.png|FIG.html`: redraw from JSON without
 //! recomputing; branches and time-domain sweeps of all files together.
 
 use crate::atomic::Staged;
@@ -23,7 +23,7 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         .collect::<Result<Vec<_>, CliError>>()?;
     let doc = merge("FILE", docs)?;
     let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
-    let bytes = crate::plot::Figure::of_document(&doc, &dofs, !args.no_linear).render(format)?;
+    let bytes = crate::plot::render_document(&doc, &dofs, !args.no_linear, format)?;
     let mut staged = Staged::default();
     staged.stage("--out", &args.out, &bytes)?;
     staged.commit()

@@ -79,7 +79,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         staged.stage(
             "--plot",
             p,
-            &crate::plot::Figure::of_document(&doc, &dofs, false).render(format)?,
+            &crate::plot::render_document(&doc, &dofs, false, format)?,
         )?;
     }
     staged.commit()?;

@@ -105,7 +105,8 @@ pub struct PanelDoc {
     pub y_label: String,
     /// Scale of the horizontal axis.
     pub x_scale: Scale,
-    /// Legend position.
+    /// Legend position hint, kept in the data; the drawn figure has one legend for all its
+    /// panels, right of them (`plot::svg`).
     pub legend: LegendPosition,
     /// Curves in drawing order.
     pub curves: Vec<CurveDoc>,

@@ -1,16 +1,16 @@
 //! A trace or sweep [`Document`] as a [`Figure`]: one panel per DOF with a log Ω axis and a dB
-//! axis, the branches split by stability, the linear counterpart, the time-domain sweeps, fold and
-//! bifurcation markers, and the legend on the first panel.
+//! axis, the branches split by stability (each branch in its colour: main, each isola, each
+//! connected branch), the linear counterpart, the time-domain sweeps (up: hollow circles, down:
+//! dots, points that are not period-1: squares), fold and bifurcation markers, one legend, and a
+//! detail panel per DOF over the fold band when the branches fold.
 
-use super::model::{self, Entry, Figure, Layer, LegendPosition, Marker, Panel, Sample, Scale};
-use super::styles::{self, class_of, LineClass, Vertex};
-use qzs_model::response::document::{Document, SpecialType};
-use qzs_model::time_domain::{Direction, SweepPoint};
+use super::model::{self, Entry, Figure, Layer, Panel, Sample, Scale};
+use super::styles::{self, class_of, LineClass, Marker, Rgb, Vertex};
+use qzs_model::response::document::{BranchDoc, BranchKind, Document, SpecialType, Stability};
+use qzs_model::time_domain::{Direction, Status, SweepPoint};
 
-/// Panel size in pixels.
-const PANEL: (u32, u32) = (520, 400);
-/// Narrowest figure: the title (about 80 characters at 22 px) must fit over a single panel.
-const MIN_WIDTH: u32 = 900;
+/// Cell of one panel, pixels.
+const CELL: (u32, u32) = (500, 360);
 
 /// Vertices of branch `b` for DOF `d`: points, with located bifurcations in between.
 fn vertices(doc: &Document, b: usize, d: usize) -> Vec<Vertex> {
@@ -37,7 +37,7 @@ fn vertices(doc: &Document, b: usize, d: usize) -> Vec<Vertex> {
 }
 
 /// Ω range of the figure (shared by all panels).
-fn omega_range(doc: &Document, linear: bool) -> (f64, f64) {
+pub(super) fn omega_range(doc: &Document, linear: bool) -> (f64, f64) {
     let c = &doc.provenance.continuation;
     let mut lo = c.from.min(c.to);
     let mut hi = c.from.max(c.to);
@@ -57,7 +57,9 @@ fn omega_range(doc: &Document, linear: bool) -> (f64, f64) {
     if !(lo > 0.0 && hi > lo) {
         (lo.max(1e-3), (lo.max(1e-3)) * 10.0)
     } else {
-        (lo, hi)
+        // 1.5 % of the log width on each side: a marker at either end is drawn whole.
+        let f = ((hi / lo).ln() * 0.015).exp();
+        (lo / f, hi * f)
     }
 }
 
@@ -69,7 +71,7 @@ fn sweep_points(doc: &Document) -> impl Iterator<Item = &SweepPoint> {
         .flat_map(|s| &s.points)
 }
 
-fn db_range(doc: &Document, d: usize, linear: bool) -> (f64, f64) {
+pub(super) fn db_range(doc: &Document, d: usize, linear: bool) -> (f64, f64) {
     let mut lo: f64 = 0.0;
     let mut hi: f64 = 0.0;
     let mut take = |v: f64| {
@@ -92,124 +94,212 @@ fn db_range(doc: &Document, d: usize, linear: bool) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// The legend text of the line class of the main branch `name`.
-fn class_text(name: &str, class: LineClass) -> String {
-    match class {
-        LineClass::Solid => format!("{name}: stable / not classified"),
-        LineClass::Dashed => format!("{name}: unstable"),
-        LineClass::Dotted => format!("{name}: marginal"),
+/// The legend name of a branch: `main branch`, `isola 3`, `connected 2`.
+pub fn branch_name(branch: &BranchDoc) -> String {
+    match branch.kind {
+        BranchKind::Main => "main branch".into(),
+        BranchKind::Isola => format!("isola {}", branch.id),
+        BranchKind::Connected => format!("connected {}", branch.id),
     }
 }
 
-/// The panel of DOF `d`; `legend` adds the legend.
-fn panel(doc: &Document, d: usize, omega: (f64, f64), linear: bool, legend: bool) -> Panel {
+/// The colour of every branch of `doc`: the main one's, and one of its own per isola and per
+/// connected branch (counted by kind, in document order).
+pub fn branch_colours(doc: &Document) -> Vec<Rgb> {
+    let mut seen = [0usize; 3];
+    doc.branches
+        .iter()
+        .map(|b| {
+            let k = &mut seen[b.kind as usize];
+            *k += 1;
+            styles::branch_colour(b.kind, *k - 1)
+        })
+        .collect()
+}
+
+/// Colour of the legend samples of the line classes (the branches' entries give the colours).
+const CLASS_SAMPLE: Rgb = Rgb(0x44, 0x44, 0x44);
+
+/// The legend entries of the line classes drawn (`drawn[class]`): what solid, dashed and dotted
+/// mean, in grey. Solid is named only next to another class, or when no label was computed.
+fn class_entries(drawn: [bool; 3], computed: bool, legend: &mut Vec<Entry>) {
+    let others = drawn[LineClass::Dashed as usize] || drawn[LineClass::Dotted as usize];
+    for (class, text) in [
+        (LineClass::Solid, "stable (solid)"),
+        (LineClass::Dashed, "unstable (dashed)"),
+        (LineClass::Dotted, "marginal, |μ| ≈ 1 (dotted)"),
+    ] {
+        let shown = match class {
+            LineClass::Solid => drawn[0] && others && computed,
+            _ => drawn[class as usize],
+        };
+        if shown {
+            model::add_entry(
+                legend,
+                Entry {
+                    label: text.into(),
+                    sample: Sample::Line {
+                        class,
+                        colour: CLASS_SAMPLE,
+                        width: styles::BRANCH_WIDTH,
+                    },
+                },
+            );
+        }
+    }
+}
+
+/// The Ω band from the lowest to the highest fold of the main branches (of every branch if no
+/// main one folds); `None` without folds.
+fn fold_band(doc: &Document) -> Option<(f64, f64)> {
+    let folds = |main: bool| {
+        doc.branches
+            .iter()
+            .filter(move |b| !main || b.kind == BranchKind::Main)
+            .flat_map(|b| &b.special_points)
+            .filter(|s| s.kind == SpecialType::Fold && s.omega.is_finite() && s.omega > 0.0)
+            .map(|s| s.omega)
+    };
+    let band = |it: &mut dyn Iterator<Item = f64>| {
+        it.fold(None, |b: Option<(f64, f64)>, w| {
+            Some(b.map_or((w, w), |(lo, hi)| (lo.min(w), hi.max(w))))
+        })
+    };
+    band(&mut folds(true)).or_else(|| band(&mut folds(false)))
+}
+
+/// A time-domain point counts as periodic when it settled on period 1.
+fn periodic(p: &SweepPoint) -> bool {
+    p.status == Status::Periodic
+}
+
+/// The panel of DOF `d`, its legend entries added to `legend`.
+fn panel(
+    doc: &Document,
+    d: usize,
+    omega: (f64, f64),
+    linear: bool,
+    legend: &mut Vec<Entry>,
+) -> Panel {
     let mut layers = Vec::new();
-    let mut entries = Vec::new();
     if let Some(l) = doc.linear_counterpart.as_ref().filter(|_| linear) {
         let t: Vec<f64> = l.t_db.iter().map(|t| t[d]).collect();
-        let (colour, width) = (styles::LINEAR_COLOUR, 1);
+        let (colour, width) = (styles::LINEAR_COLOUR, 1.4);
         layers.push(Layer::Line {
             vertices: model::plain(LineClass::Solid, &l.omega, &t),
             colour,
             width,
         });
-        entries.push(Entry {
-            label: "linear counterpart".into(),
-            sample: Sample::Line {
-                class: LineClass::Solid,
-                colour,
-                width,
+        model::add_entry(
+            legend,
+            Entry {
+                label: "linear counterpart".into(),
+                sample: Sample::Line {
+                    class: LineClass::Solid,
+                    colour,
+                    width,
+                },
             },
-        });
+        );
     }
-    let mut labelled = [false; 3];
+    let colours = branch_colours(doc);
+    let mut drawn = [false; 3];
+    let mut computed = false;
     for (b, branch) in doc.branches.iter().enumerate() {
-        let (colour, width) = (styles::branch_colour(b), styles::BRANCH_WIDTH);
-        let name = format!("{:?} {}", branch.kind, branch.id).to_lowercase();
+        let (colour, width) = (colours[b], styles::BRANCH_WIDTH);
         let vertices = vertices(doc, b, d);
-        // The main branch has one entry per line class drawn; the others one entry each, in their
-        // colour.
-        let drawn = styles::split(&vertices)
-            .into_iter()
-            .filter(|(_, pts)| pts.len() >= 2)
-            .map(|(class, _)| class);
-        for class in drawn {
-            let sample = |class| Sample::Line {
-                class,
-                colour,
-                width,
-            };
-            if b == 0 && !labelled[class as usize] {
-                labelled[class as usize] = true;
-                entries.push(Entry {
-                    label: class_text(&name, class),
-                    sample: sample(class),
-                });
-            } else if b > 0 {
-                entries.push(Entry {
-                    label: name.clone(),
-                    sample: sample(LineClass::Solid),
-                });
-                break;
-            }
+        for (class, pts) in styles::split(&vertices) {
+            drawn[class as usize] |= pts.len() >= 2;
         }
+        let unknown = branch
+            .points
+            .iter()
+            .all(|p| p.stability == Stability::Unknown);
+        computed |= !unknown;
+        // One entry per branch, in its colour; the classes' entries say what the strokes mean.
+        let label = if unknown {
+            format!("{} (stability not computed)", branch_name(branch))
+        } else {
+            branch_name(branch)
+        };
+        model::add_entry(
+            legend,
+            Entry {
+                label,
+                sample: Sample::Line {
+                    class: LineClass::Solid,
+                    colour,
+                    width,
+                },
+            },
+        );
         layers.push(Layer::Line {
             vertices,
             colour,
             width,
         });
     }
-    for (k, sweep) in doc.time_domain.iter().flat_map(|t| &t.sweeps).enumerate() {
-        let colour = styles::SWEEP_COLOURS[k % styles::SWEEP_COLOURS.len()];
-        let points = sweep
-            .points
-            .iter()
-            .filter(|p| p.t_ns_db[d].is_finite())
-            .map(|p| (p.omega, p.t_ns_db[d]))
-            .collect();
-        layers.push(Layer::Markers {
-            marker: Marker::Circle,
-            points,
-            colour,
-        });
-        let label = match sweep.direction {
-            Direction::Up => "time domain (Eq. 17), up sweep",
-            Direction::Down => "time domain (Eq. 17), down sweep",
+    class_entries(drawn, computed, legend);
+    for sweep in doc.time_domain.iter().flat_map(|t| &t.sweeps) {
+        let k = match sweep.direction {
+            Direction::Up => 0,
+            Direction::Down => 1,
         };
-        entries.push(Entry {
-            label: label.into(),
-            sample: Sample::Marker {
-                marker: Marker::Circle,
+        let (colour, marker) = (styles::SWEEP_COLOURS[k], styles::SWEEP_MARKERS[k]);
+        let name = ["up", "down"][k];
+        for (is_periodic, marker, label) in [
+            (true, marker, format!("time domain (Eq. 17), {name} sweep")),
+            (
+                false,
+                Marker::Square,
+                format!("time domain (Eq. 17), {name} sweep, not period-1"),
+            ),
+        ] {
+            let points: Vec<(f64, f64)> = sweep
+                .points
+                .iter()
+                .filter(|p| periodic(p) == is_periodic && p.t_ns_db[d].is_finite())
+                .map(|p| (p.omega, p.t_ns_db[d]))
+                .collect();
+            if points.is_empty() {
+                continue;
+            }
+            layers.push(Layer::Markers {
+                marker,
+                points,
                 colour,
-            },
-        });
+            });
+            model::add_entry(
+                legend,
+                Entry {
+                    label,
+                    sample: Sample::Marker { marker, colour },
+                },
+            );
+        }
     }
-    for (kind, marker, colour, text) in [
-        (
-            SpecialType::Fold,
-            Marker::Cross,
-            styles::FOLD_COLOUR,
-            "fold",
-        ),
-        (
-            SpecialType::NeimarkSacker,
-            Marker::Triangle,
-            styles::bifurcation_colour(SpecialType::NeimarkSacker),
-            "Neimark–Sacker",
-        ),
-        (
-            SpecialType::PeriodDoubling,
-            Marker::Triangle,
-            styles::bifurcation_colour(SpecialType::PeriodDoubling),
-            "period doubling",
-        ),
-        (
-            SpecialType::BranchPoint,
-            Marker::Triangle,
-            styles::bifurcation_colour(SpecialType::BranchPoint),
-            "branch point",
-        ),
-    ] {
+    let specials = [
+        SpecialType::Fold,
+        SpecialType::NeimarkSacker,
+        SpecialType::PeriodDoubling,
+        SpecialType::BranchPoint,
+    ];
+    for kind in specials {
+        let (marker, colour, text) = match kind {
+            SpecialType::Fold => (Marker::Cross, styles::FOLD_COLOUR, "fold"),
+            SpecialType::NeimarkSacker => {
+                let (m, c) = styles::bifurcation_marker(kind);
+                (m, c, "Neimark–Sacker bifurcation")
+            }
+            SpecialType::PeriodDoubling => {
+                let (m, c) = styles::bifurcation_marker(kind);
+                (m, c, "period doubling")
+            }
+            _ => {
+                let (m, c) = styles::bifurcation_marker(kind);
+                (m, c, "branch point")
+            }
+        };
         let points: Vec<(f64, f64)> = doc
             .branches
             .iter()
@@ -225,10 +315,13 @@ fn panel(doc: &Document, d: usize, omega: (f64, f64), linear: bool, legend: bool
             points,
             colour,
         });
-        entries.push(Entry {
-            label: text.into(),
-            sample: Sample::Marker { marker, colour },
-        });
+        model::add_entry(
+            legend,
+            Entry {
+                label: text.into(),
+                sample: Sample::Marker { marker, colour },
+            },
+        );
     }
     Panel {
         title: format!("T({})", doc.dofs[d]),
@@ -237,45 +330,51 @@ fn panel(doc: &Document, d: usize, omega: (f64, f64), linear: bool, legend: bool
         x_scale: Scale::Log,
         x_range: omega,
         y_range: db_range(doc, d, linear),
-        legend: legend.then_some(LegendPosition::LowerLeft),
-        entries: if legend { entries } else { Vec::new() },
+        zero_line: true,
+        fold_band: fold_band(doc),
+        detail: false,
         layers,
     }
 }
 
-fn title(doc: &Document) -> String {
+/// The figure's title: the quantity, the model, and the balance's highest harmonic when the
+/// document holds harmonic-balance branches (a time-domain sweep involves no balance).
+pub(super) fn title(doc: &Document) -> String {
     let p = &doc.provenance;
-    let what = if p.strut_model.is_some() {
-        "Force transmissibility"
-    } else {
-        "Force/moment transmissibility"
+    let what = match (p.strut_model.is_some(), doc.branches.is_empty()) {
+        (true, _) => "Force transmissibility",
+        (false, false) => "Force/moment transmissibility",
+        (false, true) => "Force/moment transmissibility, time domain (Eq. 17)",
     };
-    format!(
-        "{what} · {} · H = {}",
-        crate::output::format::model_phrase(p),
-        p.harmonics.max_harmonic
-    )
+    let model = crate::output::format::model_phrase(p);
+    if doc.branches.is_empty() {
+        format!("{what} · {model}")
+    } else {
+        format!(
+            "{what} · {model} · harmonic balance H = {}",
+            p.harmonics.max_harmonic
+        )
+    }
 }
 
 impl Figure {
     /// The plot of `dofs` (indices into `doc.dofs`) of a trace or sweep document; `linear` adds
-    /// the linear counterpart when the document holds it.
+    /// the linear counterpart when the document holds it. Where the branches fold, a detail panel
+    /// per DOF zooms on the fold band ([`Figure::with_details`]).
     pub fn of_document(doc: &Document, dofs: &[usize], linear: bool) -> Figure {
-        let (rows, cols) = model::grid(dofs.len());
         let omega = omega_range(doc, linear);
+        let mut legend = Vec::new();
+        let panels = dofs
+            .iter()
+            .map(|&d| panel(doc, d, omega, linear, &mut legend))
+            .collect();
         Figure {
             title: title(doc),
-            size: (
-                (PANEL.0 * cols as u32).max(MIN_WIDTH),
-                PANEL.1 * rows as u32 + model::TITLE,
-            ),
-            margin: 10,
-            y_label_area: 56,
-            panels: dofs
-                .iter()
-                .enumerate()
-                .map(|(k, &d)| panel(doc, d, omega, linear, k == 0))
-                .collect(),
+            cell: CELL,
+            panels,
+            columns: model::grid(dofs.len()).1,
+            legend,
         }
+        .with_details()
     }
 }

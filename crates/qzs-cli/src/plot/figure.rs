@@ -1,36 +1,40 @@
 //! A [`FigureDoc`] (`qzs-cont figure N`) as a [`Figure`]: a grid of panels, each with its labelled
-//! curves. Branch curves use the line classes of every other plot of the tool
-//! ([`styles::split`]: solid where stable, dashed where unstable, dotted where marginal), so a
-//! detached branch appended to a panel is drawn like the main one.
+//! curves, and one legend for the figure. Branch curves use the line classes of every other plot
+//! of the tool ([`styles::split`]: solid where stable, dashed where unstable, dotted where
+//! marginal), so a detached branch appended to a panel is drawn like the main one. Time-domain
+//! down sweeps are drawn as dots (inside the up sweep's circles where the two agree). Where a
+//! panel's branches fold, a detail panel zooms on the fold band ([`Figure::with_details`]).
 
-use super::model::{self, Entry, Figure, Layer, Marker, Panel, Sample, Scale};
-use super::styles::{class_of, LineClass, Vertex};
-use crate::output::figure::{CurveDoc, CurveStyle, FigureDoc, PanelDoc};
-use plotters::style::RGBColor;
+use super::model::{self, Entry, Figure, Layer, Panel, Sample, Scale};
+use super::styles::{class_of, LineClass, Marker, Rgb, Vertex};
+use crate::output::figure::{CurveDoc, CurveKind, CurveStyle, FigureDoc, PanelDoc};
 
 /// Stroke width of every line.
-const WIDTH: u32 = 2;
+const WIDTH: f64 = 1.8;
 /// Colour of the legend samples of the line classes.
-const CLASS_SAMPLE: RGBColor = RGBColor(0x44, 0x44, 0x44);
+const CLASS_SAMPLE: Rgb = Rgb(0x44, 0x44, 0x44);
 
-/// Panel size in pixels: larger when there are few panels.
-fn panel_size(n: usize) -> (u32, u32) {
+/// Cell size of a panel in pixels: larger when there are few panels.
+fn cell_size(n: usize) -> (u32, u32) {
     if n <= 2 {
-        (640, 470)
+        (600, 430)
     } else {
-        (520, 400)
+        (500, 360)
     }
 }
 
-/// `#RRGGBB` as a colour (black if malformed).
-fn colour(text: &str) -> RGBColor {
-    let hex = text.trim_start_matches('#');
-    let byte = |k: usize| {
-        hex.get(k..k + 2)
-            .and_then(|h| u8::from_str_radix(h, 16).ok())
-            .unwrap_or(0)
-    };
-    RGBColor(byte(0), byte(2), byte(4))
+/// The Ω band from the lowest to the highest fold of the panel's branch curves.
+fn fold_band(panel: &PanelDoc) -> Option<(f64, f64)> {
+    panel
+        .curves
+        .iter()
+        .filter(|c| c.kind == CurveKind::HarmonicBalance)
+        .flat_map(|c| c.key.folds.iter().flatten())
+        .map(|f| f.x)
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .fold(None, |b: Option<(f64, f64)>, w| {
+            Some(b.map_or((w, w), |(lo, hi)| (lo.min(w), hi.max(w))))
+        })
 }
 
 /// Vertices of a curve drawn by stability.
@@ -69,21 +73,24 @@ fn ranges(panel: &PanelDoc) -> ((f64, f64), (f64, f64)) {
     }
     if xhi.partial_cmp(&xlo) != Some(std::cmp::Ordering::Greater) {
         (xlo, xhi) = (1.0, 10.0);
+    } else if panel.x_scale == Scale::Log {
+        // 1.5 % of the log width on each side: a marker at either end is drawn whole.
+        let f = ((xhi / xlo).ln() * 0.015).exp();
+        (xlo, xhi) = (xlo / f, xhi * f);
     }
     let pad = 0.06 * (yhi - ylo);
     let pad = if pad > 0.0 { pad } else { 1.0 };
     ((xlo, xhi), (ylo - pad, yhi + pad))
 }
 
-/// One panel: a layer and a legend entry per curve, then an entry per line class other than solid
-/// that a curve drawn by stability uses.
-fn panel(p: &PanelDoc) -> Panel {
+/// One panel: a layer per curve; a legend entry per curve, then one per line class other than
+/// solid that a curve drawn by stability uses, added to `legend`.
+fn panel(p: &PanelDoc, legend: &mut Vec<Entry>) -> Panel {
     let (x_range, y_range) = ranges(p);
     let mut layers = Vec::new();
-    let mut entries = Vec::new();
     let mut used = [false; 3];
     for curve in &p.curves {
-        let colour = colour(&curve.colour);
+        let colour = Rgb::parse(&curve.colour);
         let line = |class| Sample::Line {
             class,
             colour,
@@ -91,7 +98,11 @@ fn panel(p: &PanelDoc) -> Panel {
         };
         let (layer, sample) = match curve.style {
             CurveStyle::Circles => {
-                let marker = Marker::Circle;
+                let marker = if curve.direction.as_deref() == Some("down") {
+                    Marker::Dot
+                } else {
+                    Marker::Circle
+                };
                 let points = curve
                     .x
                     .iter()
@@ -133,24 +144,30 @@ fn panel(p: &PanelDoc) -> Panel {
             }
         };
         layers.push(layer);
-        entries.push(Entry {
-            label: curve.label.clone(),
-            sample,
-        });
+        model::add_entry(
+            legend,
+            Entry {
+                label: curve.label.clone(),
+                sample,
+            },
+        );
     }
     for (class, text) in [
         (LineClass::Dashed, "unstable (dashed)"),
-        (LineClass::Dotted, "marginal (dotted)"),
+        (LineClass::Dotted, "marginal, |μ| ≈ 1 (dotted)"),
     ] {
         if used[class as usize] {
-            entries.push(Entry {
-                label: text.into(),
-                sample: Sample::Line {
-                    class,
-                    colour: CLASS_SAMPLE,
-                    width: WIDTH,
+            model::add_entry(
+                legend,
+                Entry {
+                    label: text.into(),
+                    sample: Sample::Line {
+                        class,
+                        colour: CLASS_SAMPLE,
+                        width: WIDTH,
+                    },
                 },
-            });
+            );
         }
     }
     Panel {
@@ -160,24 +177,26 @@ fn panel(p: &PanelDoc) -> Panel {
         x_scale: p.x_scale,
         x_range,
         y_range,
-        legend: Some(p.legend),
+        zero_line: p.x_scale == Scale::Log,
+        fold_band: fold_band(p),
+        detail: false,
         layers,
-        entries,
     }
 }
 
 impl Figure {
     /// The plot of a figure document: its title and panels, drawn from the document alone.
     pub fn of_figure_doc(doc: &FigureDoc) -> Figure {
-        let (rows, cols) = model::grid(doc.panels.len());
-        let (w, h) = panel_size(doc.panels.len());
+        let mut legend = Vec::new();
+        let panels = doc.panels.iter().map(|p| panel(p, &mut legend)).collect();
         Figure {
             title: doc.title.clone(),
-            size: (w * cols as u32, h * rows as u32 + model::TITLE),
-            margin: 12,
-            y_label_area: 62,
-            panels: doc.panels.iter().map(panel).collect(),
+            cell: cell_size(doc.panels.len()),
+            panels,
+            columns: model::grid(doc.panels.len()).1,
+            legend,
         }
+        .with_details()
     }
 }
 
@@ -187,7 +206,8 @@ mod tests {
 
     #[test]
     fn colours_parse() {
-        assert_eq!(colour("#1F77B4"), RGBColor(0x1F, 0x77, 0xB4));
-        assert_eq!(colour("bad"), RGBColor(0xBA, 0, 0));
+        assert_eq!(Rgb::parse("#1F77B4"), Rgb(0x1F, 0x77, 0xB4));
+        assert_eq!(Rgb::parse("bad"), Rgb(0xBA, 0, 0));
+        assert_eq!(Rgb(0x1F, 0x77, 0xB4).hex(), "#1F77B4");
     }
 }

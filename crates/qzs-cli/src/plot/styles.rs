@@ -1,13 +1,29 @@
-//! Line classes by stability label, colours, and the split of a branch into segments of one class.
+//! Line classes by stability label, colours, markers, and the split of a branch into segments of
+//! one class.
 
-use plotters::chart::ChartContext;
-use plotters::coord::cartesian::Cartesian2d;
-use plotters::coord::ranged1d::{Ranged, ValueFormatter};
-use plotters::coord::types::RangedCoordf64;
-use plotters::drawing::DrawingAreaErrorKind;
-use plotters::prelude::{DashedLineSeries, DrawingBackend, LineSeries};
-use plotters::style::{Color, RGBColor, ShapeStyle};
 use qzs_model::response::document::{SpecialType, Stability};
+
+/// An opaque colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rgb(pub u8, pub u8, pub u8);
+
+impl Rgb {
+    /// `#RRGGBB`.
+    pub fn hex(self) -> String {
+        format!("#{:02X}{:02X}{:02X}", self.0, self.1, self.2)
+    }
+
+    /// `#RRGGBB` as a colour (black if malformed).
+    pub fn parse(text: &str) -> Rgb {
+        let hex = text.trim_start_matches('#');
+        let byte = |k: usize| {
+            hex.get(k..k + 2)
+                .and_then(|h| u8::from_str_radix(h, 16).ok())
+                .unwrap_or(0)
+        };
+        Rgb(byte(0), byte(2), byte(4))
+    }
+}
 
 /// How a segment is stroked.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -20,53 +36,16 @@ pub enum LineClass {
     Dotted,
 }
 
-/// The grid of a transmissibility panel, its axis titles, and the 0 dB reference line over
-/// `(x_lo, x_hi)`.
-pub fn mesh_and_reference<'a, DB, X>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<X, RangedCoordf64>>,
-    (x_desc, y_desc): (&str, &str),
-    (x_lo, x_hi): (f64, f64),
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
-where
-    DB: DrawingBackend + 'a,
-    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
-{
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .label_style((super::fonts::FAMILY, 13))
-        .axis_desc_style((super::fonts::FAMILY, 15))
-        .light_line_style(RGBColor(0xEE, 0xEE, 0xEE))
-        .bold_line_style(RGBColor(0xD8, 0xD8, 0xD8))
-        .draw()?;
-    chart.draw_series(LineSeries::new(
-        [(x_lo, 0.0), (x_hi, 0.0)],
-        REFERENCE_COLOUR.stroke_width(1),
-    ))?;
-    Ok(())
-}
-
-/// Draws one run of a split curve: solid, dashed ([`DASH`]) or dotted ([`DOT`]).
-pub fn draw_run<'a, DB, X, Y>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
-    pts: Vec<(f64, f64)>,
-    class: LineClass,
-    style: ShapeStyle,
-) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
-where
-    DB: DrawingBackend + 'a,
-    X: Ranged<ValueType = f64>,
-    Y: Ranged<ValueType = f64>,
-{
-    match class {
-        LineClass::Solid => chart.draw_series(LineSeries::new(pts, style))?,
-        LineClass::Dashed => {
-            chart.draw_series(DashedLineSeries::new(pts, DASH.0, DASH.1, style))?
+impl LineClass {
+    /// SVG `stroke-dasharray` of the class, pixels (None: solid). Dashes and dots stay several
+    /// stroke widths long so the classes remain distinct when the figure is printed small.
+    pub fn dash_array(self) -> Option<&'static str> {
+        match self {
+            LineClass::Solid => None,
+            LineClass::Dashed => Some("7 4"),
+            LineClass::Dotted => Some("0.1 4"),
         }
-        LineClass::Dotted => chart.draw_series(DashedLineSeries::new(pts, DOT.0, DOT.1, style))?,
-    };
-    Ok(())
+    }
 }
 
 /// The class a stability label is drawn with.
@@ -78,49 +57,75 @@ pub fn class_of(s: Stability) -> LineClass {
     }
 }
 
-/// Marker colour of a located bifurcation other than a fold.
-pub fn bifurcation_colour(kind: SpecialType) -> RGBColor {
+/// A marker shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// Hollow circle (time-domain up sweeps).
+    Circle,
+    /// Small filled dot (time-domain down sweeps: inside the up sweep's circle where they agree).
+    Dot,
+    /// Hollow square (time-domain points that are not period-1).
+    Square,
+    /// Small thin cross (folds): light enough that the curve stays visible under it.
+    Cross,
+    /// Hollow upward triangle (branch points).
+    Triangle,
+    /// Hollow downward triangle (period doublings).
+    TriangleDown,
+    /// Hollow diamond (Neimark–Sacker).
+    Diamond,
+}
+
+/// Marker shape and colour of a located special point other than a fold.
+pub fn bifurcation_marker(kind: SpecialType) -> (Marker, Rgb) {
     match kind {
-        SpecialType::NeimarkSacker => RGBColor(0x2C, 0xA0, 0x2C),
-        SpecialType::PeriodDoubling => RGBColor(0x94, 0x67, 0xBD),
-        _ => RGBColor(0x8C, 0x56, 0x4B),
+        SpecialType::NeimarkSacker => (Marker::Diamond, MARKER_DARK),
+        SpecialType::PeriodDoubling => (Marker::TriangleDown, MARKER_DARK),
+        _ => (Marker::Triangle, MARKER_DARK),
     }
 }
 
-/// Hollow-circle colours of time-domain sweeps, in sweep order (up, then down).
-pub const SWEEP_COLOURS: [RGBColor; 2] = [RGBColor(0x00, 0x00, 0x00), RGBColor(0x80, 0x40, 0xA0)];
-/// Radius in pixels of a time-domain marker.
-pub const SWEEP_RADIUS: i32 = 3;
-
-/// Dash length and gap in pixels of the dashed class.
-pub const DASH: (u32, u32) = (9, 6);
-/// Dot length and gap in pixels of the dotted class.
-pub const DOT: (u32, u32) = (2, 4);
+/// Colour of bifurcation markers other than folds (shape tells the kind, so no branch colour is
+/// reused).
+pub const MARKER_DARK: Rgb = Rgb(0x22, 0x22, 0x22);
+/// Colours of the time-domain sweeps: up, down.
+pub const SWEEP_COLOURS: [Rgb; 2] = [Rgb(0x00, 0x00, 0x00), Rgb(0xC2, 0x18, 0x5B)];
+/// Markers of the time-domain sweeps: up, down.
+pub const SWEEP_MARKERS: [Marker; 2] = [Marker::Circle, Marker::Dot];
 /// Stroke width of branches.
-pub const BRANCH_WIDTH: u32 = 2;
+pub const BRANCH_WIDTH: f64 = 1.8;
 
-/// The colour of branch `b`: the first for the main branch (0), the others cycled for the rest,
-/// so no other branch shares the main one's.
-pub fn branch_colour(b: usize) -> RGBColor {
-    match b {
-        0 => BRANCH_COLOURS[0],
-        _ => BRANCH_COLOURS[1 + (b - 1) % (BRANCH_COLOURS.len() - 1)],
+/// Colour of the main branch.
+pub const MAIN_COLOUR: Rgb = Rgb(0x1F, 0x77, 0xB4);
+/// Colours of the detached branches (isolas), one each, cycled; none is the main branch's, the
+/// fold markers', the linear counterpart's or a sweep's.
+pub const ISOLA_COLOURS: [Rgb; 6] = [
+    Rgb(0x2C, 0xA0, 0x2C),
+    Rgb(0x94, 0x67, 0xBD),
+    Rgb(0x8C, 0x56, 0x4B),
+    Rgb(0x17, 0xBE, 0xCF),
+    Rgb(0xBC, 0xBD, 0x22),
+    Rgb(0xE3, 0x77, 0xC2),
+];
+/// Colours of branches connected to the main one (branch switching), cycled.
+pub const CONNECTED_COLOURS: [Rgb; 2] = [Rgb(0x39, 0x3B, 0x79), Rgb(0x63, 0x79, 0x39)];
+
+/// The colour of the `k`-th branch (0-based) among those of its kind.
+pub fn branch_colour(kind: qzs_model::response::document::BranchKind, k: usize) -> Rgb {
+    use qzs_model::response::document::BranchKind;
+    match kind {
+        BranchKind::Main => MAIN_COLOUR,
+        BranchKind::Isola => ISOLA_COLOURS[k % ISOLA_COLOURS.len()],
+        BranchKind::Connected => CONNECTED_COLOURS[k % CONNECTED_COLOURS.len()],
     }
 }
 
-/// Colours of branches: the main one, then the others' cycle.
-pub const BRANCH_COLOURS: [RGBColor; 4] = [
-    RGBColor(0x1F, 0x77, 0xB4),
-    RGBColor(0x2C, 0xA0, 0x2C),
-    RGBColor(0x94, 0x67, 0xBD),
-    RGBColor(0x8C, 0x56, 0x4B),
-];
 /// Colour of fold markers.
-pub const FOLD_COLOUR: RGBColor = RGBColor(0xD6, 0x27, 0x28);
+pub const FOLD_COLOUR: Rgb = Rgb(0xD6, 0x27, 0x28);
 /// Colour of the linear-counterpart overlay.
-pub const LINEAR_COLOUR: RGBColor = RGBColor(0xFF, 0x7F, 0x0E);
+pub const LINEAR_COLOUR: Rgb = Rgb(0xFF, 0x7F, 0x0E);
 /// Colour of the 0 dB reference line.
-pub const REFERENCE_COLOUR: RGBColor = RGBColor(0xAA, 0xAA, 0xAA);
+pub const REFERENCE_COLOUR: Rgb = Rgb(0xAA, 0xAA, 0xAA);
 
 /// A vertex of a branch polyline in one panel: (Ω, T), and the class of its label, or `None` for a
 /// located bifurcation point, which belongs to the segments on both of its sides.

@@ -46,8 +46,8 @@ pub const RED: &str = "#D62728";
 pub const ORANGE: &str = "#FF7F0E";
 /// Up sweep.
 pub const BLACK: &str = "#000000";
-/// Down sweep.
-pub const PURPLE: &str = "#8040A0";
+/// Down sweep (the plots' down-sweep colour, drawn as dots).
+pub const MAGENTA: &str = "#C2185B";
 
 /// What every figure needs: the parameter set and where it came from.
 #[derive(Clone)]
@@ -300,17 +300,19 @@ pub fn with_points(mut c: CurveDoc, x: Vec<f64>, y: Vec<f64>) -> CurveDoc {
     c
 }
 
-/// Legend label of branch `b` of a run.
-fn branch_label(run: &Run, b: &BranchDoc) -> String {
+/// Legend label of branch `b` of a run, the `k`-th (from 1) of its kind: the run's label for
+/// the main branch, `…, isola k` for a detached one, `…, connected branch k` for one found by the
+/// search but connected to the main branch.
+fn branch_label(run: &Run, b: &BranchDoc, k: usize) -> String {
     match b.kind {
         BranchKind::Main => run.label.clone(),
-        BranchKind::Isola => format!("{}, detached branch", run.label),
-        BranchKind::Connected => format!("{}, branch off the main one", run.label),
+        BranchKind::Isola => format!("{}, isola {k}", run.label),
+        BranchKind::Connected => format!("{}, connected branch {k}", run.label),
     }
 }
 
 /// The curve of DOF `d` on one branch: points with located bifurcations between them.
-fn branch_curve(run: &Run, b: &BranchDoc, d: usize, colour: &str) -> CurveDoc {
+fn branch_curve(run: &Run, b: &BranchDoc, k: usize, d: usize, colour: &str) -> CurveDoc {
     let (mut x, mut y, mut stability) = (Vec::new(), Vec::new(), Vec::new());
     for (i, p) in b.points.iter().enumerate() {
         x.push(p.omega);
@@ -326,7 +328,7 @@ fn branch_curve(run: &Run, b: &BranchDoc, d: usize, colour: &str) -> CurveDoc {
     }
     let mut c = with_points(
         curve(
-            branch_label(run, b),
+            branch_label(run, b, k),
             CurveKind::HarmonicBalance,
             CurveStyle::ByStability,
             colour,
@@ -376,12 +378,23 @@ fn branch_curve(run: &Run, b: &BranchDoc, d: usize, colour: &str) -> CurveDoc {
     c
 }
 
-/// One curve per branch of the run (main first, then detached branches), in `colour`.
+/// One curve per branch of the run (main first, then detached branches): the main branch in
+/// `colour`, each other branch in a colour of its own (the plots' colour per isola and per
+/// connected branch), so detached branches are told apart from the main one and each other.
 pub fn branch_curves(run: &Run, d: usize, colour: &str) -> Vec<CurveDoc> {
+    let mut seen = [0usize; 3];
     run.doc
         .branches
         .iter()
-        .map(|b| branch_curve(run, b, d, colour))
+        .map(|b| {
+            let k = &mut seen[b.kind as usize];
+            *k += 1;
+            let own = match b.kind {
+                BranchKind::Main => colour.to_string(),
+                kind => crate::plot::styles::branch_colour(kind, *k - 1).hex(),
+            };
+            branch_curve(run, b, *k, d, &own)
+        })
         .collect()
 }
 
@@ -412,7 +425,7 @@ pub fn sweep_curves(run: &Run, d: usize) -> Vec<CurveDoc> {
         .map(|s| {
             let (name, colour) = match s.direction {
                 Direction::Up => ("up", BLACK),
-                Direction::Down => ("down", PURPLE),
+                Direction::Down => ("down", MAGENTA),
             };
             let mut c = with_points(
                 curve(
