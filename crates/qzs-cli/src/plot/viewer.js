@@ -20,7 +20,8 @@
 
   function niceStep(span, target) {
     const raw = span / target, k = Math.floor(Math.log10(raw)), b = Math.pow(10, k), m = raw / b;
-    return (m <= 1 ? 1 : m <= 2 ? 2 : m <= 5 ? 5 : 10) * b;
+    // The nearest of 1, 2, 5, 10 in log scale, as plot/ticks.rs.
+    return (m < Math.SQRT2 ? 1 : m < Math.sqrt(10) ? 2 : m < Math.sqrt(50) ? 5 : 10) * b;
   }
   // Log ticks: labelled at 1, 2, 5 × 10^k over at most 4 decades (every integer below one decade).
   function logTicks(lo, hi) {
@@ -115,11 +116,19 @@
       }
       g2.setLineDash([]);
     });
+    // Folds: small light red crosses; other bifurcations: dark hollow triangles (as the SVG).
     for (const e of D.events) {
-      if (e.kind !== "fold" || e.t.length === 0 || e.t[d] === null) continue;
+      if (e.kind === "jump" || e.t.length === 0 || e.t[d] === null) continue;
       const x = px(d, e.omega), y = py(d, e.t[d]);
-      g2.strokeStyle = "rgba(214,39,40,0.8)"; g2.lineWidth = 1.1;
-      g2.beginPath(); g2.moveTo(x - 3, y - 3); g2.lineTo(x + 3, y + 3); g2.moveTo(x + 3, y - 3); g2.lineTo(x - 3, y + 3); g2.stroke();
+      g2.lineWidth = 1.1; g2.beginPath();
+      if (e.kind === "fold") {
+        g2.strokeStyle = "rgba(214,39,40,0.8)";
+        g2.moveTo(x - 3, y - 3); g2.lineTo(x + 3, y + 3); g2.moveTo(x + 3, y - 3); g2.lineTo(x - 3, y + 3);
+      } else {
+        g2.strokeStyle = "#222";
+        g2.moveTo(x, y - 4.5); g2.lineTo(x + 4.3, y + 3); g2.lineTo(x - 4.3, y + 3); g2.closePath();
+      }
+      g2.stroke();
     }
     if (mark) {
       const x = px(d, mark.omega);
