@@ -137,8 +137,10 @@ pub enum CurveStyle {
     Solid,
     /// Dashed line.
     Dashed,
-    /// Hollow circles.
+    /// Hollow circles (dots for a down sweep).
     Circles,
+    /// Hollow squares: time-domain points that are not period-1, drawn over their sweep's markers.
+    Squares,
 }
 
 /// One curve of a panel.

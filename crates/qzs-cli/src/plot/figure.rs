@@ -97,11 +97,11 @@ fn panel(p: &PanelDoc, legend: &mut Vec<Entry>) -> Panel {
             width: WIDTH,
         };
         let (layer, sample) = match curve.style {
-            CurveStyle::Circles => {
-                let marker = if curve.direction.as_deref() == Some("down") {
-                    Marker::Dot
-                } else {
-                    Marker::Circle
+            CurveStyle::Circles | CurveStyle::Squares => {
+                let marker = match (curve.style, curve.direction.as_deref()) {
+                    (CurveStyle::Squares, _) => Marker::Square,
+                    (_, Some("down")) => Marker::Dot,
+                    _ => Marker::Circle,
                 };
                 let points = curve
                     .x
@@ -203,6 +203,49 @@ impl Figure {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sweeps_are_circles_up_dots_down_and_squares_where_not_period_1() {
+        use crate::commands::figure::{curve, with_points};
+        let sweep = |style, direction: &str| {
+            let mut c = with_points(
+                curve(
+                    format!("{direction} {style:?}"),
+                    CurveKind::TimeDomain,
+                    style,
+                    "#000000",
+                ),
+                vec![0.1, 1.0],
+                vec![-1.0, -2.0],
+            );
+            c.direction = Some(direction.into());
+            c
+        };
+        let doc = PanelDoc {
+            id: "a".into(),
+            title: "(a) T(Fz)".into(),
+            x_label: "Ω".into(),
+            y_label: "T(Fz) [dB]".into(),
+            x_scale: Scale::Log,
+            legend: crate::output::figure::LegendPosition::LowerLeft,
+            curves: vec![
+                sweep(CurveStyle::Circles, "up"),
+                sweep(CurveStyle::Circles, "down"),
+                sweep(CurveStyle::Squares, "down"),
+            ],
+        };
+        let mut legend = Vec::new();
+        let markers: Vec<Marker> = panel(&doc, &mut legend)
+            .layers
+            .iter()
+            .filter_map(|l| match l {
+                Layer::Markers { marker, .. } => Some(*marker),
+                Layer::Line { .. } => None,
+            })
+            .collect();
+        assert_eq!(markers, [Marker::Circle, Marker::Dot, Marker::Square]);
+        assert_eq!(legend.len(), 3);
+    }
 
     #[test]
     fn colours_parse() {

@@ -29,7 +29,7 @@ use qzs_model::response::document::{
 };
 use qzs_model::response::isolas::{IsolaRequest, HOMOTOPY_FROM};
 use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
-use qzs_model::time_domain::Direction;
+use qzs_model::time_domain::{Direction, Status};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -415,14 +415,16 @@ pub fn linear_curve(run: &Run, d: usize, colour: &str) -> Option<CurveDoc> {
     Some(c)
 }
 
-/// The time-domain sweeps of DOF `d` (hollow circles), when the run computed them.
+/// The time-domain sweeps of DOF `d` (markers), when the run computed them: per sweep its curve,
+/// and, when some of its points are not period-1, a curve of those points (hollow squares drawn
+/// over their markers).
 pub fn sweep_curves(run: &Run, d: usize) -> Vec<CurveDoc> {
     let Some(td) = &run.doc.time_domain else {
         return Vec::new();
     };
     td.sweeps
         .iter()
-        .map(|s| {
+        .flat_map(|s| {
             let (name, colour) = match s.direction {
                 Direction::Up => ("up", BLACK),
                 Direction::Down => ("down", MAGENTA),
@@ -450,7 +452,24 @@ pub fn sweep_curves(run: &Run, d: usize) -> Vec<CurveDoc> {
                     })
                     .collect(),
             );
-            c
+            let odd: Vec<_> = s
+                .points
+                .iter()
+                .filter(|p| p.status != Status::Periodic)
+                .collect();
+            let mut odd_curve = with_points(
+                curve(
+                    format!("time domain (Eq. 17), {name} sweep, not period-1"),
+                    CurveKind::TimeDomain,
+                    CurveStyle::Squares,
+                    colour,
+                ),
+                odd.iter().map(|p| p.omega).collect(),
+                odd.iter().map(|p| p.t_ns_db[d]).collect(),
+            );
+            odd_curve.run = Some(run.id.clone());
+            odd_curve.direction = Some(name.into());
+            std::iter::once(c).chain((!odd.is_empty()).then_some(odd_curve))
         })
         .collect()
 }
