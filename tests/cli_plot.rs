@@ -90,6 +90,31 @@ fn svg_and_png_are_valid_and_solid_for_unknown_labels() {
         dark_pixels(w, &rgb, 0..40) > 200,
         "title text did not render"
     );
+    let (full, blended) = full_and_blended(&rgb, (0x1F, 0x77, 0xB4));
+    assert!(
+        full > 500 && 2 * blended > full,
+        "branch strokes are anti-aliased: {full} full, {blended} blended pixels"
+    );
+}
+
+/// (pixels exactly of colour `c`, pixels blended between `c` and white at 15-85 %) of an RGB
+/// image: anti-aliased strokes have as many blended edge pixels as full ones, aliased strokes
+/// almost none (the plotters bitmap figures of cd0b1aa: 2089 full, 169 blended, in
+/// trace-zeta001.png; the resvg ones: 3257 and 4857).
+fn full_and_blended(rgb: &[u8], c: (u8, u8, u8)) -> (usize, usize) {
+    let (mut full, mut blended) = (0, 0);
+    for p in rgb.chunks(3) {
+        if (p[0], p[1], p[2]) == c {
+            full += 1;
+            continue;
+        }
+        let t = (255.0 - f64::from(p[0])) / (255.0 - f64::from(c.0));
+        let on = |v: u8, k: u8| (f64::from(v) - (255.0 - t * (255.0 - f64::from(k)))).abs() < 6.0;
+        if t > 0.15 && t < 0.85 && on(p[1], c.1) && on(p[2], c.2) {
+            blended += 1;
+        }
+    }
+    (full, blended)
 }
 
 #[test]
