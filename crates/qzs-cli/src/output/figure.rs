@@ -105,7 +105,8 @@ pub struct PanelDoc {
     pub y_label: String,
     /// Scale of the horizontal axis.
     pub x_scale: Scale,
-    /// Legend position.
+    /// Legend position hint, kept in the data; the drawn figure has one legend for all its
+    /// panels, right of them (`plot::svg`).
     pub legend: LegendPosition,
     /// Curves in drawing order.
     pub curves: Vec<CurveDoc>,
@@ -136,8 +137,10 @@ pub enum CurveStyle {
     Solid,
     /// Dashed line.
     Dashed,
-    /// Hollow circles.
+    /// Hollow circles (dots for a down sweep).
     Circles,
+    /// Hollow squares: time-domain points that are not period-1, drawn over their sweep's markers.
+    Squares,
 }
 
 /// One curve of a panel.
