@@ -42,7 +42,7 @@ pub(crate) fn locate_branch_point<P: Problem + ?Sized>(
     let mut reference = None;
     let located = locate_on_arc(problem, corr, arc, s, s.branch_point_tol, None, |tr| {
         let r = *reference.get_or_insert(tr.det.log_abs);
-        (tr.det.sign * (tr.det.log_abs - r).exp(), 0.0)
+        tr.det.sign * (tr.det.log_abs - r).exp()
     });
     (
         located.s,

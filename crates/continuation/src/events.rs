@@ -3,11 +3,9 @@
 //! Between accepted points y_a (unit tangent t_a) and y_b = corrected y_a + ds·t_a, a trial at
 //! arclength s ∈ [0, ds] is the corrector solution of F = 0 on the hyperplane W t_a·(y − y_a) = s.
 //! A test function f(s) that changes sign on [0, ds] is solved by the Anderson–Björck variant of
-//! regula falsi on s. It stops when the step the next iterate would take is below the tolerance
-//! (that step estimates the error of the last iterate, which is returned), or when |f| is within
-//! the uncertainty the test reports for its value (a Floquet margin near the unit circle: further
-//! iterates would follow the test's own error). Since |dλ/ds| ≤ 1 for a unit tangent, the
-//! returned accuracy bounds the error in λ. Folds (f = dλ/ds), branch points (f = det), user
+//! regula falsi on s. It stops when the step the next iterate would take is below the tolerance:
+//! that step estimates the error of the last iterate, which is returned with it as its accuracy.
+//! Since |dλ/ds| ≤ 1 for a unit tangent, the accuracy bounds the error in λ. Folds (f = dλ/ds), branch points (f = det), user
 //! monitors (f = g_k), stability changes (f = a Floquet margin) and parameter bounds
 //! (f = λ − bound) all use this one locator; where the caller knows f at the arc's ends (the
 //! accepted points' monitors and Floquet data) they are not evaluated again.
@@ -115,8 +113,7 @@ pub(crate) fn point_on_arc<P: Problem + ?Sized>(
 }
 
 /// Solves test(trial(s)) = 0 for s ∈ (0, arc.ds) by regula falsi (Anderson–Björck), to a next
-/// step |Δs| < `tol`, or to a value within its uncertainty of zero. The test returns its value
-/// and that value's uncertainty (0 for a test computed exactly). It is evaluated at s = 0 first,
+/// step |Δs| < `tol`. The test is evaluated at s = 0 first,
 /// then at s = ds, then at the iterates; `ends`, when the caller has them, are its values at
 /// s = 0 and s = ds (the same test at the arc's accepted points, whose trials are those points
 /// again), and then the ends are not evaluated.
@@ -131,7 +128,7 @@ pub(crate) fn locate_on_arc<P, T>(
 ) -> Located
 where
     P: Problem + ?Sized,
-    T: FnMut(&Trial) -> (f64, f64),
+    T: FnMut(&Trial) -> f64,
 {
     let opts = NewtonOptions::corrector(s);
     let m = arc.y.len();
@@ -160,11 +157,11 @@ where
         Some(known) => known,
         None => {
             let fa = match eval(0.0, &mut y, &mut t) {
-                Ok(v) => v.0,
+                Ok(v) => v,
                 Err(e) => return fail(e, y, t, 0),
             };
             match eval(arc.ds, &mut y, &mut t) {
-                Ok(fb) => (fa, fb.0),
+                Ok(fb) => (fa, fb),
                 Err(e) => return fail(e, y, t, 0),
             }
         }
@@ -195,8 +192,8 @@ struct Root {
 /// A bracket of a sign change of f: the last iterate b and the kept end a, whose value the
 /// secant takes scaled as Anderson–Björck asks while a stays.
 struct Bracket {
-    /// The kept end, its value, and the value the secant uses for it.
-    a: (f64, f64, f64),
+    /// The kept end and the value the secant uses for it.
+    a: (f64, f64),
     /// The last iterate and its value.
     b: (f64, f64),
 }
@@ -204,10 +201,7 @@ struct Bracket {
 impl Bracket {
     /// The bracket of the ends (s, f(s)).
     fn new(a: (f64, f64), b: (f64, f64)) -> Self {
-        Bracket {
-            a: (a.0, a.1, a.1),
-            b,
-        }
+        Bracket { a, b }
     }
 
     /// Takes the iterate s with value f: the end with f's sign moves to s; the other stays,
@@ -215,22 +209,17 @@ impl Bracket {
     fn update(&mut self, s: f64, f: f64) {
         let (b, fb) = self.b;
         if f * fb < 0.0 {
-            self.a = (b, fb, fb);
+            self.a = (b, fb);
         } else {
             let m = 1.0 - f / fb;
-            self.a.2 *= if m > 0.0 { m } else { 0.5 };
+            self.a.1 *= if m > 0.0 { m } else { 0.5 };
         }
         self.b = (s, f);
     }
 
-    /// |f(b) − f(a)| / |b − a|, the slope across the bracket.
-    fn slope(&self) -> f64 {
-        ((self.b.1 - self.a.1) / (self.b.0 - self.a.0)).abs()
-    }
-
     /// The next iterate: the secant through the (scaled) ends.
     fn next(&self) -> f64 {
-        let ((a, _, fa), (b, fb)) = (self.a, self.b);
+        let ((a, fa), (b, fb)) = (self.a, self.b);
         if fb == fa {
             0.5 * (a + b)
         } else {
@@ -238,32 +227,25 @@ impl Bracket {
         }
     }
 
-    /// Iterates on f (value and its uncertainty at s, or why it could not be evaluated) from this
-    /// bracket: stops when the next step is below `tol` or |f| is within its uncertainty u, else
-    /// after `max_iter` iterates (accuracy: the bracket's width). A converged root's accuracy is
-    /// the larger of that next step (0 at an exact zero) and u over the bracket's slope, how far
-    /// the zero moves for a change of f by u. The root is the last iterate, the one f was
-    /// evaluated at last; an error comes with the number of iterates tried.
+    /// Iterates on f (its value at s, or why it could not be evaluated) from this bracket: stops
+    /// when the next step is below `tol` (accuracy: that step; 0 at an exact zero), else after
+    /// `max_iter` iterates (accuracy: the bracket's width). The root is the last iterate, the one
+    /// f was evaluated at last; an error comes with the number of iterates tried.
     fn solve<E>(
         mut self,
         tol: f64,
         max_iter: usize,
-        mut f: impl FnMut(f64) -> Result<(f64, f64), E>,
+        mut f: impl FnMut(f64) -> Result<f64, E>,
     ) -> Result<Root, (E, usize)> {
         let mut s = self.next();
         for iterations in 1..=max_iter {
-            let (value, uncertainty) = f(s).map_err(|e| (e, iterations))?;
+            let value = f(s).map_err(|e| (e, iterations))?;
             self.update(s, value);
             // The step the next iterate would take estimates the error of this one.
             let next = self.next();
             let step = (next - s).abs();
-            if step < tol || value.abs() <= uncertainty {
-                let moved = if uncertainty > 0.0 {
-                    uncertainty / self.slope()
-                } else {
-                    0.0
-                };
-                let accuracy = if value == 0.0 { moved } else { step.max(moved) };
+            if step < tol || value == 0.0 {
+                let accuracy = if value == 0.0 { 0.0 } else { step };
                 return Ok(Root {
                     status: IterStatus::Converged,
                     iterations,
@@ -300,7 +282,7 @@ pub(crate) fn locate_events<P: Problem + ?Sized>(
             let ends = Some((g_a[k], g_b[k]));
             let located = locate_on_arc(problem, corr, arc, s, s.event_tol, ends, |tr| {
                 monitors.values(&tr.y[..n], tr.p, &mut g);
-                (g[k], 0.0)
+                g[k]
             });
             let kind = SpecialKind::Event {
                 index: k,
@@ -317,12 +299,12 @@ mod tests {
 
     /// Solves f on [a, b] to `tol`, counting the evaluations.
     fn solve(
-        f: impl Fn(f64) -> (f64, f64),
+        f: impl Fn(f64) -> f64,
         (a, b): (f64, f64),
         tol: f64,
         max_iter: usize,
     ) -> (Root, usize) {
-        let bracket = Bracket::new((a, f(a).0), (b, f(b).0));
+        let bracket = Bracket::new((a, f(a)), (b, f(b)));
         let mut count = 0;
         let root = bracket
             .solve(tol, max_iter, |s| {
@@ -336,7 +318,7 @@ mod tests {
     /// A linear test is solved by its first secant, one evaluation, to round-off.
     #[test]
     fn a_linear_test_takes_one_evaluation() {
-        let (root, count) = solve(|s| (3.0 * s - 1.0, 0.0), (0.0, 1.0), 1e-12, 50);
+        let (root, count) = solve(|s| 3.0 * s - 1.0, (0.0, 1.0), 1e-12, 50);
         assert_eq!((count, root.status), (1, IterStatus::Converged));
         assert!((root.s - 1.0 / 3.0).abs() < 1e-15, "{root:?}");
     }
@@ -346,7 +328,7 @@ mod tests {
     /// returned accuracy bounds the error of the root ln 2.
     #[test]
     fn a_convex_test_converges_in_a_few_iterates_to_its_stated_accuracy() {
-        let (root, count) = solve(|s| (s.exp() - 2.0, 0.0), (0.0, 3.0), 1e-10, 50);
+        let (root, count) = solve(|s| s.exp() - 2.0, (0.0, 3.0), 1e-10, 50);
         assert_eq!(root.status, IterStatus::Converged);
         assert!(count <= 10, "{count} evaluations");
         let error = (root.s - 2f64.ln()).abs();
@@ -354,25 +336,6 @@ mod tests {
             error <= root.accuracy.max(1e-15) && root.accuracy < 1e-10,
             "{root:?}, error {error:e}"
         );
-    }
-
-    /// A test known to ±1e-3 stops at the first iterate within that of zero, however far the
-    /// next step would still go.
-    #[test]
-    fn a_value_within_its_uncertainty_stops_the_iteration() {
-        let f = |s: f64| (s.exp() - 2.0, 1e-3);
-        let (root, count) = solve(f, (0.0, 3.0), 1e-14, 50);
-        assert_eq!(root.status, IterStatus::Converged);
-        assert!(f(root.s).0.abs() <= 1e-3, "{root:?}");
-        // The stated accuracy covers the error: f' = 2 at the root, so 1e-3 in f is 5e-4 in s.
-        let error = (root.s - 2f64.ln()).abs();
-        assert!(
-            error <= root.accuracy && root.accuracy < 2e-3,
-            "{root:?}, error {error:e}"
-        );
-        let (exact, exact_count) = solve(|s| (f(s).0, 0.0), (0.0, 3.0), 1e-14, 50);
-        assert!(count < exact_count, "{count} vs {exact_count}");
-        assert!((exact.s - 2f64.ln()).abs() < 1e-14);
     }
 
     /// Out of iterations, the root is the last evaluated iterate and the accuracy the width.
@@ -383,7 +346,7 @@ mod tests {
         let root = bracket
             .solve(0.0, 2, |s| {
                 last = s;
-                Ok::<_, ()>((s.exp() - 2.0, 0.0))
+                Ok::<_, ()>(s.exp() - 2.0)
             })
             .expect("no failing evaluation");
         assert_eq!(

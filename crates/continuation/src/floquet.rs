@@ -117,10 +117,10 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
     while j < hi {
         // The Floquet data of the last trial: the located point's, when the locator ends on it.
         let mut last: Option<(Vec<f64>, Option<Floquet>)> = None;
-        let ends = Some((fa.sorted_margin(j).0, fb.sorted_margin(j).0));
+        let ends = Some((fa.sorted_margin(j), fb.sorted_margin(j)));
         let located = locate_on_arc(problem, corr, arc, s, s.stability_tol, ends, |tr| {
             let at = floquet.floquet(&tr.y[..n], tr.p);
-            let margin = at.as_ref().map_or((0.0, 0.0), |f| f.sorted_margin(j));
+            let margin = at.as_ref().map_or(0.0, |f| f.sorted_margin(j));
             last = Some((tr.y.to_vec(), at));
             margin
         });

@@ -87,9 +87,7 @@ pub(crate) fn locate_fold<P: Problem + ?Sized>(
     s: &Settings,
 ) -> (f64, SpecialPoint) {
     let n = arc.y.len() - 1;
-    let bracketed = locate_on_arc(problem, corr, arc, s, s.fold_tol, None, |tr| {
-        (tr.tangent[n], 0.0)
-    });
+    let bracketed = locate_on_arc(problem, corr, arc, s, s.fold_tol, None, |tr| tr.tangent[n]);
     let at = bracketed.s;
     if bracketed.status != IterStatus::Converged {
         return (at, bracketed.into_special(SpecialKind::Fold, arc.index));

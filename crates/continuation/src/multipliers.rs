@@ -99,16 +99,11 @@ impl Floquet {
             .collect()
     }
 
-    /// The j-th largest margin (0-based) and the uncertainty τ of its multiplier; (−∞, 0) when
-    /// there are fewer.
-    pub(crate) fn sorted_margin(&self, j: usize) -> (f64, f64) {
-        let mut g: Vec<(f64, f64)> = self
-            .margins()
-            .into_iter()
-            .zip(self.tolerances.iter().copied())
-            .collect();
-        g.sort_by(|a, b| b.0.total_cmp(&a.0));
-        g.get(j).copied().unwrap_or((f64::NEG_INFINITY, 0.0))
+    /// The j-th largest margin (0-based); −∞ when there are fewer.
+    pub(crate) fn sorted_margin(&self, j: usize) -> f64 {
+        let mut g = self.margins();
+        g.sort_by(|a, b| b.total_cmp(a));
+        g.get(j).copied().unwrap_or(f64::NEG_INFINITY)
     }
 
     /// The multiplier whose margin is nearest `target`.

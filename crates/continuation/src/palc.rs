@@ -629,7 +629,7 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
             s,
             s.step_tol,
             None,
-            |tr| (tr.y[n] - bound, 0.0),
+            |tr| tr.y[n] - bound,
         );
         let mut y = located.y.clone();
         y[n] = bound;

@@ -110,7 +110,7 @@ pub fn search(
     let mut fold_curves = Vec::new();
     for found in &report.branches {
         for piece in &found.pieces {
-            let mut b = branch_doc(hb, piece, &doc.dofs);
+            let mut b = branch_doc(hb, piece, &doc.dofs, &traced.settings);
             b.id = doc.branches.len();
             b.kind = kind(found);
             b.closed = found.closed;

@@ -227,11 +227,13 @@ fn special_doc<K>(
     }
 }
 
-/// The document of `branch`; `names` are the DOF names (for the 0 dB crossings).
+/// The document of `branch`, traced with `settings`; `names` are the DOF names (for the 0 dB
+/// crossings).
 pub(super) fn branch_doc(
     hb: &HarmonicBalance<StrutLaw>,
     branch: &Branch,
     names: &[String],
+    settings: &Settings,
 ) -> BranchDoc {
     let n = hb.dofs();
     let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
@@ -257,12 +259,15 @@ pub(super) fn branch_doc(
     let last = branch.points.len().saturating_sub(1);
     // A branch point that both the tangent test and a Floquet crossing located (a symmetry-breaking
     // one, which the bordered determinant sees too) is one point: the Floquet one, which carries
-    // the multiplicity.
+    // the multiplicity. Each is located to its locator's tolerance (or its stated accuracy, if
+    // larger), so they are one within COINCIDENT times the larger.
+    let tolerance = settings.branch_point_tol.max(settings.stability_tol);
     let floquet_located = |s: &SpecialPoint| {
         branch.stability_changes.iter().any(|c| {
             let accuracy = s
                 .accuracy
                 .max(c.at.accuracy)
+                .max(tolerance)
                 .max(f64::EPSILON * s.lambda.abs());
             c.at.kind == ChangeKind::BranchPoint
                 && c.at.after_point == s.after_point
@@ -643,7 +648,7 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
             .into_iter()
             .map(coefficient_name)
             .collect(),
-        branches: vec![branch_doc(&hb, &branch, &names)],
+        branches: vec![branch_doc(&hb, &branch, &names, &settings)],
         linear_counterpart: match model {
             Model::Hexapod { params, .. } if request.linear_counterpart => {
                 Some(linear_curve(params, from, to))
