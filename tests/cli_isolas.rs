@@ -287,6 +287,9 @@ fn bad_search_options_name_the_field_and_write_nothing() {
         (&["--grid", "1"][..], "--grid"),
         (&["--seeds", "-3"][..], "--seeds"),
         (&["--homotopy-from", "nan"][..], "--homotopy-from"),
+        (&["--search-harmonics", "0"][..], "--search-harmonics"),
+        (&["--shoot", "-1"][..], "--shoot"),
+        (&["--check-harmonics", "1001"][..], "--check-harmonics"),
     ] {
         let args = [
             &["isolas", "--from", "0.01", "--to", "1", "--out", "x.json"][..],

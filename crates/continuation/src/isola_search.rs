@@ -3,12 +3,15 @@
 //! Continuation from one start point never leaves its connected component, so solutions off the
 //! known branches are looked for at fixed λ on a probe grid, and every new one is traced:
 //!
+//! 0. **Given starts** ([`SearchInput::starts`]): solutions at μ known from elsewhere (say carried
+//!    over from a cheaper model) are traced first, in order, each unless it lies on a branch
+//!    already traced, and classified as in 4.
 //! 1. **Known branches**: the given ones, plus both sides of every branch point located on them
 //!    (branch switching: a curve that looks detached in one projection may hang off the main
 //!    branch there).
 //! 2. **Probe grid**: `grid_points` values of λ (log-spaced when λ_lo > 0), refined by
 //!    `fold_refinement` points on each side of every fold of the known branches, where narrow
-//!    isolas sit.
+//!    isolas sit. With [`SearchSettings::windows`] only the probes inside a window are kept.
 //! 3. **At every probe λ, in parallel** (rayon): the known branches' crossings, polished by
 //!    Newton, are deflated ([`crate::deflation`]); then deflated Newton runs from (a) the end
 //!    points of homotopies in μ that start from every solution of a connected configuration
@@ -21,8 +24,12 @@
 //!    The random stream of probe k is seeded by (`seed`, k): the search is deterministic and
 //!    independent of the thread count.
 //! 4. **Tracing**, in probe order: a new root not on an already traced branch is continued in λ
-//!    until the branch closes or leaves the range; a traced branch is `detached` when none of
-//!    its crossings at any probe λ is a known root.
+//!    until the branch closes or leaves the range. A branch through a branch point is connected
+//!    (kept, not detached); a branch that crosses some λ of the full grid (windows or not) at a
+//!    known root *is* that known branch (continuation from a point of it stays on it), however
+//!    its root escaped deflation: it is dropped and counted
+//!    ([`SearchCounts::on_known_branch`]), kept only to deflate later roots. Every other branch
+//!    is `detached`.
 //! 5. **Further rounds** (at most `rounds` in all): with every branch so far deflated, deflated
 //!    Newton at every probe from the crossings (and scaled crossings) of the branches the last
 //!    round found, at λ and λ(1 ± δ); new roots are traced as in 4. Isolas
@@ -67,6 +74,10 @@ pub struct SearchSettings {
     /// Most rounds of probing: after the first, each round is seeded by the branches the
     /// previous round found, with all branches deflated, until a round finds nothing. Default 3.
     pub rounds: usize,
+    /// Probe only inside these λ intervals [a, b] (the probes of the grid and of the fold
+    /// refinement that fall in one; none at all when empty); `None`: the whole range. Default
+    /// `None`.
+    pub windows: Option<Vec<(f64, f64)>>,
     /// The deflated Newton.
     pub deflation: DeflationSettings,
     /// Continuation of the branches found and of the homotopy paths.
@@ -87,6 +98,7 @@ impl Default for SearchSettings {
             homotopy_overshoot: 0.5,
             homotopy_max_steps: 2000,
             rounds: 3,
+            windows: None,
             deflation: DeflationSettings::default(),
             continuation: Settings::default(),
         }
@@ -128,6 +140,14 @@ impl SearchSettings {
         if self.rounds == 0 {
             return err("rounds", "must be ≥ 1");
         }
+        if self
+            .windows
+            .iter()
+            .flatten()
+            .any(|(a, b)| !(a.is_finite() && b.is_finite() && a < b))
+        {
+            return err("windows", "each must be finite with a < b");
+        }
         if d.max_iter == 0 {
             return err("deflation.max_iter", "must be ≥ 1");
         }
@@ -168,6 +188,9 @@ pub struct SearchInput<'a> {
     pub neighbours: &'a [Branch],
     /// The stability of the traced branches' points, when given.
     pub floquet: Option<&'a (dyn FloquetProvider + Sync)>,
+    /// Solutions (λ, x) at μ known from elsewhere (e.g. carried over from a cheaper model),
+    /// traced before any probing (step 0 of the module documentation); may be empty.
+    pub starts: &'a [(f64, Vec<f64>)],
     /// Problem-specific seeds at a given λ (linear modes, backbones); may return none.
     pub seeds: &'a (dyn Fn(f64) -> Vec<Vec<f64>> + Sync),
     /// Called as the search advances (see the module documentation); `None`: silent.
@@ -329,6 +352,13 @@ pub struct SearchCounts {
     /// Rounds of probing run (the first, and each further one seeded by the branches the
     /// previous one found).
     pub rounds: usize,
+    /// Given starts ([`SearchInput::starts`]) that were traced (the others lay on a branch
+    /// traced before them, or could not be continued: counted in `duplicates`, `untraced`).
+    #[serde(default)]
+    pub starts_traced: usize,
+    /// Traced branches that crossed a known branch at a known root: pieces of it, dropped.
+    #[serde(default)]
+    pub on_known_branch: usize,
 }
 
 /// What was searched and what was found.
@@ -475,8 +505,16 @@ pub fn search_isolas<Q: Problem + ?Sized>(
     }
     let mut known: Vec<&Branch> = input.known.iter().collect();
     known.extend(switched.iter().flat_map(|b| &b.pieces));
-    let (grid, refined_at) = probe_grid(&known, input.bounds, settings);
+    let (full_grid, refined_at) = probe_grid(&known, input.bounds, settings);
+    let grid = windowed(&full_grid, settings.windows.as_deref());
     let scale = magnitudes(&known, problem.dim());
+    let classify = Classify {
+        fixed: &fixed,
+        known: &known,
+        grid: &full_grid,
+        scale: &scale,
+        settings,
+    };
     let report = Reporter {
         state: Mutex::default(),
         callback: input.progress,
@@ -493,14 +531,38 @@ pub fn search_isolas<Q: Problem + ?Sized>(
 
     let mut outcomes = OutcomeCounts::default();
     let (mut seeds, mut homotopy_paths, mut known_roots) = (0, 0, 0);
-    let (mut duplicates, mut untraced) = (0, 0);
+    let (mut duplicates, mut untraced, mut starts_traced) = (0, 0, 0);
     for p in &probes {
         outcomes.merge(&p.outcomes);
         seeds += p.seeds;
         homotopy_paths += p.homotopy_paths;
         known_roots += p.known.len();
     }
+    // Every traced branch, and whether it is a piece of a known one (dropped at the end).
     let mut branches: Vec<FoundBranch> = Vec::new();
+    let mut on_known: Vec<bool> = Vec::new();
+    for (lambda, start) in input.starts {
+        let traced: Vec<&Branch> = branches.iter().flat_map(|b| &b.pieces).collect();
+        let mut newton = deflated_at(&fixed, *lambda, &traced, &scale, settings);
+        let mut x = start.clone();
+        if !newton.polish(&mut x).converged() {
+            untraced += 1;
+            continue;
+        }
+        if newton.is_known(&x) {
+            duplicates += 1;
+            continue;
+        }
+        let Ok(mut found) = trace_root(&fixed, &x, *lambda, input.bounds, settings) else {
+            untraced += 1;
+            continue;
+        };
+        starts_traced += 1;
+        let class = classify.of(&found);
+        found.detached = class == Class::Detached;
+        on_known.push(class == Class::OnKnown);
+        branches.push(found);
+    }
     let mut roots: Vec<(usize, Vec<f64>)> = probes
         .iter()
         .enumerate()
@@ -532,8 +594,10 @@ pub fn search_isolas<Q: Problem + ?Sized>(
                 report.root(false);
                 continue;
             };
-            found.detached = !touches(&fixed, &found, &grid, &probes, &scale, settings);
+            let class = classify.of(&found);
+            found.detached = class == Class::Detached;
             report.root(found.is_isola());
+            on_known.push(class == Class::OnKnown);
             branches.push(found);
         }
         if branches.len() == before || rounds == settings.rounds {
@@ -571,6 +635,11 @@ pub fn search_isolas<Q: Problem + ?Sized>(
         }
     }
     let spacing = grid_spacing(&grid);
+    let on_known_branch = on_known.iter().filter(|d| **d).count();
+    let kept = branches
+        .into_iter()
+        .zip(on_known)
+        .filter_map(|(b, dropped)| (!dropped).then_some(b));
     Ok(IsolaSearch {
         mu: input.mu,
         bounds: input.bounds,
@@ -586,8 +655,10 @@ pub fn search_isolas<Q: Problem + ?Sized>(
             untraced,
             branch_points,
             rounds,
+            starts_traced,
+            on_known_branch,
         },
-        branches: switched.into_iter().chain(branches).collect(),
+        branches: switched.into_iter().chain(kept).collect(),
     })
 }
 
@@ -608,7 +679,7 @@ fn probe_grid(known: &[&Branch], (lo, hi): (f64, f64), s: &SearchSettings) -> (V
     let folds: Vec<f64> = known
         .iter()
         .flat_map(|b| b.folds().map(|f| f.lambda))
-        .filter(|l| (lo..=hi).contains(l))
+        .filter(|l| s.fold_refinement > 0 && (lo..=hi).contains(l))
         .collect();
     for &f in &folds {
         let half = s.fold_window * f.abs().max(f64::MIN_POSITIVE);
@@ -622,9 +693,17 @@ fn probe_grid(known: &[&Branch], (lo, hi): (f64, f64), s: &SearchSettings) -> (V
     (grid, folds)
 }
 
+/// The probes of `grid` inside one of `windows` (all of them without windows).
+fn windowed(grid: &[f64], windows: Option<&[(f64, f64)]>) -> Vec<f64> {
+    grid.iter()
+        .copied()
+        .filter(|l| windows.is_none_or(|w| w.iter().any(|(a, b)| (*a..=*b).contains(l))))
+        .collect()
+}
+
 /// Smallest and largest spacing of the grid, relative to λ when the grid is positive.
 fn grid_spacing(grid: &[f64]) -> (f64, f64) {
-    let rel = grid[0] > 0.0;
+    let rel = grid.first().is_some_and(|g| *g > 0.0);
     grid.windows(2)
         .map(|w| {
             if rel {
@@ -910,37 +989,62 @@ fn trace_root<Q: Problem + ?Sized>(
     })
 }
 
-/// Whether the found branch crosses some probe λ at one of the known roots there, or passes
-/// through a branch point (where it meets another branch).
-fn touches<Q: Problem + ?Sized>(
-    fixed: &Fixed<Q>,
-    found: &FoundBranch,
-    grid: &[f64],
-    probes: &[Probe],
-    scale: &[f64],
-    s: &SearchSettings,
-) -> bool {
-    let at_branch_point = found.pieces.iter().any(|b| {
-        b.special_points
-            .iter()
-            .any(|p| p.kind == SpecialKind::BranchPoint)
-    });
-    at_branch_point
-        || grid.iter().zip(probes).any(|(&l, p)| {
-            let mut newton = Deflated::new(
-                fixed.problem,
-                fixed.at(l),
-                scale.to_vec(),
-                s.deflation.clone(),
-            )
-            .expect("the search checked the parameters and sized the scale");
-            p.known.iter().for_each(|r| {
-                newton.deflate(r);
-            });
-            found
-                .pieces
+/// How a traced branch relates to the known ones.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Class {
+    /// It passes through a branch point: it meets another branch there.
+    Connected,
+    /// It crosses some λ of the full grid at a known root: a piece of that known branch.
+    OnKnown,
+    /// Neither.
+    Detached,
+}
+
+/// What [`Class`] is decided with: the known branches and the full (unwindowed) grid.
+struct Classify<'c, 'q, Q: ?Sized> {
+    fixed: &'c Fixed<'q, Q>,
+    known: &'c [&'c Branch],
+    grid: &'c [f64],
+    scale: &'c [f64],
+    settings: &'c SearchSettings,
+}
+
+impl<Q: Problem + ?Sized> Classify<'_, '_, Q> {
+    /// The class of `found`: at every λ of the grid within its λ span, the known branches'
+    /// crossings are polished and deflated, and each crossing of `found`, polished, is tested
+    /// against them.
+    fn of(&self, found: &FoundBranch) -> Class {
+        let at_branch_point = found.pieces.iter().any(|b| {
+            b.special_points
                 .iter()
-                .flat_map(|b| b.crossings(l))
-                .any(|mut x| newton.polish(&mut x).converged() && newton.is_known(&x))
-        })
+                .any(|p| p.kind == SpecialKind::BranchPoint)
+        });
+        if at_branch_point {
+            return Class::Connected;
+        }
+        let lambdas = found
+            .pieces
+            .iter()
+            .flat_map(|b| &b.points)
+            .map(|p| p.lambda);
+        let (lo, hi) = lambdas.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), l| {
+            (a.min(l), b.max(l))
+        });
+        let on_known = self
+            .grid
+            .iter()
+            .filter(|l| (lo..=hi).contains(*l))
+            .any(|&l| {
+                let mut newton = deflated_at(self.fixed, l, self.known, self.scale, self.settings);
+                found
+                    .pieces
+                    .iter()
+                    .flat_map(|b| b.crossings(l))
+                    .any(|mut x| newton.polish(&mut x).converged() && newton.is_known(&x))
+            });
+        match on_known {
+            true => Class::OnKnown,
+            false => Class::Detached,
+        }
+    }
 }

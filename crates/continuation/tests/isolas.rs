@@ -187,6 +187,7 @@ fn plain_input<'a>(problem: &'a DampedDuffing, main: &'a Branch, force: f64) -> 
         neighbours: &[],
         floquet: Some(problem),
         seeds: &no_seeds,
+        starts: &[],
         progress: None,
     }
 }
@@ -367,6 +368,7 @@ fn homotopy_from_a_connected_forcing_alone_reaches_the_isola() {
         neighbours: &[],
         floquet: Some(&ISOLA),
         seeds: &no_seeds,
+        starts: &[],
         progress: None,
     };
     let s = SearchSettings {
@@ -481,6 +483,7 @@ fn branches_off_a_branch_point_are_traced_and_not_called_isolas() {
         neighbours: &[],
         floquet: None,
         seeds: &no_seeds,
+        starts: &[],
         progress: None,
     };
     let report = search_isolas(&Pitchfork, &input, &settings()).unwrap();
@@ -561,4 +564,59 @@ fn invalid_search_settings_name_the_field() {
             other => panic!("{field}: {other:?}"),
         }
     }
+}
+
+/// Given starts are traced before any probing (a second start on the same isola is a duplicate),
+/// windows restrict the probes, and a branch traced from a start on the main branch is a piece of
+/// it: dropped and counted, never reported.
+#[test]
+fn starts_are_traced_windows_restrict_probes_and_main_branch_pieces_are_dropped() {
+    let main = main_branch(&ISOLA, FORCE, BOUNDS);
+    let plain = search_isolas(&ISOLA, &plain_input(&ISOLA, &main, FORCE), &settings()).unwrap();
+    let isola = &plain.isolas().next().expect("the isola").pieces[0];
+    let n = isola.points.len();
+    let on_main = &main.points[main.points.len() / 3];
+    let starts = vec![
+        (isola.points[n / 4].lambda, isola.points[n / 4].x.clone()),
+        (isola.points[n / 2].lambda, isola.points[n / 2].x.clone()),
+        (on_main.lambda, on_main.x.clone()),
+    ];
+
+    // Probes only between Ω = 0.5 and 0.9, far below the isola: nothing found there.
+    let below = SearchSettings {
+        windows: Some(vec![(0.5, 0.9)]),
+        ..settings()
+    };
+    let report = search_isolas(&ISOLA, &plain_input(&ISOLA, &main, FORCE), &below).unwrap();
+    assert!(!report.grid.is_empty());
+    assert!(
+        report.grid.iter().all(|l| (0.5..=0.9).contains(l)),
+        "{:?}",
+        report.grid
+    );
+    assert_eq!(report.isolas().count(), 0, "{report:#?}");
+
+    // No probe at all, the starts alone: the isola, closed, with the folds of the full search.
+    let none = SearchSettings {
+        windows: Some(Vec::new()),
+        ..settings()
+    };
+    let input = SearchInput {
+        starts: &starts,
+        ..plain_input(&ISOLA, &main, FORCE)
+    };
+    let report = search_isolas(&ISOLA, &input, &none).unwrap();
+    assert!(report.grid.is_empty());
+    assert_eq!(report.counts.seeds, 0);
+    assert_eq!(report.counts.starts_traced, 2, "{:#?}", report.counts);
+    assert_eq!(report.counts.duplicates, 1);
+    assert_eq!(report.counts.on_known_branch, 1);
+    assert_eq!(report.branches.len(), 1, "only the isola is reported");
+    let found = &report.branches[0];
+    assert!(found.is_isola());
+    let mut folds: Vec<f64> = found.pieces[0].folds().map(|f| f.lambda).collect();
+    folds.sort_by(f64::total_cmp);
+    assert_eq!(folds.len(), 2, "{folds:?}");
+    assert!((folds[0] - 1.063_095_353).abs() < 1e-8, "{folds:?}");
+    assert!((folds[1] - 1.133_871_319).abs() < 1e-8, "{folds:?}");
 }

@@ -294,6 +294,31 @@ pub struct IsolasArgs {
     /// Skip the homotopy seeding.
     #[arg(long)]
     pub no_homotopy: bool,
+    /// Search the whole range at this H first and carry its isolas up to --harmonics, probing
+    /// there only where this H is not trusted; at or above --harmonics: search there directly.
+    #[arg(
+        long,
+        value_name = "H",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
+    pub search_harmonics: i64,
+    /// Points of each detached branch shot as true periodic orbits (0: none).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 8,
+        allow_negative_numbers = true
+    )]
+    pub shoot: i64,
+    /// Also carry each detached branch to H + N and compare its span there (0: no check).
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 0,
+        allow_negative_numbers = true
+    )]
+    pub check_harmonics: i64,
 }
 
 #[derive(Debug, Args)]

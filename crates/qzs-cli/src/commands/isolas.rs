@@ -48,11 +48,23 @@ pub(crate) fn request(args: &IsolasArgs) -> Result<IsolaRequest, CliError> {
             "has no effect with --no-homotopy; give one of the two",
         ));
     }
+    let count = |name: &'static str, value: i64, min: usize| {
+        usize::try_from(value)
+            .ok()
+            .filter(|v| (min..=1000).contains(v))
+            .ok_or_else(|| CliError::arg(name, format!("must be {min} to 1000, got {value}")))
+    };
+    let low_harmonics = count("--search-harmonics", args.search_harmonics, 1)?;
+    let shoot_points = count("--shoot", args.shoot, 0)?;
+    let higher = count("--check-harmonics", args.check_harmonics, 0)?;
     let request = IsolaRequest {
         grid,
         random_seeds,
         seed: args.seed,
         homotopy_from: (!args.no_homotopy).then(|| args.homotopy_from.unwrap_or(HOMOTOPY_FROM)),
+        low_harmonics: Some(low_harmonics),
+        shoot_points,
+        higher_check: (higher > 0).then_some(higher),
     };
     request
         .validate()

@@ -7,8 +7,8 @@ use crate::output::format::{model_phrase, short, sig};
 use periodic::layout::HarmonicLayout;
 use periodic::provider::FloquetMethod;
 use qzs_model::response::document::{
-    BranchDoc, BranchKind, Document, IsolaSearchDoc, JumpDoc, MotionDoc, SpecialType, Stability,
-    StopKind, SweepEndDoc, TimeDomain, SEGMENT_MATCH_DB,
+    BranchDoc, BranchKind, CarriedDoc, CurveCheckDoc, Document, IsolaSearchDoc, JumpDoc, MotionDoc,
+    SpecialType, Stability, StopKind, SweepEndDoc, TimeDomain, SEGMENT_MATCH_DB,
 };
 use qzs_model::response::summary::{branch_peak, folds, jumps, labelled, onset, Onset, Turn};
 use qzs_model::stability::motion::MotionKind;
@@ -719,6 +719,12 @@ fn render_isola_search(o: &mut String, doc: &Document, s: &IsolaSearchDoc, dofs:
                 turns.join(", ")
             );
         }
+        if let Some(check) = s.checks.iter().find(|c| c.branch == b.id) {
+            render_check(o, check);
+        }
+    }
+    if let Some(c) = &s.carried {
+        render_carried(o, c);
     }
     let c = &s.counts.outcomes;
     let _ = writeln!(
@@ -748,5 +754,96 @@ fn render_isola_search(o: &mut String, doc: &Document, s: &IsolaSearchDoc, dofs:
         s.counts.branch_points,
         s.counts.rounds,
         s.counts.duplicates
+    );
+    if s.counts.on_known_branch > 0 {
+        let _ = writeln!(
+            o,
+            "  {} traced branch(es) met the main branch at one of its roots: pieces of it, dropped",
+            s.counts.on_known_branch
+        );
+    }
+}
+
+/// A detached branch's check as a true periodic orbit and at a higher H.
+fn render_check(o: &mut String, c: &CurveCheckDoc) {
+    if c.points_shot > 0 {
+        let agrees = c.stability_agrees.map_or_else(String::new, |a| {
+            format!("; stability agrees with the balance at {a} of them")
+        });
+        let _ = writeln!(
+            o,
+            "    shot as a true periodic orbit at {} points: {} converged to the balance's orbit (largest period-map residual {:.1e}, largest distance from the balance state {:.1e}){agrees}: {}",
+            c.points_shot,
+            c.points_confirmed,
+            c.largest_residual.unwrap_or(f64::NAN),
+            c.largest_distance.unwrap_or(f64::NAN),
+            if c.confirmed { "confirmed" } else { "NOT CONFIRMED" }
+        );
+    }
+    if let Some(h) = &c.higher {
+        let _ = match (h.span, h.difference) {
+            (Some([a, b]), Some(d)) => writeln!(
+                o,
+                "    at H = {}: Ω {} to {}, ends within {:.1e} ({} to {:.0e})",
+                h.harmonics,
+                sig(a),
+                sig(b),
+                d,
+                if h.agrees { "agrees" } else { "DIFFERS" },
+                h.tolerance
+            ),
+            _ => writeln!(
+                o,
+                "    at H = {}: not traced closed (carrying or tracing failed)",
+                h.harmonics
+            ),
+        };
+    }
+}
+
+/// The search at a low H whose isolas were carried up, and the windows probed at the traced H.
+fn render_carried(o: &mut String, c: &CarriedDoc) {
+    let isolas: Vec<String> = c
+        .low_isolas
+        .iter()
+        .map(|l| {
+            format!(
+                "Ω {} to {} ({} of {} points carried)",
+                sig(l.span[0]),
+                sig(l.span[1]),
+                l.points_carried,
+                l.points_tried
+            )
+        })
+        .collect();
+    let k = &c.low_counts;
+    let _ = writeln!(
+        o,
+        "carried up from H = {}: its search ({} probes, {} deflated Newton solves, {} homotopy paths in zeta{}, seeds from {} responses at neighbouring zeta, {} rounds) found {} isola(s): {}",
+        c.low_harmonics,
+        c.low_grid_points,
+        k.seeds,
+        k.homotopy_paths,
+        c.low_homotopy_from
+            .map_or_else(String::new, |f| format!(" from {}", short(f))),
+        c.low_neighbour_branches,
+        k.rounds,
+        c.low_isolas.len(),
+        isolas.join(", ")
+    );
+    let windows: Vec<String> = c
+        .windows
+        .iter()
+        .map(|[a, b]| format!("{}-{}", sig(*a), sig(*b)))
+        .collect();
+    let _ = writeln!(
+        o,
+        "probed at this H only in Ω {} ({})",
+        if windows.is_empty() {
+            "nowhere".to_string()
+        } else {
+            windows.join(", ")
+        },
+        c.window_rule
     );
 }

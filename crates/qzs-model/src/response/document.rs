@@ -157,6 +157,95 @@ pub struct IsolaSearchDoc {
     pub neighbour_branches: usize,
     /// For each isola, the curve of its folds continued in ζ upward from the target.
     pub fold_curves: Vec<FoldCurveDoc>,
+    /// When the search ran at a lower H first and carried its isolas up: that search and the
+    /// carrying (absent for a search at the traced H only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carried: Option<CarriedDoc>,
+    /// For each detached branch found, its check as a true periodic orbit and, when asked for,
+    /// against the balance at a higher H (absent when no check was made).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub checks: Vec<CurveCheckDoc>,
+}
+
+/// The search at a low H whose isolas were carried up to the traced H, and where the traced H
+/// was probed itself (qzs_model::response::isolas).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarriedDoc {
+    /// The H of the low search.
+    pub low_harmonics: usize,
+    /// Its probe frequencies.
+    pub low_grid_points: usize,
+    /// Its counters (the same fields as the search's own, above).
+    pub low_counts: SearchCounts,
+    /// The ζ its homotopy started from (`null`: none).
+    pub low_homotopy_from: Option<f64>,
+    /// Its responses at neighbouring ζ whose crossings were seeds.
+    pub low_neighbour_branches: usize,
+    /// Each isola of the low search, and how its points were carried.
+    pub low_isolas: Vec<LowIsolaDoc>,
+    /// The Ω windows the deflated search at the traced H probed, each [from, to].
+    pub windows: Vec<[f64; 2]>,
+    /// Why these windows: the rule that chose them.
+    pub window_rule: String,
+}
+
+/// One isola of the low search carried up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LowIsolaDoc {
+    /// Its Ω span at the low H.
+    pub span: [f64; 2],
+    /// Points carried to the traced H, of `points_tried`.
+    pub points_carried: usize,
+    /// Points tried.
+    pub points_tried: usize,
+    /// For each point not carried, the H whose solve failed.
+    pub failed_at: Vec<usize>,
+}
+
+/// A detached branch checked as a true periodic orbit (qzs_model::stability::confirm) and
+/// against the balance at a higher H.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurveCheckDoc {
+    /// Id of the branch in `branches`.
+    pub branch: usize,
+    /// Its Ω span.
+    pub span: [f64; 2],
+    /// Points shot (evenly spread over the branch).
+    pub points_shot: usize,
+    /// Of these, the ones whose shooting converged to the balance's orbit.
+    pub points_confirmed: usize,
+    /// Largest relative period-map residual over the points shot (null when none was shot).
+    pub largest_residual: Option<f64>,
+    /// Largest relative distance of a shot orbit's state from the balance's.
+    pub largest_distance: Option<f64>,
+    /// Confirmed points whose count of unstable multipliers equals the balance's (null
+    /// without the balance's stability).
+    pub stability_agrees: Option<usize>,
+    /// Every point shot converged to the balance's orbit with residual ≤ the tolerance; a
+    /// branch not confirmed is flagged, not dropped.
+    pub confirmed: bool,
+    /// The same branch at a higher H, when checked.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub higher: Option<HigherHarmonicsDoc>,
+}
+
+/// A branch carried to a higher H and traced closed there.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HigherHarmonicsDoc {
+    /// That H.
+    pub harmonics: usize,
+    /// Its Ω span there (null when it could not be carried or traced closed).
+    pub span: Option<[f64; 2]>,
+    /// Largest difference of the span's ends from the traced H's.
+    pub difference: Option<f64>,
+    /// `difference` ≤ `tolerance`.
+    pub agrees: bool,
+    /// The tolerance on the span's ends.
+    pub tolerance: f64,
 }
 
 /// Two-parameter continuation of one isola fold in (Ω, ζ) (continuation::FoldCurve).
@@ -960,9 +1049,13 @@ mod tests {
                 untraced: 10,
                 branch_points: 11,
                 rounds: 12,
+                starts_traced: 13,
+                on_known_branch: 14,
             },
             neighbour_branches: 4,
             fold_curves: Vec::new(),
+            carried: None,
+            checks: Vec::new(),
         });
         doc
     }
@@ -992,6 +1085,8 @@ mod tests {
             "untraced",
             "branch_points",
             "rounds",
+            "starts_traced",
+            "on_known_branch",
             "neighbour_branches",
             "fold_curves",
         ];

@@ -14,6 +14,7 @@
 //!
 //! The caller shows progress: [`trace::Hooks`] carries an engine observer and a sweep tick.
 
+pub mod carry;
 pub mod document;
 pub mod error;
 pub mod isolas;

@@ -7,6 +7,7 @@
 //! sweep leaves a branch ([`mod@leaving`]), and what a motion is that settles to no periodic orbit
 //! ([`motion`]). docs/stability.md.
 
+pub mod confirm;
 pub mod jumps;
 pub mod leaving;
 pub mod motion;

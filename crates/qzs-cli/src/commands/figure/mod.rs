@@ -182,13 +182,17 @@ impl RunOptions {
         })
     }
 
-    /// The search request of `isolas --grid N` with the defaults of its other options.
+    /// The search request of `isolas --grid N` with the defaults of its other options, but
+    /// without the shooting checks: they change no branch, and a figure only draws branches.
     fn isola_request(&self) -> Option<IsolaRequest> {
         self.isolas_grid.map(|grid| IsolaRequest {
             grid,
             random_seeds: 64,
             seed: 1,
             homotopy_from: Some(HOMOTOPY_FROM),
+            low_harmonics: Some(1),
+            shoot_points: 0,
+            higher_check: None,
         })
     }
 }
