@@ -307,7 +307,7 @@ pub struct IsolasArgs {
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 8,
+        default_value_t = qzs_model::response::isolas::SHOOT_POINTS as i64,
         allow_negative_numbers = true
     )]
     pub shoot: i64,

@@ -49,6 +49,10 @@ pub const HOMOTOPY_FROM: f64 = 0.1;
 /// Points of each low-H isola carried up to the traced H.
 pub const CARRIED_POINTS: usize = 8;
 
+/// Default points of each detached branch shot as true periodic orbits
+/// ([`IsolaRequest::shoot_points`]).
+pub const SHOOT_POINTS: usize = 8;
+
 /// A fold of the traced main branch is new when no low-H fold lies within this fraction of its
 /// Ω; each window is widened by this fraction of its Ω on both sides.
 pub const WINDOW_MARGIN: f64 = 0.02;

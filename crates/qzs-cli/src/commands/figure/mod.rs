@@ -27,7 +27,7 @@ use qzs_model::params::Params;
 use qzs_model::response::document::{
     BranchDoc, BranchKind, Document, SpecialType, FIGURE_SCHEMA, FIGURE_SCHEMA_VERSION,
 };
-use qzs_model::response::isolas::{IsolaRequest, HOMOTOPY_FROM};
+use qzs_model::response::isolas::{IsolaRequest, HOMOTOPY_FROM, SHOOT_POINTS};
 use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use qzs_model::time_domain::Direction;
 use std::collections::BTreeMap;
@@ -182,8 +182,7 @@ impl RunOptions {
         })
     }
 
-    /// The search request of `isolas --grid N` with the defaults of its other options, but
-    /// without the shooting checks: they change no branch, and a figure only draws branches.
+    /// The search request of `isolas --grid N` with the defaults of its other options.
     fn isola_request(&self) -> Option<IsolaRequest> {
         self.isolas_grid.map(|grid| IsolaRequest {
             grid,
@@ -191,7 +190,7 @@ impl RunOptions {
             seed: 1,
             homotopy_from: Some(HOMOTOPY_FROM),
             low_harmonics: Some(1),
-            shoot_points: 0,
+            shoot_points: SHOOT_POINTS,
             higher_check: None,
         })
     }
