@@ -178,6 +178,10 @@ fn carried_isola_at_h17_is_the_plain_fine_trace_and_confirmed() {
     let check = isola_one_at(17);
     assert!(check.confirmed, "{check:?}");
     assert_eq!(check.points_confirmed, 3);
+    assert!(
+        check.shot_stops.iter().all(|s| s == "converged"),
+        "{check:?}"
+    );
     assert!(check.largest_residual.unwrap() <= 1e-9, "{check:?}");
     assert_eq!(check.stability_agrees, Some(3), "{check:?}");
 }
@@ -190,6 +194,12 @@ fn carried_isola_at_h5_is_reported_but_not_confirmed() {
     let check = isola_one_at(5);
     assert!(!check.confirmed, "{check:?}");
     assert!(check.points_confirmed < check.points_shot, "{check:?}");
+    // Why each shot stopped is recorded, and at least one did not converge.
+    assert_eq!(check.shot_stops.len(), check.points_shot);
+    assert!(
+        check.shot_stops.iter().any(|s| s != "converged"),
+        "{check:?}"
+    );
 }
 
 /// The exact periodic orbit's span: shooting continued in Ω by the engine from the balance point

@@ -217,6 +217,9 @@ pub struct CurveCheckDoc {
     pub points_shot: usize,
     /// Of these, the ones whose shooting converged to the balance's orbit.
     pub points_confirmed: usize,
+    /// Why each shot's Newton stopped, in the order of the points: `converged`,
+    /// `max_iterations`, `singular`, `not_finite` or `diverged`.
+    pub shot_stops: Vec<String>,
     /// Largest relative period-map residual over the points shot (null when none was shot).
     pub largest_residual: Option<f64>,
     /// Largest relative distance of a shot orbit's state from the balance's.

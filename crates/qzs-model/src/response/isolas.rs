@@ -524,6 +524,7 @@ fn check_curves(
                 span,
                 points_shot: shots.len(),
                 points_confirmed: confirmed.len(),
+                shot_stops: shots.iter().map(|(_, s)| s.status.name().into()).collect(),
                 largest_residual: worst(|s| s.residual),
                 largest_distance: worst(|s| s.distance),
                 stability_agrees,

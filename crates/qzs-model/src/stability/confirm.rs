@@ -75,6 +75,19 @@ pub enum ShotStatus {
     Diverged,
 }
 
+impl ShotStatus {
+    /// The JSON name: `converged`, `max_iterations`, `singular`, `not_finite` or `diverged`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShotStatus::Converged => "converged",
+            ShotStatus::MaxIterations => "max_iterations",
+            ShotStatus::Singular => "singular",
+            ShotStatus::NotFinite => "not_finite",
+            ShotStatus::Diverged => "diverged",
+        }
+    }
+}
+
 impl Shot {
     /// Converged, and to the balance's orbit.
     pub fn confirms(&self, settings: &ShootingSettings) -> bool {
