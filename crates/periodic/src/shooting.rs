@@ -10,7 +10,7 @@
 use crate::integrate::{Dynamics, Integrator};
 use crate::law::ForceLaw;
 use crate::system::SecondOrderSystem;
-use continuation::{MatMut, Problem};
+use continuation::{newton, DenseLu, MatMut, NewtonOptions, NewtonReport, NewtonSystem, Problem};
 
 /// Shooting on the RK4 period map of a system.
 #[derive(Debug, Clone)]
@@ -37,6 +37,45 @@ impl<L: ForceLaw> Shooting<L> {
         let (mut out, v) = integrator.into_state();
         out.extend_from_slice(&v);
         out
+    }
+
+    /// The periodic orbit at Ω from the guess `x0`, overwritten by the last iterate: the one
+    /// Newton ([`continuation::newton`]) on Φ_Ω(x₀) − x₀ = 0 at fixed Ω with `options`. With
+    /// `step_tol` = ∞ a solve stops at the first iterate that meets `residual_tol`, and `lu`'s
+    /// matrix then holds the residual's Jacobian Φ_Ω' − I there, unfactorised (the monodromy
+    /// matrix less the identity).
+    pub fn converge(
+        &self,
+        x0: &mut [f64],
+        omega: f64,
+        options: &NewtonOptions,
+        lu: &mut DenseLu,
+    ) -> NewtonReport {
+        let mut r = vec![0.0; x0.len()];
+        newton(
+            &mut AtFrequency {
+                shooting: self,
+                omega,
+            },
+            x0,
+            &mut r,
+            lu,
+            options,
+        )
+    }
+}
+
+/// The period-map residual at one Ω as a Newton system.
+struct AtFrequency<'s, L> {
+    shooting: &'s Shooting<L>,
+    omega: f64,
+}
+
+impl<L: ForceLaw> NewtonSystem for AtFrequency<'_, L> {
+    fn eval(&mut self, y: &[f64], r: &mut [f64], jac: MatMut<'_, f64>) {
+        let p = [self.omega];
+        self.shooting.residual(y, &p, r);
+        self.shooting.jacobian(y, &p, jac);
     }
 }
 

@@ -1,6 +1,6 @@
 //! Issue 16: the stability labels of the converged balance (H = 17, ζ = 0.01, η = 1 %, Ω 0.045 →
 //! 0.3, the monodromy of the balance orbit as the Floquet provider) checked against the exact
-//! periodic orbit. At sampled branch points the project's shooting (`periodic::shooting`, Newton
+//! periodic orbit. At sampled branch points the project's shooting (`stability::confirm::shoot`: Newton
 //! on the RK4 period map from the balance orbit's state at t̄ = 0) converges a true periodic orbit;
 //! the eigenvalues of its period map's Jacobian are the multipliers, counted outside the unit
 //! circle. That count must equal the balance's unstable count at ≥ 95 % of the samples, and every
@@ -13,80 +13,29 @@
 
 mod common;
 use common::converged_h17_branch;
-use continuation::Problem;
-use nalgebra::DMatrix;
-use periodic::balance::HarmonicBalance;
-use periodic::shooting::Shooting;
-use qzs_model::stability::time_check::{steps_per_period, system_at};
-use qzs_model::strut::StrutLaw;
+use qzs_model::stability::confirm::{shoot, ShootingSettings, Shot};
 use rayon::prelude::*;
 
 /// Samples taken along the branch (evenly in point index).
 const SAMPLES: usize = 120;
-/// Shooting's Newton stops when ‖Φ(x₀) − x₀‖∞ ≤ this · max|x₀|.
-const SHOOTING_TOL: f64 = 1e-10;
-/// A multiplier counts as outside the unit circle when |μ| > 1 + this.
-const UNIT_MARGIN: f64 = 1e-6;
 /// Disagreements are allowed only this close (in Ω) to a located stability change.
 const NEAR_CHANGE: f64 = 1e-4;
-/// Largest relative distance of the shooting orbit's state at t̄ = 0 from the balance's: the same
-/// orbit, not a coexisting one.
-const ORBIT_DISTANCE: f64 = 1e-2;
 
-/// What shooting gives at one balance point.
-#[derive(Debug, Clone, Copy)]
-struct Shot {
-    /// Multipliers outside the unit circle.
-    unstable: usize,
-    /// Newton iterations.
-    iterations: usize,
-    /// max|x₀ − x₀,HB| / max|x₀,HB|.
-    distance: f64,
-}
-
-/// The exact orbit from the balance point `x` at Ω, None when Newton does not converge in 12
-/// iterations.
-fn shoot(hb: &HarmonicBalance<StrutLaw>, x: &[f64], omega: f64) -> Option<Shot> {
-    let op = hb.operating_at(omega);
-    let shooting = Shooting::new(&system_at(hb, &op), steps_per_period(hb, x, &op));
-    let (u, v) = hb.state_at(x, omega, 0.0);
-    let balance: Vec<f64> = u.into_iter().chain(v).collect();
-    let mut x0 = balance.clone();
-    let m = x0.len();
-    let jacobian = |x0: &[f64]| {
-        let mut j = faer::Mat::<f64>::zeros(m, m);
-        shooting.jacobian(x0, &[omega], j.as_mut());
-        DMatrix::from_fn(m, m, |r, c| j[(r, c)])
-    };
-    let mut r = vec![0.0; m];
-    for iteration in 0..12 {
-        shooting.residual(&x0, &[omega], &mut r);
-        let scale = x0.iter().fold(1e-12_f64, |s, v| s.max(v.abs()));
-        let norm = r.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
-        let j = jacobian(&x0);
-        if norm <= SHOOTING_TOL * scale {
-            // The period map's Jacobian Φ' = J + I at the converged orbit.
-            let monodromy = j + DMatrix::identity(m, m);
-            let unstable = monodromy
-                .complex_eigenvalues()
-                .iter()
-                .filter(|mu| mu.norm() > 1.0 + UNIT_MARGIN)
-                .count();
-            let distance = x0
-                .iter()
-                .zip(&balance)
-                .fold(0.0_f64, |d, (a, b)| d.max((a - b).abs()))
-                / balance.iter().fold(1e-12_f64, |s, v| s.max(v.abs()));
-            return Some(Shot {
-                unstable,
-                iterations: iteration,
-                distance,
-            });
-        }
-        let step = j.lu().solve(&nalgebra::DVector::from_column_slice(&r))?;
-        x0.iter_mut().zip(step.iter()).for_each(|(x, d)| *x -= d);
-    }
-    None
+/// Shooting's settings: Newton to a relative period-map residual of 1e-10 in at most 12
+/// updates, a multiplier outside the unit circle when |μ| > 1 + 1e-6, the balance's orbit when
+/// the shot state is within 1e-2 of its (relative: coexisting orbits differ by O(1)).
+fn settings() -> ShootingSettings {
+    let settings = ShootingSettings::default();
+    assert_eq!(
+        (
+            settings.tolerance,
+            settings.max_iter,
+            settings.unit_margin,
+            settings.same_orbit
+        ),
+        (1e-10, 12, 1e-6, 1e-2)
+    );
+    settings
 }
 
 #[test]
@@ -104,11 +53,13 @@ fn converged_balance_labels_agree_with_shooting() {
     }
     samples.sort_unstable();
     samples.dedup();
+    let settings = settings();
     let results: Vec<(usize, Option<Shot>)> = samples
         .par_iter()
         .map(|&i| {
             let p = &branch.points[i];
-            (i, shoot(&hb, &p.x, p.lambda))
+            let shot = shoot(&hb, &p.x, p.lambda, &settings);
+            (i, shot.unstable.is_some().then_some(shot))
         })
         .collect();
     let (mut agree, mut unstable_samples, mut far) = (0, 0, Vec::new());
@@ -117,7 +68,7 @@ fn converged_balance_labels_agree_with_shooting() {
         let fast = p.floquet.as_ref().expect("Floquet data").unstable;
         unstable_samples += usize::from(fast > 0);
         match shot {
-            Some(exact) if exact.unstable == fast => agree += 1,
+            Some(exact) if exact.unstable == Some(fast) => agree += 1,
             _ => {
                 let distance = changes
                     .iter()
@@ -143,6 +94,6 @@ fn converged_balance_labels_agree_with_shooting() {
     );
     assert!(agree * 100 >= 95 * total, "{agree} of {total} agree");
     assert!(unstable_samples >= total / 10, "{unstable_samples}");
-    assert!(distance < ORBIT_DISTANCE, "{distance:e}");
+    assert!(distance < settings.same_orbit, "{distance:e}");
     assert!(far.is_empty(), "disagreements far from a change: {far:?}");
 }

@@ -27,7 +27,7 @@ use qzs_model::params::Params;
 use qzs_model::response::document::{
     BranchDoc, BranchKind, Document, SpecialType, FIGURE_SCHEMA, FIGURE_SCHEMA_VERSION,
 };
-use qzs_model::response::isolas::{IsolaRequest, HOMOTOPY_FROM};
+use qzs_model::response::isolas::{IsolaRequest, HOMOTOPY_FROM, SHOOT_POINTS};
 use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use qzs_model::time_domain::{Direction, Status};
 use std::collections::BTreeMap;
@@ -189,6 +189,9 @@ impl RunOptions {
             random_seeds: 64,
             seed: 1,
             homotopy_from: Some(HOMOTOPY_FROM),
+            low_harmonics: Some(1),
+            shoot_points: SHOOT_POINTS,
+            higher_check: None,
         })
     }
 }
