@@ -117,36 +117,12 @@ pub fn branch_colours(doc: &Document) -> Vec<Rgb> {
         .collect()
 }
 
-/// Colour of the legend samples of the line classes (the branches' entries give the colours).
-const CLASS_SAMPLE: Rgb = Rgb(0x44, 0x44, 0x44);
-
 /// The legend entries of the line classes drawn (`drawn[class]`): what solid, dashed and dotted
-/// mean, in grey. Solid is named only next to another class, or when no label was computed.
+/// mean. Solid is named only next to another class, or when no label was computed.
 fn class_entries(drawn: [bool; 3], computed: bool, legend: &mut Vec<Entry>) {
     let others = drawn[LineClass::Dashed as usize] || drawn[LineClass::Dotted as usize];
-    for (class, text) in [
-        (LineClass::Solid, "stable (solid)"),
-        (LineClass::Dashed, "unstable (dashed)"),
-        (LineClass::Dotted, "marginal, |μ| ≈ 1 (dotted)"),
-    ] {
-        let shown = match class {
-            LineClass::Solid => drawn[0] && others && computed,
-            _ => drawn[class as usize],
-        };
-        if shown {
-            model::add_entry(
-                legend,
-                Entry {
-                    label: text.into(),
-                    sample: Sample::Line {
-                        class,
-                        colour: CLASS_SAMPLE,
-                        width: styles::BRANCH_WIDTH,
-                    },
-                },
-            );
-        }
-    }
+    let shown = [drawn[0] && others && computed, drawn[1], drawn[2]];
+    model::add_class_entries(legend, shown, styles::BRANCH_WIDTH);
 }
 
 /// The Ω band from the lowest to the highest fold of the main branches (of every branch if no

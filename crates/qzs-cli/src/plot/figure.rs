@@ -11,8 +11,6 @@ use crate::output::figure::{CurveDoc, CurveKind, CurveStyle, FigureDoc, PanelDoc
 
 /// Stroke width of every line.
 const WIDTH: f64 = 1.8;
-/// Colour of the legend samples of the line classes.
-const CLASS_SAMPLE: Rgb = Rgb(0x44, 0x44, 0x44);
 
 /// Cell size of a panel in pixels: larger when there are few panels.
 fn cell_size(n: usize) -> (u32, u32) {
@@ -152,24 +150,7 @@ fn panel(p: &PanelDoc, legend: &mut Vec<Entry>) -> Panel {
             },
         );
     }
-    for (class, text) in [
-        (LineClass::Dashed, "unstable (dashed)"),
-        (LineClass::Dotted, "marginal, |μ| ≈ 1 (dotted)"),
-    ] {
-        if used[class as usize] {
-            model::add_entry(
-                legend,
-                Entry {
-                    label: text.into(),
-                    sample: Sample::Line {
-                        class,
-                        colour: CLASS_SAMPLE,
-                        width: WIDTH,
-                    },
-                },
-            );
-        }
-    }
+    model::add_class_entries(legend, [false, used[1], used[2]], WIDTH);
     Panel {
         title: p.title.clone(),
         x_label: p.x_label.clone(),

@@ -136,6 +136,33 @@ pub fn add_entry(legend: &mut Vec<Entry>, entry: Entry) {
     }
 }
 
+/// Colour of the legend samples of the line classes (the branches' entries give the colours).
+const CLASS_SAMPLE: Rgb = Rgb(0x44, 0x44, 0x44);
+
+/// Adds what each line class means, in grey at `width`, for the classes `shown` (indexed by
+/// [`LineClass`]: solid, dashed, dotted).
+pub fn add_class_entries(legend: &mut Vec<Entry>, shown: [bool; 3], width: f64) {
+    for (class, text) in [
+        (LineClass::Solid, "stable (solid)"),
+        (LineClass::Dashed, "unstable (dashed)"),
+        (LineClass::Dotted, "marginal, |μ| ≈ 1 (dotted)"),
+    ] {
+        if shown[class as usize] {
+            add_entry(
+                legend,
+                Entry {
+                    label: text.into(),
+                    sample: Sample::Line {
+                        class,
+                        colour: CLASS_SAMPLE,
+                        width,
+                    },
+                },
+            );
+        }
+    }
+}
+
 /// Fraction of the fold band's width (in ln Ω) added on each side of a detail panel.
 pub const DETAIL_PAD: f64 = 0.12;
 /// Fraction of the vertical extent added above and below the data of a panel.
