@@ -12,7 +12,7 @@
 //!   points (re-solved by the test's own Newton, common::newton), and it is confirmed by shooting
 //!   with the balance's stability; at H = 5 the same curve is reported but not confirmed (the H = 5 orbit
 //!   is not yet the true one).
-//! - `h17_search_finds_the_four_confirmed_and_converged` (ignored: minutes): the whole search at
+//! - `h17_search_finds_the_four_confirmed_and_converged` (about 20 s in release): the whole search at
 //!   H = 17, Ω 0.01–1: the four counterparts, confirmed, their spans within 1e-4 of the shooting
 //!   continuation's and of H = 21's.
 
@@ -233,7 +233,6 @@ fn shooting_span(hb: &HarmonicBalance<StrutLaw>, x: &[f64], omega: f64) -> [f64;
 }
 
 #[test]
-#[ignore = "minutes: the H = 17 search, H = 21 check and shooting continuation"]
 fn h17_search_finds_the_four_confirmed_and_converged() {
     let mut t = traced(17, (0.01, 1.0), true);
     search(&mut t, &request(8, Some(4)), None).expect("search");
