@@ -113,10 +113,10 @@ pub(crate) fn point_on_arc<P: Problem + ?Sized>(
 }
 
 /// Solves test(trial(s)) = 0 for s ∈ (0, arc.ds) by regula falsi (Anderson–Björck), to a next
-/// step |Δs| < `tol`. The test is evaluated at s = 0 first,
-/// then at s = ds, then at the iterates; `ends`, when the caller has them, are its values at
-/// s = 0 and s = ds (the same test at the arc's accepted points, whose trials are those points
-/// again), and then the ends are not evaluated.
+/// step |Δs| < `tol`. The test is evaluated at s = 0 first, then at s = ds, then at the
+/// iterates; `ends`, when the caller has them, are its values at s = 0 and s = ds (the same test
+/// at the arc's accepted points, whose trials are those points again), and then the ends are not
+/// evaluated.
 pub(crate) fn locate_on_arc<P, T>(
     problem: &P,
     corr: &mut Corrector,

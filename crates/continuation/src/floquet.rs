@@ -11,7 +11,7 @@
 //! multipliers, the margins g_i = ln|μ_i| − τ_i are sorted in decreasing order; g_(j), the j-th
 //! largest, is a continuous function of the arclength which is ≤ 0 at one end and > 0 at the
 //! other for every j between min(c_a, c_b) and max(c_a, c_b). Each is solved for its zero by the
-//! shared Illinois locator (`events`); a complex pair, whose two margins coincide, is one
+//! shared locator (`events`); a complex pair, whose two margins coincide, is one
 //! Neimark–Sacker point. Crossings of the same kind are one point with a multiplicity when the
 //! branch shows no state between them with the count in between (or they are located within
 //! [`COINCIDENT`] times the location accuracy): two real multipliers through +1 at once, as a
@@ -190,9 +190,9 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
 }
 
 /// Crossings of one kind whose located arclengths differ by at most this factor times the
-/// location accuracy are one point. Each crossing is located on its own by Illinois, which stops
-/// at a step below `stability_tol`; two margins that jump or cross together (a double
-/// multiplier) are then located up to a few tolerances apart (2.9 `stability_tol` for the
+/// location accuracy are one point. Each crossing is located on its own by the shared locator,
+/// which stops at a next step below `stability_tol`; two margins that jump or cross together (a
+/// double multiplier) are then located up to a few tolerances apart (2.9 `stability_tol` for the
 /// hexapod at ζ = 0.01, H = 1), so the factor leaves room for that: with the default tolerance
 /// 1e-10, crossings 1e-9 apart in arclength are one point. Farther apart, the count between them
 /// decides ([`merge_coincident`]).

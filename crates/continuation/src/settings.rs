@@ -93,7 +93,7 @@ pub struct Settings {
     pub detect_stability_changes: bool,
     /// Stability-change location: arclength tolerance of the secant locator (bounds |Δλ|). Default 1e-10.
     pub stability_tol: f64,
-    /// Most iterations of a locator (Illinois secant or Moore–Spence Newton). Default 60.
+    /// Most iterations of a locator (regula falsi or Moore–Spence Newton). Default 60.
     pub locator_max_iter: usize,
     /// Relative step h = `fd_step`·(1 + ‖x‖∞) of the central difference (J_x(x+hv) − J_x(x−hv))/2h
     /// that gives the second derivatives in the fold locator. Default 1e-6.
