@@ -360,55 +360,39 @@ pub fn search(
     let low = request
         .low_harmonics
         .filter(|h| *h < hb.layout().max_harmonic);
-    let (mut searched, carried) = match low {
+    // Carried up from a lower H: its isolas' points are traced first and only the windows are
+    // probed; the fold curves run as far in ζ as that search's homotopy did.
+    let (starts, carried, fold_from) = match low {
         Some(low) => {
             let (starts, doc, low_search) =
                 carried_starts(traced, request, low, (target, bounds), progress)?;
-            let mut searched = run_search(
-                hb,
-                &traced.branch,
-                (target, bounds),
-                request,
-                &traced.settings,
-                Stage {
-                    seeding: false,
-                    starts: &starts,
-                    windows: Some(doc.windows.iter().map(|w| (w[0], w[1])).collect()),
-                    floquet,
-                },
-                progress,
-            )?;
-            // The fold curves run as far in ζ as the low search's homotopy did.
-            searched.homotopy_from = low_search.homotopy_from;
-            (searched, Some(doc))
+            (starts, Some(doc), low_search.homotopy_from)
         }
-        None => (
-            run_search(
-                hb,
-                &traced.branch,
-                (target, bounds),
-                request,
-                &traced.settings,
-                Stage {
-                    seeding: true,
-                    starts: &[],
-                    windows: None,
-                    floquet,
-                },
-                progress,
-            )?,
-            None,
-        ),
+        None => (Vec::new(), None, None),
     };
+    let searched = run_search(
+        hb,
+        &traced.branch,
+        (target, bounds),
+        request,
+        &traced.settings,
+        Stage {
+            seeding: carried.is_none(),
+            starts: &starts,
+            windows: carried
+                .as_ref()
+                .map(|doc| doc.windows.iter().map(|w| (w[0], w[1])).collect()),
+            floquet,
+        },
+        progress,
+    )?;
     let report = &searched.report;
-
-    let fold_limit = searched
-        .homotopy_from
-        .unwrap_or(HOMOTOPY_FROM)
-        .max(2.0 * target);
-    if carried.is_some() {
-        searched.homotopy_from = None;
+    let fold_limit = match carried {
+        Some(_) => fold_from,
+        None => searched.homotopy_from,
     }
+    .unwrap_or(HOMOTOPY_FROM)
+    .max(2.0 * target);
     let doc = &mut traced.document;
     let mut fold_curves = Vec::new();
     let mut detached: Vec<(usize, &Branch)> = Vec::new();
