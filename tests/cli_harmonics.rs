@@ -10,12 +10,7 @@ use qzs_model::params::Params;
 use qzs_model::platform::platform;
 
 fn fold_count(doc: &serde_json::Value) -> usize {
-    doc["branches"][0]["special_points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|s| s["type"] == "fold")
-        .count()
+    fold_omegas(doc).len()
 }
 
 #[test]

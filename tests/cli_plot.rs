@@ -216,13 +216,7 @@ fn a_folding_branch_gets_a_detail_panel_per_dof_over_its_fold_band() {
     // The detail's caption names its Ω range: the folds' band, widened by 12 % of its width in
     // ln Ω on each side.
     let doc = json(&dir.path().join("f.json"));
-    let folds: Vec<f64> = doc["branches"][0]["special_points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|s| s["type"] == "fold")
-        .map(|s| f(&s["omega"]))
-        .collect();
+    let folds = fold_omegas(&doc);
     assert!(folds.len() >= 4, "{} folds", folds.len());
     let lo = folds.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = folds.iter().copied().fold(0.0, f64::max);

@@ -8,13 +8,7 @@ use common::*;
 use qzs_model::strut_model::StrutModel;
 
 fn folds(doc: &serde_json::Value) -> Vec<f64> {
-    let mut folds: Vec<f64> = doc["branches"][0]["special_points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|s| s["type"] == "fold")
-        .map(|s| s["omega"].as_f64().unwrap())
-        .collect();
+    let mut folds = fold_omegas(doc);
     folds.sort_by(f64::total_cmp);
     folds
 }

@@ -196,13 +196,7 @@ fn light_damping_stores_predicted_jumps_and_how_they_settle() {
         (&up["direction"], &down["direction"]),
         (&"up".into(), &"down".into())
     );
-    let folds: Vec<f64> = doc["branches"][0]["special_points"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|s| s["type"] == "fold")
-        .map(|s| f(&s["omega"]))
-        .collect();
+    let folds = fold_omegas(&doc);
     for (j, at) in [(up, 0.078511), (down, 0.112804)] {
         assert!((f(&j["omega"]) - at).abs() < 1e-6, "{j}");
         assert!(

@@ -47,6 +47,17 @@ pub fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("file exists")).expect("valid JSON")
 }
 
+/// The Ω of every fold of branch 0 of a trace document, in the document's order.
+pub fn fold_omegas(doc: &serde_json::Value) -> Vec<f64> {
+    doc["branches"][0]["special_points"]
+        .as_array()
+        .expect("special points")
+        .iter()
+        .filter(|s| s["type"] == "fold")
+        .map(|s| f(&s["omega"]))
+        .collect()
+}
+
 /// The colour of branch 0 in plots.
 pub const BRANCH0: &str = "#1F77B4";
 
