@@ -133,7 +133,7 @@ pub struct SweepArgs {
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 200,
+        default_value_t = qzs_model::response::sweep::POINTS as i64,
         allow_negative_numbers = true
     )]
     pub points: i64,
@@ -272,7 +272,7 @@ pub struct IsolasArgs {
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 450,
+        default_value_t = qzs_model::response::isolas::GRID as i64,
         allow_negative_numbers = true
     )]
     pub grid: i64,
@@ -280,12 +280,12 @@ pub struct IsolasArgs {
     #[arg(
         long,
         value_name = "N",
-        default_value_t = 64,
+        default_value_t = qzs_model::response::isolas::RANDOM_SEEDS as i64,
         allow_negative_numbers = true
     )]
     pub seeds: i64,
     /// Seed of the random streams (the search is deterministic for a given seed).
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(long, value_name = "N", default_value_t = qzs_model::response::isolas::SEED)]
     pub seed: u64,
     /// Homotopy seeding: continue in ζ, at every probe frequency, from this (uniform) ζ, where the
     /// response is connected, down or up to the target ζ (default 0.1).

@@ -6,7 +6,9 @@ use crate::error::CliError;
 use crate::progress::Progress;
 use crate::IsolasArgs;
 use continuation::SearchProgress;
-use qzs_model::response::isolas::{search, IsolaRequest, HOMOTOPY_FROM};
+use qzs_model::response::isolas::{
+    search, IsolaRequest, GRID_RANGE, HOMOTOPY_FROM, MAX_COUNT, MAX_RANDOM_SEEDS,
+};
 use qzs_model::response::trace::Traced;
 use std::time::Instant;
 
@@ -29,17 +31,25 @@ pub fn run(args: IsolasArgs) -> Result<(), CliError> {
 pub(crate) fn request(args: &IsolasArgs) -> Result<IsolaRequest, CliError> {
     let grid = usize::try_from(args.grid)
         .ok()
-        .filter(|g| (2..=100_000).contains(g))
+        .filter(|g| GRID_RANGE.contains(g))
         .ok_or_else(|| {
-            CliError::arg("--grid", format!("must be 2 to 100000, got {}", args.grid))
+            CliError::arg(
+                "--grid",
+                format!(
+                    "must be {} to {}, got {}",
+                    GRID_RANGE.start(),
+                    GRID_RANGE.end(),
+                    args.grid
+                ),
+            )
         })?;
     let random_seeds = usize::try_from(args.seeds)
         .ok()
-        .filter(|s| *s <= 1_000_000)
+        .filter(|s| *s <= MAX_RANDOM_SEEDS)
         .ok_or_else(|| {
             CliError::arg(
                 "--seeds",
-                format!("must be 0 to 1000000, got {}", args.seeds),
+                format!("must be 0 to {MAX_RANDOM_SEEDS}, got {}", args.seeds),
             )
         })?;
     if args.no_homotopy && args.homotopy_from.is_some() {
@@ -51,8 +61,10 @@ pub(crate) fn request(args: &IsolasArgs) -> Result<IsolaRequest, CliError> {
     let count = |name: &'static str, value: i64, min: usize| {
         usize::try_from(value)
             .ok()
-            .filter(|v| (min..=1000).contains(v))
-            .ok_or_else(|| CliError::arg(name, format!("must be {min} to 1000, got {value}")))
+            .filter(|v| (min..=MAX_COUNT).contains(v))
+            .ok_or_else(|| {
+                CliError::arg(name, format!("must be {min} to {MAX_COUNT}, got {value}"))
+            })
     };
     let low_harmonics = count("--search-harmonics", args.search_harmonics, 1)?;
     let shoot_points = count("--shoot", args.shoot, 0)?;

@@ -4,10 +4,7 @@
 use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::{SweepArgs, SweepDirection};
-use qzs_model::response::sweep::{first_direction, Directions, SweepRequest};
-
-/// Most frequencies of one sweep: each costs at least one settled steady state.
-const MAX_POINTS: usize = 100_000;
+use qzs_model::response::sweep::{first_direction, Directions, SweepRequest, MAX_POINTS};
 
 /// A frequency count given on the command line: an integer from 2 to [`MAX_POINTS`].
 pub fn point_count(arg: &str, n: i64) -> Result<usize, CliError> {

@@ -470,7 +470,7 @@ pub struct Provenance {
 }
 
 /// Command-line overrides (`null`/`false` when not given).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Overrides {
     /// `--zeta`.

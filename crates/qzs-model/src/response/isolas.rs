@@ -53,6 +53,20 @@ pub const CARRIED_POINTS: usize = 8;
 /// ([`IsolaRequest::shoot_points`]).
 pub const SHOOT_POINTS: usize = 8;
 
+/// Default probe frequencies ([`IsolaRequest::grid`]), and the allowed range.
+pub const GRID: usize = 450;
+/// The allowed range of [`IsolaRequest::grid`].
+pub const GRID_RANGE: std::ops::RangeInclusive<usize> = 2..=100_000;
+/// Default random seeds per probe ([`IsolaRequest::random_seeds`]).
+pub const RANDOM_SEEDS: usize = 64;
+/// The largest [`IsolaRequest::random_seeds`].
+pub const MAX_RANDOM_SEEDS: usize = 1_000_000;
+/// Default seed of the random streams ([`IsolaRequest::seed`]).
+pub const SEED: u64 = 1;
+/// The largest search H, shot count and H + N check ([`IsolaRequest::low_harmonics`],
+/// [`IsolaRequest::shoot_points`], [`IsolaRequest::higher_check`]).
+pub const MAX_COUNT: usize = 1000;
+
 /// A fold of the traced main branch is new when no low-H fold lies within this fraction of its
 /// Ω; each window is widened by this fraction of its Ω on both sides.
 pub const WINDOW_MARGIN: f64 = 0.02;

@@ -10,6 +10,11 @@ use continuation::Settings;
 use periodic::layout::HarmonicLayout;
 use periodic::system::SecondOrderSystem;
 
+/// Default frequencies of one sweep (`qzs-cont sweep --points`).
+pub const POINTS: usize = 200;
+/// Most frequencies of one sweep: each costs at least one settled steady state.
+pub const MAX_POINTS: usize = 100_000;
+
 /// Which sweeps run over a range from `start` to `end`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Directions {

@@ -1,0 +1,343 @@
+//! `qzscont._native`: the qzs-cont library for Python.
+//!
+//! Each function takes a model and the options of the CLI command of the same name, builds the
+//! same typed request the CLI builds (`qzs_model::response`), runs it with the GIL released, and
+//! returns the response document as the JSON text `qzs-cont … --out` writes, so that Python and
+//! the CLI give the same numbers to the last digit. Errors raise `ValueError` with the library's
+//! one-line message. The Python layer (`qzscont/__init__.py`) turns the JSON into numpy arrays.
+
+use continuation::Settings;
+use periodic::provider::FloquetMethod;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use qzs_model::params::Params;
+use qzs_model::response::document::{Document, Overrides};
+use qzs_model::response::isolas::{
+    search, IsolaRequest, GRID, GRID_RANGE, HOMOTOPY_FROM, MAX_COUNT, MAX_RANDOM_SEEDS,
+    RANDOM_SEEDS, SEED, SHOOT_POINTS,
+};
+use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+use qzs_model::response::sweep::{Directions, SweepRequest, MAX_POINTS, POINTS};
+use qzs_model::response::trace::{trace as trace_response, Hooks};
+use qzs_model::strut_model::StrutModel;
+use std::fmt::Display;
+
+/// A `ValueError` carrying `message`.
+fn value_error(message: impl Display) -> PyErr {
+    PyValueError::new_err(message.to_string())
+}
+
+/// The model named by the Python layer: `kind` is `builtin` (`text` = `hexapod` or `strut`).
+fn model(kind: &str, text: &str) -> PyResult<Model> {
+    match (kind, text) {
+        ("builtin", "hexapod") => Ok(Model::Hexapod {
+            params: Params::paper(),
+            source: "paper".into(),
+        }),
+        ("builtin", "strut") => Ok(Model::Strut {
+            model: StrutModel::default(),
+            source: "default".into(),
+        }),
+        _ => Err(value_error(format!(
+            "model: {text:?} is not a model; give a model-file path, a dict, or \"hexapod\" or \"strut\""
+        ))),
+    }
+}
+
+/// An integer keyword: `default` when not given, else within `min..=max`.
+fn count(
+    keyword: &str,
+    value: Option<i64>,
+    default: usize,
+    min: usize,
+    max: usize,
+) -> PyResult<usize> {
+    let Some(value) = value else {
+        return Ok(default);
+    };
+    usize::try_from(value)
+        .ok()
+        .filter(|v| (min..=max).contains(v))
+        .ok_or_else(|| {
+            value_error(format!(
+                "{keyword}: {value} is not allowed; must be an integer from {min} to {max}"
+            ))
+        })
+}
+
+/// The engine settings: the defaults (the CLI's), with those given replaced, validated; an error
+/// names the keyword.
+fn settings(
+    newton_tol: Option<f64>,
+    ds: Option<f64>,
+    ds_min: Option<f64>,
+    ds_max: Option<f64>,
+    max_steps: Option<i64>,
+) -> PyResult<Settings> {
+    let defaults = Settings::default();
+    let tol = newton_tol.unwrap_or(defaults.residual_tol);
+    let s = Settings {
+        residual_tol: tol,
+        step_tol: tol,
+        ds_initial: ds.unwrap_or(defaults.ds_initial),
+        ds_min: ds_min.unwrap_or(defaults.ds_min),
+        ds_max: ds_max.unwrap_or(defaults.ds_max),
+        max_steps: count("max_steps", max_steps, defaults.max_steps, 1, usize::MAX)?,
+        ..defaults
+    };
+    s.validate().map_err(|e| {
+        let keyword = match e.field {
+            "residual_tol" | "step_tol" => "newton_tol",
+            "ds_initial" => "ds",
+            other => other,
+        };
+        value_error(format!("{keyword}: {}", e.reason))
+    })?;
+    Ok(s)
+}
+
+/// `harmonics`: H from 1 to 25, or `None` for the automatic choice up to `max_harmonics` with
+/// tolerance `tol` (dB).
+fn harmonics(
+    harmonics: Option<i64>,
+    max_harmonics: Option<i64>,
+    tol: Option<f64>,
+) -> PyResult<Harmonics> {
+    let in_range = |keyword: &str, h: i64| count(keyword, Some(h), 1, 1, 25);
+    match harmonics {
+        Some(h) => {
+            if max_harmonics.is_some() || tol.is_some() {
+                return Err(value_error(
+                    "max_harmonics, tol: only with harmonics=\"auto\"",
+                ));
+            }
+            Ok(Harmonics::Fixed(in_range("harmonics", h)?))
+        }
+        None => {
+            let tolerance_db = tol.unwrap_or(qzs_model::response::request::AUTO_TOL_DB);
+            if !(tolerance_db.is_finite() && tolerance_db > 0.0) {
+                return Err(value_error(format!(
+                    "tol: {tolerance_db} is not allowed; must be finite and > 0"
+                )));
+            }
+            let max = match max_harmonics {
+                Some(m) => in_range("max_harmonics", m)?,
+                None => qzs_model::response::request::AUTO_MAX_HARMONICS,
+            };
+            Ok(Harmonics::Auto { max, tolerance_db })
+        }
+    }
+}
+
+/// `floquet`: `None` (auto), `hill` or `monodromy`.
+fn floquet(method: Option<&str>) -> PyResult<Option<FloquetMethod>> {
+    match method {
+        None | Some("auto") => Ok(None),
+        Some("hill") => Ok(Some(FloquetMethod::Hill)),
+        Some("monodromy") => Ok(Some(FloquetMethod::Monodromy)),
+        Some(other) => Err(value_error(format!(
+            "floquet: {other:?} is not a method; must be \"auto\", \"hill\" or \"monodromy\""
+        ))),
+    }
+}
+
+/// The document as `--out` writes it.
+fn json(doc: &Document) -> PyResult<String> {
+    doc.to_json().map_err(value_error)
+}
+
+/// The trace request of the keywords, validated.
+#[allow(clippy::too_many_arguments)]
+fn trace_request(
+    model_kind: &str,
+    model_text: &str,
+    omega: (f64, f64),
+    h: Option<i64>,
+    max_harmonics: Option<i64>,
+    tol: Option<f64>,
+    even: bool,
+    stability: bool,
+    method: Option<&str>,
+    validate: Option<i64>,
+    settings: Settings,
+) -> PyResult<TraceRequest> {
+    let request = TraceRequest {
+        model: model(model_kind, model_text)?,
+        overrides: Overrides::default(),
+        from: omega.0,
+        to: omega.1,
+        harmonics: harmonics(h, max_harmonics, tol)?,
+        even,
+        kinematics: StrutKinematics::Small,
+        stability,
+        floquet: floquet(method)?,
+        linear_counterpart: false,
+        time_domain_points: validate
+            .map(|n| count("validate", Some(n), 0, 2, MAX_POINTS))
+            .transpose()?,
+        settings,
+    };
+    request.validate().map_err(value_error)?;
+    Ok(request)
+}
+
+/// `qzs-cont trace`: the main branch over Ω from `omega.0` to `omega.1`; its document as JSON.
+#[pyfunction]
+#[pyo3(signature = (model_kind, model_text, omega, harmonics, max_harmonics, tol, even, stability, floquet, validate, newton_tol, ds, ds_min, ds_max, max_steps))]
+#[allow(clippy::too_many_arguments)]
+fn trace(
+    py: Python<'_>,
+    model_kind: &str,
+    model_text: &str,
+    omega: (f64, f64),
+    harmonics: Option<i64>,
+    max_harmonics: Option<i64>,
+    tol: Option<f64>,
+    even: bool,
+    stability: bool,
+    floquet: Option<&str>,
+    validate: Option<i64>,
+    newton_tol: Option<f64>,
+    ds: Option<f64>,
+    ds_min: Option<f64>,
+    ds_max: Option<f64>,
+    max_steps: Option<i64>,
+) -> PyResult<String> {
+    let request = trace_request(
+        model_kind,
+        model_text,
+        omega,
+        harmonics,
+        max_harmonics,
+        tol,
+        even,
+        stability,
+        floquet,
+        validate,
+        settings(newton_tol, ds, ds_min, ds_max, max_steps)?,
+    )?;
+    let traced = py
+        .detach(|| trace_response(&request, Hooks::default()))
+        .map_err(value_error)?;
+    json(&traced.document)
+}
+
+/// `qzs-cont isolas`: the main branch as [`trace`] traces it, then the search for detached
+/// branches over the same range; the document as JSON.
+#[pyfunction]
+#[pyo3(signature = (model_kind, model_text, omega, harmonics, max_harmonics, tol, even, stability, floquet, newton_tol, ds, ds_min, ds_max, max_steps, grid, seeds, seed, homotopy, homotopy_from, search_harmonics, shoot, check_harmonics))]
+#[allow(clippy::too_many_arguments)]
+fn isolas(
+    py: Python<'_>,
+    model_kind: &str,
+    model_text: &str,
+    omega: (f64, f64),
+    harmonics: Option<i64>,
+    max_harmonics: Option<i64>,
+    tol: Option<f64>,
+    even: bool,
+    stability: bool,
+    floquet: Option<&str>,
+    newton_tol: Option<f64>,
+    ds: Option<f64>,
+    ds_min: Option<f64>,
+    ds_max: Option<f64>,
+    max_steps: Option<i64>,
+    grid: Option<i64>,
+    seeds: Option<i64>,
+    seed: Option<u64>,
+    homotopy: bool,
+    homotopy_from: Option<f64>,
+    search_harmonics: Option<i64>,
+    shoot: Option<i64>,
+    check_harmonics: Option<i64>,
+) -> PyResult<String> {
+    let request = trace_request(
+        model_kind,
+        model_text,
+        omega,
+        harmonics,
+        max_harmonics,
+        tol,
+        even,
+        stability,
+        floquet,
+        None,
+        settings(newton_tol, ds, ds_min, ds_max, max_steps)?,
+    )?;
+    if !homotopy && homotopy_from.is_some() {
+        return Err(value_error(
+            "homotopy_from: has no effect with homotopy=False; give one of the two",
+        ));
+    }
+    let higher = count("check_harmonics", check_harmonics, 0, 0, MAX_COUNT)?;
+    let search_request = IsolaRequest {
+        grid: count("grid", grid, GRID, *GRID_RANGE.start(), *GRID_RANGE.end())?,
+        random_seeds: count("seeds", seeds, RANDOM_SEEDS, 0, MAX_RANDOM_SEEDS)?,
+        seed: seed.unwrap_or(SEED),
+        homotopy_from: homotopy.then(|| homotopy_from.unwrap_or(HOMOTOPY_FROM)),
+        low_harmonics: Some(count(
+            "search_harmonics",
+            search_harmonics,
+            1,
+            1,
+            MAX_COUNT,
+        )?),
+        shoot_points: count("shoot", shoot, SHOOT_POINTS, 0, MAX_COUNT)?,
+        higher_check: (higher > 0).then_some(higher),
+    };
+    search_request.validate().map_err(value_error)?;
+    let traced = py
+        .detach(|| {
+            let mut traced = trace_response(&request, Hooks::default())?;
+            search(&mut traced, &search_request, None)?;
+            Ok::<_, qzs_model::response::error::ResponseError>(traced)
+        })
+        .map_err(value_error)?;
+    json(&traced.document)
+}
+
+/// `qzs-cont sweep`: time-domain sweeps (Runge–Kutta) at `points` log-spaced frequencies from
+/// `omega.0` to `omega.1` (`directions`: `both`, `up` or `down`); the document as JSON.
+#[pyfunction]
+#[pyo3(signature = (model_kind, model_text, omega, points, directions))]
+fn sweep(
+    py: Python<'_>,
+    model_kind: &str,
+    model_text: &str,
+    omega: (f64, f64),
+    points: Option<i64>,
+    directions: &str,
+) -> PyResult<String> {
+    let directions = match directions {
+        "both" => Directions::Both,
+        "up" => Directions::Up,
+        "down" => Directions::Down,
+        other => {
+            return Err(value_error(format!(
+                "directions: {other:?} is not allowed; must be \"both\", \"up\" or \"down\""
+            )))
+        }
+    };
+    let points = count("points", points, POINTS, 2, MAX_POINTS)?;
+    let request = SweepRequest {
+        model: model(model_kind, model_text)?,
+        overrides: Overrides::default(),
+        from: omega.0,
+        to: omega.1,
+        points,
+        directions,
+    };
+    let doc = py.detach(|| request.run(None)).map_err(value_error)?;
+    json(&doc)
+}
+
+/// The module `qzscont._native`.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(trace, m)?)?;
+    m.add_function(wrap_pyfunction!(isolas, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add("TOOL_VERSION", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
