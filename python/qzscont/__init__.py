@@ -142,6 +142,11 @@ class Branch:
         self.special_points: List[Dict[str, Any]] = list(branch["special_points"])
         self.folds: List[Dict[str, Any]] = [p for p in self.special_points if p["type"] == "fold"]
 
+    def amplitude_of(self, point: Mapping[str, Any]) -> np.ndarray:
+        """max_t |u_d(t)| per DOF of a special point (e.g. an entry of ``folds``), from its state."""
+        state = np.array(point["state"], dtype=float).reshape(1, len(self.coefficients), len(self.dofs))
+        return _peak_amplitudes(state, self.coefficients)[0]
+
     def to_json(self) -> str:
         """The response document as ``qzs-cont ... --out FILE.json`` writes it."""
         return self._text

@@ -55,6 +55,9 @@ def test_h1_amplitude_is_the_harmonic_magnitude_and_the_middle_branch_is_unstabl
     # The closed form holds at every point: A²[(¾A² − Ω²)² + (2ζΩ)²] = F².
     a, w = branch.amplitude[:, 0], branch.omega**2
     np.testing.assert_allclose(a * np.sqrt((K1 + 0.75 * K3 * a * a - w) ** 2 + 4 * ZETA**2 * w), FORCE, rtol=1e-8)
+    for fold in branch.folds:
+        a, w = branch.amplitude_of(fold)[0], fold["omega"] ** 2
+        assert a * np.sqrt((K1 + 0.75 * K3 * a * a - w) ** 2 + 4 * ZETA**2 * w) == pytest.approx(FORCE, rel=1e-8)
     first, second = (p["after_point"] for p in branch.folds)
     assert branch.stable is not None
     assert not branch.stable[first + 1 : second + 1].any()
