@@ -13,6 +13,12 @@
 //! For a polynomial law of degree p, f holds harmonics up to pH and g up to (p − 1)H, so
 //! N ≥ (p + 1)H + 1 samples make the balance exact (no aliasing; 4H + 1 for the cubic law); for a
 //! law that is not a polynomial the aliasing error falls with N.
+//!
+//! A law f(δ, δ̇) that depends on the rate ([`Aft::evaluate_rate`]) samples δ̇(θ) =
+//! Ω Σ_k k (b_k cos kθ − a_k sin kθ) as well. With R the matrix above for r = ∂f/∂δ̇ in place of
+//! g, a_q moves δ̇ by −qΩ sin qθ and b_q by qΩ cos qθ, so the Jacobian gains −qΩ R[·, b_q] in
+//! column a_q and qΩ R[·, a_q] in column b_q, and ∂F/∂Ω = Σ_q q (b_q R[·, a_q] − a_q R[·, b_q]).
+//! The polynomial degree that sets N is then the total degree in δ and δ̇.
 
 use crate::law::ForceLaw;
 use crate::layout::{Coefficient, HarmonicLayout};
@@ -42,11 +48,14 @@ impl std::fmt::Debug for Aft {
     }
 }
 
-/// Per-thread sample buffers: f̄(δ(θ_s)), f̄'(δ(θ_s)) and the FFT's scratch.
+/// Per-thread sample buffers: f̄(δ(θ_s)), f̄'(δ(θ_s)), ∂f/∂δ̇ and its matrix R (rate laws only),
+/// and the FFT's scratch.
 #[derive(Default)]
 struct Buffers {
     values: Vec<Complex<f64>>,
     slopes: Vec<Complex<f64>>,
+    rates: Vec<Complex<f64>>,
+    rate_matrix: Vec<f64>,
     scratch: Vec<Complex<f64>>,
 }
 
@@ -108,6 +117,7 @@ impl Aft {
                 values,
                 slopes,
                 scratch,
+                ..
             } = &mut *cell.borrow_mut();
             values.resize(n, Complex::default());
             slopes.resize(n, Complex::default());
@@ -121,6 +131,67 @@ impl Aft {
             self.fft.process_with_scratch(slopes, scratch);
             self.coefficients_from_spectrum(values, force);
             self.jacobian_from_spectrum(slopes, dforce);
+        });
+    }
+
+    /// As [`Aft::evaluate`] for a law that depends on the rate ([`ForceLaw::depends_on_rate`]) at
+    /// frequency Ω = `omega`: f(δ, δ̇) and both slopes are sampled, `dforce` carries the rate terms
+    /// and `domega` (length m) receives ∂F/∂Ω (module documentation).
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate_rate<L: ForceLaw>(
+        &self,
+        law: &L,
+        element: usize,
+        delta: &[f64],
+        omega: f64,
+        force: &mut [f64],
+        dforce: &mut [f64],
+        domega: &mut [f64],
+    ) {
+        let n = self.samples;
+        let m = self.coefficients.len();
+        BUFFERS.with(|cell| {
+            let Buffers {
+                values,
+                slopes,
+                rates,
+                rate_matrix,
+                scratch,
+            } = &mut *cell.borrow_mut();
+            values.resize(n, Complex::default());
+            slopes.resize(n, Complex::default());
+            rates.resize(n, Complex::default());
+            rate_matrix.resize(m * m, 0.0);
+            scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());
+            for s in 0..n {
+                let x = self.synthesize(delta, s);
+                let v = omega * self.synthesize_rate(delta, s);
+                let (f, g, r) = law.force_rate(element, x, v);
+                values[s] = Complex::new(f, 0.0);
+                slopes[s] = Complex::new(g, 0.0);
+                rates[s] = Complex::new(r, 0.0);
+            }
+            self.fft.process_with_scratch(values, scratch);
+            self.fft.process_with_scratch(slopes, scratch);
+            self.fft.process_with_scratch(rates, scratch);
+            self.coefficients_from_spectrum(values, force);
+            self.jacobian_from_spectrum(slopes, dforce);
+            self.jacobian_from_spectrum(rates, rate_matrix);
+            domega.fill(0.0);
+            for (col, c) in self.coefficients.iter().enumerate() {
+                // b_q is stored right after a_q (HarmonicLayout::coefficients).
+                let (partner, sign) = match *c {
+                    Coefficient::Constant => continue,
+                    Coefficient::Cos(_) => (col + 1, -1.0),
+                    Coefficient::Sin(_) => (col - 1, 1.0),
+                };
+                let q = c.order() as f64;
+                for row in 0..m {
+                    let shift = sign * q * rate_matrix[row * m + partner];
+                    dforce[row * m + col] += omega * shift;
+                    domega[row] += shift * delta[col];
+                }
+            }
         });
     }
 
@@ -205,6 +276,20 @@ impl Aft {
             self.cos[k * self.samples + s],
             self.sin[k * self.samples + s],
         )
+    }
+
+    /// δ̇(θ_s)/Ω from the coefficients of δ: Σ_k k (b_k cos kθ_s − a_k sin kθ_s).
+    fn synthesize_rate(&self, delta: &[f64], s: usize) -> f64 {
+        let n = self.samples;
+        self.coefficients
+            .iter()
+            .zip(delta)
+            .map(|(c, value)| match *c {
+                Coefficient::Constant => 0.0,
+                Coefficient::Cos(k) => -(k as f64) * value * self.sin[k * n + s],
+                Coefficient::Sin(k) => k as f64 * value * self.cos[k * n + s],
+            })
+            .sum()
     }
 
     /// δ(θ_s) from its coefficients.

@@ -61,6 +61,12 @@ pub enum HbError {
         /// Elements of the system.
         struts: usize,
     },
+    /// A law that depends on the rate needs the element-level balance of small kinematics.
+    #[error("a law that depends on the elongation rate is balanced element by element only (small kinematics, no DOF-level AFT)")]
+    RateDependentDofLevel,
+    /// Hill's method and the monodromy matrix do not hold the rate terms of a law yet.
+    #[error("the stability of a law that depends on the elongation rate (nonlinear or non-diagonal damping) is not available: Hill's method and the monodromy matrix hold no rate terms yet")]
+    RateDependentFloquet,
 }
 
 /// A model parameter: an entry of the balance's parameter vector p = (Ω, ζ, η, γ), which the
@@ -199,6 +205,9 @@ impl<L: ForceLaw> ElementBalance<L> {
     /// As [`ElementBalance::aft`].
     pub fn for_law(law: &L, layout: HarmonicLayout) -> Result<Self, HbError> {
         match law.shape() {
+            _ if law.depends_on_rate() => {
+                Self::aft(law, layout, Self::default_samples(law, layout))
+            }
             LawShape::Identity => Ok(ElementBalance::Linear),
             LawShape::PureCubic if layout == HarmonicLayout::FIRST => {
                 Ok(ElementBalance::CubicFirstHarmonic)
@@ -271,6 +280,42 @@ impl<L: ForceLaw> ElementBalance<L> {
                 } else {
                     aft.evaluate(law, element, delta, force, dforce);
                 }
+            }
+        }
+    }
+}
+
+impl<L: ForceLaw> ElementBalance<L> {
+    /// As [`ElementBalance::evaluate`] for a law that depends on the rate, at frequency `omega`:
+    /// `domega` (length m) receives ∂force/∂Ω ([`Aft::evaluate_rate`]). Only the AFT balance
+    /// holds such a law ([`ElementBalance::for_law`]); the closed forms give ∂force/∂Ω = 0.
+    #[allow(clippy::too_many_arguments)]
+    pub fn evaluate_rate(
+        &self,
+        gamma: f64,
+        omega: f64,
+        element: usize,
+        delta: &[f64],
+        force: &mut [f64],
+        dforce: &mut [f64],
+        domega: &mut [f64],
+    ) {
+        match self {
+            ElementBalance::Aft { law, aft } if law.gamma().is_some() => aft.evaluate_rate(
+                &law.with_gamma(gamma),
+                element,
+                delta,
+                omega,
+                force,
+                dforce,
+                domega,
+            ),
+            ElementBalance::Aft { law, aft } => {
+                aft.evaluate_rate(law, element, delta, omega, force, dforce, domega)
+            }
+            _ => {
+                self.evaluate(gamma, element, delta, force, dforce);
+                domega.fill(0.0);
             }
         }
     }
@@ -377,6 +422,8 @@ pub struct HarmonicBalance<L> {
     /// When set, Γ is computed at the DOF level: ū(t̄) is sampled, F̄_R(ū) and ∂F̄_R/∂ū are
     /// evaluated at every sample and Fourier-analysed (needed by exact kinematics).
     dof_aft: Option<Aft>,
+    /// Whether the law depends on the elongation rate ([`ForceLaw::depends_on_rate`]).
+    rate: bool,
 }
 
 impl<L: ForceLaw> HarmonicBalance<L> {
@@ -414,6 +461,7 @@ impl<L: ForceLaw> HarmonicBalance<L> {
             .map(|(k, v)| system.scaling[k % n] * v)
             .collect();
         let gamma = system.law.gamma().unwrap_or(0.0);
+        let rate = system.law.depends_on_rate();
         let operating = Operating {
             omega: 1.0,
             zeta: None,
@@ -430,6 +478,7 @@ impl<L: ForceLaw> HarmonicBalance<L> {
             operating,
             kinematics: Kinematics::Small,
             dof_aft: None,
+            rate,
         })
     }
 
@@ -478,6 +527,9 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     /// [`HbError::TooFewSamples`] below 2H + 1; [`HbError::Aliasing`] for a polynomial law with
     /// small kinematics below (p + 1)H + 1.
     pub fn with_dof_level_aft(mut self, samples: usize) -> Result<Self, HbError> {
+        if self.system.law.depends_on_rate() {
+            return Err(HbError::RateDependentDofLevel);
+        }
         if let Kinematics::Small = self.kinematics {
             check_aliasing(&self.system.law, self.layout, samples)?;
         }
@@ -614,7 +666,7 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     ) {
         let n = self.dofs();
         let m = self.coefficients.len();
-        with_scratch(2 * m + m * m, |scratch| match n {
+        with_scratch(3 * m + m * m, |scratch| match n {
             6 => self.assemble_struts(Fixed::<6>, u, operating, scratch, residual, jacobian),
             _ => self.assemble_struts(Dynamic(n), u, operating, scratch, residual, jacobian),
         });
@@ -756,7 +808,9 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         let n = width.get();
         let m = self.coefficients.len();
         let (delta, rest) = scratch.split_at_mut(m);
-        let (force, dforce) = rest.split_at_mut(m);
+        let (force, rest) = rest.split_at_mut(m);
+        let (domega, dforce) = rest.split_at_mut(m);
+        let rate = self.rate;
         for i in 0..self.system.elements() {
             let row = &self.rows[i * n..(i + 1) * n];
             let projection = &self.projections[i * n..(i + 1) * n];
@@ -764,8 +818,20 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                 let uj = &u[j * n..(j + 1) * n];
                 *dj = (0..n).fold(0.0, |sum, d| sum + row[d] * uj[d]);
             }
-            self.balance
-                .evaluate(operating.gamma, i, delta, force, dforce);
+            if rate {
+                self.balance.evaluate_rate(
+                    operating.gamma,
+                    operating.omega,
+                    i,
+                    delta,
+                    force,
+                    dforce,
+                    domega,
+                );
+            } else {
+                self.balance
+                    .evaluate(operating.gamma, i, delta, force, dforce);
+            }
             if let Some(r) = residual.as_deref_mut() {
                 for (j, fj) in force.iter().enumerate() {
                     let rj = &mut r[j * n..(j + 1) * n];
@@ -839,6 +905,48 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                 }
             }
         }
+        if self.rate && parameter == HbParameter::Omega {
+            self.add_rate_omega_derivative(u, operating, out);
+        }
+    }
+
+    /// Adds the elements' ∂Γ/∂Ω to `out`, for a law that depends on the rate (δ̇ scales with Ω).
+    fn add_rate_omega_derivative(&self, u: &[f64], operating: &Operating, out: &mut [f64]) {
+        let n = self.dofs();
+        let m = self.coefficients.len();
+        with_scratch(3 * m + m * m, |scratch| {
+            let (delta, rest) = scratch.split_at_mut(m);
+            let (force, rest) = rest.split_at_mut(m);
+            let (domega, dforce) = rest.split_at_mut(m);
+            for i in 0..self.system.elements() {
+                let row = &self.rows[i * n..(i + 1) * n];
+                let projection = &self.projections[i * n..(i + 1) * n];
+                for (j, dj) in delta.iter_mut().enumerate() {
+                    let uj = &u[j * n..(j + 1) * n];
+                    *dj = row.iter().zip(uj).map(|(a, b)| a * b).sum();
+                }
+                self.balance.evaluate_rate(
+                    operating.gamma,
+                    operating.omega,
+                    i,
+                    delta,
+                    force,
+                    dforce,
+                    domega,
+                );
+                for (j, g) in domega.iter().enumerate() {
+                    for d in 0..n {
+                        out[j * n + d] += projection[d] * g;
+                    }
+                }
+            }
+        });
+    }
+
+    /// Whether the law depends on the elongation rate (then Hill's method and the monodromy
+    /// matrix do not apply; shooting does).
+    pub fn depends_on_rate(&self) -> bool {
+        self.rate
     }
 
     /// A starting guess at Ω → 0, where inertia and damping vanish and each strut carries a static

@@ -129,8 +129,11 @@ impl<L: ForceLaw> Hill<L> {
     ///
     /// # Errors
     /// [`HbError::NoFundamental`] when `layout` misses a coefficient of the solution's layout;
-    /// otherwise as [`HarmonicBalance::with_balance`].
+    /// [`HbError::RateDependentFloquet`] for a law that depends on the rate; otherwise as [`HarmonicBalance::with_balance`].
     pub fn with_layout(hb: &HarmonicBalance<L>, layout: HarmonicLayout) -> Result<Self, HbError> {
+        if hb.depends_on_rate() {
+            return Err(HbError::RateDependentFloquet);
+        }
         let system = hb.system().clone();
         let balance = ElementBalance::for_law(&system.law, layout)?;
         let perturbation = HarmonicBalance::with_balance(system, layout, balance)?;

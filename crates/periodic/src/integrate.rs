@@ -26,6 +26,8 @@ pub struct Dynamics<L> {
     /// Largest eigenvalue of D JᵀJ (the square of the linear counterpart's highest Ω).
     lambda_max: f64,
     zeta_max: f64,
+    /// Whether the law depends on the elongation rate ([`ForceLaw::depends_on_rate`]).
+    rate: bool,
 }
 
 impl<L: ForceLaw> Dynamics<L> {
@@ -55,6 +57,7 @@ impl<L: ForceLaw> Dynamics<L> {
             law: system.law.clone(),
             lambda_max: highest * highest,
             zeta_max: system.zeta.iter().copied().fold(0.0, f64::max),
+            rate: system.law.depends_on_rate(),
         }
     }
 
@@ -75,7 +78,25 @@ impl<L: ForceLaw> Dynamics<L> {
         largest
     }
 
-    /// Acceleration ū'' = F̄_0 cos Ωt̄ − 2ζū' − D Jᵀ f̄(J ū) into `accel` (Eq. 10); returns max |δ̄_i|.
+    /// Element forces f(J ū, J ū') of a law that depends on the rate into `forces` (m); returns
+    /// max_i |δ̄_i|.
+    fn element_forces_rate(&self, u: &[f64], v: &[f64], forces: &mut [f64]) -> f64 {
+        let mut largest: f64 = 0.0;
+        for (i, (f, row)) in forces
+            .iter_mut()
+            .zip(self.rows.chunks_exact(self.n))
+            .enumerate()
+        {
+            let delta: f64 = row.iter().zip(u).map(|(j, x)| j * x).sum();
+            let rate: f64 = row.iter().zip(v).map(|(j, x)| j * x).sum();
+            largest = largest.max(delta.abs());
+            *f = self.law.force_rate(i, delta, rate).0;
+        }
+        largest
+    }
+
+    /// Acceleration ū'' = F̄_0 cos Ωt̄ − 2ζū' − D Jᵀ f̄(J ū, J ū') into `accel` (Eq. 10); returns
+    /// max |δ̄_i|.
     fn acceleration(
         &self,
         forcing: f64,
@@ -84,7 +105,11 @@ impl<L: ForceLaw> Dynamics<L> {
         forces: &mut [f64],
         accel: &mut [f64],
     ) -> f64 {
-        let largest = self.element_forces(u, forces);
+        let largest = if self.rate {
+            self.element_forces_rate(u, v, forces)
+        } else {
+            self.element_forces(u, forces)
+        };
         for (d, a) in accel.iter_mut().enumerate() {
             *a = self.excitation[d] * forcing - self.two_zeta[d] * v[d];
         }
@@ -99,15 +124,29 @@ impl<L: ForceLaw> Dynamics<L> {
     /// Bound on |λ| of the tangent first-order system when every element elongation stays within
     /// ±`delta_max`: ω² ≤ max|f'| · λ_max(D JᵀJ) (since D^½Jᵀ diag(f') J D^½ ≼ max|f'| D^½JᵀJD^½),
     /// and |λ| ≤ ζ + √(ζ² + ω²). max|f'| is sampled on 9 points of [0, 1.25 δ_max], both signs,
-    /// over every element.
+    /// over every element. A law that depends on the rate adds ½ max|∂f/∂δ̇| λ_max(D JᵀJ) to ζ,
+    /// sampled on the same δ grid with δ̇ = ±max(ω, 1)·δ (a heuristic: the rate range of an
+    /// orbit of that stroke near its resonance).
     pub fn rate_bound(&self, delta_max: f64) -> f64 {
         let reach = 1.25 * delta_max;
-        let stiffness = (0..=8)
-            .map(|k| reach * k as f64 / 8.0)
+        let grid = (0..=8).map(|k| reach * k as f64 / 8.0);
+        let stiffness = grid
+            .clone()
             .map(|x| self.law.stiffness_bound(self.elements(), x))
             .fold(0.0, f64::max);
         let omega = (stiffness * self.lambda_max).sqrt();
-        self.zeta_max + (self.zeta_max * self.zeta_max + omega * omega).sqrt()
+        let zeta = if self.rate {
+            let speed = omega.max(1.0);
+            let slope = grid
+                .flat_map(|x| [(x, speed * x), (x, -speed * x), (-x, speed * x)])
+                .flat_map(|(x, v)| (0..self.elements()).map(move |i| (i, x, v)))
+                .map(|(i, x, v)| self.law.force_rate(i, x, v).2.abs())
+                .fold(0.0, f64::max);
+            self.zeta_max + 0.5 * slope * self.lambda_max
+        } else {
+            self.zeta_max
+        };
+        zeta + (zeta * zeta + omega * omega).sqrt()
     }
 }
 

@@ -6,8 +6,12 @@
 //! carry one coefficient γ that every element force is proportional to (f_i = γ g_i(δ)), which
 //! then is the continuation parameter `gamma`.
 //!
-//! The law depends on the elongation only. A velocity-dependent law f_i(δ, δ̇) would add a slope
-//! ∂f_i/∂δ̇ and a sampled δ̇ to the balance; this trait is where it goes (not implemented yet).
+//! A law may also depend on the elongation rate, f_i(δ, δ̇) (nonlinear damping): it says so with
+//! [`ForceLaw::depends_on_rate`] and gives value and both slopes with [`ForceLaw::force_rate`].
+//! The element-level AFT balance then samples δ̇ as well and its Jacobian gains the ∂f/∂δ̇ terms
+//! (and ∂R/∂Ω, since δ̇ scales with Ω), and the integrator (so shooting) passes J u̇; Hill's method
+//! and the monodromy matrix refuse such laws. A law without rate dependence pays nothing: every
+//! rate term sits behind `depends_on_rate()`.
 
 use std::fmt::Debug;
 
@@ -56,6 +60,22 @@ pub trait ForceLaw: Debug + Clone + Send + Sync {
                     .max(self.stiffness(i, -delta).abs())
             })
             .fold(0.0, f64::max)
+    }
+
+    /// Whether f_i depends on the elongation rate δ̇ as well (nonlinear damping); `false` unless
+    /// overridden, and then [`ForceLaw::force_rate`] is never called.
+    fn depends_on_rate(&self) -> bool {
+        false
+    }
+
+    /// (f_i(δ, δ̇), ∂f_i/∂δ, ∂f_i/∂δ̇) of element `element`; for a law without rate dependence
+    /// (the default) (f_i(δ), f_i'(δ), 0).
+    fn force_rate(&self, element: usize, delta: f64, _rate: f64) -> (f64, f64, f64) {
+        (
+            self.force(element, delta),
+            self.stiffness(element, delta),
+            0.0,
+        )
     }
 
     /// Whether a closed-form balance applies ([`LawShape`]); `General` unless overridden.

@@ -91,8 +91,12 @@ impl<L: ForceLaw> Provider<L> {
     /// The provider of `method` for the orbits of `hb`, with each method's default accuracy.
     ///
     /// # Errors
-    /// [`Hill::new`]'s, when Hill's perturbation problem cannot be set up.
+    /// [`Hill::new`]'s, when Hill's perturbation problem cannot be set up;
+    /// [`HbError::RateDependentFloquet`] for a law that depends on the rate (either method).
     pub fn new(method: FloquetMethod, hb: &HarmonicBalance<L>) -> Result<Self, HbError> {
+        if hb.depends_on_rate() {
+            return Err(HbError::RateDependentFloquet);
+        }
         Ok(match method {
             FloquetMethod::Hill => Provider::Hill(Hill::new(hb)?),
             FloquetMethod::Monodromy => Provider::Monodromy(Monodromy::new(hb)),

@@ -105,6 +105,18 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
         }
     }
 
+    /// The same system under another law type, `law` (e.g. a wrapper of this one's).
+    pub fn into_law<M>(self, law: M) -> SecondOrderSystem<M> {
+        SecondOrderSystem {
+            elongation: self.elongation,
+            scaling: self.scaling,
+            zeta: self.zeta,
+            excitation_per_eta: self.excitation_per_eta,
+            eta: self.eta,
+            law,
+        }
+    }
+
     /// Number of degrees of freedom n.
     pub fn dofs(&self) -> usize {
         self.elongation.ncols()

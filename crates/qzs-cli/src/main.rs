@@ -76,6 +76,10 @@ pub struct ModelArgs {
     /// Strut model: forcing amplitude F (finite, > 0).
     #[arg(long, value_name = "F", allow_negative_numbers = true)]
     pub force: Option<f64>,
+    /// A model file (TOML, or JSON with the same keys; docs/models.md): any N-DOF oscillator
+    /// M ü + C u̇ + K u + Σ w f(w·u, w·u̇) = F cos Ωt, instead of --model.
+    #[arg(long, value_name = "FILE")]
+    pub model_file: Option<PathBuf>,
 }
 
 /// Strut law of `trace --law`.

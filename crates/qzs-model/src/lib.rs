@@ -22,6 +22,7 @@
 pub mod harmonic_order;
 pub mod hexapod;
 pub mod kinematics;
+pub mod model_file;
 pub mod params;
 pub mod platform;
 pub mod response;

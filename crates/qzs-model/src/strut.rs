@@ -2,6 +2,7 @@
 //!
 //! Lengths are in units of the inner magnet radius R, forces in units of k_v R.
 
+use crate::model_file::elements::FileLaw;
 use periodic::law::{ForceLaw, LawShape};
 use serde::{Deserialize, Serialize};
 
@@ -133,8 +134,9 @@ impl MagnetStrut {
     }
 }
 
-/// The force law of every strut as the equations of motion use it (the same for all struts).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The force law of every strut as the equations of motion use it (the same for all struts), or
+/// the element laws of a model file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "law")]
 pub enum StrutLaw {
     /// The paper's cubic approximation f̄ = γ x̄³ (Eq. 5).
@@ -154,12 +156,17 @@ pub enum StrutLaw {
         /// Cubic coefficient k₃.
         k3: f64,
     },
+    /// The laws of a model file's elements, one per element ([`crate::model_file`]); not
+    /// serialised (a document records the model file instead).
+    #[serde(skip)]
+    File(FileLaw),
 }
 
 impl StrutLaw {
-    /// Strut force f̄(x̄).
+    /// Strut force f̄(x̄) (for a model file, its first element's at zero rate).
     pub fn force(&self, x: f64) -> f64 {
         match self {
+            StrutLaw::File(law) => law.force(0, x),
             StrutLaw::Cubic { gamma } => gamma * x * x * x,
             StrutLaw::Exact(strut) => strut.force(x),
             StrutLaw::Linear => x,
@@ -167,10 +174,11 @@ impl StrutLaw {
         }
     }
 
-    /// Strut stiffness df̄/dx̄.
+    /// Strut stiffness df̄/dx̄ (for a model file, its first element's at zero rate).
     #[inline]
     pub fn stiffness(&self, x: f64) -> f64 {
         match self {
+            StrutLaw::File(law) => law.stiffness(0, x),
             StrutLaw::Cubic { gamma } => 3.0 * gamma * x * x,
             StrutLaw::Exact(strut) => strut.stiffness(x),
             StrutLaw::Linear => 1.0,
@@ -180,13 +188,34 @@ impl StrutLaw {
 }
 
 impl ForceLaw for StrutLaw {
-    fn force(&self, _element: usize, delta: f64) -> f64 {
-        StrutLaw::force(self, delta)
+    fn force(&self, element: usize, delta: f64) -> f64 {
+        match self {
+            StrutLaw::File(law) => law.force(element, delta),
+            _ => StrutLaw::force(self, delta),
+        }
     }
 
     #[inline]
-    fn stiffness(&self, _element: usize, delta: f64) -> f64 {
-        StrutLaw::stiffness(self, delta)
+    fn stiffness(&self, element: usize, delta: f64) -> f64 {
+        match self {
+            StrutLaw::File(law) => law.stiffness(element, delta),
+            _ => StrutLaw::stiffness(self, delta),
+        }
+    }
+
+    fn depends_on_rate(&self) -> bool {
+        matches!(self, StrutLaw::File(law) if law.depends_on_rate())
+    }
+
+    fn force_rate(&self, element: usize, delta: f64, rate: f64) -> (f64, f64, f64) {
+        match self {
+            StrutLaw::File(law) => law.force_rate(element, delta, rate),
+            _ => (
+                StrutLaw::force(self, delta),
+                StrutLaw::stiffness(self, delta),
+                0.0,
+            ),
+        }
     }
 
     /// The law's formula chosen once for all struts.
@@ -196,19 +225,23 @@ impl ForceLaw for StrutLaw {
                 *v = law(*v);
             }
         }
-        match *self {
+        match self {
             StrutLaw::Linear => {}
-            StrutLaw::Cubic { gamma } => apply(values, |x| gamma * x * x * x),
+            &StrutLaw::Cubic { gamma } => apply(values, |x| gamma * x * x * x),
             StrutLaw::Exact(strut) => apply(values, |x| strut.force(x)),
-            StrutLaw::Duffing { k1, k3 } => apply(values, |x| x * (k1 + k3 * x * x)),
+            &StrutLaw::Duffing { k1, k3 } => apply(values, |x| x * (k1 + k3 * x * x)),
+            StrutLaw::File(law) => law.force_in_place(values),
         }
     }
 
-    /// Every strut has the same law: one evaluation.
-    fn stiffness_bound(&self, _elements: usize, delta: f64) -> f64 {
-        StrutLaw::stiffness(self, delta)
-            .abs()
-            .max(StrutLaw::stiffness(self, -delta).abs())
+    /// Every strut has the same law: one evaluation (every element of a model file's).
+    fn stiffness_bound(&self, elements: usize, delta: f64) -> f64 {
+        match self {
+            StrutLaw::File(law) => law.stiffness_bound(elements, delta),
+            _ => StrutLaw::stiffness(self, delta)
+                .abs()
+                .max(StrutLaw::stiffness(self, -delta).abs()),
+        }
     }
 
     /// 3 for the cubic and Duffing laws, 1 for the linear one, none for the magnet law.
@@ -217,6 +250,7 @@ impl ForceLaw for StrutLaw {
             StrutLaw::Cubic { .. } | StrutLaw::Duffing { .. } => Some(3),
             StrutLaw::Linear => Some(1),
             StrutLaw::Exact(_) => None,
+            StrutLaw::File(law) => law.degree(),
         }
     }
 
@@ -227,6 +261,7 @@ impl ForceLaw for StrutLaw {
             StrutLaw::Exact(_) => "exact",
             StrutLaw::Linear => "linear",
             StrutLaw::Duffing { .. } => "duffing",
+            StrutLaw::File(law) => law.name(),
         }
     }
 
@@ -249,7 +284,7 @@ impl ForceLaw for StrutLaw {
     fn with_gamma(&self, gamma: f64) -> Self {
         match self {
             StrutLaw::Cubic { .. } => StrutLaw::Cubic { gamma },
-            other => *other,
+            other => other.clone(),
         }
     }
 }

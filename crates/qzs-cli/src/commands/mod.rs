@@ -12,6 +12,8 @@ use crate::output::format::number;
 use crate::{Cli, Command, ModelArgs, ModelKind};
 use clap::error::ErrorKind;
 use clap::Parser;
+use periodic::balance::HbError;
+use qzs_model::model_file::ModelFile;
 use qzs_model::params::{LawKind, ParamError, Params};
 use qzs_model::response::document::{file_kind, Document, Overrides};
 use qzs_model::response::error::ResponseError;
@@ -144,6 +146,9 @@ fn params_error(path: &Path, e: ParamError, model: &str) -> CliError {
 /// The model of `--model`, its parameter file and overrides, validated; options of the other
 /// model are errors naming the option.
 pub fn model(args: &ModelArgs) -> Result<Model, CliError> {
+    if let Some(path) = &args.model_file {
+        return model_file(args, path);
+    }
     let only_strut = [
         ("--k1", args.k1),
         ("--k3", args.k3),
@@ -159,6 +164,33 @@ pub fn model(args: &ModelArgs) -> Result<Model, CliError> {
         }
         ModelKind::Strut => strut_model(args),
     }
+}
+
+/// `--model-file`: the file read and validated; the options of the built-in models are errors
+/// naming the option.
+fn model_file(args: &ModelArgs, path: &Path) -> Result<Model, CliError> {
+    let given = [
+        ("--model", args.kind != ModelKind::Hexapod),
+        ("--params", args.params.is_some()),
+        ("--zeta", args.zeta.is_some()),
+        ("--eta", args.eta.is_some()),
+        ("--linear", args.linear),
+        ("--k1", args.k1.is_some()),
+        ("--k3", args.k3.is_some()),
+        ("--force", args.force.is_some()),
+    ];
+    if let Some((arg, _)) = given.iter().find(|(_, given)| *given) {
+        return Err(CliError::arg(
+            arg,
+            "not with --model-file; the model file gives the whole system (its damping and forcing too)",
+        ));
+    }
+    let model = ModelFile::from_path(path)
+        .map_err(|e| CliError::arg("--model-file", format!("{}: {e}", path.display())))?;
+    Ok(Model::File {
+        model,
+        source: path.display().to_string(),
+    })
 }
 
 /// `--model strut`: data/strut.json's format (or the defaults), then --zeta, --k1, --k3, --force.
@@ -274,6 +306,13 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
         ResponseError::NonUniformZeta => CliError::arg(
             "--homotopy-from",
             "the homotopy in ζ needs the same ζ in every DOF; set --zeta or add --no-homotopy",
+        ),
+        ResponseError::Balance(e @ HbError::RateDependentFloquet) => {
+            CliError::arg("stability", format!("{e}; add --no-stability"))
+        }
+        ResponseError::NotOdd => CliError::arg(
+            "--even",
+            "the model file's elements are not all odd (a table, a gap or even powers): its orbits hold the mean and the even harmonics; add --even",
         ),
         ResponseError::Balance(e) => CliError::arg("--harmonics", e),
         ResponseError::HarmonicSelection(e) => CliError::failure(format!("--harmonics auto: {e}")),

@@ -266,6 +266,14 @@ pub(crate) fn request(
                 params.strut.law = law.into();
             }
         }
+        Model::File { .. } => {
+            if args.law.is_some() {
+                return Err(CliError::arg(
+                    "--law",
+                    "only for --model hexapod (a model file gives the law of each element)",
+                ));
+            }
+        }
         Model::Strut { .. } => {
             if args.law.is_some() {
                 return Err(CliError::arg(

@@ -451,6 +451,9 @@ pub struct Provenance {
     /// the document is of `--model strut`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub strut_model: Option<StrutModel>,
+    /// The model file as read (its keys, as JSON), when the document is of `--model-file`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model_file: Option<crate::model_file::spec::Spec>,
     /// The continuation parameter and its range.
     pub continuation: ContinuationInfo,
     /// Harmonic layout of the balance.
@@ -927,6 +930,7 @@ mod tests {
                     linear_natural_frequencies: vec![0.7, 1.0],
                 }),
                 strut_model: None,
+                model_file: None,
                 continuation: ContinuationInfo {
                     parameter: "omega".into(),
                     from: 0.01,

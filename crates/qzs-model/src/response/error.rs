@@ -24,6 +24,10 @@ pub enum ResponseError {
     /// and the even harmonics.
     #[error("kinematics: exact kinematics are not odd: they excite the mean and the even harmonics; set `even`")]
     ExactKinematicsOdd,
+    /// A model file whose elements are not all odd (a table, a gap, even powers) traced with odd
+    /// harmonics only: its orbits hold the mean and the even harmonics.
+    #[error("even: the model file's elements are not all odd (a table, a gap or even powers), so its orbits hold the mean and the even harmonics; set `even`")]
+    NotOdd,
     /// A request field that only the hexapod model has (`kinematics` exact, `linear_counterpart`).
     #[error("{field}: only for the hexapod model")]
     HexapodOnly {

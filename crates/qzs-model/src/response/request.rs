@@ -4,6 +4,7 @@
 
 use super::document::{law_name, ContinuationInfo, Derived, Overrides, Provenance};
 use super::error::ResponseError;
+use crate::model_file::ModelFile;
 use crate::params::Params;
 use crate::platform::{platform, DOF_NAMES};
 use crate::strut::StrutLaw;
@@ -31,6 +32,13 @@ pub enum Model {
         /// Where they came from.
         source: String,
     },
+    /// A model file ([`crate::model_file`]).
+    File {
+        /// The validated file.
+        model: ModelFile,
+        /// Where it came from (its path as given, or e.g. `python`).
+        source: String,
+    },
 }
 
 /// Name of the single DOF of the strut model.
@@ -42,6 +50,10 @@ impl Model {
         match self {
             Model::Hexapod { params, .. } => platform(params),
             Model::Strut { model, .. } => model.system(),
+            Model::File { model, .. } => {
+                let system = model.system();
+                system.clone().into_law(StrutLaw::File(system.law.clone()))
+            }
         }
     }
 
@@ -50,6 +62,7 @@ impl Model {
         match self {
             Model::Hexapod { .. } => DOF_NAMES.iter().map(|s| s.to_string()).collect(),
             Model::Strut { .. } => vec![STRUT_DOF.to_string()],
+            Model::File { model, .. } => model.dof_names().to_vec(),
         }
     }
 
@@ -62,6 +75,10 @@ impl Model {
         harmonics: HarmonicLayout,
         settings: Settings,
     ) -> Provenance {
+        let model_file = match self {
+            Model::File { model, .. } => Some(model.spec().clone()),
+            _ => None,
+        };
         let (params_source, parameters, derived, strut_model) = match self {
             Model::Hexapod { params, source } => {
                 let strut = params.magnet_strut();
@@ -76,6 +93,7 @@ impl Model {
                 (source.clone(), Some(params.clone()), Some(derived), None)
             }
             Model::Strut { model, source } => (source.clone(), None, None, Some(*model)),
+            Model::File { source, .. } => (source.clone(), None, None, None),
         };
         Provenance {
             tool: "qzs-cont".into(),
@@ -85,6 +103,7 @@ impl Model {
             parameters,
             derived,
             strut_model,
+            model_file,
             continuation: ContinuationInfo {
                 parameter: HbParameter::Omega.name().into(),
                 from,
@@ -185,14 +204,20 @@ impl TraceRequest {
     /// # Errors
     /// The first field outside its domain: [`ResponseError::Frequency`],
     /// [`ResponseError::EmptyRange`], [`ResponseError::ExactKinematicsOdd`],
-    /// [`ResponseError::HexapodOnly`].
+    /// [`ResponseError::HexapodOnly`], [`ResponseError::NotOdd`] (a model file with elements that
+    /// are not odd and odd harmonics only).
     pub fn validate(&self) -> Result<(), ResponseError> {
         check_range(self.from, self.to)?;
         let exact = self.kinematics == StrutKinematics::Exact;
+        if let Model::File { model, .. } = &self.model {
+            if !self.even && !model.is_odd() {
+                return Err(ResponseError::NotOdd);
+            }
+        }
         match self.model {
             Model::Hexapod { .. } if exact && !self.even => Err(ResponseError::ExactKinematicsOdd),
             Model::Hexapod { .. } => Ok(()),
-            Model::Strut { .. } => {
+            Model::Strut { .. } | Model::File { .. } => {
                 let hexapod_only = [
                     ("kinematics", exact),
                     ("linear_counterpart", self.linear_counterpart),

@@ -159,6 +159,7 @@ impl RunOptions {
             k1: None,
             k3: None,
             force: None,
+            model_file: None,
         }
     }
 
@@ -628,6 +629,7 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
         k1: None,
         k3: None,
         force: None,
+        model_file: None,
     })?;
     let ctx = Context {
         params_path: args.params.clone(),

@@ -1,0 +1,158 @@
+//! Model files: any N-DOF forced oscillator M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇) =
+//! F cos Ωt, written in TOML (or JSON with the same keys), validated with one-line errors and
+//! built into a [`SecondOrderSystem`] (docs/models.md):
+//!
+//! - [`spec`]: the serde form (`deny_unknown_fields`).
+//! - [`elements`]: the element laws (polynomial in s and ṡ, magnet, table, gap) as one
+//!   [`periodic::law::ForceLaw`].
+//! - [`validate`]: the checks of every key.
+//! - [`build`]: the system, the linear matrices as element networks.
+
+pub mod build;
+pub mod elements;
+pub mod spec;
+pub mod validate;
+
+use elements::FileLaw;
+use periodic::system::SecondOrderSystem;
+use spec::Spec;
+use std::path::Path;
+
+/// Why a model file was refused: the key and the problem with what is allowed, on one line (e.g.
+/// `mass: not symmetric (entry [0][1] = 0.2, [1][0] = 0.1); must equal its transpose`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key}: {message}")]
+pub struct ModelFileError {
+    /// The offending key, e.g. `nonlinear[1].direction`.
+    pub key: String,
+    /// What was wrong and what is allowed.
+    pub message: String,
+}
+
+/// A validated model file and its system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelFile {
+    spec: Spec,
+    system: SecondOrderSystem<FileLaw>,
+}
+
+impl ModelFile {
+    /// Reads a model file: TOML, or JSON when the name ends in `.json`.
+    ///
+    /// # Errors
+    /// [`ModelFileError`] naming the file when it cannot be read, else as
+    /// [`ModelFile::from_toml_str`] / [`ModelFile::from_json_str`].
+    pub fn from_path(path: &Path) -> Result<ModelFile, ModelFileError> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ModelFileError {
+            key: source.clone(),
+            message: format!("cannot read: {e}"),
+        })?;
+        match path.extension().and_then(|e| e.to_str()) {
+            Some("json") => Self::from_json_str(&text, &source),
+            _ => Self::from_toml_str(&text, &source),
+        }
+    }
+
+    /// Parses and validates TOML text; `source` names it in syntax errors.
+    ///
+    /// # Errors
+    /// A syntax error (`source: line L: …`), an unknown or missing key, or a value outside its
+    /// domain ([`build::system`]).
+    pub fn from_toml_str(text: &str, source: &str) -> Result<ModelFile, ModelFileError> {
+        let deserializer = toml::Deserializer::parse(text).map_err(|e| syntax(text, source, &e))?;
+        let spec: Spec = serde_path_to_error::deserialize(deserializer).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            match path.as_str() {
+                "." | "?" => syntax(text, source, &inner),
+                _ => ModelFileError {
+                    key: path,
+                    message: one_line(inner.message()),
+                },
+            }
+        })?;
+        Self::from_spec(spec)
+    }
+
+    /// Parses and validates JSON text with the keys of the TOML form (a Python dict); `source`
+    /// names it in syntax errors.
+    ///
+    /// # Errors
+    /// As [`ModelFile::from_toml_str`].
+    pub fn from_json_str(text: &str, source: &str) -> Result<ModelFile, ModelFileError> {
+        let deserializer = &mut serde_json::Deserializer::from_str(text);
+        let spec: Spec = serde_path_to_error::deserialize(deserializer).map_err(|e| {
+            let path = e.path().to_string();
+            let message = crate::params::plain_json_message(&e.into_inner().to_string());
+            match path.as_str() {
+                "." | "?" => ModelFileError {
+                    key: source.into(),
+                    message: format!("malformed JSON: {message}"),
+                },
+                _ => ModelFileError { key: path, message },
+            }
+        })?;
+        Self::from_spec(spec)
+    }
+
+    /// Validates a parsed spec and builds its system.
+    ///
+    /// # Errors
+    /// As [`build::system`].
+    pub fn from_spec(spec: Spec) -> Result<ModelFile, ModelFileError> {
+        let system = build::system(&spec)?;
+        Ok(ModelFile { spec, system })
+    }
+
+    /// The spec as written.
+    pub fn spec(&self) -> &Spec {
+        &self.spec
+    }
+
+    /// The system's name.
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+
+    /// The DOF names, in the order of the state.
+    pub fn dof_names(&self) -> &[String] {
+        &self.spec.dofs
+    }
+
+    /// The equations of motion (mass-normalised, [`build`]).
+    pub fn system(&self) -> &SecondOrderSystem<FileLaw> {
+        &self.system
+    }
+
+    /// Whether every element is odd, so that odd harmonics suffice
+    /// ([`elements::ElementLaw::is_odd`]).
+    pub fn is_odd(&self) -> bool {
+        self.system.law.is_odd()
+    }
+
+    /// Whether an element depends on the rate (nonlinear or non-diagonal damping): then stability
+    /// is by shooting only.
+    pub fn depends_on_rate(&self) -> bool {
+        periodic::law::ForceLaw::depends_on_rate(&self.system.law)
+    }
+}
+
+/// A TOML error as `source: line L: message` on one line.
+fn syntax(text: &str, source: &str, e: &toml::de::Error) -> ModelFileError {
+    let line = e
+        .span()
+        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+    ModelFileError {
+        key: source.into(),
+        message: match line {
+            Some(line) => format!("line {line}: {}", one_line(e.message())),
+            None => one_line(e.message()),
+        },
+    }
+}
+
+/// A message on one line.
+fn one_line(message: &str) -> String {
+    message.split_whitespace().collect::<Vec<_>>().join(" ")
+}

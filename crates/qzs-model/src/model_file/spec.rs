@@ -1,0 +1,118 @@
+//! The serde form of a model file (TOML, or JSON with the same keys): what is written, before
+//! validation ([`super::validate`]).
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A model file as written: M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇) = F cos Ωt.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    /// Name of the system (shown in output).
+    pub name: String,
+    /// Names of the DOFs, in the order of every vector and matrix (used in output and `--dof`).
+    pub dofs: Vec<String>,
+    /// Mass matrix M (n × n, symmetric positive definite, diagonal).
+    pub mass: Vec<Vec<f64>>,
+    /// Damping matrix C (n × n, symmetric positive semidefinite); or `modal_damping`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<Vec<Vec<f64>>>,
+    /// Modal damping ratios ζ_r, one per mode of (K, M) in ascending frequency: C = M Φ
+    /// diag(2ζ_r ω_r) Φᵀ M with Φ the mass-normalised modes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modal_damping: Option<Vec<f64>>,
+    /// Linear stiffness matrix K (n × n, symmetric); zero when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<Vec<Vec<f64>>>,
+    /// The harmonic forcing.
+    pub forcing: ForcingSpec,
+    /// Nonlinear elements, each along a direction w with force f(s, ṡ), s = w·u.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub nonlinear: Vec<ElementSpec>,
+    /// Where the model comes from (a reference; shown in output).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+}
+
+/// The forcing F cos Ωt.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcingSpec {
+    /// F, one amplitude per DOF.
+    pub cos: Vec<f64>,
+}
+
+/// One term c s^p ṡ^q of a polynomial element in the elongation s and its rate ṡ.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TermSpec {
+    /// Power p of s.
+    pub s: u32,
+    /// Power q of ṡ.
+    pub rate: u32,
+    /// Coefficient c.
+    pub coefficient: f64,
+}
+
+/// A nonlinear element, by kind (the key `kind`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ElementSpec {
+    /// f = Σ_k c_k s^k + Σ c s^p ṡ^q.
+    Polynomial {
+        /// Direction w (one entry per DOF).
+        direction: Vec<f64>,
+        /// c_k by power k (keys "1", "3", …).
+        #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+        coefficients: BTreeMap<String, f64>,
+        /// Terms in s and ṡ (nonlinear damping).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        terms: Vec<TermSpec>,
+    },
+    /// The paper's magnet strut (Eqs. 1–2): f = s − α[2φ(s) − φ(s + h) − φ(s − h)].
+    Magnet {
+        /// Direction w.
+        direction: Vec<f64>,
+        /// Air gap ḡ.
+        g: f64,
+        /// Magnet height h̄.
+        h: f64,
+        /// Magnet width l̄.
+        l: f64,
+        /// Magnet coefficient α; α_QZS (Eq. 3) when left out.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        alpha: Option<f64>,
+    },
+    /// A measured force–deflection table, interpolated by the monotone cubic (PCHIP) spline.
+    Table {
+        /// Direction w.
+        direction: Vec<f64>,
+        /// Deflections s_i, strictly increasing.
+        deflection: Vec<f64>,
+        /// Forces f_i at the deflections.
+        force: Vec<f64>,
+    },
+    /// A smoothed unilateral spring: k ε [σ((s − c)/ε) − σ(−c/ε)], σ(z) = ln(1 + eᶻ).
+    Gap {
+        /// Direction w.
+        direction: Vec<f64>,
+        /// Contact stiffness k.
+        stiffness: f64,
+        /// Clearance c ≥ 0 before contact.
+        clearance: f64,
+        /// Smoothing length ε > 0.
+        smoothing: f64,
+    },
+}
+
+impl ElementSpec {
+    /// The element's direction w.
+    pub fn direction(&self) -> &[f64] {
+        match self {
+            ElementSpec::Polynomial { direction, .. }
+            | ElementSpec::Magnet { direction, .. }
+            | ElementSpec::Table { direction, .. }
+            | ElementSpec::Gap { direction, .. } => direction,
+        }
+    }
+}
