@@ -10,6 +10,7 @@ use continuation::Settings;
 use periodic::provider::FloquetMethod;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use qzs_model::model_file::ModelFile;
 use qzs_model::params::Params;
 use qzs_model::response::document::{Document, Overrides};
 use qzs_model::response::isolas::{
@@ -21,15 +22,25 @@ use qzs_model::response::sweep::{Directions, SweepRequest, MAX_POINTS, POINTS};
 use qzs_model::response::trace::{trace as trace_response, Hooks};
 use qzs_model::strut_model::StrutModel;
 use std::fmt::Display;
+use std::path::Path;
 
 /// A `ValueError` carrying `message`.
 fn value_error(message: impl Display) -> PyErr {
     PyValueError::new_err(message.to_string())
 }
 
-/// The model named by the Python layer: `kind` is `builtin` (`text` = `hexapod` or `strut`).
+/// The model the Python layer names: `kind` is `path` (a model file, `text` its path), `json` (a
+/// dict, `text` its JSON) or `builtin` (`text` = `hexapod` or `strut`).
 fn model(kind: &str, text: &str) -> PyResult<Model> {
     match (kind, text) {
+        ("path", path) => Ok(Model::File {
+            model: ModelFile::from_path(Path::new(path)).map_err(|e| value_error(format!("{path}: {e}")))?,
+            source: path.into(),
+        }),
+        ("json", json) => Ok(Model::File {
+            model: ModelFile::from_json_str(json, "dict").map_err(|e| value_error(format!("model: {e}")))?,
+            source: "dict".into(),
+        }),
         ("builtin", "hexapod") => Ok(Model::Hexapod {
             params: Params::paper(),
             source: "paper".into(),
