@@ -64,8 +64,8 @@ pub enum HbError {
     /// A law that depends on the rate needs the element-level balance of small kinematics.
     #[error("a law that depends on the elongation rate is balanced element by element only (small kinematics, no DOF-level AFT)")]
     RateDependentDofLevel,
-    /// Hill's method and the monodromy matrix do not hold the rate terms of a law yet.
-    #[error("the stability of a law that depends on the elongation rate (nonlinear or non-diagonal damping) is not available: Hill's method and the monodromy matrix hold no rate terms yet")]
+    /// Hill's method does not hold the rate terms of a law yet (the monodromy matrix does).
+    #[error("Hill's method does not hold a law that depends on the elongation rate (nonlinear or non-diagonal damping) yet; use the monodromy matrix (floquet monodromy, the default for such laws)")]
     RateDependentFloquet,
 }
 

@@ -31,6 +31,11 @@
 //! τ_i = safety·(e_i + r_i), r_i = 2M·ε·‖Φ‖_F/|λ_i| the rounding of the eigenvalue (M = 2n, κ = 1
 //! assumed: an ill-conditioned eigenvalue shows in e_i, a perturbation 1e6 times larger); both
 //! doubled for a squared half-period eigenvalue.
+//!
+//! Laws that depend on the elongation rate ([`ForceLaw::depends_on_rate`]: nonlinear or
+//! non-diagonal damping) add a periodic damping matrix C(θ) = Σ_i ∂f_i/∂δ̇_i D J_i J_iᵀ at
+//! δ̇_i(θ) = Ω dδ_i/dθ: Y'' = −K(θ) Y − (2ζ + C(θ)) Y'; its norm joins the rate ρ, and the
+//! half-wave symmetry needs both slopes even (f odd in (δ, δ̇)). Small kinematics only.
 
 use crate::balance::{Dynamic, Fixed, HarmonicBalance, Operating, Width};
 use crate::elongation::{restoring, ElementBuffers, Kinematics};
@@ -402,6 +407,8 @@ struct Orbit<'a, L> {
     elongations: Vec<f64>,
     patterns: &'a [f64],
     pairs: &'a [usize],
+    /// The law depends on the elongation rate: C(θ) is evaluated with K(θ).
+    rate: bool,
 }
 
 impl<'a, L: ForceLaw> Orbit<'a, L> {
@@ -425,6 +432,7 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
             elongations,
             patterns: &shared.patterns,
             coefficients: &shared.coefficients,
+            rate: law.depends_on_rate(),
             law,
             two_zeta: (0..hb.dofs())
                 .map(|d| 2.0 * operating.zeta.unwrap_or(system.zeta[d]))
@@ -443,8 +451,22 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
         }
     }
 
+    /// δ̇_i(θ) = Ω dδ_i/dθ = Ω Σ_k k (b_k cos kθ − a_k sin kθ) of the element whose elongation
+    /// coefficients are `coefficients`, at the phase of `basis` (its e_j(θ)).
+    fn elongation_rate(&self, coefficients: &[f64], basis: &[f64]) -> f64 {
+        let derivative: f64 = self
+            .pairs
+            .iter()
+            .map(|&j| {
+                let order = self.coefficients[j].order() as f64;
+                order * (coefficients[j + 1] * basis[j] - coefficients[j] * basis[j + 1])
+            })
+            .sum();
+        self.omega * derivative
+    }
+
     /// ω² bound max ‖K(θ)‖_∞ sampled at 2H + 2 phases, turned into the rate ρ = ζ + √(ζ² + ω²)
-    /// of the fastest linearised motion.
+    /// of the fastest linearised motion (ζ raised by max ‖C(θ)‖_∞/2 for a rate law).
     fn rate(&self) -> f64 {
         let n = self.hb.dofs();
         let mut k = Stiffness::new(self, n);
@@ -452,13 +474,15 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
         let samples = 2 * self.hb.layout().max_harmonic + 2;
         self.rotation(samples / 2, &mut k.rotation);
         let mut omega2: f64 = 0.0;
+        let mut damping: f64 = 0.0;
         for s in 0..samples {
             k.at_node(Dynamic(n), self, s, samples / 2);
             for r in 0..n {
                 omega2 = omega2.max((0..n).map(|c| k.k[c * n + r].abs()).sum());
+                damping = damping.max((0..n).map(|c| k.c[c * n + r].abs()).sum());
             }
         }
-        let zeta = self.two_zeta.iter().fold(0.0, |m: f64, z| m.max(0.5 * z));
+        let zeta = self.two_zeta.iter().fold(0.0, |m: f64, z| m.max(0.5 * z)) + 0.5 * damping;
         zeta + (zeta * zeta + omega2).sqrt()
     }
 
@@ -498,6 +522,8 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
 /// kinematics, optionally the check f_i'(−δ_i) = f_i'(δ_i).
 struct Stiffness {
     k: Vec<f64>,
+    /// C(θ) of a rate law (n × n, column-major; zero otherwise).
+    c: Vec<f64>,
     row_major: Vec<f64>,
     u: Vec<f64>,
     /// e_j(θ) of the layout's coefficients at the last phase.
@@ -522,6 +548,7 @@ impl Stiffness {
     fn new<L: ForceLaw>(orbit: &Orbit<'_, L>, n: usize) -> Self {
         Stiffness {
             k: vec![0.0; n * n],
+            c: vec![0.0; n * n],
             row_major: vec![0.0; n * n],
             u: vec![0.0; n],
             basis: vec![0.0; orbit.coefficients.len()],
@@ -597,19 +624,39 @@ impl Stiffness {
                     .elongations
                     .chunks_exact(len)
                     .zip(orbit.patterns.chunks_exact(n * n));
+                if orbit.rate {
+                    self.c.fill(0.0);
+                }
                 for (i, (coefficients, pattern)) in elements.enumerate() {
                     let delta: f64 = coefficients
                         .iter()
                         .zip(&self.basis)
                         .map(|(c, b)| c * b)
                         .sum();
-                    let slope = orbit.law.stiffness(i, delta);
-                    if self.check {
-                        let mirrored = orbit.law.stiffness(i, -delta);
-                        largest = largest.max(slope.abs()).max(mirrored.abs());
-                        mismatch = mismatch.max((slope - mirrored).abs());
-                    }
-                    for (kt, pt) in k.iter_mut().zip(&pattern[..n * n]) {
+                    let pattern = &pattern[..n * n];
+                    let slope = if orbit.rate {
+                        let rate = orbit.elongation_rate(coefficients, &self.basis);
+                        let (_, slope, damping) = orbit.law.force_rate(i, delta, rate);
+                        if self.check {
+                            let (_, s, d) = orbit.law.force_rate(i, -delta, -rate);
+                            largest = largest.max(slope.abs()).max(s.abs());
+                            largest = largest.max(damping.abs()).max(d.abs());
+                            mismatch = mismatch.max((slope - s).abs()).max((damping - d).abs());
+                        }
+                        for (ct, pt) in self.c.iter_mut().zip(pattern) {
+                            *ct += damping * pt;
+                        }
+                        slope
+                    } else {
+                        let slope = orbit.law.stiffness(i, delta);
+                        if self.check {
+                            let mirrored = orbit.law.stiffness(i, -delta);
+                            largest = largest.max(slope.abs()).max(mirrored.abs());
+                            mismatch = mismatch.max((slope - mirrored).abs());
+                        }
+                        slope
+                    };
+                    for (kt, pt) in k.iter_mut().zip(pattern) {
                         *kt += slope * pt;
                     }
                 }
@@ -745,6 +792,13 @@ impl<L: ForceLaw, W: Width> Acceleration for Variational<'_, '_, '_, L, W> {
             for (kj, yj) in k.chunks_exact(n).zip(yc) {
                 for i in 0..n {
                     ac[i] -= kj[i] * yj;
+                }
+            }
+            if self.orbit.rate {
+                for (cj, dyj) in nodes.k.c[..n * n].chunks_exact(n).zip(dyc) {
+                    for i in 0..n {
+                        ac[i] -= cj[i] * dyj;
+                    }
                 }
             }
         }

@@ -44,6 +44,16 @@ impl FloquetMethod {
         }
     }
 
+    /// The default for the orbits of `hb`: [`FloquetMethod::Monodromy`] for a law that depends on
+    /// the rate (which Hill's method does not hold), else [`FloquetMethod::for_balance`].
+    pub fn default_for<L: ForceLaw>(hb: &HarmonicBalance<L>) -> Self {
+        if hb.depends_on_rate() {
+            FloquetMethod::Monodromy
+        } else {
+            FloquetMethod::for_balance(hb.dofs(), hb.layout().max_harmonic)
+        }
+    }
+
     /// `hill` or `monodromy`, the name in documents and on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -91,12 +101,10 @@ impl<L: ForceLaw> Provider<L> {
     /// The provider of `method` for the orbits of `hb`, with each method's default accuracy.
     ///
     /// # Errors
-    /// [`Hill::new`]'s, when Hill's perturbation problem cannot be set up;
-    /// [`HbError::RateDependentFloquet`] for a law that depends on the rate (either method).
+    /// [`Hill::new`]'s, when Hill's perturbation problem cannot be set up (among them
+    /// [`HbError::RateDependentFloquet`] for a law that depends on the rate: the monodromy matrix
+    /// holds those terms, Hill's method not yet).
     pub fn new(method: FloquetMethod, hb: &HarmonicBalance<L>) -> Result<Self, HbError> {
-        if hb.depends_on_rate() {
-            return Err(HbError::RateDependentFloquet);
-        }
         Ok(match method {
             FloquetMethod::Hill => Provider::Hill(Hill::new(hb)?),
             FloquetMethod::Monodromy => Provider::Monodromy(Monodromy::new(hb)),

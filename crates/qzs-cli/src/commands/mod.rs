@@ -307,9 +307,10 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
             "--homotopy-from",
             "the homotopy in ζ needs the same ζ in every DOF; set --zeta or add --no-homotopy",
         ),
-        ResponseError::Balance(e @ HbError::RateDependentFloquet) => {
-            CliError::arg("stability", format!("{e}; add --no-stability"))
-        }
+        ResponseError::Balance(HbError::RateDependentFloquet) => CliError::arg(
+            "--floquet",
+            "hill does not hold a law that depends on the elongation rate (nonlinear or non-diagonal damping) yet; use --floquet monodromy (the default for such laws) or --no-stability",
+        ),
         ResponseError::NotOdd => CliError::arg(
             "--even",
             "the model file's elements are not all odd (a table, a gap or even powers): its orbits hold the mean and the even harmonics; add --even",

@@ -169,8 +169,9 @@ pub struct TraceRequest {
     /// Floquet stability of every point (and with it the predicted jumps).
     pub stability: bool,
     /// The Floquet method of the stability; `None`: the rule by the size n(2H + 1) of Hill's
-    /// eigenproblem ([`periodic::provider::FloquetMethod::for_balance`]: Hill up to 30, the
-    /// hexapod at H = 1; the monodromy above), applied after `--harmonics auto` has chosen H.
+    /// eigenproblem (Hill up to 30, the hexapod at H = 1; the monodromy above, and for laws that
+    /// depend on the rate: [`periodic::provider::FloquetMethod::default_for`]), applied after
+    /// `--harmonics auto` has chosen H.
     pub floquet: Option<periodic::provider::FloquetMethod>,
     /// The closed-form linear counterpart over the range (hexapod only).
     pub linear_counterpart: bool,

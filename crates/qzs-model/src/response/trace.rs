@@ -1,8 +1,8 @@
 //! The main-branch workflow: the harmonic balance of a [`TraceRequest`] (with the automatic choice
 //! of H when asked for), traced in Ω from the better of two start guesses (falling back to the
 //! other, then to harmonic enrichment), with the 0 dB onset monitors and the Floquet stability of
-//! the request's method (by default Hill's for a small eigenproblem, the monodromy above:
-//! [`FloquetMethod::for_balance`]); then its
+//! the request's method (by default Hill's for a small eigenproblem, the monodromy above and for
+//! laws that depend on the rate: [`FloquetMethod::default_for`]); then its
 //! document: the branch with its special points, the predicted jumps of slow sweeps, the
 //! time-domain validation with the segment exits, fit-range warnings and the linear counterpart.
 
@@ -615,9 +615,7 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
     let (layout, selection) = layout(request, &system, &kinematics)?;
     let hb = HarmonicBalance::with_kinematics(system, layout, kinematics)?;
     let settings = request.settings.clone();
-    let method = request
-        .floquet
-        .unwrap_or(FloquetMethod::for_balance(hb.dofs(), layout.max_harmonic));
+    let method = request.floquet.unwrap_or(FloquetMethod::default_for(&hb));
     let floquet = match request.stability {
         true => Some(Provider::new(method, &hb)?),
         false => None,
