@@ -1,0 +1,577 @@
+//! End-to-end: `--model-file` with the shipped models of data/models (issue #18). duffing.toml
+//! gives the folds of `--model strut`; hexapod.toml the built-in platform's special points and
+//! folds to 1e-9; two_dof.toml's H = 1 folds solve a separately written H = 1 balance with a
+//! singular Jacobian; Habib's nonlinear-damping isola is found by `isolas`, its folds solving the
+//! first-order amplitude equation with ∂/∂A = 0. Bad model files get one-line errors, a non-zero
+//! exit and no output.
+
+mod common;
+use common::*;
+use std::path::{Path, PathBuf};
+
+fn model(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/models")
+        .join(name)
+}
+
+fn arg(p: &Path) -> String {
+    p.display().to_string()
+}
+
+/// Every special point (type, Ω) of every branch of a document.
+fn special_points(doc: &serde_json::Value) -> Vec<(String, f64)> {
+    doc["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|b| b["special_points"].as_array().unwrap().iter())
+        .map(|s| (s["type"].as_str().unwrap().to_string(), f(&s["omega"])))
+        .collect()
+}
+
+fn assert_same_points(a: &[(String, f64)], b: &[(String, f64)], tol: f64) {
+    assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
+    for ((ta, wa), (tb, wb)) in a.iter().zip(b) {
+        assert_eq!(ta, tb);
+        assert!((wa - wb).abs() < tol, "{ta} at {wa} vs {wb}");
+    }
+}
+
+#[test]
+fn duffing_file_gives_the_strut_models_folds() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = arg(&model("duffing.toml"));
+    for h in ["1", "7"] {
+        let range = ["--from", "0.2", "--to", "3", "--harmonics", h];
+        ok_in(
+            dir.path(),
+            &[
+                &["trace", "--model-file", &file][..],
+                &range,
+                &["--out", "f.json"],
+            ]
+            .concat(),
+        );
+        ok_in(
+            dir.path(),
+            &[
+                &["trace", "--model", "strut"][..],
+                &range,
+                &["--out", "s.json"],
+            ]
+            .concat(),
+        );
+        let (file_doc, strut_doc) = (
+            json(&dir.path().join("f.json")),
+            json(&dir.path().join("s.json")),
+        );
+        let folds = fold_omegas(&file_doc);
+        assert_eq!(folds.len(), 2, "H = {h}: {folds:?}");
+        assert_same_points(
+            &special_points(&file_doc),
+            &special_points(&strut_doc),
+            1e-12,
+        );
+        assert_eq!(file_doc["dofs"], serde_json::json!(["x"]));
+        assert_eq!(
+            file_doc["provenance"]["model_file"]["name"],
+            "Duffing oscillator (the strut model)"
+        );
+        assert_eq!(file_doc["provenance"]["params_source"], file.as_str());
+    }
+}
+
+#[test]
+fn hexapod_file_gives_the_built_in_platforms_folds() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = model("hexapod.toml");
+    let range = ["--from", "0.05", "--to", "3"];
+    ok_in(
+        dir.path(),
+        &[
+            &["trace", "--model-file", &arg(&file)][..],
+            &range,
+            &["--out", "f.json"],
+        ]
+        .concat(),
+    );
+    ok_in(
+        dir.path(),
+        &[&["trace"][..], &range, &["--out", "b.json"]].concat(),
+    );
+    assert_same_points(
+        &special_points(&json(&dir.path().join("f.json"))),
+        &special_points(&json(&dir.path().join("b.json"))),
+        1e-9,
+    );
+    // At ζ = 0.02 the platform has folds: the same file with C = 2ζM, written as JSON.
+    let mut spec = qzs_model::model_file::ModelFile::from_path(&file)
+        .unwrap()
+        .spec()
+        .clone();
+    let damping = spec.damping.as_mut().unwrap();
+    for (d, row) in damping.iter_mut().enumerate() {
+        row[d] = 2.0 * 0.02 * spec.mass[d][d];
+    }
+    let light = dir.path().join("light.json");
+    std::fs::write(&light, serde_json::to_string(&spec).unwrap()).unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            &["trace", "--model-file", &arg(&light)][..],
+            &range,
+            &["--out", "f2.json"],
+        ]
+        .concat(),
+    );
+    ok_in(
+        dir.path(),
+        &[
+            &["trace", "--zeta", "0.02"][..],
+            &range,
+            &["--out", "b2.json"],
+        ]
+        .concat(),
+    );
+    let (file_doc, built_in) = (
+        json(&dir.path().join("f2.json")),
+        json(&dir.path().join("b2.json")),
+    );
+    assert_eq!(
+        fold_omegas(&file_doc).len(),
+        4,
+        "{:?}",
+        fold_omegas(&file_doc)
+    );
+    assert_same_points(&special_points(&file_doc), &special_points(&built_in), 1e-9);
+    assert_eq!(file_doc["dofs"], built_in["dofs"]);
+}
+
+/// The H = 1 balance of two_dof.toml written out: x = a cos Ωt + b sin Ωt (a, b ∈ R²), the
+/// element s = w·x with f = γs³, w = (1, −1), whose first harmonic is ¾γ(A² + B²)(A, B):
+/// R = [(K − Ω²M)a + ΩCb + w f_c − F; (K − Ω²M)b − ΩCa + w f_s], and its Jacobian ∂R/∂(a, b).
+struct TwoDof;
+
+impl TwoDof {
+    const K: [[f64; 2]; 2] = [[2.0, -1.0], [-1.0, 1.0]];
+    const C: [[f64; 2]; 2] = [[0.03, -0.01], [-0.01, 0.01]];
+    const W: [f64; 2] = [1.0, -1.0];
+    const GAMMA: f64 = 0.5;
+    const F: [f64; 2] = [0.1, 0.0];
+
+    /// (R, ∂R/∂x) at x = (a₁, a₂, b₁, b₂), Ω.
+    fn residual(x: &[f64; 4], omega: f64) -> ([f64; 4], [[f64; 4]; 4]) {
+        let (a, b) = ([x[0], x[1]], [x[2], x[3]]);
+        let w = Self::W;
+        let (sa, sb) = (w[0] * a[0] + w[1] * a[1], w[0] * b[0] + w[1] * b[1]);
+        let q = 0.75 * Self::GAMMA;
+        let r2 = sa * sa + sb * sb;
+        let (fc, fs) = (q * sa * r2, q * sb * r2);
+        let (pcc, pcs, pss) = (
+            q * (3.0 * sa * sa + sb * sb),
+            q * 2.0 * sa * sb,
+            q * (sa * sa + 3.0 * sb * sb),
+        );
+        let mut r = [0.0; 4];
+        let mut j = [[0.0; 4]; 4];
+        for d in 0..2 {
+            r[d] = -Self::F[d] + w[d] * fc;
+            r[2 + d] = w[d] * fs;
+            for e in 0..2 {
+                let kd = Self::K[d][e] - if d == e { omega * omega } else { 0.0 };
+                let c = omega * Self::C[d][e];
+                r[d] += kd * a[e] + c * b[e];
+                r[2 + d] += kd * b[e] - c * a[e];
+                let ww = w[d] * w[e];
+                j[d][e] = kd + ww * pcc;
+                j[d][2 + e] = c + ww * pcs;
+                j[2 + d][e] = -c + ww * pcs;
+                j[2 + d][2 + e] = kd + ww * pss;
+            }
+        }
+        (r, j)
+    }
+}
+
+/// det of a square matrix by Gaussian elimination with partial pivoting.
+fn det<const N: usize>(mut m: [[f64; N]; N]) -> f64 {
+    let mut det = 1.0;
+    for c in 0..N {
+        let p = (c..N)
+            .max_by(|x, y| m[*x][c].abs().total_cmp(&m[*y][c].abs()))
+            .unwrap();
+        if m[p][c] == 0.0 {
+            return 0.0;
+        }
+        if p != c {
+            m.swap(p, c);
+            det = -det;
+        }
+        det *= m[c][c];
+        for r in c + 1..N {
+            let factor = m[r][c] / m[c][c];
+            for k in c..N {
+                m[r][k] -= factor * m[c][k];
+            }
+        }
+    }
+    det
+}
+
+/// Solves m y = v (Gaussian elimination, partial pivoting).
+fn solve<const N: usize>(mut m: [[f64; N]; N], mut v: [f64; N]) -> [f64; N] {
+    for c in 0..N {
+        let p = (c..N)
+            .max_by(|x, y| m[*x][c].abs().total_cmp(&m[*y][c].abs()))
+            .unwrap();
+        m.swap(p, c);
+        v.swap(p, c);
+        for r in c + 1..N {
+            let factor = m[r][c] / m[c][c];
+            for k in c..N {
+                m[r][k] -= factor * m[c][k];
+            }
+            v[r] -= factor * v[c];
+        }
+    }
+    let mut y = [0.0; N];
+    for r in (0..N).rev() {
+        let s: f64 = (r + 1..N).map(|k| m[r][k] * y[k]).sum();
+        y[r] = (v[r] - s) / m[r][r];
+    }
+    y
+}
+
+/// Newton on G(z) = 0 for z ∈ R^N with a central-difference Jacobian (step 1e-7 relative), from
+/// `z`, until the update is below 1e-13 relative (at most 50 steps); the Jacobian's accuracy only
+/// sets the rate, the root is G's.
+fn newton<const N: usize>(g: impl Fn(&[f64; N]) -> [f64; N], mut z: [f64; N]) -> [f64; N] {
+    for _ in 0..50 {
+        let value = g(&z);
+        let mut jac = [[0.0; N]; N];
+        for k in 0..N {
+            let h = 1e-7 * z[k].abs().max(1e-3);
+            let (mut up, mut down) = (z, z);
+            up[k] += h;
+            down[k] -= h;
+            let (gu, gd) = (g(&up), g(&down));
+            for r in 0..N {
+                jac[r][k] = (gu[r] - gd[r]) / (2.0 * h);
+            }
+        }
+        let step = solve(jac, value);
+        let mut largest: f64 = 0.0;
+        for k in 0..N {
+            z[k] -= step[k];
+            largest = largest.max(step[k].abs() / z[k].abs().max(1e-3));
+        }
+        if largest < 1e-13 {
+            return z;
+        }
+    }
+    panic!("Newton did not converge from {z:?}");
+}
+
+#[test]
+fn two_dof_first_harmonic_folds_solve_the_balance_with_a_singular_jacobian() {
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &[
+            "trace",
+            "--model-file",
+            &arg(&model("two_dof.toml")),
+            "--from",
+            "0.2",
+            "--to",
+            "3",
+            "--harmonics",
+            "1",
+            "--no-stability",
+            "--out",
+            "t.json",
+        ],
+    );
+    let doc = json(&dir.path().join("t.json"));
+    assert_eq!(doc["dofs"], serde_json::json!(["x1", "x2"]));
+    let folds: Vec<&serde_json::Value> = doc["branches"][0]["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "fold")
+        .collect();
+    assert_eq!(folds.len(), 4, "two folds at each of the two resonances");
+    for fold in folds {
+        let state = &fold["state"];
+        let omega = f(&fold["omega"]);
+        let start = [
+            f(&state[0][0]),
+            f(&state[0][1]),
+            f(&state[1][0]),
+            f(&state[1][1]),
+            omega,
+        ];
+        // G = (R, det ∂R/∂x / det(K)²): a fold of the H = 1 balance.
+        let extended = |z: &[f64; 5]| {
+            let (r, j) = TwoDof::residual(&[z[0], z[1], z[2], z[3]], z[4]);
+            [r[0], r[1], r[2], r[3], det(j)]
+        };
+        let root = newton(extended, start);
+        assert!(
+            (root[4] - omega).abs() < 1e-9,
+            "fold at Ω = {omega} vs the independent H = 1 fold {}",
+            root[4]
+        );
+        for k in 0..4 {
+            assert!(
+                (root[k] - start[k]).abs() < 1e-7,
+                "state {k}: {root:?} vs {start:?}"
+            );
+        }
+    }
+}
+
+/// ẍ + c₁ẋ + c₃ẋ³ + c₅ẋ⁵ + x = F cos Ωt at first order: G(A, Ω) = A²[(1 − Ω²)² + Ω²c(AΩ)²] − F²
+/// with c(V) = c₁ + ¾c₃V² + ⅝c₅V⁴ (data/models/habib_isola.toml).
+fn habib(a: f64, omega: f64) -> f64 {
+    let (c1, c3, c5, force) = (0.3, -1.0, 1.0, 0.065);
+    let v = a * omega;
+    let c = c1 + 0.75 * c3 * v * v + 0.625 * c5 * v.powi(4);
+    a * a * ((1.0 - omega * omega).powi(2) + (omega * c).powi(2)) - force * force
+}
+
+#[test]
+fn habibs_isola_is_found_from_its_model_file() {
+    // Independently of the tool: three first-order amplitudes at Ω = 1 (sign changes of G).
+    let roots = (1..3000)
+        .filter(|k| {
+            let (a0, a1) = (*k as f64 * 1e-3, (*k + 1) as f64 * 1e-3);
+            habib(a0, 1.0).signum() != habib(a1, 1.0).signum()
+        })
+        .count();
+    assert_eq!(roots, 3);
+
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok_in(
+        dir.path(),
+        &[
+            "isolas",
+            "--model-file",
+            &arg(&model("habib_isola.toml")),
+            "--from",
+            "0.5",
+            "--to",
+            "1.5",
+            "--harmonics",
+            "1",
+            "--no-stability",
+            "--out",
+            "i.json",
+        ],
+    );
+    assert!(out.contains("1 found"), "{out}");
+    let doc = json(&dir.path().join("i.json"));
+    let isolas: Vec<&serde_json::Value> = doc["branches"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|b| b["kind"] == "isola")
+        .collect();
+    assert_eq!(isolas.len(), 1);
+    assert!(fold_omegas(&doc).is_empty(), "the main branch has no fold");
+    let folds: Vec<&serde_json::Value> = isolas[0]["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "fold")
+        .collect();
+    assert_eq!(folds.len(), 2, "the isola's two ends");
+    let mut span = Vec::new();
+    for fold in folds {
+        let omega = f(&fold["omega"]);
+        let (a, b) = (f(&fold["state"][0][0]), f(&fold["state"][1][0]));
+        // The fold of the amplitude equation: G = 0 and ∂G/∂A = 0.
+        let fold_equations = |z: &[f64; 2]| {
+            let h = 1e-6 * z[0];
+            [
+                habib(z[0], z[1]),
+                (habib(z[0] + h, z[1]) - habib(z[0] - h, z[1])) / (2.0 * h),
+            ]
+        };
+        let root = newton(fold_equations, [a.hypot(b), omega]);
+        assert!(
+            (root[1] - omega).abs() < 1e-7,
+            "isola end at Ω = {omega} vs the amplitude equation's fold {}",
+            root[1]
+        );
+        span.push(omega);
+    }
+    span.sort_by(f64::total_cmp);
+    assert!(span[0] < 1.0 && span[1] > 1.0, "{span:?}");
+    // Every point of the isola is above the main branch's amplitude at Ω = 1 (0.22).
+    for p in isolas[0]["points"].as_array().unwrap() {
+        let (a, b) = (f(&p["state"][0][0]), f(&p["state"][1][0]));
+        assert!(a.hypot(b) > 0.3, "{}", a.hypot(b));
+    }
+}
+
+/// Writes `text` as a model file in a fresh directory and checks `trace` rejects it with one
+/// line naming `names`, a non-zero exit and no output file.
+fn rejects(text: &str, names: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = run_in(
+        dir.path(),
+        &[
+            "trace",
+            "--model-file",
+            "bad.toml",
+            "--from",
+            "0.5",
+            "--to",
+            "2",
+            "--out",
+            "o.json",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{text} should fail");
+    assert_ne!(out.status.code(), Some(101), "panicked: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
+    assert!(stderr.starts_with("error: --model-file"), "{stderr}");
+    assert!(stderr.contains(names), "does not name `{names}`: {stderr}");
+    assert!(!dir.path().join("o.json").exists());
+}
+
+const GOOD: &str = r#"name = "chain"
+dofs = ["x1", "x2"]
+mass = [[1.0, 0.0], [0.0, 1.0]]
+damping = [[0.03, -0.01], [-0.01, 0.01]]
+stiffness = [[2.0, -1.0], [-1.0, 1.0]]
+[forcing]
+cos = [0.1, 0.0]
+[[nonlinear]]
+kind = "polynomial"
+direction = [1.0, -1.0]
+coefficients = { 3 = 0.5 }
+"#;
+
+#[test]
+fn bad_model_files_get_one_line_errors_naming_the_key() {
+    let cases = [
+        (
+            GOOD.replace("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.0]]"),
+            "mass: 1 rows; must be 2",
+        ),
+        (
+            GOOD.replace(
+                "mass = [[1.0, 0.0], [0.0, 1.0]]",
+                "mass = [[1.0, 0.2], [0.1, 1.0]]",
+            ),
+            "mass: not symmetric (entry [0][1] = 0.2, [1][0] = 0.1)",
+        ),
+        (
+            GOOD.replace(
+                "mass = [[1.0, 0.0], [0.0, 1.0]]",
+                "mass = [[1.0, 0.0], [0.0, 0.0]]",
+            ),
+            "mass: singular",
+        ),
+        (
+            GOOD.replace("direction = [1.0, -1.0]", "direction = [1.0]"),
+            "nonlinear[0].direction: 1 entries; must be 2",
+        ),
+        (
+            GOOD.replace("kind = \"polynomial\"", "kind = \"spring\""),
+            "unknown variant `spring`",
+        ),
+        (
+            GOOD.replace(
+                "damping = [[0.03, -0.01], [-0.01, 0.01]]",
+                "damping = [[-0.03, 0.0], [0.0, 0.01]]",
+            ),
+            "damping: not positive semidefinite",
+        ),
+        (
+            GOOD.replace("coefficients = { 3 = 0.5 }", "coefficients = { x = 0.5 }"),
+            "nonlinear[0].coefficients: key \"x\" is not a power",
+        ),
+        (
+            GOOD.replace("[forcing]", "masses = 1\n[forcing]"),
+            "unknown field `masses`",
+        ),
+        (
+            GOOD.replace("cos = [0.1, 0.0]", "cos = [0.1, 0.0"),
+            "bad.toml: line",
+        ),
+        (
+            GOOD.replace(
+                "damping = [[0.03, -0.01], [-0.01, 0.01]]",
+                "damping = [[0.03, -0.01], [-0.01, 0.01]]\nmodal_damping = [0.01, 0.01]",
+            ),
+            "damping, modal_damping: both given",
+        ),
+    ];
+    for (text, names) in &cases {
+        rejects(text, names);
+    }
+}
+
+#[test]
+fn built_in_model_options_are_refused_with_a_model_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = arg(&model("duffing.toml"));
+    for (option, value) in [
+        ("--zeta", "0.1"),
+        ("--k3", "2"),
+        ("--eta", "0.1"),
+        ("--params", "x.json"),
+    ] {
+        let out = run_in(
+            dir.path(),
+            &[
+                "trace",
+                "--model-file",
+                &file,
+                "--from",
+                "0.5",
+                "--to",
+                "2",
+                option,
+                value,
+                "--out",
+                "o.json",
+            ],
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success());
+        assert!(stderr.starts_with(&format!("error: {option}")), "{stderr}");
+        assert!(stderr.contains("not with --model-file"), "{stderr}");
+        assert!(!dir.path().join("o.json").exists());
+    }
+    // A rate-dependent model traced with stability: the one-line reason and the way out.
+    let out = run_in(
+        dir.path(),
+        &[
+            "trace",
+            "--model-file",
+            &arg(&model("two_dof.toml")),
+            "--from",
+            "0.5",
+            "--to",
+            "2",
+            "--out",
+            "o.json",
+        ],
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(stderr.contains("add --no-stability"), "{stderr}");
+    assert!(!dir.path().join("o.json").exists());
+}
