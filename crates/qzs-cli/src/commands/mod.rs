@@ -185,12 +185,13 @@ fn model_file(args: &ModelArgs, path: &Path) -> Result<Model, CliError> {
             "not with --model-file; the model file gives the whole system (its damping and forcing too)",
         ));
     }
-    let model = ModelFile::from_path(path)
-        .map_err(|e| CliError::arg("--model-file", format!("{}: {e}", path.display())))?;
-    Ok(Model::File {
-        model,
-        source: path.display().to_string(),
-    })
+    let source = path.display().to_string();
+    // Errors about the whole file (unreadable, a syntax error) already name it.
+    let model = ModelFile::from_path(path).map_err(|e| match e.key == source {
+        true => CliError::arg("--model-file", e),
+        false => CliError::arg("--model-file", format!("{source}: {e}")),
+    })?;
+    Ok(Model::File { model, source })
 }
 
 /// `--model strut`: data/strut.json's format (or the defaults), then --zeta, --k1, --k3, --force.

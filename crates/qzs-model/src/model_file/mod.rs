@@ -81,6 +81,13 @@ impl ModelFile {
     /// # Errors
     /// As [`ModelFile::from_toml_str`].
     pub fn from_json_str(text: &str, source: &str) -> Result<ModelFile, ModelFileError> {
+        // serde would read a struct from an array too, field by field: a model is an object.
+        if text.trim_start().chars().next().is_some_and(|c| c != '{') {
+            return Err(ModelFileError {
+                key: source.into(),
+                message: "malformed JSON: expected a JSON object ({ \"key\": value, … })".into(),
+            });
+        }
         let deserializer = &mut serde_json::Deserializer::from_str(text);
         let spec: Spec = serde_path_to_error::deserialize(deserializer).map_err(|e| {
             let path = e.path().to_string();

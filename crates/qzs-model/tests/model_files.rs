@@ -1,0 +1,377 @@
+//! Model files (qzs_model::model_file): the balance of laws that depend on the rate against
+//! finite differences (∂R/∂U with the ∂f/∂ṡ blocks, ∂R/∂Ω with the rate term), the element laws
+//! against their definitions, modal damping against its modal form, JSON input with string
+//! keys, and the one-line errors.
+
+mod common;
+
+use common::{central_difference, relative_error, Lcg};
+use continuation::Problem;
+use nalgebra::DMatrix;
+use periodic::balance::{faer_view, HarmonicBalance, HbParameter, Operating};
+use periodic::law::ForceLaw;
+use periodic::layout::HarmonicLayout;
+use qzs_model::model_file::elements::{ElementLaw, MonotoneSpline};
+use qzs_model::model_file::ModelFile;
+use qzs_model::strut::{MagnetGeometry, MagnetStrut};
+
+const HABIB: &str = include_str!("../../../data/models/habib_isola.toml");
+const TWO_DOF: &str = include_str!("../../../data/models/two_dof.toml");
+
+/// Two DOFs with every element kind: a cubic spring and a rate term s ṡ² between the masses, a
+/// magnet strut at x1, a table and a gap at x2, coupled non-diagonal damping.
+const EVERY_KIND: &str = r#"
+name = "every kind"
+dofs = ["x1", "x2"]
+mass = [[1.0, 0.0], [0.0, 2.0]]
+damping = [[0.05, -0.02], [-0.02, 0.04]]
+stiffness = [[2.0, -1.0], [-1.0, 1.5]]
+[forcing]
+cos = [0.1, 0.05]
+[[nonlinear]]
+kind = "polynomial"
+direction = [1.0, -1.0]
+coefficients = { "3" = 0.5 }
+terms = [{ s = 1, rate = 2, coefficient = 0.3 }]
+[[nonlinear]]
+kind = "magnet"
+direction = [1.0, 0.0]
+g = 1.0
+h = 5.0
+l = 2.0
+[[nonlinear]]
+kind = "table"
+direction = [0.0, 1.0]
+deflection = [-1.0, -0.5, 0.0, 0.5, 1.0]
+force = [-2.0, -0.6, 0.0, 0.5, 2.5]
+[[nonlinear]]
+kind = "gap"
+direction = [0.0, 1.0]
+stiffness = 3.0
+clearance = 0.2
+smoothing = 0.05
+"#;
+
+fn check_balance_derivatives(
+    hb: &HarmonicBalance<qzs_model::strut::StrutLaw>,
+    u: &[f64],
+    operating: &Operating,
+) {
+    let n = hb.dim();
+    let residual = |x: &[f64], op: &Operating| {
+        let mut r = vec![0.0; n];
+        hb.evaluate(x, op, Some(&mut r), None);
+        r
+    };
+    let mut jx = DMatrix::zeros(n, n);
+    hb.evaluate(u, operating, None, Some(faer_view(&mut jx)));
+    let scale = u.iter().map(|v| v.abs()).fold(1e-3, f64::max);
+    for k in 0..n {
+        let fd = central_difference(|x| residual(x, operating), u, k, 1e-6 * scale);
+        let column: Vec<f64> = jx.column(k).iter().copied().collect();
+        let error = relative_error(&column, &fd, 1e-6);
+        assert!(error < 1e-6, "dR/dU column {k}: relative error {error}");
+    }
+    for parameter in [HbParameter::Omega, HbParameter::Zeta, HbParameter::Eta] {
+        let value = operating.get(parameter, hb.system());
+        let h = 1e-6 * value.abs().max(1e-3);
+        let plus = residual(u, &operating.with(parameter, value + h));
+        let minus = residual(u, &operating.with(parameter, value - h));
+        let fd: Vec<f64> = plus
+            .iter()
+            .zip(&minus)
+            .map(|(p, m)| (p - m) / (2.0 * h))
+            .collect();
+        let mut analytic = vec![0.0; n];
+        hb.parameter_derivative(u, operating, parameter, &mut analytic);
+        let error = relative_error(&analytic, &fd, 1e-9);
+        assert!(
+            error < 1e-6,
+            "dR/d{}: relative error {error}",
+            parameter.name()
+        );
+    }
+}
+
+fn balance(text: &str, layout: HarmonicLayout) -> HarmonicBalance<qzs_model::strut::StrutLaw> {
+    use qzs_model::response::request::Model;
+    let model = Model::File {
+        model: ModelFile::from_toml_str(text, "test").unwrap(),
+        source: "test".into(),
+    };
+    HarmonicBalance::new(model.system(), layout).unwrap()
+}
+
+#[test]
+fn balances_with_rate_terms_have_the_jacobians_of_finite_differences() {
+    let mut rng = Lcg(11);
+    let cases = [
+        (
+            HABIB,
+            HarmonicLayout {
+                max_harmonic: 3,
+                odd_only: true,
+            },
+            0.6,
+        ),
+        (
+            HABIB,
+            HarmonicLayout {
+                max_harmonic: 2,
+                odd_only: false,
+            },
+            0.6,
+        ),
+        (
+            TWO_DOF,
+            HarmonicLayout {
+                max_harmonic: 3,
+                odd_only: true,
+            },
+            0.5,
+        ),
+        (
+            EVERY_KIND,
+            HarmonicLayout {
+                max_harmonic: 3,
+                odd_only: false,
+            },
+            0.4,
+        ),
+    ];
+    for (text, layout, size) in cases {
+        let hb = balance(text, layout);
+        assert!(hb.depends_on_rate());
+        for omega in [0.7, 1.3] {
+            let operating = hb.operating_at(omega);
+            for _ in 0..3 {
+                let u = rng.vector(hb.dim(), size);
+                check_balance_derivatives(&hb, &u, &operating);
+            }
+        }
+    }
+}
+
+/// The Habib model's residual at H = 1 and x = A cos θ is the closed form: R_cos = (1 − Ω²)A − F,
+/// R_sin = −V c(V) with V = AΩ and c(V) = c₁ + ¾c₃V² + ⅝c₅V⁴ (the first harmonic of the damping
+/// force c₁ẋ + c₃ẋ³ + c₅ẋ⁵).
+#[test]
+fn the_rate_terms_balance_to_their_first_harmonic() {
+    let layout = HarmonicLayout {
+        max_harmonic: 1,
+        odd_only: true,
+    };
+    let with = balance(HABIB, layout);
+    let (a, omega) = (0.8, 1.1);
+    let u = [a, 0.0];
+    let mut r = vec![0.0; 2];
+    with.evaluate(&u, &with.operating_at(omega), Some(&mut r), None);
+    let v = a * omega;
+    let damping = 0.3 * v + 0.75 * (-1.0) * v.powi(3) + 0.625 * v.powi(5);
+    // R_cos = (1 − Ω²)a − F, R_sin = −V c(V) (the damping force's sin coefficient).
+    assert!(
+        (r[0] - ((1.0 - omega * omega) * a - 0.065)).abs() < 1e-14,
+        "{r:?}"
+    );
+    assert!((r[1] + damping).abs() < 1e-14, "{} vs {}", r[1], -damping);
+}
+
+#[test]
+fn element_laws_match_their_definitions() {
+    // Polynomial in s and ṡ: value and both slopes.
+    let law = ElementLaw::Polynomial(vec![(3, 0, 0.5), (1, 2, 0.3), (0, 1, 0.1)]);
+    let (s, v) = (0.7, -1.3);
+    let (f, fs, fv) = law.evaluate(s, v);
+    assert!((f - (0.5 * s.powi(3) + 0.3 * s * v * v + 0.1 * v)).abs() < 1e-15);
+    assert!((fs - (1.5 * s * s + 0.3 * v * v)).abs() < 1e-15);
+    assert!((fv - (0.6 * s * v + 0.1)).abs() < 1e-15);
+    assert!(law.depends_on_rate() && law.is_odd());
+    assert_eq!(law.degree(), Some(3));
+    let even = ElementLaw::Polynomial(vec![(2, 0, 1.0), (1, 0, 1.0)]);
+    assert!(!even.depends_on_rate() && !even.is_odd());
+    // The magnet is the strut's exact law.
+    let strut = MagnetStrut::qzs(MagnetGeometry::PAPER);
+    let magnet = ElementLaw::Magnet(strut);
+    for x in [-2.0, 0.3, 1.7] {
+        assert_eq!(
+            magnet.evaluate(x, 5.0),
+            (strut.force(x), strut.stiffness(x), 0.0)
+        );
+    }
+    // The gap: zero at s = 0, slope k past the clearance, 0 well before it, slope = FD.
+    let gap = ElementLaw::Gap {
+        stiffness: 3.0,
+        clearance: 0.2,
+        smoothing: 0.01,
+    };
+    assert_eq!(gap.evaluate(0.0, 0.0).0, 0.0);
+    assert!((gap.evaluate(1.0, 0.0).1 - 3.0).abs() < 1e-12);
+    assert!(gap.evaluate(-1.0, 0.0).1 < 1e-12);
+    assert!((gap.evaluate(1.0, 0.0).0 - 3.0 * (1.0 - 0.2)).abs() < 1e-3);
+    for x in [0.1, 0.19, 0.2, 0.21, 0.5] {
+        let h = 1e-7;
+        let fd = (gap.evaluate(x + h, 0.0).0 - gap.evaluate(x - h, 0.0).0) / (2.0 * h);
+        assert!((fd - gap.evaluate(x, 0.0).1).abs() < 1e-6, "gap at {x}");
+    }
+}
+
+#[test]
+fn the_table_spline_interpolates_is_monotone_and_continuously_differentiable() {
+    let x = vec![-1.0, -0.5, 0.0, 0.2, 1.0, 2.0];
+    let y = vec![-2.0, -0.6, 0.0, 0.05, 2.5, 2.5];
+    let spline = MonotoneSpline::new(x.clone(), y.clone());
+    for (xi, yi) in x.iter().zip(&y) {
+        assert!((spline.evaluate(*xi).0 - yi).abs() < 1e-15);
+    }
+    // Monotone data, monotone spline (no overshoot on the flat last interval either).
+    let mut last = f64::NEG_INFINITY;
+    for k in 0..=3000 {
+        let s = -1.0 + 3.0 * k as f64 / 3000.0;
+        let (value, slope) = spline.evaluate(s);
+        assert!(
+            value >= last - 1e-15 && slope >= -1e-15,
+            "at {s}: {value} after {last}"
+        );
+        assert!(value <= 2.5 + 1e-15);
+        last = value;
+        let h = 1e-7;
+        let fd = (spline.evaluate(s + h).0 - spline.evaluate(s - h).0) / (2.0 * h);
+        if x.iter().all(|xi| (s - xi).abs() > 1e-6) {
+            assert!((fd - slope).abs() < 1e-5, "slope at {s}: {slope} vs {fd}");
+        }
+    }
+    // C¹ at the knots: the slopes from both sides agree.
+    for xi in &x[1..x.len() - 1] {
+        let (left, right) = (spline.evaluate(xi - 1e-12).1, spline.evaluate(xi + 1e-12).1);
+        assert!((left - right).abs() < 1e-9, "at {xi}: {left} vs {right}");
+    }
+    // Linear beyond the table with the end slopes.
+    let (v0, d0) = spline.evaluate(-1.0);
+    assert!((spline.evaluate(-3.0).0 - (v0 - 2.0 * d0)).abs() < 1e-14);
+}
+
+#[test]
+fn modal_damping_gives_the_modal_ratios() {
+    let text = TWO_DOF.replace(
+        "damping = [[0.03, -0.01], [-0.01, 0.01]]",
+        "modal_damping = [0.02, 0.05]",
+    );
+    let file = ModelFile::from_toml_str(&text, "test").unwrap();
+    // C rebuilt from the system (M = I): 2ζ_d on the diagonal plus Σ c w wᵀ over the dampers.
+    let system = file.system();
+    let mut c = DMatrix::<f64>::from_diagonal(&nalgebra::DVector::from_iterator(
+        2,
+        system.zeta.iter().map(|z| 2.0 * z),
+    ));
+    for i in 0..system.elements() {
+        let slope = system.law.force_rate(i, 0.3, -0.2).2;
+        let w = system.elongation.row(i).transpose();
+        c += slope * &w * w.transpose();
+    }
+    // The modes of K = [[2, −1], [−1, 1]] (M = I), unit vectors: φᵀCφ = 2ζ_r ω_r, zero across.
+    let k = DMatrix::from_row_slice(2, 2, &[2.0, -1.0, -1.0, 1.0]);
+    let eigen = nalgebra::SymmetricEigen::new(k);
+    let mut modes: Vec<(f64, nalgebra::DVector<f64>)> = (0..2)
+        .map(|j| {
+            (
+                eigen.eigenvalues[j],
+                eigen.eigenvectors.column(j).into_owned(),
+            )
+        })
+        .collect();
+    modes.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (r, (lambda, phi)) in modes.iter().enumerate() {
+        let modal = (phi.transpose() * &c * phi)[(0, 0)];
+        let zeta = [0.02, 0.05][r];
+        assert!(
+            (modal - 2.0 * zeta * lambda.sqrt()).abs() < 1e-14,
+            "mode {r}: {modal}"
+        );
+    }
+    let cross = (modes[0].1.transpose() * &c * &modes[1].1)[(0, 0)];
+    assert!(cross.abs() < 1e-14, "{cross}");
+}
+
+#[test]
+fn json_with_string_keys_reads_like_the_toml() {
+    let json = r#"{"name": "two-mass chain", "dofs": ["x1", "x2"],
+        "mass": [[1.0, 0.0], [0.0, 1.0]], "damping": [[0.03, -0.01], [-0.01, 0.01]],
+        "stiffness": [[2.0, -1.0], [-1.0, 1.0]], "forcing": {"cos": [0.1, 0.0]},
+        "nonlinear": [{"kind": "polynomial", "direction": [1.0, -1.0], "coefficients": {"3": 0.5}}]}"#;
+    let from_json = ModelFile::from_json_str(json, "python").unwrap();
+    let from_toml = ModelFile::from_toml_str(TWO_DOF, "two_dof.toml").unwrap();
+    assert_eq!(from_json.system(), from_toml.system());
+    assert_eq!(from_json.dof_names(), ["x1", "x2"]);
+    let bad = json.replace("\"3\": 0.5", "\"3\": \"half\"");
+    let e = ModelFile::from_json_str(&bad, "python").unwrap_err();
+    // An element is read whole (by its `kind`): the error names the element and the problem.
+    assert_eq!(e.key, "nonlinear[0]", "{e}");
+    assert!(e.message.contains("expected a number"), "{e}");
+    let e = ModelFile::from_json_str("[1, 2]", "python").unwrap_err();
+    assert!(e.to_string().starts_with("python: malformed JSON"), "{e}");
+}
+
+#[test]
+fn errors_name_the_key_and_the_allowed_range() {
+    let cases = [
+        ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.2], [0.1, 1.0]]", "mass: not symmetric (entry [0][1] = 0.2, [1][0] = 0.1); must equal its transpose"),
+        ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.0], [0.0, -1.0]]", "mass: singular or not positive definite (diagonal entry [1][1] = -1); must be > 0"),
+        ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.5], [0.5, 1.0]]", "mass: entry [0][1] = 0.5 off the diagonal; only a diagonal mass matrix is supported"),
+        ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.0], [0.0, 1.0, 3.0]]", "mass[1]: 3 entries; must be 2 (square, one per DOF)"),
+        ("direction = [1.0, -1.0]", "direction = [0.0, 0.0]", "nonlinear[0].direction: all zero; must be a nonzero vector"),
+        ("cos = [0.1, 0.0]", "cos = [0.1]", "forcing.cos: 1 entries; must be 2, one per DOF"),
+        ("coefficients = { 3 = 0.5 }", "coefficients = { 12 = 0.5 }", "nonlinear[0].coefficients: key \"12\" is not a power; must be a whole number 1..=9"),
+        ("damping = [[0.03, -0.01], [-0.01, 0.01]]", "damping = [[0.01, -0.03], [-0.03, 0.01]]", "damping: not positive semidefinite (eigenvalue -2.000000e-2); negative damping is not allowed"),
+        ("dofs = [\"x1\", \"x2\"]", "dofs = [\"x1\", \"x1\"]", "dofs[1]: \"x1\" appears twice; names must differ"),
+    ];
+    for (from, to, message) in cases {
+        let text = TWO_DOF.replace(from, to);
+        assert_ne!(text, TWO_DOF, "{from}");
+        let e = ModelFile::from_toml_str(&text, "two_dof.toml").unwrap_err();
+        assert_eq!(e.to_string(), message);
+    }
+    let e = ModelFile::from_toml_str(
+        &TWO_DOF.replace("[forcing]", "colour = 1\n[forcing]"),
+        "f.toml",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("unknown field `colour`"), "{e}");
+}
+
+#[test]
+fn a_table_or_gap_model_needs_the_even_harmonics() {
+    use qzs_model::response::document::Overrides;
+    use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+    let model = ModelFile::from_toml_str(EVERY_KIND, "every").unwrap();
+    assert!(!model.is_odd());
+    assert!(ModelFile::from_toml_str(HABIB, "habib").unwrap().is_odd());
+    let request = |even| TraceRequest {
+        model: Model::File {
+            model: model.clone(),
+            source: "every".into(),
+        },
+        overrides: Overrides {
+            zeta: None,
+            eta: None,
+            linear: false,
+            k1: None,
+            k3: None,
+            force: None,
+        },
+        from: 0.5,
+        to: 2.0,
+        harmonics: Harmonics::Fixed(3),
+        even,
+        kinematics: StrutKinematics::Small,
+        stability: false,
+        floquet: None,
+        linear_counterpart: false,
+        time_domain_points: None,
+        settings: continuation::Settings::default(),
+    };
+    assert!(matches!(
+        request(false).validate(),
+        Err(qzs_model::response::error::ResponseError::NotOdd)
+    ));
+    assert!(request(true).validate().is_ok());
+}
