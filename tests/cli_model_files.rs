@@ -332,22 +332,23 @@ fn two_dof_first_harmonic_folds_solve_the_balance_with_a_singular_jacobian() {
     }
 }
 
-/// ẍ + c₁ẋ + c₃ẋ³ + c₅ẋ⁵ + x = F cos Ωt at first order: G(A, Ω) = A²[(1 − Ω²)² + Ω²c(AΩ)²] − F²
-/// with c(V) = c₁ + ¾c₃V² + ⅝c₅V⁴ (data/models/habib_isola.toml).
+/// ẍ + (c₁ + c₃x² + c₅x⁴)ẋ + k₁x + k₃x³ = F cos Ωt at first order (data/models/habib_isola.toml):
+/// G(A, Ω) = u[(k₁ − Ω² + ¾k₃u)² + Ω²c(u)²] − F², u = A², c(u) = c₁ + c₃u/4 + c₅u²/8.
 fn habib(a: f64, omega: f64) -> f64 {
-    let (c1, c3, c5, force) = (0.3, -1.0, 1.0, 0.065);
-    let v = a * omega;
-    let c = c1 + 0.75 * c3 * v * v + 0.625 * c5 * v.powi(4);
-    a * a * ((1.0 - omega * omega).powi(2) + (omega * c).powi(2)) - force * force
+    let (k1, k3, c1, c3, c5, force) = (1.0, 0.05, 0.1, -0.12, 0.02, 0.05);
+    let u = a * a;
+    let kappa = k1 - omega * omega + 0.75 * k3 * u;
+    let c = c1 + c3 * u / 4.0 + c5 * u * u / 8.0;
+    u * (kappa * kappa + (omega * c).powi(2)) - force * force
 }
 
 #[test]
 fn habibs_isola_is_found_from_its_model_file() {
-    // Independently of the tool: three first-order amplitudes at Ω = 1 (sign changes of G).
-    let roots = (1..3000)
+    // Independently of the tool: three first-order amplitudes at Ω = 1.1 (sign changes of G).
+    let roots = (1..10000)
         .filter(|k| {
             let (a0, a1) = (*k as f64 * 1e-3, (*k + 1) as f64 * 1e-3);
-            habib(a0, 1.0).signum() != habib(a1, 1.0).signum()
+            habib(a0, 1.1).signum() != habib(a1, 1.1).signum()
         })
         .count();
     assert_eq!(roots, 3);
@@ -362,7 +363,7 @@ fn habibs_isola_is_found_from_its_model_file() {
             "--from",
             "0.5",
             "--to",
-            "1.5",
+            "2",
             "--harmonics",
             "1",
             "--no-stability",
@@ -408,11 +409,12 @@ fn habibs_isola_is_found_from_its_model_file() {
         span.push(omega);
     }
     span.sort_by(f64::total_cmp);
-    assert!(span[0] < 1.0 && span[1] > 1.0, "{span:?}");
-    // Every point of the isola is above the main branch's amplitude at Ω = 1 (0.22).
+    assert!(span[0] < 1.1 && span[1] > 1.1, "{span:?}");
+    // Every point of the isola solves the amplitude equation (H = 1 is exact for it).
     for p in isolas[0]["points"].as_array().unwrap() {
         let (a, b) = (f(&p["state"][0][0]), f(&p["state"][1][0]));
-        assert!(a.hypot(b) > 0.3, "{}", a.hypot(b));
+        let g = habib(a.hypot(b), f(&p["omega"]));
+        assert!(g.abs() < 1e-9 * 0.05 * 0.05, "G = {g} at {p}");
     }
 }
 

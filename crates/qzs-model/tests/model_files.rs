@@ -152,28 +152,30 @@ fn balances_with_rate_terms_have_the_jacobians_of_finite_differences() {
     }
 }
 
-/// The Habib model's residual at H = 1 and x = A cos θ is the closed form: R_cos = (1 − Ω²)A − F,
-/// R_sin = −V c(V) with V = AΩ and c(V) = c₁ + ¾c₃V² + ⅝c₅V⁴ (the first harmonic of the damping
-/// force c₁ẋ + c₃ẋ³ + c₅ẋ⁵).
+/// The Habib model's residual at H = 1 and x = A cos θ is the closed form: R_cos = (1 − Ω²)A +
+/// ¾k₃A³ − F, R_sin = −AΩ c(A²) with c(u) = c₁ + c₃u/4 + c₅u²/8 (the first harmonics of ẋ, x²ẋ and
+/// x⁴ẋ; data/models/habib_isola.toml).
 #[test]
 fn the_rate_terms_balance_to_their_first_harmonic() {
     let layout = HarmonicLayout {
         max_harmonic: 1,
         odd_only: true,
     };
-    let with = balance(HABIB, layout);
-    let (a, omega) = (0.8, 1.1);
-    let u = [a, 0.0];
-    let mut r = vec![0.0; 2];
-    with.evaluate(&u, &with.operating_at(omega), Some(&mut r), None);
-    let v = a * omega;
-    let damping = 0.3 * v + 0.75 * (-1.0) * v.powi(3) + 0.625 * v.powi(5);
-    // R_cos = (1 − Ω²)a − F, R_sin = −V c(V) (the damping force's sin coefficient).
-    assert!(
-        (r[0] - ((1.0 - omega * omega) * a - 0.065)).abs() < 1e-14,
-        "{r:?}"
-    );
-    assert!((r[1] + damping).abs() < 1e-14, "{} vs {}", r[1], -damping);
+    let hb = balance(HABIB, layout);
+    for (a, omega) in [(0.8, 1.1), (2.3, 0.7)] {
+        let mut r = vec![0.0; 2];
+        hb.evaluate(&[a, 0.0], &hb.operating_at(omega), Some(&mut r), None);
+        let u = a * a;
+        let c = 0.1 - 0.12 * u / 4.0 + 0.02 * u * u / 8.0;
+        let cos = (1.0 - omega * omega) * a + 0.75 * 0.05 * a * u - 0.05;
+        assert!((r[0] - cos).abs() < 1e-14, "{} vs {cos}", r[0]);
+        assert!(
+            (r[1] + a * omega * c).abs() < 1e-14,
+            "{} vs {}",
+            r[1],
+            -a * omega * c
+        );
+    }
 }
 
 #[test]
