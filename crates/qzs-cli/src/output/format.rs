@@ -47,6 +47,9 @@ pub fn model_phrase(p: &Provenance) -> String {
             short(m.zeta)
         );
     }
+    if let Some(file) = &p.model_file {
+        return format!("model file \"{}\" ({})", file.name, p.params_source);
+    }
     let (Some(params), Some(derived)) = (&p.parameters, &p.derived) else {
         return "hexapod".into();
     };

@@ -699,7 +699,9 @@ impl<'a> Run<'a> {
     ) -> SweepPoint {
         let m = &self.moments;
         let periods = m.periods as f64;
-        let excitation = self.dynamics.excitation.iter().map(|f| f.abs());
+        // A DOF without forcing is referred to the largest forcing (as the balance's T).
+        let references = crate::transmissibility::references(&self.dynamics.excitation);
+        let excitation = references.iter().map(|f| f.abs());
         let (t_ns_db, fundamental_db) = excitation
             .enumerate()
             .map(|(d, f0)| {
