@@ -211,8 +211,9 @@ fn det<const N: usize>(mut m: [[f64; N]; N]) -> f64 {
         det *= m[c][c];
         for r in c + 1..N {
             let factor = m[r][c] / m[c][c];
-            for k in c..N {
-                m[r][k] -= factor * m[c][k];
+            let pivot = m[c];
+            for (x, p) in m[r].iter_mut().zip(pivot).skip(c) {
+                *x -= factor * p;
             }
         }
     }
@@ -229,8 +230,9 @@ fn solve<const N: usize>(mut m: [[f64; N]; N], mut v: [f64; N]) -> [f64; N] {
         v.swap(p, c);
         for r in c + 1..N {
             let factor = m[r][c] / m[c][c];
-            for k in c..N {
-                m[r][k] -= factor * m[c][k];
+            let pivot = m[c];
+            for (x, p) in m[r].iter_mut().zip(pivot).skip(c) {
+                *x -= factor * p;
             }
             v[r] -= factor * v[c];
         }

@@ -136,7 +136,7 @@ impl MagnetStrut {
 
 /// The force law of every strut as the equations of motion use it (the same for all struts), or
 /// the element laws of a model file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "law")]
 pub enum StrutLaw {
     /// The paper's cubic approximation f̄ = γ x̄³ (Eq. 5).
@@ -156,10 +156,11 @@ pub enum StrutLaw {
         /// Cubic coefficient k₃.
         k3: f64,
     },
-    /// The laws of a model file's elements, one per element ([`crate::model_file`]); not
-    /// serialised (a document records the model file instead).
+    /// The laws of a model file's elements, one per element ([`crate::model_file`]), interned
+    /// ([`FileLaw::interned`]) so that the law stays `Copy`; not serialised (a document records
+    /// the model file instead).
     #[serde(skip)]
-    File(FileLaw),
+    File(&'static FileLaw),
 }
 
 impl StrutLaw {
@@ -284,7 +285,7 @@ impl ForceLaw for StrutLaw {
     fn with_gamma(&self, gamma: f64) -> Self {
         match self {
             StrutLaw::Cubic { .. } => StrutLaw::Cubic { gamma },
-            other => other.clone(),
+            other => *other,
         }
     }
 }

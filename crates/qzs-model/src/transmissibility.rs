@@ -16,9 +16,7 @@ pub fn fundamental_db(cos: &[f64], sin: &[f64], omega: f64, excitation: &[f64]) 
         .zip(sin)
         .zip(excitation)
         .zip(references(excitation))
-        .map(|(((a, b), f0), reference)| {
-            20.0 * ((f0 + w2 * a).hypot(w2 * b) / reference).log10()
-        })
+        .map(|(((a, b), f0), reference)| 20.0 * ((f0 + w2 * a).hypot(w2 * b) / reference).log10())
         .collect()
 }
 

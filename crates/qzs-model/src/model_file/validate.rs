@@ -164,7 +164,7 @@ pub fn modal_damping(
             ));
         }
         let v = eigen.eigenvectors.column(mode);
-        modal += (2.0 * ratios[r] * lambda.max(0.0).sqrt()) * &v * v.transpose();
+        modal += (2.0 * ratios[r] * lambda.max(0.0).sqrt()) * v * v.transpose();
     }
     Ok(&root * modal * &root)
 }

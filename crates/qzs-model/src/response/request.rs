@@ -52,7 +52,9 @@ impl Model {
             Model::Strut { model, .. } => model.system(),
             Model::File { model, .. } => {
                 let system = model.system();
-                system.clone().into_law(StrutLaw::File(system.law.clone()))
+                system
+                    .clone()
+                    .into_law(StrutLaw::File(system.law.interned()))
             }
         }
     }
