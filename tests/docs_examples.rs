@@ -87,22 +87,26 @@ fn documents() -> Vec<PathBuf> {
     files
 }
 
+/// Copies the files of `from` and its subdirectories (data/models/) to `to`.
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let path = entry.unwrap().path();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_tree(&path, &target);
+        } else {
+            std::fs::copy(&path, target).unwrap();
+        }
+    }
+}
+
 /// A scratch directory laid out like the repository for the examples' relative paths, with the
 /// bad files the error examples read (`bad.json`, `bad-strut.json`).
 fn scratch() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     std::fs::create_dir_all(dir.path().join("docs/figures")).unwrap();
-    std::fs::create_dir(dir.path().join("data")).unwrap();
-    for entry in std::fs::read_dir(root().join("data")).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_file() {
-            std::fs::copy(
-                &path,
-                dir.path().join("data").join(path.file_name().unwrap()),
-            )
-            .unwrap();
-        }
-    }
+    copy_tree(&root().join("data"), &dir.path().join("data"));
     std::fs::write(dir.path().join("bad.json"), "{ not json").unwrap();
     std::fs::write(dir.path().join("bad-strut.json"), "{\"k1\": \"stiff\"}").unwrap();
     dir

@@ -34,8 +34,8 @@ pub trait ForceLaw: Debug + Clone + Send + Sync {
     /// Slope f_i'(δ) = df_i/dδ of element `element`.
     fn stiffness(&self, element: usize, delta: f64) -> f64;
 
-    /// The polynomial degree of f_i in δ (the largest over the elements), or `None` when f is not a
-    /// polynomial. A degree p makes the AFT balance over harmonics 0..=H exact with
+    /// The polynomial degree of f_i in δ (the largest over the elements; for a law that depends
+    /// on the rate, the total degree in δ and δ̇), or `None` when f is not a polynomial. A degree p makes the AFT balance over harmonics 0..=H exact with
     /// (p + 1)H + 1 samples per period, and fewer are refused (aliasing).
     fn degree(&self) -> Option<usize>;
 
