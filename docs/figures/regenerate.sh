@@ -17,6 +17,9 @@ done
 "$qzs_cont" trace --from 0.01 --to 10 --compare-linear --plot "$out/trace-example.png" > /dev/null
 "$qzs_cont" trace --from 0.01 --to 10 --zeta 0.01 --dof Fz,Mz --validate 200 \
     --out "$tmp/zeta001.json" --plot "$out/trace-zeta001.png" > /dev/null
+# README "Your own system": the two-mass chain of data/models/two_dof.toml.
+"$qzs_cont" trace --model-file data/models/two_dof.toml --from 0.2 --to 3 --harmonics 1 \
+    --no-stability --plot "$out/two_dof.svg" > /dev/null
 # The same trace as the interactive page (redrawn from its JSON: no second computation).
 "$qzs_cont" plot "$tmp/zeta001.json" --dof Fz,Mz --out "$out/trace-zeta001.html"
 echo "regenerated: $(ls "$out" | grep -v regenerate.sh | tr '\n' ' ')"
