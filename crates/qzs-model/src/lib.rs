@@ -4,7 +4,9 @@
 //! The periodic-orbit crate ([`periodic`]: harmonic balance with AFT, Hill, monodromy, shooting,
 //! RK4) is generic over the system and its force law; this crate makes the platform one instance:
 //!
-//! - [`strut`]: the magnet strut law (Eqs. 1-5), α_QZS and the cubic fit γ, a [`periodic::law::ForceLaw`].
+//! - [`magnet`]: the magnet strut (Eqs. 1-5), α_QZS and the cubic fit γ.
+//! - [`strut`]: the strut law as the equations of motion use it, a [`periodic::law::ForceLaw`].
+//! - [`model_file`]: model files of any N-DOF oscillator (TOML), validated into a system.
 //! - [`hexapod`]: the cubic configuration, strut order and the kinematic Jacobian J.
 //! - [`params`]: Tables 1-2 as a validated parameter set, the excitation from η and e.
 //! - [`platform`]: the hexapod platform as a [`periodic::system::SecondOrderSystem`].
@@ -22,6 +24,7 @@
 pub mod harmonic_order;
 pub mod hexapod;
 pub mod kinematics;
+pub mod magnet;
 pub mod model_file;
 pub mod params;
 pub mod platform;

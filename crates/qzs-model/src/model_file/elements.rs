@@ -2,7 +2,7 @@
 //! element, together a [`periodic::law::ForceLaw`] ([`FileLaw`]). The linear stiffness and
 //! damping matrices are elements too ([`super::build`]): c s and c ṡ along e_i and e_i − e_j.
 
-use crate::strut::MagnetStrut;
+use crate::magnet::MagnetStrut;
 use periodic::law::ForceLaw;
 use std::sync::{Arc, Mutex};
 

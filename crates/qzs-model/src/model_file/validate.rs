@@ -5,7 +5,7 @@
 use super::elements::{ElementLaw, MonotoneSpline};
 use super::spec::{ElementSpec, Spec};
 use super::ModelFileError;
-use crate::strut::{MagnetGeometry, MagnetStrut};
+use crate::magnet::{MagnetGeometry, MagnetStrut};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// The highest power of s or ṡ in a polynomial element (and of their sum in a term).
