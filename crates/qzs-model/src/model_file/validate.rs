@@ -5,7 +5,7 @@
 use super::elements::{ElementLaw, MonotoneSpline};
 use super::spec::{ElementSpec, Spec};
 use super::ModelFileError;
-use crate::strut::{MagnetGeometry, MagnetStrut};
+use crate::magnet::{MagnetGeometry, MagnetStrut};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// The highest power of s or ṡ in a polynomial element (and of their sum in a term).
@@ -164,7 +164,7 @@ pub fn modal_damping(
             ));
         }
         let v = eigen.eigenvectors.column(mode);
-        modal += (2.0 * ratios[r] * lambda.max(0.0).sqrt()) * &v * v.transpose();
+        modal += (2.0 * ratios[r] * lambda.max(0.0).sqrt()) * v * v.transpose();
     }
     Ok(&root * modal * &root)
 }
