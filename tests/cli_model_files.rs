@@ -559,7 +559,8 @@ fn built_in_model_options_are_refused_with_a_model_file() {
         assert!(stderr.contains("not with --model-file"), "{stderr}");
         assert!(!dir.path().join("o.json").exists());
     }
-    // A rate-dependent model traced with stability: the one-line reason and the way out.
+    // A rate-dependent model with Hill's method, which holds no rate terms: the one-line reason
+    // and the way out (the default, the monodromy, holds them: tests/rate_monodromy.rs).
     let out = run_in(
         dir.path(),
         &[
@@ -570,12 +571,19 @@ fn built_in_model_options_are_refused_with_a_model_file() {
             "0.5",
             "--to",
             "2",
+            "--floquet",
+            "hill",
             "--out",
             "o.json",
         ],
     );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    assert!(stderr.contains("add --no-stability"), "{stderr}");
+    assert!(
+        stderr.starts_with("error: --floquet: hill does not hold"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("--floquet monodromy"), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     assert!(!dir.path().join("o.json").exists());
 }

@@ -63,3 +63,20 @@ def test_bad_model_files_raise_one_line_errors(tmp_path):
     bad.write_text('name = "x"\ndofs = ["x"\n')
     with pytest.raises(ValueError, match=r"bad\.toml: .*line"):
         qzscont.trace(str(bad), omega=(0.5, 2.0))
+
+
+def test_habib_isola_from_its_model_file_equals_the_cli(cli, tmp_path):
+    """The nonlinear-damping isola of data/models/habib_isola.toml: found from Python as by the
+    CLI (the same bytes), a closed detached curve with two folds, its stability by the monodromy
+    (the rate law's default)."""
+    model = "data/models/habib_isola.toml"
+    out = tmp_path / "habib.json"
+    run = cli("isolas", "--model-file", model, "--from", "0.5", "--to", "2", "--harmonics", "1", "--out", str(out))
+    assert run.returncode == 0, run.stderr
+    response = qzscont.isolas(model, omega=(0.5, 2.0), harmonics=1)
+    assert response.to_json() == out.read_text()
+    assert len(response.isolas) == 1
+    isola = response.isolas[0]
+    assert isola.closed and len(isola.folds) == 2
+    assert response.document["provenance"]["floquet"] == "monodromy"
+    assert isola.stable is not None and not isola.stable.all() and isola.stable.any()
