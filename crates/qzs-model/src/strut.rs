@@ -39,42 +39,49 @@ pub enum StrutLaw {
 impl StrutLaw {
     /// Strut force f̄(x̄) (for a model file, its first element's at zero rate).
     pub fn force(&self, x: f64) -> f64 {
-        match self {
-            StrutLaw::File(law) => law.force(0, x),
-            StrutLaw::Cubic { gamma } => gamma * x * x * x,
-            StrutLaw::Exact(strut) => strut.force(x),
-            StrutLaw::Linear => x,
-            StrutLaw::Duffing { k1, k3 } => x * (k1 + k3 * x * x),
-        }
+        self.element_force(0, x)
     }
 
     /// Strut stiffness df̄/dx̄ (for a model file, its first element's at zero rate).
     #[inline]
     pub fn stiffness(&self, x: f64) -> f64 {
+        self.element_stiffness(0, x)
+    }
+
+    /// f̄ of element `element` (the same for every strut; a model file's own per element), one
+    /// match for the inner loops.
+    #[inline]
+    fn element_force(&self, element: usize, x: f64) -> f64 {
         match self {
-            StrutLaw::File(law) => law.stiffness(0, x),
+            StrutLaw::Cubic { gamma } => gamma * x * x * x,
+            StrutLaw::Exact(strut) => strut.force(x),
+            StrutLaw::Linear => x,
+            StrutLaw::Duffing { k1, k3 } => x * (k1 + k3 * x * x),
+            StrutLaw::File(law) => law.force(element, x),
+        }
+    }
+
+    /// df̄/dx̄ of element `element`, as [`StrutLaw::element_force`].
+    #[inline]
+    fn element_stiffness(&self, element: usize, x: f64) -> f64 {
+        match self {
             StrutLaw::Cubic { gamma } => 3.0 * gamma * x * x,
             StrutLaw::Exact(strut) => strut.stiffness(x),
             StrutLaw::Linear => 1.0,
             StrutLaw::Duffing { k1, k3 } => k1 + 3.0 * k3 * x * x,
+            StrutLaw::File(law) => law.stiffness(element, x),
         }
     }
 }
 
 impl ForceLaw for StrutLaw {
     fn force(&self, element: usize, delta: f64) -> f64 {
-        match self {
-            StrutLaw::File(law) => law.force(element, delta),
-            _ => StrutLaw::force(self, delta),
-        }
+        self.element_force(element, delta)
     }
 
     #[inline]
     fn stiffness(&self, element: usize, delta: f64) -> f64 {
-        match self {
-            StrutLaw::File(law) => law.stiffness(element, delta),
-            _ => StrutLaw::stiffness(self, delta),
-        }
+        self.element_stiffness(element, delta)
     }
 
     fn depends_on_rate(&self) -> bool {
