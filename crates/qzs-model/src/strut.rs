@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 /// The force law of every strut as the equations of motion use it (the same for all struts), or
 /// the element laws of a model file.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "law")]
 pub enum StrutLaw {
     /// The paper's cubic approximation f̄ = γ x̄³ (Eq. 5).
@@ -29,11 +29,10 @@ pub enum StrutLaw {
         /// Cubic coefficient k₃.
         k3: f64,
     },
-    /// The laws of a model file's elements, one per element ([`crate::model_file`]), interned
-    /// ([`FileLaw::interned`]) so that the law stays `Copy`; not serialised (a document records
-    /// the model file instead).
+    /// The laws of a model file's elements, one per element ([`crate::model_file`]; shared, so
+    /// a clone is cheap); not serialised (a document records the model file instead).
     #[serde(skip)]
-    File(&'static FileLaw),
+    File(FileLaw),
 }
 
 impl StrutLaw {
@@ -165,7 +164,7 @@ impl ForceLaw for StrutLaw {
     fn with_gamma(&self, gamma: f64) -> Self {
         match self {
             StrutLaw::Cubic { .. } => StrutLaw::Cubic { gamma },
-            other => *other,
+            other => other.clone(),
         }
     }
 }

@@ -44,7 +44,7 @@ fn strut_stiffness_equals_finite_difference_of_force() {
 fn restoring_force_jacobian_equals_finite_differences() {
     let mut rng = Lcg(7);
     for law in laws() {
-        let system = platform(&Params::paper()).with_law(law);
+        let system = platform(&Params::paper()).with_law(law.clone());
         for _ in 0..5 {
             let u = rng.vector(6, 0.05);
             let analytic = system.restoring_jacobian(&DVector::from_column_slice(&u));
@@ -124,8 +124,11 @@ fn hexapod_hb_jacobians_equal_finite_differences_for_cubic_and_linear_laws() {
         },
         StrutLaw::Linear,
     ] {
-        let hb =
-            HarmonicBalance::new(platform(&params).with_law(law), HarmonicLayout::FIRST).unwrap();
+        let hb = HarmonicBalance::new(
+            platform(&params).with_law(law.clone()),
+            HarmonicLayout::FIRST,
+        )
+        .unwrap();
         for _ in 0..5 {
             let u = rng.vector(hb.dim(), 0.1);
             let omega = 0.05 + 2.0 * rng.next().abs();

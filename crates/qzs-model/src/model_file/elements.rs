@@ -4,7 +4,7 @@
 
 use crate::magnet::MagnetStrut;
 use periodic::law::ForceLaw;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// The law of one element.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,20 +141,6 @@ impl FileLaw {
             rate,
             degree,
         }
-    }
-
-    /// The one shared copy of this law for the life of the process: equal laws share one
-    /// allocation, so a process leaks one per distinct model it reads (the workflow's law,
-    /// [`crate::strut::StrutLaw`], is `Copy` and holds a `&'static`).
-    pub fn interned(&self) -> &'static FileLaw {
-        static LAWS: Mutex<Vec<&'static FileLaw>> = Mutex::new(Vec::new());
-        let mut laws = LAWS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-        if let Some(law) = laws.iter().find(|law| **law == self) {
-            return law;
-        }
-        let law: &'static FileLaw = Box::leak(Box::new(self.clone()));
-        laws.push(law);
-        law
     }
 
     /// The element laws.

@@ -52,9 +52,7 @@ impl Model {
             Model::Strut { model, .. } => model.system(),
             Model::File { model, .. } => {
                 let system = model.system();
-                system
-                    .clone()
-                    .into_law(StrutLaw::File(system.law.interned()))
+                system.clone().into_law(StrutLaw::File(system.law.clone()))
             }
         }
     }
