@@ -387,12 +387,20 @@ fn validate_system(system: &SecondOrderSystem<StrutLaw>) -> Result<(), SweepErro
                 format!("{z} is not allowed; must be finite and >= 0"),
             ));
         }
-        if !(f.is_finite() && f != 0.0) {
+        if !f.is_finite() {
             return Err(invalid(
                 format!("system.excitation_per_eta[{d}]"),
-                format!("{f} is not allowed; must be finite and nonzero (Eq. 17 divides by it)"),
+                format!("{f} is not allowed; must be finite"),
             ));
         }
+    }
+    // Eq. 17 divides by the forcing: an unforced DOF is referred to the largest
+    // (transmissibility::references), so one DOF at least must be forced.
+    if system.excitation_per_eta.iter().all(|f| *f == 0.0) {
+        return Err(invalid(
+            "system.excitation_per_eta",
+            "all zero is not allowed; at least one DOF must be forced (Eq. 17 divides by it)",
+        ));
     }
     Ok(())
 }
