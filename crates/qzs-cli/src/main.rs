@@ -34,6 +34,11 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Trace the main branch, then search the range for detached branches (isolas) and trace them.
     Isolas(IsolasArgs),
+    /// Design map over (ζ, η): where slow sweeps jump (cusps) and where isolas are born or merge,
+    /// with the smallest ζ that avoids them per η and DOF.
+    Map(MapArgs),
+    /// Join the documents of `map --shard K/N` runs into the document of the unsplit map.
+    Merge(MergeArgs),
     /// Regenerate one of the paper's figures (2 to 5): DIR/figN.svg, DIR/figN.png, DIR/figN.json.
     Figure(FigureArgs),
 }
@@ -319,6 +324,78 @@ pub struct IsolasArgs {
         allow_negative_numbers = true
     )]
     pub check_harmonics: i64,
+}
+
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    /// Lower end of the Ω range of the main branch.
+    #[arg(
+        long,
+        value_name = "OMEGA",
+        default_value_t = 0.01,
+        allow_negative_numbers = true
+    )]
+    pub from: f64,
+    /// Upper end of the Ω range of the main branch.
+    #[arg(
+        long,
+        value_name = "OMEGA",
+        default_value_t = 2.0,
+        allow_negative_numbers = true
+    )]
+    pub to: f64,
+    /// The ζ window Z0:Z1 (0 < Z0 < Z1): the main branch is traced at Z0, its folds continued
+    /// in ζ up to Z1.
+    #[arg(long, value_name = "Z0:Z1", default_value = "0.005:0.05")]
+    pub zeta: String,
+    /// The η range E0:E1 (fractions of the payload weight, 0 < E0 < E1; 0.01 = 1 %).
+    #[arg(long, value_name = "E0:E1", default_value = "0.002:0.2")]
+    pub eta: String,
+    /// η samples, log-spaced over --eta (2 to 10000).
+    #[arg(long, value_name = "N", default_value_t = qzs_model::response::map::ETA_POINTS as i64, allow_negative_numbers = true)]
+    pub eta_points: i64,
+    /// Also answer at these η (comma-separated or repeated; not part of the curves).
+    #[arg(
+        long,
+        value_name = "ETA",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub at_eta: Vec<f64>,
+    /// Harmonics H of the balance (odd harmonics up to H; 1 to 25).
+    #[arg(
+        long,
+        value_name = "H",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
+    pub harmonics: i64,
+    /// Parameter file (JSON, the format of data/paper.json) instead of the paper's Tables 1-2.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    /// Compute only shard K of N (1 ≤ K ≤ N): the η samples whose index is K − 1 mod N; join the
+    /// shards with `qzs-cont merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Write the map as JSON (docs/maps.md).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Write the map's plot (.svg or .png; not for a shard).
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
+    pub plot: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard documents written by `map --shard K/N --out`, one per K.
+    #[arg(required = true, num_args = 1..)]
+    pub inputs: Vec<PathBuf>,
+    /// The merged map (JSON).
+    #[arg(long, value_name = "FILE.json")]
+    pub out: PathBuf,
+    /// Also write its plot (.svg or .png).
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
+    pub plot: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

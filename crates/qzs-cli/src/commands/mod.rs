@@ -2,6 +2,8 @@
 
 pub mod figure;
 pub mod isolas;
+pub mod map;
+pub mod merge;
 pub mod plot;
 pub mod summary;
 pub mod sweep;
@@ -45,6 +47,8 @@ pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
         Command::Summary(args) => summary::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Isolas(args) => isolas::run(args),
+        Command::Map(args) => map::run(args),
+        Command::Merge(args) => merge::run(args),
         Command::Figure(args) => figure::run(args),
     };
     match result {
@@ -281,6 +285,8 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
         ResponseError::Sweep(e @ SweepError::Invalid { .. }) => CliError::arg("sweep", e),
         ResponseError::Sweep(e) => CliError::failure(e),
         ResponseError::Search(e) => CliError::failure(e),
+        ResponseError::MapRange { field, lo, hi } => map::range_error(field, lo, hi),
+        ResponseError::Merge(e) => CliError::arg("merge", e),
     }
 }
 

@@ -302,6 +302,7 @@ fn panel(
         x_label: "Ω".into(),
         y_label: "T [dB]".into(),
         x_scale: Scale::Log,
+        y_scale: Scale::Linear,
         x_range: omega,
         y_range: db_range(doc, d, linear),
         zero_line: true,

@@ -156,6 +156,7 @@ fn panel(p: &PanelDoc, legend: &mut Vec<Entry>) -> Panel {
         x_label: p.x_label.clone(),
         y_label: p.y_label.clone(),
         x_scale: p.x_scale,
+        y_scale: Scale::Linear,
         x_range,
         y_range,
         zero_line: p.x_scale == Scale::Log,
@@ -221,7 +222,7 @@ mod tests {
             .iter()
             .filter_map(|l| match l {
                 Layer::Markers { marker, .. } => Some(*marker),
-                Layer::Line { .. } => None,
+                Layer::Line { .. } | Layer::Area { .. } => None,
             })
             .collect();
         assert_eq!(markers, [Marker::Circle, Marker::Dot, Marker::Square]);

@@ -8,6 +8,7 @@ pub mod document;
 pub mod figure;
 mod fonts;
 pub mod html;
+pub mod map;
 pub mod model;
 mod raster;
 pub mod styles;

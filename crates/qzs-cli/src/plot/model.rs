@@ -34,8 +34,10 @@ pub struct Panel {
     pub x_label: String,
     /// Title of the vertical axis.
     pub y_label: String,
-    /// Scale of the horizontal axis (the vertical one is linear).
+    /// Scale of the horizontal axis.
     pub x_scale: Scale,
+    /// Scale of the vertical axis.
+    pub y_scale: Scale,
     /// Horizontal range.
     pub x_range: (f64, f64),
     /// Vertical range.
@@ -64,6 +66,15 @@ pub enum Layer {
         /// Stroke width, pixels.
         width: f64,
     },
+    /// A closed polygon filled with a colour at an opacity (a region of a map), no outline.
+    Area {
+        /// Vertices in order.
+        vertices: Vec<(f64, f64)>,
+        /// Fill colour.
+        colour: Rgb,
+        /// Fill opacity, 0 to 1.
+        opacity: f64,
+    },
     /// One marker at each point.
     Markers {
         /// Marker shape.
@@ -87,6 +98,13 @@ pub struct Entry {
 /// The sample of a legend entry.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Sample {
+    /// A filled square (a region).
+    Area {
+        /// Colour.
+        colour: Rgb,
+        /// Opacity, 0 to 1.
+        opacity: f64,
+    },
     /// A short line of a class.
     Line {
         /// Line class.
@@ -189,6 +207,7 @@ fn y_range_within(layers: &[Layer], (x_lo, x_hi): (f64, f64)) -> Option<(f64, f6
         match layer {
             Layer::Line { vertices, .. } => vertices.iter().for_each(|v| take(v.x, v.y)),
             Layer::Markers { points, .. } => points.iter().for_each(|&(x, y)| take(x, y)),
+            Layer::Area { vertices, .. } => vertices.iter().for_each(|&(x, y)| take(x, y)),
         }
     }
     (hi >= lo).then(|| {
@@ -213,6 +232,7 @@ impl Panel {
                 super::ticks::short(x_range.1)
             ),
             x_scale: Scale::Linear,
+            y_scale: Scale::Linear,
             x_range,
             y_range,
             zero_line: self.zero_line && y_range.0 < 0.0 && y_range.1 > 0.0,
@@ -266,6 +286,7 @@ mod tests {
             x_label: "Ω".into(),
             y_label: "T [dB]".into(),
             x_scale: Scale::Log,
+            y_scale: Scale::Linear,
             x_range: (0.01, 1.0),
             y_range: (-25.0, 35.0),
             zero_line: true,

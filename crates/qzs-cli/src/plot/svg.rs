@@ -38,6 +38,7 @@ struct Frame {
     width: f64,
     height: f64,
     x_scale: Scale,
+    y_scale: Scale,
     x: (f64, f64),
     y: (f64, f64),
 }
@@ -52,7 +53,11 @@ impl Frame {
     }
 
     fn py(&self, y: f64) -> f64 {
-        self.top + (1.0 - (y - self.y.0) / (self.y.1 - self.y.0)) * self.height
+        let t = match self.y_scale {
+            Scale::Log => (y.ln() - self.y.0.ln()) / (self.y.1.ln() - self.y.0.ln()),
+            Scale::Linear => (y - self.y.0) / (self.y.1 - self.y.0),
+        };
+        self.top + (1.0 - t) * self.height
     }
 
     fn inside_x(&self, x: f64) -> bool {
@@ -157,7 +162,10 @@ fn axes(svg: &mut String, f: &Frame, panel: &Panel, cell_left: f64) {
         Scale::Log => ticks::log(f.x),
         Scale::Linear => ticks::linear(f.x),
     };
-    let y_ticks = ticks::linear(f.y);
+    let y_ticks = match f.y_scale {
+        Scale::Log => ticks::log(f.y),
+        Scale::Linear => ticks::linear(f.y),
+    };
     let (right, bottom) = (f.left + f.width, f.top + f.height);
     for minor in [true, false] {
         let colour = if minor { GRID.1 } else { GRID.0 };
@@ -165,8 +173,8 @@ fn axes(svg: &mut String, f: &Frame, panel: &Panel, cell_left: f64) {
             let x = f.px(t.value);
             let _ = writeln!(svg, "<line x1=\"{x:.1}\" y1=\"{:.1}\" x2=\"{x:.1}\" y2=\"{bottom:.1}\" stroke=\"{colour}\" stroke-width=\"1\"/>", f.top);
         }
-        if !minor {
-            for t in &y_ticks {
+        {
+            for t in y_ticks.iter().filter(|t| t.label.is_none() == minor) {
                 let y = f.py(t.value);
                 let _ = writeln!(svg, "<line x1=\"{:.1}\" y1=\"{y:.1}\" x2=\"{right:.1}\" y2=\"{y:.1}\" stroke=\"{colour}\" stroke-width=\"1\"/>", f.left);
             }
@@ -220,6 +228,7 @@ fn panel(svg: &mut String, fig: &Figure, p: &Panel, (x0, y0): (f64, f64), k: usi
         width: cw - l - r,
         height: ch - t - b,
         x_scale: p.x_scale,
+        y_scale: p.y_scale,
         x: p.x_range,
         y: p.y_range,
     };
@@ -263,6 +272,22 @@ fn panel(svg: &mut String, fig: &Figure, p: &Panel, (x0, y0): (f64, f64), k: usi
                     }
                 }
             }
+            Layer::Area {
+                vertices,
+                colour,
+                opacity,
+            } => {
+                let points: Vec<String> = vertices
+                    .iter()
+                    .map(|&(x, y)| format!("{:.1},{:.1}", f.px(x), f.py(y)))
+                    .collect();
+                let _ = writeln!(
+                    svg,
+                    "<polygon class=\"region\" points=\"{}\" fill=\"{}\" fill-opacity=\"{opacity}\" stroke=\"none\"/>",
+                    points.join(" "),
+                    colour.hex()
+                );
+            }
             Layer::Markers {
                 marker: m,
                 points,
@@ -297,6 +322,14 @@ fn legend(svg: &mut String, entries: &[Entry], (x0, y0): (f64, f64), width: f64)
                 width,
             } => polyline(svg, &[(x, y), (x + sample, y)], class, colour, width),
             Sample::Marker { marker: m, colour } => marker(svg, m, (x + sample / 2.0, y), colour),
+            Sample::Area { colour, opacity } => {
+                let _ = writeln!(
+                    svg,
+                    "<rect x=\"{x:.1}\" y=\"{:.1}\" width=\"{sample:.1}\" height=\"10\" fill=\"{}\" fill-opacity=\"{opacity}\"/>",
+                    y - 5.0,
+                    colour.hex()
+                );
+            }
         }
         text::write(
             svg,

@@ -61,4 +61,18 @@ pub enum ResponseError {
     /// The isola search, or a fold curve of an isola, failed.
     #[error("isola search: {0}")]
     Search(ContinuationError),
+    /// A range or count of a design map outside its domain (ranges: finite, > 0, lower below
+    /// upper; `eta_points` at least 2; a shard k of n with 1 ≤ k ≤ n).
+    #[error("{field}: {lo} to {hi} is not allowed")]
+    MapRange {
+        /// The field.
+        field: &'static str,
+        /// Its lower value (or the value).
+        lo: f64,
+        /// Its upper value (or the bound).
+        hi: f64,
+    },
+    /// Map documents that cannot be merged: not shards of one map, or not covering it once.
+    #[error("merge: {0}")]
+    Merge(String),
 }

@@ -1,0 +1,320 @@
+//! One η sample of a design map: the main branch at the lowest ζ, every one of its folds
+//! continued in (Ω, ζ) up through the ζ window, and each turning point of ζ along those fold
+//! curves located and classified (the module documentation of [`super`]).
+
+use super::{
+    FoldCurveRecord, MapPoint, MapPointKind, MapRequest, SampleDoc, Side, FOLD_CURVE_MAX_STEPS,
+};
+use crate::response::error::ResponseError;
+use crate::response::trace::run_from_guesses;
+use crate::strut::StrutLaw;
+use continuation::{Continuation, DenseLu, FoldCurve, Problem, Settings, SpecialPoint};
+use faer::Mat;
+use periodic::balance::{HarmonicBalance, HbParameter};
+
+const OMEGA: usize = HbParameter::Omega as usize;
+const ZETA: usize = HbParameter::Zeta as usize;
+const ETA: usize = HbParameter::Eta as usize;
+
+/// A point of a fold curve: its state (x, Ω) and ζ.
+type CurvePoint<'a> = (&'a [f64], f64);
+
+/// Two folds of the main branch are the same when their Ω differ by at most this fraction.
+const SAME_FOLD: f64 = 1e-6;
+
+/// The fold coefficients at a fold (x, p) of the balance: with v and w the right and left null
+/// vectors of F_x (bordered by `c` and `b`), a = wᵀF_xx[v, v] (the curvature of the branch),
+/// b = wᵀF_Ω (how Ω moves the fold), and the DOF whose own motion v changes most,
+/// Σ_k v_{k,d}² / Σ_k x_{k,d}² over its harmonic coefficients k (scale-free across translations
+/// and rotations).
+struct FoldCoefficients {
+    a: f64,
+    b: f64,
+    dof: usize,
+}
+
+/// [`FoldCoefficients`] at (x, p); `fd_step` as [`Settings::fd_step`]. `None` where the
+/// bordered matrix is singular.
+fn fold_coefficients(
+    hb: &HarmonicBalance<StrutLaw>,
+    x: &[f64],
+    p: &[f64],
+    fd_step: f64,
+) -> Option<FoldCoefficients> {
+    let n = Problem::dim(hb);
+    let mut jx = Mat::zeros(n, n);
+    let mut f_omega = vec![0.0; n];
+    Problem::jacobian(hb, x, p, jx.as_mut());
+    Problem::parameter_derivative(hb, x, p, OMEGA, &mut f_omega);
+    // Border by F_Ω and the smallest-pivot direction's stand-in, the all-ones vector scaled: at a
+    // simple fold [F_x b; cᵀ 0] is regular for almost every b and c.
+    let border: Vec<f64> = (0..n).map(|i| 1.0 + 0.1 * i as f64).collect();
+    let solve = |transpose: bool| {
+        let mut lu = DenseLu::new(n + 1);
+        let mut m = lu.matrix_mut();
+        for j in 0..n {
+            for i in 0..n {
+                m[(i, j)] = if transpose { jx[(j, i)] } else { jx[(i, j)] };
+            }
+            m[(j, n)] = border[j];
+            m[(n, j)] = border[j];
+        }
+        m[(n, n)] = 0.0;
+        lu.factor().ok()?;
+        let mut rhs = vec![0.0; n + 1];
+        rhs[n] = 1.0;
+        lu.solve_in_place(&mut rhs);
+        rhs.truncate(n);
+        Some(rhs)
+    };
+    let v = solve(false)?;
+    let w = solve(true)?;
+    let vmax = v.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+    let xmax = x.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+    let eps = fd_step * (1.0 + xmax) / vmax.max(f64::MIN_POSITIVE);
+    let jv = |sign: f64| {
+        let shifted: Vec<f64> = x.iter().zip(&v).map(|(a, b)| a + sign * eps * b).collect();
+        let mut j = Mat::zeros(n, n);
+        Problem::jacobian(hb, &shifted, p, j.as_mut());
+        (0..n)
+            .map(|i| (0..n).map(|k| j[(i, k)] * v[k]).sum::<f64>())
+            .collect::<Vec<f64>>()
+    };
+    let (plus, minus) = (jv(1.0), jv(-1.0));
+    let a = (0..n)
+        .map(|i| w[i] * (plus[i] - minus[i]) / (2.0 * eps))
+        .sum();
+    let b = w.iter().zip(&f_omega).map(|(a, b)| a * b).sum();
+    let dofs = hb.dofs();
+    let square = |u: &[f64], d: usize| u.iter().skip(d).step_by(dofs).map(|a| a * a).sum::<f64>();
+    let share = |d: usize| square(&v, d) / square(x, d).max(f64::MIN_POSITIVE);
+    let dof = (0..dofs)
+        .max_by(|&i, &j| share(i).total_cmp(&share(j)))
+        .unwrap_or(0);
+    Some(FoldCoefficients { a, b, dof })
+}
+
+/// κ = a/b at a point (x, Ω) of a fold curve at ζ: the branch through the fold bends as
+/// Ω − Ω_f ≈ −κ s²/2 in its arclength s (κ < 0: an Ω maximum; κ > 0: an Ω minimum).
+fn kappa(
+    hb: &HarmonicBalance<StrutLaw>,
+    z: &[f64],
+    p: &[f64],
+    zeta: f64,
+    fd: f64,
+) -> Option<(f64, usize)> {
+    let n = Problem::dim(hb);
+    let mut q = p.to_vec();
+    q[OMEGA] = z[n];
+    q[ZETA] = zeta;
+    fold_coefficients(hb, &z[..n], &q, fd).map(|c| (c.a / c.b, c.dof))
+}
+
+/// The kind of the turning point `turn` of ζ on a fold curve, from κ at it and at the curve's
+/// points on either side (`before`, `after`: (state, ζ)): κ passes through 0 at a cusp (a = 0)
+/// and through ∞ where b = 0; there the order of the two folds on the side where they exist
+/// tells a birth (the left one an Ω minimum, the right one an Ω maximum: a small closed curve)
+/// from a merger (the other order: two pieces facing each other).
+fn classify(
+    hb: &HarmonicBalance<StrutLaw>,
+    p: &[f64],
+    turn: &SpecialPoint,
+    (before, after): (CurvePoint, CurvePoint),
+    fd: f64,
+) -> Option<(MapPointKind, usize)> {
+    let n = Problem::dim(hb);
+    let (k_turn, dof) = kappa(hb, &turn.x, p, turn.lambda, fd)?;
+    let (k_before, _) = kappa(hb, before.0, p, before.1, fd)?;
+    let (k_after, _) = kappa(hb, after.0, p, after.1, fd)?;
+    if k_turn.abs() < k_before.abs().min(k_after.abs()) {
+        return Some((MapPointKind::Cusp, dof));
+    }
+    let (left, right) = match before.0[n] < after.0[n] {
+        true => (k_before, k_after),
+        false => (k_after, k_before),
+    };
+    let kind = match left > 0.0 && right < 0.0 {
+        true => MapPointKind::IsolaBirth,
+        false => MapPointKind::Merger,
+    };
+    Some((kind, dof))
+}
+
+/// The side of a turn at ζ `turn` where the fold curve's point at ζ `near` lies (the folds'
+/// side).
+fn folds_side(turn: f64, near: f64) -> Side {
+    match near < turn {
+        true => Side::Below,
+        false => Side::Above,
+    }
+}
+
+/// Relative half-width, in Ω, of the window around a merger in which the main branch's folds
+/// are counted, in units of the distance from the turn to the fold curve's point next to it.
+const MERGER_WINDOW: f64 = 3.0;
+
+/// The side of the merger `turn` where the detached curve lies (module documentation): the main
+/// branch at the ζ of the fold curve's point before the turn, counted for folds within
+/// [`MERGER_WINDOW`] of the turn's Ω.
+fn merger_side(
+    hb: &HarmonicBalance<StrutLaw>,
+    p: &[f64],
+    request: &MapRequest,
+    turn: &SpecialPoint,
+    (before, _): (CurvePoint, CurvePoint),
+) -> Result<Side, ResponseError> {
+    let n = hb.dim();
+    let omega = turn.x[n];
+    let reach = MERGER_WINDOW * (before.0[n] - omega).abs();
+    let mut q = p.to_vec();
+    q[ZETA] = before.1;
+    let engine = || Ok(Continuation::new(hb, request.settings.clone())?.with_parameters(&q));
+    let main = run_from_guesses(hb, engine, request.omega).map_err(ResponseError::Trace)?;
+    let near = main
+        .folds()
+        .filter(|f| (f.lambda - omega).abs() <= reach)
+        .count();
+    let folds = folds_side(turn.lambda, before.1);
+    Ok(match (near >= 2, folds) {
+        (false, side) => side,
+        (true, Side::Below) => Side::Above,
+        (true, Side::Above) => Side::Below,
+    })
+}
+
+/// What one fold curve gave: its turning points, the Ω where it came back to the lowest ζ, and
+/// its record.
+struct Curve {
+    points: Vec<MapPoint>,
+    unlocated: usize,
+    back_at: Option<f64>,
+    record: FoldCurveRecord,
+}
+
+/// The fold curve through `fold` (of the main branch at parameters `p`), from the request's
+/// lowest ζ up through its window.
+fn fold_curve(
+    hb: &HarmonicBalance<StrutLaw>,
+    fold: &SpecialPoint,
+    p: &[f64],
+    request: &MapRequest,
+    eta: f64,
+) -> Result<Curve, ResponseError> {
+    let fd = request.settings.fd_step;
+    let curve = FoldCurve::new(hb, fold, p, (OMEGA, ZETA), fd).map_err(ResponseError::Search)?;
+    let settings = Settings {
+        detect_branch_points: false,
+        detect_events: false,
+        max_steps: FOLD_CURVE_MAX_STEPS,
+        ..request.settings.clone()
+    };
+    let (lo, hi) = request.zeta;
+    let n = Problem::dim(hb);
+    let traced = Continuation::new(&curve, settings)
+        .map_err(ResponseError::Search)?
+        .with_lens(curve.mu_lens())
+        .run(curve.start(), lo, hi);
+    let mut p_fold = p.to_vec();
+    p_fold[OMEGA] = fold.lambda;
+    let dof = fold_coefficients(hb, &fold.x, &p_fold, fd).map_or(0, |c| c.dof);
+    let record = |stop: String, left_above: bool| FoldCurveRecord {
+        start_omega: fold.lambda,
+        dof,
+        stop,
+        left_above,
+    };
+    let branch = match traced {
+        Ok(b) => b,
+        Err(e) => {
+            return Ok(Curve {
+                points: Vec::new(),
+                unlocated: 0,
+                back_at: None,
+                record: record(e.to_string(), false),
+            })
+        }
+    };
+    let mut points = Vec::new();
+    let mut unlocated = 0;
+    for turn in branch.folds() {
+        let at = |i: usize| {
+            let q = &branch.points[i.min(branch.points.len() - 1)];
+            (q.x.as_slice(), q.lambda)
+        };
+        let sides = (at(turn.after_point), at(turn.after_point + 1));
+        let located =
+            turn.status == continuation::IterStatus::Converged && (lo..=hi).contains(&turn.lambda);
+        match classify(hb, p, turn, sides, fd).filter(|_| located) {
+            Some((kind, dof)) => {
+                let isola_side = match kind {
+                    MapPointKind::Cusp => None,
+                    MapPointKind::IsolaBirth => Some(folds_side(turn.lambda, sides.0 .1)),
+                    MapPointKind::Merger => Some(merger_side(hb, p, request, turn, sides)?),
+                };
+                points.push(MapPoint {
+                    kind,
+                    zeta: turn.lambda,
+                    eta,
+                    omega: turn.x[n],
+                    dof,
+                    accuracy: turn.accuracy,
+                    isola_side,
+                });
+            }
+            None => unlocated += 1,
+        }
+    }
+    let back_at = (branch.stop.reason == continuation::StopReason::ParameterBound(lo))
+        .then(|| branch.stop.x[n]);
+    let above = branch.stop.reason == continuation::StopReason::ParameterBound(hi);
+    Ok(Curve {
+        points,
+        unlocated,
+        back_at,
+        record: record(format!("{:?}", branch.stop.reason), above),
+    })
+}
+
+/// The sample at η = `eta` (index `index` of the request's η grid).
+///
+/// # Errors
+/// [`ResponseError::Trace`] when the main branch cannot be traced, [`ResponseError::Search`]
+/// when a fold curve cannot be set up.
+pub(super) fn sample(
+    hb: &HarmonicBalance<StrutLaw>,
+    request: &MapRequest,
+    index: usize,
+    eta: f64,
+) -> Result<SampleDoc, ResponseError> {
+    let mut p = hb.parameters();
+    p[ZETA] = request.zeta.0;
+    p[ETA] = eta;
+    let engine = || Ok(Continuation::new(hb, request.settings.clone())?.with_parameters(&p));
+    let main = run_from_guesses(hb, engine, request.omega).map_err(ResponseError::Trace)?;
+    let mut points = Vec::new();
+    let mut ends: Vec<f64> = Vec::new();
+    let mut records = Vec::new();
+    let mut unlocated = 0;
+    let folds: Vec<&SpecialPoint> = main.folds().collect();
+    for fold in &folds {
+        if ends
+            .iter()
+            .any(|e| (e - fold.lambda).abs() <= SAME_FOLD * fold.lambda)
+        {
+            continue;
+        }
+        let curve = fold_curve(hb, fold, &p, request, eta)?;
+        ends.extend(curve.back_at);
+        points.extend(curve.points);
+        unlocated += curve.unlocated;
+        records.push(curve.record);
+    }
+    Ok(SampleDoc {
+        index,
+        eta,
+        main_folds: folds.iter().map(|f| f.lambda).collect(),
+        fold_curves: records,
+        points,
+        unlocated,
+    })
+}

@@ -1,0 +1,224 @@
+//! Design maps over (ζ, η) (qzs_model::response::map): the located turns against an exact
+//! scaling law of the cubic strut, the designer's answers against direct traces and isola
+//! searches on either side, the shards against the unsplit map, and a case at H = 3.
+
+use continuation::Settings;
+use qzs_model::params::Params;
+use qzs_model::response::document::Overrides;
+use qzs_model::response::isolas::{search, IsolaRequest};
+use qzs_model::response::map::{map, merge, MapDocument, MapRequest};
+use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+use qzs_model::response::trace::{trace, Hooks};
+
+fn request(eta_points: usize, at_eta: Vec<f64>) -> MapRequest {
+    MapRequest {
+        model: Model::Hexapod {
+            params: Params::paper(),
+            source: "paper".into(),
+        },
+        omega: (0.01, 2.0),
+        zeta: (0.005, 0.05),
+        eta: (0.002, 0.2),
+        eta_points,
+        at_eta,
+        harmonics: 1,
+        settings: Settings::default(),
+        shard: None,
+    }
+}
+
+/// The paper's platform traced at (ζ, η) over Ω 0.01–2 at H = `h`, without stability.
+fn traced(
+    zeta: f64,
+    eta: f64,
+    h: usize,
+    (from, to): (f64, f64),
+) -> qzs_model::response::trace::Traced {
+    let mut params = Params::paper();
+    params.zeta = [zeta; 6];
+    params.excitation.eta = eta;
+    let request = TraceRequest {
+        model: Model::Hexapod {
+            params,
+            source: "paper".into(),
+        },
+        overrides: Overrides {
+            zeta: Some(zeta),
+            eta: Some(eta),
+            linear: false,
+            k1: None,
+            k3: None,
+            force: None,
+        },
+        from,
+        to,
+        harmonics: Harmonics::Fixed(h),
+        even: false,
+        kinematics: StrutKinematics::Small,
+        stability: false,
+        floquet: None,
+        linear_counterpart: false,
+        time_domain_points: None,
+        settings: Settings::default(),
+    };
+    trace(&request, Hooks::default()).expect("the main branch traces")
+}
+
+fn fold_count(zeta: f64, eta: f64, h: usize) -> usize {
+    traced(zeta, eta, h, (0.01, 2.0)).branch.folds().count()
+}
+
+/// The summary's largest answer over DOFs at η (`no_jumps` or the isola one), and whether some
+/// DOF's folds remain above the window.
+fn answer(doc: &MapDocument, eta: f64, no_jumps: bool) -> Option<f64> {
+    doc.summary
+        .iter()
+        .filter(|r| r.eta == eta)
+        .inspect(|r| assert!(!r.above_window, "η = {eta}: folds above the window"))
+        .filter_map(|r| match no_jumps {
+            true => r.zeta_no_jumps,
+            false => r.zeta_no_isolas,
+        })
+        .reduce(f64::max)
+}
+
+/// With the cubic strut law f = γδ³ and small kinematics, u = a U and t = T / b with
+/// b² = γa² and a b² ∝ η turn the balance at (ζ, η, Ω) into the one at (ζ/b, 1, Ω/b), b ∝ η^(1/3):
+/// every curve of the map is ζ ∝ η^(1/3) with Ω ∝ η^(1/3), exactly. The located turns of every
+/// curve (30 of them, most over all 25 samples) keep ζ η^(−1/3) and Ω η^(−1/3) to 1e-6: each turn
+/// is located on its own, and the curves join the right turns.
+#[test]
+fn every_curve_obeys_the_cubic_laws_scaling() {
+    let doc = map(&request(25, Vec::new()), None).unwrap();
+    assert!(doc.curves.len() >= 20, "{} curves", doc.curves.len());
+    let mut checked = 0;
+    for curve in doc.curves.iter().filter(|c| c.points.len() >= 3) {
+        let p0 = &curve.points[0];
+        for p in &curve.points {
+            let s = (p.eta / p0.eta).cbrt();
+            let dz = (p.zeta / (p0.zeta * s) - 1.0).abs();
+            let dw = (p.omega / (p0.omega * s) - 1.0).abs();
+            assert!(
+                dz < 1e-6 && dw < 1e-6,
+                "{:?} {}: ζ off by {dz:.1e}, Ω by {dw:.1e} at η = {}",
+                curve.kind,
+                curve.dof,
+                p.eta
+            );
+            assert!(p.accuracy < 1e-8, "accuracy {}", p.accuracy);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 300, "{checked} points checked");
+    // No codimension-2 point can exist where all curves are parallel lines.
+    assert!(doc.codim2.is_empty(), "{:?}", doc.codim2);
+}
+
+/// The designer's answers at η = 1 % and 10 % (the paper's levels): at 2 % above the answer for
+/// no jumps the main branch over Ω 0.01–2 has no fold, at 2 % below it has some; at 2 % above the
+/// answer for no isolas, the isola search (H = 1, around the point that bounds it) finds no
+/// detached branch, at 2 % below it finds one.
+#[test]
+fn the_answers_hold_in_traces_and_searches_on_either_side() {
+    let doc = map(
+        &MapRequest {
+            zeta: (0.005, 0.08),
+            ..request(2, vec![0.01, 0.1])
+        },
+        None,
+    )
+    .unwrap();
+    for eta in [0.01, 0.1] {
+        let zeta = answer(&doc, eta, true).expect("folds at the lowest ζ");
+        assert_eq!(fold_count(zeta * 1.02, eta, 1), 0, "η = {eta}, ζ = {zeta}");
+        assert!(
+            fold_count(zeta * 0.98, eta, 1) >= 2,
+            "η = {eta}, ζ = {zeta}"
+        );
+    }
+    let eta = 0.01;
+    let zeta = answer(&doc, eta, false).expect("an isola bound at 1 %");
+    let bound = doc
+        .samples
+        .iter()
+        .filter(|s| s.eta == eta)
+        .flat_map(|s| &s.points)
+        .find(|p| p.zeta == zeta)
+        .unwrap();
+    let window = (bound.omega * 0.8, bound.omega * 1.25);
+    let isolas = |zeta: f64| {
+        let mut t = traced(zeta, eta, 1, window);
+        let request = IsolaRequest {
+            grid: 120,
+            random_seeds: 16,
+            seed: 1,
+            homotopy_from: None,
+            low_harmonics: None,
+            shoot_points: 0,
+            higher_check: None,
+        };
+        search(&mut t, &request, None).unwrap();
+        t.document
+            .branches
+            .iter()
+            .filter(|b| b.kind == qzs_model::response::document::BranchKind::Isola)
+            .count()
+    };
+    assert_eq!(isolas(zeta * 1.02), 0, "ζ = {zeta}, Ω = {}", bound.omega);
+    assert!(isolas(zeta * 0.98) >= 1, "ζ = {zeta}, Ω = {}", bound.omega);
+}
+
+/// Three shards merged are the unsplit map, to the byte of its JSON; a missing or repeated shard
+/// is refused.
+#[test]
+fn shards_merge_into_the_unsplit_map() {
+    let whole = map(&request(7, vec![0.01]), None).unwrap();
+    let shard = |k| {
+        map(
+            &MapRequest {
+                shard: Some((k, 3)),
+                ..request(7, vec![0.01])
+            },
+            None,
+        )
+        .unwrap()
+    };
+    let shards: Vec<MapDocument> = [2, 0, 1].map(shard).into();
+    assert!(shards
+        .iter()
+        .all(|s| s.curves.is_empty() && s.samples.len() < 4));
+    let merged = merge(shards.clone()).unwrap();
+    assert_eq!(
+        serde_json::to_string(&merged).unwrap(),
+        serde_json::to_string(&whole).unwrap()
+    );
+    assert!(merge(shards[..2].to_vec()).is_err());
+    assert!(merge(vec![
+        shards[0].clone(),
+        shards[0].clone(),
+        shards[1].clone()
+    ])
+    .is_err());
+}
+
+/// At H = 3 the map's answer at η = 1 % holds in H = 3 traces on either side, and differs from
+/// H = 1's (the third harmonic moves the cusps).
+#[test]
+fn a_map_at_three_harmonics_holds_in_its_traces() {
+    let at = |h| {
+        let doc = map(
+            &MapRequest {
+                eta: (0.009, 0.011),
+                harmonics: h,
+                ..request(2, vec![0.01])
+            },
+            None,
+        )
+        .unwrap();
+        answer(&doc, 0.01, true).unwrap()
+    };
+    let (h1, h3) = (at(1), at(3));
+    assert!((h3 / h1 - 1.0).abs() > 1e-4, "H = 1: {h1}, H = 3: {h3}");
+    assert_eq!(fold_count(h3 * 1.02, 0.01, 3), 0, "ζ = {h3}");
+    assert!(fold_count(h3 * 0.98, 0.01, 3) >= 2, "ζ = {h3}");
+}
