@@ -19,4 +19,5 @@ done
     --out "$tmp/zeta001.json" --plot "$out/trace-zeta001.png" > /dev/null
 # The same trace as the interactive page (redrawn from its JSON: no second computation).
 "$qzs_cont" plot "$tmp/zeta001.json" --dof Fz,Mz --out "$out/trace-zeta001.html"
+"$qzs_cont" map --at-eta 0.01,0.1 --plot "$out/map.png" > /dev/null
 echo "regenerated: $(ls "$out" | grep -v regenerate.sh | tr '\n' ' ')"

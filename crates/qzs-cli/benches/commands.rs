@@ -76,6 +76,11 @@ const COMMANDS: &[(&str, &[&str])] = &[
         "isolas zeta=0.01",
         &["isolas", "--from", "0.01", "--to", "1", "--zeta", "0.01"],
     ),
+    ("map H=1 default", &["map"]),
+    (
+        "map H=1 default, plot",
+        &["map", "--at-eta", "0.01,0.1", "--plot", "map.png"],
+    ),
     ("sweep 200 both", &["sweep", "--from", "0.01", "--to", "10"]),
     ("figure 2", &["figure", "2", "--out", "figures"]),
     ("figure 3", &["figure", "3", "--out", "figures"]),

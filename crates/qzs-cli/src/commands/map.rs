@@ -237,7 +237,7 @@ pub fn render(doc: &MapDocument) -> String {
     }
     let _ = writeln!(
         s,
-        "smallest ζ for no jumps / no isolas (cusps and mergers / isola births and mergers; '-': none at ζ = {}):",
+        "smallest ζ for no jumps / no isolas (the largest ζ of the cusps and mergers / of the isola births and the mergers with their isola below; '-': none at ζ = {}):",
         short(p.zeta[0])
     );
     let grid = p.eta_points;
