@@ -373,6 +373,11 @@ pub struct MapArgs {
     /// Parameter file (JSON, the format of data/paper.json) instead of the paper's Tables 1-2.
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
+    /// Also bound, per η, the largest ζ at which the main branch loses stability other than at
+    /// a fold (branch point, period doubling, Neimark–Sacker), by bisection with stability
+    /// traces (about 10 per η sample).
+    #[arg(long)]
+    pub stability: bool,
     /// Compute only shard K of N (1 ≤ K ≤ N): the η samples whose index is K − 1 mod N; join the
     /// shards with `qzs-cont merge`.
     #[arg(long, value_name = "K/N")]

@@ -22,17 +22,20 @@ fn request(eta_points: usize, at_eta: Vec<f64>) -> MapRequest {
         eta_points,
         at_eta,
         harmonics: 1,
+        stability: false,
         settings: Settings::default(),
         shard: None,
     }
 }
 
-/// The paper's platform traced at (ζ, η) over Ω 0.01–2 at H = `h`, without stability.
+/// The paper's platform traced at (ζ, η) over `from`–`to` at H = `h`, with Hill's stability when
+/// `stability`.
 fn traced(
     zeta: f64,
     eta: f64,
     h: usize,
     (from, to): (f64, f64),
+    stability: bool,
 ) -> qzs_model::response::trace::Traced {
     let mut params = Params::paper();
     params.zeta = [zeta; 6];
@@ -55,7 +58,7 @@ fn traced(
         harmonics: Harmonics::Fixed(h),
         even: false,
         kinematics: StrutKinematics::Small,
-        stability: false,
+        stability,
         floquet: None,
         linear_counterpart: false,
         time_domain_points: None,
@@ -65,7 +68,10 @@ fn traced(
 }
 
 fn fold_count(zeta: f64, eta: f64, h: usize) -> usize {
-    traced(zeta, eta, h, (0.01, 2.0)).branch.folds().count()
+    traced(zeta, eta, h, (0.01, 2.0), false)
+        .branch
+        .folds()
+        .count()
 }
 
 /// The summary's largest answer over DOFs at η (`no_jumps` or the isola one), and whether some
@@ -147,7 +153,7 @@ fn the_answers_hold_in_traces_and_searches_on_either_side() {
         .unwrap();
     let window = (bound.omega * 0.8, bound.omega * 1.25);
     let isolas = |zeta: f64| {
-        let mut t = traced(zeta, eta, 1, window);
+        let mut t = traced(zeta, eta, 1, window, false);
         let request = IsolaRequest {
             grid: 120,
             random_seeds: 16,
@@ -221,4 +227,39 @@ fn a_map_at_three_harmonics_holds_in_its_traces() {
     assert!((h3 / h1 - 1.0).abs() > 1e-4, "H = 1: {h1}, H = 3: {h3}");
     assert_eq!(fold_count(h3 * 1.02, 0.01, 3), 0, "ζ = {h3}");
     assert!(fold_count(h3 * 0.98, 0.01, 3) >= 2, "ζ = {h3}");
+}
+
+/// With `stability`, the bound at η = 1 % is bracketed to 1.8 % in ζ, and holds in traces with
+/// Hill's stability 2 % outside the bracket: above it every change of stability of the main
+/// branch is a fold, below it one is not (at H = 1 a branch point, one of Hill's false ones
+/// near Ω = 0.119: docs/stability.md).
+#[test]
+fn the_stability_bound_holds_in_stability_traces() {
+    let doc = map(
+        &MapRequest {
+            stability: true,
+            eta: (0.009, 0.011),
+            ..request(2, vec![0.01])
+        },
+        None,
+    )
+    .unwrap();
+    let sample = doc.samples.iter().find(|s| s.eta == 0.01).unwrap();
+    let bound = sample.stability.as_ref().expect("a bound at 1 %");
+    assert!(!bound.above_window);
+    assert!(
+        bound.zeta[1] / bound.zeta[0] - 1.0 < 0.0182,
+        "{:?}",
+        bound.zeta
+    );
+    let others = |zeta: f64| {
+        traced(zeta, 0.01, 1, (0.01, 2.0), true)
+            .branch
+            .stability_changes
+            .iter()
+            .filter(|c| c.at.kind != continuation::ChangeKind::Fold)
+            .count()
+    };
+    assert_eq!(others(bound.zeta[1] * 1.02), 0, "{:?}", bound.zeta);
+    assert!(others(bound.zeta[0] * 0.98) >= 1, "{:?}", bound.zeta);
 }

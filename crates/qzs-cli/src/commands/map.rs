@@ -129,6 +129,7 @@ fn request(args: &MapArgs) -> Result<(MapRequest, Option<crate::plot::Format>), 
         eta_points,
         at_eta: args.at_eta.clone(),
         harmonics,
+        stability: args.stability,
         settings: Settings::default(),
         shard,
     };
@@ -237,7 +238,9 @@ pub fn render(doc: &MapDocument) -> String {
     }
     let _ = writeln!(
         s,
-        "smallest ζ for no jumps / no isolas (the largest ζ of the cusps and mergers / of the isola births and the mergers with their isola below; '-': none at ζ = {}):",
+        "smallest ζ for no jumps / no isolas{} (the largest ζ of the cusps and mergers / of the isola births and the mergers with their isola below{}; '-': none at ζ = {}):",
+        if p.stability { " / stability lost only at folds" } else { "" },
+        if p.stability { " / the upper end of the bisected bracket, the change there" } else { "" },
         short(p.zeta[0])
     );
     let grid = p.eta_points;
@@ -261,11 +264,33 @@ pub fn render(doc: &MapDocument) -> String {
             |f: fn(&SummaryRow) -> Option<f64>| rows.iter().filter_map(|r| f(r)).reduce(f64::max);
         let _ = write!(
             s,
-            "  η = {} %: all DOFs {} / {};",
+            "  η = {} %: all DOFs {} / {}",
             short(100.0 * eta),
             smallest(max(|r| r.zeta_no_jumps), above, p.zeta[1]),
             smallest(max(|r| r.zeta_no_isolas), above, p.zeta[1])
         );
+        if p.stability {
+            let bound = doc
+                .samples
+                .iter()
+                .find(|x| x.eta == eta)
+                .and_then(|x| x.stability.as_ref());
+            let _ = write!(
+                s,
+                " / {}",
+                match bound {
+                    Some(b) if b.above_window => format!("> {}", short(p.zeta[1])),
+                    Some(b) => format!(
+                        "{} ({} at Ω = {})",
+                        short(b.zeta[1]),
+                        b.kind,
+                        short(b.omega)
+                    ),
+                    None => "-".into(),
+                }
+            );
+        }
+        s.push(';');
         for r in rows {
             let _ = write!(
                 s,

@@ -163,6 +163,45 @@ impl Figure {
                 },
             );
         }
+        let bounds: Vec<(f64, f64)> = doc
+            .samples
+            .iter()
+            .filter(|x| x.index < p.eta_points)
+            .filter_map(|x| x.stability.as_ref().map(|b| (b.zeta[1], 100.0 * x.eta)))
+            .collect();
+        if bounds.len() >= 2 {
+            let colour = Rgb(0x1F, 0x77, 0xB4);
+            layers.push(Layer::Area {
+                vertices: region(&bounds, x_range.0),
+                colour,
+                opacity: 0.10,
+            });
+            layers.push(Layer::Line {
+                vertices: bounds
+                    .iter()
+                    .map(|&(x, y)| Vertex {
+                        x,
+                        y,
+                        class: Some(LineClass::Dashed),
+                    })
+                    .collect(),
+                colour,
+                width: 1.6,
+            });
+            add_entry(
+                &mut legend,
+                Entry {
+                    label:
+                        "stability lost at a branch point, period doubling or Neimark–Sacker point"
+                            .into(),
+                    sample: Sample::Line {
+                        class: LineClass::Dashed,
+                        colour,
+                        width: 1.6,
+                    },
+                },
+            );
+        }
         let inside = |&(z, e): &(f64, f64)| {
             z >= x_range.0 && z <= x_range.1 && 100.0 * e >= y_range.0 && 100.0 * e <= y_range.1
         };

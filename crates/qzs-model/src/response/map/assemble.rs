@@ -27,7 +27,7 @@ fn predicted(curve: &MapCurve, eta: f64) -> (f64, f64) {
 
 /// Joins the turns of neighbouring grid samples into curves: one kind and DOF, within
 /// [`JOIN_LOG`] of the curve's predicted (ln ζ, ln Ω) ([`predicted`]; the larger of the two
-/// differences), nearest first.
+/// differences; for a curve of one point, [`JOIN_LOG`] plus the step in ln η), nearest first.
 fn curves(doc: &MapDocument) -> Vec<MapCurve> {
     let grid = doc.provenance.eta_points;
     let mut open: Vec<MapCurve> = Vec::new();
@@ -37,11 +37,16 @@ fn curves(doc: &MapDocument) -> Vec<MapCurve> {
         for (c, curve) in open.iter().enumerate() {
             let last = curve.points.last().expect("a curve has points");
             let (zeta, omega) = predicted(curve, sample.eta);
+            // A curve of one point has no prediction: it may have moved by up to the step in ln η.
+            let reach = match curve.points.len() {
+                1 => JOIN_LOG + (sample.eta / last.eta).ln().abs(),
+                _ => JOIN_LOG,
+            };
             for (q, point) in sample.points.iter().enumerate() {
                 let gap = (point.omega.ln() - omega)
                     .abs()
                     .max((point.zeta.ln() - zeta).abs());
-                if point.kind == last.kind && point.dof == last.dof && gap <= JOIN_LOG {
+                if point.kind == last.kind && point.dof == last.dof && gap <= reach {
                     pairs.push((gap, c, q));
                 }
             }
@@ -86,8 +91,8 @@ fn curves(doc: &MapDocument) -> Vec<MapCurve> {
 }
 
 /// Where a curve ends at one grid sample and a curve of another kind and the same DOF begins at
-/// the next, within [`JOIN_LOG`] in ln Ω, away from the window's edges
-/// ([`super::Codim2Doc`]).
+/// the next, within [`JOIN_LOG`] in ln Ω, both of at least two points (a one-point curve is more
+/// likely a missed join), away from the window's edges ([`super::Codim2Doc`]).
 fn codim2(curves: &[MapCurve], doc: &MapDocument) -> Vec<Codim2Doc> {
     let (lo, hi) = (doc.provenance.zeta[0], doc.provenance.zeta[1]);
     let inside =
@@ -103,6 +108,8 @@ fn codim2(curves: &[MapCurve], doc: &MapDocument) -> Vec<Codim2Doc> {
         for b in curves {
             let start = &b.points[0];
             let next = start.eta > end.eta
+                && a.points.len() >= 2
+                && b.points.len() >= 2
                 && clear(end)
                 && clear(start)
                 && curves_sample_gap(end, start, curves)

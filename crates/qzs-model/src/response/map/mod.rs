@@ -43,6 +43,13 @@
 //! ζ of its cusps and mergers), and with no isola (the largest ζ of the isola births and of the
 //! mergers whose isola lies below them), per DOF.
 //!
+//! **Stability** (with [`MapRequest::stability`]). Per sample, the largest ζ at which the main
+//! branch loses or gains stability other than at a fold (a branch point, period doubling or
+//! Neimark–Sacker point located on its Floquet multipliers), bracketed by bisection in ln ζ
+//! between a trace with such a change and one without ([`STABILITY_BISECTIONS`] steps; one
+//! transition in the window assumed). Above it, every stability change of the main branch is a
+//! fold: the motion near it is periodic wherever the branch is stable.
+//!
 //! **Reach.** Only fold curves through the main branch's folds at the lowest ζ are followed, so
 //! an isola whose folds never reach the main branch within the window (through a merger) is not
 //! on the map; the isola search (`super::isolas`) finds those at one ζ.
@@ -79,6 +86,10 @@ pub const WINDOW_MARGIN: f64 = 0.05;
 /// Most accepted steps of one fold curve.
 pub const FOLD_CURVE_MAX_STEPS: usize = 3000;
 
+/// Bisections in ln ζ of the stability bound: the bracket is (Z1/Z0)^(2^−7) wide, 1.8 % for a
+/// decade.
+pub const STABILITY_BISECTIONS: usize = 7;
+
 /// Default number of η samples.
 pub const ETA_POINTS: usize = 25;
 
@@ -101,6 +112,9 @@ pub struct MapRequest {
     pub harmonics: usize,
     /// The engine's settings.
     pub settings: Settings,
+    /// Also bound, per sample, where the main branch loses stability other than at folds (Floquet
+    /// multipliers by the balance's default method: Hill at H = 1), by bisection in ζ.
+    pub stability: bool,
     /// Compute only the samples whose index is `k` mod `n` (`(k, n)`, 0 ≤ k < n).
     pub shard: Option<(usize, usize)>,
 }
@@ -171,8 +185,27 @@ pub struct SampleDoc {
     pub fold_curves: Vec<FoldCurveRecord>,
     /// The turns located on them (converged and inside the window).
     pub points: Vec<MapPoint>,
+    /// Where the main branch stops losing stability other than at folds (with `stability`).
+    pub stability: Option<StabilityDoc>,
     /// Turns detected whose locator did not converge or landed outside the window (dropped).
     pub unlocated: usize,
+}
+
+/// The stability bound of a sample: the largest ζ at which the main branch loses (or gains)
+/// stability at a branch point, period doubling or Neimark–Sacker point, bracketed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StabilityDoc {
+    /// The bracket [ζ with such a change, ζ without]; both the window's top when
+    /// `above_window`.
+    pub zeta: [f64; 2],
+    /// Ω of the lowest such change at the bracket's lower ζ.
+    pub omega: f64,
+    /// Its kind: `branch_point`, `period_doubling` or `neimark_sacker`.
+    pub kind: String,
+    /// The main branch has such a change at the window's top ζ too.
+    pub above_window: bool,
+    /// Main-branch traces with stability spent on it.
+    pub traces: usize,
 }
 
 /// One fold curve of a sample.
@@ -254,6 +287,8 @@ pub struct MapProvenance {
     pub at_eta: Vec<f64>,
     /// H.
     pub harmonics: usize,
+    /// Whether the stability bound was computed.
+    pub stability: bool,
     /// The engine's settings.
     pub settings: Settings,
 }
@@ -343,6 +378,7 @@ impl MapRequest {
             eta_points: self.eta_points,
             at_eta: self.at_eta.clone(),
             harmonics: self.harmonics,
+            stability: self.stability,
             settings: self.settings.clone(),
         }
     }

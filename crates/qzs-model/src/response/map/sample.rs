@@ -3,14 +3,16 @@
 //! curves located and classified (the module documentation of [`super`]).
 
 use super::{
-    FoldCurveRecord, MapPoint, MapPointKind, MapRequest, SampleDoc, Side, FOLD_CURVE_MAX_STEPS,
+    FoldCurveRecord, MapPoint, MapPointKind, MapRequest, SampleDoc, Side, StabilityDoc,
+    FOLD_CURVE_MAX_STEPS, STABILITY_BISECTIONS,
 };
 use crate::response::error::ResponseError;
 use crate::response::trace::run_from_guesses;
 use crate::strut::StrutLaw;
-use continuation::{Continuation, DenseLu, FoldCurve, Problem, Settings, SpecialPoint};
+use continuation::{ChangeKind, Continuation, DenseLu, FoldCurve, Problem, Settings, SpecialPoint};
 use faer::Mat;
 use periodic::balance::{HarmonicBalance, HbParameter};
+use periodic::provider::{FloquetMethod, Provider};
 
 const OMEGA: usize = HbParameter::Omega as usize;
 const ZETA: usize = HbParameter::Zeta as usize;
@@ -275,6 +277,90 @@ fn fold_curve(
     })
 }
 
+/// The first (lowest-Ω) located loss or gain of stability of the main branch at (ζ, η) that is
+/// not a fold: a branch point, period doubling or Neimark–Sacker point, with its Ω.
+fn loss(
+    hb: &HarmonicBalance<StrutLaw>,
+    provider: &Provider<StrutLaw>,
+    request: &MapRequest,
+    p: &[f64],
+    zeta: f64,
+) -> Result<Option<(f64, ChangeKind)>, ResponseError> {
+    let mut q = p.to_vec();
+    q[ZETA] = zeta;
+    let engine = || {
+        Ok(Continuation::new(hb, request.settings.clone())?
+            .with_parameters(&q)
+            .with_floquet(provider))
+    };
+    let main = run_from_guesses(hb, engine, request.omega).map_err(ResponseError::Trace)?;
+    Ok(main
+        .stability_changes
+        .iter()
+        .filter(|c| c.at.kind != ChangeKind::Fold)
+        .map(|c| (c.at.lambda, c.at.kind))
+        .min_by(|a, b| a.0.total_cmp(&b.0)))
+}
+
+/// The stability bound of the sample at parameters `p` (module documentation of [`super`]):
+/// none when the main branch at the window's lowest ζ has no loss of stability but at folds,
+/// `above_window` when it has one at its highest; else bisected in ln ζ
+/// [`STABILITY_BISECTIONS`] times, assuming one transition.
+fn stability_bound(
+    hb: &HarmonicBalance<StrutLaw>,
+    request: &MapRequest,
+    p: &[f64],
+) -> Result<Option<StabilityDoc>, ResponseError> {
+    let method = FloquetMethod::for_balance(hb.dofs(), request.harmonics);
+    let provider = Provider::new(method, hb)?;
+    let (lo, hi) = request.zeta;
+    let Some(first) = loss(hb, &provider, request, p, lo)? else {
+        return Ok(None);
+    };
+    let mut traces = 1;
+    let (mut below, mut above, mut at) = (lo, hi, first);
+    match loss(hb, &provider, request, p, hi)? {
+        Some(top) => {
+            return Ok(Some(StabilityDoc {
+                zeta: [hi, hi],
+                omega: top.0,
+                kind: change_name(top.1).into(),
+                above_window: true,
+                traces: 2,
+            }))
+        }
+        None => traces += 1,
+    }
+    for _ in 0..STABILITY_BISECTIONS {
+        let mid = (below * above).sqrt();
+        traces += 1;
+        match loss(hb, &provider, request, p, mid)? {
+            Some(found) => {
+                below = mid;
+                at = found;
+            }
+            None => above = mid,
+        }
+    }
+    Ok(Some(StabilityDoc {
+        zeta: [below, above],
+        omega: at.0,
+        kind: change_name(at.1).into(),
+        above_window: false,
+        traces,
+    }))
+}
+
+/// The document name of a change of stability.
+fn change_name(kind: ChangeKind) -> &'static str {
+    match kind {
+        ChangeKind::Fold => "fold",
+        ChangeKind::BranchPoint => "branch_point",
+        ChangeKind::PeriodDoubling => "period_doubling",
+        ChangeKind::NeimarkSacker => "neimark_sacker",
+    }
+}
+
 /// The sample at η = `eta` (index `index` of the request's η grid).
 ///
 /// # Errors
@@ -309,9 +395,14 @@ pub(super) fn sample(
         unlocated += curve.unlocated;
         records.push(curve.record);
     }
+    let stability = match request.stability {
+        true => stability_bound(hb, request, &p)?,
+        false => None,
+    };
     Ok(SampleDoc {
         index,
         eta,
+        stability,
         main_folds: folds.iter().map(|f| f.lambda).collect(),
         fold_curves: records,
         points,
