@@ -173,11 +173,9 @@ fn axes(svg: &mut String, f: &Frame, panel: &Panel, cell_left: f64) {
             let x = f.px(t.value);
             let _ = writeln!(svg, "<line x1=\"{x:.1}\" y1=\"{:.1}\" x2=\"{x:.1}\" y2=\"{bottom:.1}\" stroke=\"{colour}\" stroke-width=\"1\"/>", f.top);
         }
-        {
-            for t in y_ticks.iter().filter(|t| t.label.is_none() == minor) {
-                let y = f.py(t.value);
-                let _ = writeln!(svg, "<line x1=\"{:.1}\" y1=\"{y:.1}\" x2=\"{right:.1}\" y2=\"{y:.1}\" stroke=\"{colour}\" stroke-width=\"1\"/>", f.left);
-            }
+        for t in y_ticks.iter().filter(|t| t.label.is_none() == minor) {
+            let y = f.py(t.value);
+            let _ = writeln!(svg, "<line x1=\"{:.1}\" y1=\"{y:.1}\" x2=\"{right:.1}\" y2=\"{y:.1}\" stroke=\"{colour}\" stroke-width=\"1\"/>", f.left);
         }
     }
     let _ = writeln!(
