@@ -15,7 +15,7 @@
 use crate::branch::{SpecialKind, SpecialPoint};
 use crate::events::{locate_on_arc, Arc};
 use crate::linalg::{norm_inf, DenseLu};
-use crate::newton::{newton, Corrector, IterStatus, NewtonOptions, NewtonSystem};
+use crate::newton::{newton, Corrector, IterStatus, NewtonOptions, NewtonReport, NewtonSystem};
 use crate::{Problem, Settings};
 use faer::{Mat, MatMut};
 
@@ -92,14 +92,62 @@ pub(crate) fn locate_fold<P: Problem + ?Sized>(
     if bracketed.status != IterStatus::Converged {
         return (at, bracketed.into_special(SpecialKind::Fold, arc.index));
     }
-    let tx = &bracketed.tangent[..n];
-    let tx_norm = tx.iter().map(|a| a * a).sum::<f64>().sqrt();
-    let l: Vec<f64> = tx.iter().map(|a| a / tx_norm).collect();
-    let mut y: Vec<f64> = bracketed.y.iter().chain(&l).copied().collect();
+    let lens = corr.lens();
+    let Some(refined) = refine_fold(
+        problem,
+        &bracketed.y,
+        &bracketed.tangent[..n],
+        corr.params_at(arc.y[n]),
+        lens,
+        s,
+    )
+    .filter(|r| r.report.converged()) else {
+        return (at, bracketed.into_special(SpecialKind::Fold, arc.index));
+    };
+    let mut point = bracketed.into_special(SpecialKind::Fold, arc.index);
+    point.x.copy_from_slice(&refined.x);
+    point.lambda = refined.lambda;
+    point.accuracy = refined.report.last_step;
+    point.iterations += refined.report.iterations;
+    (at, point)
+}
+
+/// A fold polished by [`refine_fold`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RefinedFold {
+    /// The state at the fold.
+    pub x: Vec<f64>,
+    /// λ at the fold; its error is bounded by `report.last_step`.
+    pub lambda: f64,
+    /// Why Newton stopped.
+    pub report: NewtonReport,
+}
+
+/// Newton on the Moore–Spence system (module documentation) from the guess `y` = (x, λ) with
+/// the null-vector estimate `null` of F_x, at the parameters `p` (λ = p[`lens`], replaced by
+/// y's), stopping when the update is below `fold_tol` (at most `locator_max_iter` updates).
+/// Started from a fold located at other parameters, it is one corrector step of the fold's
+/// continuation in them. `None` when `null` is zero or `y` does not fit it; else the last
+/// iterate, with why Newton stopped.
+pub fn refine_fold<P: Problem + ?Sized>(
+    problem: &P,
+    y: &[f64],
+    null: &[f64],
+    p: &[f64],
+    lens: usize,
+    s: &Settings,
+) -> Option<RefinedFold> {
+    let n = null.len();
+    let norm = null.iter().map(|a| a * a).sum::<f64>().sqrt();
+    if !(norm > 0.0 && norm.is_finite()) || y.len() != n + 1 {
+        return None;
+    }
+    let l: Vec<f64> = null.iter().map(|a| a / norm).collect();
+    let mut z: Vec<f64> = y.iter().chain(&l).copied().collect();
     let mut sys = MooreSpence {
         problem,
-        p: corr.params_at(arc.y[n]).to_vec(),
-        lens: corr.lens(),
+        p: p.to_vec(),
+        lens,
         l,
         fd_step: s.fd_step,
         jx: Mat::zeros(n, n),
@@ -116,18 +164,14 @@ pub(crate) fn locate_fold<P: Problem + ?Sized>(
     let mut r = vec![0.0; 2 * n + 1];
     let report = newton(
         &mut sys,
-        &mut y,
+        &mut z,
         &mut r,
         &mut DenseLu::new(2 * n + 1),
         &opts,
     );
-    if !report.converged() {
-        return (at, bracketed.into_special(SpecialKind::Fold, arc.index));
-    }
-    let mut point = bracketed.into_special(SpecialKind::Fold, arc.index);
-    point.x.copy_from_slice(&y[..n]);
-    point.lambda = y[n];
-    point.accuracy = report.last_step;
-    point.iterations += report.iterations;
-    (at, point)
+    Some(RefinedFold {
+        x: z[..n].to_vec(),
+        lambda: z[n],
+        report,
+    })
 }

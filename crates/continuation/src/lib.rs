@@ -78,6 +78,7 @@ pub use branch_point::Side;
 pub use deflation::{Deflated, DeflatedReport, DeflationSettings};
 pub use faer::MatMut;
 pub use floquet::{ChangeKind, Floquet, Stability, ToleranceCount};
+pub use fold::{refine_fold, RefinedFold};
 pub use fold_curve::FoldCurve;
 pub use hooks::{Control, FloquetProvider, Monitors, Observer};
 pub use isola_search::{

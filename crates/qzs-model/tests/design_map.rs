@@ -6,7 +6,7 @@ use continuation::Settings;
 use qzs_model::params::Params;
 use qzs_model::response::document::Overrides;
 use qzs_model::response::isolas::{search, IsolaRequest};
-use qzs_model::response::map::{map, merge, MapDocument, MapRequest};
+use qzs_model::response::map::{map, merge, MapDocument, MapPointKind, MapRequest};
 use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use qzs_model::response::trace::{trace, Hooks};
 
@@ -88,35 +88,97 @@ fn answer(doc: &MapDocument, eta: f64, no_jumps: bool) -> Option<f64> {
         .reduce(f64::max)
 }
 
-/// With the cubic strut law f = γδ³ and small kinematics, u = a U and t = T / b with
-/// b² = γa² and a b² ∝ η turn the balance at (ζ, η, Ω) into the one at (ζ/b, 1, Ω/b), b ∝ η^(1/3):
-/// every curve of the map is ζ ∝ η^(1/3) with Ω ∝ η^(1/3), exactly. The located turns of every
-/// curve (30 of them, most over all 25 samples) keep ζ η^(−1/3) and Ω η^(−1/3) to 1e-6: each turn
-/// is located on its own, and the curves join the right turns.
-#[test]
-fn every_curve_obeys_the_cubic_laws_scaling() {
-    let doc = map(&request(25, Vec::new()), None).unwrap();
-    assert!(doc.curves.len() >= 20, "{} curves", doc.curves.len());
-    let mut checked = 0;
-    for curve in doc.curves.iter().filter(|c| c.points.len() >= 3) {
-        let p0 = &curve.points[0];
-        for p in &curve.points {
-            let s = (p.eta / p0.eta).cbrt();
-            let dz = (p.zeta / (p0.zeta * s) - 1.0).abs();
-            let dw = (p.omega / (p0.omega * s) - 1.0).abs();
+/// Relative tolerance of the cubic law's scaling (module test docs): the locator's accuracy in ζ
+/// (≤ 1e-8 relative here) with margin.
+const SCALING_TOL: f64 = 1e-6;
+
+/// The scaling class of a turn under the cubic law: its kind, DOF and (ζ, Ω) η^(−1/3).
+fn class(p: &qzs_model::response::map::MapPoint) -> (MapPointKind, usize, f64, f64) {
+    let s = p.eta.cbrt();
+    (p.kind, p.dof, p.zeta / s, p.omega / s)
+}
+
+fn same_class(a: &(MapPointKind, usize, f64, f64), b: &(MapPointKind, usize, f64, f64)) -> bool {
+    let close = |x: f64, y: f64| (x / y - 1.0).abs() < SCALING_TOL;
+    a.0 == b.0 && a.1 == b.1 && close(a.2, b.2) && close(a.3, b.3)
+}
+
+/// Checks a map of the cubic law against its exact scaling ζ ∝ η^(1/3), Ω ∝ η^(1/3) (module
+/// documentation of the law in docs/maps.md): every point of every curve is in the scaling class
+/// of the curve's first point, every slope is 1/3, no sample holds two turns of one class, and
+/// there are as many curves as classes among the grid samples' turns (each class is one curve:
+/// no curve split where turns crowd or a sample misses one). Returns the points checked.
+fn assert_the_cubic_laws_scaling(doc: &MapDocument) -> usize {
+    let grid = doc.provenance.eta_points;
+    let mut classes: Vec<(MapPointKind, usize, f64, f64)> = Vec::new();
+    for sample in doc.samples.iter().filter(|s| s.index < grid) {
+        let mut here: Vec<(MapPointKind, usize, f64, f64)> = Vec::new();
+        for p in &sample.points {
+            let c = class(p);
             assert!(
-                dz < 1e-6 && dw < 1e-6,
+                !here.iter().any(|h| same_class(h, &c)),
+                "η = {}: {:?} twice",
+                sample.eta,
+                c
+            );
+            for (i, s) in p.slope.iter().enumerate() {
+                assert!(
+                    (s - 1.0 / 3.0).abs() < SCALING_TOL,
+                    "slope {i} = {s}: {c:?}"
+                );
+            }
+            assert!(p.accuracy < 1e-8, "accuracy {}", p.accuracy);
+            if !classes.iter().any(|k| same_class(k, &c)) {
+                classes.push(c);
+            }
+            here.push(c);
+        }
+    }
+    let mut checked = 0;
+    for curve in &doc.curves {
+        let first = class(&curve.points[0]);
+        for p in &curve.points {
+            let (_, _, z, w) = class(p);
+            let (dz, dw) = ((z / first.2 - 1.0).abs(), (w / first.3 - 1.0).abs());
+            assert!(
+                dz < SCALING_TOL && dw < SCALING_TOL,
                 "{:?} {}: ζ off by {dz:.1e}, Ω by {dw:.1e} at η = {}",
                 curve.kind,
                 curve.dof,
                 p.eta
             );
-            assert!(p.accuracy < 1e-8, "accuracy {}", p.accuracy);
             checked += 1;
         }
     }
+    assert_eq!(doc.curves.len(), classes.len(), "curves against classes");
+    checked
+}
+
+/// With the cubic strut law f = γδ³ and small kinematics, u = a U and t = T / b with
+/// b² = γa² and a b² ∝ η turn the balance at (ζ, η, Ω) into the one at (ζ/b, 1, Ω/b), b ∝ η^(1/3):
+/// every curve of the map is ζ ∝ η^(1/3) with Ω ∝ η^(1/3), exactly. The located turns of every
+/// curve (29 of them, most over all 25 samples) keep ζ η^(−1/3) and Ω η^(−1/3) to 1e-6, their
+/// slopes in η are 1/3, and each scaling class is one curve: each turn is located on its own,
+/// and the curves join the right turns.
+#[test]
+fn every_curve_obeys_the_cubic_laws_scaling() {
+    let doc = map(&request(25, Vec::new()), None).unwrap();
+    assert!(doc.curves.len() >= 20, "{} curves", doc.curves.len());
+    let checked = assert_the_cubic_laws_scaling(&doc);
     assert!(checked >= 300, "{checked} points checked");
     // No codimension-2 point can exist where all curves are parallel lines.
+    assert!(doc.codim2.is_empty(), "{:?}", doc.codim2);
+}
+
+/// On a coarse grid (5 samples over η 0.2–20 %, a factor 3.2 in η between samples) the curves
+/// are the same 29 scaling classes as on the fine one, each one curve, and no false
+/// codimension-2 bracket appears (joined by position alone, this grid split curves and showed
+/// one).
+#[test]
+fn a_coarse_grid_joins_the_same_curves() {
+    let doc = map(&request(5, Vec::new()), None).unwrap();
+    assert_the_cubic_laws_scaling(&doc);
+    assert_eq!(doc.curves.len(), 29);
     assert!(doc.codim2.is_empty(), "{:?}", doc.codim2);
 }
 
@@ -205,6 +267,54 @@ fn shards_merge_into_the_unsplit_map() {
         shards[1].clone()
     ])
     .is_err());
+}
+
+/// At H = 3 the folds of the superharmonic resonances crowd the map (turns of one kind and DOF
+/// a fraction of a per cent apart, and turns the main branch's trace misses at some η): over
+/// η 0.2–2 % (7 samples) every curve still obeys the cubic law's scaling, each scaling class is
+/// one curve, and no codimension-2 bracket is reported (joined by position alone, the 25-sample
+/// map had 254 curves for 189 classes, and five false brackets).
+#[test]
+fn at_three_harmonics_each_curve_obeys_the_scaling() {
+    let doc = map(
+        &MapRequest {
+            eta: (0.002, 0.02),
+            harmonics: 3,
+            ..request(7, Vec::new())
+        },
+        None,
+    )
+    .unwrap();
+    assert!(doc.curves.len() >= 50, "{} curves", doc.curves.len());
+    assert!(assert_the_cubic_laws_scaling(&doc) >= 250);
+    assert!(doc.codim2.is_empty(), "{:?}", doc.codim2);
+}
+
+/// As [`at_three_harmonics_each_curve_obeys_the_scaling`], on the whole default grid at H = 3
+/// (25 samples over η 0.2–20 %: 189 curves) and over η 0.2–2 % at H = 5 (7 samples: 222 curves,
+/// turns of one kind and DOF down to 1.3e-5 apart in ln ζ or ln Ω). Slow: about 25 s and 30 s in
+/// release; `cargo test --release -p qzs-model --test design_map -- --ignored`.
+#[test]
+#[ignore]
+fn at_three_and_five_harmonics_larger_maps_obey_the_scaling() {
+    for (h, eta, points, curves) in [(3, (0.002, 0.2), 25, 150), (5, (0.002, 0.02), 7, 150)] {
+        let doc = map(
+            &MapRequest {
+                eta,
+                harmonics: h,
+                ..request(points, Vec::new())
+            },
+            None,
+        )
+        .unwrap();
+        assert!(
+            doc.curves.len() >= curves,
+            "H = {h}: {} curves",
+            doc.curves.len()
+        );
+        assert_the_cubic_laws_scaling(&doc);
+        assert!(doc.codim2.is_empty(), "H = {h}: {:?}", doc.codim2);
+    }
 }
 
 /// At H = 3 the map's answer at η = 1 % holds in H = 3 traces on either side, and differs from

@@ -3,50 +3,36 @@
 
 use super::{
     Codim2Doc, MapCurve, MapDocument, MapPoint, MapPointKind, SampleDoc, Side, SummaryRow,
-    JOIN_LOG, MAP_SCHEMA, WINDOW_MARGIN,
+    CODIM2_LOG, JOIN_TOL, MAP_SCHEMA, WINDOW_MARGIN,
 };
 use crate::response::error::ResponseError;
 
-/// Where `curve` is expected at η: its last point, moved along the straight line in
-/// (ln η, ln ζ, ln Ω) through its last two points when it has two.
-fn predicted(curve: &MapCurve, eta: f64) -> (f64, f64) {
-    let last = curve.points.last().expect("a curve has points");
-    let at = (last.zeta.ln(), last.omega.ln());
-    match curve.points.len() {
-        0 | 1 => at,
-        k => {
-            let prev = &curve.points[k - 2];
-            let t = (eta.ln() - last.eta.ln()) / (last.eta.ln() - prev.eta.ln());
-            (
-                at.0 + t * (last.zeta.ln() - prev.zeta.ln()),
-                at.1 + t * (last.omega.ln() - prev.omega.ln()),
-            )
-        }
-    }
+/// How well the turn `q` fits the curve through `a` by the trapezoid rule: the larger over ln ζ
+/// and ln Ω of the rule's miss |ln q − ln a − (s_a + s_q)/2 · Δ| (Δ = ln η_q − ln η_a) over its
+/// allowance [`JOIN_TOL`] + |s_q − s_a| |Δ| / 2 (the second-order term the rule accounts for,
+/// which bounds its third-order error where the curve bends smoothly over the step); q fits when
+/// this is ≤ 1 (module documentation of [`super`]).
+fn misfit(a: &MapPoint, q: &MapPoint) -> f64 {
+    let step = q.eta.ln() - a.eta.ln();
+    let off = |i: usize, from: f64, to: f64| {
+        let miss = (to.ln() - from.ln() - 0.5 * (a.slope[i] + q.slope[i]) * step).abs();
+        miss / (JOIN_TOL + 0.5 * (q.slope[i] - a.slope[i]).abs() * step.abs())
+    };
+    off(0, a.zeta, q.zeta).max(off(1, a.omega, q.omega))
 }
 
-/// Joins the turns of neighbouring grid samples into curves: one kind and DOF, within
-/// [`JOIN_LOG`] of the curve's predicted (ln ζ, ln Ω) ([`predicted`]; the larger of the two
-/// differences; for a curve of one point, [`JOIN_LOG`] plus the step in ln η), nearest first.
+/// Joins the turns of the grid samples into curves, in increasing η: a turn continues the open
+/// curve of its kind and DOF whose last point it fits ([`misfit`] ≤ 1), best fit first; a curve not continued at a sample stays open; a turn not taken begins a curve.
 fn curves(doc: &MapDocument) -> Vec<MapCurve> {
     let grid = doc.provenance.eta_points;
     let mut open: Vec<MapCurve> = Vec::new();
-    let mut closed: Vec<MapCurve> = Vec::new();
     for sample in doc.samples.iter().filter(|s| s.index < grid) {
         let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
         for (c, curve) in open.iter().enumerate() {
             let last = curve.points.last().expect("a curve has points");
-            let (zeta, omega) = predicted(curve, sample.eta);
-            // A curve of one point has no prediction: it may have moved by up to the step in ln η.
-            let reach = match curve.points.len() {
-                1 => JOIN_LOG + (sample.eta / last.eta).ln().abs(),
-                _ => JOIN_LOG,
-            };
             for (q, point) in sample.points.iter().enumerate() {
-                let gap = (point.omega.ln() - omega)
-                    .abs()
-                    .max((point.zeta.ln() - zeta).abs());
-                if point.kind == last.kind && point.dof == last.dof && gap <= reach {
+                let gap = misfit(last, point);
+                if point.kind == last.kind && point.dof == last.dof && gap <= 1.0 {
                     pairs.push((gap, c, q));
                 }
             }
@@ -61,25 +47,17 @@ fn curves(doc: &MapDocument) -> Vec<MapCurve> {
                 open[c].points.push(sample.points[q].clone());
             }
         }
-        let mut next = Vec::new();
-        for (curve, taken) in open.into_iter().zip(taken_curve) {
-            match taken {
-                true => next.push(curve),
-                false => closed.push(curve),
-            }
-        }
         for (point, taken) in sample.points.iter().zip(taken_point) {
             if !taken {
-                next.push(MapCurve {
+                open.push(MapCurve {
                     kind: point.kind,
                     dof: doc.dofs[point.dof].clone(),
                     points: vec![point.clone()],
                 });
             }
         }
-        open = next;
     }
-    closed.extend(open);
+    let mut closed = open;
     closed.sort_by(|a, b| {
         let key = |c: &MapCurve| (c.points[0].eta, c.points[0].omega);
         key(a)
@@ -90,9 +68,25 @@ fn curves(doc: &MapDocument) -> Vec<MapCurve> {
     closed
 }
 
+/// Whether the curves through `end` and `start` meet between their η, as their tangents tell
+/// (the slopes): the tangent lines in (ln η, ln ζ) cross at an η between the two, and there the
+/// tangent lines in ln Ω are within [`CODIM2_LOG`]. Parallel curves (as all are under the cubic
+/// law's scaling) never meet.
+fn tangents_meet(end: &MapPoint, start: &MapPoint) -> bool {
+    let (ta, tb) = (end.eta.ln(), start.eta.ln());
+    let line =
+        |p: &MapPoint, i: usize, value: f64, t: f64| value.ln() + p.slope[i] * (t - p.eta.ln());
+    let turn = end.slope[0] - start.slope[0];
+    // ln ζ_end + s_end (t − t_a) = ln ζ_start + s_start (t − t_b), solved for t.
+    let t = (start.zeta.ln() - end.zeta.ln() + end.slope[0] * ta - start.slope[0] * tb) / turn;
+    (ta..=tb).contains(&t)
+        && (line(end, 1, end.omega, t) - line(start, 1, start.omega, t)).abs() <= CODIM2_LOG
+}
+
 /// Where a curve ends at one grid sample and a curve of another kind and the same DOF begins at
-/// the next, within [`JOIN_LOG`] in ln Ω, both of at least two points (a one-point curve is more
-/// likely a missed join), away from the window's edges ([`super::Codim2Doc`]).
+/// the next and their tangents meet in between ([`tangents_meet`]), both of at least two points
+/// (a one-point curve is more likely a missed join), away from the window's edges
+/// ([`super::Codim2Doc`]).
 fn codim2(curves: &[MapCurve], doc: &MapDocument) -> Vec<Codim2Doc> {
     let (lo, hi) = (doc.provenance.zeta[0], doc.provenance.zeta[1]);
     let inside =
@@ -115,7 +109,7 @@ fn codim2(curves: &[MapCurve], doc: &MapDocument) -> Vec<Codim2Doc> {
                 && curves_sample_gap(end, start, curves)
                 && a.kind != b.kind
                 && a.dof == b.dof
-                && (start.omega.ln() - end.omega.ln()).abs() <= JOIN_LOG;
+                && tangents_meet(end, start);
             if next {
                 found.push(Codim2Doc {
                     kinds: [a.kind, b.kind],
@@ -229,4 +223,71 @@ pub fn merge(shards: Vec<MapDocument>) -> Result<MapDocument, ResponseError> {
         )));
     }
     Ok(assembled(whole))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(eta: f64, zeta: f64, omega: f64, slope: [f64; 2]) -> MapPoint {
+        MapPoint {
+            kind: MapPointKind::Cusp,
+            zeta,
+            eta,
+            omega,
+            dof: 0,
+            accuracy: 0.0,
+            isola_side: None,
+            slope,
+        }
+    }
+
+    /// Two lines in (ln η, ln ζ, ln Ω) through a common point at ln η = 0 (ζ = Ω = 1), sampled at
+    /// ln η = ∓0.1: their tangents meet in the bracket. Shifted apart in ln Ω by 0.2 they do not
+    /// (0.2 > CODIM2_LOG); parallel in ζ they never do.
+    #[test]
+    fn tangents_meet_only_where_the_lines_cross() {
+        let on = |t: f64, s: [f64; 2], shift: f64| {
+            point(t.exp(), (s[0] * t).exp(), (s[1] * t + shift).exp(), s)
+        };
+        let (a, b) = ([0.3, 0.2], [-0.5, 0.6]);
+        assert!(tangents_meet(&on(-0.1, a, 0.0), &on(0.1, b, 0.0)));
+        assert!(!tangents_meet(&on(-0.1, a, 0.0), &on(0.1, b, 0.2)));
+        assert!(!tangents_meet(&on(-0.1, a, 0.0), &on(0.1, a, 0.0)));
+        // The crossing at ln η = 0 lies outside [0.1, 0.3].
+        assert!(!tangents_meet(&on(0.1, a, 0.0), &on(0.3, b, 0.0)));
+    }
+
+    /// The trapezoid rule is exact on lines and on ln ζ = t²-curves with slopes 2t; a point off by
+    /// 2 JOIN_TOL in ln Ω on the line of slope 1/3 misfits by 2, and by 2/3 where the slopes differ
+    /// by 4 JOIN_TOL over a step of 1 (allowance JOIN_TOL + 2 JOIN_TOL).
+    #[test]
+    fn the_misfit_is_the_trapezoid_rules_miss_over_its_allowance() {
+        let a = point(1.0, 1.0, 1.0, [0.0, 1.0 / 3.0]);
+        let q = point(
+            0.5_f64.exp(),
+            0.25_f64.exp(),
+            (0.5_f64 / 3.0).exp(),
+            [1.0, 1.0 / 3.0],
+        );
+        assert!(misfit(&a, &q) < 1e-9, "{}", misfit(&a, &q));
+        let off = point(q.eta, q.zeta, q.omega * (2.0 * JOIN_TOL).exp(), q.slope);
+        assert!(
+            (misfit(&a, &off) - 2.0).abs() < 1e-9,
+            "{}",
+            misfit(&a, &off)
+        );
+        let s = [0.0, 1.0 / 3.0 + 4.0 * JOIN_TOL];
+        let bent = point(
+            1.0_f64.exp(),
+            1.0,
+            (1.0 / 3.0 + 2.0 * JOIN_TOL + 2.0 * JOIN_TOL).exp(),
+            s,
+        );
+        assert!(
+            (misfit(&a, &bent) - 2.0 / 3.0).abs() < 1e-9,
+            "{}",
+            misfit(&a, &bent)
+        );
+    }
 }

@@ -24,12 +24,20 @@
 //! join across the turn). The DOF of a point is the one whose own motion the null vector v
 //! changes most, relative to its amplitude (the resonance it belongs to).
 //!
-//! **Curves in (ζ, η).** The turns of neighbouring η samples are joined when they are of one
-//! kind and DOF and lie within [`JOIN_LOG`] in ln ζ and ln Ω of where the curve's last two
-//! points predict it (nearest first), so a
-//! curve's points are located in ζ to their `accuracy` and the curve between samples is the
-//! straight line in log–log. Where a curve of one kind ends beside one of another kind
-//! beginning, their meeting (a codimension-2 point) is bracketed between the two η samples.
+//! **Curves in (ζ, η).** Each turn is also moved a little in η ([`SLOPE_STEP`]; Newton on its
+//! Moore–Spence system, one corrector step of its continuation in η), which gives the slopes
+//! s = (d ln ζ/d ln η, d ln Ω/d ln η) of its curve there. A curve's last point a and a turn q of
+//! a later sample, of one kind and DOF, join when q lies where the trapezoid rule along the
+//! curve puts it, ln q − ln a = (s_a + s_q)/2 · (ln η_q − ln η_a) in ζ and in Ω, to within
+//! [`JOIN_TOL`] plus |s_q − s_a| |ln η_q − ln η_a| / 2 (best fit first). The rule's error is
+//! (Δ ln η)³/12 times the third derivative, so crowded turns, of one kind a fraction of a per cent
+//! apart, are told apart where a comparison of positions alone cannot. A curve not matched at a sample stays open for later ones (a turn
+//! the main branch's trace missed at one η does not split the curve). The curve's points are
+//! located in ζ to their `accuracy`; between samples it is drawn straight in log–log. Where a
+//! curve of one kind ends at one sample, one of another kind begins at the next, and their
+//! tangents meet in between, their meeting (a codimension-2 point) is bracketed between the two
+//! η samples. A curve can also end because its turn is no longer reached from the main branch's
+//! folds at the lowest ζ (**Reach** below); the tangents tell that apart.
 //!
 //! **Which side holds the isola.** A merger always has a detached curve on one side: where the
 //! two folds exist the response is two pieces facing each other (⊃ ⊂), across the turn they
@@ -76,9 +84,18 @@ pub const MAP_SCHEMA: &str = "qzs-cont/map";
 /// Its version.
 pub const MAP_SCHEMA_VERSION: u32 = 1;
 
-/// Turns of neighbouring η samples join into one curve when ln ζ and ln Ω each differ from the
-/// curve's prediction by at most this.
-pub const JOIN_LOG: f64 = 0.1;
+/// A turn joins a curve when ln ζ and ln Ω each differ from the trapezoid rule's prediction from
+/// the curve's last point by at most this plus half the change of their slope times the step in
+/// ln η (module documentation): 10⁻⁴, above the slopes' error times the step and the turns'
+/// accuracy, below the distance between distinct turns of one kind and DOF at H = 3 (1.3e-3).
+pub const JOIN_TOL: f64 = 1e-4;
+
+/// A curve's end and a curve's start at the next sample bracket a codimension-2 point only when
+/// their tangents' ln Ω differ by at most this where their tangents' ln ζ cross.
+pub const CODIM2_LOG: f64 = 0.1;
+
+/// Relative step in η of a turn's slopes (central differences at η·(1 ± this)).
+pub const SLOPE_STEP: f64 = 1e-3;
 
 /// Codimension-2 brackets keep this relative distance from the window's ζ ends.
 pub const WINDOW_MARGIN: f64 = 0.05;
@@ -160,6 +177,8 @@ pub struct MapPoint {
     /// For isola births and mergers, the side of ζ where the detached curve exists (`None` for
     /// a cusp).
     pub isola_side: Option<Side>,
+    /// The slopes (d ln ζ/d ln η, d ln Ω/d ln η) of its curve in (ζ, η) here.
+    pub slope: [f64; 2],
 }
 
 /// A side of a turn in ζ.
@@ -187,7 +206,8 @@ pub struct SampleDoc {
     pub points: Vec<MapPoint>,
     /// Where the main branch stops losing stability other than at folds (with `stability`).
     pub stability: Option<StabilityDoc>,
-    /// Turns detected whose locator did not converge or landed outside the window (dropped).
+    /// Turns detected whose locator did not converge or landed outside the window, or whose
+    /// slopes in η could not be computed (dropped).
     pub unlocated: usize,
 }
 
@@ -232,8 +252,9 @@ pub struct MapCurve {
     pub points: Vec<MapPoint>,
 }
 
-/// Where a curve of one kind ends beside one of another kind beginning: a codimension-2 point,
-/// bracketed in η between two samples. Not where a curve leaves the window: both bracketing
+/// Where a curve of one kind ends beside one of another kind beginning and their tangents meet
+/// in between: a codimension-2 point, bracketed in η between two samples. Not where a curve
+/// leaves the window: both bracketing
 /// points lie inside it by [`WINDOW_MARGIN`], and no fold curve of their DOF left the window at
 /// either sample.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

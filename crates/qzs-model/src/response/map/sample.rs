@@ -4,12 +4,14 @@
 
 use super::{
     FoldCurveRecord, MapPoint, MapPointKind, MapRequest, SampleDoc, Side, StabilityDoc,
-    FOLD_CURVE_MAX_STEPS, STABILITY_BISECTIONS,
+    FOLD_CURVE_MAX_STEPS, SLOPE_STEP, STABILITY_BISECTIONS,
 };
 use crate::response::error::ResponseError;
 use crate::response::trace::run_from_guesses;
 use crate::strut::StrutLaw;
-use continuation::{ChangeKind, Continuation, DenseLu, FoldCurve, Problem, Settings, SpecialPoint};
+use continuation::{
+    refine_fold, ChangeKind, Continuation, DenseLu, FoldCurve, Problem, Settings, SpecialPoint,
+};
 use faer::Mat;
 use periodic::balance::{HarmonicBalance, HbParameter};
 use periodic::provider::{FloquetMethod, Provider};
@@ -21,8 +23,48 @@ const ETA: usize = HbParameter::Eta as usize;
 /// A point of a fold curve: its state (x, Ω) and ζ.
 type CurvePoint<'a> = (&'a [f64], f64);
 
-/// Two folds of the main branch are the same when their Ω differ by at most this fraction.
+/// Two folds of the main branch are the same when their Ω differ by at most this fraction; two
+/// turns of one sample are the same when they are of one kind and DOF and their ζ and Ω each
+/// differ by at most this fraction (one turn reached along two fold curves, when the curve from
+/// one of its folds stopped before it came back to the lowest ζ at the other).
 const SAME_FOLD: f64 = 1e-6;
+
+/// The slopes (d ln ζ / d ln η, d ln Ω / d ln η) of the curve in (ζ, η) through the turn `turn`
+/// of the fold curve `curve` (traced at the parameters `p`, η = p[ETA]): the turn is a fold of
+/// `curve` as a problem in ζ, so [`refine_fold`] (Newton on its Moore–Spence system) moves it to
+/// η·(1 ± [`SLOPE_STEP`]), started at the turn with the tangent there as the null vector, and
+/// the slopes are the central differences in ln η. A solve counts when it converged, or when its
+/// last update is below `fold_tol`, which bounds the moved turn's error, where its residual stays above
+/// `residual_tol` (its floor there: the finite-difference second derivatives of the fold curve's
+/// border). The slopes' error is O(SLOPE_STEP²) from the curve's bending plus `fold_tol` /
+/// (ζ SLOPE_STEP). `None` when a solve does not get there.
+fn slopes(
+    curve: &FoldCurve<HarmonicBalance<StrutLaw>>,
+    turn: &SpecialPoint,
+    p: &[f64],
+    settings: &Settings,
+) -> Option<[f64; 2]> {
+    let m = turn.x.len();
+    let y: Vec<f64> = turn.x.iter().copied().chain([turn.lambda]).collect();
+    let moved = |sign: f64| {
+        let mut q = p.to_vec();
+        q[ETA] *= 1.0 + sign * SLOPE_STEP;
+        q[ZETA] = turn.lambda;
+        refine_fold(curve, &y, &turn.tangent[..m], &q, ZETA, settings)
+            .filter(|r| r.report.converged() || r.report.last_step <= settings.fold_tol)
+            .map(|r| (r.lambda.ln(), r.x[m - 1].ln()))
+    };
+    let (up, down) = (moved(1.0)?, moved(-1.0)?);
+    let span = ((1.0 + SLOPE_STEP) / (1.0 - SLOPE_STEP)).ln();
+    let slope = [(up.0 - down.0) / span, (up.1 - down.1) / span];
+    slope.iter().all(|s| s.is_finite()).then_some(slope)
+}
+
+/// Whether `a` and `b` are one turn ([`SAME_FOLD`]).
+fn same_turn(a: &MapPoint, b: &MapPoint) -> bool {
+    let close = |x: f64, y: f64| (x - y).abs() <= SAME_FOLD * x.abs().max(y.abs());
+    a.kind == b.kind && a.dof == b.dof && close(a.zeta, b.zeta) && close(a.omega, b.omega)
+}
 
 /// The fold coefficients at a fold (x, p) of the balance: with v and w the right and left null
 /// vectors of F_x (bordered by `c` and `b`), a = wᵀF_xx[v, v] (the curvature of the branch),
@@ -246,8 +288,10 @@ fn fold_curve(
         let sides = (at(turn.after_point), at(turn.after_point + 1));
         let located =
             turn.status == continuation::IterStatus::Converged && (lo..=hi).contains(&turn.lambda);
-        match classify(hb, p, turn, sides, fd).filter(|_| located) {
-            Some((kind, dof)) => {
+        let classified = classify(hb, p, turn, sides, fd).filter(|_| located);
+        let slope = classified.and_then(|_| slopes(&curve, turn, &p_fold, &request.settings));
+        match classified.zip(slope) {
+            Some(((kind, dof), slope)) => {
                 let isola_side = match kind {
                     MapPointKind::Cusp => None,
                     MapPointKind::IsolaBirth => Some(folds_side(turn.lambda, sides.0 .1)),
@@ -261,6 +305,7 @@ fn fold_curve(
                     dof,
                     accuracy: turn.accuracy,
                     isola_side,
+                    slope,
                 });
             }
             None => unlocated += 1,
@@ -391,7 +436,11 @@ pub(super) fn sample(
         }
         let curve = fold_curve(hb, fold, &p, request, eta)?;
         ends.extend(curve.back_at);
-        points.extend(curve.points);
+        for point in curve.points {
+            if !points.iter().any(|q| same_turn(q, &point)) {
+                points.push(point);
+            }
+        }
         unlocated += curve.unlocated;
         records.push(curve.record);
     }
