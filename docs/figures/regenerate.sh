@@ -22,4 +22,5 @@ done
     --no-stability --plot "$out/two_dof.svg" > /dev/null
 # The same trace as the interactive page (redrawn from its JSON: no second computation).
 "$qzs_cont" plot "$tmp/zeta001.json" --dof Fz,Mz --out "$out/trace-zeta001.html"
+"$qzs_cont" map --at-eta 0.01,0.1 --plot "$out/map.png" > /dev/null
 echo "regenerated: $(ls "$out" | grep -v regenerate.sh | tr '\n' ' ')"
