@@ -23,4 +23,11 @@ done
 # The same trace as the interactive page (redrawn from its JSON: no second computation).
 "$qzs_cont" plot "$tmp/zeta001.json" --dof Fz,Mz --out "$out/trace-zeta001.html"
 "$qzs_cont" map --at-eta 0.01,0.1 --plot "$out/map.png" > /dev/null
+# README "From Python": python/examples/duffing.py, where the package and matplotlib are installed
+# (pip install ./python matplotlib).
+if python3 -c "import qzscont, matplotlib" 2>/dev/null; then
+    python3 python/examples/duffing.py > /dev/null
+else
+    echo "python-duffing.png not remade: qzscont or matplotlib is not installed" >&2
+fi
 echo "regenerated: $(ls "$out" | grep -v regenerate.sh | tr '\n' ' ')"

@@ -19,6 +19,7 @@ for stable, style in ((True, "-"), (False, "--")):
     plt.plot(branch.omega, np.where(branch.stable == stable, amplitude, np.nan), "k" + style)
 fold_amplitudes = [branch.amplitude_of(f)[0] for f in branch.folds]
 plt.plot([f["omega"] for f in branch.folds], fold_amplitudes, "rx", label="folds")
-plt.xscale("log"), plt.xlabel("Ω"), plt.ylabel("max |x(t)|"), plt.legend()
+plt.xscale("log"), plt.minorticks_off(), plt.xticks([0.2, 0.5, 1, 2, 3], ["0.2", "0.5", "1", "2", "3"])
+plt.xlabel("Ω"), plt.ylabel("max |x(t)|"), plt.legend()
 plt.savefig("docs/figures/python-duffing.png", dpi=120)
 print(f"{len(branch)} points, folds at Ω =", ", ".join(f"{f['omega']:.6f}" for f in branch.folds))
