@@ -67,6 +67,23 @@ def _harmonics(harmonics: Union[int, str]) -> Optional[int]:
     return int(harmonics)
 
 
+#: The keywords of ``trace`` that ``isolas`` shares, and those of the isola search.
+_TRACE_KEYWORDS = (
+    "harmonics", "max_harmonics", "tol", "even", "stability", "floquet",
+    "newton_tol", "ds", "ds_min", "ds_max", "max_steps",
+)
+_SEARCH_KEYWORDS = (
+    "grid", "seeds", "seed", "homotopy", "homotopy_from", "search_harmonics", "shoot", "check_harmonics",
+)
+
+
+def _trace_options(keywords: Mapping[str, Any]) -> Dict[str, Any]:
+    """The shared trace keywords of a call (its ``locals()``), ``harmonics`` as H or None (auto)."""
+    options = {key: keywords[key] for key in _TRACE_KEYWORDS}
+    options["harmonics"] = _harmonics(options["harmonics"])
+    return options
+
+
 def _peak_amplitudes(state: np.ndarray, coefficients: Sequence[str]) -> np.ndarray:
     """max_t |u_d(t)| over one period for every point and DOF, from the balance coefficients
     (``state[point, coefficient, dof]``, u = c0 + sum_k c_k cos kt + s_k sin kt): the largest of
@@ -255,11 +272,8 @@ def trace(
     CLI's (``newton_tol`` 1e-10, ``ds`` 0.01, ``ds_min`` 1e-10, ``ds_max`` 0.1, ``max_steps``
     10000). Raises ``ValueError`` with a one-line message naming the bad keyword or model key.
     """
-    kind, text = _model(model)
-    document = _native.trace(
-        kind, text, _omega(omega), _harmonics(harmonics), max_harmonics, tol, even, stability,
-        floquet, validate, newton_tol, ds, ds_min, ds_max, max_steps,
-    )
+    keywords = dict(locals())
+    document = _native.trace(*_model(model), _omega(omega), _trace_options(keywords), validate)
     return Branch(json.loads(document), document, 0)
 
 
@@ -296,12 +310,9 @@ def isolas(
     first, 1), ``shoot`` points of each isola confirmed by shooting (8), ``check_harmonics`` N
     (trace each isola at H + N too; 0: no check).
     """
-    kind, text = _model(model)
-    document = _native.isolas(
-        kind, text, _omega(omega), _harmonics(harmonics), max_harmonics, tol, even, stability,
-        floquet, newton_tol, ds, ds_min, ds_max, max_steps, grid, seeds, seed, homotopy,
-        homotopy_from, search_harmonics, shoot, check_harmonics,
-    )
+    keywords = dict(locals())
+    search = {key: keywords[key] for key in _SEARCH_KEYWORDS}
+    document = _native.isolas(*_model(model), _omega(omega), _trace_options(keywords), search)
     return Response(document)
 
 

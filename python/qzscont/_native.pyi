@@ -1,7 +1,11 @@
 """Type stubs of the native module (src/lib.rs). Each function returns the response document as
-JSON text and raises ValueError with a one-line message."""
+JSON text and raises ValueError with a one-line message. ``options`` holds the keywords of
+``qzscont.trace`` shared with ``isolas`` (harmonics as H or None for auto, max_harmonics, tol,
+even, stability, floquet, newton_tol, ds, ds_min, ds_max, max_steps); ``search_options`` those of
+the isola search (grid, seeds, seed, homotopy, homotopy_from, search_harmonics, shoot,
+check_harmonics); None: the CLI's default."""
 
-from typing import Optional, Tuple
+from typing import Any, Dict, Optional, Tuple
 
 TOOL_VERSION: str
 
@@ -9,42 +13,15 @@ def trace(
     model_kind: str,
     model_text: str,
     omega: Tuple[float, float],
-    harmonics: Optional[int],
-    max_harmonics: Optional[int],
-    tol: Optional[float],
-    even: bool,
-    stability: bool,
-    floquet: Optional[str],
+    options: Dict[str, Any],
     validate: Optional[int],
-    newton_tol: Optional[float],
-    ds: Optional[float],
-    ds_min: Optional[float],
-    ds_max: Optional[float],
-    max_steps: Optional[int],
 ) -> str: ...
 def isolas(
     model_kind: str,
     model_text: str,
     omega: Tuple[float, float],
-    harmonics: Optional[int],
-    max_harmonics: Optional[int],
-    tol: Optional[float],
-    even: bool,
-    stability: bool,
-    floquet: Optional[str],
-    newton_tol: Optional[float],
-    ds: Optional[float],
-    ds_min: Optional[float],
-    ds_max: Optional[float],
-    max_steps: Optional[int],
-    grid: Optional[int],
-    seeds: Optional[int],
-    seed: Optional[int],
-    homotopy: bool,
-    homotopy_from: Optional[float],
-    search_harmonics: Optional[int],
-    shoot: Optional[int],
-    check_harmonics: Optional[int],
+    options: Dict[str, Any],
+    search_options: Dict[str, Any],
 ) -> str: ...
 def sweep(
     model_kind: str,

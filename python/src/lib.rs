@@ -157,36 +157,103 @@ fn json(doc: &Document) -> PyResult<String> {
     doc.to_json().map_err(value_error)
 }
 
-/// The trace request of the keywords, validated.
-#[allow(clippy::too_many_arguments)]
-fn trace_request(
-    model_kind: &str,
-    model_text: &str,
-    omega: (f64, f64),
-    h: Option<i64>,
+/// The keywords of `trace` that `isolas` shares (the Python layer passes them as a dict; absent
+/// or `None`: the CLI's default).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct TraceOptions {
+    harmonics: Option<i64>,
     max_harmonics: Option<i64>,
     tol: Option<f64>,
     even: bool,
     stability: bool,
-    method: Option<&str>,
+    floquet: Option<String>,
+    newton_tol: Option<f64>,
+    ds: Option<f64>,
+    ds_min: Option<f64>,
+    ds_max: Option<f64>,
+    max_steps: Option<i64>,
+}
+
+/// The keywords of the isola search (a dict; `None`: the CLI's default).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct SearchOptions {
+    grid: Option<i64>,
+    seeds: Option<i64>,
+    seed: Option<u64>,
+    homotopy: bool,
+    homotopy_from: Option<f64>,
+    search_harmonics: Option<i64>,
+    shoot: Option<i64>,
+    check_harmonics: Option<i64>,
+}
+
+/// The trace request of the keywords, validated (`validate`: time-domain sweeps at this many
+/// frequencies).
+fn trace_request(
+    model_kind: &str,
+    model_text: &str,
+    omega: (f64, f64),
+    options: &TraceOptions,
     validate: Option<i64>,
-    settings: Settings,
 ) -> PyResult<TraceRequest> {
     let request = TraceRequest {
         model: model(model_kind, model_text)?,
         overrides: Overrides::default(),
         from: omega.0,
         to: omega.1,
-        harmonics: harmonics(h, max_harmonics, tol)?,
-        even,
+        harmonics: harmonics(options.harmonics, options.max_harmonics, options.tol)?,
+        even: options.even,
         kinematics: StrutKinematics::Small,
-        stability,
-        floquet: floquet(method)?,
+        stability: options.stability,
+        floquet: floquet(options.floquet.as_deref())?,
         linear_counterpart: false,
         time_domain_points: validate
             .map(|n| count("validate", Some(n), 0, 2, MAX_POINTS))
             .transpose()?,
-        settings,
+        settings: settings(
+            options.newton_tol,
+            options.ds,
+            options.ds_min,
+            options.ds_max,
+            options.max_steps,
+        )?,
+    };
+    request.validate().map_err(value_error)?;
+    Ok(request)
+}
+
+/// The search request of the keywords, validated.
+fn search_request(options: &SearchOptions) -> PyResult<IsolaRequest> {
+    if !options.homotopy && options.homotopy_from.is_some() {
+        return Err(value_error(
+            "homotopy_from: has no effect with homotopy=False; give one of the two",
+        ));
+    }
+    let higher = count("check_harmonics", options.check_harmonics, 0, 0, MAX_COUNT)?;
+    let request = IsolaRequest {
+        grid: count(
+            "grid",
+            options.grid,
+            GRID,
+            *GRID_RANGE.start(),
+            *GRID_RANGE.end(),
+        )?,
+        random_seeds: count("seeds", options.seeds, RANDOM_SEEDS, 0, MAX_RANDOM_SEEDS)?,
+        seed: options.seed.unwrap_or(SEED),
+        homotopy_from: options
+            .homotopy
+            .then(|| options.homotopy_from.unwrap_or(HOMOTOPY_FROM)),
+        low_harmonics: Some(count(
+            "search_harmonics",
+            options.search_harmonics,
+            1,
+            1,
+            MAX_COUNT,
+        )?),
+        shoot_points: count("shoot", options.shoot, SHOOT_POINTS, 0, MAX_COUNT)?,
+        higher_check: (higher > 0).then_some(higher),
     };
     request.validate().map_err(value_error)?;
     Ok(request)
@@ -194,39 +261,15 @@ fn trace_request(
 
 /// `qzs-cont trace`: the main branch over Ω from `omega.0` to `omega.1`; its document as JSON.
 #[pyfunction]
-#[pyo3(signature = (model_kind, model_text, omega, harmonics, max_harmonics, tol, even, stability, floquet, validate, newton_tol, ds, ds_min, ds_max, max_steps))]
-#[allow(clippy::too_many_arguments)]
 fn trace(
     py: Python<'_>,
     model_kind: &str,
     model_text: &str,
     omega: (f64, f64),
-    harmonics: Option<i64>,
-    max_harmonics: Option<i64>,
-    tol: Option<f64>,
-    even: bool,
-    stability: bool,
-    floquet: Option<&str>,
+    options: TraceOptions,
     validate: Option<i64>,
-    newton_tol: Option<f64>,
-    ds: Option<f64>,
-    ds_min: Option<f64>,
-    ds_max: Option<f64>,
-    max_steps: Option<i64>,
 ) -> PyResult<String> {
-    let request = trace_request(
-        model_kind,
-        model_text,
-        omega,
-        harmonics,
-        max_harmonics,
-        tol,
-        even,
-        stability,
-        floquet,
-        validate,
-        settings(newton_tol, ds, ds_min, ds_max, max_steps)?,
-    )?;
+    let request = trace_request(model_kind, model_text, omega, &options, validate)?;
     let traced = py
         .detach(|| trace_response(&request, Hooks::default()))
         .map_err(value_error)?;
@@ -236,68 +279,16 @@ fn trace(
 /// `qzs-cont isolas`: the main branch as [`trace`] traces it, then the search for detached
 /// branches over the same range; the document as JSON.
 #[pyfunction]
-#[pyo3(signature = (model_kind, model_text, omega, harmonics, max_harmonics, tol, even, stability, floquet, newton_tol, ds, ds_min, ds_max, max_steps, grid, seeds, seed, homotopy, homotopy_from, search_harmonics, shoot, check_harmonics))]
-#[allow(clippy::too_many_arguments)]
 fn isolas(
     py: Python<'_>,
     model_kind: &str,
     model_text: &str,
     omega: (f64, f64),
-    harmonics: Option<i64>,
-    max_harmonics: Option<i64>,
-    tol: Option<f64>,
-    even: bool,
-    stability: bool,
-    floquet: Option<&str>,
-    newton_tol: Option<f64>,
-    ds: Option<f64>,
-    ds_min: Option<f64>,
-    ds_max: Option<f64>,
-    max_steps: Option<i64>,
-    grid: Option<i64>,
-    seeds: Option<i64>,
-    seed: Option<u64>,
-    homotopy: bool,
-    homotopy_from: Option<f64>,
-    search_harmonics: Option<i64>,
-    shoot: Option<i64>,
-    check_harmonics: Option<i64>,
+    options: TraceOptions,
+    search_options: SearchOptions,
 ) -> PyResult<String> {
-    let request = trace_request(
-        model_kind,
-        model_text,
-        omega,
-        harmonics,
-        max_harmonics,
-        tol,
-        even,
-        stability,
-        floquet,
-        None,
-        settings(newton_tol, ds, ds_min, ds_max, max_steps)?,
-    )?;
-    if !homotopy && homotopy_from.is_some() {
-        return Err(value_error(
-            "homotopy_from: has no effect with homotopy=False; give one of the two",
-        ));
-    }
-    let higher = count("check_harmonics", check_harmonics, 0, 0, MAX_COUNT)?;
-    let search_request = IsolaRequest {
-        grid: count("grid", grid, GRID, *GRID_RANGE.start(), *GRID_RANGE.end())?,
-        random_seeds: count("seeds", seeds, RANDOM_SEEDS, 0, MAX_RANDOM_SEEDS)?,
-        seed: seed.unwrap_or(SEED),
-        homotopy_from: homotopy.then(|| homotopy_from.unwrap_or(HOMOTOPY_FROM)),
-        low_harmonics: Some(count(
-            "search_harmonics",
-            search_harmonics,
-            1,
-            1,
-            MAX_COUNT,
-        )?),
-        shoot_points: count("shoot", shoot, SHOOT_POINTS, 0, MAX_COUNT)?,
-        higher_check: (higher > 0).then_some(higher),
-    };
-    search_request.validate().map_err(value_error)?;
+    let request = trace_request(model_kind, model_text, omega, &options, None)?;
+    let search_request = search_request(&search_options)?;
     let traced = py
         .detach(|| {
             let mut traced = trace_response(&request, Hooks::default())?;
