@@ -26,7 +26,7 @@ done
 # README "From Python": python/examples/duffing.py, where the package and matplotlib are installed
 # (pip install ./python matplotlib).
 if python3 -c "import qzscont, matplotlib" 2>/dev/null; then
-    python3 python/examples/duffing.py > /dev/null
+    python3 python/examples/duffing.py "$out/python-duffing.png" > /dev/null
 else
     echo "python-duffing.png not remade: qzscont or matplotlib is not installed" >&2
 fi

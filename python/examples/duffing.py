@@ -1,9 +1,12 @@
 """The README's Python session: the Duffing oscillator of data/models/duffing.toml at H = 7,
-stable parts solid, unstable dashed, folds marked; written to docs/figures/python-duffing.png.
+stable parts solid, unstable dashed, folds marked; written to the path given (default
+docs/figures/python-duffing.png).
 
 Run from the repository root after `pip install ./python matplotlib`:
-    python python/examples/duffing.py
+    python python/examples/duffing.py [OUT.png]
 """
+
+import sys
 
 import matplotlib
 
@@ -21,5 +24,5 @@ fold_amplitudes = [branch.amplitude_of(f)[0] for f in branch.folds]
 plt.plot([f["omega"] for f in branch.folds], fold_amplitudes, "rx", label="folds")
 plt.xscale("log"), plt.minorticks_off(), plt.xticks([0.2, 0.5, 1, 2, 3], ["0.2", "0.5", "1", "2", "3"])
 plt.xlabel("Ω"), plt.ylabel("max |x(t)|"), plt.legend()
-plt.savefig("docs/figures/python-duffing.png", dpi=120)
+plt.savefig(sys.argv[1] if len(sys.argv) > 1 else "docs/figures/python-duffing.png", dpi=120)
 print(f"{len(branch)} points, folds at Ω =", ", ".join(f"{f['omega']:.6f}" for f in branch.folds))
