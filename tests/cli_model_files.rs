@@ -587,3 +587,65 @@ fn built_in_model_options_are_refused_with_a_model_file() {
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     assert!(!dir.path().join("o.json").exists());
 }
+
+/// two_dof.toml forces x1 only: its time-domain sweeps refer x2 to the largest forcing (as the
+/// balance's T), so both run and every T is finite; and the trace's predicted jumps land.
+#[test]
+fn a_model_with_an_unforced_dof_sweeps_and_lands() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = arg(&model("two_dof.toml"));
+    ok_in(
+        dir.path(),
+        &[
+            "sweep",
+            "--model-file",
+            &file,
+            "--from",
+            "1.5",
+            "--to",
+            "2.5",
+            "--points",
+            "6",
+            "--out",
+            "s.json",
+        ],
+    );
+    let doc = json(&dir.path().join("s.json"));
+    let sweeps = doc["time_domain"]["sweeps"].as_array().unwrap();
+    assert_eq!(sweeps.len(), 2);
+    for point in sweeps.iter().flat_map(|s| s["points"].as_array().unwrap()) {
+        for key in ["fundamental_db", "t_ns_db"] {
+            let values = point[key].as_array().unwrap();
+            assert_eq!(values.len(), 2);
+            assert!(
+                values
+                    .iter()
+                    .all(|v| v.as_f64().is_some_and(f64::is_finite)),
+                "{point}"
+            );
+        }
+    }
+    ok_in(
+        dir.path(),
+        &[
+            "trace",
+            "--model-file",
+            &file,
+            "--from",
+            "1.5",
+            "--to",
+            "2.5",
+            "--harmonics",
+            "1",
+            "--out",
+            "t.json",
+        ],
+    );
+    let doc = json(&dir.path().join("t.json"));
+    let jumps = doc["predicted_jumps"].as_array().unwrap();
+    assert!(!jumps.is_empty());
+    for jump in jumps {
+        // The integration past the exit ran (it failed on the unforced DOF before).
+        assert!(jump["settled"].is_object(), "{jump}");
+    }
+}
