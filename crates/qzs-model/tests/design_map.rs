@@ -2,12 +2,13 @@
 //! scaling law of the cubic strut, the designer's answers against direct traces and isola
 //! searches on either side, the shards against the unsplit map, and a case at H = 3.
 
+mod common;
+use common::paper_request;
 use continuation::Settings;
 use qzs_model::params::Params;
-use qzs_model::response::document::Overrides;
 use qzs_model::response::isolas::{search, IsolaRequest};
 use qzs_model::response::map::{map, merge, MapDocument, MapPointKind, MapRequest};
-use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+use qzs_model::response::request::Model;
 use qzs_model::response::trace::{trace, Hooks};
 
 fn request(eta_points: usize, at_eta: Vec<f64>) -> MapRequest {
@@ -37,33 +38,7 @@ fn traced(
     (from, to): (f64, f64),
     stability: bool,
 ) -> qzs_model::response::trace::Traced {
-    let mut params = Params::paper();
-    params.zeta = [zeta; 6];
-    params.excitation.eta = eta;
-    let request = TraceRequest {
-        model: Model::Hexapod {
-            params,
-            source: "paper".into(),
-        },
-        overrides: Overrides {
-            zeta: Some(zeta),
-            eta: Some(eta),
-            linear: false,
-            k1: None,
-            k3: None,
-            force: None,
-        },
-        from,
-        to,
-        harmonics: Harmonics::Fixed(h),
-        even: false,
-        kinematics: StrutKinematics::Small,
-        stability,
-        floquet: None,
-        linear_counterpart: false,
-        time_domain_points: None,
-        settings: Settings::default(),
-    };
+    let request = paper_request((zeta, eta), h, (from, to), stability);
     trace(&request, Hooks::default()).expect("the main branch traces")
 }
 

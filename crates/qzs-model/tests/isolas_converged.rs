@@ -17,13 +17,12 @@
 //!   continuation's and of H = 21's.
 
 mod common;
+use common::paper_request;
 use continuation::{Continuation, Direction, Settings, StopReason};
 use periodic::balance::HarmonicBalance;
 use periodic::shooting::Shooting;
-use qzs_model::params::Params;
-use qzs_model::response::document::{BranchKind, Document, Overrides};
+use qzs_model::response::document::{BranchKind, Document};
 use qzs_model::response::isolas::{search, IsolaRequest};
-use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use qzs_model::response::trace::{trace, Hooks, Traced};
 use qzs_model::stability::confirm::{shoot, ShootingSettings};
 use qzs_model::stability::time_check::{steps_per_period, system_at};
@@ -39,33 +38,7 @@ const HB1_SPANS: [[f64; 2]; 4] = [
 
 /// The paper's case at ζ = 0.01, η = 1 %, H = `h`, Ω `from` → `to`.
 fn traced(h: usize, (from, to): (f64, f64), stability: bool) -> Traced {
-    let mut params = Params::paper();
-    params.zeta = [0.01; 6];
-    params.excitation.eta = 0.01;
-    let request = TraceRequest {
-        model: Model::Hexapod {
-            params,
-            source: "paper".into(),
-        },
-        overrides: Overrides {
-            zeta: Some(0.01),
-            eta: Some(0.01),
-            linear: false,
-            k1: None,
-            k3: None,
-            force: None,
-        },
-        from,
-        to,
-        harmonics: Harmonics::Fixed(h),
-        even: false,
-        kinematics: StrutKinematics::Small,
-        stability,
-        floquet: None,
-        linear_counterpart: false,
-        time_domain_points: None,
-        settings: Settings::default(),
-    };
+    let request = paper_request((0.01, 0.01), h, (from, to), stability);
     trace(&request, Hooks::default()).expect("trace")
 }
 

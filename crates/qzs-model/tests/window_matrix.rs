@@ -13,10 +13,9 @@
 //! H = 13, dΩ/ds of the same sign at both ends); the engine's fold-pair check
 //! (`Settings::fold_pair_tol`, continuation `step.rs`) now rejects such a step and retries it to
 //! the middle of the pair, so both directions find its two folds (114 each).
-use continuation::{Settings, StopReason};
-use qzs_model::params::Params;
-use qzs_model::response::document::Overrides;
-use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+mod common;
+use common::paper_request;
+use continuation::StopReason;
 use qzs_model::response::trace::{trace, Hooks};
 
 const RANGE: (f64, f64) = (0.045, 0.3);
@@ -26,33 +25,7 @@ const TOLERANCE: f64 = 1e-8;
 
 /// The fold Ω of the main branch traced from `from` to `to`, ascending, and where it stopped.
 fn folds(h: usize, (zeta, eta): (f64, f64), (from, to): (f64, f64)) -> (Vec<f64>, StopReason) {
-    let mut params = Params::paper();
-    params.zeta = [zeta; 6];
-    params.excitation.eta = eta;
-    let request = TraceRequest {
-        model: Model::Hexapod {
-            params,
-            source: "paper".into(),
-        },
-        overrides: Overrides {
-            zeta: Some(zeta),
-            eta: Some(eta),
-            linear: false,
-            k1: None,
-            k3: None,
-            force: None,
-        },
-        from,
-        to,
-        harmonics: Harmonics::Fixed(h),
-        even: false,
-        kinematics: StrutKinematics::Small,
-        stability: false,
-        floquet: None,
-        linear_counterpart: false,
-        time_domain_points: None,
-        settings: Settings::default(),
-    };
+    let request = paper_request((zeta, eta), h, (from, to), false);
     let traced = trace(&request, Hooks::default()).expect("the trace starts");
     let mut folds: Vec<f64> = traced.branch.folds().map(|f| f.lambda).collect();
     folds.sort_by(f64::total_cmp);

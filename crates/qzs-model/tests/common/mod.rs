@@ -85,6 +85,43 @@ pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
         / scale
 }
 
+/// The request of the paper's platform at (ζ, η) (both recorded as overrides) over Ω `from` →
+/// `to` at H = `h`, odd harmonics, small kinematics, default settings; with the default
+/// stability when `stability`.
+#[allow(dead_code)]
+pub fn paper_request(
+    (zeta, eta): (f64, f64),
+    h: usize,
+    (from, to): (f64, f64),
+    stability: bool,
+) -> qzs_model::response::request::TraceRequest {
+    use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+    let mut params = qzs_model::params::Params::paper();
+    params.zeta = [zeta; 6];
+    params.excitation.eta = eta;
+    TraceRequest {
+        model: Model::Hexapod {
+            params,
+            source: "paper".into(),
+        },
+        overrides: qzs_model::response::document::Overrides {
+            zeta: Some(zeta),
+            eta: Some(eta),
+            ..Default::default()
+        },
+        from,
+        to,
+        harmonics: Harmonics::Fixed(h),
+        even: false,
+        kinematics: StrutKinematics::Small,
+        stability,
+        floquet: None,
+        linear_counterpart: false,
+        time_domain_points: None,
+        settings: continuation::Settings::default(),
+    }
+}
+
 /// Traces `hb` in Ω from 0.01 to 10 with `settings`, from the harmonic-enrichment start (the
 /// low-frequency guess if that fails).
 #[allow(dead_code)]
