@@ -114,16 +114,16 @@ pub(crate) fn point_on_arc<P: Problem + ?Sized>(
 
 /// Solves test(trial(s)) = 0 for s ∈ (0, arc.ds) by regula falsi (Anderson–Björck), to a next
 /// step |Δs| < `tol`. The test is evaluated at s = 0 first, then at s = ds, then at the
-/// iterates; `ends`, when the caller has them, are its values at s = 0 and s = ds (the same test
-/// at the arc's accepted points, whose trials are those points again), and then the ends are not
-/// evaluated.
+/// iterates; `ends`, when the caller has them, are a bracket (s, f(s)) of the zero: its values at
+/// s = 0 and s = ds (the same test at the arc's accepted points, whose trials are those points
+/// again), or a tighter one, and then the ends are not evaluated.
 pub(crate) fn locate_on_arc<P, T>(
     problem: &P,
     corr: &mut Corrector,
     arc: &Arc,
     s: &Settings,
     tol: f64,
-    ends: Option<(f64, f64)>,
+    ends: Option<[(f64, f64); 2]>,
     mut test: T,
 ) -> Located
 where
@@ -153,7 +153,7 @@ where
         tangent: t,
         accuracy: arc.ds,
     };
-    let (fa, fb) = match ends {
+    let [a, b] = match ends {
         Some(known) => known,
         None => {
             let fa = match eval(0.0, &mut y, &mut t) {
@@ -161,12 +161,12 @@ where
                 Err(e) => return fail(e, y, t, 0),
             };
             match eval(arc.ds, &mut y, &mut t) {
-                Ok(fb) => (fa, fb),
+                Ok(fb) => [(0.0, fa), (arc.ds, fb)],
                 Err(e) => return fail(e, y, t, 0),
             }
         }
     };
-    let bracket = Bracket::new((0.0, fa), (arc.ds, fb));
+    let bracket = Bracket::new(a, b);
     match bracket.solve(tol, s.locator_max_iter, |sv| eval(sv, &mut y, &mut t)) {
         Ok(root) => Located {
             status: root.status,
@@ -279,7 +279,7 @@ pub(crate) fn locate_events<P: Problem + ?Sized>(
     (0..g_a.len())
         .filter(|&k| g_a[k] * g_b[k] < 0.0)
         .map(|k| {
-            let ends = Some((g_a[k], g_b[k]));
+            let ends = Some([(0.0, g_a[k]), (arc.ds, g_b[k])]);
             let located = locate_on_arc(problem, corr, arc, s, s.event_tol, ends, |tr| {
                 monitors.values(&tr.y[..n], tr.p, &mut g);
                 g[k]

@@ -10,8 +10,12 @@
 //! change the count by 4, not the sign of anything). For a change from c_a to c_b unstable
 //! multipliers, the margins g_i = ln|μ_i| − τ_i are sorted in decreasing order; g_(j), the j-th
 //! largest, is a continuous function of the arclength which is ≤ 0 at one end and > 0 at the
-//! other for every j between min(c_a, c_b) and max(c_a, c_b). Each is solved for its zero by the
-//! shared locator (`events`); a complex pair, whose two margins coincide, is one
+//! other for every j between min(c_a, c_b) and max(c_a, c_b). What is solved for its zero by the
+//! shared locator (`events`) is the j-th largest estimate ln|μ|_(j) itself wherever the arc's
+//! ends lie on either side of the circle (the change is where the best estimate crosses it; τ
+//! changes from trial to trial with the provider's resolution, and located in g it would bias the
+//! point by τ over the slope and slow the secant to linear convergence), and g_(j) where an end is
+//! within its τ of the circle; a complex pair, whose two margins coincide, is one
 //! Neimark–Sacker point. Crossings of the same kind are one point with a multiplicity when the
 //! branch shows no state between them with the count in between (or they are located within
 //! [`COINCIDENT`] times the location accuracy): two real multipliers through +1 at once, as a
@@ -20,7 +24,8 @@
 //! sign change of dλ/ds on the arc is a fold, +1 without one a branch point, −1 period doubling,
 //! a complex pair Neimark–Sacker. A change of one multiplier on an arc whose fold the tangent
 //! test has located already is that fold when the critical multiplier there is real and at +1
-//! within its tolerance: it is taken from the fold without further Floquet evaluations.
+//! within its tolerance: it is taken from the fold without further Floquet evaluations; otherwise
+//! the fold's value narrows the locator's bracket.
 
 use crate::branch::{Located, SpecialPoint, StabilityChange};
 use crate::events::{locate_on_arc, point_on_arc, Arc};
@@ -50,42 +55,47 @@ pub(crate) fn classify(mu: (f64, f64), fold_on_arc: bool) -> ChangeKind {
 /// The change of one unstable multiplier on an arc with a located fold, when the critical
 /// multiplier at the fold is real and within its tolerance of +1: the fold is the change (a real
 /// multiplier through +1 where the Jacobian is singular), located already by Moore–Spence, so
-/// no further Floquet evaluations are spent on it.
+/// no further Floquet evaluations are spent on it. Otherwise the fold's Floquet data, if it has
+/// any (the multiplier crosses near the fold, not at it: the locator's bracket is then tighter).
 fn at_fold(
     floquet: &dyn FloquetProvider,
     p: &[f64],
     (s_fold, fold): &(f64, SpecialPoint),
     arc: &Arc,
     (fa, fb): (&Floquet, &Floquet),
-) -> Option<(f64, StabilityChange)> {
-    let at = floquet.floquet(&fold.x, p)?;
-    let (i, &mu) = at.multipliers.iter().enumerate().min_by(|a, b| {
+) -> Result<(f64, StabilityChange), Option<Floquet>> {
+    let at = floquet.floquet(&fold.x, p).ok_or(None)?;
+    let nearest = at.multipliers.iter().enumerate().min_by(|a, b| {
         let d = |m: &(f64, f64)| (m.0 - 1.0).hypot(m.1);
         d(a.1).total_cmp(&d(b.1))
-    })?;
+    });
+    let Some((i, &mu)) = nearest else {
+        return Err(Some(at));
+    };
     let off = (mu.0.hypot(mu.1)).ln().abs();
     let real = mu.1.atan2(mu.0).abs() < REAL_ANGLE;
-    (real && off <= at.tolerances[i].max(FOLD_MULTIPLIER_TOL)).then(|| {
-        (
-            *s_fold,
-            StabilityChange {
-                at: Located {
-                    kind: ChangeKind::Fold,
-                    lambda: fold.lambda,
-                    x: fold.x.clone(),
-                    tangent: fold.tangent.clone(),
-                    after_point: arc.index,
-                    accuracy: fold.accuracy,
-                    status: fold.status,
-                    iterations: fold.iterations,
-                },
-                multiplier: mu,
-                unstable_before: fa.unstable,
-                unstable_after: fb.unstable,
-                multiplicity: 1,
+    if !(real && off <= at.tolerances[i].max(FOLD_MULTIPLIER_TOL)) {
+        return Err(Some(at));
+    }
+    Ok((
+        *s_fold,
+        StabilityChange {
+            at: Located {
+                kind: ChangeKind::Fold,
+                lambda: fold.lambda,
+                x: fold.x.clone(),
+                tangent: fold.tangent.clone(),
+                after_point: arc.index,
+                accuracy: fold.accuracy,
+                status: fold.status,
+                iterations: fold.iterations,
             },
-        )
-    })
+            multiplier: mu,
+            unstable_before: fa.unstable,
+            unstable_after: fb.unstable,
+            multiplicity: 1,
+        },
+    ))
 }
 
 /// |ln|μ|| below which the critical multiplier at a located fold counts as +1 when its own
@@ -106,21 +116,39 @@ pub(crate) fn locate_changes<P: Problem + ?Sized>(
 ) -> Vec<(f64, StabilityChange)> {
     let n = arc.y.len() - 1;
     let (lo, hi) = (fa.unstable.min(fb.unstable), fa.unstable.max(fb.unstable));
-    if let Some(change) = fold
-        .filter(|_| hi - lo == 1)
-        .and_then(|f| at_fold(floquet, corr.params_at(f.1.lambda), f, arc, (fa, fb)))
-    {
-        return vec![change];
+    // The Floquet data at a located fold that is not the change, and its arclength.
+    let mut inner: Option<(f64, Floquet)> = None;
+    if let Some(f) = fold.filter(|_| hi - lo == 1) {
+        match at_fold(floquet, corr.params_at(f.1.lambda), f, arc, (fa, fb)) {
+            Ok(change) => return vec![change],
+            Err(at) => inner = at.map(|at| (f.0, at)),
+        }
     }
     let mut out: Vec<(f64, StabilityChange)> = Vec::new();
     let mut j = lo;
     while j < hi {
         // The Floquet data of the last trial: the located point's, when the locator ends on it.
         let mut last: Option<(Vec<f64>, Option<Floquet>)> = None;
-        let ends = Some((fa.sorted_margin(j), fb.sorted_margin(j)));
+        // The estimate ln|μ|_(j) where the ends put it on either side of the circle, else
+        // the margin (an end within its τ of the circle).
+        let by_estimate = fa.sorted_log(j) * fb.sorted_log(j) < 0.0;
+        let test = |f: &Floquet| match by_estimate {
+            true => f.sorted_log(j),
+            false => f.sorted_margin(j),
+        };
+        let mut ends = [(0.0, test(fa)), (arc.ds, test(fb))];
+        if let Some((s_fold, at)) = &inner {
+            // The fold's value narrows the bracket to the side with the sign change.
+            let value = test(at);
+            let side = if value * ends[0].1 < 0.0 { 1 } else { 0 };
+            if value * ends[1 - side].1 < 0.0 && *s_fold > 0.0 && *s_fold < arc.ds {
+                ends[side] = (*s_fold, value);
+            }
+        }
+        let ends = Some(ends);
         let located = locate_on_arc(problem, corr, arc, s, s.stability_tol, ends, |tr| {
             let at = floquet.floquet(&tr.y[..n], tr.p);
-            let margin = at.as_ref().map_or(0.0, |f| f.sorted_margin(j));
+            let margin = at.as_ref().map_or(0.0, test);
             last = Some((tr.y.to_vec(), at));
             margin
         });

@@ -106,6 +106,17 @@ impl Floquet {
         g.get(j).copied().unwrap_or(f64::NEG_INFINITY)
     }
 
+    /// The j-th largest ln|μ_i| (0-based); −∞ when there are fewer.
+    pub(crate) fn sorted_log(&self, j: usize) -> f64 {
+        let mut g: Vec<f64> = self
+            .multipliers
+            .iter()
+            .map(|&(re, im)| re.hypot(im).ln())
+            .collect();
+        g.sort_by(|a, b| b.total_cmp(a));
+        g.get(j).copied().unwrap_or(f64::NEG_INFINITY)
+    }
+
     /// The multiplier whose margin is nearest `target`.
     pub(crate) fn critical(&self, target: f64) -> (f64, f64) {
         self.margins()

@@ -9,28 +9,36 @@
 //! T = 2π/Ω, are the Floquet multipliers. The RK4 nodes sit at the phases θ = Ωt̄ = πj/N
 //! (N steps per period, j half steps), whatever Ω.
 //!
-//! Half-wave symmetry: for an odd-only orbit (ū_p(t̄ + T/2) = −ū_p(t̄) exactly) with small
-//! kinematics, K(t̄ + T/2) = K(t̄) whenever every slope f_i' is even at the elongations the orbit
-//! passes, and then Φ(T) = Φ(T/2)² exactly: the multipliers are the squares of the eigenvalues of
-//! Φ(T/2), half the integration. [`Monodromy::floquet`] checks the evenness at every node of the
-//! first half period (f_i'(−δ_i) = f_i'(δ_i) to 1e-12 of the node's largest slope) and otherwise
-//! integrates on to T.
+//! Half-wave symmetry: for an odd orbit (every even-order coefficient of every elongation zero, to
+//! 1e-12 of the largest, so δ(t̄ + T/2) = −δ(t̄); any odd-only layout, and an even layout on its
+//! symmetric branch) with small kinematics, K(t̄ + T/2) = K(t̄) whenever every slope f_i' is even
+//! at the elongations the orbit passes, and then Φ(T) = Φ(T/2)² exactly: the multipliers are the
+//! squares of the eigenvalues of Φ(T/2), half the integration. [`Monodromy::floquet`] checks the
+//! evenness at every node of the first half period (f_i'(−δ_i) = f_i'(δ_i) to 1e-12 of the node's
+//! largest slope) and otherwise integrates on to T.
 //!
 //! Accuracy ([`Monodromy::analyse`]): the RK4 error of ln|μ| is O(h⁴). N starts from an
-//! a-priori model of that error, e(N) ≈ C (ρT)⁵/N⁴ with ρ = ζ + √(ζ² + ω²), ω² = max ‖K(θ)‖_∞
-//! over 2H + 2 phases (the rate of the fastest linearised motion) and C = [`RK4_CONSTANT`]
-//! (measured, docs/stability.md), and never below [`ASYMPTOTIC`]·ρT (hρ ≤ 1/4) or [`MIN_STEPS`]. The error of each
-//! multiplier is then estimated by Richardson from N and N/r steps (r = 2 at first),
+//! a-priori model of that error, e(N) ≈ C (ρT)⁵/N⁴ with ρ = ζ + √(ζ² + ω²), ω² = max ‖S(θ)‖_∞
+//! over 2H + 2 phases (the first H + 1 for an odd orbit whose slopes are even there: θ + π
+//! repeats θ), S = D^{-½} K D^{½} (similar to K, so ‖S‖_∞ bounds its eigenvalues; for
+//! K = D·(symmetric) S is symmetric, and its row sums are within ~1.2× of λ_max on the hexapod,
+//! where those of K itself are 2.4× above), the rate of the fastest linearised motion, and
+//! C = [`RK4_CONSTANT`] (measured, docs/stability.md), and never below [`ASYMPTOTIC`]·ρT
+//! (hρ ≤ 1/4) or [`MIN_STEPS`]. The error of each multiplier is then estimated by Richardson
+//! from N and N/r steps (r = 2 at first; the N/2 map reads K from the N map's record of its
+//! nodes, every other one of which it steps on),
 //! e_i = |ln|λ_i^N| − ln|λ_i^{N/r}||/(r⁴ − 1), λ_i^{N/r} the eigenvalue of the coarser map nearest
-//! λ_i^N. Each must meet its requirement: the target ([`Monodromy::with_target`], times |ln|μ_i||
-//! beyond 1), [`RELATIVE`]·|ln|μ_i|| nearer the unit circle, but not below the floor
-//! ([`Monodromy::with_floor`]): far from the circle only the label matters, near it the location
-//! of a stability change does (the locator's trial points are all near it). Otherwise N grows by
-//! the factor the O(h⁴) law asks for, times 1.2, at least 2 and at most 16, with the previous map
-//! as the coarser one, at most [`MAX_REFINEMENTS`] times. The uncertainty handed to the engine is
-//! τ_i = safety·(e_i + r_i), r_i = 2M·ε·‖Φ‖_F/|λ_i| the rounding of the eigenvalue (M = 2n, κ = 1
-//! assumed: an ill-conditioned eigenvalue shows in e_i, a perturbation 1e6 times larger); both
-//! doubled for a squared half-period eigenvalue.
+//! λ_i^N, and the multiplier reported is the extrapolated one, ln|μ_i| = ln|λ_i^N| ±e_i (towards
+//! the limit; its argument λ_i^N's): within e_i of the finer map's, and closer to the converged
+//! value wherever the O(h⁴) term leads. Each e_i must meet its requirement: the target
+//! ([`Monodromy::with_target`], times |ln|μ_i|| beyond 1), [`RELATIVE`]·|ln|μ_i|| nearer the unit
+//! circle, but not below the floor ([`Monodromy::with_floor`]): far from the circle only the
+//! label matters, near it the location of a stability change does (the locator's trial points
+//! are all near it). Otherwise N grows by the factor the O(h⁴) law asks for, times 1.2, at least
+//! 2 and at most 16, with the previous map as the coarser one, at most [`MAX_REFINEMENTS`] times.
+//! The uncertainty handed to the engine is τ_i = safety·(e_i + r_i), r_i = 2M·ε·‖Φ‖_F/|λ_i| the
+//! rounding of the eigenvalue (M = 2n, κ = 1 assumed: an ill-conditioned eigenvalue shows in
+//! e_i, a perturbation 1e6 times larger); both doubled for a squared half-period eigenvalue.
 //!
 //! Laws that depend on the elongation rate ([`ForceLaw::depends_on_rate`]: nonlinear or
 //! non-diagonal damping) add a periodic damping matrix C(θ) = Σ_i ∂f_i/∂δ̇_i D J_i J_iᵀ at
@@ -49,6 +57,7 @@ use faer::linalg::evd::{self, ComputeEigenvectors};
 use faer::{Mat, Par};
 use nalgebra::DMatrix;
 use std::f64::consts::{PI, TAU};
+use std::sync::Mutex;
 
 /// C of the a-priori RK4 error model e(N) ≈ C (ρT)⁵/N⁴ of ln|μ| (measured; docs/stability.md).
 pub const RK4_CONSTANT: f64 = 3e-4;
@@ -75,14 +84,46 @@ pub struct Monodromy<L> {
     target: f64,
     floor: f64,
     safety: f64,
+    pool: Pool,
+}
+
+/// The buffers of finished evaluations, taken by the next ones (as many as evaluate at once):
+/// no allocation of RK4 and K buffers per evaluation. Every evaluation restarts what it takes.
+#[derive(Default)]
+struct Pool(Mutex<Vec<Propagation>>);
+
+impl Pool {
+    fn take(&self) -> Option<Propagation> {
+        self.0.lock().ok()?.pop()
+    }
+
+    fn put(&self, run: Propagation) {
+        if let Ok(mut runs) = self.0.lock() {
+            runs.push(run);
+        }
+    }
+}
+
+/// A clone starts with no buffers.
+impl Clone for Pool {
+    fn clone(&self) -> Self {
+        Pool::default()
+    }
+}
+
+impl std::fmt::Debug for Pool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Pool")
+    }
 }
 
 /// The multipliers of one orbit and how they were obtained.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MonodromyResult {
-    /// The 2n multipliers μ_i (re, im).
+    /// The 2n multipliers μ_i (re, im), their moduli extrapolated (module documentation).
     pub multipliers: Vec<(f64, f64)>,
-    /// Richardson estimate e_i of the RK4 error of ln|μ_i| (N against the last coarser N).
+    /// Richardson estimate e_i of the RK4 error of the N-step map's ln|μ_i| (N against the last
+    /// coarser N); the reported ln|μ_i| lies e_i from it.
     pub discretisation: Vec<f64>,
     /// Rounding term r_i = 2M·ε·‖Φ‖_F/|λ_i| of ln|μ_i| (M = 2n; doubled for the squared
     /// half-period eigenvalue λ_i).
@@ -98,16 +139,17 @@ pub struct MonodromyResult {
 }
 
 impl<L: ForceLaw> Monodromy<L> {
-    /// The monodromy provider for the orbits of `hb`: target 1e-4 on the RK4 error of ln|μ|,
-    /// floor 3e-8 near the unit circle, safety factor 10 on the uncertainty (module
+    /// The monodromy provider for the orbits of `hb`: target 1e-3 on the RK4 error of ln|μ|,
+    /// floor 3e-7 near the unit circle, safety factor 10 on the uncertainty (module
     /// documentation; the Richardson estimate was found up to 5 times below the error where the
     /// O(h⁴) term is small).
     pub fn new(hb: &HarmonicBalance<L>) -> Self {
         Monodromy {
             hb: hb.clone(),
             shared: Shared::new(hb),
-            target: 1e-4,
-            floor: 3e-8,
+            pool: Pool::default(),
+            target: 1e-3,
+            floor: 3e-7,
             safety: 10.0,
         }
     }
@@ -164,26 +206,40 @@ impl<L: ForceLaw> Monodromy<L> {
     /// as the module documentation says.
     pub fn analyse(&self, x: &[f64], operating: &Operating) -> MonodromyResult {
         let orbit = Orbit::new(&self.hb, &self.shared, x, operating);
-        let rate = orbit.rate();
+        // One propagation (its buffers) for the rate and every map of this orbit.
+        let mut run = match self.pool.take() {
+            Some(mut run) => {
+                run.restart(&orbit, MIN_STEPS);
+                run
+            }
+            None => Propagation::new(&orbit, MIN_STEPS),
+        };
+        let result = self.analyse_with(&orbit, &mut run, operating);
+        self.pool.put(run);
+        result
+    }
+
+    /// [`Monodromy::analyse`] of `orbit` with the buffers of `run`.
+    fn analyse_with(
+        &self,
+        orbit: &Orbit<'_, L>,
+        run: &mut Propagation,
+        operating: &Operating,
+    ) -> MonodromyResult {
+        let rate = orbit.rate(&mut run.rhs.k);
         let period = TAU / operating.omega;
         let model = (RK4_CONSTANT * (rate * period).powi(5) / self.target).powf(0.25);
         let mut steps = (model.max(ASYMPTOTIC * rate * period).ceil() as usize)
             .max(MIN_STEPS)
             .next_multiple_of(4);
-        // One propagation (its buffers) for every map of this orbit.
-        let mut run = Propagation::new(&orbit, steps / 2);
-        let (coarse, mut half_wave) = orbit.period_map(&mut run, steps / 2, true);
+        // The first pair: N steps, recording K at their nodes, then N/2 steps, whose nodes are
+        // every other one of those, from the record.
+        let (mut fine, mut half_wave) = orbit.period_map(run, steps, true, Record::Write);
+        let coarse = orbit.period_map(run, steps / 2, half_wave, Record::Read).0;
         let mut coarse_values = eigenvalues(&coarse);
         let mut ratio = 2.0;
         let mut refinements = 0;
         loop {
-            let (fine, symmetric) = orbit.period_map(&mut run, steps, half_wave);
-            if symmetric != half_wave {
-                // The symmetry failed at a node only the finer grid has: both over the period.
-                let coarser = (steps as f64 / ratio).round() as usize;
-                coarse_values = eigenvalues(&orbit.period_map(&mut run, coarser, false).0);
-                half_wave = false;
-            }
             let values = eigenvalues(&fine);
             let (multipliers, discretisation, rounding) =
                 richardson(&fine, half_wave, &values, &coarse_values, ratio);
@@ -211,6 +267,15 @@ impl<L: ForceLaw> Monodromy<L> {
             refinements += 1;
             steps = next;
             coarse_values = values;
+            let (map, symmetric) = orbit.period_map(run, steps, half_wave, Record::Off);
+            if symmetric != half_wave {
+                // The symmetry failed at a node only the finer grid has: both over the period.
+                let coarser = (steps as f64 / ratio).round() as usize;
+                let full = orbit.period_map(run, coarser, false, Record::Off).0;
+                coarse_values = eigenvalues(&full);
+                half_wave = false;
+            }
+            fine = map;
         }
     }
 
@@ -287,6 +352,14 @@ fn richardson(
             .min_by(|a, b| distance(**a, lambda).total_cmp(&distance(**b, lambda)))
             .copied()
             .unwrap_or((f64::NAN, f64::NAN));
+        // The extrapolated log-modulus: ln|λ| + (ln|λ| − ln|λ_coarse|)/(ratio⁴ − 1).
+        let correction = (log(lambda) - log(nearest)) / (ratio.powi(4) - 1.0);
+        let scale = if correction.is_finite() {
+            correction.exp()
+        } else {
+            1.0
+        };
+        let lambda = (scale * lambda.0, scale * lambda.1);
         out.0.push(if half_wave {
             (
                 lambda.0 * lambda.0 - lambda.1 * lambda.1,
@@ -295,8 +368,7 @@ fn richardson(
         } else {
             lambda
         });
-        out.1
-            .push(power * (log(lambda) - log(nearest)).abs() / (ratio.powi(4) - 1.0));
+        out.1.push(power * correction.abs());
         out.2.push(power * backward / lambda.0.hypot(lambda.1));
     }
     out
@@ -312,9 +384,9 @@ fn distance(a: (f64, f64), b: (f64, f64)) -> f64 {
 /// and did not return on a 12 × 12 monodromy of the hexapod at H = 17, Ω ≈ 6.2.)
 fn eigenvalues(a: &DMatrix<f64>) -> Vec<(f64, f64)> {
     let m = a.nrows();
-    let nan = vec![(f64::NAN, f64::NAN); m];
+    let nan = || vec![(f64::NAN, f64::NAN); m];
     if !a.iter().all(|v| v.is_finite()) {
-        return nan;
+        return nan();
     }
     if m == 2 {
         return eigenvalues_2x2(a[(0, 0)], a[(0, 1)], a[(1, 0)], a[(1, 1)]).to_vec();
@@ -334,7 +406,7 @@ fn eigenvalues(a: &DMatrix<f64>) -> Vec<(f64, f64)> {
         Default::default(),
     );
     if solved.is_err() {
-        return nan;
+        return nan();
     }
     // A complex pair is stored at j, j + 1: written as λ, λ̄ (as Hill reads it).
     let mut values = Vec::with_capacity(m);
@@ -368,12 +440,14 @@ fn eigenvalues_2x2(a: f64, b: f64, c: f64, d: f64) -> [(f64, f64); 2] {
 }
 
 /// What every orbit of one balance shares: the layout's coefficients, the index of each a_k in
-/// it (b_k follows), and element i's stiffness pattern D J_i J_iᵀ (n × n, column-major) at i·n².
+/// it (b_k follows), element i's stiffness pattern D J_i J_iᵀ (n × n, column-major) at i·n², and
+/// the factors √(d_c/d_r) (column-major) that turn K into D^{-½} K D^{½}.
 #[derive(Debug, Clone)]
 struct Shared {
     coefficients: Vec<Coefficient>,
     pairs: Vec<usize>,
     patterns: Vec<f64>,
+    similarity: Vec<f64>,
 }
 
 impl Shared {
@@ -387,6 +461,9 @@ impl Shared {
                 .flat_map(|i| {
                     (0..n * n).map(move |t| system.scaling[t % n] * j[(i, t % n)] * j[(i, t / n)])
                 })
+                .collect(),
+            similarity: (0..n * n)
+                .map(|t| (system.scaling[t / n] / system.scaling[t % n]).sqrt())
                 .collect(),
         }
     }
@@ -406,9 +483,15 @@ struct Orbit<'a, L> {
     /// (`patterns`).
     elongations: Vec<f64>,
     patterns: &'a [f64],
+    /// Number of elements m.
+    elements: usize,
     pairs: &'a [usize],
+    similarity: &'a [f64],
     /// The law depends on the elongation rate: C(θ) is evaluated with K(θ).
     rate: bool,
+    /// Every even-order coefficient (the constant included) of every elongation is zero, to
+    /// [`EVEN`] of the largest: δ(θ + π) = −δ(θ), the orbit's half of the half-wave symmetry.
+    odd: bool,
 }
 
 impl<'a, L: ForceLaw> Orbit<'a, L> {
@@ -422,17 +505,30 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
         let law = hb.operating_law(operating);
         let (n, j) = (hb.dofs(), &system.elongation);
         let len = shared.coefficients.len();
-        let elongations = (0..system.elements())
+        let elongations: Vec<f64> = (0..system.elements())
             .flat_map(|i| (0..len).map(move |c| (0..n).map(|d| j[(i, d)] * x[c * n + d]).sum()))
             .collect();
+        let largest = elongations.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+        let odd = (0..system.elements()).all(|i| {
+            shared
+                .coefficients
+                .iter()
+                .enumerate()
+                .all(|(c, coefficient)| {
+                    coefficient.order() % 2 == 1 || elongations[i * len + c].abs() <= EVEN * largest
+                })
+        });
         Orbit {
             pairs: &shared.pairs,
             hb,
             x,
             elongations,
             patterns: &shared.patterns,
+            elements: system.elements(),
+            similarity: &shared.similarity,
             coefficients: &shared.coefficients,
             rate: law.depends_on_rate(),
+            odd,
             law,
             two_zeta: (0..hb.dofs())
                 .map(|d| 2.0 * operating.zeta.unwrap_or(system.zeta[d]))
@@ -465,23 +561,36 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
         self.omega * derivative
     }
 
-    /// ω² bound max ‖K(θ)‖_∞ sampled at 2H + 2 phases, turned into the rate ρ = ζ + √(ζ² + ω²)
-    /// of the fastest linearised motion (ζ raised by max ‖C(θ)‖_∞/2 for a rate law).
-    fn rate(&self) -> f64 {
+    /// ω² bound max ‖D^{-½} K(θ) D^{½}‖_∞ sampled at 2H + 2 phases, turned into the rate
+    /// ρ = ζ + √(ζ² + ω²) of the fastest linearised motion (ζ raised by max ‖D^{-½} C(θ) D^{½}‖_∞/2
+    /// for a rate law), with the buffers `k` (left at no node). An odd orbit whose slopes are
+    /// even at the first half's phases is sampled there only: the phase θ + π repeats θ's K.
+    fn rate(&self, k: &mut Stiffness) -> f64 {
         let n = self.hb.dofs();
-        let mut k = Stiffness::new(self, n);
+        let similarity = self.similarity;
         // The phases 2πs/S = πs/(S/2) are the nodes of S/2 steps: rotated from node to node.
         let samples = 2 * self.hb.layout().max_harmonic + 2;
         self.rotation(samples / 2, &mut k.rotation);
+        k.check = self.odd && matches!(self.hb.kinematics(), Kinematics::Small);
+        k.symmetric = true;
         let mut omega2: f64 = 0.0;
         let mut damping: f64 = 0.0;
         for s in 0..samples {
+            if s == samples / 2 && k.check && k.symmetric {
+                break;
+            }
             k.at_node(Dynamic(n), self, s, samples / 2);
             for r in 0..n {
-                omega2 = omega2.max((0..n).map(|c| k.k[c * n + r].abs()).sum());
-                damping = damping.max((0..n).map(|c| k.c[c * n + r].abs()).sum());
+                let row = |m: &[f64]| -> f64 {
+                    (0..n)
+                        .map(|c| (m[c * n + r] * similarity[c * n + r]).abs())
+                        .sum()
+                };
+                omega2 = omega2.max(row(&k.k));
+                damping = damping.max(row(&k.c));
             }
         }
+        (k.node, k.check, k.symmetric) = (usize::MAX, false, true);
         let zeta = self.two_zeta.iter().fold(0.0, |m: f64, z| m.max(0.5 * z)) + 0.5 * damping;
         zeta + (zeta * zeta + omega2).sqrt()
     }
@@ -499,18 +608,29 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
 
     /// Φ over half a period (when `half_wave` is allowed and the symmetry holds at every node of
     /// the half; the bool says so) or over the whole period, by `steps` RK4 steps per period,
-    /// with the buffers of `run`.
+    /// with the buffers of `run`; `record` says whether K is written at the nodes or read from
+    /// the record of a map with twice the steps (over the same span: the symmetry is its).
     fn period_map(
         &self,
         run: &mut Propagation,
         steps: usize,
         half_wave: bool,
+        record: Record,
     ) -> (DMatrix<f64>, bool) {
         run.restart(self, steps);
+        run.rhs.record = record;
+        if record == Record::Write {
+            let stride = run.rhs.stride(self.rate);
+            run.rhs.nodes.resize((2 * steps + 1) * stride, 0.0);
+        }
         let half = steps / 2;
-        run.rhs.k.check = half_wave && matches!(self.hb.kinematics(), Kinematics::Small);
+        run.rhs.k.check =
+            half_wave && self.odd && matches!(self.hb.kinematics(), Kinematics::Small);
         run.span(self, 0, half);
-        let symmetric = run.rhs.k.check && run.rhs.k.symmetric;
+        let symmetric = match record {
+            Record::Read => half_wave,
+            _ => run.rhs.k.check && run.rhs.k.symmetric,
+        };
         if !symmetric {
             run.span(self, half, steps);
         }
@@ -620,20 +740,18 @@ impl Stiffness {
                 let mut largest: f64 = 0.0;
                 let mut mismatch: f64 = 0.0;
                 let len = self.basis.len();
-                let elements = orbit
-                    .elongations
-                    .chunks_exact(len)
-                    .zip(orbit.patterns.chunks_exact(n * n));
                 if orbit.rate {
                     self.c.fill(0.0);
                 }
-                for (i, (coefficients, pattern)) in elements.enumerate() {
+                // By index: chunks of a run-time length would divide at every node.
+                for i in 0..orbit.elements {
+                    let coefficients = &orbit.elongations[i * len..][..len];
                     let delta: f64 = coefficients
                         .iter()
                         .zip(&self.basis)
                         .map(|(c, b)| c * b)
                         .sum();
-                    let pattern = &pattern[..n * n];
+                    let pattern = &orbit.patterns[i * n * n..][..n * n];
                     let slope = if orbit.rate {
                         let rate = orbit.elongation_rate(coefficients, &self.basis);
                         let (_, slope, damping) = orbit.law.force_rate(i, delta, rate);
@@ -676,12 +794,63 @@ struct Propagation {
 }
 
 /// K cached by node (the end of one step is the start of the next, both midpoint stages share
-/// theirs) for a period of `steps` steps.
+/// theirs) for a period of `steps` steps, and the record of K (and C) by node.
 struct Nodes {
     k: Stiffness,
     k_at: usize,
     n: usize,
     steps: usize,
+    record: Record,
+    /// K (then C, for a rate law) at node j of the recorded map, at j·stride.
+    nodes: Vec<f64>,
+}
+
+/// What a period map does with the record of K by node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Record {
+    Off,
+    /// Evaluate K and write it at each node.
+    Write,
+    /// Read K at node j from node 2j of the record (the map with twice the steps).
+    Read,
+}
+
+impl Nodes {
+    /// Entries per recorded node: K, and C for a rate law.
+    fn stride(&self, rate: bool) -> usize {
+        let m = self.n * self.n;
+        if rate {
+            2 * m
+        } else {
+            m
+        }
+    }
+
+    /// K (and C) at node `at` of the current map: evaluated, recorded or read back.
+    #[inline(always)]
+    fn at_node<W: Width, L: ForceLaw>(&mut self, width: W, orbit: &Orbit<'_, L>, at: usize) {
+        let m = self.n * self.n;
+        let stride = self.stride(orbit.rate);
+        match self.record {
+            Record::Read => {
+                let from = &self.nodes[2 * at * stride..][..stride];
+                self.k.k[..m].copy_from_slice(&from[..m]);
+                if orbit.rate {
+                    self.k.c[..m].copy_from_slice(&from[m..]);
+                }
+            }
+            record => {
+                self.k.at_node(width, orbit, at, self.steps);
+                if record == Record::Write {
+                    let to = &mut self.nodes[at * stride..][..stride];
+                    to[..m].copy_from_slice(&self.k.k[..m]);
+                    if orbit.rate {
+                        to[m..].copy_from_slice(&self.k.c[..m]);
+                    }
+                }
+            }
+        }
+    }
 }
 
 impl Propagation {
@@ -695,6 +864,8 @@ impl Propagation {
                 k_at: usize::MAX,
                 n,
                 steps,
+                record: Record::Off,
+                nodes: Vec::new(),
             },
             h: 0.0,
         };
@@ -775,7 +946,7 @@ impl<L: ForceLaw, W: Width> Acceleration for Variational<'_, '_, '_, L, W> {
         let at = node.half_steps();
         if at != nodes.k_at {
             nodes.k_at = at;
-            nodes.k.at_node(self.width, self.orbit, at, nodes.steps);
+            nodes.at_node(self.width, self.orbit, at);
         }
         let n = self.width.get();
         let two_zeta = &self.orbit.two_zeta[..n];
@@ -887,7 +1058,8 @@ mod tests {
     }
 
     /// For an odd law (even slope) on an odd-only orbit K(t̄ + T/2) = K(t̄), and Φ(T/2)² is the
-    /// whole-period map of the same RK4 steps; for a law with an even part it is not used.
+    /// whole-period map of the same RK4 steps; for a law with an even part it is not used. The
+    /// reported ln|μ_i| is the extrapolated one, which lies exactly e_i from the map's own.
     #[test]
     fn half_wave_shortcut_only_where_exact() {
         for (q, symmetric) in [(0.0, true), (0.4, false)] {
@@ -898,8 +1070,61 @@ mod tests {
             let result = mono.analyse(&x, &op);
             assert_eq!(result.half_wave, symmetric, "q = {q}");
             let full = logs(&mono.multipliers(&x, &op, result.steps));
-            for (a, b) in logs(&result.multipliers).iter().zip(&full) {
-                assert!((a - b).abs() < 1e-10, "q = {q}: {a} vs {b}");
+            let mut reported: Vec<(f64, f64)> = result
+                .multipliers
+                .iter()
+                .zip(&result.discretisation)
+                .map(|(m, e)| (m.0.hypot(m.1).ln(), *e))
+                .collect();
+            reported.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for (&(a, e), b) in reported.iter().zip(&full) {
+                assert!(e < 1e-3, "q = {q}: e {e:e}");
+                assert!(
+                    ((a - b).abs() - e).abs() < 1e-10,
+                    "q = {q}: {a} vs {b}, e {e:e}"
+                );
+            }
+        }
+    }
+
+    /// With even harmonics in the layout, an orbit that has them is not half-wave symmetric even
+    /// for an odd law, and is integrated over the whole period; one whose even coefficients are
+    /// zero is.
+    #[test]
+    fn half_wave_needs_an_odd_orbit() {
+        let layout = HarmonicLayout {
+            max_harmonic: 5,
+            odd_only: false,
+        };
+        let law = Poly { q: 0.0, c: 0.5 };
+        let hb =
+            HarmonicBalance::new(SecondOrderSystem::single_dof(0.02, 0.3, law), layout).unwrap();
+        let coefficients = hb.layout().coefficients();
+        let mut x = orbit(hb.layout().len());
+        let op = hb.operating_at(1.3);
+        let mono = Monodromy::new(&hb);
+        for even in [true, false] {
+            if !even {
+                for (xj, c) in x.iter_mut().zip(&coefficients) {
+                    if c.order() % 2 == 0 {
+                        *xj = 0.0;
+                    }
+                }
+            }
+            let result = mono.analyse(&x, &op);
+            assert_eq!(result.half_wave, !even);
+            let full = mono.multipliers(&x, &op, result.steps);
+            let e = result
+                .discretisation
+                .iter()
+                .fold(0.0, |m: f64, e| m.max(*e));
+            for &mu in &result.multipliers {
+                let nearest = full
+                    .iter()
+                    .map(|&f| distance(f, mu))
+                    .fold(f64::INFINITY, f64::min);
+                let bound = 2.0 * e * mu.0.hypot(mu.1) + 1e-10;
+                assert!(nearest <= bound, "even {even}: {mu:?} vs {full:?}");
             }
         }
     }
@@ -967,9 +1192,9 @@ mod tests {
     #[test]
     fn requirement_tightens_towards_the_circle() {
         let mono = Monodromy::new(&balance(0.01, Poly { q: 0.0, c: 1.0 }, 1));
-        assert_eq!(mono.required(-0.5), 1e-4);
-        assert!((mono.required(-20.0) - 2e-3).abs() < 1e-18);
+        assert_eq!(mono.required(-0.5), 1e-3);
+        assert!((mono.required(-20.0) - 2e-2).abs() < 1e-17);
         assert!((mono.required(1e-4) - 1e-6).abs() < 1e-20);
-        assert_eq!(mono.required(1e-9), 3e-8);
+        assert_eq!(mono.required(1e-9), 3e-7);
     }
 }

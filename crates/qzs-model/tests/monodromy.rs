@@ -193,9 +193,10 @@ fn strut_model_branch_point_is_where_the_converged_monodromy_puts_it() {
 }
 
 /// Hexapod, ζ = 0.01, H = 1, Ω 0.05 → 0.2 (folds and branch points):
-/// the changes located with the default floor (3e-8) and with a floor of 1e-10 are the same, at
-/// the same Ω to 2e-8 (measured 1.1e-8: a change is located where ln|μ| = τ, τ = 10·(e + r) ≤
-/// 3e-7 with the default floor), each to 1e-8 in arclength by the locator.
+/// the changes located with the default floor (3e-7) and with a floor of 1e-10 are the same, at
+/// the same Ω to 1e-8 (measured 2.7e-9: a change is located where the extrapolated ln|μ| crosses
+/// 0; 1.1e-8 with the 3e-8 floor when it was located where ln|μ| = τ), each to 1e-8 in arclength
+/// by the locator.
 #[test]
 fn hexapod_changes_are_located_to_1e_8() {
     let mut params = Params::paper();
@@ -221,7 +222,7 @@ fn hexapod_changes_are_located_to_1e_8() {
     for (x, y) in a.stability_changes.iter().zip(&b.stability_changes) {
         println!("{:?} {:.12} {:.12}", x.at.kind, x.at.lambda, y.at.lambda);
         assert_eq!(x.at.kind, y.at.kind);
-        assert!((x.at.lambda - y.at.lambda).abs() < 2e-8);
+        assert!((x.at.lambda - y.at.lambda).abs() < 1e-8);
         assert!(x.at.accuracy < 1e-8);
     }
 }

@@ -102,7 +102,7 @@ fn non_diagonal_damping_multipliers_are_the_closed_form() {
             let m = (l.re * t).exp();
             (m * (l.im * t).cos(), m * (l.im * t).sin())
         }));
-        // The trace's multipliers lie within their stated uncertainties τ (target 1e-4 on
+        // The trace's multipliers lie within their stated uncertainties τ (default target on
         // ln|μ|), and a tight target converges to the closed form.
         let floquet = point.floquet.as_ref().unwrap();
         let tau = floquet.tolerances.iter().fold(0.0, |m: f64, t| m.max(*t));
