@@ -793,6 +793,25 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         });
     }
 
+    /// Element i's row J_i and projection D J_i, with its elongation coefficients δ_j = J_i·U_j
+    /// (j over the layout) written to `delta`.
+    #[inline(always)]
+    fn element_elongations<W: Width>(
+        &self,
+        width: W,
+        i: usize,
+        u: &[f64],
+        delta: &mut [f64],
+    ) -> (&[f64], &[f64]) {
+        let n = width.get();
+        let row = &self.rows[i * n..(i + 1) * n];
+        for (j, dj) in delta.iter_mut().enumerate() {
+            let uj = &u[j * n..(j + 1) * n];
+            *dj = (0..n).fold(0.0, |sum, d| sum + row[d] * uj[d]);
+        }
+        (row, &self.projections[i * n..(i + 1) * n])
+    }
+
     /// Adds Γ (the elements' share of Eq. 14) to `residual` and ∂Γ/∂U to `jacobian`, element by
     /// element.
     /// `width` is n, known at compile time for the hexapod so the length-n loops unroll.
@@ -812,12 +831,7 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         let (domega, dforce) = rest.split_at_mut(m);
         let rate = self.rate;
         for i in 0..self.system.elements() {
-            let row = &self.rows[i * n..(i + 1) * n];
-            let projection = &self.projections[i * n..(i + 1) * n];
-            for (j, dj) in delta.iter_mut().enumerate() {
-                let uj = &u[j * n..(j + 1) * n];
-                *dj = (0..n).fold(0.0, |sum, d| sum + row[d] * uj[d]);
-            }
+            let (row, projection) = self.element_elongations(width, i, u, delta);
             if rate {
                 self.balance.evaluate_rate(
                     operating.gamma,
@@ -919,12 +933,7 @@ impl<L: ForceLaw> HarmonicBalance<L> {
             let (force, rest) = rest.split_at_mut(m);
             let (domega, dforce) = rest.split_at_mut(m);
             for i in 0..self.system.elements() {
-                let row = &self.rows[i * n..(i + 1) * n];
-                let projection = &self.projections[i * n..(i + 1) * n];
-                for (j, dj) in delta.iter_mut().enumerate() {
-                    let uj = &u[j * n..(j + 1) * n];
-                    *dj = row.iter().zip(uj).map(|(a, b)| a * b).sum();
-                }
+                let (_, projection) = self.element_elongations(Dynamic(n), i, u, delta);
                 self.balance.evaluate_rate(
                     operating.gamma,
                     operating.omega,

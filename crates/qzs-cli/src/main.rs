@@ -87,6 +87,24 @@ pub struct ModelArgs {
     pub model_file: Option<PathBuf>,
 }
 
+impl ModelArgs {
+    /// The paper's hexapod from the parameter file `params` (the paper's set when `None`), with no
+    /// other model option: what `map` and `figure` build on.
+    pub fn hexapod(params: Option<PathBuf>) -> Self {
+        ModelArgs {
+            kind: ModelKind::Hexapod,
+            params,
+            zeta: None,
+            eta: None,
+            linear: false,
+            k1: None,
+            k3: None,
+            force: None,
+            model_file: None,
+        }
+    }
+}
+
 /// Strut law of `trace --law`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum LawArg {

@@ -7,7 +7,7 @@ use crate::error::CliError;
 use crate::output::format::number;
 use crate::plot::ticks::short;
 use crate::progress::Progress;
-use crate::{MapArgs, ModelArgs, ModelKind};
+use crate::{MapArgs, ModelArgs};
 use continuation::Settings;
 use qzs_model::response::map::{map, MapDocument, MapPointKind, MapRequest, SummaryRow};
 use std::fmt::Write;
@@ -111,17 +111,7 @@ fn request(args: &MapArgs) -> Result<(MapRequest, Option<crate::plot::Format>), 
         ],
         args.params.as_deref(),
     )?;
-    let model = super::model(&ModelArgs {
-        kind: ModelKind::Hexapod,
-        params: args.params.clone(),
-        zeta: None,
-        eta: None,
-        linear: false,
-        k1: None,
-        k3: None,
-        force: None,
-        model_file: None,
-    })?;
+    let model = super::model(&ModelArgs::hexapod(args.params.clone()))?;
     let request = MapRequest {
         model,
         omega: (args.from, args.to),

@@ -21,7 +21,7 @@ use crate::output::figure::{
     PanelDoc, RunDoc, Scale, Xy,
 };
 use crate::progress::Progress;
-use crate::{FigureArgs, ModelArgs, ModelKind};
+use crate::{FigureArgs, ModelArgs};
 use continuation::Settings;
 use qzs_model::params::Params;
 use qzs_model::response::document::{
@@ -151,15 +151,9 @@ impl RunOptions {
     /// The model options of the command line.
     fn model_args(&self, ctx: &Context) -> ModelArgs {
         ModelArgs {
-            kind: ModelKind::Hexapod,
-            params: ctx.params_path.clone(),
             zeta: Some(self.zeta),
             eta: Some(self.eta),
-            linear: false,
-            k1: None,
-            k3: None,
-            force: None,
-            model_file: None,
+            ..ModelArgs::hexapod(ctx.params_path.clone())
         }
     }
 
@@ -620,17 +614,7 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
     let outputs: Vec<(&str, Option<&Path>)> =
         files.iter().map(|f| ("--out", Some(f.as_path()))).collect();
     super::refuse_overlaps(&outputs, args.params.as_deref())?;
-    let (params, params_source) = super::parameters(&ModelArgs {
-        kind: ModelKind::Hexapod,
-        params: args.params.clone(),
-        zeta: None,
-        eta: None,
-        linear: false,
-        k1: None,
-        k3: None,
-        force: None,
-        model_file: None,
-    })?;
+    let (params, params_source) = super::parameters(&ModelArgs::hexapod(args.params.clone()))?;
     let ctx = Context {
         params_path: args.params.clone(),
         params,
