@@ -101,20 +101,13 @@ impl Floquet {
 
     /// The j-th largest margin (0-based); −∞ when there are fewer.
     pub(crate) fn sorted_margin(&self, j: usize) -> f64 {
-        let mut g = self.margins();
-        g.sort_by(|a, b| b.total_cmp(a));
-        g.get(j).copied().unwrap_or(f64::NEG_INFINITY)
+        nth_largest(self.margins(), j)
     }
 
     /// The j-th largest ln|μ_i| (0-based); −∞ when there are fewer.
     pub(crate) fn sorted_log(&self, j: usize) -> f64 {
-        let mut g: Vec<f64> = self
-            .multipliers
-            .iter()
-            .map(|&(re, im)| re.hypot(im).ln())
-            .collect();
-        g.sort_by(|a, b| b.total_cmp(a));
-        g.get(j).copied().unwrap_or(f64::NEG_INFINITY)
+        let logs = self.multipliers.iter().map(|&(re, im)| re.hypot(im).ln());
+        nth_largest(logs.collect(), j)
     }
 
     /// The multiplier whose margin is nearest `target`.
@@ -125,6 +118,12 @@ impl Floquet {
             .min_by(|a, b| (a.0 - target).abs().total_cmp(&(b.0 - target).abs()))
             .map_or((f64::NAN, f64::NAN), |(_, m)| *m)
     }
+}
+
+/// The j-th largest of `values` (0-based); −∞ when there are fewer.
+fn nth_largest(mut values: Vec<f64>, j: usize) -> f64 {
+    values.sort_by(|a, b| b.total_cmp(a));
+    values.get(j).copied().unwrap_or(f64::NEG_INFINITY)
 }
 
 /// What kind of stability change was located.

@@ -117,32 +117,6 @@ pub fn branch_colours(doc: &Document) -> Vec<Rgb> {
         .collect()
 }
 
-/// A layer of `points` drawn as `marker` in `colour`, and its legend entry `label`; nothing when
-/// there are no points.
-fn add_markers(
-    layers: &mut Vec<Layer>,
-    legend: &mut Vec<Entry>,
-    (marker, colour): (Marker, Rgb),
-    points: Vec<(f64, f64)>,
-    label: String,
-) {
-    if points.is_empty() {
-        return;
-    }
-    layers.push(Layer::Markers {
-        marker,
-        points,
-        colour,
-    });
-    model::add_entry(
-        legend,
-        Entry {
-            label,
-            sample: Sample::Marker { marker, colour },
-        },
-    );
-}
-
 /// The legend entries of the line classes drawn (`drawn[class]`): what solid, dashed and dotted
 /// mean. Solid is named only next to another class, or when no label was computed.
 fn class_entries(drawn: [bool; 3], computed: bool, legend: &mut Vec<Entry>) {
@@ -263,7 +237,7 @@ fn panel(
                 .filter(|p| periodic(p) == is_periodic && p.t_ns_db[d].is_finite())
                 .map(|p| (p.omega, p.t_ns_db[d]))
                 .collect();
-            add_markers(&mut layers, legend, (marker, colour), points, label);
+            model::add_markers(&mut layers, legend, (marker, colour), points, label);
         }
     }
     let specials = [
@@ -295,7 +269,7 @@ fn panel(
             .filter(|s| s.kind == kind && s.t_db[d].is_finite())
             .map(|s| (s.omega, s.t_db[d]))
             .collect();
-        add_markers(&mut layers, legend, (marker, colour), points, text.into());
+        model::add_markers(&mut layers, legend, (marker, colour), points, text.into());
     }
     Panel {
         title: format!("T({})", doc.dofs[d]),

@@ -5,7 +5,7 @@
 //! A region's edge at each η sample is the summary's smallest ζ over all DOFs (the window's
 //! upper ζ where folds remain there), joined straight in log–log between samples.
 
-use super::model::{add_entry, Entry, Figure, Layer, Panel, Sample, Scale};
+use super::model::{add_entry, add_markers, Entry, Figure, Layer, Panel, Sample, Scale};
 use super::styles::{LineClass, Marker, Rgb, Vertex};
 use qzs_model::response::map::{MapDocument, MapPointKind, SummaryRow};
 
@@ -146,23 +146,13 @@ impl Figure {
                 )
             })
             .collect();
-        if !codim2.is_empty() {
-            layers.push(Layer::Markers {
-                marker: Marker::Diamond,
-                points: codim2,
-                colour: dark,
-            });
-            add_entry(
-                &mut legend,
-                Entry {
-                    label: "codimension 2 (curves meet, bracketed in η)".into(),
-                    sample: Sample::Marker {
-                        marker: Marker::Diamond,
-                        colour: dark,
-                    },
-                },
-            );
-        }
+        add_markers(
+            &mut layers,
+            &mut legend,
+            (Marker::Diamond, dark),
+            codim2,
+            "codimension 2 (curves meet, bracketed in η)".into(),
+        );
         let bounds: Vec<(f64, f64)> = doc
             .samples
             .iter()
@@ -210,23 +200,13 @@ impl Figure {
             .filter(|c| inside(c))
             .map(|&(z, e)| (z, 100.0 * e))
             .collect();
-        if !cases.is_empty() {
-            layers.push(Layer::Markers {
-                marker: Marker::Square,
-                points: cases,
-                colour: dark,
-            });
-            add_entry(
-                &mut legend,
-                Entry {
-                    label: "the paper's cases (ζ = 0.01; η = 1 %, 10 %)".into(),
-                    sample: Sample::Marker {
-                        marker: Marker::Square,
-                        colour: dark,
-                    },
-                },
-            );
-        }
+        add_markers(
+            &mut layers,
+            &mut legend,
+            (Marker::Square, dark),
+            cases,
+            "the paper's cases (ζ = 0.01; η = 1 %, 10 %)".into(),
+        );
         Figure {
             title: format!(
                 "design map, harmonic balance H = {}, Ω {} to {}",

@@ -154,6 +154,32 @@ pub fn add_entry(legend: &mut Vec<Entry>, entry: Entry) {
     }
 }
 
+/// A layer of `points` drawn as `marker` in `colour`, and its legend entry `label`; nothing when
+/// there are no points.
+pub fn add_markers(
+    layers: &mut Vec<Layer>,
+    legend: &mut Vec<Entry>,
+    (marker, colour): (Marker, Rgb),
+    points: Vec<(f64, f64)>,
+    label: String,
+) {
+    if points.is_empty() {
+        return;
+    }
+    layers.push(Layer::Markers {
+        marker,
+        points,
+        colour,
+    });
+    add_entry(
+        legend,
+        Entry {
+            label,
+            sample: Sample::Marker { marker, colour },
+        },
+    );
+}
+
 /// Colour of the legend samples of the line classes (the branches' entries give the colours).
 const CLASS_SAMPLE: Rgb = Rgb(0x44, 0x44, 0x44);
 

@@ -340,8 +340,8 @@ fn linear_curve(params: &Params, from: f64, to: f64) -> LinearCurve {
     LinearCurve { omega, t_db }
 }
 
-/// The JSON name of a stability change.
-fn change_name(kind: ChangeKind) -> &'static str {
+/// The JSON name of a stability change (trace documents and design maps).
+pub(crate) fn change_name(kind: ChangeKind) -> &'static str {
     match kind {
         ChangeKind::Fold => "fold",
         ChangeKind::BranchPoint => "branch_point",

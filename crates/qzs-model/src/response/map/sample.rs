@@ -7,7 +7,7 @@ use super::{
     FOLD_CURVE_MAX_STEPS, SLOPE_STEP, STABILITY_BISECTIONS,
 };
 use crate::response::error::ResponseError;
-use crate::response::trace::run_from_guesses;
+use crate::response::trace::{change_name, run_from_guesses};
 use crate::strut::StrutLaw;
 use continuation::{
     refine_fold, ChangeKind, Continuation, DenseLu, FoldCurve, Problem, Settings, SpecialPoint,
@@ -394,16 +394,6 @@ fn stability_bound(
         above_window: false,
         traces,
     }))
-}
-
-/// The document name of a change of stability.
-fn change_name(kind: ChangeKind) -> &'static str {
-    match kind {
-        ChangeKind::Fold => "fold",
-        ChangeKind::BranchPoint => "branch_point",
-        ChangeKind::PeriodDoubling => "period_doubling",
-        ChangeKind::NeimarkSacker => "neimark_sacker",
-    }
 }
 
 /// The sample at η = `eta` (index `index` of the request's η grid).
