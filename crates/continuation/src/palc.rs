@@ -26,7 +26,7 @@ use crate::hooks::{Control, FloquetProvider, Monitors, Observer};
 use crate::linalg::dot_w;
 use crate::newton::{Corrector, IterStatus, NewtonOptions, NewtonReport};
 use crate::settings::SettingsError;
-use crate::window::{self, margin, Excursion};
+use crate::window::{self, margin, Deferred, Excursion};
 use crate::{step, Problem, Settings, SpecialKind};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -780,11 +780,64 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
         }
     }
 
-    /// Ends the excursion under way, if any, keeping it: its held events are queued.
+    /// Ends the excursion under way, if any, keeping it: its deferred Floquet data computed, its
+    /// held events queued.
     fn keep_excursion(&mut self) {
+        self.resolve_deferred();
         if let Some(excursion) = self.excursion.take() {
             self.pending.extend(excursion.held);
         }
+    }
+
+    /// Computes the Floquet data of the excursion's deferred steps' points, in order, and locates
+    /// the stability changes between them (each held before its step's point); the last one's is
+    /// then the current point's ([`window::Deferred`]).
+    fn resolve_deferred(&mut self) {
+        let Some(excursion) = self.excursion.as_mut() else {
+            return;
+        };
+        if excursion.deferred.is_empty() {
+            return;
+        }
+        let deferred = std::mem::take(&mut excursion.deferred);
+        let Some(provider) = self.engine.floquet else {
+            return;
+        };
+        let s = Rc::clone(&self.settings);
+        let (problem, corr) = (self.engine.problem, &mut self.engine.corr);
+        let held = std::mem::take(&mut excursion.held);
+        let mut events = Vec::with_capacity(held.len());
+        let mut steps = deferred.iter().peekable();
+        let mut fa = self.floquet.take();
+        for (k, event) in held.into_iter().enumerate() {
+            let (step, mut point) = match (steps.next_if(|d| d.at == k), event) {
+                (Some(step), Event::Point(point)) => (step, point),
+                (_, event) => {
+                    events.push(event);
+                    continue;
+                }
+            };
+            let fb = provider.floquet(&point.x, corr.params_at(point.lambda));
+            if let (true, Some(a), Some(b)) = (s.detect_stability_changes, &fa, &fb) {
+                if a.unstable != b.unstable {
+                    let arc = Arc {
+                        y: &step.y,
+                        t: &step.t,
+                        ds: step.ds,
+                        index: step.index,
+                    };
+                    let fold = (step.fold_on_arc, step.fold.as_ref());
+                    let changes = locate_changes(problem, provider, corr, &arc, (a, b), fold, &s);
+                    events.extend(changes.into_iter().map(|c| Event::StabilityChange(c.1)));
+                }
+            }
+            point.stable = fb.as_ref().and_then(Floquet::stable);
+            point.floquet = fb;
+            fa = point.floquet.clone();
+            events.push(Event::Point(point));
+        }
+        self.floquet = fa;
+        excursion.held = events;
     }
 
     /// Queues the stop at the last point (after an excursion under way, which is kept).
@@ -895,12 +948,35 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                 found.extend(locate_events(problem, monitors, corr, &arc, ga, gb, &s));
             }
             found.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let floquet_new = self
-                .engine
-                .floquet
-                .and_then(|f| f.floquet(&self.y_new[..n], corr.params_at(self.y_new[n])));
+            let lambda = self.y_new[n];
+            // A step that stays beyond the bound an excursion left by: its Floquet data waits
+            // for the excursion's decision; any other step needs the deferred ones' first.
+            let defer = self.engine.floquet.is_some()
+                && self
+                    .excursion
+                    .as_ref()
+                    .is_some_and(|e| window::beyond(self.window, lambda) == Some(e.bound));
+            if !defer {
+                self.resolve_deferred();
+            }
+            let (problem, corr) = (self.engine.problem, &mut self.engine.corr);
+            let arc = Arc {
+                y: &self.y,
+                t: &self.t,
+                ds: h,
+                index: self.path.len() - 1,
+            };
+            let floquet_new = match defer {
+                true => None,
+                false => self
+                    .engine
+                    .floquet
+                    .and_then(|f| f.floquet(&self.y_new[..n], corr.params_at(lambda))),
+            };
             let mut changes = Vec::new();
-            if let (true, Some(provider)) = (s.detect_stability_changes, self.engine.floquet) {
+            if let (true, false, Some(provider)) =
+                (s.detect_stability_changes, defer, self.engine.floquet)
+            {
                 if let (Some(fa), Some(fb)) = (self.floquet.as_ref(), floquet_new.as_ref()) {
                     if fa.unstable != fb.unstable {
                         let fold = found.iter().find(|f| f.1.kind == SpecialKind::Fold);
@@ -939,6 +1015,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                         bound,
                         exit,
                         held: Vec::new(),
+                        deferred: Vec::new(),
                     });
                 }
                 Some(_) => {}
@@ -957,6 +1034,18 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                 self.finish(StopReason::ParameterBound(bound), res);
                 return;
             }
+            if let (true, Some(excursion)) = (defer, self.excursion.as_mut()) {
+                let fold = found.iter().find(|f| f.1.kind == SpecialKind::Fold);
+                excursion.deferred.push(Deferred {
+                    y: self.y.clone(),
+                    t: self.t.clone(),
+                    ds: h,
+                    index: index - 1,
+                    fold_on_arc,
+                    fold: fold.cloned(),
+                    at: excursion.held.len() + found.len(),
+                });
+            }
             for f in found {
                 self.emit(Event::Special(f.1));
             }
@@ -966,7 +1055,9 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
             let (point, control) =
                 self.engine
                     .point(&self.y_new, h, &report, index, Some(floquet_new));
-            self.floquet = point.floquet.clone();
+            if !defer {
+                self.floquet = point.floquet.clone();
+            }
             self.residual_norm = point.residual_norm;
             self.emit(Event::Point(point));
             self.path.push(&self.y_new);

@@ -21,8 +21,12 @@
 //! arclength order and a cut one yields none; the indices of later points do not change (the held
 //! point on the bound takes the index of the excursion's first point). An observer sees every
 //! accepted point as it is accepted, an excursion's too.
+//!
+//! The Floquet data of the points beyond the bound, and the stability changes between them, are
+//! computed only for a kept excursion, when it is decided ([`Deferred`]): a cut one costs no
+//! Floquet evaluation past its first step (an observer sees those points without it).
 
-use crate::branch::Point;
+use crate::branch::{Point, SpecialPoint};
 
 /// The margin bounds of `window` with factor `f` ≥ 1: (min(λ_min f, λ_min/f), max(λ_max f, λ_max/f)).
 pub(crate) fn margin((lo, hi): (f64, f64), f: f64) -> (f64, f64) {
@@ -48,6 +52,24 @@ pub(crate) struct Excursion<E> {
     pub(crate) exit: Point,
     /// The excursion's events so far, in arclength order.
     pub(crate) held: Vec<E>,
+    /// Its steps whose Floquet data waits for the decision, in order.
+    pub(crate) deferred: Vec<Deferred>,
+}
+
+/// A step of an excursion whose end point's Floquet data, and the stability changes on it, are
+/// computed only if the excursion is kept: the step's arc and what was found on it.
+pub(crate) struct Deferred {
+    /// The arc's start point and unit tangent.
+    pub(crate) y: Vec<f64>,
+    pub(crate) t: Vec<f64>,
+    /// Its length, and the branch index of its start point.
+    pub(crate) ds: f64,
+    pub(crate) index: usize,
+    /// Whether dλ/ds changes sign on it, and the fold located there (with its arclength).
+    pub(crate) fold_on_arc: bool,
+    pub(crate) fold: Option<(f64, SpecialPoint)>,
+    /// The position of the step's point among the held events.
+    pub(crate) at: usize,
 }
 
 #[cfg(test)]

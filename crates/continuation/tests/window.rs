@@ -1,6 +1,10 @@
 //! Windowed runs (continuation::window): a path that leaves the window and comes back is kept
 //! whole, one that does not is cut back onto the bound it left; up and down give the same branch.
-use continuation::{Branch, Continuation, Direction, MatMut, Problem, Settings, StopReason};
+use continuation::{
+    Branch, Continuation, Direction, Floquet, FloquetProvider, MatMut, Problem, Settings,
+    StopReason,
+};
+use std::cell::RefCell;
 
 /// λ = x³ − 3x, with a slaved second unknown 2y − x = 0: along x the curve rises to the fold
 /// λ = 2 at x = −1, falls to the fold λ = −2 at x = 1 and rises again.
@@ -168,4 +172,79 @@ fn the_window_margin_is_validated() {
         };
         assert_eq!(settings.validate().unwrap_err().field, "window_margin");
     }
+}
+
+/// One real multiplier μ = e^{x − 0.8}: the path turns unstable at x = 0.8, λ = 0.8³ − 2.4 =
+/// −1.888, inside the excursion below −1.5. Records the λ of every evaluation.
+#[derive(Default)]
+struct Threshold(RefCell<Vec<f64>>);
+impl FloquetProvider for Threshold {
+    fn floquet(&self, x: &[f64], p: &[f64]) -> Option<Floquet> {
+        self.0.borrow_mut().push(p[0]);
+        Floquet::new(vec![((x[0] - 0.8).exp(), 0.0)], vec![1e-13]).ok()
+    }
+}
+
+/// The Floquet data of an excursion is computed only once it is kept: the kept one (margin 2)
+/// has it at every point and its change located at x = 0.8 (λ = −1.888) as a run without a
+/// window has it; the cut one (margin 1.2, λ down to −1.8) evaluates no point beyond the bound
+/// but the first step's.
+#[test]
+fn an_excursion_s_stability_is_computed_only_when_it_is_kept() {
+    let x0 = root(-1.0, -1.9);
+    let run = |margin: f64, provider: &Threshold| {
+        let settings = Settings {
+            window_margin: margin,
+            ..Settings::default()
+        };
+        Continuation::new(&Cubic, settings)
+            .unwrap()
+            .with_floquet(provider)
+            .trace_window(&[x0, x0 / 2.0], -1.0, Direction::Increasing, WINDOW)
+            .unwrap()
+            .branch()
+    };
+    let kept_provider = Threshold::default();
+    let kept = run(2.0, &kept_provider);
+    assert!(kept.points.iter().all(|p| p.floquet.is_some()));
+    for p in &kept.points {
+        assert_eq!(p.stable, Some(p.x[0] < 0.8), "x = {}", p.x[0]);
+    }
+    assert_eq!(kept.stability_changes.len(), 1);
+    let change = &kept.stability_changes[0].at;
+    assert!((change.x[0] - 0.8).abs() < 1e-6, "{}", change.x[0]);
+    assert!((change.lambda - (0.8f64.powi(3) - 2.4)).abs() < 1e-6);
+    assert!(change.lambda < WINDOW.0);
+    let plain = Continuation::new(&Cubic, Settings::default())
+        .unwrap()
+        .with_floquet(&Threshold::default())
+        .run_bounded(
+            &[x0, x0 / 2.0],
+            -1.0,
+            Direction::Increasing,
+            (-3.0, WINDOW.1),
+        )
+        .unwrap();
+    assert_eq!(plain.stability_changes.len(), 1);
+    assert!((plain.stability_changes[0].at.lambda - change.lambda).abs() < 1e-9);
+    let cut_provider = Threshold::default();
+    let cut = run(1.2, &cut_provider);
+    assert!(cut.stability_changes.is_empty());
+    assert!(cut.points.iter().all(|p| p.floquet.is_some()));
+    let beyond = cut_provider
+        .0
+        .borrow()
+        .iter()
+        .filter(|l| **l < WINDOW.0)
+        .count();
+    assert_eq!(beyond, 1, "evaluations below the bound");
+    assert!(
+        kept_provider
+            .0
+            .borrow()
+            .iter()
+            .filter(|l| **l < WINDOW.0)
+            .count()
+            > 10
+    );
 }
