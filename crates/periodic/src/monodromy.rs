@@ -28,9 +28,15 @@
 //! from N and N/r steps (r = 2 at first; the N/2 map reads K from the N map's record of its
 //! nodes, every other one of which it steps on),
 //! e_i = |ln|λ_i^N| − ln|λ_i^{N/r}||/(r⁴ − 1), λ_i^{N/r} the eigenvalue of the coarser map nearest
-//! λ_i^N, and the multiplier reported is the extrapolated one, ln|μ_i| = ln|λ_i^N| ±e_i (towards
-//! the limit; its argument λ_i^N's): within e_i of the finer map's, and closer to the converged
-//! value wherever the O(h⁴) term leads. Each e_i must meet its requirement: the target
+//! λ_i^N. Where the O(h⁴) term leads on both maps, the coarser one too at hρ ≤ 1/4
+//! (N/r ≥ [`ASYMPTOTIC`]·ρT: every refined pair, and a first pair whose N the error model set),
+//! the multiplier reported is the extrapolated one, ln|μ_i| = ln|λ_i^N| ±e_i (towards the limit;
+//! its argument λ_i^N's): closer to the converged value, which locating a change needs. On a
+//! first pair at the bound (N = 4ρT, the N/2 map at hρ = 1/2) the N map's eigenvalues are
+//! reported: there det Φ, whose exact value Liouville's formula gives, fell 18× to 1729× from
+//! N/2 to N on the hexapod's H = 17 branch, not 16×; the extrapolation would overshoot by
+//! several times its own size, and e_i overestimates the N map's error. Each e_i must meet its
+//! requirement: the target
 //! ([`Monodromy::with_target`], times |ln|μ_i|| beyond 1), [`RELATIVE`]·|ln|μ_i|| nearer the unit
 //! circle, but not below the floor ([`Monodromy::with_floor`]): far from the circle only the
 //! label matters, near it the location of a stability change does (the locator's trial points
@@ -71,9 +77,10 @@ pub const RELATIVE: f64 = 1e-2;
 /// Fewest RK4 steps per period.
 pub const MIN_STEPS: usize = 32;
 
-/// Fewest RK4 steps per period per unit of ρT: hρ ≤ 1/4 on the finer map and 1/2 on the coarser,
-/// where the O(h⁴) term leads (at hρ ≈ 0.6 the error of the linear oscillator was seen to change
-/// sign between N/2 and N, and Richardson to underestimate it 15 times).
+/// Fewest RK4 steps per period per unit of ρT: hρ ≤ 1/4 on the finer map, where the O(h⁴) term
+/// leads, and 1/2 on the coarser (at hρ ≈ 0.6 the error of the linear oscillator was seen to
+/// change sign between N/2 and N, and Richardson to underestimate it 15 times). A pair is
+/// extrapolated only when the coarser map, too, keeps hρ ≤ 1/4 (module documentation).
 pub const ASYMPTOTIC: f64 = 4.0;
 
 /// Floquet multipliers of the orbits of one harmonic balance by the monodromy matrix.
@@ -120,10 +127,11 @@ impl std::fmt::Debug for Pool {
 /// The multipliers of one orbit and how they were obtained.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MonodromyResult {
-    /// The 2n multipliers μ_i (re, im), their moduli extrapolated (module documentation).
+    /// The 2n multipliers μ_i (re, im), their moduli extrapolated where `extrapolated`
+    /// (module documentation).
     pub multipliers: Vec<(f64, f64)>,
     /// Richardson estimate e_i of the RK4 error of the N-step map's ln|μ_i| (N against the last
-    /// coarser N); the reported ln|μ_i| lies e_i from it.
+    /// coarser N); an extrapolated ln|μ_i| lies e_i from it.
     pub discretisation: Vec<f64>,
     /// Rounding term r_i = 2M·ε·‖Φ‖_F/|λ_i| of ln|μ_i| (M = 2n; doubled for the squared
     /// half-period eigenvalue λ_i).
@@ -132,6 +140,9 @@ pub struct MonodromyResult {
     pub steps: usize,
     /// Whether Φ(T) = Φ(T/2)² was used (half-wave symmetry held at every node).
     pub half_wave: bool,
+    /// Whether the moduli are Richardson-extrapolated (both maps at hρ ≤ 1/4), or the N-step
+    /// map's own.
+    pub extrapolated: bool,
     /// Period T = 2π/Ω.
     pub period: f64,
     /// The rate ρ of the fastest linearised motion the a-priori choice of N used.
@@ -252,8 +263,15 @@ impl<L: ForceLaw> Monodromy<L> {
         let mut refinements = 0;
         loop {
             let values = eigenvalues(&fine);
-            let (multipliers, discretisation, rounding) =
-                richardson(&fine, half_wave, &values, &coarse_values, ratio);
+            // Extrapolated only where the coarser map, too, takes the O(h⁴) regime's steps.
+            let asymptotic = steps as f64 / ratio >= ASYMPTOTIC * rate * period;
+            let (multipliers, discretisation, rounding) = richardson(
+                &fine,
+                half_wave,
+                &values,
+                &coarse_values,
+                (ratio, asymptotic),
+            );
             // The largest factor by which an error exceeds its requirement.
             let excess = multipliers
                 .iter()
@@ -267,6 +285,7 @@ impl<L: ForceLaw> Monodromy<L> {
                     rounding,
                     steps,
                     half_wave,
+                    extrapolated: asymptotic,
                     period,
                     rate,
                 };
@@ -345,13 +364,15 @@ type Estimates = (Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
 /// The multipliers of the map `phi` (eigenvalues `values`; squared when `half_wave`, Φ = Φ(T/2))
 /// with their Richardson estimates against the eigenvalues `coarse` of the map with `ratio` times
 /// fewer steps, e_i = |ln|λ_i| − ln|λ_i^coarse||/(ratio⁴ − 1) (the nearest coarse eigenvalue), and
-/// their rounding terms 2M·ε·‖Φ‖_F/|λ_i|; both doubled for a squared eigenvalue.
+/// their rounding terms 2M·ε·‖Φ‖_F/|λ_i|; both doubled for a squared eigenvalue. The moduli are
+/// extrapolated by e_i towards the limit when the pair is `asymptotic` (module documentation),
+/// else the finer map's eigenvalues are reported.
 fn richardson(
     phi: &DMatrix<f64>,
     half_wave: bool,
     values: &[(f64, f64)],
     coarse: &[(f64, f64)],
-    ratio: f64,
+    (ratio, asymptotic): (f64, bool),
 ) -> Estimates {
     let power = if half_wave { 2.0 } else { 1.0 };
     let m = phi.nrows();
@@ -370,7 +391,7 @@ fn richardson(
             .unwrap_or((f64::NAN, f64::NAN));
         // The extrapolated log-modulus: ln|λ| + (ln|λ| − ln|λ_coarse|)/(ratio⁴ − 1).
         let correction = (log(lambda) - log(nearest)) / (ratio.powi(4) - 1.0);
-        let scale = if correction.is_finite() {
+        let scale = if asymptotic && correction.is_finite() {
             correction.exp()
         } else {
             1.0
@@ -1075,7 +1096,7 @@ mod tests {
 
     /// For an odd law (even slope) on an odd-only orbit K(t̄ + T/2) = K(t̄), and Φ(T/2)² is the
     /// whole-period map of the same RK4 steps; for a law with an even part it is not used. The
-    /// reported ln|μ_i| is the extrapolated one, which lies exactly e_i from the map's own.
+    /// reported ln|μ_i| is the map's own, or, extrapolated, exactly e_i from it.
     #[test]
     fn half_wave_shortcut_only_where_exact() {
         for (q, symmetric) in [(0.0, true), (0.4, false)] {
@@ -1095,9 +1116,11 @@ mod tests {
             reported.sort_by(|a, b| a.0.total_cmp(&b.0));
             for (&(a, e), b) in reported.iter().zip(&full) {
                 assert!(e < 1e-3, "q = {q}: e {e:e}");
+                let shift = if result.extrapolated { e } else { 0.0 };
                 assert!(
-                    ((a - b).abs() - e).abs() < 1e-10,
-                    "q = {q}: {a} vs {b}, e {e:e}"
+                    ((a - b).abs() - shift).abs() < 1e-10,
+                    "q = {q}: {a} vs {b}, e {e:e}, extrapolated {}",
+                    result.extrapolated
                 );
             }
         }

@@ -39,46 +39,55 @@ pub fn relative_correction<L: ForceLaw>(
         .collect();
     let coefficients = layout.coefficients();
     let mut force = vec![Complex::new(0.0, 0.0); orders.len() * n];
-    let mut mean_k = DMatrix::<f64>::zeros(n, n);
+    let mut mean_slope = vec![0.0; m];
     let (mut x, mut fr) = (vec![0.0; n], vec![0.0; n]);
+    // e^{ikθ} for k = 0..=2H + 1 at the sample's θ, by powers of e^{iθ}.
+    let mut phasor = vec![Complex::new(1.0, 0.0); top + 1];
     for s in 0..samples {
-        let theta = TAU * s as f64 / samples as f64;
+        let unit = Complex::from_polar(1.0, TAU * s as f64 / samples as f64);
+        for k in 1..=top {
+            phasor[k] = phasor[k - 1] * unit;
+        }
         x.fill(0.0);
         for (b, c) in coefficients.iter().enumerate() {
-            let (sin, cos) = (c.order() as f64 * theta).sin_cos();
             let basis = match c {
                 Coefficient::Constant => 1.0,
-                Coefficient::Cos(_) => cos,
-                Coefficient::Sin(_) => sin,
+                Coefficient::Cos(k) => phasor[*k].re,
+                Coefficient::Sin(k) => phasor[*k].im,
             };
             for d in 0..n {
                 x[d] += basis * u[b * n + d];
             }
         }
         fr.fill(0.0);
-        for i in 0..m {
+        for (i, slope) in mean_slope.iter_mut().enumerate() {
             let delta: f64 = (0..n).map(|d| j[(i, d)] * x[d]).sum();
-            let (f, slope) = (law.force(i, delta), law.stiffness(i, delta));
+            let f = law.force(i, delta);
+            *slope += law.stiffness(i, delta);
             for r in 0..n {
                 fr[r] += j[(i, r)] * f;
-                for c in 0..n {
-                    mean_k[(r, c)] += j[(i, r)] * slope * j[(i, c)];
-                }
             }
         }
         for (o, &k) in orders.iter().enumerate() {
-            let phase = Complex::from_polar(2.0 / samples as f64, -(k as f64) * theta);
+            let phase = phasor[k].conj() * (2.0 / samples as f64);
             for d in 0..n {
                 force[o * n + d] += phase * (system.scaling[d] * fr[d]);
             }
         }
     }
+    // ⟨K⟩ = D Σ_i ⟨f_i'⟩ J_i J_iᵀ.
+    let mean_k = DMatrix::from_fn(n, n, |r, c| {
+        (0..m)
+            .map(|i| j[(i, r)] * j[(i, c)] * mean_slope[i])
+            .sum::<f64>()
+            / samples as f64
+    });
     let zeta = |d: usize| operating.zeta.unwrap_or(system.zeta[d]);
     let mut correction = 0.0;
     for (o, &k) in orders.iter().enumerate() {
         let w = k as f64 * operating.omega;
         let a = DMatrix::from_fn(n, n, |r, c| {
-            let mean = Complex::new(system.scaling[r] * mean_k[(r, c)] / samples as f64, 0.0);
+            let mean = Complex::new(system.scaling[r] * mean_k[(r, c)], 0.0);
             match r == c {
                 true => mean + Complex::new(-w * w, 2.0 * zeta(r) * w),
                 false => mean,

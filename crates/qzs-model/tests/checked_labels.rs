@@ -11,10 +11,9 @@ use common::paper_request;
 use continuation::{Branch, SpecialKind, Stability};
 use periodic::provider::FloquetMethod;
 use qzs_model::response::document::WarningDoc;
-use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+use qzs_model::response::request::{Harmonics, Model, TraceRequest};
 use qzs_model::response::trace::{trace, Hooks};
 use qzs_model::stability::confirm::{shoot, ShootingSettings};
-use qzs_model::stability::Landings;
 use qzs_model::strut_model::StrutModel;
 use rayon::prelude::*;
 
@@ -27,27 +26,14 @@ const SAMPLES: usize = 60;
 const NEAR_CHANGE: f64 = 5e-3;
 
 fn strut_request(h: usize) -> TraceRequest {
-    TraceRequest {
-        model: Model::Strut {
-            model: StrutModel {
-                force: 0.5,
-                ..StrutModel::default()
-            },
-            source: "test".into(),
+    let model = Model::Strut {
+        model: StrutModel {
+            force: 0.5,
+            ..StrutModel::default()
         },
-        overrides: Default::default(),
-        from: 0.2,
-        to: 3.0,
-        harmonics: Harmonics::Fixed(h),
-        even: false,
-        kinematics: StrutKinematics::Small,
-        stability: true,
-        floquet: None,
-        landings: Landings::None,
-        linear_counterpart: false,
-        time_domain_points: None,
-        settings: continuation::Settings::default(),
-    }
+        source: "test".into(),
+    };
+    TraceRequest::new(model, (0.2, 3.0), Harmonics::Fixed(h))
 }
 
 /// What the check of one trace found.

@@ -263,3 +263,56 @@ fn exact_kinematics_are_followed() {
     println!("small vs exact kinematics at Ω = 2: max |Δ ln|μ|| = {gap:.2e}");
     assert!(gap < 1e-4 && gap > 0.0, "{gap:e}");
 }
+
+/// Hexapod, ζ = 0.01, H = 17, Ω 0.045 → 0.08 (the low range, where T and ρT are largest): at the
+/// default target most first pairs sit at the bound N = 4ρT, and there det Φ (known exactly from
+/// Liouville's formula) shows the N/2 map outside the O(h⁴) regime, its error more than 16× the
+/// N map's (measured 18× to 1729×, median 77×, on every 10th point). Such a pair is not
+/// extrapolated, and the sampled points' multipliers meet Liouville's formula to 1e-4 without
+/// integrating again.
+#[test]
+fn first_pairs_at_the_bound_report_the_finer_map_and_meet_liouville() {
+    use qzs_model::response::request::{Harmonics, Model, TraceRequest};
+    let mut params = Params::paper();
+    params.zeta = [0.01; 6];
+    let hb = HarmonicBalance::new(platform(&params), odd(17)).unwrap();
+    // The workflow's entry (from below the range) and windowed run, without stability.
+    let model = Model::Hexapod {
+        params,
+        source: "paper".into(),
+    };
+    let request = TraceRequest {
+        stability: false,
+        ..TraceRequest::new(model, (0.045, 0.08), Harmonics::Fixed(17))
+    };
+    let branch = qzs_model::response::trace::trace(&request, Default::default())
+        .unwrap()
+        .branch;
+    let mono = Monodromy::new(&hb);
+    let det_error = |x: &[f64], omega: f64, steps: usize, log: f64| {
+        let m = mono.multipliers(x, &hb.operating_at(omega), steps);
+        (m.iter().map(|z| z.0.hypot(z.1).ln()).sum::<f64>() - log).abs()
+    };
+    let (mut at_bound, mut falls) = (0, Vec::new());
+    for p in branch.points.iter().step_by(10) {
+        let op = hb.operating_at(p.lambda);
+        let log = periodic::liouville::log_product(&hb, &p.x, &op);
+        let result = mono.analyse(&p.x, &op);
+        let residual = periodic::liouville::residual(&result.multipliers, log);
+        assert!(residual < 1e-4, "Ω = {}: Liouville {residual:e}", p.lambda);
+        if result.extrapolated {
+            continue;
+        }
+        at_bound += 1;
+        let n = result.steps;
+        falls.push(det_error(&p.x, p.lambda, n / 2, log) / det_error(&p.x, p.lambda, n, log));
+    }
+    falls.sort_by(f64::total_cmp);
+    let (least, median) = (falls[0], falls[falls.len() / 2]);
+    println!(
+        "{at_bound} first pairs not extrapolated; det error fell {least:.0}× to {:.0}×, median {median:.0}×",
+        falls[falls.len() - 1]
+    );
+    assert!(at_bound >= 10, "{at_bound}");
+    assert!(least > 16.0 && median > 32.0, "{falls:?}");
+}

@@ -203,6 +203,28 @@ pub fn check_range(from: f64, to: f64) -> Result<(), ResponseError> {
 }
 
 impl TraceRequest {
+    /// The request of `model` from `from` to `to` at `harmonics`, with the CLI's defaults: no
+    /// overrides, odd harmonics, small kinematics, stability by the default method with the
+    /// exits of the predicted jumps only, no linear counterpart or time-domain sweeps, the
+    /// engine's default settings.
+    pub fn new(model: Model, (from, to): (f64, f64), harmonics: Harmonics) -> Self {
+        TraceRequest {
+            model,
+            overrides: Overrides::default(),
+            from,
+            to,
+            harmonics,
+            even: false,
+            kinematics: StrutKinematics::Small,
+            stability: true,
+            floquet: None,
+            landings: Landings::None,
+            linear_counterpart: false,
+            time_domain_points: None,
+            settings: Settings::default(),
+        }
+    }
+
     /// Checks the request: the range ([`check_range`]), then the kinematics and the linear
     /// counterpart against the model. The settings are checked by the engine, the harmonics by
     /// the balance.
