@@ -845,3 +845,74 @@ fn zero_and_absent_forcing_give_finite_outputs_for_every_dof() {
         }
     }
 }
+
+/// `--set` changes numeric values of the file by their TOML paths: duffing.toml with the forcing
+/// 0.5 and k₃ = 2 set gives the special points of `--model strut --force 0.5 --k3 2` to 1e-12,
+/// and the document records the settings and the file as set. A path the file does not have, a
+/// non-numeric value, or `--set` without a model file: one line naming it, nothing written.
+#[test]
+fn set_overrides_numbers_of_the_file_by_their_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = arg(&model("duffing.toml"));
+    let range = ["--from", "0.2", "--to", "3", "--harmonics", "3"];
+    let set = [
+        "--set",
+        "forcing.cos.0=0.5",
+        "--set",
+        "nonlinear.0.coefficients.3=2",
+    ];
+    let file_args = [&["trace", "--model-file", &file][..], &set, &range];
+    ok_in(
+        dir.path(),
+        &[&file_args.concat()[..], &["--out", "f.json"]].concat(),
+    );
+    let strut = ["trace", "--model", "strut", "--force", "0.5", "--k3", "2"];
+    ok_in(
+        dir.path(),
+        &[&strut[..], &range, &["--out", "s.json"]].concat(),
+    );
+    let (set_doc, strut_doc) = (
+        json(&dir.path().join("f.json")),
+        json(&dir.path().join("s.json")),
+    );
+    assert_eq!(fold_omegas(&set_doc).len(), 4);
+    assert_same_points(
+        &special_points(&set_doc),
+        &special_points(&strut_doc),
+        1e-12,
+    );
+    let provenance = &set_doc["provenance"];
+    assert_eq!(
+        provenance["overrides"]["set"],
+        serde_json::json!(["forcing.cos.0=0.5", "nonlinear.0.coefficients.3=2"])
+    );
+    assert_eq!(
+        provenance["model_file"]["forcing"]["cos"],
+        serde_json::json!([0.5])
+    );
+    let cases: [(&[&str], &str); 3] = [
+        (
+            &["--model-file", &file, "--set", "forcing.sin.0=1"],
+            "error: --set forcing.sin.0: forcing has no key `sin` (its keys: cos)",
+        ),
+        (
+            &["--model-file", &file, "--set", "name=1"],
+            "error: --set name: is a string, not a number",
+        ),
+        (
+            &["--set", "zeta=0.1"],
+            "error: --set: only with --model-file",
+        ),
+    ];
+    for (args, message) in cases {
+        let out = run_in(
+            dir.path(),
+            &[&["trace"][..], args, &range, &["--out", "bad.json"]].concat(),
+        );
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(stderr.starts_with(message), "{stderr}");
+        assert!(!dir.path().join("bad.json").exists());
+    }
+}

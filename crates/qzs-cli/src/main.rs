@@ -85,6 +85,12 @@ pub struct ModelArgs {
     /// M ü + C u̇ + K u + Σ w f(w·u, w·u̇) = F cos Ωt, instead of --model.
     #[arg(long, value_name = "FILE")]
     pub model_file: Option<PathBuf>,
+    /// Only with --model-file: replace the numeric value at a TOML path of the file before it is
+    /// read (keys and 0-based indices joined by `.`), e.g. `--set nonlinear.0.coefficients.3=0.8`
+    /// or `--set forcing.cos.1=0.2`; repeatable, applied in order, recorded in the output's
+    /// provenance (overrides.set)
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_negative_numbers = true)]
+    pub set: Vec<qzs_model::model_file::Setting>,
 }
 
 impl ModelArgs {
@@ -101,6 +107,7 @@ impl ModelArgs {
             k3: None,
             force: None,
             model_file: None,
+            set: Vec::new(),
         }
     }
 }

@@ -28,6 +28,7 @@ fn request(h: usize, stability: bool, floquet: Option<FloquetMethod>) -> TraceRe
             k1: None,
             k3: None,
             force: None,
+            set: Vec::new(),
         },
         from: 0.2,
         to: 3.0,

@@ -359,6 +359,7 @@ fn a_table_or_gap_model_needs_the_even_harmonics() {
             k1: None,
             k3: None,
             force: None,
+            set: Vec::new(),
         },
         from: 0.5,
         to: 2.0,

@@ -153,6 +153,12 @@ pub fn model(args: &ModelArgs) -> Result<Model, CliError> {
     if let Some(path) = &args.model_file {
         return model_file(args, path);
     }
+    if !args.set.is_empty() {
+        return Err(CliError::arg(
+            "--set",
+            "only with --model-file (the built-in models have their own options)",
+        ));
+    }
     let only_strut = [
         ("--k1", args.k1),
         ("--k3", args.k3),
@@ -191,9 +197,11 @@ fn model_file(args: &ModelArgs, path: &Path) -> Result<Model, CliError> {
     }
     let source = path.display().to_string();
     // Errors about the whole file (unreadable, a syntax error) already name it.
-    let model = ModelFile::from_path(path).map_err(|e| match e.key == source {
-        true => CliError::arg("--model-file", e),
-        false => CliError::arg("--model-file", format!("{source}: {e}")),
+    // A setting the file cannot take is `--set KEY`'s error.
+    let model = ModelFile::from_path_with(path, &args.set).map_err(|e| match e.key.as_str() {
+        key if key == source => CliError::arg("--model-file", e),
+        key if key.starts_with("--set ") => CliError::arg(key, e.message),
+        _ => CliError::arg("--model-file", format!("{source}: {e}")),
     })?;
     Ok(Model::File { model, source })
 }
@@ -263,6 +271,7 @@ pub fn overrides(args: &ModelArgs) -> Overrides {
         k1: args.k1,
         k3: args.k3,
         force: args.force,
+        set: args.set.iter().map(ToString::to_string).collect(),
     }
 }
 

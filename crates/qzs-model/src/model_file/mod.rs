@@ -7,14 +7,18 @@
 //!   [`periodic::law::ForceLaw`].
 //! - [`validate`]: the checks of every key.
 //! - [`build`]: the system, the linear matrices as element networks.
+//! - [`settings`]: `--set KEY=VALUE`, a numeric value replaced at its TOML path.
 
 pub mod build;
 pub mod elements;
 pub mod spec;
 pub mod validate;
 
+pub mod settings;
+
 use elements::FileLaw;
 use periodic::system::SecondOrderSystem;
+pub use settings::Setting;
 use spec::Spec;
 use std::path::Path;
 
@@ -34,6 +38,7 @@ pub struct ModelFileError {
 pub struct ModelFile {
     spec: Spec,
     system: SecondOrderSystem<FileLaw>,
+    settings: Vec<Setting>,
 }
 
 impl ModelFile {
@@ -43,15 +48,46 @@ impl ModelFile {
     /// [`ModelFileError`] naming the file when it cannot be read, else as
     /// [`ModelFile::from_toml_str`] / [`ModelFile::from_json_str`].
     pub fn from_path(path: &Path) -> Result<ModelFile, ModelFileError> {
+        Self::from_path_with(path, &[])
+    }
+
+    /// Reads a model file with `settings` applied ([`settings`]): each replaces a numeric value
+    /// at its TOML path before the file is validated.
+    ///
+    /// # Errors
+    /// As [`ModelFile::from_path`]; a setting whose path the file does not have, or whose value
+    /// there is not a number ([`settings::apply`]).
+    pub fn from_path_with(path: &Path, settings: &[Setting]) -> Result<ModelFile, ModelFileError> {
         let source = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| ModelFileError {
             key: source.clone(),
             message: format!("cannot read: {e}"),
         })?;
-        match path.extension().and_then(|e| e.to_str()) {
-            Some("json") => Self::from_json_str(&text, &source),
-            _ => Self::from_toml_str(&text, &source),
+        let json = path.extension().and_then(|e| e.to_str()) == Some("json");
+        if settings.is_empty() {
+            return match json {
+                true => Self::from_json_str(&text, &source),
+                false => Self::from_toml_str(&text, &source),
+            };
         }
+        let mut value: serde_json::Value = match json {
+            true => serde_json::from_str(&text).map_err(|e| ModelFileError {
+                key: source.clone(),
+                message: format!(
+                    "malformed JSON: {}",
+                    crate::params::plain_json_message(&e.to_string())
+                ),
+            })?,
+            false => toml::from_str(&text).map_err(|e| syntax(&text, &source, &e))?,
+        };
+        settings::apply(&mut value, settings)?;
+        let spec: Spec = serde_path_to_error::deserialize(value).map_err(|e| ModelFileError {
+            key: e.path().to_string(),
+            message: crate::params::plain_json_message(&e.into_inner().to_string()),
+        })?;
+        let mut model = Self::from_spec(spec)?;
+        model.settings = settings.to_vec();
+        Ok(model)
     }
 
     /// Parses and validates TOML text; `source` names it in syntax errors.
@@ -109,12 +145,21 @@ impl ModelFile {
     /// As [`build::system`].
     pub fn from_spec(spec: Spec) -> Result<ModelFile, ModelFileError> {
         let system = build::system(&spec)?;
-        Ok(ModelFile { spec, system })
+        Ok(ModelFile {
+            spec,
+            system,
+            settings: Vec::new(),
+        })
     }
 
-    /// The spec as written.
+    /// The spec as written, with the settings applied.
     pub fn spec(&self) -> &Spec {
         &self.spec
+    }
+
+    /// The settings applied to the file as read ([`ModelFile::from_path_with`]).
+    pub fn settings(&self) -> &[Setting] {
+        &self.settings
     }
 
     /// The system's name.

@@ -502,6 +502,9 @@ pub struct Overrides {
     /// `--force` (strut model).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub force: Option<f64>,
+    /// `--set KEY=VALUE` (model files), in the order applied.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub set: Vec<String>,
 }
 
 /// Quantities derived from the parameter set.
@@ -956,6 +959,7 @@ mod tests {
                     k1: None,
                     k3: None,
                     force: None,
+                    set: Vec::new(),
                 },
                 parameters: Some(Params::paper()),
                 derived: Some(Derived {
