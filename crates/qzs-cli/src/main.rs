@@ -5,6 +5,7 @@
 mod atomic;
 mod commands;
 mod error;
+mod figures;
 mod output;
 mod plot;
 mod progress;

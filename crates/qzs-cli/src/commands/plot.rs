@@ -23,7 +23,7 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         .collect::<Result<Vec<_>, CliError>>()?;
     let doc = merge("FILE", docs)?;
     let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
-    let bytes = crate::plot::render_document(&doc, &dofs, !args.no_linear, format)?;
+    let bytes = crate::figures::render_document(&doc, &dofs, !args.no_linear, format)?;
     let mut staged = Staged::default();
     staged.stage("--out", &args.out, &bytes)?;
     staged.commit()

@@ -1,8 +1,7 @@
-//! What the tool writes beside the JSON document (qzs_model::response::document): CSV ([`csv`]),
-//! the figure document ([`figure`]) and the terminal summary ([`summary`]), with number
-//! formatting shared by them ([`mod@format`]).
+//! What the tool writes beside the JSON document (qzs_model::response::document): CSV ([`csv`])
+//! and the terminal summary ([`summary`]), with number formatting shared by them
+//! ([`mod@format`]). Figures and their files are in `crate::figures`.
 
 pub mod csv;
-pub mod figure;
 pub mod format;
 pub mod summary;

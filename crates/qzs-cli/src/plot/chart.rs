@@ -8,10 +8,9 @@
 //! outside the plotting area, so polylines are clipped to it ([`clip`]) and markers outside it
 //! dropped; hollow triangles and diamonds are paths (its triangle marker is always filled).
 //! Each part is recognisable in the SVG by its colour: the plotting areas' frames `#888888`, the
-//! legend's box `#BBBBBB`, the fold bands black at opacity 0.05.
+//! legend's box `#BBBBBB`, the shaded bands black at opacity 0.05.
 
-use super::model::{Entry, Figure, Layer, Panel, Sample};
-use super::styles::{self, LineClass, Marker, Rgb};
+use super::scene::{Entry, Figure, LineClass, Look, Marker, Panel, Rgb};
 use super::text::{self, Style};
 use super::ticks::Axis;
 use plotters::coord::Shift;
@@ -36,6 +35,14 @@ const GREYS: [Rgb; 4] = [
     Rgb(0x88, 0x88, 0x88),
     Rgb(0xBB, 0xBB, 0xBB),
 ];
+/// Colour of the tick labels.
+const TICK_COLOUR: Rgb = Rgb(0x44, 0x44, 0x44);
+/// The line y = 0.
+const REFERENCE: Look = Look::Line {
+    class: LineClass::Solid,
+    colour: Rgb(0xAA, 0xAA, 0xAA),
+    width: 1,
+};
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
@@ -108,28 +115,38 @@ fn marker(area: &Area, marker: Marker, (x, y): (i32, i32), colour: Rgb) -> Resul
     .map_err(fail)
 }
 
-/// A polyline through pixels `pts` of `area` in line class `class`: plotters' path, dashed path
-/// (what its `LineSeries` and `DashedLineSeries` draw) or dotted path of small filled circles.
-fn line(
-    area: &Area,
-    class: LineClass,
-    pts: Vec<(i32, i32)>,
-    style: ShapeStyle,
-) -> Result<(), String> {
-    let dot = style.filled();
-    match class {
-        LineClass::Solid => area.draw(&PathElement::new(pts, style)),
-        LineClass::Dashed => area.draw(&DashedPathElement::new(pts, DASH.0, DASH.1, style)),
-        LineClass::Dotted => area.draw(&DottedPathElement::new(pts, 0, DASH.2, move |c| {
-            Circle::new(c, 1, dot)
-        })),
+/// Pixels `px` of `root` drawn in `look`: a polyline (plotters' path, dashed path, or dotted
+/// path of small filled circles), a marker at each, or a filled polygon.
+fn draw(root: &Area, look: Look, px: Vec<(i32, i32)>) -> Result<(), String> {
+    match look {
+        Look::Line {
+            class,
+            colour,
+            width,
+        } => {
+            let style = stroke(colour, width);
+            let dot = style.filled();
+            match class {
+                LineClass::Solid => root.draw(&PathElement::new(px, style)),
+                LineClass::Dashed => root.draw(&DashedPathElement::new(px, DASH.0, DASH.1, style)),
+                LineClass::Dotted => root.draw(&DottedPathElement::new(px, 0, DASH.2, move |c| {
+                    Circle::new(c, 1, dot)
+                })),
+            }
+            .map_err(fail)
+        }
+        Look::Markers { marker: m, colour } => {
+            px.into_iter().try_for_each(|p| marker(root, m, p, colour))
+        }
+        Look::Area { colour, opacity } => root
+            .draw(&Polygon::new(px, rgb(colour).mix(opacity).filled()))
+            .map_err(fail),
     }
-    .map_err(fail)
 }
 
-/// One panel in the cell `area`.
+/// One panel in the cell `area` of `root`.
 fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
-    let (cw, _) = area.dim_in_pixel();
+    let (cw, ch) = area.dim_in_pixel();
     let (x, y) = (
         Axis {
             scale: p.x_scale,
@@ -142,19 +159,18 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
     );
     let ((u0, u1), (v0, v1)) = (x.ends(), y.ends());
     let (l, r, t, b) = INSET;
-    let caption = text::fitting(
-        &p.title,
-        Style {
-            anchor: 0.5,
-            ..Style::new(SIZES.1)
-        },
-        f64::from(cw) - 12.0,
-    );
-    let (pw, ph) = (
+    let (left, top, pw, ph) = (
+        f64::from(l),
+        f64::from(t),
         f64::from(cw - l - r),
-        f64::from(area.dim_in_pixel().1 - t - b),
+        f64::from(ch - t - b),
     );
-    text::draw(area, &p.title, (f64::from(l) + pw / 2.0, 15.0), caption)?;
+    let centred = |size| Style {
+        anchor: 0.5,
+        ..Style::new(size)
+    };
+    let caption = text::fitting(&p.title, centred(SIZES.1), f64::from(cw) - 12.0);
+    text::draw(area, &p.title, (left + pw / 2.0, 15.0), caption)?;
     let mut chart = ChartBuilder::on(area)
         .margin_top(t)
         .margin_right(r)
@@ -162,13 +178,9 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
         .y_label_area_size(l)
         .build_cartesian_2d(x.coord(), y.coord())
         .map_err(fail)?;
-    let ticks = Style {
-        colour: Rgb(0x44, 0x44, 0x44),
-        ..Style::new(SIZES.2)
-    };
-    let tick_font = (text::FAMILY, SIZES.2 * 1.24)
+    let tick_font = (text::FAMILY, SIZES.2 * text::SVG_SIZE)
         .into_font()
-        .color(&rgb(ticks.colour));
+        .color(&rgb(TICK_COLOUR));
     let (x_label, y_label) = (|u: &f64| x.label(*u), |v: &f64| y.label(*v));
     chart
         .configure_mesh()
@@ -181,84 +193,49 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
         .y_label_formatter(&y_label)
         .draw()
         .map_err(fail)?;
-    chart
-        .plotting_area()
+    let plotting = chart.plotting_area();
+    plotting
         .draw(&Rectangle::new([(u0, v0), (u1, v1)], stroke(GREYS[2], 1)))
         .map_err(fail)?;
-    let axis = Style {
-        anchor: 0.5,
-        ..Style::new(SIZES.3)
-    };
-    let (left, top) = (f64::from(l), f64::from(t));
+    let axis = centred(SIZES.3);
+    let x_title = text::fitting(&p.x_label, axis, pw);
     text::draw(
         area,
         &p.x_label,
         (left + pw / 2.0, top + ph + 30.0),
-        text::fitting(&p.x_label, axis, pw),
+        x_title,
     )?;
-    let upwards = Style {
+    let y_title = Style {
         upwards: true,
         ..text::fitting(&p.y_label, axis, ph)
     };
-    text::draw(area, &p.y_label, (12.0, top + ph / 2.0), upwards)?;
-    if let Some((lo, hi)) = p.fold_band {
+    text::draw(area, &p.y_label, (12.0, top + ph / 2.0), y_title)?;
+    if let Some((lo, hi)) = p.band {
         let band = Rectangle::new([(x.at(lo), v0), (x.at(hi), v1)], BLACK.mix(0.05).filled());
-        chart.plotting_area().draw(&band).map_err(fail)?;
+        plotting.draw(&band).map_err(fail)?;
     }
+    let to_px = |pts: &[(f64, f64)]| pts.iter().map(|q| chart.backend_coord(q)).collect();
     if p.zero_line && v0 < 0.0 && v1 > 0.0 {
-        let ends = vec![
-            chart.backend_coord(&(u0, 0.0)),
-            chart.backend_coord(&(u1, 0.0)),
-        ];
-        line(
-            root,
-            LineClass::Solid,
-            ends,
-            stroke(styles::REFERENCE_COLOUR, 1),
-        )?;
+        draw(root, REFERENCE, to_px(&[(u0, 0.0), (u1, 0.0)]))?;
     }
     let inside = |&(u, v): &(f64, f64)| u >= u0 && u <= u1 && v >= v0 && v <= v1;
     for layer in &p.layers {
-        match layer {
-            Layer::Line {
-                vertices,
-                colour,
-                width,
-            } => {
-                for (class, pts) in styles::split(vertices) {
-                    let pts: Vec<(f64, f64)> =
-                        pts.iter().map(|&(a, b)| (x.at(a), y.at(b))).collect();
-                    for part in clip(&pts, (u0, u1), (v0, v1)) {
-                        let px = part.iter().map(|q| chart.backend_coord(q)).collect();
-                        line(root, class, px, stroke(*colour, *width))?;
-                    }
+        let pts: Vec<(f64, f64)> = layer
+            .points
+            .iter()
+            .map(|&(a, b)| (x.at(a), y.at(b)))
+            .collect();
+        match layer.look {
+            Look::Line { .. } => {
+                for part in clip(&pts, (u0, u1), (v0, v1)) {
+                    draw(root, layer.look, to_px(&part))?;
                 }
             }
-            Layer::Area {
-                vertices,
-                colour,
-                opacity,
-            } => {
-                let pts: Vec<(f64, f64)> =
-                    vertices.iter().map(|&(a, b)| (x.at(a), y.at(b))).collect();
-                chart
-                    .plotting_area()
-                    .draw(&Polygon::new(pts, rgb(*colour).mix(*opacity)))
-                    .map_err(fail)?;
+            Look::Markers { .. } => {
+                let inner: Vec<(f64, f64)> = pts.into_iter().filter(inside).collect();
+                draw(root, layer.look, to_px(&inner))?;
             }
-            Layer::Markers {
-                marker: m,
-                points,
-                colour,
-            } => {
-                for q in points
-                    .iter()
-                    .map(|&(a, b)| (x.at(a), y.at(b)))
-                    .filter(inside)
-                {
-                    marker(root, *m, chart.backend_coord(&q), *colour)?;
-                }
-            }
+            Look::Area { .. } => draw(root, layer.look, to_px(&pts))?,
         }
     }
     Ok(())
@@ -286,26 +263,18 @@ fn legend(root: &Area, entries: &[Entry], (x0, y0): (i32, i32)) -> Result<(), St
         .map_err(fail)?;
     root.draw(&Rectangle::new([(x0, y0), corner], stroke(GREYS[3], 1)))
         .map_err(fail)?;
+    let s = sample as i32;
     for (k, e) in entries.iter().enumerate() {
-        let y = y0 + (pad + step * k as u32 + step / 2) as i32;
-        let x = x0 + pad as i32;
-        match e.sample {
-            Sample::Line {
-                class,
-                colour,
-                width,
-            } => {
-                let pts = vec![(x, y), (x + sample as i32, y)];
-                line(root, class, pts, stroke(colour, width))?;
-            }
-            Sample::Marker { marker: m, colour } => {
-                marker(root, m, (x + sample as i32 / 2, y), colour)?
-            }
-            Sample::Area { colour, opacity } => {
-                let square = Rectangle::new(
-                    [(x, y - 5), (x + sample as i32, y + 5)],
-                    rgb(colour).mix(opacity).filled(),
-                );
+        let (x, y) = (
+            x0 + pad as i32,
+            y0 + (pad + step * k as u32 + step / 2) as i32,
+        );
+        match e.look {
+            Look::Line { .. } => draw(root, e.look, vec![(x, y), (x + s, y)])?,
+            Look::Markers { .. } => draw(root, e.look, vec![(x + s / 2, y)])?,
+            Look::Area { colour, opacity } => {
+                let fill = rgb(colour).mix(opacity).filled();
+                let square = Rectangle::new([(x, y - 5), (x + s, y + 5)], fill);
                 root.draw(&square).map_err(fail)?;
             }
         }

@@ -1,22 +1,15 @@
-//! Plots, SVG, PNG or an interactive HTML page by the output file's extension. Every static plot
-//! is a [`Figure`] ([`model`]), made from a trace or sweep document ([`document`]) or a figure
-//! document ([`figure`]), drawn as SVG by plotters ([`chart`]) and rasterised from that SVG by
-//! resvg ([`raster`]), so both formats show the same picture. The HTML page ([`html`]) is made from
-//! the trace or sweep document itself, with every number a hover readout needs.
+//! The drawing layer: a [`Figure`] ([`scene`]) drawn as SVG by plotters ([`chart`]) and
+//! rasterised from that SVG by resvg ([`raster`]), so both formats show the same picture. It
+//! knows no document: what each figure shows is built in `crate::figures`.
 
 pub mod chart;
-pub mod document;
-pub mod figure;
-pub mod html;
-pub mod map;
-pub mod model;
 mod raster;
-pub mod styles;
+pub mod scene;
 pub mod text;
 pub mod ticks;
 
 use crate::error::CliError;
-pub use model::Figure;
+pub use scene::{Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 use std::path::Path;
 
 /// Output format of a plot.
@@ -36,23 +29,6 @@ pub fn format_of(arg: &str, path: &Path) -> Result<Format, CliError> {
         "svg" => Ok(Format::Svg),
         "png" => Ok(Format::Png),
         _ => Ok(Format::Html),
-    }
-}
-
-/// The bytes of the plot of `dofs` of a trace or sweep document in `format`; `linear` adds the
-/// linear counterpart when the document holds it.
-///
-/// # Errors
-/// When rasterising fails.
-pub fn render_document(
-    doc: &qzs_model::response::document::Document,
-    dofs: &[usize],
-    linear: bool,
-    format: Format,
-) -> Result<Vec<u8>, CliError> {
-    match format {
-        Format::Html => Ok(html::page(doc, dofs, linear).into_bytes()),
-        _ => Figure::of_document(doc, dofs, linear).render(format),
     }
 }
 

@@ -6,7 +6,6 @@
 //! Markup: `_` followed by `{…}` or by a run of letters and digits is a subscript: `α_QZS`,
 //! `k_v`, `T_{Fz}`. Everything else is literal.
 
-use super::styles::Rgb;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -14,7 +13,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// The family every text asks for: registered with plotters, the one font resvg is given.
 pub const FAMILY: &str = "DejaVu Sans";
 /// plotters' SVG backend writes `font-size` = size / 1.24: a text of `s` px is asked at 1.24 s.
-const SVG_SIZE: f64 = 1.24;
+pub const SVG_SIZE: f64 = 1.24;
 /// Shown width per width plotters measures: plotters' ab_glyph layout scales DejaVu Sans to its
 /// ascent − descent (1901 + 483 font units) per size, the SVG to an em (2048 units) per size/1.24.
 const SHOWN_PER_MEASURED: f64 = 2384.0 / (2048.0 * SVG_SIZE);
@@ -66,16 +65,14 @@ pub fn spans(markup: &str) -> Vec<(String, bool)> {
     out
 }
 
-/// How a text is set: size (px per em), weight, colour, horizontal anchor (0 left, 0.5 centre,
-/// 1 right) and whether it reads upwards.
+/// How a text is set (in dark grey): size (px per em), weight, horizontal anchor (0 left,
+/// 0.5 centre, 1 right) and whether it reads upwards.
 #[derive(Debug, Clone, Copy)]
 pub struct Style {
     /// Font size, px.
     pub size: f64,
     /// Bold weight.
     pub bold: bool,
-    /// Colour.
-    pub colour: Rgb,
     /// Horizontal anchor.
     pub anchor: f64,
     /// Rotated by −90° (reading upwards).
@@ -88,7 +85,6 @@ impl Style {
         Style {
             size,
             bold: false,
-            colour: Rgb(0x22, 0x22, 0x22),
             anchor: 0.0,
             upwards: false,
         }
@@ -106,11 +102,10 @@ impl Style {
         } else {
             FontTransform::None
         };
-        let Rgb(r, g, b) = self.colour;
         (FAMILY, size * SVG_SIZE, weight)
             .into_font()
             .transform(turn)
-            .color(&RGBColor(r, g, b))
+            .color(&RGBColor(0x22, 0x22, 0x22))
             .pos(Pos::new(h, VPos::Center))
     }
 }

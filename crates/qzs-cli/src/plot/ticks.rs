@@ -6,7 +6,7 @@
 //! plotters' `WithKeyPoints` would carry such points, but its mesh needs a `ValueFormatter` that
 //! `WithKeyPoints<RangedCoordf64>` lacks (0.3.7): [`Keyed`] is that coordinate.
 
-use crate::output::figure::Scale;
+use super::scene::Scale;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;

@@ -2,7 +2,7 @@
 //! (Eq. 4, α = α_QZS) and the cubic fit f̄ = γ x̄³ (Eq. 5), over the fit range of γ.
 
 use super::{curve, figure, with_points, Context, BLUE, ORANGE};
-use crate::output::figure::{CurveKind, CurveStyle, FigureDoc, LegendPosition, PanelDoc, Scale};
+use crate::figures::schema::{CurveKind, CurveStyle, FigureDoc, LegendPosition, PanelDoc, Scale};
 
 /// Samples of x̄ (odd, so x̄ = 0 is one of them).
 const SAMPLES: usize = 401;

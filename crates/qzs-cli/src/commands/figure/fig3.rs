@@ -7,7 +7,7 @@ use super::{
     RunOptions, BLUE, ORANGE,
 };
 use crate::error::CliError;
-use crate::output::figure::FigureDoc;
+use crate::figures::schema::FigureDoc;
 
 /// Time-domain frequencies per sweep direction (log-spaced over the range).
 pub const SWEEP_POINTS: usize = 60;

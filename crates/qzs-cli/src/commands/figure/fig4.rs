@@ -8,7 +8,7 @@
 
 use super::{comparison_panels, figure, Context, Run, RunOptions};
 use crate::error::CliError;
-use crate::output::figure::FigureDoc;
+use crate::figures::schema::FigureDoc;
 
 const CAPTION: &str = "Fig. 4 Effects of damping on transmissibility (a) T_Fz and (b) T_Mz, when η = 1%. Dashed lines denote unstable solutions in the case of ζ = 0.01.";
 

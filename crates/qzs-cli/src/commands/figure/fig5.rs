@@ -3,7 +3,7 @@
 
 use super::{comparison_panels, figure, Context, Run, RunOptions};
 use crate::error::CliError;
-use crate::output::figure::FigureDoc;
+use crate::figures::schema::FigureDoc;
 
 const CAPTION: &str = "Fig. 5 Effects of excitation amplitude on transmissibility (a) T_Fx and (b) T_Mx, when ζ = 0.01. Dashed lines denote unstable solutions.";
 

@@ -16,7 +16,7 @@ mod fig5;
 
 use crate::atomic::Staged;
 use crate::error::CliError;
-use crate::output::figure::{
+use crate::figures::schema::{
     round, CurveDoc, CurveKind, CurveStyle, FigureDoc, JumpKey, KeyNumbers, LegendPosition,
     PanelDoc, RunDoc, Scale, Xy,
 };
@@ -395,7 +395,7 @@ pub fn branch_curves(run: &Run, d: usize, colour: &str) -> Vec<CurveDoc> {
             *k += 1;
             let own = match b.kind {
                 BranchKind::Main => colour.to_string(),
-                kind => crate::plot::styles::branch_colour(kind, *k - 1).hex(),
+                kind => crate::figures::styles::branch_colour(kind, *k - 1).hex(),
             };
             branch_curve(run, b, *k, d, &own)
         })

@@ -5,8 +5,9 @@
 //! A region's edge at each η sample is the summary's smallest ζ over all DOFs (the window's
 //! upper ζ where folds remain there), joined straight in log–log between samples.
 
-use super::model::{add_entry, add_markers, Entry, Figure, Layer, Panel, Sample, Scale};
-use super::styles::{LineClass, Marker, Rgb, Vertex};
+use super::panels::{add_entry, add_markers};
+use crate::plot::ticks::short;
+use crate::plot::{Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 use qzs_model::response::map::{MapDocument, MapPointKind, SummaryRow};
 
 /// The paper's cases (ζ, η) with their figures: Figs. 4 and 5 at ζ = 0.01, Fig. 3 at ζ = 0.1.
@@ -74,16 +75,18 @@ impl Figure {
         ];
         for (edge, colour, label) in regions {
             if edge.len() >= 2 {
-                layers.push(Layer::Area {
-                    vertices: region(&edge, x_range.0),
-                    colour,
-                    opacity: 0.12,
+                layers.push(Layer {
+                    look: Look::Area {
+                        colour,
+                        opacity: 0.12,
+                    },
+                    points: region(&edge, x_range.0),
                 });
                 add_entry(
                     &mut legend,
                     Entry {
                         label: label.into(),
-                        sample: Sample::Area {
+                        look: Look::Area {
                             colour,
                             opacity: 0.25,
                         },
@@ -95,7 +98,7 @@ impl Figure {
             &mut legend,
             Entry {
                 label: "single-valued, no isolas (white)".into(),
-                sample: Sample::Area {
+                look: Look::Area {
                     colour: Rgb(0xFF, 0xFF, 0xFF),
                     opacity: 1.0,
                 },
@@ -103,37 +106,29 @@ impl Figure {
         );
         for curve in &doc.curves {
             let (colour, label) = curve_style(curve.kind);
-            let vertices: Vec<Vertex> = curve
+            let points: Vec<(f64, f64)> = curve
                 .points
                 .iter()
-                .map(|q| Vertex {
-                    x: q.zeta,
-                    y: 100.0 * q.eta,
-                    class: Some(LineClass::Solid),
-                })
+                .map(|q| (q.zeta, 100.0 * q.eta))
                 .collect();
-            let points: Vec<(f64, f64)> = vertices.iter().map(|v| (v.x, v.y)).collect();
-            layers.push(Layer::Line {
-                vertices,
+            let look = Look::Line {
+                class: LineClass::Solid,
                 colour,
                 width: 1,
+            };
+            layers.push(Layer {
+                look,
+                points: points.clone(),
             });
-            layers.push(Layer::Markers {
-                marker: Marker::Dot,
-                points,
-                colour,
-            });
-            add_entry(
-                &mut legend,
-                Entry {
-                    label: label.into(),
-                    sample: Sample::Line {
-                        class: LineClass::Solid,
-                        colour,
-                        width: 1,
-                    },
+            layers.push(Layer {
+                look: Look::Markers {
+                    marker: Marker::Dot,
+                    colour,
                 },
-            );
+                points,
+            });
+            let label = label.into();
+            add_entry(&mut legend, Entry { label, look });
         }
         let dark = Rgb(0x22, 0x22, 0x22);
         let codim2: Vec<(f64, f64)> = doc
@@ -161,36 +156,25 @@ impl Figure {
             .collect();
         if bounds.len() >= 2 {
             let colour = Rgb(0x1F, 0x77, 0xB4);
-            layers.push(Layer::Area {
-                vertices: region(&bounds, x_range.0),
-                colour,
-                opacity: 0.10,
+            layers.push(Layer {
+                look: Look::Area {
+                    colour,
+                    opacity: 0.10,
+                },
+                points: region(&bounds, x_range.0),
             });
-            layers.push(Layer::Line {
-                vertices: bounds
-                    .iter()
-                    .map(|&(x, y)| Vertex {
-                        x,
-                        y,
-                        class: Some(LineClass::Dashed),
-                    })
-                    .collect(),
+            let look = Look::Line {
+                class: LineClass::Dashed,
                 colour,
                 width: 2,
+            };
+            layers.push(Layer {
+                look,
+                points: bounds,
             });
-            add_entry(
-                &mut legend,
-                Entry {
-                    label:
-                        "stability lost at a branch point, period doubling or Neimark–Sacker point"
-                            .into(),
-                    sample: Sample::Line {
-                        class: LineClass::Dashed,
-                        colour,
-                        width: 2,
-                    },
-                },
-            );
+            let label =
+                "stability lost at a branch point, period doubling or Neimark–Sacker point".into();
+            add_entry(&mut legend, Entry { label, look });
         }
         let inside = |&(z, e): &(f64, f64)| {
             z >= x_range.0 && z <= x_range.1 && 100.0 * e >= y_range.0 && 100.0 * e <= y_range.1
@@ -211,8 +195,8 @@ impl Figure {
             title: format!(
                 "design map, harmonic balance H = {}, Ω {} to {}",
                 p.harmonics,
-                super::ticks::short(p.omega[0]),
-                super::ticks::short(p.omega[1])
+                short(p.omega[0]),
+                short(p.omega[1])
             ),
             cell: (620, 480),
             panels: vec![Panel {
@@ -224,8 +208,7 @@ impl Figure {
                 x_range,
                 y_range,
                 zero_line: false,
-                fold_band: None,
-                detail: false,
+                band: None,
                 layers,
             }],
             columns: 1,

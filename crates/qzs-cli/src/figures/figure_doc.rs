@@ -1,13 +1,14 @@
 //! A [`FigureDoc`] (`qzs-cont figure N`) as a [`Figure`]: a grid of panels, each with its labelled
 //! curves, and one legend for the figure. Branch curves use the line classes of every other plot
-//! of the tool ([`super::styles::split`]: solid where stable, dashed where unstable, dotted where
+//! of the tool ([`styles::split`]: solid where stable, dashed where unstable, dotted where
 //! marginal), so a detached branch appended to a panel is drawn like the main one. Time-domain
 //! down sweeps are drawn as dots (inside the up sweep's circles where the two agree). Where a
-//! panel's branches fold, a detail panel zooms on the fold band ([`Figure::with_details`]).
+//! panel's branches fold, a detail panel zooms on the fold band ([`panels::with_details`]).
 
-use super::model::{self, Entry, Figure, Layer, Panel, Sample, Scale};
-use super::styles::{class_of, LineClass, Marker, Rgb, Vertex};
-use crate::output::figure::{CurveDoc, CurveKind, CurveStyle, FigureDoc, PanelDoc};
+use super::panels;
+use super::schema::{CurveDoc, CurveKind, CurveStyle, FigureDoc, PanelDoc};
+use super::styles::{self, class_of, Vertex};
+use crate::plot::{Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 
 /// Stroke width of every line.
 const WIDTH: u32 = 2;
@@ -89,68 +90,57 @@ fn panel(p: &PanelDoc, legend: &mut Vec<Entry>) -> Panel {
     let mut used = [false; 3];
     for curve in &p.curves {
         let colour = Rgb::parse(&curve.colour);
-        let line = |class| Sample::Line {
+        let line = |class| Look::Line {
             class,
             colour,
             width: WIDTH,
         };
-        let (layer, sample) = match curve.style {
+        let points = || panels::finite(&curve.x, &curve.y);
+        let look = match curve.style {
             CurveStyle::Circles | CurveStyle::Squares => {
                 let marker = match (curve.style, curve.direction.as_deref()) {
                     (CurveStyle::Squares, _) => Marker::Square,
                     (_, Some("down")) => Marker::Dot,
                     _ => Marker::Circle,
                 };
-                let points = curve
-                    .x
-                    .iter()
-                    .zip(&curve.y)
-                    .filter(|(x, y)| x.is_finite() && y.is_finite())
-                    .map(|(&x, &y)| (x, y))
-                    .collect();
-                let layer = Layer::Markers {
-                    marker,
-                    points,
-                    colour,
-                };
-                (layer, Sample::Marker { marker, colour })
+                let look = Look::Markers { marker, colour };
+                layers.push(Layer {
+                    look,
+                    points: points(),
+                });
+                look
+            }
+            CurveStyle::ByStability => {
+                let runs = styles::layers(&vertices(curve), colour, WIDTH);
+                for run in runs.iter().filter(|r| r.points.len() >= 2) {
+                    if let Look::Line { class, .. } = run.look {
+                        used[class as usize] = true;
+                    }
+                }
+                layers.extend(runs);
+                line(LineClass::Solid)
             }
             style => {
-                let (vertices, sample) = match style {
-                    CurveStyle::Dashed => (
-                        model::plain(LineClass::Dashed, &curve.x, &curve.y),
-                        LineClass::Dashed,
-                    ),
-                    CurveStyle::ByStability => {
-                        let vertices = vertices(curve);
-                        for (class, pts) in super::styles::split(&vertices) {
-                            used[class as usize] |= pts.len() >= 2;
-                        }
-                        (vertices, LineClass::Solid)
-                    }
-                    _ => (
-                        model::plain(LineClass::Solid, &curve.x, &curve.y),
-                        LineClass::Solid,
-                    ),
+                let class = match style {
+                    CurveStyle::Dashed => LineClass::Dashed,
+                    _ => LineClass::Solid,
                 };
-                let layer = Layer::Line {
-                    vertices,
-                    colour,
-                    width: WIDTH,
-                };
-                (layer, line(sample))
+                layers.push(Layer {
+                    look: line(class),
+                    points: points(),
+                });
+                line(class)
             }
         };
-        layers.push(layer);
-        model::add_entry(
+        panels::add_entry(
             legend,
             Entry {
                 label: curve.label.clone(),
-                sample,
+                look,
             },
         );
     }
-    model::add_class_entries(legend, [false, used[1], used[2]], WIDTH);
+    panels::add_class_entries(legend, [false, used[1], used[2]], WIDTH);
     Panel {
         title: p.title.clone(),
         x_label: p.x_label.clone(),
@@ -160,8 +150,7 @@ fn panel(p: &PanelDoc, legend: &mut Vec<Entry>) -> Panel {
         x_range,
         y_range,
         zero_line: p.x_scale == Scale::Log,
-        fold_band: fold_band(p),
-        detail: false,
+        band: fold_band(p),
         layers,
     }
 }
@@ -171,14 +160,13 @@ impl Figure {
     pub fn of_figure_doc(doc: &FigureDoc) -> Figure {
         let mut legend = Vec::new();
         let panels = doc.panels.iter().map(|p| panel(p, &mut legend)).collect();
-        Figure {
+        panels::with_details(Figure {
             title: doc.title.clone(),
             cell: cell_size(doc.panels.len()),
             panels,
-            columns: model::grid(doc.panels.len()).1,
+            columns: panels::grid(doc.panels.len()).1,
             legend,
-        }
-        .with_details()
+        })
     }
 }
 
@@ -209,7 +197,7 @@ mod tests {
             x_label: "Ω".into(),
             y_label: "T(Fz) [dB]".into(),
             x_scale: Scale::Log,
-            legend: crate::output::figure::LegendPosition::LowerLeft,
+            legend: super::super::schema::LegendPosition::LowerLeft,
             curves: vec![
                 sweep(CurveStyle::Circles, "up"),
                 sweep(CurveStyle::Circles, "down"),
@@ -220,9 +208,9 @@ mod tests {
         let markers: Vec<Marker> = panel(&doc, &mut legend)
             .layers
             .iter()
-            .filter_map(|l| match l {
-                Layer::Markers { marker, .. } => Some(*marker),
-                Layer::Line { .. } | Layer::Area { .. } => None,
+            .filter_map(|l| match l.look {
+                Look::Markers { marker, .. } => Some(marker),
+                Look::Line { .. } | Look::Area { .. } => None,
             })
             .collect();
         assert_eq!(markers, [Marker::Circle, Marker::Dot, Marker::Square]);

@@ -67,15 +67,8 @@ pub struct RunDoc {
     pub points: usize,
 }
 
-/// Axis scale.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Scale {
-    /// Linear.
-    Linear,
-    /// Logarithmic (base 10 ticks).
-    Log,
-}
+/// Axis scale of a panel: the drawing layer's own.
+pub use crate::plot::Scale;
 
 /// Where a panel's legend goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -106,7 +99,7 @@ pub struct PanelDoc {
     /// Scale of the horizontal axis.
     pub x_scale: Scale,
     /// Legend position hint, kept in the data; the drawn figure has one legend for all its
-    /// panels, right of them (`plot::chart`).
+    /// panels, right of them (`crate::plot::chart`).
     pub legend: LegendPosition,
     /// Curves in drawing order.
     pub curves: Vec<CurveDoc>,

@@ -4,8 +4,9 @@
 //! dots, points that are not period-1: squares), fold and bifurcation markers, one legend, and a
 //! detail panel per DOF over the fold band when the branches fold.
 
-use super::model::{self, Entry, Figure, Layer, Panel, Sample, Scale};
-use super::styles::{self, class_of, LineClass, Marker, Rgb, Vertex};
+use super::panels;
+use super::styles::{self, class_of, Vertex};
+use crate::plot::{Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 use qzs_model::response::document::{BranchDoc, BranchKind, Document, SpecialType, Stability};
 use qzs_model::time_domain::{Direction, Status, SweepPoint};
 
@@ -122,7 +123,7 @@ pub fn branch_colours(doc: &Document) -> Vec<Rgb> {
 fn class_entries(drawn: [bool; 3], computed: bool, legend: &mut Vec<Entry>) {
     let others = drawn[LineClass::Dashed as usize] || drawn[LineClass::Dotted as usize];
     let shown = [drawn[0] && others && computed, drawn[1], drawn[2]];
-    model::add_class_entries(legend, shown, styles::BRANCH_WIDTH);
+    panels::add_class_entries(legend, shown, styles::BRANCH_WIDTH);
 }
 
 /// The Ω band from the lowest to the highest fold of the main branches (of every branch if no
@@ -160,32 +161,28 @@ fn panel(
     let mut layers = Vec::new();
     if let Some(l) = doc.linear_counterpart.as_ref().filter(|_| linear) {
         let t: Vec<f64> = l.t_db.iter().map(|t| t[d]).collect();
-        let (colour, width) = (styles::LINEAR_COLOUR, 1);
-        layers.push(Layer::Line {
-            vertices: model::plain(LineClass::Solid, &l.omega, &t),
-            colour,
-            width,
+        let look = Look::Line {
+            class: LineClass::Solid,
+            colour: styles::LINEAR_COLOUR,
+            width: 1,
+        };
+        layers.push(Layer {
+            look,
+            points: panels::finite(&l.omega, &t),
         });
-        model::add_entry(
-            legend,
-            Entry {
-                label: "linear counterpart".into(),
-                sample: Sample::Line {
-                    class: LineClass::Solid,
-                    colour,
-                    width,
-                },
-            },
-        );
+        let label = "linear counterpart".into();
+        panels::add_entry(legend, Entry { label, look });
     }
     let colours = branch_colours(doc);
     let mut drawn = [false; 3];
     let mut computed = false;
     for (b, branch) in doc.branches.iter().enumerate() {
         let (colour, width) = (colours[b], styles::BRANCH_WIDTH);
-        let vertices = vertices(doc, b, d);
-        for (class, pts) in styles::split(&vertices) {
-            drawn[class as usize] |= pts.len() >= 2;
+        let runs = styles::layers(&vertices(doc, b, d), colour, width);
+        for run in runs.iter().filter(|r| r.points.len() >= 2) {
+            if let Look::Line { class, .. } = run.look {
+                drawn[class as usize] = true;
+            }
         }
         let unknown = branch
             .points
@@ -198,22 +195,13 @@ fn panel(
         } else {
             branch_name(branch)
         };
-        model::add_entry(
-            legend,
-            Entry {
-                label,
-                sample: Sample::Line {
-                    class: LineClass::Solid,
-                    colour,
-                    width,
-                },
-            },
-        );
-        layers.push(Layer::Line {
-            vertices,
+        let look = Look::Line {
+            class: LineClass::Solid,
             colour,
             width,
-        });
+        };
+        panels::add_entry(legend, Entry { label, look });
+        layers.extend(runs);
     }
     class_entries(drawn, computed, legend);
     for sweep in doc.time_domain.iter().flat_map(|t| &t.sweeps) {
@@ -237,7 +225,7 @@ fn panel(
                 .filter(|p| periodic(p) == is_periodic && p.t_ns_db[d].is_finite())
                 .map(|p| (p.omega, p.t_ns_db[d]))
                 .collect();
-            model::add_markers(&mut layers, legend, (marker, colour), points, label);
+            panels::add_markers(&mut layers, legend, (marker, colour), points, label);
         }
     }
     for (kind, marker, colour, text) in styles::SPECIAL_MARKERS {
@@ -248,7 +236,7 @@ fn panel(
             .filter(|s| s.kind == kind && s.t_db[d].is_finite())
             .map(|s| (s.omega, s.t_db[d]))
             .collect();
-        model::add_markers(&mut layers, legend, (marker, colour), points, text.into());
+        panels::add_markers(&mut layers, legend, (marker, colour), points, text.into());
     }
     Panel {
         title: format!("T({})", doc.dofs[d]),
@@ -259,8 +247,7 @@ fn panel(
         x_range: omega,
         y_range: db_range(doc, d, linear),
         zero_line: true,
-        fold_band: fold_band(doc),
-        detail: false,
+        band: fold_band(doc),
         layers,
     }
 }
@@ -288,7 +275,7 @@ pub(super) fn title(doc: &Document) -> String {
 impl Figure {
     /// The plot of `dofs` (indices into `doc.dofs`) of a trace or sweep document; `linear` adds
     /// the linear counterpart when the document holds it. Where the branches fold, a detail panel
-    /// per DOF zooms on the fold band ([`Figure::with_details`]).
+    /// per DOF zooms on the fold band ([`panels::with_details`]).
     pub fn of_document(doc: &Document, dofs: &[usize], linear: bool) -> Figure {
         let omega = omega_range(doc, linear);
         let mut legend = Vec::new();
@@ -296,13 +283,12 @@ impl Figure {
             .iter()
             .map(|&d| panel(doc, d, omega, linear, &mut legend))
             .collect();
-        Figure {
+        panels::with_details(Figure {
             title: title(doc),
             cell: CELL,
             panels,
-            columns: model::grid(dofs.len()).1,
+            columns: panels::grid(dofs.len()).1,
             legend,
-        }
-        .with_details()
+        })
     }
 }

@@ -1,11 +1,8 @@
-//! Line classes by stability label, colours, markers, and the split of a branch into segments of
-//! one class.
+//! Line classes by stability label (solid where stable or not classified, dashed where unstable,
+//! dotted where marginal), colours, markers, and the split of a branch into layers of one class.
 
+use crate::plot::{Layer, LineClass, Look, Marker, Rgb};
 use qzs_model::response::document::{SpecialType, Stability};
-
-/// An opaque colour.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Rgb(pub u8, pub u8, pub u8);
 
 impl Rgb {
     /// `#RRGGBB`.
@@ -25,17 +22,6 @@ impl Rgb {
     }
 }
 
-/// How a segment is stroked.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LineClass {
-    /// Stable or not yet classified (`unknown`): solid.
-    Solid,
-    /// Unstable: dashed.
-    Dashed,
-    /// Marginal: dotted.
-    Dotted,
-}
-
 /// The class a stability label is drawn with.
 pub fn class_of(s: Stability) -> LineClass {
     match s {
@@ -43,25 +29,6 @@ pub fn class_of(s: Stability) -> LineClass {
         Stability::Unstable => LineClass::Dashed,
         Stability::Marginal => LineClass::Dotted,
     }
-}
-
-/// A marker shape.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Marker {
-    /// Hollow circle (time-domain up sweeps).
-    Circle,
-    /// Small filled dot (time-domain down sweeps: inside the up sweep's circle where they agree).
-    Dot,
-    /// Hollow square (time-domain points that are not period-1).
-    Square,
-    /// Small thin cross (folds): light enough that the curve stays visible under it.
-    Cross,
-    /// Hollow upward triangle (branch points).
-    Triangle,
-    /// Hollow downward triangle (period doublings).
-    TriangleDown,
-    /// Hollow diamond (Neimark–Sacker).
-    Diamond,
 }
 
 /// Marker shape, colour and legend text of each kind of located special point drawn: folds in
@@ -126,8 +93,6 @@ pub fn branch_colour(kind: qzs_model::response::document::BranchKind, k: usize) 
 pub const FOLD_COLOUR: Rgb = Rgb(0xD6, 0x27, 0x28);
 /// Colour of the linear-counterpart overlay.
 pub const LINEAR_COLOUR: Rgb = Rgb(0xFF, 0x7F, 0x0E);
-/// Colour of the 0 dB reference line.
-pub const REFERENCE_COLOUR: Rgb = Rgb(0xAA, 0xAA, 0xAA);
 
 /// A vertex of a branch polyline in one panel: (Ω, T), and the class of its label, or `None` for a
 /// located bifurcation point, which belongs to the segments on both of its sides.
@@ -187,6 +152,21 @@ pub fn split(vertices: &[Vertex]) -> Vec<(LineClass, Vec<(f64, f64)>)> {
     }
     runs.extend(current);
     runs
+}
+
+/// The runs of [`split`] as layers of `colour` and stroke `width`.
+pub fn layers(vertices: &[Vertex], colour: Rgb, width: u32) -> Vec<Layer> {
+    split(vertices)
+        .into_iter()
+        .map(|(class, points)| Layer {
+            look: Look::Line {
+                class,
+                colour,
+                width,
+            },
+            points,
+        })
+        .collect()
 }
 
 #[cfg(test)]
