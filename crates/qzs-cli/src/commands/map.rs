@@ -5,7 +5,7 @@
 use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::format::number;
-use crate::plot::ticks::short;
+use crate::output::format::short4;
 use crate::progress::Progress;
 use crate::{MapArgs, ModelArgs};
 use continuation::Settings;
@@ -82,7 +82,7 @@ fn shard(text: &str) -> Result<(usize, usize), CliError> {
 }
 
 /// The typed request of `args` and the plot's format, after every option and output is checked.
-fn request(args: &MapArgs) -> Result<(MapRequest, Option<crate::plot::Format>), CliError> {
+fn request(args: &MapArgs) -> Result<(MapRequest, Option<crate::figures::Format>), CliError> {
     let harmonics = usize::try_from(args.harmonics)
         .ok()
         .filter(|h| (1..=25).contains(h))
@@ -131,17 +131,17 @@ fn request(args: &MapArgs) -> Result<(MapRequest, Option<crate::plot::Format>), 
 }
 
 /// The format of a map plot: SVG or PNG.
-pub(crate) fn plot_format(path: &Path) -> Result<crate::plot::Format, CliError> {
+pub(crate) fn plot_format(path: &Path) -> Result<crate::figures::Format, CliError> {
     crate::atomic::output_extension("--plot", path, &["svg", "png"])?;
     crate::atomic::check_writable("--plot", path)?;
-    crate::plot::format_of("--plot", path)
+    crate::figures::format_of("--plot", path)
 }
 
 /// Writes `--out` and `--plot` of `doc`: staged, then committed together.
 pub(crate) fn write(
     doc: &MapDocument,
     out: Option<&Path>,
-    plot: Option<(&Path, crate::plot::Format)>,
+    plot: Option<(&Path, crate::figures::Format)>,
 ) -> Result<(), CliError> {
     let mut staged = Staged::default();
     if let Some(p) = out {
@@ -159,8 +159,8 @@ pub(crate) fn write(
 /// either, `> Z1` when folds remain at its upper ζ.
 fn smallest(value: Option<f64>, above: bool, top: f64) -> String {
     match (value, above) {
-        (_, true) => format!("> {}", short(top)),
-        (Some(z), false) => short(z),
+        (_, true) => format!("> {}", short4(top)),
+        (Some(z), false) => short4(z),
         (None, false) => "-".into(),
     }
 }
@@ -174,13 +174,13 @@ pub fn render(doc: &MapDocument) -> String {
         "qzs-cont {} · design map, harmonics H = {}: ζ {} to {}, η {} to {} % ({} log-spaced samples), Ω {} to {}",
         p.tool_version,
         p.harmonics,
-        short(p.zeta[0]),
-        short(p.zeta[1]),
-        short(100.0 * p.eta[0]),
-        short(100.0 * p.eta[1]),
+        short4(p.zeta[0]),
+        short4(p.zeta[1]),
+        short4(100.0 * p.eta[0]),
+        short4(100.0 * p.eta[1]),
         p.eta_points,
-        short(p.omega[0]),
-        short(p.omega[1])
+        short4(p.omega[0]),
+        short4(p.omega[1])
     );
     if let Some([k, n]) = doc.shard {
         let _ = writeln!(
@@ -207,7 +207,7 @@ pub fn render(doc: &MapDocument) -> String {
     let _ = writeln!(
         s,
         "{curves} fold curves in (Ω, ζ) from the main branch's folds at ζ = {}; turns of ζ located: {} cusps, {} isola births, {} mergers (each to ≤ {:.1e} in ζ); {} curves in (ζ, η)",
-        short(p.zeta[0]),
+        short4(p.zeta[0]),
         count(MapPointKind::Cusp),
         count(MapPointKind::IsolaBirth),
         count(MapPointKind::Merger),
@@ -221,10 +221,10 @@ pub fn render(doc: &MapDocument) -> String {
             c.kinds[0].name(),
             c.kinds[1].name(),
             c.dof,
-            short(100.0 * c.eta[0]),
-            short(100.0 * c.eta[1]),
-            short(0.5 * (c.zeta[0] + c.zeta[1])),
-            short(0.5 * (c.omega[0] + c.omega[1]))
+            short4(100.0 * c.eta[0]),
+            short4(100.0 * c.eta[1]),
+            short4(0.5 * (c.zeta[0] + c.zeta[1])),
+            short4(0.5 * (c.omega[0] + c.omega[1]))
         );
     }
     let _ = writeln!(
@@ -232,7 +232,7 @@ pub fn render(doc: &MapDocument) -> String {
         "smallest ζ for no jumps / no isolas{} (the largest ζ of the cusps and mergers / of the isola births and the mergers with their isola below{}; '-': none at ζ = {}):",
         if p.stability { " / stability lost only at folds" } else { "" },
         if p.stability { " / the upper end of the bisected bracket, the change there" } else { "" },
-        short(p.zeta[0])
+        short4(p.zeta[0])
     );
     let grid = p.eta_points;
     let wanted: Vec<&SummaryRow> = doc
@@ -256,7 +256,7 @@ pub fn render(doc: &MapDocument) -> String {
         let _ = write!(
             s,
             "  η = {} %: all DOFs {} / {}",
-            short(100.0 * eta),
+            short4(100.0 * eta),
             smallest(max(|r| r.zeta_no_jumps), above, p.zeta[1]),
             smallest(max(|r| r.zeta_no_isolas), above, p.zeta[1])
         );
@@ -270,12 +270,12 @@ pub fn render(doc: &MapDocument) -> String {
                 s,
                 " / {}",
                 match bound {
-                    Some(b) if b.above_window => format!("> {}", short(p.zeta[1])),
+                    Some(b) if b.above_window => format!("> {}", short4(p.zeta[1])),
                     Some(b) => format!(
                         "{} ({} at Ω = {})",
-                        short(b.zeta[1]),
+                        short4(b.zeta[1]),
                         b.kind,
-                        short(b.omega)
+                        short4(b.omega)
                     ),
                     None => "-".into(),
                 }

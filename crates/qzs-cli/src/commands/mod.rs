@@ -344,9 +344,9 @@ pub fn parse_document(arg: &str, text: &str) -> Result<Document, CliError> {
 }
 
 /// The figure format of an optional `--plot` path (by its extension), checked writable.
-pub fn plot_output(path: Option<&Path>) -> Result<Option<crate::plot::Format>, CliError> {
+pub fn plot_output(path: Option<&Path>) -> Result<Option<crate::figures::Format>, CliError> {
     path.map(|p| {
-        let format = crate::plot::format_of("--plot", p)?;
+        let format = crate::figures::format_of("--plot", p)?;
         crate::atomic::check_writable("--plot", p)?;
         Ok(format)
     })

@@ -8,7 +8,7 @@ use qzs_model::response::document::{Document, TimeDomain};
 
 /// Runs the command.
 pub fn run(args: PlotArgs) -> Result<(), CliError> {
-    let format = crate::plot::format_of("--out", &args.out)?;
+    let format = crate::figures::format_of("--out", &args.out)?;
     crate::atomic::check_writable("--out", &args.out)?;
     let inputs: Vec<(&str, &std::path::Path)> =
         args.inputs.iter().map(|p| ("FILE", p.as_path())).collect();

@@ -165,7 +165,7 @@ pub(crate) struct Computed {
     pub traced: Traced,
     /// Indices of the DOFs asked for by --dof.
     pub dofs: Vec<usize>,
-    plot_format: Option<crate::plot::Format>,
+    plot_format: Option<crate::figures::Format>,
 }
 
 /// Runs the command.
@@ -240,7 +240,7 @@ fn landings(args: &TraceArgs) -> Result<Landings, CliError> {
 /// option and output is checked.
 pub(crate) fn request(
     args: &TraceArgs,
-) -> Result<(TraceRequest, Vec<usize>, Option<crate::plot::Format>), CliError> {
+) -> Result<(TraceRequest, Vec<usize>, Option<crate::figures::Format>), CliError> {
     super::frequency_range(args.from, args.to)?;
     let settings = settings(args)?;
     let harmonics = harmonics(args)?;

@@ -6,7 +6,7 @@
 
 use super::panels;
 use super::styles::{self, class_of, Vertex};
-use crate::plot::{Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
+use crate::plot::{Axis, Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 use qzs_model::response::document::{BranchDoc, BranchKind, Document, SpecialType, Stability};
 use qzs_model::time_domain::{Direction, Status, SweepPoint};
 
@@ -242,10 +242,14 @@ fn panel(
         title: format!("T({})", doc.dofs[d]),
         x_label: "Ω".into(),
         y_label: "T [dB]".into(),
-        x_scale: Scale::Log,
-        y_scale: Scale::Linear,
-        x_range: omega,
-        y_range: db_range(doc, d, linear),
+        x: Axis {
+            scale: Scale::Log,
+            range: omega,
+        },
+        y: Axis {
+            scale: Scale::Linear,
+            range: db_range(doc, d, linear),
+        },
         zero_line: true,
         band: fold_band(doc),
         layers,

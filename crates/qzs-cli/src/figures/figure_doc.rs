@@ -8,7 +8,7 @@
 use super::panels;
 use super::schema::{CurveDoc, CurveKind, CurveStyle, FigureDoc, PanelDoc};
 use super::styles::{self, class_of, Vertex};
-use crate::plot::{Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
+use crate::plot::{Axis, Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 
 /// Stroke width of every line.
 const WIDTH: u32 = 2;
@@ -145,10 +145,14 @@ fn panel(p: &PanelDoc, legend: &mut Vec<Entry>) -> Panel {
         title: p.title.clone(),
         x_label: p.x_label.clone(),
         y_label: p.y_label.clone(),
-        x_scale: p.x_scale,
-        y_scale: Scale::Linear,
-        x_range,
-        y_range,
+        x: Axis {
+            scale: p.x_scale,
+            range: x_range,
+        },
+        y: Axis {
+            scale: Scale::Linear,
+            range: y_range,
+        },
         zero_line: p.x_scale == Scale::Log,
         band: fold_band(p),
         layers,

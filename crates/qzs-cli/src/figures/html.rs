@@ -14,7 +14,7 @@
 use super::document::{branch_colours, branch_name, db_range, omega_range};
 use super::schema::round;
 use super::styles;
-use crate::plot::ticks::short;
+use crate::output::format::short4;
 use qzs_model::response::document::{Document, SpecialType, Stability};
 use qzs_model::time_domain::{Direction, Status};
 use serde_json::{json, Value};
@@ -100,7 +100,7 @@ fn events(doc: &Document, dofs: &[usize]) -> Vec<Value> {
             };
             out.push(json!({
                 "kind": what,
-                "text": format!("{what} on {} at Ω = {} (after point {})", branch_name(branch), short(s.omega), s.after_point),
+                "text": format!("{what} on {} at Ω = {} (after point {})", branch_name(branch), short4(s.omega), s.after_point),
                 "omega": round(s.omega),
                 "t": rounded(dofs.iter().map(|&d| s.t_db[d])),
             }));
@@ -108,11 +108,11 @@ fn events(doc: &Document, dofs: &[usize]) -> Vec<Value> {
     }
     for j in doc.predicted_jumps.iter().flatten() {
         let lands = j.lands_at.map_or("no periodic landing".to_string(), |w| {
-            format!("lands at Ω = {}", short(w))
+            format!("lands at Ω = {}", short4(w))
         });
         out.push(json!({
             "kind": "jump",
-            "text": format!("predicted {} jump ({}) at Ω = {}, {lands}", j.direction, j.cause, short(j.omega)),
+            "text": format!("predicted {} jump ({}) at Ω = {}, {lands}", j.direction, j.cause, short4(j.omega)),
             "omega": round(j.omega),
             "t": rounded(dofs.iter().map(|&d| j.t_db.get(d).copied().unwrap_or(f64::NAN))),
         }));
@@ -122,7 +122,7 @@ fn events(doc: &Document, dofs: &[usize]) -> Vec<Value> {
         for j in &sweep.jumps {
             out.push(json!({
                 "kind": "jump",
-                "text": format!("time-domain {name} sweep jumps between Ω = {} and {}", short(j.omega_before), short(j.omega_after)),
+                "text": format!("time-domain {name} sweep jumps between Ω = {} and {}", short4(j.omega_before), short4(j.omega_after)),
                 "omega": round(j.omega_before),
                 "t": Value::Array(Vec::new()),
             }));

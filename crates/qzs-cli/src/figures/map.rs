@@ -6,8 +6,8 @@
 //! upper ζ where folds remain there), joined straight in log–log between samples.
 
 use super::panels::{add_entry, add_markers};
-use crate::plot::ticks::short;
-use crate::plot::{Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
+use crate::output::format::short4;
+use crate::plot::{Axis, Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 use qzs_model::response::map::{MapDocument, MapPointKind, SummaryRow};
 
 /// The paper's cases (ζ, η) with their figures: Figs. 4 and 5 at ζ = 0.01, Fig. 3 at ζ = 0.1.
@@ -195,18 +195,22 @@ impl Figure {
             title: format!(
                 "design map, harmonic balance H = {}, Ω {} to {}",
                 p.harmonics,
-                short(p.omega[0]),
-                short(p.omega[1])
+                short4(p.omega[0]),
+                short4(p.omega[1])
             ),
             cell: (620, 480),
             panels: vec![Panel {
                 title: "where the main branch folds and where isolas are born".into(),
                 x_label: "damping ratio ζ".into(),
                 y_label: "excitation level η (%)".into(),
-                x_scale: Scale::Log,
-                y_scale: Scale::Log,
-                x_range,
-                y_range,
+                x: Axis {
+                    scale: Scale::Log,
+                    range: x_range,
+                },
+                y: Axis {
+                    scale: Scale::Log,
+                    range: y_range,
+                },
                 zero_line: false,
                 band: None,
                 layers,

@@ -3,8 +3,8 @@
 //! over three decades; [`with_details`] adds, per panel with such a band, a detail panel over that
 //! band alone (linear Ω) with the same layers.
 
-use crate::plot::ticks::short;
-use crate::plot::{Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
+use crate::output::format::short4;
+use crate::plot::{Axis, Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 
 /// Grid (rows, columns) for `n` panels: 2×3 for six, as the paper's Fig. 3.
 pub fn grid(n: usize) -> (usize, usize) {
@@ -118,13 +118,17 @@ pub fn detail(p: &Panel) -> Option<Panel> {
             "{}, detail: {} {}–{}",
             p.title,
             p.x_label,
-            short(x_range.0),
-            short(x_range.1)
+            short4(x_range.0),
+            short4(x_range.1)
         ),
-        x_scale: Scale::Linear,
-        y_scale: Scale::Linear,
-        x_range,
-        y_range,
+        x: Axis {
+            scale: Scale::Linear,
+            range: x_range,
+        },
+        y: Axis {
+            scale: Scale::Linear,
+            range: y_range,
+        },
         zero_line: p.zero_line && y_range.0 < 0.0 && y_range.1 > 0.0,
         band: None,
         ..p.clone()
@@ -170,10 +174,14 @@ mod tests {
             title: "T(Fz)".into(),
             x_label: "Ω".into(),
             y_label: "T [dB]".into(),
-            x_scale: Scale::Log,
-            y_scale: Scale::Linear,
-            x_range: (0.01, 1.0),
-            y_range: (-25.0, 35.0),
+            x: Axis {
+                scale: Scale::Log,
+                range: (0.01, 1.0),
+            },
+            y: Axis {
+                scale: Scale::Linear,
+                range: (-25.0, 35.0),
+            },
             zero_line: true,
             band,
             layers: vec![Layer {
@@ -192,19 +200,19 @@ mod tests {
         let d = detail(&panel(Some((0.05, 0.1)))).unwrap();
         // ln(0.1/0.05) · 0.12 = 0.0832: the band widened by e^0.0832 = 1.0867 on each side.
         assert!(
-            (d.x_range.0 - 0.05 / 1.086_74).abs() < 1e-5,
+            (d.x.range.0 - 0.05 / 1.086_74).abs() < 1e-5,
             "{:?}",
-            d.x_range
+            d.x.range
         );
         assert!(
-            (d.x_range.1 - 0.1 * 1.086_74).abs() < 1e-5,
+            (d.x.range.1 - 0.1 * 1.086_74).abs() < 1e-5,
             "{:?}",
-            d.x_range
+            d.x.range
         );
         // Points at Ω = 0.05 and 0.1 only: T 10 and 30 dB, padded by 6 % of 20 dB.
-        assert_eq!(d.y_range, (10.0 - 1.2, 30.0 + 1.2));
+        assert_eq!(d.y.range, (10.0 - 1.2, 30.0 + 1.2));
         assert_eq!(d.title, "T(Fz), detail: Ω 0.04601–0.1087");
-        assert!(d.x_scale == Scale::Linear && d.band.is_none());
+        assert!(d.x.scale == Scale::Linear && d.band.is_none());
         assert!(detail(&panel(None)).is_none());
     }
 

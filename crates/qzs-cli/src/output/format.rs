@@ -12,6 +12,20 @@ pub fn short(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
+/// `v` as the plots and the map's summary show it: the fewest decimals that show it to 4
+/// significant digits, a true minus sign, and no trailing zeros (`0.05`, `10`, `−20`, `0.0625`).
+pub fn short4(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let decimals = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let mut s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+    }
+    s.replace('-', "−")
+}
+
 /// Ω or another quantity with 5 significant digits.
 pub fn sig(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
@@ -90,5 +104,13 @@ mod tests {
         assert_eq!(short(0.01), "0.01");
         assert_eq!(short(0.07 * 100.0), "7");
         assert_eq!(short(10.0), "10");
+    }
+
+    #[test]
+    fn short4_formats() {
+        assert_eq!(short4(0.06250001), "0.0625");
+        assert_eq!(short4(10.0), "10");
+        assert_eq!(short4(-20.5), "−20.5");
+        assert_eq!(short4(0.15812), "0.1581");
     }
 }

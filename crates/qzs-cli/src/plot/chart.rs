@@ -12,7 +12,6 @@
 
 use super::scene::{Entry, Figure, LineClass, Look, Marker, Panel, Rgb};
 use super::text::{self, Style};
-use super::ticks::Axis;
 use plotters::coord::Shift;
 use plotters::element::{DashedPathElement, DottedPathElement};
 use plotters::prelude::*;
@@ -147,17 +146,9 @@ fn draw(root: &Area, look: Look, px: Vec<(i32, i32)>) -> Result<(), String> {
 /// One panel in the cell `area` of `root`.
 fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
     let (cw, ch) = area.dim_in_pixel();
-    let (x, y) = (
-        Axis {
-            scale: p.x_scale,
-            range: p.x_range,
-        },
-        Axis {
-            scale: p.y_scale,
-            range: p.y_range,
-        },
-    );
+    let (x, y) = (p.x, p.y);
     let ((u0, u1), (v0, v1)) = (x.ends(), y.ends());
+    let inside = |&(u, v): &(f64, f64)| u >= u0 && u <= u1 && v >= v0 && v <= v1;
     let (l, r, t, b) = INSET;
     let (left, top, pw, ph) = (
         f64::from(l),
@@ -165,12 +156,9 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
         f64::from(cw - l - r),
         f64::from(ch - t - b),
     );
-    let centred = |size| Style {
-        anchor: 0.5,
-        ..Style::new(size)
-    };
-    let caption = text::fitting(&p.title, centred(SIZES.1), f64::from(cw) - 12.0);
-    text::draw(area, &p.title, (left + pw / 2.0, 15.0), caption)?;
+    let caption = Style::centred(SIZES.1);
+    let room = f64::from(cw) - 12.0;
+    text::draw(area, &p.title, (left + pw / 2.0, 15.0), caption, room)?;
     let mut chart = ChartBuilder::on(area)
         .margin_top(t)
         .margin_right(r)
@@ -178,9 +166,7 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
         .y_label_area_size(l)
         .build_cartesian_2d(x.coord(), y.coord())
         .map_err(fail)?;
-    let tick_font = (text::FAMILY, SIZES.2 * text::SVG_SIZE)
-        .into_font()
-        .color(&rgb(TICK_COLOUR));
+    let tick_font = text::font(SIZES.2, false).color(&rgb(TICK_COLOUR));
     let (x_label, y_label) = (|u: &f64| x.label(*u), |v: &f64| y.label(*v));
     chart
         .configure_mesh()
@@ -197,19 +183,19 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
     plotting
         .draw(&Rectangle::new([(u0, v0), (u1, v1)], stroke(GREYS[2], 1)))
         .map_err(fail)?;
-    let axis = centred(SIZES.3);
-    let x_title = text::fitting(&p.x_label, axis, pw);
+    let axis = Style::centred(SIZES.3);
     text::draw(
         area,
         &p.x_label,
         (left + pw / 2.0, top + ph + 30.0),
-        x_title,
+        axis,
+        pw,
     )?;
-    let y_title = Style {
+    let upwards = Style {
         upwards: true,
-        ..text::fitting(&p.y_label, axis, ph)
+        ..axis
     };
-    text::draw(area, &p.y_label, (12.0, top + ph / 2.0), y_title)?;
+    text::draw(area, &p.y_label, (12.0, top + ph / 2.0), upwards, ph)?;
     if let Some((lo, hi)) = p.band {
         let band = Rectangle::new([(x.at(lo), v0), (x.at(hi), v1)], BLACK.mix(0.05).filled());
         plotting.draw(&band).map_err(fail)?;
@@ -218,7 +204,6 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
     if p.zero_line && v0 < 0.0 && v1 > 0.0 {
         draw(root, REFERENCE, to_px(&[(u0, 0.0), (u1, 0.0)]))?;
     }
-    let inside = |&(u, v): &(f64, f64)| u >= u0 && u <= u1 && v >= v0 && v <= v1;
     for layer in &p.layers {
         let pts: Vec<(f64, f64)> = layer
             .points
@@ -279,23 +264,19 @@ fn legend(root: &Area, entries: &[Entry], (x0, y0): (i32, i32)) -> Result<(), St
             }
         }
         let at = (f64::from(x) + f64::from(sample + gap), f64::from(y));
-        text::draw(root, &e.label, at, Style::new(SIZES.4))?;
+        text::draw(root, &e.label, at, Style::new(SIZES.4), f64::INFINITY)?;
     }
     Ok(())
 }
 
 impl Figure {
-    /// Rows of the grid.
-    fn rows(&self) -> u32 {
-        self.panels.len().div_ceil(self.columns.max(1)).max(1) as u32
-    }
-
     /// Size of the canvas in pixels: the grid, the legend column, the title strip.
     pub fn canvas(&self) -> (u32, u32) {
         let (_, _, line, pad) = LEGEND;
         let legend_h = TITLE + INSET.2 + 2 * pad + line * self.legend.len() as u32 + 10;
         let w = self.cell.0 * self.columns.max(1) as u32 + legend_width(&self.legend);
-        (w, (TITLE + self.cell.1 * self.rows()).max(legend_h))
+        let rows = self.panels.len().div_ceil(self.columns.max(1)).max(1) as u32;
+        (w, (TITLE + self.cell.1 * rows).max(legend_h))
     }
 
     /// The figure as SVG text (font family [`text::FAMILY`]).
@@ -311,11 +292,10 @@ impl Figure {
             root.fill(&WHITE).map_err(fail)?;
             let title = Style {
                 bold: true,
-                anchor: 0.5,
-                ..Style::new(SIZES.0)
+                ..Style::centred(SIZES.0)
             };
-            let title = text::fitting(&self.title, title, f64::from(w) - 20.0);
-            text::draw(&root, &self.title, (f64::from(w) / 2.0, 20.0), title)?;
+            let (at, room) = ((f64::from(w) / 2.0, 20.0), f64::from(w) - 20.0);
+            text::draw(&root, &self.title, at, title, room)?;
             let columns = self.columns.max(1);
             for (k, p) in self.panels.iter().enumerate() {
                 let at = (

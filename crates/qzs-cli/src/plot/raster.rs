@@ -7,7 +7,7 @@ use resvg::{tiny_skia, usvg};
 use std::sync::{Arc, OnceLock};
 
 /// A font database holding the shipped faces only (DejaVu Sans regular and bold, from the
-/// `dejavu` crate's bytes), with every generic family mapped to them: no system font is read.
+/// `dejavu` crate's bytes), also as `sans-serif`: no system font is read.
 fn database() -> Arc<usvg::fontdb::Database> {
     static DB: OnceLock<Arc<usvg::fontdb::Database>> = OnceLock::new();
     DB.get_or_init(|| {
@@ -15,8 +15,6 @@ fn database() -> Arc<usvg::fontdb::Database> {
         db.load_font_data(dejavu::sans::regular().to_vec());
         db.load_font_data(dejavu::sans::bold().to_vec());
         db.set_sans_serif_family(super::text::FAMILY);
-        db.set_serif_family(super::text::FAMILY);
-        db.set_monospace_family(super::text::FAMILY);
         Arc::new(db)
     })
     .clone()
@@ -39,14 +37,12 @@ pub fn png(svg: &str) -> Result<Vec<u8>, CliError> {
         tiny_skia::Pixmap::new(w, h).ok_or_else(|| fail(format!("a {w}×{h} canvas")))?;
     pixmap.fill(tiny_skia::Color::WHITE);
     resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
-    // The background is opaque white, so every pixel is opaque: dropping alpha loses nothing.
+    // The background is opaque white, so every pixel is opaque: its premultiplied channels are its
+    // colour, and dropping alpha loses nothing.
     let rgb: Vec<u8> = pixmap
         .pixels()
         .iter()
-        .flat_map(|p| {
-            let c = p.demultiply();
-            [c.red(), c.green(), c.blue()]
-        })
+        .flat_map(|p| [p.red(), p.green(), p.blue()])
         .collect();
     let mut out = Vec::new();
     let mut encoder = png::Encoder::new(&mut out, w, h);

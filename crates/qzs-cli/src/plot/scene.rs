@@ -27,14 +27,10 @@ pub struct Panel {
     pub x_label: String,
     /// Title of the vertical axis.
     pub y_label: String,
-    /// Scale of the horizontal axis.
-    pub x_scale: Scale,
-    /// Scale of the vertical axis.
-    pub y_scale: Scale,
-    /// Horizontal range.
-    pub x_range: (f64, f64),
-    /// Vertical range.
-    pub y_range: (f64, f64),
+    /// Horizontal axis.
+    pub x: Axis,
+    /// Vertical axis.
+    pub y: Axis,
     /// Draw the horizontal line y = 0.
     pub zero_line: bool,
     /// A horizontal interval shaded over the whole height.
@@ -43,51 +39,41 @@ pub struct Panel {
     pub layers: Vec<Layer>,
 }
 
-/// Points drawn in one look: a polyline (clipped to the plotting area), markers (those inside
-/// it) or a filled polygon.
+/// Points (data coordinates) drawn in one look: a polyline (clipped to the plotting area),
+/// markers (those inside it) or a filled polygon.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Layer {
-    /// How the points are drawn.
     pub look: Look,
-    /// Points, in data coordinates.
     pub points: Vec<(f64, f64)>,
 }
 
-/// A legend entry: its text (`_` starts a subscript, see [`super::text`]) and a sample of a look.
+/// A legend entry: its label (`_` starts a subscript, see [`super::text`]) and a sample of a look.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Entry {
-    /// Text.
     pub label: String,
-    /// What the sample shows.
     pub look: Look,
 }
 
 /// How points are drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Look {
-    /// A polyline; in a legend, a short line.
+    /// A polyline of a stroke pattern, colour and width in pixels; in a legend, a short line.
     Line {
-        /// Stroke pattern.
         class: LineClass,
-        /// Colour.
         colour: Rgb,
-        /// Stroke width, pixels.
         width: u32,
     },
     /// One marker per point; in a legend, one marker.
-    Markers {
-        /// Shape.
-        marker: Marker,
-        /// Colour.
-        colour: Rgb,
-    },
-    /// A closed polygon filled with no outline; in a legend, a filled square.
-    Area {
-        /// Colour.
-        colour: Rgb,
-        /// Opacity, 0 to 1.
-        opacity: f64,
-    },
+    Markers { marker: Marker, colour: Rgb },
+    /// A closed polygon filled at an opacity (0 to 1), no outline; in a legend, a filled square.
+    Area { colour: Rgb, opacity: f64 },
+}
+
+/// One axis: its scale and range of values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axis {
+    pub scale: Scale,
+    pub range: (f64, f64),
 }
 
 /// Axis scale.

@@ -13,7 +13,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// The family every text asks for: registered with plotters, the one font resvg is given.
 pub const FAMILY: &str = "DejaVu Sans";
 /// plotters' SVG backend writes `font-size` = size / 1.24: a text of `s` px is asked at 1.24 s.
-pub const SVG_SIZE: f64 = 1.24;
+const SVG_SIZE: f64 = 1.24;
 /// Shown width per width plotters measures: plotters' ab_glyph layout scales DejaVu Sans to its
 /// ascent − descent (1901 + 483 font units) per size, the SVG to an em (2048 units) per size/1.24.
 const SHOWN_PER_MEASURED: f64 = 2384.0 / (2048.0 * SVG_SIZE);
@@ -80,7 +80,7 @@ pub struct Style {
 }
 
 impl Style {
-    /// Regular dark grey text of `size` px, left-anchored.
+    /// Regular text of `size` px, left-anchored.
     pub fn new(size: f64) -> Style {
         Style {
             size,
@@ -90,36 +90,43 @@ impl Style {
         }
     }
 
+    /// Regular text of `size` px, centred.
+    pub fn centred(size: f64) -> Style {
+        Style {
+            anchor: 0.5,
+            ..Style::new(size)
+        }
+    }
+
     /// The plotters style of a span at `size` px, anchored at `h`.
     fn plotters(self, size: f64, h: HPos) -> TextStyle<'static> {
-        let weight = if self.bold {
-            FontStyle::Bold
-        } else {
-            FontStyle::Normal
-        };
         let turn = if self.upwards {
             FontTransform::Rotate270
         } else {
             FontTransform::None
         };
-        (FAMILY, size * SVG_SIZE, weight)
-            .into_font()
+        font(size, self.bold)
             .transform(turn)
             .color(&RGBColor(0x22, 0x22, 0x22))
             .pos(Pos::new(h, VPos::Center))
     }
 }
 
-/// Shown width in px of plain `text` at `size` px, as plotters measures it (in whole pixels,
-/// rounded down: one is added, so that a span never starts inside the one before it).
-fn measure(text: &str, size: f64, bold: bool) -> f64 {
+/// The registered font at `size` px, bold or regular.
+pub fn font(size: f64, bold: bool) -> FontDesc<'static> {
     let weight = if bold {
         FontStyle::Bold
     } else {
         FontStyle::Normal
     };
-    let font = FontDesc::new(FontFamily::Name(FAMILY), size * SVG_SIZE, weight);
-    font.box_size(text)
+    FontDesc::new(FontFamily::Name(FAMILY), size * SVG_SIZE, weight)
+}
+
+/// Shown width in px of plain `text` at `size` px, as plotters measures it (in whole pixels,
+/// rounded down: one is added, so that a span never starts inside the one before it).
+fn measure(text: &str, size: f64, bold: bool) -> f64 {
+    font(size, bold)
+        .box_size(text)
         .map_or(0.6 * size * text.chars().count() as f64, |(w, _)| {
             f64::from(w + 1) * SHOWN_PER_MEASURED
         })
@@ -133,13 +140,8 @@ pub fn width(markup: &str, size: f64, bold: bool) -> f64 {
         .sum()
 }
 
-/// `style` at the largest size ≤ its own at which `markup` fits in `room` px.
-pub fn fitting(markup: &str, mut style: Style, room: f64) -> Style {
-    style.size *= (room / width(markup, style.size, style.bold)).min(1.0);
-    style
-}
-
-/// Draws `markup` on `area` with its middle line through `(x, y)` (area pixels), in `style`.
+/// Draws `markup` on `area` with its middle line through `(x, y)` (area pixels), in `style` at
+/// the largest size ≤ its own at which it fits in `room` px.
 ///
 /// # Errors
 /// When plotters cannot draw (a font it cannot find).
@@ -147,8 +149,10 @@ pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     markup: &str,
     (x, y): (f64, f64),
-    style: Style,
+    mut style: Style,
+    room: f64,
 ) -> Result<(), String> {
+    style.size *= (room / width(markup, style.size, style.bold)).min(1.0);
     let spans = spans(markup);
     let put = |text: &str, size: f64, h: HPos, along: f64, across: f64| {
         let at = if style.upwards {
@@ -173,12 +177,10 @@ pub fn draw<DB: DrawingBackend>(
     }
     let mut along = -style.anchor * width(markup, style.size, style.bold);
     for (text, sub) in &spans {
-        let size = if *sub {
-            style.size * SUB_SCALE
-        } else {
-            style.size
+        let (size, across) = match sub {
+            true => (style.size * SUB_SCALE, SUB_SHIFT * style.size),
+            false => (style.size, 0.0),
         };
-        let across = if *sub { SUB_SHIFT * style.size } else { 0.0 };
         // An SVG text drops its leading blanks: they are a shift instead.
         let shown = text.trim_start();
         let lead = measure(&text[..text.len() - shown.len()], size, style.bold);

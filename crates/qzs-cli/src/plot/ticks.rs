@@ -6,7 +6,8 @@
 //! plotters' `WithKeyPoints` would carry such points, but its mesh needs a `ValueFormatter` that
 //! `WithKeyPoints<RangedCoordf64>` lacks (0.3.7): [`Keyed`] is that coordinate.
 
-use super::scene::Scale;
+use super::scene::{Axis, Scale};
+use crate::output::format::short4;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -38,33 +39,6 @@ impl Ranged for Keyed {
 
 /// Largest number of decades a log axis labels at 1, 2 and 5 × 10^k.
 const LOG_125_DECADES: f64 = 4.0;
-
-/// `v` with the fewest decimals that show it to 4 significant digits, a true minus sign, and no
-/// trailing zeros (`0.05`, `10`, `−20`, `0.0625`).
-pub fn short(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return if v.is_finite() {
-            "0".into()
-        } else {
-            v.to_string()
-        };
-    }
-    let decimals = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
-    let mut s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s = s.trim_end_matches('0').trim_end_matches('.').to_string();
-    }
-    s.replace('-', "−")
-}
-
-/// One axis: its scale and range of values.
-#[derive(Debug, Clone, Copy)]
-pub struct Axis {
-    /// Scale.
-    pub scale: Scale,
-    /// Range of values.
-    pub range: (f64, f64),
-}
 
 impl Axis {
     /// The drawing coordinate of value `v`.
@@ -125,8 +99,8 @@ impl Axis {
     /// The label of drawing coordinate `u`.
     pub fn label(self, u: f64) -> String {
         match self.scale {
-            Scale::Log => short(u.exp()),
-            Scale::Linear => short(u),
+            Scale::Log => short4(u.exp()),
+            Scale::Linear => short4(u),
         }
     }
 }
@@ -175,13 +149,5 @@ mod tests {
             labels(Scale::Linear, (-1.0, 1.0)),
             ["−1", "−0.5", "0", "0.5", "1"]
         );
-    }
-
-    #[test]
-    fn short_numbers() {
-        assert_eq!(short(0.06250001), "0.0625");
-        assert_eq!(short(10.0), "10");
-        assert_eq!(short(-20.5), "−20.5");
-        assert_eq!(short(0.15812), "0.1581");
     }
 }

@@ -640,8 +640,8 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
     };
     let json = fig.to_json()?;
     let drawn = crate::plot::Figure::of_figure_doc(&fig);
-    let svg = drawn.render(crate::plot::Format::Svg)?;
-    let png = drawn.render(crate::plot::Format::Png)?;
+    let svg = drawn.render(crate::figures::Format::Svg)?;
+    let png = drawn.render(crate::figures::Format::Png)?;
     if !args.out.is_dir() {
         std::fs::create_dir(&args.out).map_err(|e| {
             CliError::arg(
