@@ -97,25 +97,8 @@ pub fn clip(pts: &[(f64, f64)], u: (f64, f64), v: (f64, f64)) -> Vec<Vec<(f64, f
     parts
 }
 
-/// `marker` centred at pixel `(x, y)` of `area` in `colour`.
-fn marker(area: &Area, marker: Marker, (x, y): (i32, i32), colour: Rgb) -> Result<(), String> {
-    let hollow = stroke(colour, 1);
-    let at = || EmptyElement::at((x, y));
-    let path = |pts: &[(i32, i32)]| at() + PathElement::new(pts.to_vec(), hollow);
-    match marker {
-        Marker::Circle => area.draw(&(at() + Circle::new((0, 0), 3, hollow))),
-        Marker::Dot => area.draw(&(at() + Circle::new((0, 0), 2, rgb(colour).filled()))),
-        Marker::Square => area.draw(&(at() + Rectangle::new([(-3, -3), (3, 3)], hollow))),
-        Marker::Cross => area.draw(&(at() + Cross::new((0, 0), 3, rgb(colour).mix(0.8)))),
-        Marker::Triangle => area.draw(&path(&[(0, -5), (4, 3), (-4, 3), (0, -5)])),
-        Marker::TriangleDown => area.draw(&path(&[(0, 5), (4, -3), (-4, -3), (0, 5)])),
-        Marker::Diamond => area.draw(&path(&[(0, -5), (5, 0), (0, 5), (-5, 0), (0, -5)])),
-    }
-    .map_err(fail)
-}
-
 /// Pixels `px` of `root` drawn in `look`: a polyline (plotters' path, dashed path, or dotted
-/// path of small filled circles), a marker at each, or a filled polygon.
+/// path of small filled circles), a marker centred at each, or a filled polygon.
 fn draw(root: &Area, look: Look, px: Vec<(i32, i32)>) -> Result<(), String> {
     match look {
         Look::Line {
@@ -134,9 +117,21 @@ fn draw(root: &Area, look: Look, px: Vec<(i32, i32)>) -> Result<(), String> {
             }
             .map_err(fail)
         }
-        Look::Markers { marker: m, colour } => {
-            px.into_iter().try_for_each(|p| marker(root, m, p, colour))
-        }
+        Look::Markers { marker, colour } => px.into_iter().try_for_each(|(x, y)| {
+            let hollow = stroke(colour, 1);
+            let at = || EmptyElement::at((x, y));
+            let path = |pts: &[(i32, i32)]| at() + PathElement::new(pts.to_vec(), hollow);
+            match marker {
+                Marker::Circle => root.draw(&(at() + Circle::new((0, 0), 3, hollow))),
+                Marker::Dot => root.draw(&(at() + Circle::new((0, 0), 2, rgb(colour).filled()))),
+                Marker::Square => root.draw(&(at() + Rectangle::new([(-3, -3), (3, 3)], hollow))),
+                Marker::Cross => root.draw(&(at() + Cross::new((0, 0), 3, rgb(colour).mix(0.8)))),
+                Marker::Triangle => root.draw(&path(&[(0, -5), (4, 3), (-4, 3), (0, -5)])),
+                Marker::TriangleDown => root.draw(&path(&[(0, 5), (4, -3), (-4, -3), (0, 5)])),
+                Marker::Diamond => root.draw(&path(&[(0, -5), (5, 0), (0, 5), (-5, 0), (0, -5)])),
+            }
+            .map_err(fail)
+        }),
         Look::Area { colour, opacity } => root
             .draw(&Polygon::new(px, rgb(colour).mix(opacity).filled()))
             .map_err(fail),

@@ -25,16 +25,11 @@ const SUB_SHIFT: f64 = 0.36;
 /// Registers the shipped faces with plotters (once).
 pub fn register() {
     static ONCE: std::sync::Once = std::sync::Once::new();
+    // The bytes are the crate's TTF files, which parse: a failure could only leave the texts
+    // unmeasured and undrawn, reported then by plotters as a font error.
     ONCE.call_once(|| {
-        let faces = [
-            (FontStyle::Normal, dejavu::sans::regular()),
-            (FontStyle::Bold, dejavu::sans::bold()),
-        ];
-        for (style, bytes) in faces {
-            // The bytes are the crate's TTF files, which parse: a failure could only leave the
-            // texts unmeasured and undrawn, reported then by plotters as a font error.
-            let _ = plotters::style::register_font(FAMILY, style, bytes);
-        }
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Bold, dejavu::sans::bold());
     });
 }
 
@@ -69,13 +64,9 @@ pub fn spans(markup: &str) -> Vec<(String, bool)> {
 /// 0.5 centre, 1 right) and whether it reads upwards.
 #[derive(Debug, Clone, Copy)]
 pub struct Style {
-    /// Font size, px.
     pub size: f64,
-    /// Bold weight.
     pub bold: bool,
-    /// Horizontal anchor.
     pub anchor: f64,
-    /// Rotated by −90° (reading upwards).
     pub upwards: bool,
 }
 
