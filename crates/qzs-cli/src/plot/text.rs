@@ -60,13 +60,13 @@ pub fn spans(markup: &str) -> Vec<(String, bool)> {
     out
 }
 
-/// How a text is set (in dark grey): size (px per em), weight, horizontal anchor (0 left,
-/// 0.5 centre, 1 right) and whether it reads upwards.
+/// How a text is set (in dark grey): size (px per em), weight, whether it is centred on its point
+/// (else it starts there) and whether it reads upwards.
 #[derive(Debug, Clone, Copy)]
 pub struct Style {
     pub size: f64,
     pub bold: bool,
-    pub anchor: f64,
+    pub centred: bool,
     pub upwards: bool,
 }
 
@@ -76,7 +76,7 @@ impl Style {
         Style {
             size,
             bold: false,
-            anchor: 0.0,
+            centred: false,
             upwards: false,
         }
     }
@@ -84,7 +84,7 @@ impl Style {
     /// Regular text of `size` px, centred.
     pub fn centred(size: f64) -> Style {
         Style {
-            anchor: 0.5,
+            centred: true,
             ..Style::new(size)
         }
     }
@@ -158,15 +158,14 @@ pub fn draw<DB: DrawingBackend>(
         )
         .map_err(|e| e.to_string())
     };
+    let (h, share) = match style.centred {
+        true => (HPos::Center, 0.5),
+        false => (HPos::Left, 0.0),
+    };
     if let [(text, false)] = spans.as_slice() {
-        let h = match style.anchor {
-            a if a < 0.25 => HPos::Left,
-            a if a > 0.75 => HPos::Right,
-            _ => HPos::Center,
-        };
         return put(text, style.size, h, 0.0, 0.0);
     }
-    let mut along = -style.anchor * width(markup, style.size, style.bold);
+    let mut along = -share * width(markup, style.size, style.bold);
     for (text, sub) in &spans {
         let (size, across) = match sub {
             true => (style.size * SUB_SCALE, SUB_SHIFT * style.size),
