@@ -8,7 +8,7 @@ use qzs_model::response::document::{Document, TimeDomain};
 
 /// Runs the command.
 pub fn run(args: PlotArgs) -> Result<(), CliError> {
-    let format = crate::plot::format_of("--out", &args.out)?;
+    let format = crate::figures::format_of("--out", &args.out)?;
     crate::atomic::check_writable("--out", &args.out)?;
     let inputs: Vec<(&str, &std::path::Path)> =
         args.inputs.iter().map(|p| ("FILE", p.as_path())).collect();
@@ -23,7 +23,7 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
         .collect::<Result<Vec<_>, CliError>>()?;
     let doc = merge("FILE", docs)?;
     let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
-    let bytes = crate::plot::render_document(&doc, &dofs, !args.no_linear, format)?;
+    let bytes = crate::figures::render_document(&doc, &dofs, !args.no_linear, format)?;
     let mut staged = Staged::default();
     staged.stage("--out", &args.out, &bytes)?;
     staged.commit()

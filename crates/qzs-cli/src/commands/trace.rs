@@ -165,7 +165,7 @@ pub(crate) struct Computed {
     pub traced: Traced,
     /// Indices of the DOFs asked for by --dof.
     pub dofs: Vec<usize>,
-    plot_format: Option<crate::plot::Format>,
+    plot_format: Option<crate::figures::Format>,
 }
 
 /// Runs the command.
@@ -240,7 +240,7 @@ fn landings(args: &TraceArgs) -> Result<Landings, CliError> {
 /// option and output is checked.
 pub(crate) fn request(
     args: &TraceArgs,
-) -> Result<(TraceRequest, Vec<usize>, Option<crate::plot::Format>), CliError> {
+) -> Result<(TraceRequest, Vec<usize>, Option<crate::figures::Format>), CliError> {
     super::frequency_range(args.from, args.to)?;
     let settings = settings(args)?;
     let harmonics = harmonics(args)?;
@@ -351,7 +351,7 @@ pub(crate) fn write(computed: &Computed, args: &TraceArgs) -> Result<(), CliErro
         staged.stage("--csv", p, crate::output::csv::render(doc, dofs).as_bytes())?;
     }
     if let (Some(p), Some(format)) = (&args.plot, computed.plot_format) {
-        let bytes = crate::plot::render_document(doc, dofs, args.compare_linear, format)?;
+        let bytes = crate::figures::render_document(doc, dofs, args.compare_linear, format)?;
         staged.stage("--plot", p, &bytes)?;
     }
     staged.commit()

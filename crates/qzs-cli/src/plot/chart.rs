@@ -8,12 +8,10 @@
 //! outside the plotting area, so polylines are clipped to it ([`clip`]) and markers outside it
 //! dropped; hollow triangles and diamonds are paths (its triangle marker is always filled).
 //! Each part is recognisable in the SVG by its colour: the plotting areas' frames `#888888`, the
-//! legend's box `#BBBBBB`, the fold bands black at opacity 0.05.
+//! legend's box `#BBBBBB`, the shaded bands black at opacity 0.05.
 
-use super::model::{Entry, Figure, Layer, Panel, Sample};
-use super::styles::{self, LineClass, Marker, Rgb};
+use super::scene::{Entry, Figure, LineClass, Look, Marker, Panel, Rgb};
 use super::text::{self, Style};
-use super::ticks::Axis;
 use plotters::coord::Shift;
 use plotters::element::{DashedPathElement, DottedPathElement};
 use plotters::prelude::*;
@@ -36,6 +34,14 @@ const GREYS: [Rgb; 4] = [
     Rgb(0x88, 0x88, 0x88),
     Rgb(0xBB, 0xBB, 0xBB),
 ];
+/// Colour of the tick labels.
+const TICK_COLOUR: Rgb = Rgb(0x44, 0x44, 0x44);
+/// The line y = 0.
+const REFERENCE: Look = Look::Line {
+    class: LineClass::Solid,
+    colour: Rgb(0xAA, 0xAA, 0xAA),
+    width: 1,
+};
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
@@ -91,70 +97,63 @@ pub fn clip(pts: &[(f64, f64)], u: (f64, f64), v: (f64, f64)) -> Vec<Vec<(f64, f
     parts
 }
 
-/// `marker` centred at pixel `(x, y)` of `area` in `colour`.
-fn marker(area: &Area, marker: Marker, (x, y): (i32, i32), colour: Rgb) -> Result<(), String> {
-    let hollow = stroke(colour, 1);
-    let at = || EmptyElement::at((x, y));
-    let path = |pts: &[(i32, i32)]| at() + PathElement::new(pts.to_vec(), hollow);
-    match marker {
-        Marker::Circle => area.draw(&(at() + Circle::new((0, 0), 3, hollow))),
-        Marker::Dot => area.draw(&(at() + Circle::new((0, 0), 2, rgb(colour).filled()))),
-        Marker::Square => area.draw(&(at() + Rectangle::new([(-3, -3), (3, 3)], hollow))),
-        Marker::Cross => area.draw(&(at() + Cross::new((0, 0), 3, rgb(colour).mix(0.8)))),
-        Marker::Triangle => area.draw(&path(&[(0, -5), (4, 3), (-4, 3), (0, -5)])),
-        Marker::TriangleDown => area.draw(&path(&[(0, 5), (4, -3), (-4, -3), (0, 5)])),
-        Marker::Diamond => area.draw(&path(&[(0, -5), (5, 0), (0, 5), (-5, 0), (0, -5)])),
+/// Pixels `px` of `root` drawn in `look`: a polyline (plotters' path, dashed path, or dotted
+/// path of small filled circles), a marker centred at each, or a filled polygon.
+fn draw(root: &Area, look: Look, px: Vec<(i32, i32)>) -> Result<(), String> {
+    match look {
+        Look::Line {
+            class,
+            colour,
+            width,
+        } => {
+            let style = stroke(colour, width);
+            let dot = style.filled();
+            match class {
+                LineClass::Solid => root.draw(&PathElement::new(px, style)),
+                LineClass::Dashed => root.draw(&DashedPathElement::new(px, DASH.0, DASH.1, style)),
+                LineClass::Dotted => root.draw(&DottedPathElement::new(px, 0, DASH.2, move |c| {
+                    Circle::new(c, 1, dot)
+                })),
+            }
+            .map_err(fail)
+        }
+        Look::Markers { marker, colour } => px.into_iter().try_for_each(|(x, y)| {
+            let hollow = stroke(colour, 1);
+            let at = || EmptyElement::at((x, y));
+            let path = |pts: &[(i32, i32)]| at() + PathElement::new(pts.to_vec(), hollow);
+            match marker {
+                Marker::Circle => root.draw(&(at() + Circle::new((0, 0), 3, hollow))),
+                Marker::Dot => root.draw(&(at() + Circle::new((0, 0), 2, rgb(colour).filled()))),
+                Marker::Square => root.draw(&(at() + Rectangle::new([(-3, -3), (3, 3)], hollow))),
+                Marker::Cross => root.draw(&(at() + Cross::new((0, 0), 3, rgb(colour).mix(0.8)))),
+                Marker::Triangle => root.draw(&path(&[(0, -5), (4, 3), (-4, 3), (0, -5)])),
+                Marker::TriangleDown => root.draw(&path(&[(0, 5), (4, -3), (-4, -3), (0, 5)])),
+                Marker::Diamond => root.draw(&path(&[(0, -5), (5, 0), (0, 5), (-5, 0), (0, -5)])),
+            }
+            .map_err(fail)
+        }),
+        Look::Area { colour, opacity } => root
+            .draw(&Polygon::new(px, rgb(colour).mix(opacity).filled()))
+            .map_err(fail),
     }
-    .map_err(fail)
 }
 
-/// A polyline through pixels `pts` of `area` in line class `class`: plotters' path, dashed path
-/// (what its `LineSeries` and `DashedLineSeries` draw) or dotted path of small filled circles.
-fn line(
-    area: &Area,
-    class: LineClass,
-    pts: Vec<(i32, i32)>,
-    style: ShapeStyle,
-) -> Result<(), String> {
-    let dot = style.filled();
-    match class {
-        LineClass::Solid => area.draw(&PathElement::new(pts, style)),
-        LineClass::Dashed => area.draw(&DashedPathElement::new(pts, DASH.0, DASH.1, style)),
-        LineClass::Dotted => area.draw(&DottedPathElement::new(pts, 0, DASH.2, move |c| {
-            Circle::new(c, 1, dot)
-        })),
-    }
-    .map_err(fail)
-}
-
-/// One panel in the cell `area`.
+/// One panel in the cell `area` of `root`.
 fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
-    let (cw, _) = area.dim_in_pixel();
-    let (x, y) = (
-        Axis {
-            scale: p.x_scale,
-            range: p.x_range,
-        },
-        Axis {
-            scale: p.y_scale,
-            range: p.y_range,
-        },
-    );
+    let (cw, ch) = area.dim_in_pixel();
+    let (x, y) = (p.x, p.y);
     let ((u0, u1), (v0, v1)) = (x.ends(), y.ends());
+    let inside = |&(u, v): &(f64, f64)| u >= u0 && u <= u1 && v >= v0 && v <= v1;
     let (l, r, t, b) = INSET;
-    let caption = text::fitting(
-        &p.title,
-        Style {
-            anchor: 0.5,
-            ..Style::new(SIZES.1)
-        },
-        f64::from(cw) - 12.0,
-    );
-    let (pw, ph) = (
+    let (left, top, pw, ph) = (
+        f64::from(l),
+        f64::from(t),
         f64::from(cw - l - r),
-        f64::from(area.dim_in_pixel().1 - t - b),
+        f64::from(ch - t - b),
     );
-    text::draw(area, &p.title, (f64::from(l) + pw / 2.0, 15.0), caption)?;
+    let caption = Style::centred(SIZES.1);
+    let room = f64::from(cw) - 12.0;
+    text::draw(area, &p.title, (left + pw / 2.0, 15.0), caption, room)?;
     let mut chart = ChartBuilder::on(area)
         .margin_top(t)
         .margin_right(r)
@@ -162,13 +161,7 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
         .y_label_area_size(l)
         .build_cartesian_2d(x.coord(), y.coord())
         .map_err(fail)?;
-    let ticks = Style {
-        colour: Rgb(0x44, 0x44, 0x44),
-        ..Style::new(SIZES.2)
-    };
-    let tick_font = (text::FAMILY, SIZES.2 * 1.24)
-        .into_font()
-        .color(&rgb(ticks.colour));
+    let tick_font = text::font(SIZES.2, false).color(&rgb(TICK_COLOUR));
     let (x_label, y_label) = (|u: &f64| x.label(*u), |v: &f64| y.label(*v));
     chart
         .configure_mesh()
@@ -181,84 +174,48 @@ fn panel(root: &Area, area: &Area, p: &Panel) -> Result<(), String> {
         .y_label_formatter(&y_label)
         .draw()
         .map_err(fail)?;
-    chart
-        .plotting_area()
+    let plotting = chart.plotting_area();
+    plotting
         .draw(&Rectangle::new([(u0, v0), (u1, v1)], stroke(GREYS[2], 1)))
         .map_err(fail)?;
-    let axis = Style {
-        anchor: 0.5,
-        ..Style::new(SIZES.3)
-    };
-    let (left, top) = (f64::from(l), f64::from(t));
+    let axis = Style::centred(SIZES.3);
     text::draw(
         area,
         &p.x_label,
         (left + pw / 2.0, top + ph + 30.0),
-        text::fitting(&p.x_label, axis, pw),
+        axis,
+        pw,
     )?;
     let upwards = Style {
         upwards: true,
-        ..text::fitting(&p.y_label, axis, ph)
+        ..axis
     };
-    text::draw(area, &p.y_label, (12.0, top + ph / 2.0), upwards)?;
-    if let Some((lo, hi)) = p.fold_band {
+    text::draw(area, &p.y_label, (12.0, top + ph / 2.0), upwards, ph)?;
+    if let Some((lo, hi)) = p.band {
         let band = Rectangle::new([(x.at(lo), v0), (x.at(hi), v1)], BLACK.mix(0.05).filled());
-        chart.plotting_area().draw(&band).map_err(fail)?;
+        plotting.draw(&band).map_err(fail)?;
     }
+    let to_px = |pts: &[(f64, f64)]| pts.iter().map(|q| chart.backend_coord(q)).collect();
     if p.zero_line && v0 < 0.0 && v1 > 0.0 {
-        let ends = vec![
-            chart.backend_coord(&(u0, 0.0)),
-            chart.backend_coord(&(u1, 0.0)),
-        ];
-        line(
-            root,
-            LineClass::Solid,
-            ends,
-            stroke(styles::REFERENCE_COLOUR, 1),
-        )?;
+        draw(root, REFERENCE, to_px(&[(u0, 0.0), (u1, 0.0)]))?;
     }
-    let inside = |&(u, v): &(f64, f64)| u >= u0 && u <= u1 && v >= v0 && v <= v1;
     for layer in &p.layers {
-        match layer {
-            Layer::Line {
-                vertices,
-                colour,
-                width,
-            } => {
-                for (class, pts) in styles::split(vertices) {
-                    let pts: Vec<(f64, f64)> =
-                        pts.iter().map(|&(a, b)| (x.at(a), y.at(b))).collect();
-                    for part in clip(&pts, (u0, u1), (v0, v1)) {
-                        let px = part.iter().map(|q| chart.backend_coord(q)).collect();
-                        line(root, class, px, stroke(*colour, *width))?;
-                    }
+        let pts: Vec<(f64, f64)> = layer
+            .points
+            .iter()
+            .map(|&(a, b)| (x.at(a), y.at(b)))
+            .collect();
+        match layer.look {
+            Look::Line { .. } => {
+                for part in clip(&pts, (u0, u1), (v0, v1)) {
+                    draw(root, layer.look, to_px(&part))?;
                 }
             }
-            Layer::Area {
-                vertices,
-                colour,
-                opacity,
-            } => {
-                let pts: Vec<(f64, f64)> =
-                    vertices.iter().map(|&(a, b)| (x.at(a), y.at(b))).collect();
-                chart
-                    .plotting_area()
-                    .draw(&Polygon::new(pts, rgb(*colour).mix(*opacity)))
-                    .map_err(fail)?;
+            Look::Markers { .. } => {
+                let inner: Vec<(f64, f64)> = pts.into_iter().filter(inside).collect();
+                draw(root, layer.look, to_px(&inner))?;
             }
-            Layer::Markers {
-                marker: m,
-                points,
-                colour,
-            } => {
-                for q in points
-                    .iter()
-                    .map(|&(a, b)| (x.at(a), y.at(b)))
-                    .filter(inside)
-                {
-                    marker(root, *m, chart.backend_coord(&q), *colour)?;
-                }
-            }
+            Look::Area { .. } => draw(root, layer.look, to_px(&pts))?,
         }
     }
     Ok(())
@@ -286,47 +243,35 @@ fn legend(root: &Area, entries: &[Entry], (x0, y0): (i32, i32)) -> Result<(), St
         .map_err(fail)?;
     root.draw(&Rectangle::new([(x0, y0), corner], stroke(GREYS[3], 1)))
         .map_err(fail)?;
+    let s = sample as i32;
     for (k, e) in entries.iter().enumerate() {
-        let y = y0 + (pad + step * k as u32 + step / 2) as i32;
-        let x = x0 + pad as i32;
-        match e.sample {
-            Sample::Line {
-                class,
-                colour,
-                width,
-            } => {
-                let pts = vec![(x, y), (x + sample as i32, y)];
-                line(root, class, pts, stroke(colour, width))?;
-            }
-            Sample::Marker { marker: m, colour } => {
-                marker(root, m, (x + sample as i32 / 2, y), colour)?
-            }
-            Sample::Area { colour, opacity } => {
-                let square = Rectangle::new(
-                    [(x, y - 5), (x + sample as i32, y + 5)],
-                    rgb(colour).mix(opacity).filled(),
-                );
+        let (x, y) = (
+            x0 + pad as i32,
+            y0 + (pad + step * k as u32 + step / 2) as i32,
+        );
+        match e.look {
+            Look::Line { .. } => draw(root, e.look, vec![(x, y), (x + s, y)])?,
+            Look::Markers { .. } => draw(root, e.look, vec![(x + s / 2, y)])?,
+            Look::Area { colour, opacity } => {
+                let fill = rgb(colour).mix(opacity).filled();
+                let square = Rectangle::new([(x, y - 5), (x + s, y + 5)], fill);
                 root.draw(&square).map_err(fail)?;
             }
         }
         let at = (f64::from(x) + f64::from(sample + gap), f64::from(y));
-        text::draw(root, &e.label, at, Style::new(SIZES.4))?;
+        text::draw(root, &e.label, at, Style::new(SIZES.4), f64::INFINITY)?;
     }
     Ok(())
 }
 
 impl Figure {
-    /// Rows of the grid.
-    fn rows(&self) -> u32 {
-        self.panels.len().div_ceil(self.columns.max(1)).max(1) as u32
-    }
-
     /// Size of the canvas in pixels: the grid, the legend column, the title strip.
     pub fn canvas(&self) -> (u32, u32) {
         let (_, _, line, pad) = LEGEND;
         let legend_h = TITLE + INSET.2 + 2 * pad + line * self.legend.len() as u32 + 10;
         let w = self.cell.0 * self.columns.max(1) as u32 + legend_width(&self.legend);
-        (w, (TITLE + self.cell.1 * self.rows()).max(legend_h))
+        let rows = self.panels.len().div_ceil(self.columns.max(1)).max(1) as u32;
+        (w, (TITLE + self.cell.1 * rows).max(legend_h))
     }
 
     /// The figure as SVG text (font family [`text::FAMILY`]).
@@ -342,11 +287,10 @@ impl Figure {
             root.fill(&WHITE).map_err(fail)?;
             let title = Style {
                 bold: true,
-                anchor: 0.5,
-                ..Style::new(SIZES.0)
+                ..Style::centred(SIZES.0)
             };
-            let title = text::fitting(&self.title, title, f64::from(w) - 20.0);
-            text::draw(&root, &self.title, (f64::from(w) / 2.0, 20.0), title)?;
+            let (at, room) = ((f64::from(w) / 2.0, 20.0), f64::from(w) - 20.0);
+            text::draw(&root, &self.title, at, title, room)?;
             let columns = self.columns.max(1);
             for (k, p) in self.panels.iter().enumerate() {
                 let at = (

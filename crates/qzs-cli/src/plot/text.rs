@@ -6,7 +6,6 @@
 //! Markup: `_` followed by `{…}` or by a run of letters and digits is a subscript: `α_QZS`,
 //! `k_v`, `T_{Fz}`. Everything else is literal.
 
-use super::styles::Rgb;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -26,16 +25,11 @@ const SUB_SHIFT: f64 = 0.36;
 /// Registers the shipped faces with plotters (once).
 pub fn register() {
     static ONCE: std::sync::Once = std::sync::Once::new();
+    // The bytes are the crate's TTF files, which parse: a failure could only leave the texts
+    // unmeasured and undrawn, reported then by plotters as a font error.
     ONCE.call_once(|| {
-        let faces = [
-            (FontStyle::Normal, dejavu::sans::regular()),
-            (FontStyle::Bold, dejavu::sans::bold()),
-        ];
-        for (style, bytes) in faces {
-            // The bytes are the crate's TTF files, which parse: a failure could only leave the
-            // texts unmeasured and undrawn, reported then by plotters as a font error.
-            let _ = plotters::style::register_font(FAMILY, style, bytes);
-        }
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Bold, dejavu::sans::bold());
     });
 }
 
@@ -66,65 +60,64 @@ pub fn spans(markup: &str) -> Vec<(String, bool)> {
     out
 }
 
-/// How a text is set: size (px per em), weight, colour, horizontal anchor (0 left, 0.5 centre,
-/// 1 right) and whether it reads upwards.
+/// How a text is set (in dark grey): size (px per em), weight, whether it is centred on its point
+/// (else it starts there) and whether it reads upwards.
 #[derive(Debug, Clone, Copy)]
 pub struct Style {
-    /// Font size, px.
     pub size: f64,
-    /// Bold weight.
     pub bold: bool,
-    /// Colour.
-    pub colour: Rgb,
-    /// Horizontal anchor.
-    pub anchor: f64,
-    /// Rotated by −90° (reading upwards).
+    pub centred: bool,
     pub upwards: bool,
 }
 
 impl Style {
-    /// Regular dark grey text of `size` px, left-anchored.
+    /// Regular text of `size` px, left-anchored.
     pub fn new(size: f64) -> Style {
         Style {
             size,
             bold: false,
-            colour: Rgb(0x22, 0x22, 0x22),
-            anchor: 0.0,
+            centred: false,
             upwards: false,
+        }
+    }
+
+    /// Regular text of `size` px, centred.
+    pub fn centred(size: f64) -> Style {
+        Style {
+            centred: true,
+            ..Style::new(size)
         }
     }
 
     /// The plotters style of a span at `size` px, anchored at `h`.
     fn plotters(self, size: f64, h: HPos) -> TextStyle<'static> {
-        let weight = if self.bold {
-            FontStyle::Bold
-        } else {
-            FontStyle::Normal
-        };
         let turn = if self.upwards {
             FontTransform::Rotate270
         } else {
             FontTransform::None
         };
-        let Rgb(r, g, b) = self.colour;
-        (FAMILY, size * SVG_SIZE, weight)
-            .into_font()
+        font(size, self.bold)
             .transform(turn)
-            .color(&RGBColor(r, g, b))
+            .color(&RGBColor(0x22, 0x22, 0x22))
             .pos(Pos::new(h, VPos::Center))
     }
 }
 
-/// Shown width in px of plain `text` at `size` px, as plotters measures it (in whole pixels,
-/// rounded down: one is added, so that a span never starts inside the one before it).
-fn measure(text: &str, size: f64, bold: bool) -> f64 {
+/// The registered font at `size` px, bold or regular.
+pub fn font(size: f64, bold: bool) -> FontDesc<'static> {
     let weight = if bold {
         FontStyle::Bold
     } else {
         FontStyle::Normal
     };
-    let font = FontDesc::new(FontFamily::Name(FAMILY), size * SVG_SIZE, weight);
-    font.box_size(text)
+    FontDesc::new(FontFamily::Name(FAMILY), size * SVG_SIZE, weight)
+}
+
+/// Shown width in px of plain `text` at `size` px, as plotters measures it (in whole pixels,
+/// rounded down: one is added, so that a span never starts inside the one before it).
+fn measure(text: &str, size: f64, bold: bool) -> f64 {
+    font(size, bold)
+        .box_size(text)
         .map_or(0.6 * size * text.chars().count() as f64, |(w, _)| {
             f64::from(w + 1) * SHOWN_PER_MEASURED
         })
@@ -138,13 +131,8 @@ pub fn width(markup: &str, size: f64, bold: bool) -> f64 {
         .sum()
 }
 
-/// `style` at the largest size ≤ its own at which `markup` fits in `room` px.
-pub fn fitting(markup: &str, mut style: Style, room: f64) -> Style {
-    style.size *= (room / width(markup, style.size, style.bold)).min(1.0);
-    style
-}
-
-/// Draws `markup` on `area` with its middle line through `(x, y)` (area pixels), in `style`.
+/// Draws `markup` on `area` with its middle line through `(x, y)` (area pixels), in `style` at
+/// the largest size ≤ its own at which it fits in `room` px.
 ///
 /// # Errors
 /// When plotters cannot draw (a font it cannot find).
@@ -152,8 +140,10 @@ pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     markup: &str,
     (x, y): (f64, f64),
-    style: Style,
+    mut style: Style,
+    room: f64,
 ) -> Result<(), String> {
+    style.size *= (room / width(markup, style.size, style.bold)).min(1.0);
     let spans = spans(markup);
     let put = |text: &str, size: f64, h: HPos, along: f64, across: f64| {
         let at = if style.upwards {
@@ -168,22 +158,19 @@ pub fn draw<DB: DrawingBackend>(
         )
         .map_err(|e| e.to_string())
     };
+    let (h, share) = match style.centred {
+        true => (HPos::Center, 0.5),
+        false => (HPos::Left, 0.0),
+    };
     if let [(text, false)] = spans.as_slice() {
-        let h = match style.anchor {
-            a if a < 0.25 => HPos::Left,
-            a if a > 0.75 => HPos::Right,
-            _ => HPos::Center,
-        };
         return put(text, style.size, h, 0.0, 0.0);
     }
-    let mut along = -style.anchor * width(markup, style.size, style.bold);
+    let mut along = -share * width(markup, style.size, style.bold);
     for (text, sub) in &spans {
-        let size = if *sub {
-            style.size * SUB_SCALE
-        } else {
-            style.size
+        let (size, across) = match sub {
+            true => (style.size * SUB_SCALE, SUB_SHIFT * style.size),
+            false => (style.size, 0.0),
         };
-        let across = if *sub { SUB_SHIFT * style.size } else { 0.0 };
         // An SVG text drops its leading blanks: they are a shift instead.
         let shown = text.trim_start();
         let lead = measure(&text[..text.len() - shown.len()], size, style.bold);

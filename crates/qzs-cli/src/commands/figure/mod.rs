@@ -16,7 +16,7 @@ mod fig5;
 
 use crate::atomic::Staged;
 use crate::error::CliError;
-use crate::output::figure::{
+use crate::figures::schema::{
     round, CurveDoc, CurveKind, CurveStyle, FigureDoc, JumpKey, KeyNumbers, LegendPosition,
     PanelDoc, RunDoc, Scale, Xy,
 };
@@ -395,7 +395,7 @@ pub fn branch_curves(run: &Run, d: usize, colour: &str) -> Vec<CurveDoc> {
             *k += 1;
             let own = match b.kind {
                 BranchKind::Main => colour.to_string(),
-                kind => crate::plot::styles::branch_colour(kind, *k - 1).hex(),
+                kind => crate::figures::styles::branch_colour(kind, *k - 1).hex(),
             };
             branch_curve(run, b, *k, d, &own)
         })
@@ -640,8 +640,8 @@ pub fn run(args: FigureArgs) -> Result<(), CliError> {
     };
     let json = fig.to_json()?;
     let drawn = crate::plot::Figure::of_figure_doc(&fig);
-    let svg = drawn.render(crate::plot::Format::Svg)?;
-    let png = drawn.render(crate::plot::Format::Png)?;
+    let svg = drawn.render(crate::figures::Format::Svg)?;
+    let png = drawn.render(crate::figures::Format::Png)?;
     if !args.out.is_dir() {
         std::fs::create_dir(&args.out).map_err(|e| {
             CliError::arg(
