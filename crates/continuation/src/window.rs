@@ -23,7 +23,7 @@
 //! accepted point as it is accepted, an excursion's too.
 //!
 //! The Floquet data of the points beyond the bound, and the stability changes between them, are
-//! computed only for a kept excursion, when it is decided ([`Deferred`]): a cut one costs no
+//! computed only for a kept excursion, when it is decided (`Deferred`): a cut one costs no
 //! Floquet evaluation past its first step (an observer sees those points without it).
 
 use crate::branch::{Point, SpecialPoint};
