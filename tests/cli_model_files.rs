@@ -110,7 +110,10 @@ fn hexapod_file_gives_the_built_in_platforms_folds() {
         .unwrap()
         .spec()
         .clone();
-    let damping = spec.damping.as_mut().unwrap();
+    let Some(qzs_model::model_file::spec::DampingSpec::Matrix(damping)) = spec.damping.as_mut()
+    else {
+        panic!("hexapod.toml gives its damping matrix");
+    };
     for (d, row) in damping.iter_mut().enumerate() {
         row[d] = 2.0 * 0.02 * spec.mass[d][d];
     }
@@ -521,6 +524,27 @@ fn bad_model_files_get_one_line_errors_naming_the_key() {
             ),
             "damping, modal_damping: both given",
         ),
+        (
+            GOOD.replace(
+                "damping = [[0.03, -0.01], [-0.01, 0.01]]",
+                "damping = { rayleigh = [0.01] }",
+            ),
+            "damping: must be a matrix (one row of n numbers per DOF) or { rayleigh = [α, β] }",
+        ),
+        (
+            GOOD.replace(
+                "damping = [[0.03, -0.01], [-0.01, 0.01]]",
+                "damping = { rayleigh = [0.01, 0.002], alpha = 1 }",
+            ),
+            "damping: must be a matrix",
+        ),
+        (
+            GOOD.replace(
+                "damping = [[0.03, -0.01], [-0.01, 0.01]]",
+                "damping = { rayleigh = [-0.01, 0.002] }",
+            ),
+            "damping.rayleigh[0]: -0.01; must be >= 0",
+        ),
     ];
     for (text, names) in &cases {
         rejects(text, names);
@@ -915,4 +939,68 @@ fn set_overrides_numbers_of_the_file_by_their_path() {
         assert!(stderr.starts_with(message), "{stderr}");
         assert!(!dir.path().join("bad.json").exists());
     }
+}
+
+/// `damping = { rayleigh = [α, β] }` is C = αM + βK: with M = diag(1, 2), K = [[2, −1], [−1, 1]],
+/// α = 0.01, β = 0.002 the trace equals the one with C = [[0.014, −0.002], [−0.002, 0.022]]
+/// written out, point for point to 1e-12 in Ω and in the state.
+#[test]
+fn rayleigh_damping_is_alpha_m_plus_beta_k() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = |damping: &str| {
+        GOOD.replace(
+            "mass = [[1.0, 0.0], [0.0, 1.0]]",
+            "mass = [[1.0, 0.0], [0.0, 2.0]]",
+        )
+        .replace("damping = [[0.03, -0.01], [-0.01, 0.01]]", damping)
+    };
+    let files = [
+        ("rayleigh.toml", "damping = { rayleigh = [0.01, 0.002] }"),
+        (
+            "matrix.toml",
+            "damping = [[0.014, -0.002], [-0.002, 0.022]]",
+        ),
+    ];
+    let mut docs = Vec::new();
+    for (name, damping) in files {
+        std::fs::write(dir.path().join(name), model(damping)).unwrap();
+        let out = format!("{name}.json");
+        ok_in(
+            dir.path(),
+            &[
+                "trace",
+                "--model-file",
+                name,
+                "--from",
+                "0.5",
+                "--to",
+                "2",
+                "--out",
+                &out,
+            ],
+        );
+        docs.push(json(&dir.path().join(out)));
+    }
+    let points = |doc: &serde_json::Value| doc["branches"][0]["points"].as_array().unwrap().clone();
+    let (a, b) = (points(&docs[0]), points(&docs[1]));
+    assert_eq!(a.len(), b.len());
+    assert!(a.len() > 20);
+    for (p, q) in a.iter().zip(&b) {
+        assert!((f(&p["omega"]) - f(&q["omega"])).abs() < 1e-12);
+        let flat = |v: &serde_json::Value| -> Vec<f64> {
+            v.as_array()
+                .unwrap()
+                .iter()
+                .flat_map(|r| r.as_array().unwrap().iter().map(f))
+                .collect()
+        };
+        for (x, y) in flat(&p["state"]).iter().zip(flat(&q["state"])) {
+            assert!((x - y).abs() < 1e-12, "{x} vs {y}");
+        }
+    }
+    assert_same_points(&special_points(&docs[0]), &special_points(&docs[1]), 1e-12);
+    assert_eq!(
+        docs[0]["provenance"]["model_file"]["damping"],
+        serde_json::json!({ "rayleigh": [0.01, 0.002] })
+    );
 }

@@ -9,7 +9,7 @@
 //! monodromy matrix apply).
 
 use super::elements::{ElementLaw, FileLaw};
-use super::spec::Spec;
+use super::spec::{DampingSpec, Spec};
 use super::validate;
 use super::ModelFileError;
 use nalgebra::DMatrix;
@@ -61,7 +61,10 @@ pub fn system(spec: &Spec) -> Result<SecondOrderSystem<FileLaw>, ModelFileError>
                 message: "both given; give one of them".into(),
             })
         }
-        (Some(rows), None) => validate::damping(rows, n)?,
+        (Some(DampingSpec::Matrix(rows)), None) => validate::damping(rows, n)?,
+        (Some(DampingSpec::Rayleigh { rayleigh }), None) => {
+            validate::rayleigh(*rayleigh, &masses, &stiffness)?
+        }
         (None, Some(ratios)) => validate::modal_damping(ratios, &masses, &stiffness)?,
         (None, None) => DMatrix::zeros(n, n),
     };

@@ -83,7 +83,9 @@ impl ModelFile {
         settings::apply(&mut value, settings)?;
         let spec: Spec = serde_path_to_error::deserialize(value).map_err(|e| ModelFileError {
             key: e.path().to_string(),
-            message: crate::params::plain_json_message(&e.into_inner().to_string()),
+            message: forms(crate::params::plain_json_message(
+                &e.into_inner().to_string(),
+            )),
         })?;
         let mut model = Self::from_spec(spec)?;
         model.settings = settings.to_vec();
@@ -104,7 +106,7 @@ impl ModelFile {
                 "." | "?" => syntax(text, source, &inner),
                 _ => ModelFileError {
                     key: path,
-                    message: one_line(inner.message()),
+                    message: forms(one_line(inner.message())),
                 },
             }
         })?;
@@ -127,7 +129,9 @@ impl ModelFile {
         let deserializer = &mut serde_json::Deserializer::from_str(text);
         let spec: Spec = serde_path_to_error::deserialize(deserializer).map_err(|e| {
             let path = e.path().to_string();
-            let message = crate::params::plain_json_message(&e.into_inner().to_string());
+            let message = forms(crate::params::plain_json_message(
+                &e.into_inner().to_string(),
+            ));
             match path.as_str() {
                 "." | "?" => ModelFileError {
                     key: source.into(),
@@ -201,6 +205,14 @@ fn syntax(text: &str, source: &str, e: &toml::de::Error) -> ModelFileError {
             Some(line) => format!("line {line}: {}", one_line(e.message())),
             None => one_line(e.message()),
         },
+    }
+}
+
+/// A deserialization message in the file's terms: a key of several forms names them.
+fn forms(message: String) -> String {
+    match message.contains("untagged enum DampingSpec") {
+        true => "must be a matrix (one row of n numbers per DOF) or { rayleigh = [α, β] } with α, β ≥ 0 (C = αM + βK)".into(),
+        false => message,
     }
 }
 

@@ -14,9 +14,10 @@ pub struct Spec {
     pub dofs: Vec<String>,
     /// Mass matrix M (n × n, symmetric positive definite, diagonal).
     pub mass: Vec<Vec<f64>>,
-    /// Damping matrix C (n × n, symmetric positive semidefinite); or `modal_damping`.
+    /// Damping C: a matrix (n × n, symmetric positive semidefinite) or Rayleigh's αM + βK; or
+    /// `modal_damping`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub damping: Option<Vec<Vec<f64>>>,
+    pub damping: Option<DampingSpec>,
     /// Modal damping ratios ζ_r, one per mode of (K, M) in ascending frequency: C = M Φ
     /// diag(2ζ_r ω_r) Φᵀ M with Φ the mass-normalised modes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -32,6 +33,19 @@ pub struct Spec {
     /// Where the model comes from (a reference; shown in output).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub source: Option<String>,
+}
+
+/// The damping as written: the matrix C, or `{ rayleigh = [α, β] }` for C = αM + βK.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, deny_unknown_fields)]
+pub enum DampingSpec {
+    /// C itself, by rows.
+    Matrix(Vec<Vec<f64>>),
+    /// Rayleigh's proportional damping C = αM + βK.
+    Rayleigh {
+        /// [α, β], both finite and ≥ 0.
+        rayleigh: [f64; 2],
+    },
 }
 
 /// The forcing F cos Ωt.

@@ -116,7 +116,25 @@ pub fn mass(rows: &[Vec<f64>], n: usize) -> Result<Vec<f64>, ModelFileError> {
 /// A damping matrix: symmetric and positive semidefinite (eigenvalues ≥ −1e-12 of the largest
 /// entry).
 pub fn damping(rows: &[Vec<f64>], n: usize) -> Result<DMatrix<f64>, ModelFileError> {
-    let c = symmetric("damping", rows, n)?;
+    semidefinite(symmetric("damping", rows, n)?)
+}
+
+/// Rayleigh's C = αM + βK for a diagonal M of `masses`, α and β finite and ≥ 0, positive
+/// semidefinite.
+pub fn rayleigh(
+    [alpha, beta]: [f64; 2],
+    masses: &[f64],
+    stiffness: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, ModelFileError> {
+    positive("damping.rayleigh[0]", alpha, true)?;
+    positive("damping.rayleigh[1]", beta, true)?;
+    let mass = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(masses));
+    semidefinite(mass * alpha + stiffness * beta)
+}
+
+/// `c` when it is positive semidefinite (eigenvalues ≥ −1e-12 of its largest entry), as the
+/// damping.
+fn semidefinite(c: DMatrix<f64>) -> Result<DMatrix<f64>, ModelFileError> {
     let scale = c.amax();
     let lowest = SymmetricEigen::new(c.clone())
         .eigenvalues
