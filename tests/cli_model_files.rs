@@ -916,3 +916,64 @@ fn set_overrides_numbers_of_the_file_by_their_path() {
         assert!(!dir.path().join("bad.json").exists());
     }
 }
+
+#[test]
+fn samples_default_by_the_elements_are_recorded_and_bad_ones_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = arg(&model("nlvib/03_unilateral_spring.toml"));
+    let trace = |extra: &[&str]| {
+        let mut args = vec![
+            "trace",
+            "--model-file",
+            &file,
+            "--from",
+            "0.8",
+            "--to",
+            "0.75",
+            "--harmonics",
+            "21",
+            "--even",
+            "--no-stability",
+        ];
+        args.extend_from_slice(extra);
+        args.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    let samples = |extra: &[&str]| {
+        let args = trace(&[extra, &["--out", "t.json"]].concat());
+        ok_in(
+            dir.path(),
+            &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        );
+        json(&dir.path().join("t.json"))["provenance"]["samples"].as_u64()
+    };
+    // The unilateral spring's kink: the power of two at or above 16(2H + 1), NLvib's 1024.
+    assert_eq!(samples(&[]), Some(1024));
+    assert_eq!(samples(&["--samples", "2000"]), Some(2000));
+    let refused = [
+        (trace(&["--samples", "0"]), "error: --samples: 0 is not allowed; must be an integer from 43 (2H + 1 at H = 21) to 65536"),
+        (trace(&["--samples", "42"]), "error: --samples: 42 is not allowed; must be an integer from 43 (2H + 1 at H = 21) to 65536"),
+        (trace(&["--samples", "70000"]), "error: --samples: 70000 is not allowed; must be an integer from 43 (2H + 1 at H = 21) to 65536"),
+    ];
+    let two_dof = arg(&model("two_dof.toml"));
+    let other = [
+        (
+            ["trace", "--model-file", &two_dof, "--from", "0.8", "--to", "0.7", "--harmonics", "3", "--samples", "10"],
+            "error: --samples: 10 per period alias the degree-3 law; must be >= 13 ((degree + 1)H + 1)",
+        ),
+        (
+            ["trace", "--model-file", &two_dof, "--from", "0.8", "--to", "0.7", "--harmonics", "auto", "--samples", "10"],
+            "error: --samples: acts only with a fixed --harmonics H (given: --harmonics auto)",
+        ),
+    ];
+    let other = other.map(|(args, message)| (args.map(String::from).to_vec(), message));
+    for (mut args, message) in refused.into_iter().chain(other) {
+        args.extend(["--out".into(), "bad.json".into()]);
+        let out = run_in(
+            dir.path(),
+            &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        );
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(String::from_utf8_lossy(&out.stderr).trim(), message);
+        assert!(!dir.path().join("bad.json").exists());
+    }
+}

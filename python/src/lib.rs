@@ -231,6 +231,7 @@ fn trace_request(
         time_domain_points: validate
             .map(|n| count("validate", Some(n), 0, 2, MAX_POINTS))
             .transpose()?,
+        samples: None,
         settings: settings(
             options.newton_tol,
             options.ds,

@@ -189,11 +189,14 @@ impl<L: ForceLaw> ElementBalance<L> {
     /// (p + 1)H + 1 (4H + 1 for the cubic and Duffing laws); for a law that is not a polynomial
     /// (the exact magnet law, whose harmonics never end) 16H + 1, where the aliasing error of the
     /// paper's strut at |x̄| ≲ 2 is below 5e-10 of the force (measured 1.5e-10 at H = 1, below
-    /// 3e-12 for H ≥ 3 against 256H + 1 samples; see the AFT tests).
+    /// 3e-12 for H ≥ 3 against 256H + 1 samples; see the AFT tests); for a law with a kink
+    /// ([`ForceLaw::is_smooth`]) the power of two at or above 16(2H + 1), 1024 at H = 21 as in
+    /// NLvib's example 03 (a unilateral spring).
     pub fn default_samples(law: &L, layout: HarmonicLayout) -> usize {
-        match law.degree() {
-            Some(degree) => Aft::exact_samples(layout, degree),
-            None => 16 * layout.max_harmonic + 1,
+        match (law.degree(), law.is_smooth()) {
+            (Some(degree), _) => Aft::exact_samples(layout, degree),
+            (None, true) => 16 * layout.max_harmonic + 1,
+            (None, false) => (16 * (2 * layout.max_harmonic + 1)).next_power_of_two(),
         }
     }
 
@@ -539,6 +542,28 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         })?;
         self.dof_aft = Some(aft);
         Ok(self)
+    }
+
+    /// Samples `samples` points per period in the AFT of this balance: the DOF-level one when
+    /// set, else the element balance (replacing a closed form too).
+    ///
+    /// # Errors
+    /// As [`ElementBalance::aft`] and [`HarmonicBalance::with_dof_level_aft`].
+    pub fn with_samples(mut self, samples: usize) -> Result<Self, HbError> {
+        if self.dof_aft.is_some() {
+            return self.with_dof_level_aft(samples);
+        }
+        self.balance = ElementBalance::aft(&self.system.law, self.layout, samples)?;
+        Ok(self)
+    }
+
+    /// The AFT samples per period of this balance (the DOF-level AFT's when set); `None` for a
+    /// closed-form element balance.
+    pub fn samples(&self) -> Option<usize> {
+        match (&self.dof_aft, &self.balance) {
+            (Some(aft), _) | (None, ElementBalance::Aft { aft, .. }) => Some(aft.samples()),
+            (None, _) => None,
+        }
     }
 
     /// The strut kinematics.

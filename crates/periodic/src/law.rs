@@ -39,6 +39,14 @@ pub trait ForceLaw: Debug + Clone + Send + Sync {
     /// (p + 1)H + 1 samples per period, and fewer are refused (aliasing).
     fn degree(&self) -> Option<usize>;
 
+    /// Whether every f_i is continuously differentiable (`true` unless overridden). A kink, as in
+    /// an exact unilateral spring, leaves harmonics that decay only like 1/k² and an AFT
+    /// aliasing error that falls slowly with the samples, so the default sampling takes many
+    /// more ([`crate::balance::ElementBalance::default_samples`]).
+    fn is_smooth(&self) -> bool {
+        true
+    }
+
     /// Short name used in messages, e.g. `cubic`.
     fn name(&self) -> &'static str;
 

@@ -230,6 +230,10 @@ pub struct TraceArgs {
     /// Only with --harmonics auto: the highest H tried (default 21).
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     pub max_harmonics: Option<i64>,
+    /// AFT samples per period of the balance (2H + 1 to 65536; only with a fixed --harmonics).
+    /// Default: by the elements (docs/models.md, "Samples").
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub samples: Option<i64>,
     /// Strut law: the cubic fit (Eq. 5, the paper's), the exact magnet law (Eq. 4), or linear.
     #[arg(long, value_enum)]
     pub law: Option<LawArg>,

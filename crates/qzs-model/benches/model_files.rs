@@ -33,6 +33,7 @@ fn example_02(stability: bool, landings: Landings) -> TraceRequest {
         landings,
         linear_counterpart: false,
         time_domain_points: None,
+        samples: None,
         settings: Settings::default(),
     }
 }

@@ -176,6 +176,7 @@ fn whole_trace(c: &mut Criterion) {
             landings: Landings::None,
             linear_counterpart: false,
             time_domain_points: None,
+            samples: None,
             settings: Settings {
                 max_steps: 100_000,
                 ..Settings::default()

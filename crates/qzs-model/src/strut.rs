@@ -87,6 +87,13 @@ impl ForceLaw for StrutLaw {
         matches!(self, StrutLaw::File(law) if law.depends_on_rate())
     }
 
+    fn is_smooth(&self) -> bool {
+        match self {
+            StrutLaw::File(law) => law.is_smooth(),
+            _ => true,
+        }
+    }
+
     fn force_rate(&self, element: usize, delta: f64, rate: f64) -> (f64, f64, f64) {
         match self {
             StrutLaw::File(law) => law.force_rate(element, delta, rate),

@@ -40,6 +40,7 @@ fn request(h: usize, stability: bool, floquet: Option<FloquetMethod>) -> TraceRe
         landings: qzs_model::stability::Landings::Integrate,
         linear_counterpart: false,
         time_domain_points: None,
+        samples: None,
         settings: Settings::default(),
     }
 }

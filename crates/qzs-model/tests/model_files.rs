@@ -217,6 +217,80 @@ fn element_laws_match_their_definitions() {
     }
 }
 
+/// ∂f/∂s and ∂f/∂ṡ of `law` at (s, ṡ) against central differences of f.
+fn assert_slopes_are_differences(law: &ElementLaw, s: f64, rate: f64) {
+    let h = 1e-7;
+    let (_, fs, fr) = law.evaluate(s, rate);
+    let ds = (law.evaluate(s + h, rate).0 - law.evaluate(s - h, rate).0) / (2.0 * h);
+    let dr = (law.evaluate(s, rate + h).0 - law.evaluate(s, rate - h).0) / (2.0 * h);
+    assert!(
+        (ds - fs).abs() < 1e-6,
+        "{law:?} ∂f/∂s at ({s}, {rate}): {fs} vs {ds}"
+    );
+    assert!(
+        (dr - fr).abs() < 1e-6,
+        "{law:?} ∂f/∂ṡ at ({s}, {rate}): {fr} vs {dr}"
+    );
+}
+
+#[test]
+fn the_contact_and_friction_elements_are_nlvibs_laws_with_their_slopes() {
+    // NLvib's unilateralSpring: k (s − g) [s − g ≥ 0], exact; its slope k past the gap, 0 before.
+    let spring = ElementLaw::UnilateralSpring {
+        stiffness: 100.0,
+        gap: 1.0,
+    };
+    assert_eq!(spring.evaluate(1.25, 3.0), (25.0, 100.0, 0.0));
+    assert_eq!(spring.evaluate(0.75, 3.0), (0.0, 0.0, 0.0));
+    assert_eq!(spring.evaluate(-2.0, 0.0), (0.0, 0.0, 0.0));
+    assert!(!spring.is_smooth() && !spring.is_odd() && !spring.depends_on_rate());
+    for s in [-1.0, 0.5, 0.999, 1.001, 1.5, 3.0] {
+        assert_slopes_are_differences(&spring, s, 0.2);
+    }
+    // NLvib's tanhDryFriction: μN tanh(ṡ/ε), odd, in the rate only.
+    let friction = ElementLaw::TanhFriction {
+        limit: 0.3,
+        eps: 0.01,
+    };
+    let (f, fs, fr) = friction.evaluate(0.4, 0.005);
+    assert!((f - 0.3 * 0.5f64.tanh()).abs() < 1e-15);
+    assert_eq!(fs, 0.0);
+    assert!((fr - 30.0 * (1.0 - 0.5f64.tanh().powi(2))).abs() < 1e-12);
+    assert_eq!(
+        friction.evaluate(0.0, -1.0).0,
+        -friction.evaluate(0.0, 1.0).0
+    );
+    assert!(friction.is_smooth() && friction.is_odd() && friction.depends_on_rate());
+    for rate in [-0.05, -0.003, 0.0, 0.002, 0.02, 1.0] {
+        assert_slopes_are_differences(&friction, 0.7, rate);
+    }
+}
+
+#[test]
+fn the_default_samples_follow_the_elements() {
+    use periodic::balance::ElementBalance;
+    let with = |element: &str| {
+        let text = TWO_DOF.replace("[[nonlinear]]", &format!("{element}\n[[nonlinear]]"));
+        ModelFile::from_toml_str(&text, "f.toml")
+            .unwrap()
+            .system()
+            .law
+            .clone()
+    };
+    let spring = with("[[nonlinear]]\nkind = \"unilateral_spring\"\ndirection = [1.0, 0.0]\nstiffness = 100.0\ngap = 1.0");
+    let friction = with("[[nonlinear]]\nkind = \"tanh_friction\"\ndirection = [1.0, -1.0]\nfriction_limit_force = 0.1\neps = 0.01");
+    let layout = |h| HarmonicLayout {
+        max_harmonic: h,
+        odd_only: false,
+    };
+    // The kink: the power of two at or above 16(2H + 1), NLvib's N = 1024 at H = 21.
+    assert_eq!(ElementBalance::default_samples(&spring, layout(21)), 1024);
+    assert_eq!(ElementBalance::default_samples(&spring, layout(7)), 256);
+    assert_eq!(ElementBalance::default_samples(&spring, layout(1)), 64);
+    // Smooth but not a polynomial: 16H + 1.
+    assert_eq!(ElementBalance::default_samples(&friction, layout(7)), 113);
+}
+
 #[test]
 fn the_table_spline_interpolates_is_monotone_and_continuously_differentiable() {
     let x = vec![-1.0, -0.5, 0.0, 0.2, 1.0, 2.0];
@@ -326,9 +400,51 @@ fn errors_name_the_key_and_the_allowed_range() {
         ("damping = [[0.03, -0.01], [-0.01, 0.01]]", "damping = [[0.01, -0.03], [-0.03, 0.01]]", "damping: not positive semidefinite (eigenvalue -2.000000e-2); negative damping is not allowed"),
         ("dofs = [\"x1\", \"x2\"]", "dofs = [\"x1\", \"x1\"]", "dofs[1]: \"x1\" appears twice; names must differ"),
     ];
-    for (from, to, message) in cases {
-        let text = TWO_DOF.replace(from, to);
-        assert_ne!(text, TWO_DOF, "{from}");
+    let spring = "[[nonlinear]]\nkind = \"unilateral_spring\"\ndirection = [1.0, 0.0]\nstiffness = 100.0\ngap = 1.0\n";
+    let friction = "[[nonlinear]]\nkind = \"tanh_friction\"\ndirection = [1.0, -1.0]\nfriction_limit_force = 0.1\neps = 0.01\n";
+    let elements = [
+        (
+            spring,
+            "stiffness = 100.0",
+            "stiffness = 0.0",
+            "nonlinear[0].stiffness: 0; must be > 0",
+        ),
+        (
+            spring,
+            "gap = 1.0",
+            "gap = nan",
+            "nonlinear[0].gap: NaN is not allowed; must be finite",
+        ),
+        (
+            spring,
+            "direction = [1.0, 0.0]",
+            "direction = [1.0]",
+            "nonlinear[0].direction: 1 entries; must be 2, one per DOF",
+        ),
+        (
+            friction,
+            "friction_limit_force = 0.1",
+            "friction_limit_force = -0.1",
+            "nonlinear[0].friction_limit_force: -0.1; must be > 0",
+        ),
+        (
+            friction,
+            "eps = 0.01",
+            "eps = 0.0",
+            "nonlinear[0].eps: 0; must be > 0",
+        ),
+    ];
+    let first = TWO_DOF.find("[[nonlinear]]").unwrap();
+    let cases = cases
+        .into_iter()
+        .map(|(from, to, message)| (TWO_DOF.to_string(), from, to, message));
+    let elements = elements.into_iter().map(|(element, from, to, message)| {
+        let text = format!("{}{element}{}", &TWO_DOF[..first], &TWO_DOF[first..]);
+        (text, from, to, message)
+    });
+    for (base, from, to, message) in cases.chain(elements) {
+        let text = base.replacen(from, to, 1);
+        assert_ne!(text, base, "{from}");
         let e = ModelFile::from_toml_str(&text, "two_dof.toml").unwrap_err();
         assert_eq!(e.to_string(), message);
     }
@@ -371,6 +487,7 @@ fn a_table_or_gap_model_needs_the_even_harmonics() {
         landings: qzs_model::stability::Landings::Integrate,
         linear_counterpart: false,
         time_domain_points: None,
+        samples: None,
         settings: continuation::Settings::default(),
     };
     assert!(matches!(

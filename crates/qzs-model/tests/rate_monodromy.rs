@@ -66,6 +66,7 @@ fn traced(text: &str, (from, to): (f64, f64), harmonics: usize) -> Traced {
         landings: qzs_model::stability::Landings::Integrate,
         linear_counterpart: false,
         time_domain_points: None,
+        samples: None,
         settings: continuation::Settings::default(),
     };
     trace(&request, Hooks::default()).unwrap()

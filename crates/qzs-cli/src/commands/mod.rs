@@ -330,6 +330,11 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
             "the model file's elements are not all odd (a table, a gap or even powers): its orbits hold the mean and the even harmonics; add --even",
         ),
         ResponseError::Balance(e) => CliError::arg("--harmonics", e),
+        // The balance names its key `samples`: the option is `--samples`.
+        ResponseError::Samples(e) => CliError {
+            message: crate::error::one_line(&format!("--{e}")),
+            code: crate::error::USAGE,
+        },
         ResponseError::HarmonicSelection(e) => CliError::failure(format!("--harmonics auto: {e}")),
         ResponseError::Trace(e) => trace::engine_error(e, (from, to)),
         ResponseError::Sweep(e @ SweepError::Invalid { .. }) => CliError::arg("sweep", e),

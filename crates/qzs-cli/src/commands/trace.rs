@@ -159,6 +159,31 @@ fn harmonics(args: &TraceArgs) -> Result<Harmonics, CliError> {
     in_range("--harmonics", &args.harmonics, " (or auto)").map(Harmonics::Fixed)
 }
 
+/// The most AFT samples per period `--samples` takes.
+const MAX_SAMPLES: i64 = 65536;
+
+/// Parses `--samples`: only with a fixed H, from 2H + 1 (the fewest that resolve the harmonics)
+/// to [`MAX_SAMPLES`].
+fn samples(args: &TraceArgs, harmonics: &Harmonics) -> Result<Option<usize>, CliError> {
+    let (Some(samples), Harmonics::Fixed(h)) = (args.samples, harmonics) else {
+        return match args.samples {
+            Some(_) => Err(CliError::arg(
+                "--samples",
+                "acts only with a fixed --harmonics H (given: --harmonics auto)",
+            )),
+            None => Ok(None),
+        };
+    };
+    let minimum = 2 * *h as i64 + 1;
+    if !(minimum..=MAX_SAMPLES).contains(&samples) {
+        return Err(CliError::arg(
+            "--samples",
+            format!("{samples} is not allowed; must be an integer from {minimum} (2H + 1 at H = {h}) to {MAX_SAMPLES}"),
+        ));
+    }
+    Ok(Some(samples as usize))
+}
+
 /// What `trace` computed, before anything is written.
 pub(crate) struct Computed {
     /// The library's result: the document, the balance, the main branch.
@@ -244,6 +269,7 @@ pub(crate) fn request(
     super::frequency_range(args.from, args.to)?;
     let settings = settings(args)?;
     let harmonics = harmonics(args)?;
+    let samples = samples(args, &harmonics)?;
     let time_domain_points = args
         .validate
         .map(|n| super::sweep::point_count("--validate", n))
@@ -318,6 +344,7 @@ pub(crate) fn request(
         landings,
         linear_counterpart: args.compare_linear,
         time_domain_points,
+        samples,
         settings,
     };
     request

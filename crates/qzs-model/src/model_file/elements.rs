@@ -25,6 +25,20 @@ pub enum ElementLaw {
         /// Smoothing length ε.
         smoothing: f64,
     },
+    /// k max(s − g, 0), exact: slope k where s > g, 0 elsewhere (a kink at s = g).
+    UnilateralSpring {
+        /// Contact stiffness k.
+        stiffness: f64,
+        /// Contact elongation g.
+        gap: f64,
+    },
+    /// μN tanh(ṡ/ε): slope ∂f/∂ṡ = (μN/ε)(1 − tanh²(ṡ/ε)), none in s.
+    TanhFriction {
+        /// Friction limit force μN.
+        limit: f64,
+        /// Regularising velocity ε.
+        eps: f64,
+    },
 }
 
 /// ln(1 + eᶻ) without overflow.
@@ -87,12 +101,29 @@ impl ElementLaw {
                     0.0,
                 )
             }
+            ElementLaw::UnilateralSpring { stiffness, gap } => match s > *gap {
+                true => (stiffness * (s - gap), *stiffness, 0.0),
+                false => (0.0, 0.0, 0.0),
+            },
+            ElementLaw::TanhFriction { limit, eps } => {
+                let t = (rate / eps).tanh();
+                (limit * t, 0.0, limit / eps * (1.0 - t * t))
+            }
         }
     }
 
     /// Whether f depends on ṡ.
     pub fn depends_on_rate(&self) -> bool {
-        matches!(self, ElementLaw::Polynomial(terms) if terms.iter().any(|t| t.1 > 0 && t.2 != 0.0))
+        match self {
+            ElementLaw::Polynomial(terms) => terms.iter().any(|t| t.1 > 0 && t.2 != 0.0),
+            ElementLaw::TanhFriction { .. } => true,
+            _ => false,
+        }
+    }
+
+    /// Whether f is continuously differentiable; the unilateral spring has a kink.
+    pub fn is_smooth(&self) -> bool {
+        !matches!(self, ElementLaw::UnilateralSpring { .. })
     }
 
     /// The total degree in (s, ṡ) of a polynomial; `None` for the other laws.
@@ -110,12 +141,14 @@ impl ElementLaw {
     }
 
     /// Whether f(−s, −ṡ) = −f(s, ṡ): then the orbits of a symmetric forcing hold odd harmonics
-    /// only. The table and the gap are not taken as odd.
+    /// only. The table and the contact elements are not taken as odd.
     pub fn is_odd(&self) -> bool {
         match self {
             ElementLaw::Polynomial(terms) => terms.iter().all(|t| (t.0 + t.1) % 2 == 1),
-            ElementLaw::Magnet(_) => true,
-            ElementLaw::Table(_) | ElementLaw::Gap { .. } => false,
+            ElementLaw::Magnet(_) | ElementLaw::TanhFriction { .. } => true,
+            ElementLaw::Table(_) | ElementLaw::Gap { .. } | ElementLaw::UnilateralSpring { .. } => {
+                false
+            }
         }
     }
 }
@@ -176,6 +209,10 @@ impl ForceLaw for FileLaw {
 
     fn depends_on_rate(&self) -> bool {
         self.rate
+    }
+
+    fn is_smooth(&self) -> bool {
+        self.elements.iter().all(ElementLaw::is_smooth)
     }
 
     fn force_rate(&self, element: usize, delta: f64, rate: f64) -> (f64, f64, f64) {

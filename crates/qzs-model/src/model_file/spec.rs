@@ -103,6 +103,24 @@ pub enum ElementSpec {
         /// Smoothing length ε > 0.
         smoothing: f64,
     },
+    /// An exact unilateral spring (NLvib's `unilateralSpring`): f = k max(s − gap, 0).
+    UnilateralSpring {
+        /// Direction w.
+        direction: Vec<f64>,
+        /// Contact stiffness k.
+        stiffness: f64,
+        /// The elongation where contact starts.
+        gap: f64,
+    },
+    /// Regularised dry friction (NLvib's `tanhDryFriction`): f = μN tanh(ṡ/ε).
+    TanhFriction {
+        /// Direction w.
+        direction: Vec<f64>,
+        /// The friction limit force μN.
+        friction_limit_force: f64,
+        /// The regularising velocity ε.
+        eps: f64,
+    },
 }
 
 impl ElementSpec {
@@ -112,7 +130,9 @@ impl ElementSpec {
             ElementSpec::Polynomial { direction, .. }
             | ElementSpec::Magnet { direction, .. }
             | ElementSpec::Table { direction, .. }
-            | ElementSpec::Gap { direction, .. } => direction,
+            | ElementSpec::Gap { direction, .. }
+            | ElementSpec::UnilateralSpring { direction, .. }
+            | ElementSpec::TanhFriction { direction, .. } => direction,
         }
     }
 }

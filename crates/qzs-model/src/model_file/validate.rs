@@ -285,6 +285,18 @@ pub fn element(
             clearance: positive(&key("clearance"), *clearance, true)?,
             smoothing: positive(&key("smoothing"), *smoothing, false)?,
         },
+        ElementSpec::UnilateralSpring { stiffness, gap, .. } => ElementLaw::UnilateralSpring {
+            stiffness: positive(&key("stiffness"), *stiffness, false)?,
+            gap: finite(&key("gap"), *gap)?,
+        },
+        ElementSpec::TanhFriction {
+            friction_limit_force,
+            eps,
+            ..
+        } => ElementLaw::TanhFriction {
+            limit: positive(&key("friction_limit_force"), *friction_limit_force, false)?,
+            eps: positive(&key("eps"), *eps, false)?,
+        },
     };
     Ok((w, law))
 }

@@ -464,6 +464,10 @@ pub struct Provenance {
     pub continuation: ContinuationInfo,
     /// Harmonic layout of the balance.
     pub harmonics: HarmonicLayout,
+    /// AFT samples per period of the balance; absent for a closed-form balance and for
+    /// documents without one (sweeps).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
     /// Strut kinematics: `small` (δ̄ = J ū, the paper's) or `exact`.
     #[serde(default = "small_kinematics")]
     pub kinematics: String,
@@ -978,6 +982,7 @@ mod tests {
                     to: 10.0,
                 },
                 harmonics: HarmonicLayout::FIRST,
+                samples: None,
                 kinematics: "small".into(),
                 harmonic_selection: None,
                 floquet: None,

@@ -53,6 +53,9 @@ pub enum ResponseError {
     /// The balance (or Hill's method over it) cannot be set up for the harmonics asked for.
     #[error("harmonics: {0}")]
     Balance(#[from] HbError),
+    /// The balance cannot sample the samples per period asked for.
+    #[error("{0}")]
+    Samples(HbError),
     /// The automatic choice of H failed.
     #[error("harmonics auto: {0}")]
     HarmonicSelection(#[from] OrderError),

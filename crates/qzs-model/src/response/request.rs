@@ -111,6 +111,7 @@ impl Model {
                 to,
             },
             harmonics,
+            samples: None,
             kinematics: "small".into(),
             harmonic_selection: None,
             floquet: None,
@@ -182,6 +183,9 @@ pub struct TraceRequest {
     pub linear_counterpart: bool,
     /// Time-domain up and down sweeps at this many log-spaced frequencies over the range.
     pub time_domain_points: Option<usize>,
+    /// AFT samples per period of the balance; `None`: the law's default
+    /// ([`periodic::balance::ElementBalance::default_samples`]).
+    pub samples: Option<usize>,
     /// The continuation engine's settings.
     pub settings: Settings,
 }
@@ -221,6 +225,7 @@ impl TraceRequest {
             landings: Landings::None,
             linear_counterpart: false,
             time_domain_points: None,
+            samples: None,
             settings: Settings::default(),
         }
     }

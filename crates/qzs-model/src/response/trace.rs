@@ -621,6 +621,10 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
     let system = model.system();
     let (layout, selection) = layout(request, &system, &kinematics)?;
     let hb = HarmonicBalance::with_kinematics(system, layout, kinematics)?;
+    let hb = match request.samples {
+        Some(samples) => hb.with_samples(samples).map_err(ResponseError::Samples)?,
+        None => hb,
+    };
     let settings = request.settings.clone();
     let method = request.floquet.unwrap_or(FloquetMethod::default_for(&hb));
     let floquet = match request.stability {
@@ -684,6 +688,7 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         .map(|td| segment_exits(&hb, method, &branch, td))
         .transpose()?;
     doc.provenance.kinematics = hb.kinematics().name().into();
+    doc.provenance.samples = hb.samples();
     doc.provenance.floquet = floquet.as_ref().map(Provider::method);
     if floquet.is_some() {
         doc.warnings.extend(stability_warnings(&hb, &branch, 0));

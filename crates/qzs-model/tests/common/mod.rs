@@ -120,6 +120,7 @@ pub fn paper_request(
         landings: qzs_model::stability::Landings::Integrate,
         linear_counterpart: false,
         time_domain_points: None,
+        samples: None,
         settings: continuation::Settings::default(),
     }
 }

@@ -179,6 +179,7 @@ impl RunOptions {
             landings: Landings::Integrate,
             linear_counterpart: self.compare_linear,
             time_domain_points: self.validate,
+            samples: None,
             settings: Settings::default(),
         })
     }
