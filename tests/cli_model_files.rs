@@ -917,27 +917,27 @@ fn set_overrides_numbers_of_the_file_by_their_path() {
     }
 }
 
+/// `trace` of NLvib's example 03 from Ω = 0.8 down to `to` at H = 21 without stability, then
+/// `extra`.
+fn nlvib_03_trace(to: &str, extra: &[&str]) -> Vec<String> {
+    let file = arg(&model("nlvib/03_unilateral_spring.toml"));
+    let head = ["trace", "--model-file", &file, "--from", "0.8", "--to", to];
+    let tail = ["--harmonics", "21", "--even", "--no-stability"];
+    head.iter()
+        .chain(&tail)
+        .chain(extra)
+        .map(|s| s.to_string())
+        .collect()
+}
+
+fn strs(args: &[String]) -> Vec<&str> {
+    args.iter().map(String::as_str).collect()
+}
+
 #[test]
 fn samples_default_by_the_elements_are_recorded_and_bad_ones_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let file = arg(&model("nlvib/03_unilateral_spring.toml"));
-    let trace = |extra: &[&str]| {
-        let mut args = vec![
-            "trace",
-            "--model-file",
-            &file,
-            "--from",
-            "0.8",
-            "--to",
-            "0.75",
-            "--harmonics",
-            "21",
-            "--even",
-            "--no-stability",
-        ];
-        args.extend_from_slice(extra);
-        args.iter().map(|s| s.to_string()).collect::<Vec<_>>()
-    };
+    let trace = |extra: &[&str]| nlvib_03_trace("0.75", extra);
     let samples = |extra: &[&str]| {
         let args = trace(&[extra, &["--out", "t.json"]].concat());
         ok_in(
@@ -976,4 +976,34 @@ fn samples_default_by_the_elements_are_recorded_and_bad_ones_refused() {
         assert_eq!(String::from_utf8_lossy(&out.stderr).trim(), message);
         assert!(!dir.path().join("bad.json").exists());
     }
+}
+
+#[test]
+fn nlvib_example_03_turns_where_nlvib_does_at_the_grazing_point() {
+    // NLvib's first turning point (data/nlvib/03_reference.json): x1 grazes the gap.
+    let reference =
+        json(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/nlvib/03_reference.json"));
+    let grazing = &reference["turning_points"][0];
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &strs(&nlvib_03_trace("0.5", &["--out", "t.json"])),
+    );
+    let doc = json(&dir.path().join("t.json"));
+    let points = doc["branches"][0]["points"].as_array().unwrap();
+    // The first turn of Ω along the branch: the last point of its first, downward pass.
+    let turn = points
+        .windows(2)
+        .find(|w| f(&w[1]["omega"]) >= f(&w[0]["omega"]))
+        .map_or(points.last().unwrap(), |w| &w[0]);
+    let (omega, amplitude) = (f(&turn["omega"]), f(&turn["amplitude"][1]));
+    let (want_omega, want_amplitude) = (f(&grazing["omega"]), f(&grazing["x2_amplitude"]));
+    assert!(
+        (omega - want_omega).abs() < 1e-6 * want_omega,
+        "Ω {omega} vs NLvib's {want_omega}"
+    );
+    assert!(
+        (amplitude - want_amplitude).abs() < 1e-6 * want_amplitude,
+        "x2 amplitude {amplitude} vs NLvib's {want_amplitude}"
+    );
 }
