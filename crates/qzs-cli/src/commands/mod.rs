@@ -327,7 +327,7 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
         ),
         ResponseError::NotOdd => CliError::arg(
             "--even",
-            "the model file's elements are not all odd (a table, a gap or even powers): its orbits hold the mean and the even harmonics; add --even",
+            "the model file's elements are not all odd (a table, a gap, a unilateral spring or even powers): its orbits hold the mean and the even harmonics; add --even",
         ),
         ResponseError::Balance(e) => CliError::arg("--harmonics", e),
         // The balance names its key `samples`: the option is `--samples`.

@@ -3,8 +3,8 @@
 //! built into a [`SecondOrderSystem`] (docs/models.md):
 //!
 //! - [`spec`]: the serde form (`deny_unknown_fields`).
-//! - [`elements`]: the element laws (polynomial in s and ṡ, magnet, table, gap) as one
-//!   [`periodic::law::ForceLaw`].
+//! - [`elements`]: the element laws (polynomial in s and ṡ, magnet, table, gap, unilateral spring,
+//!   tanh friction) as one [`periodic::law::ForceLaw`].
 //! - [`validate`]: the checks of every key.
 //! - [`build`]: the system, the linear matrices as element networks.
 //! - [`settings`]: `--set KEY=VALUE`, a numeric value replaced at its TOML path.

@@ -26,7 +26,7 @@ pub enum ResponseError {
     ExactKinematicsOdd,
     /// A model file whose elements are not all odd (a table, a gap, even powers) traced with odd
     /// harmonics only: its orbits hold the mean and the even harmonics.
-    #[error("even: the model file's elements are not all odd (a table, a gap or even powers), so its orbits hold the mean and the even harmonics; set `even`")]
+    #[error("even: the model file's elements are not all odd (a table, a gap, a unilateral spring or even powers), so its orbits hold the mean and the even harmonics; set `even`")]
     NotOdd,
     /// A request field that only the hexapod model has (`kinematics` exact, `linear_counterpart`).
     #[error("{field}: only for the hexapod model")]
