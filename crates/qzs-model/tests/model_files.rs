@@ -1,7 +1,8 @@
-//! Model files (qzs_model::model_file): the balance of laws that depend on the rate against
-//! finite differences (∂R/∂U with the ∂f/∂ṡ blocks, ∂R/∂Ω with the rate term), the element laws
-//! against their definitions, modal damping against its modal form, JSON input with string
-//! keys, and the one-line errors.
+//! Model files (qzs_model::model_file): the balance of laws that depend on the rate (every element
+//! kind among them) against finite differences (∂R/∂U with the ∂f/∂ṡ blocks, ∂R/∂Ω with the rate
+//! term), the element laws and their slopes against their definitions and finite differences,
+//! the default samples by the elements, modal damping against its modal form, JSON input with
+//! string keys, and the one-line errors.
 
 mod common;
 
@@ -18,8 +19,9 @@ use qzs_model::strut::{MagnetGeometry, MagnetStrut};
 const HABIB: &str = include_str!("../../../data/models/habib_isola.toml");
 const TWO_DOF: &str = include_str!("../../../data/models/two_dof.toml");
 
-/// Two DOFs with every element kind: a cubic spring and a rate term s ṡ² between the masses, a
-/// magnet strut at x1, a table and a gap at x2, coupled non-diagonal damping.
+/// Two DOFs with every element kind: a cubic spring, a rate term s ṡ² and tanh friction between the
+/// masses, a magnet strut and a unilateral spring at x1, a table and a gap at x2, coupled
+/// non-diagonal damping.
 const EVERY_KIND: &str = r#"
 name = "every kind"
 dofs = ["x1", "x2"]
@@ -50,6 +52,16 @@ direction = [0.0, 1.0]
 stiffness = 3.0
 clearance = 0.2
 smoothing = 0.05
+[[nonlinear]]
+kind = "unilateral_spring"
+direction = [1.0, 0.0]
+stiffness = 4.0
+gap = 0.3
+[[nonlinear]]
+kind = "tanh_friction"
+direction = [1.0, -1.0]
+friction_limit_force = 0.2
+eps = 0.5
 "#;
 
 fn check_balance_derivatives(
