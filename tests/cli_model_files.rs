@@ -1004,3 +1004,94 @@ fn rayleigh_damping_is_alpha_m_plus_beta_k() {
         serde_json::json!({ "rayleigh": [0.01, 0.002] })
     );
 }
+
+/// `trace` of NLvib's example 03 from Ω = 0.8 down to `to` at H = 21 without stability, then
+/// `extra`.
+fn nlvib_03_trace(to: &str, extra: &[&str]) -> Vec<String> {
+    let file = arg(&model("nlvib/03_unilateral_spring.toml"));
+    let head = ["trace", "--model-file", &file, "--from", "0.8", "--to", to];
+    let tail = ["--harmonics", "21", "--even", "--no-stability"];
+    head.iter()
+        .chain(&tail)
+        .chain(extra)
+        .map(|s| s.to_string())
+        .collect()
+}
+
+fn strs(args: &[String]) -> Vec<&str> {
+    args.iter().map(String::as_str).collect()
+}
+
+#[test]
+fn samples_default_by_the_elements_are_recorded_and_bad_ones_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = |extra: &[&str]| nlvib_03_trace("0.75", extra);
+    let samples = |extra: &[&str]| {
+        let args = trace(&[extra, &["--out", "t.json"]].concat());
+        ok_in(
+            dir.path(),
+            &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        );
+        json(&dir.path().join("t.json"))["provenance"]["samples"].as_u64()
+    };
+    // The unilateral spring's kink: the power of two at or above 16(2H + 1), NLvib's 1024.
+    assert_eq!(samples(&[]), Some(1024));
+    assert_eq!(samples(&["--samples", "2000"]), Some(2000));
+    let refused = [
+        (trace(&["--samples", "0"]), "error: --samples: 0 is not allowed; must be an integer from 43 (2H + 1 at H = 21) to 65536"),
+        (trace(&["--samples", "42"]), "error: --samples: 42 is not allowed; must be an integer from 43 (2H + 1 at H = 21) to 65536"),
+        (trace(&["--samples", "70000"]), "error: --samples: 70000 is not allowed; must be an integer from 43 (2H + 1 at H = 21) to 65536"),
+    ];
+    let two_dof = arg(&model("two_dof.toml"));
+    let other = [
+        (
+            ["trace", "--model-file", &two_dof, "--from", "0.8", "--to", "0.7", "--harmonics", "3", "--samples", "10"],
+            "error: --samples: 10 per period alias the degree-3 law; must be >= 13 ((degree + 1)H + 1)",
+        ),
+        (
+            ["trace", "--model-file", &two_dof, "--from", "0.8", "--to", "0.7", "--harmonics", "auto", "--samples", "10"],
+            "error: --samples: acts only with a fixed --harmonics H (given: --harmonics auto)",
+        ),
+    ];
+    let other = other.map(|(args, message)| (args.map(String::from).to_vec(), message));
+    for (mut args, message) in refused.into_iter().chain(other) {
+        args.extend(["--out".into(), "bad.json".into()]);
+        let out = run_in(
+            dir.path(),
+            &args.iter().map(String::as_str).collect::<Vec<_>>(),
+        );
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_eq!(String::from_utf8_lossy(&out.stderr).trim(), message);
+        assert!(!dir.path().join("bad.json").exists());
+    }
+}
+
+#[test]
+fn nlvib_example_03_turns_where_nlvib_does_at_the_grazing_point() {
+    // NLvib's first turning point (data/nlvib/03_reference.json): x1 grazes the gap.
+    let reference =
+        json(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/nlvib/03_reference.json"));
+    let grazing = &reference["turning_points"][0];
+    let dir = tempfile::tempdir().unwrap();
+    ok_in(
+        dir.path(),
+        &strs(&nlvib_03_trace("0.5", &["--out", "t.json"])),
+    );
+    let doc = json(&dir.path().join("t.json"));
+    let points = doc["branches"][0]["points"].as_array().unwrap();
+    // The first turn of Ω along the branch: the last point of its first, downward pass.
+    let turn = points
+        .windows(2)
+        .find(|w| f(&w[1]["omega"]) >= f(&w[0]["omega"]))
+        .map_or(points.last().unwrap(), |w| &w[0]);
+    let (omega, amplitude) = (f(&turn["omega"]), f(&turn["amplitude"][1]));
+    let (want_omega, want_amplitude) = (f(&grazing["omega"]), f(&grazing["x2_amplitude"]));
+    assert!(
+        (omega - want_omega).abs() < 1e-6 * want_omega,
+        "Ω {omega} vs NLvib's {want_omega}"
+    );
+    assert!(
+        (amplitude - want_amplitude).abs() < 1e-6 * want_amplitude,
+        "x2 amplitude {amplitude} vs NLvib's {want_amplitude}"
+    );
+}
