@@ -987,7 +987,6 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                 }
             }
             let index = self.path.len();
-            let lambda = self.y_new[n];
             match window::beyond(self.window, lambda) {
                 Some(bound) if self.excursion.as_ref().is_none_or(|e| e.bound != bound) => {
                     // The step leaves the window (an excursion out of the other side, crossed

@@ -64,30 +64,23 @@ impl ModelFile {
             message: format!("cannot read: {e}"),
         })?;
         let json = path.extension().and_then(|e| e.to_str()) == Some("json");
+        let read = |text: &str| match json {
+            true => Self::from_json_str(text, &source),
+            false => Self::from_toml_str(text, &source),
+        };
         if settings.is_empty() {
-            return match json {
-                true => Self::from_json_str(&text, &source),
-                false => Self::from_toml_str(&text, &source),
-            };
+            return read(&text);
         }
-        let mut value: serde_json::Value = match json {
-            true => serde_json::from_str(&text).map_err(|e| ModelFileError {
-                key: source.clone(),
-                message: format!(
-                    "malformed JSON: {}",
-                    crate::params::plain_json_message(&e.to_string())
-                ),
-            })?,
-            false => toml::from_str(&text).map_err(|e| syntax(&text, &source, &e))?,
+        let parsed = match json {
+            true => serde_json::from_str::<serde_json::Value>(&text).ok(),
+            false => toml::from_str::<serde_json::Value>(&text).ok(),
+        };
+        // A text that does not parse: its reader says where.
+        let Some(mut value) = parsed else {
+            return read(&text);
         };
         settings::apply(&mut value, settings)?;
-        let spec: Spec = serde_path_to_error::deserialize(value).map_err(|e| ModelFileError {
-            key: e.path().to_string(),
-            message: forms(crate::params::plain_json_message(
-                &e.into_inner().to_string(),
-            )),
-        })?;
-        let mut model = Self::from_spec(spec)?;
+        let mut model = Self::from_json_str(&value.to_string(), &source)?;
         model.settings = settings.to_vec();
         Ok(model)
     }
