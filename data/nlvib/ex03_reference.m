@@ -1,12 +1,12 @@
-% The reference numbers of data/nlvib/03_reference.json. Copy this file into NLvib's
-% EXAMPLES/03_twoDOFoscillator_unilateralSpring folder and run `octave --no-gui --eval
-% ex03_reference` there (GNU Octave 7.3): it prints the numbers and writes them to
-% ex03_reference.txt (peak, turning points), ex03_extrema.txt and ex03_points.txt (Om and the
-% state of the peak, the turning points and the solutions at fixed Om, one per line).
+% The reference numbers of data/nlvib/03_reference.json. Run in NLvib's
+% EXAMPLES/03_twoDOFoscillator_unilateralSpring folder (GNU Octave 7.3) with this folder on the path:
+%   octave --no-gui --eval "addpath('<repo>/data/nlvib'); ex03_reference"
+% It prints the numbers and writes them to ex03_reference.txt (peak, turning points),
+% ex03_extrema.txt and ex03_points.txt (Om and the state of the peak, the turning points and the
+% solutions at fixed Om, one per line).
 % NLvib example 03, its harmonic balance part exactly (H = 21, N = 2^10, Om 0.8 -> 0.5),
 % then every turning point of Om and the peak of the x2 fundamental amplitude refined on
-% NLvib's own HB_residual: R(X) = 0 with the hyperplane v'X = c across the bracket of two
-% continuation points (v their secant), and Om(c) (resp. a(c)) extremal by golden section.
+% NLvib's own HB_residual (extrema.m), and Newton at fixed Om (newton_at.m).
 addpath('../../SRC'); addpath('../../SRC/MechanicalSystems');
 mi = [1 1]; ki = [0 1 1]; di = .03*ki; Fex1 = [0;.1];
 nonlinear_elements = struct('type','unilateralSpring','stiffness',1e2,'gap',1,'force_direction',[1;0]);
@@ -26,44 +26,8 @@ t_hb = toc(t0);
 Om = X_HB(end,:);
 amp = @(X) sqrt(X(n+2).^2 + X(2*n+2).^2);
 a = sqrt(X_HB(n+2,:).^2 + X_HB(2*n+2,:).^2);
-function X = on_plane(res, X, v, c)
-  for it = 1:50
-    [R,dR] = res(X);
-    F = [R; v'*X - c];
-    if norm(F) < 1e-13, break; end
-    X = X - [dR; v'] \ F;
-  end
-  if norm(F) > 1e-10, error('no convergence'); end
-end
-function [cbest, Xbest] = extremum(res, g, Xa, Xb, sgn)
-  % maximise sgn*g(X) over the curve between Xa and Xb
-  v = (Xb - Xa)/norm(Xb - Xa);
-  ca = v'*Xa; cb = v'*Xb; phi = (sqrt(5)-1)/2;
-  x1 = cb - phi*(cb-ca); x2 = ca + phi*(cb-ca);
-  X1 = on_plane(res, Xa + (x1-ca)*v, v, x1); X2 = on_plane(res, Xa + (x2-ca)*v, v, x2);
-  f1 = sgn*g(X1); f2 = sgn*g(X2);
-  while abs(cb - ca) > 1e-12*max(1,abs(ca))
-    if f1 > f2
-      cb = x2; x2 = x1; X2 = X1; f2 = f1; x1 = cb - phi*(cb-ca);
-      X1 = on_plane(res, X2 + (x1-x2)*v, v, x1); f1 = sgn*g(X1);
-    else
-      ca = x1; x1 = x2; X1 = X2; f1 = f2; x2 = ca + phi*(cb-ca);
-      X2 = on_plane(res, X1 + (x2-x1)*v, v, x2); f2 = sgn*g(X2);
-    end
-  end
-  cbest = x1; Xbest = X1;
-end
-dOm = diff(Om);
-turns = find(sign(dOm(1:end-1)) ~= sign(dOm(2:end)));
-folds = []; fold_amp = []; fold_X = [];
-for k = turns
-  % the turn lies between points k and k+2; Om extremal there (max if it rises then falls)
-  sgn = sign(dOm(k));
-  [~, Xf] = extremum(res, @(X) X(end), X_HB(:,k), X_HB(:,k+2), sgn);
-  folds(end+1) = Xf(end); fold_amp(end+1) = amp(Xf); fold_X(:,end+1) = Xf;
-end
-[~, ip] = max(a);
-[~, Xp] = extremum(res, amp, X_HB(:,max(ip-1,1)), X_HB(:,min(ip+1,end)), 1);
+[Xp, fold_X] = extrema(res, amp, X_HB);
+folds = fold_X(end,:); fold_amp = arrayfun(@(k) amp(fold_X(:,k)), 1:columns(fold_X));
 printf('points %d, HB continuation %.3f s\n', numel(Om), t_hb);
 printf('peak amplitude %.12g at Om %.12g\n', amp(Xp), Xp(end));
 for k = 1:numel(folds), printf('fold Om %.12g amplitude %.12g\n', folds(k), fold_amp(k)); end
@@ -85,11 +49,7 @@ for k = 1:rows(targets)
   end
   w = (Omk - Om(best))/(Om(best+1) - Om(best));
   Q = (1-w)*X_HB(1:end-1,best) + w*X_HB(1:end-1,best+1);
-  for it = 1:50
-    [R,dR] = res([Q;Omk]);
-    if norm(R) < 1e-13, break; end
-    Q = Q - dR(:,1:end-1)\R;
-  end
+  [Q, R, it] = newton_at(res, Q, Omk);
   printf('Om %.3f: residual %.2e after %d, x2 amplitude %.12g\n', Omk, norm(R), it, amp([Q;Omk]));
   fprintf(fid, '%.17g ', [Omk; Q]); fprintf(fid, '\n');
 end

@@ -14,7 +14,7 @@
 //! bordered LU workspace ([`DenseLu`]) · `newton` Newton's method ([`newton()`], [`IterStatus`])
 //! and the bordered corrector · `palc` the stepping loop ([`Continuation`], [`Trace`]) · `step`
 //! step-size control · `events` sign-change location on the arclength (shared by all locators)
-//! and monitor events · `fold` fold location (Moore–Spence) · `branch_point` branch points and
+//! and monitor events · [`extremum`] the largest value of a function along a branch (peaks) · `fold` fold location (Moore–Spence) · `branch_point` branch points and
 //! branch switching · [`floquet`] Floquet data and stability changes · [`branch`] the
 //! serialisable result · `fold_curve` two-parameter fold continuation ([`FoldCurve`]) ·
 //! [`deflation`] deflated Newton · [`isola_search`] the search for detached branches ·
@@ -57,6 +57,7 @@ pub mod branch;
 mod branch_point;
 pub mod deflation;
 mod events;
+pub mod extremum;
 pub mod floquet;
 mod fold;
 mod fold_curve;
@@ -76,6 +77,7 @@ pub use branch::{
 };
 pub use branch_point::Side;
 pub use deflation::{Deflated, DeflatedReport, DeflationSettings};
+pub use extremum::{maximise_between, Extremum, ExtremumStop};
 pub use faer::MatMut;
 pub use floquet::{ChangeKind, Floquet, Stability, ToleranceCount};
 pub use fold::{refine_fold, RefinedFold};

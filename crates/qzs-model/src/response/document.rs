@@ -570,6 +570,40 @@ pub struct BranchDoc {
     pub points: Vec<PointDoc>,
     /// Located special points in arclength order.
     pub special_points: Vec<SpecialDoc>,
+    /// With a model file, on the main branch: the located peak of each DOF's first-harmonic
+    /// amplitude ([`super::peaks`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peaks: Option<Vec<PeakDoc>>,
+}
+
+/// The peak of one DOF's first-harmonic amplitude along a branch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeakDoc {
+    /// The DOF's name.
+    pub dof: String,
+    /// Ω at the peak.
+    pub omega: f64,
+    /// The first-harmonic amplitude √(cos1² + sin1²) there.
+    pub amplitude: f64,
+    /// How it was found.
+    pub found: PeakFound,
+}
+
+/// How a [`PeakDoc`] was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PeakFound {
+    /// Located on the branch to the event tolerance.
+    Converged,
+    /// Located, but the locator's budget ended first.
+    Budget,
+    /// The locator's corrector failed: the best trial.
+    Corrector,
+    /// The largest point is an end of the branch (a peak at a bound of the range).
+    End,
+    /// The locator found nothing above the largest point: that point.
+    Point,
 }
 
 /// Why tracing stopped.
@@ -1016,6 +1050,7 @@ mod tests {
                     converged: true,
                     multiplicity: 1,
                 }],
+                peaks: None,
             }],
             linear_counterpart: Some(LinearCurve {
                 omega: vec![0.01, 10.0],

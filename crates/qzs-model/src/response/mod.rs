@@ -23,6 +23,7 @@ pub mod error;
 pub mod isolas;
 pub mod map;
 pub mod monitors;
+pub mod peaks;
 pub mod request;
 pub mod resolution;
 pub mod summary;

@@ -118,10 +118,17 @@ fn at(t_db: &[f64], d: usize) -> f64 {
     t_db.get(d).copied().unwrap_or(f64::NAN)
 }
 
-/// Peak of the quantity `q` of DOF d on one branch: the largest point value, refined by a parabola
+/// Peak of the quantity `q` of DOF d on one branch: the branch's located peak of the amplitude
+/// ([`BranchDoc::peaks`]) where it has one; else the largest point value, refined by a parabola
 /// through it and its neighbours on the arclength (the quantity and ln Ω both interpolated), or a
 /// located special point if higher. None when no point has a finite value.
 pub fn branch_peak(b: &BranchDoc, d: usize, q: Quantity) -> Option<Peak> {
+    if let (Quantity::Amplitude, Some(located)) = (q, b.peaks.as_ref().and_then(|p| p.get(d))) {
+        return Some(Peak {
+            omega: located.omega,
+            value: located.amplitude,
+        });
+    }
     let pts = &b.points;
     let value = |p: &PointDoc| at(q.point(p), d);
     let (i, best) = pts

@@ -16,6 +16,7 @@ use super::document::{
 };
 use super::error::ResponseError;
 use super::monitors::{dof_of_monitor, OnsetMonitors};
+use super::peaks::located_peaks;
 use super::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use super::resolution::stability_warnings;
 use super::sweep::{run_sweeps, Directions, SweepTick};
@@ -327,6 +328,7 @@ pub(super) fn branch_doc(
         },
         points,
         special_points,
+        peaks: None,
     }
 }
 
@@ -704,6 +706,7 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
     }
     if let Model::File { .. } = model {
         add_amplitudes(&mut doc, &layout.coefficients());
+        doc.branches[0].peaks = Some(located_peaks(&hb, &branch, &names, &settings));
     }
     Ok(Traced {
         document: doc,
