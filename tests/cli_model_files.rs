@@ -110,12 +110,14 @@ fn hexapod_file_gives_the_built_in_platforms_folds() {
         .unwrap()
         .spec()
         .clone();
-    let Some(qzs_model::model_file::spec::DampingSpec::Matrix(damping)) = spec.damping.as_mut()
+    use qzs_model::model_file::spec::{DampingSpec, MatrixSpec};
+    let (Some(DampingSpec::Matrix(MatrixSpec::Rows(damping))), MatrixSpec::Rows(mass)) =
+        (spec.damping.as_mut(), &spec.mass)
     else {
-        panic!("hexapod.toml gives its damping matrix");
+        panic!("hexapod.toml gives its damping and mass matrices inline");
     };
     for (d, row) in damping.iter_mut().enumerate() {
-        row[d] = 2.0 * 0.02 * spec.mass[d][d];
+        row[d] = 2.0 * 0.02 * mass[d][d];
     }
     let light = dir.path().join("light.json");
     std::fs::write(&light, serde_json::to_string(&spec).unwrap()).unwrap();
@@ -529,7 +531,7 @@ fn bad_model_files_get_one_line_errors_naming_the_key() {
                 "damping = [[0.03, -0.01], [-0.01, 0.01]]",
                 "damping = { rayleigh = [0.01] }",
             ),
-            "damping: must be a matrix (one row of n numbers per DOF) or { rayleigh = [α, β] }",
+            "damping: must be a matrix (one row of n numbers per DOF), { file = \"C.npy\" } (.npy or .mtx) or { rayleigh = [α, β] }",
         ),
         (
             GOOD.replace(

@@ -9,11 +9,13 @@
 //! monodromy matrix apply).
 
 use super::elements::{ElementLaw, FileLaw};
+use super::matrix_file;
 use super::spec::{DampingSpec, Spec};
 use super::validate;
 use super::ModelFileError;
 use nalgebra::DMatrix;
 use periodic::system::SecondOrderSystem;
+use std::path::Path;
 
 /// The elements (direction, law) of the network of a symmetric matrix `a`; `rate` picks c ṡ
 /// (damping) over c s (stiffness).
@@ -43,15 +45,19 @@ fn is_diagonal(a: &DMatrix<f64>) -> bool {
     (0..a.nrows()).all(|r| (0..a.ncols()).all(|c| r == c || a[(r, c)] == 0.0))
 }
 
-/// Validates `spec` ([`validate`]) and builds its system.
+/// Validates `spec` ([`validate`]) and builds its system; matrix files are read from `dir`.
 ///
 /// # Errors
 /// The first key outside its domain ([`ModelFileError`]).
-pub fn system(spec: &Spec) -> Result<SecondOrderSystem<FileLaw>, ModelFileError> {
+pub fn system(spec: &Spec, dir: &Path) -> Result<SecondOrderSystem<FileLaw>, ModelFileError> {
     let n = validate::dofs(spec)?;
-    let masses = validate::mass(&spec.mass, n)?;
+    let masses = validate::mass(&matrix_file::rows("mass", &spec.mass, dir)?, n)?;
     let stiffness = match &spec.stiffness {
-        Some(rows) => validate::symmetric("stiffness", rows, n)?,
+        Some(matrix) => validate::symmetric(
+            "stiffness",
+            &matrix_file::rows("stiffness", matrix, dir)?,
+            n,
+        )?,
         None => DMatrix::zeros(n, n),
     };
     let damping = match (&spec.damping, &spec.modal_damping) {
@@ -61,7 +67,9 @@ pub fn system(spec: &Spec) -> Result<SecondOrderSystem<FileLaw>, ModelFileError>
                 message: "both given; give one of them".into(),
             })
         }
-        (Some(DampingSpec::Matrix(rows)), None) => validate::damping(rows, n)?,
+        (Some(DampingSpec::Matrix(matrix)), None) => {
+            validate::damping(&matrix_file::rows("damping", matrix, dir)?, n)?
+        }
         (Some(DampingSpec::Rayleigh { rayleigh }), None) => {
             validate::rayleigh(*rayleigh, &masses, &stiffness)?
         }

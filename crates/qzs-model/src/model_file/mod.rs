@@ -7,10 +7,12 @@
 //!   tanh friction) as one [`periodic::law::ForceLaw`].
 //! - [`validate`]: the checks of every key.
 //! - [`build`]: the system, the linear matrices as element networks.
+//! - [`matrix_file`]: matrices given as `.npy` or Matrix Market files.
 //! - [`settings`]: `--set KEY=VALUE`, a numeric value replaced at its TOML path.
 
 pub mod build;
 pub mod elements;
+pub mod matrix_file;
 pub mod spec;
 pub mod validate;
 
@@ -36,7 +38,7 @@ pub struct ModelFileError {
 /// A validated model file and its system.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelFile {
-    spec: Spec,
+    spec: Box<Spec>,
     system: SecondOrderSystem<FileLaw>,
     settings: Vec<Setting>,
 }
@@ -64,10 +66,12 @@ impl ModelFile {
             message: format!("cannot read: {e}"),
         })?;
         let json = path.extension().and_then(|e| e.to_str()) == Some("json");
-        let read = |text: &str| match json {
-            true => Self::from_json_str(text, &source),
-            false => Self::from_toml_str(text, &source),
+        let dir = path.parent().unwrap_or(Path::new(""));
+        let spec = |text: &str| match json {
+            true => json_spec(text, &source),
+            false => toml_spec(text, &source),
         };
+        let read = |text: &str| Self::from_spec_in(spec(text)?, dir);
         if settings.is_empty() {
             return read(&text);
         }
@@ -80,7 +84,7 @@ impl ModelFile {
             return read(&text);
         };
         settings::apply(&mut value, settings)?;
-        let mut model = Self::from_json_str(&value.to_string(), &source)?;
+        let mut model = Self::from_spec_in(json_spec(&value.to_string(), &source)?, dir)?;
         model.settings = settings.to_vec();
         Ok(model)
     }
@@ -91,19 +95,7 @@ impl ModelFile {
     /// A syntax error (`source: line L: …`), an unknown or missing key, or a value outside its
     /// domain ([`build::system`]).
     pub fn from_toml_str(text: &str, source: &str) -> Result<ModelFile, ModelFileError> {
-        let deserializer = toml::Deserializer::parse(text).map_err(|e| syntax(text, source, &e))?;
-        let spec: Spec = serde_path_to_error::deserialize(deserializer).map_err(|e| {
-            let path = e.path().to_string();
-            let inner = e.into_inner();
-            match path.as_str() {
-                "." | "?" => syntax(text, source, &inner),
-                _ => ModelFileError {
-                    key: path,
-                    message: forms(one_line(inner.message())),
-                },
-            }
-        })?;
-        Self::from_spec(spec)
+        Self::from_spec(toml_spec(text, source)?)
     }
 
     /// Parses and validates JSON text with the keys of the TOML form (a Python dict); `source`
@@ -112,38 +104,26 @@ impl ModelFile {
     /// # Errors
     /// As [`ModelFile::from_toml_str`].
     pub fn from_json_str(text: &str, source: &str) -> Result<ModelFile, ModelFileError> {
-        // serde would read a struct from an array too, field by field: a model is an object.
-        if text.trim_start().chars().next().is_some_and(|c| c != '{') {
-            return Err(ModelFileError {
-                key: source.into(),
-                message: "malformed JSON: expected a JSON object ({ \"key\": value, … })".into(),
-            });
-        }
-        let deserializer = &mut serde_json::Deserializer::from_str(text);
-        let spec: Spec = serde_path_to_error::deserialize(deserializer).map_err(|e| {
-            let path = e.path().to_string();
-            let message = forms(crate::params::plain_json_message(
-                &e.into_inner().to_string(),
-            ));
-            match path.as_str() {
-                "." | "?" => ModelFileError {
-                    key: source.into(),
-                    message: format!("malformed JSON: {message}"),
-                },
-                _ => ModelFileError { key: path, message },
-            }
-        })?;
-        Self::from_spec(spec)
+        Self::from_spec(json_spec(text, source)?)
     }
 
-    /// Validates a parsed spec and builds its system.
+    /// Validates a parsed spec and builds its system; matrix files are relative to the working
+    /// directory.
     ///
     /// # Errors
     /// As [`build::system`].
     pub fn from_spec(spec: Spec) -> Result<ModelFile, ModelFileError> {
-        let system = build::system(&spec)?;
+        Self::from_spec_in(spec, Path::new(""))
+    }
+
+    /// As [`ModelFile::from_spec`], with matrix files relative to `dir` (the model file's folder).
+    ///
+    /// # Errors
+    /// As [`build::system`].
+    pub fn from_spec_in(spec: Spec, dir: &Path) -> Result<ModelFile, ModelFileError> {
+        let system = build::system(&spec, dir)?;
         Ok(ModelFile {
-            spec,
+            spec: Box::new(spec),
             system,
             settings: Vec::new(),
         })
@@ -203,13 +183,59 @@ fn syntax(text: &str, source: &str, e: &toml::de::Error) -> ModelFileError {
 
 /// A deserialization message in the file's terms: a key of several forms names them.
 fn forms(message: String) -> String {
-    match message.contains("untagged enum DampingSpec") {
-        true => "must be a matrix (one row of n numbers per DOF) or { rayleigh = [α, β] } with α, β ≥ 0 (C = αM + βK)".into(),
-        false => message,
+    if message.contains("untagged enum DampingSpec") {
+        "must be a matrix (one row of n numbers per DOF), { file = \"C.npy\" } (.npy or .mtx) or { rayleigh = [α, β] } with α, β ≥ 0 (C = αM + βK)".into()
+    } else if message.contains("untagged enum MatrixSpec") {
+        "must be a matrix (one row of n numbers per DOF) or { file = \"M.npy\" } (.npy or .mtx, relative to the model file)".into()
+    } else {
+        message
     }
 }
 
 /// A message on one line.
 fn one_line(message: &str) -> String {
     message.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// The spec of TOML text; `source` names it in syntax errors.
+fn toml_spec(text: &str, source: &str) -> Result<Spec, ModelFileError> {
+    let deserializer = toml::Deserializer::parse(text).map_err(|e| syntax(text, source, &e))?;
+    let spec: Spec = serde_path_to_error::deserialize(deserializer).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        match path.as_str() {
+            "." | "?" => syntax(text, source, &inner),
+            _ => ModelFileError {
+                key: path,
+                message: forms(one_line(inner.message())),
+            },
+        }
+    })?;
+    Ok(spec)
+}
+
+/// The spec of JSON text; `source` names it in syntax errors.
+fn json_spec(text: &str, source: &str) -> Result<Spec, ModelFileError> {
+    // serde would read a struct from an array too, field by field: a model is an object.
+    if text.trim_start().chars().next().is_some_and(|c| c != '{') {
+        return Err(ModelFileError {
+            key: source.into(),
+            message: "malformed JSON: expected a JSON object ({ \"key\": value, … })".into(),
+        });
+    }
+    let deserializer = &mut serde_json::Deserializer::from_str(text);
+    let spec: Spec = serde_path_to_error::deserialize(deserializer).map_err(|e| {
+        let path = e.path().to_string();
+        let message = forms(crate::params::plain_json_message(
+            &e.into_inner().to_string(),
+        ));
+        match path.as_str() {
+            "." | "?" => ModelFileError {
+                key: source.into(),
+                message: format!("malformed JSON: {message}"),
+            },
+            _ => ModelFileError { key: path, message },
+        }
+    })?;
+    Ok(spec)
 }

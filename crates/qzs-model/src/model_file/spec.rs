@@ -12,8 +12,8 @@ pub struct Spec {
     pub name: String,
     /// Names of the DOFs, in the order of every vector and matrix (used in output and `--dof`).
     pub dofs: Vec<String>,
-    /// Mass matrix M (n × n, symmetric positive definite, diagonal).
-    pub mass: Vec<Vec<f64>>,
+    /// Mass matrix M (n × n, symmetric positive definite, diagonal), by rows or as a file.
+    pub mass: MatrixSpec,
     /// Damping C: a matrix (n × n, symmetric positive semidefinite) or Rayleigh's αM + βK; or
     /// `modal_damping`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -22,9 +22,9 @@ pub struct Spec {
     /// diag(2ζ_r ω_r) Φᵀ M with Φ the mass-normalised modes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modal_damping: Option<Vec<f64>>,
-    /// Linear stiffness matrix K (n × n, symmetric); zero when left out.
+    /// Linear stiffness matrix K (n × n, symmetric), by rows or as a file; zero when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stiffness: Option<Vec<Vec<f64>>>,
+    pub stiffness: Option<MatrixSpec>,
     /// The harmonic forcing.
     pub forcing: ForcingSpec,
     /// Nonlinear elements, each along a direction w with force f(s, ṡ), s = w·u.
@@ -35,12 +35,26 @@ pub struct Spec {
     pub source: Option<String>,
 }
 
+/// A matrix as written: by rows, or `{ file = "beam_M.npy" }` (`.npy` or Matrix Market `.mtx`,
+/// relative to the model file; [`super::matrix_file`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged, deny_unknown_fields)]
+pub enum MatrixSpec {
+    /// The rows.
+    Rows(Vec<Vec<f64>>),
+    /// A matrix file.
+    File {
+        /// Its path, relative to the model file's folder.
+        file: String,
+    },
+}
+
 /// The damping as written: the matrix C, or `{ rayleigh = [α, β] }` for C = αM + βK.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged, deny_unknown_fields)]
 pub enum DampingSpec {
-    /// C itself, by rows.
-    Matrix(Vec<Vec<f64>>),
+    /// C itself, by rows or as a file.
+    Matrix(MatrixSpec),
     /// Rayleigh's proportional damping C = αM + βK.
     Rayleigh {
         /// [α, β], both finite and ≥ 0.
