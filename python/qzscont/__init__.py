@@ -70,7 +70,7 @@ def _harmonics(harmonics: Union[int, str]) -> Optional[int]:
 #: The keywords of ``trace`` that ``isolas`` shares, and those of the isola search.
 _TRACE_KEYWORDS = (
     "harmonics", "max_harmonics", "tol", "even", "stability", "floquet", "landings",
-    "newton_tol", "ds", "ds_min", "ds_max", "max_steps",
+    "newton_tol", "ds", "ds_min", "ds_max", "max_steps", "samples",
 )
 _SEARCH_KEYWORDS = (
     "grid", "seeds", "seed", "homotopy", "homotopy_from", "search_harmonics", "shoot", "check_harmonics",
@@ -262,6 +262,7 @@ def trace(
     ds_min: Optional[float] = None,
     ds_max: Optional[float] = None,
     max_steps: Optional[int] = None,
+    samples: Optional[int] = None,
 ) -> Branch:
     """The frequency response's main branch over Ω from ``omega[0]`` to ``omega[1]``
     (``qzs-cont trace``; downward when ``omega[0] > omega[1]``).
@@ -274,7 +275,9 @@ def trace(
     exit integrated until it settles, to say where the sweep lands; ``qzs-cont trace --landings``);
     ``validate``: time-domain sweeps at this many frequencies. The engine settings default to the
     CLI's (``newton_tol`` 1e-10, ``ds`` 0.01, ``ds_min`` 1e-10, ``ds_max`` 0.1, ``max_steps``
-    10000). Raises ``ValueError`` with a one-line message naming the bad keyword or model key.
+    10000). ``samples``: AFT samples per period (2H + 1 to 65536, with a fixed ``harmonics``;
+    ``qzs-cont trace --samples``), by default chosen from H and the model's elements. Raises
+    ``ValueError`` with a one-line message naming the bad keyword or model key.
     """
     keywords = dict(locals())
     document = _native.trace(*_model(model), _omega(omega), _trace_options(keywords), validate)
@@ -297,6 +300,7 @@ def isolas(
     ds_min: Optional[float] = None,
     ds_max: Optional[float] = None,
     max_steps: Optional[int] = None,
+    samples: Optional[int] = None,
     grid: Optional[int] = None,
     seeds: Optional[int] = None,
     seed: Optional[int] = None,

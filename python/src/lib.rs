@@ -17,7 +17,9 @@ use qzs_model::response::isolas::{
     search, IsolaRequest, GRID, GRID_RANGE, HOMOTOPY_FROM, MAX_COUNT, MAX_RANDOM_SEEDS,
     RANDOM_SEEDS, SEED, SHOOT_POINTS,
 };
-use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
+use qzs_model::response::request::{
+    check_samples, Harmonics, Model, StrutKinematics, TraceRequest,
+};
 use qzs_model::response::sweep::{Directions, SweepRequest, MAX_POINTS, POINTS};
 use qzs_model::response::trace::{trace as trace_response, Hooks};
 use qzs_model::stability::Landings;
@@ -191,6 +193,7 @@ struct TraceOptions {
     ds_min: Option<f64>,
     ds_max: Option<f64>,
     max_steps: Option<i64>,
+    samples: Option<i64>,
 }
 
 /// The keywords of the isola search (a dict; `None`: the CLI's default).
@@ -216,12 +219,15 @@ fn trace_request(
     options: &TraceOptions,
     validate: Option<i64>,
 ) -> PyResult<TraceRequest> {
+    let harmonics = harmonics(options.harmonics, options.max_harmonics, options.tol)?;
+    let samples = check_samples(options.samples, &harmonics, "harmonics")
+        .map_err(|e| value_error(format!("samples: {e}")))?;
     let request = TraceRequest {
         model: model(model_kind, model_text)?,
         overrides: Overrides::default(),
         from: omega.0,
         to: omega.1,
-        harmonics: harmonics(options.harmonics, options.max_harmonics, options.tol)?,
+        harmonics,
         even: options.even,
         kinematics: StrutKinematics::Small,
         stability: options.stability,
@@ -231,7 +237,7 @@ fn trace_request(
         time_domain_points: validate
             .map(|n| count("validate", Some(n), 0, 2, MAX_POINTS))
             .transpose()?,
-        samples: None,
+        samples,
         settings: settings(
             options.newton_tol,
             options.ds,

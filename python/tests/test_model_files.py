@@ -80,3 +80,17 @@ def test_habib_isola_from_its_model_file_equals_the_cli(cli, tmp_path):
     assert isola.closed and len(isola.folds) == 2
     assert response.document["provenance"]["floquet"] == "monodromy"
     assert isola.stable is not None and not isola.stable.all() and isola.stable.any()
+
+
+def test_samples_equal_the_cli_and_are_checked(cli, tmp_path):
+    out = tmp_path / "samples.json"
+    args = ("--from", "0.2", "--to", "3", "--harmonics", "7", "--samples", "64")
+    run = cli("trace", "--model-file", DUFFING, *args, "--out", str(out))
+    assert run.returncode == 0, run.stderr
+    branch = qzscont.trace(DUFFING, omega=(0.2, 3.0), harmonics=7, samples=64)
+    assert branch.to_json() == out.read_text()
+    assert json.loads(branch.to_json())["provenance"]["samples"] == 64
+    with pytest.raises(ValueError, match=r"^samples: acts only with a fixed harmonics H"):
+        qzscont.trace(DUFFING, omega=(0.2, 3.0), harmonics="auto", samples=64)
+    with pytest.raises(ValueError, match=r"^samples: 10 is not allowed; must be an integer from 15 \(2H \+ 1 at H = 7\) to 65536"):
+        qzscont.trace(DUFFING, omega=(0.2, 3.0), harmonics=7, samples=10)

@@ -1,6 +1,9 @@
-//! NLvib's example 02 (data/models/nlvib/02_two_dof_cubic.toml: two masses, cubic springs, H = 7,
-//! Ω 0.8 → 1.4) as `qzs-cont trace --model-file` runs it: without stability, with stability and
-//! the default landings (`none`; goal ≤ 0.3 s), and once, timed, with `--landings integrate`.
+//! NLvib's shipped examples (data/models/nlvib/) as `qzs-cont trace --model-file FILE --from A
+//! --to B --harmonics H --even [--samples N]` runs them, at NLvib's H and N and over its range
+//! (data/nlvib/NN_reference.json): with stability (default landings `none`) and without. Each
+//! example is run once first and its time printed beside NLvib's own continuation under Octave
+//! (`continuation_seconds`, which computes no stability). Example 02 is also run once with
+//! `--landings integrate`.
 
 use continuation::Settings;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -9,64 +12,84 @@ use qzs_model::response::document::Overrides;
 use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use qzs_model::response::trace::{trace, Hooks};
 use qzs_model::stability::Landings;
+use serde_json::Value;
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
 
-/// The trace request of example 02 with `stability` and `landings`.
-fn example_02(stability: bool, landings: Landings) -> TraceRequest {
+/// The examples: reference file and NLvib's range (from, to).
+const EXAMPLES: [(&str, (f64, f64)); 2] = [("01", (0.5, 1.6)), ("02", (0.8, 1.4))];
+
+fn reference(nn: &str) -> Value {
     let path =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/models/nlvib/02_two_dof_cubic.toml");
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../data/nlvib/{nn}_reference.json"));
+    serde_json::from_str(&std::fs::read_to_string(path).expect("the reference reads"))
+        .expect("the reference is JSON")
+}
+
+/// The trace request of example `nn` with `stability` and `landings`.
+fn request(nn: &str, range: (f64, f64), stability: bool, landings: Landings) -> TraceRequest {
+    let reference = reference(nn);
+    let file = reference["model_file"].as_str().expect("model_file");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(file);
+    let model = Model::File {
+        model: ModelFile::from_path(&path).expect("the shipped model file reads"),
+        source: file.into(),
+    };
     TraceRequest {
-        model: Model::File {
-            model: ModelFile::from_path(&path).expect("the shipped model file reads"),
-            source: "data/models/nlvib/02_two_dof_cubic.toml".into(),
-        },
+        model,
         overrides: Overrides::default(),
-        from: 0.8,
-        to: 1.4,
-        harmonics: Harmonics::Fixed(7),
-        even: false,
+        from: range.0,
+        to: range.1,
+        harmonics: Harmonics::Fixed(reference["harmonics"].as_u64().expect("H") as usize),
+        even: true,
         kinematics: StrutKinematics::Small,
         stability,
         floquet: None,
         landings,
         linear_counterpart: false,
         time_domain_points: None,
-        samples: None,
+        samples: reference["samples"].as_u64().map(|n| n as usize),
         settings: Settings::default(),
     }
 }
 
-fn nlvib_example_02(c: &mut Criterion) {
-    let cases = [
-        ("no stability", example_02(false, Landings::None)),
-        ("stability, landings none", example_02(true, Landings::None)),
-        (
-            "stability, landings integrate",
-            example_02(true, Landings::Integrate),
-        ),
-    ];
-    for (name, request) in &cases {
+fn nlvib_examples(c: &mut Criterion) {
+    for (nn, range) in EXAMPLES {
+        let octave = reference(nn)["continuation_seconds"]
+            .as_f64()
+            .expect("continuation_seconds");
+        let with = request(nn, range, true, Landings::None);
         let clock = Instant::now();
-        let traced = trace(request, Hooks::default()).expect("example 02 traces");
-        let jumps = traced.document.predicted_jumps.map_or(0, |j| j.len());
+        let traced = trace(&with, Hooks::default()).expect("the example traces");
+        let seconds = clock.elapsed().as_secs_f64();
         println!(
-            "NLvib example 02, {name}: {} points, {jumps} predicted jumps; one run {:.3} s",
+            "NLvib example {nn}, with stability: {} points, one run {seconds:.3} s; NLvib under Octave {octave} s ({:.0}x)",
             traced.document.branches[0].points.len(),
-            clock.elapsed().as_secs_f64()
+            octave / seconds
         );
+        let without = request(nn, range, false, Landings::None);
+        for (name, request) in [("stability", &with), ("no stability", &without)] {
+            c.bench_function(&format!("NLvib example {nn}, {name}"), |b| {
+                b.iter(|| black_box(trace(request, Hooks::default()).expect("traces")))
+            });
+        }
     }
-    for (name, request) in &cases[..2] {
-        c.bench_function(&format!("NLvib example 02 H = 7, {name}"), |b| {
-            b.iter(|| black_box(trace(request, Hooks::default()).expect("traces")))
-        });
-    }
+    let integrate = request("02", (0.8, 1.4), true, Landings::Integrate);
+    let clock = Instant::now();
+    let traced = trace(&integrate, Hooks::default()).expect("example 02 traces");
+    println!(
+        "NLvib example 02, stability, landings integrate: {} predicted jumps; one run {:.3} s",
+        traced.document.predicted_jumps.map_or(0, |j| j.len()),
+        clock.elapsed().as_secs_f64()
+    );
 }
 
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = nlvib_example_02
+    targets = nlvib_examples
 }
 criterion_main!(benches);

@@ -14,7 +14,7 @@ use periodic::provider::FloquetMethod;
 use qzs_model::params::LawKind;
 use qzs_model::response::document::law_name;
 use qzs_model::response::request::{
-    Harmonics, Model, StrutKinematics, TraceRequest, AUTO_MAX_HARMONICS, AUTO_TOL_DB,
+    check_samples, Harmonics, Model, StrutKinematics, TraceRequest, AUTO_MAX_HARMONICS, AUTO_TOL_DB,
 };
 use qzs_model::response::trace::{trace, Hooks, Traced};
 use qzs_model::stability::Landings;
@@ -159,29 +159,9 @@ fn harmonics(args: &TraceArgs) -> Result<Harmonics, CliError> {
     in_range("--harmonics", &args.harmonics, " (or auto)").map(Harmonics::Fixed)
 }
 
-/// The most AFT samples per period `--samples` takes.
-const MAX_SAMPLES: i64 = 65536;
-
-/// Parses `--samples`: only with a fixed H, from 2H + 1 (the fewest that resolve the harmonics)
-/// to [`MAX_SAMPLES`].
+/// Parses `--samples` ([`check_samples`]).
 fn samples(args: &TraceArgs, harmonics: &Harmonics) -> Result<Option<usize>, CliError> {
-    let (Some(samples), Harmonics::Fixed(h)) = (args.samples, harmonics) else {
-        return match args.samples {
-            Some(_) => Err(CliError::arg(
-                "--samples",
-                "acts only with a fixed --harmonics H (given: --harmonics auto)",
-            )),
-            None => Ok(None),
-        };
-    };
-    let minimum = 2 * *h as i64 + 1;
-    if !(minimum..=MAX_SAMPLES).contains(&samples) {
-        return Err(CliError::arg(
-            "--samples",
-            format!("{samples} is not allowed; must be an integer from {minimum} (2H + 1 at H = {h}) to {MAX_SAMPLES}"),
-        ));
-    }
-    Ok(Some(samples as usize))
+    check_samples(args.samples, harmonics, "--harmonics").map_err(|e| CliError::arg("--samples", e))
 }
 
 /// What `trace` computed, before anything is written.

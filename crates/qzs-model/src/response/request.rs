@@ -190,6 +190,37 @@ pub struct TraceRequest {
     pub settings: Settings,
 }
 
+/// The most AFT samples per period a request takes.
+pub const MAX_SAMPLES: i64 = 65536;
+
+/// Checks requested AFT samples per period: only with a fixed H, from 2H + 1 (the fewest that
+/// resolve the harmonics) to [`MAX_SAMPLES`]. `harmonics_option` names the front end's option
+/// for H in the message.
+///
+/// # Errors
+/// The message, without the name of the samples option (the caller adds it).
+pub fn check_samples(
+    samples: Option<i64>,
+    harmonics: &Harmonics,
+    harmonics_option: &str,
+) -> Result<Option<usize>, String> {
+    let (Some(samples), Harmonics::Fixed(h)) = (samples, harmonics) else {
+        return match samples {
+            Some(_) => Err(format!(
+                "acts only with a fixed {harmonics_option} H (given: {harmonics_option} auto)"
+            )),
+            None => Ok(None),
+        };
+    };
+    let minimum = 2 * *h as i64 + 1;
+    match (minimum..=MAX_SAMPLES).contains(&samples) {
+        true => Ok(Some(samples as usize)),
+        false => Err(format!(
+            "{samples} is not allowed; must be an integer from {minimum} (2H + 1 at H = {h}) to {MAX_SAMPLES}"
+        )),
+    }
+}
+
 /// Checks a frequency range: both ends finite and > 0, and different.
 ///
 /// # Errors
