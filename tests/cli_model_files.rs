@@ -488,7 +488,7 @@ fn bad_model_files_get_one_line_errors_naming_the_key() {
                 "mass = [[1.0, 0.0], [0.0, 1.0]]",
                 "mass = [[1.0, 0.0], [0.0, 0.0]]",
             ),
-            "mass: singular",
+            "mass: not positive definite",
         ),
         (
             GOOD.replace("direction = [1.0, -1.0]", "direction = [1.0]"),
@@ -583,14 +583,15 @@ fn built_in_model_options_are_refused_with_a_model_file() {
         assert!(stderr.contains("not with --model-file"), "{stderr}");
         assert!(!dir.path().join("o.json").exists());
     }
-    // A rate-dependent model with Hill's method, which holds no rate terms: the one-line reason
-    // and the way out (the default, the monodromy, holds them: tests/rate_monodromy.rs).
+    // A rate-dependent model (nonlinear damping) with Hill's method, which holds no rate terms:
+    // the one-line reason and the way out (the default, the monodromy, holds them:
+    // tests/rate_monodromy.rs).
     let out = run_in(
         dir.path(),
         &[
             "trace",
             "--model-file",
-            &arg(&model("two_dof.toml")),
+            &arg(&model("habib_isola.toml")),
             "--from",
             "0.5",
             "--to",

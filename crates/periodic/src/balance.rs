@@ -2,10 +2,11 @@
 //! [`HarmonicLayout`].
 //!
 //! With ū = Σ_j U_j e_j(t̄) over the layout's coefficients, balancing each coefficient of
-//! ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ gives, for every harmonic k and DOF d (Eq. 14 for k = 1):
+//! ū'' + 2ζū' + K̄ū + C̄ū' + F̄_R(ū) = F̄_0 cos Ωt̄ gives, for every harmonic k and DOF d (Eq. 14
+//! for k = 1, where K̄ = C̄ = 0):
 //!
-//! R_cos = −(kΩ)² a_k + 2ζ_d kΩ b_k + Γ_cos,k − F̄_0 δ_k1,
-//! R_sin = −(kΩ)² b_k − 2ζ_d kΩ a_k + Γ_sin,k,   R_0 = Γ_0,
+//! R_cos = −(kΩ)² a_k + 2ζ_d kΩ b_k + (K̄a_k + kΩ C̄b_k)_d + Γ_cos,k − F̄_0 δ_k1,
+//! R_sin = −(kΩ)² b_k − 2ζ_d kΩ a_k + (K̄b_k − kΩ C̄a_k)_d + Γ_sin,k,   R_0 = (K̄a_0)_d + Γ_0,
 //!
 //! where Γ are the Fourier coefficients of F̄_R(ū(t̄)) = D Jᵀ f(J ū(t̄)). Per element i, the elongation
 //! coefficients are δ_i = J_i U_j and the element force coefficients come from an
@@ -18,7 +19,7 @@ use crate::law::{ForceLaw, LawShape};
 use crate::layout::{Coefficient, HarmonicLayout};
 use crate::system::SecondOrderSystem;
 use continuation::{damped_newton, DampedOptions, MatMut, Problem};
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 use rustfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
@@ -65,7 +66,7 @@ pub enum HbError {
     #[error("a law that depends on the elongation rate is balanced element by element only (small kinematics, no DOF-level AFT)")]
     RateDependentDofLevel,
     /// Hill's method does not hold the rate terms of a law yet (the monodromy matrix does).
-    #[error("Hill's method does not hold a law that depends on the elongation rate (nonlinear or non-diagonal damping) yet; use the monodromy matrix (floquet monodromy, the default for such laws)")]
+    #[error("Hill's method does not hold a law that depends on the elongation rate (nonlinear damping) yet; use the monodromy matrix (floquet monodromy, the default for such laws)")]
     RateDependentFloquet,
 }
 
@@ -417,7 +418,7 @@ pub struct HarmonicBalance<L> {
     balance: ElementBalance<L>,
     /// Rows J_i of the elongation matrix, element after element (m × n, row-major).
     rows: Vec<f64>,
-    /// Rows of (D Jᵀ)ᵀ: entry (i, d) is d_d J_id, the share of element i's force on DOF d.
+    /// Rows of (D Jᵀ)ᵀ: entry (i, d) is (D J_iᵀ)_d, the share of element i's force on DOF d.
     projections: Vec<f64>,
     /// The system's own parameter values (Ω = 1), the default parameter vector.
     operating: Operating,
@@ -453,16 +454,8 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         if !coefficients.contains(&Coefficient::Cos(1)) {
             return Err(HbError::NoFundamental);
         }
-        let n = system.dofs();
-        let j = &system.elongation;
-        let rows: Vec<f64> = (0..system.elements())
-            .flat_map(|i| (0..n).map(move |d| j[(i, d)]))
-            .collect();
-        let projections: Vec<f64> = rows
-            .iter()
-            .enumerate()
-            .map(|(k, v)| system.scaling[k % n] * v)
-            .collect();
+        let rows = system.elongation_rows();
+        let projections = system.projections();
         let gamma = system.law.gamma().unwrap_or(0.0);
         let rate = system.law.depends_on_rate();
         let operating = Operating {
@@ -642,22 +635,18 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         if let Some(jx) = jacobian.as_mut() {
             jx.fill(0.0);
         }
-        if let Some(aft) = &self.dof_aft {
-            self.assemble_dof_level(
-                aft,
-                u,
-                operating,
-                residual.as_deref_mut(),
-                jacobian.as_mut().map(|j| j.as_mut()),
-            );
-        } else {
-            self.assemble_small(
-                u,
-                operating,
-                residual.as_deref_mut(),
-                jacobian.as_mut().map(|j| j.as_mut()),
-            );
-        }
+        self.add_elements(
+            u,
+            operating,
+            residual.as_deref_mut(),
+            jacobian.as_mut().map(|j| j.as_mut()),
+        );
+        self.add_linear_part(
+            u,
+            operating,
+            residual.as_deref_mut(),
+            jacobian.as_mut().map(|j| j.as_mut()),
+        );
         for (j, k) in self.harmonic_pairs() {
             let w = k as f64 * operating.omega;
             for d in 0..n {
@@ -677,6 +666,91 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                     jx[(cos_row, sin_row)] += damping;
                     jx[(sin_row, cos_row)] -= damping;
                 }
+            }
+        }
+    }
+
+    /// Adds Γ to `residual` and ∂Γ/∂U to `jacobian`: the DOF-level AFT when set, else element by
+    /// element.
+    fn add_elements(
+        &self,
+        u: &[f64],
+        operating: &Operating,
+        residual: Option<&mut [f64]>,
+        jacobian: Option<MatMut<'_, f64>>,
+    ) {
+        match &self.dof_aft {
+            Some(aft) => self.assemble_dof_level(aft, u, operating, residual, jacobian),
+            None => self.assemble_small(u, operating, residual, jacobian),
+        }
+    }
+
+    /// Adds the linear part's rows to `residual` and its blocks to `jacobian`, harmonic by
+    /// harmonic: K̄U₀ on the constant, and on harmonic k
+    /// R_cos += K̄a_k + kΩ C̄b_k, R_sin += K̄b_k − kΩ C̄a_k.
+    fn add_linear_part(
+        &self,
+        u: &[f64],
+        operating: &Operating,
+        mut residual: Option<&mut [f64]>,
+        mut jacobian: Option<MatMut<'_, f64>>,
+    ) {
+        let Some(linear) = &self.system.linear else {
+            return;
+        };
+        let n = self.dofs();
+        let (k, c) = (&linear.stiffness, &linear.damping);
+        for j in 0..self.coefficients.len() {
+            let block = j * n;
+            for d in 0..n {
+                if let Some(r) = residual.as_deref_mut() {
+                    r[block + d] += (0..n).map(|e| k[(d, e)] * u[block + e]).sum::<f64>();
+                }
+                if let Some(jx) = jacobian.as_mut() {
+                    for e in 0..n {
+                        jx[(block + d, block + e)] += k[(d, e)];
+                    }
+                }
+            }
+        }
+        if let Some(r) = residual {
+            self.add_damping_rows(c, u, operating.omega, r);
+        }
+        if let Some(jx) = jacobian.as_mut() {
+            for (j, order) in self.harmonic_pairs() {
+                let w = order as f64 * operating.omega;
+                let (cos, sin) = (j * n, (j + 1) * n);
+                for d in 0..n {
+                    for e in 0..n {
+                        jx[(cos + d, sin + e)] += w * c[(d, e)];
+                        jx[(sin + d, cos + e)] -= w * c[(d, e)];
+                    }
+                }
+            }
+        }
+    }
+
+    /// ∂/∂Ω of the linear part's rows added to `out`: R_cos += k C̄b_k, R_sin −= k C̄a_k.
+    fn add_linear_omega_derivative(&self, u: &[f64], out: &mut [f64]) {
+        if let Some(linear) = &self.system.linear {
+            self.add_damping_rows(&linear.damping, u, 1.0, out);
+        }
+    }
+
+    /// Adds `factor`·k (C̄b_k, −C̄a_k) to the (cos, sin) rows of every harmonic k of `out`, for
+    /// C̄ = `c`.
+    fn add_damping_rows(&self, c: &DMatrix<f64>, u: &[f64], factor: f64, out: &mut [f64]) {
+        let n = self.dofs();
+        for (j, order) in self.harmonic_pairs() {
+            let (cos, sin, w) = (j * n, (j + 1) * n, factor * order as f64);
+            for d in 0..n {
+                let (mut ca, mut cb) = (0.0, 0.0);
+                for e in 0..n {
+                    ca += c[(d, e)] * u[cos + e];
+                    cb += c[(d, e)] * u[sin + e];
+                }
+                out[cos + d] += w * cb;
+                out[sin + d] -= w * ca;
             }
         }
     }
@@ -911,15 +985,13 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         let n = self.dofs();
         out.fill(0.0);
         if parameter == HbParameter::Gamma {
-            // Γ is linear in γ; at Ω = 0 and η = 0 the residual is Γ alone.
+            // Γ is linear in γ: its value at γ = 1.
             if self.balance.has_gamma() {
                 let unit_gamma = Operating {
                     gamma: 1.0,
-                    eta: 0.0,
-                    omega: 0.0,
                     ..*operating
                 };
-                self.evaluate(u, &unit_gamma, Some(out), None);
+                self.add_elements(u, &unit_gamma, Some(out), None);
             }
             return;
         }
@@ -944,8 +1016,11 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                 }
             }
         }
-        if self.rate && parameter == HbParameter::Omega {
-            self.add_rate_omega_derivative(u, operating, out);
+        if parameter == HbParameter::Omega {
+            self.add_linear_omega_derivative(u, out);
+            if self.rate {
+                self.add_rate_omega_derivative(u, operating, out);
+            }
         }
     }
 
@@ -984,19 +1059,25 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     }
 
     /// A starting guess at Ω → 0, where inertia and damping vanish and each strut carries a static
-    /// share f = J⁻ᵀ D⁻¹ F̄_0 of the load: the linear law's exact frequency response; otherwise
-    /// per element the first-harmonic amplitude a with F_cos,1(a cos θ) = f (for the cubic law
-    /// a = ∛(4f/(3γ))), found by safeguarded Newton on the balance itself; zeros when J is not
-    /// square and invertible.
+    /// share f = J⁻ᵀ D⁻¹ F̄_0 of the load: the linear law's exact frequency response (with the
+    /// linear part); for a system with a linear part and other elements, the linear part's own
+    /// response (the elements left out) where it is finite; otherwise per element the
+    /// first-harmonic amplitude a with F_cos,1(a cos θ) = f (for the cubic law a = ∛(4f/(3γ))),
+    /// found by safeguarded Newton on the balance itself; zeros when J is not square and
+    /// invertible.
     pub fn low_frequency_guess(&self, operating: &Operating) -> Vec<f64> {
         let n = self.dofs();
         let mut u = vec![0.0; n * self.coefficients.len()];
         let cos = self.layout.index_of(Coefficient::Cos(1)).unwrap_or(0);
-        if let ElementBalance::Linear = self.balance {
-            let sin = self.layout.index_of(Coefficient::Sin(1)).unwrap_or(cos);
-            let response =
-                self.system
-                    .linear_response(operating.omega, operating.eta, operating.zeta);
+        let sin = self.layout.index_of(Coefficient::Sin(1)).unwrap_or(cos);
+        let (omega, eta, zeta) = (operating.omega, operating.eta, operating.zeta);
+        let response = match (&self.balance, &self.system.linear) {
+            (ElementBalance::Linear, _) => Some(self.system.linear_response(omega, eta, zeta)),
+            (_, Some(_)) => Some(self.system.linear_part_response(omega, eta, zeta))
+                .filter(|r| r.iter().all(|z| z.re.is_finite() && z.im.is_finite())),
+            _ => None,
+        };
+        if let Some(response) = response {
             for (d, z) in response.iter().enumerate() {
                 u[cos * n + d] = z.re;
                 u[sin * n + d] = -z.im;
@@ -1007,12 +1088,13 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         if !j.is_square() {
             return u;
         }
-        let load = DVector::from_iterator(
-            n,
-            (0..n).map(|d| {
-                operating.eta * self.system.excitation_per_eta[d] / self.system.scaling[d]
-            }),
-        );
+        let excitation: Vec<f64> = self
+            .system
+            .excitation_per_eta
+            .iter()
+            .map(|f| operating.eta * f)
+            .collect();
+        let load = DVector::from_vec(self.system.scaling.solve(&excitation));
         let Some(forces) = j.transpose().lu().solve(&load) else {
             return u;
         };

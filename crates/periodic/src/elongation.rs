@@ -5,6 +5,7 @@
 //! Jacobian is ∂F̄_R/∂ū = D Σ_i [f_i'(δ_i) ∇δ_i ∇δ_iᵀ + f_i(δ_i) ∇²δ_i] ([`restoring`]).
 
 use crate::law::ForceLaw;
+use crate::system::Scaling;
 use std::fmt::Debug;
 use std::sync::Arc;
 
@@ -40,20 +41,23 @@ impl Kinematics {
     }
 }
 
-/// Per-element buffers of [`restoring`]: ∇δ_i and ∇²δ_i.
+/// Per-element buffers of [`restoring`]: ∇δ_i and ∇²δ_i, and for a full D unit row scales and
+/// the unscaled force and Jacobian.
 #[derive(Debug, Clone, Default)]
 pub struct ElementBuffers {
     gradient: Vec<f64>,
     hessian: Vec<f64>,
+    ones: Vec<f64>,
+    unscaled: Vec<f64>,
 }
 
 /// F̄_R(ū) = D (∂δ/∂ū)ᵀ f(δ(ū)) into `force` (n) and its Jacobian into `jacobian` (n × n,
-/// row-major), for `law`, scaling D = diag(`scaling`) and elongations `kinematics`; `buffers` are
+/// row-major), for `law`, scaling D = `scaling` and elongations `kinematics`; `buffers` are
 /// resized once and reused.
 pub fn restoring<L: ForceLaw>(
     kinematics: &dyn Elongation,
     law: &L,
-    scaling: &[f64],
+    scaling: &Scaling,
     u: &[f64],
     buffers: &mut ElementBuffers,
     force: &mut [f64],
@@ -62,17 +66,36 @@ pub fn restoring<L: ForceLaw>(
     let n = kinematics.dofs();
     buffers.gradient.resize(n, 0.0);
     buffers.hessian.resize(n * n, 0.0);
+    buffers.ones.resize(n, 1.0);
     let (gradient, hessian) = (&mut buffers.gradient, &mut buffers.hessian);
     force.fill(0.0);
     jacobian.fill(0.0);
+    // Rows scaled by a diagonal D here; a full D multiplies the sums below.
+    let rows = match scaling {
+        Scaling::Diagonal(d) => &d[..],
+        Scaling::Full(_) => &buffers.ones[..],
+    };
     for i in 0..kinematics.elements() {
         let delta = kinematics.element(i, u, gradient, hessian);
         let (f, k) = (law.force(i, delta), law.stiffness(i, delta));
         for d in 0..n {
-            force[d] += scaling[d] * f * gradient[d];
+            force[d] += rows[d] * f * gradient[d];
             for e in 0..n {
                 jacobian[d * n + e] +=
-                    scaling[d] * (k * gradient[d] * gradient[e] + f * hessian[d * n + e]);
+                    rows[d] * (k * gradient[d] * gradient[e] + f * hessian[d * n + e]);
+            }
+        }
+    }
+    if let Scaling::Full(m) = scaling {
+        // D times the unscaled force (column n) and Jacobian (columns 0..n).
+        let unscaled = &mut buffers.unscaled;
+        unscaled.clear();
+        unscaled.extend_from_slice(jacobian);
+        unscaled.extend_from_slice(force);
+        for d in 0..n {
+            force[d] = (0..n).map(|e| m[(d, e)] * unscaled[n * n + e]).sum();
+            for c in 0..n {
+                jacobian[d * n + c] = (0..n).map(|e| m[(d, e)] * unscaled[e * n + c]).sum();
             }
         }
     }

@@ -2,12 +2,13 @@
 //!
 //! A perturbation y(t̄) = e^{st̄} Σ_j Y_j e_j(t̄) of the periodic solution ū_p, expanded over the
 //! perturbation layout P (all harmonics 0..=H, constant, even and odd, whatever the solution's own
-//! layout), satisfies the linearised equations ÿ + 2ζẏ + K(t̄)y = 0, K = ∂F̄_R/∂ū along ū_p, when
+//! layout), satisfies the linearised equations ÿ + (2ζ + C̄)ẏ + (K̄ + K(t̄))y = 0, K = ∂F̄_R/∂ū
+//! along ū_p and K̄, C̄ the linear part (a linear C is no rate-dependent law), when
 //!
-//!   s² Y + s Δ₁ Y + J_P Y = 0,   Δ₁ = 2∇ + 2ζ,   J_P = ∇² + 2ζ∇ + ⟨K⟩_P,
+//!   s² Y + s Δ₁ Y + J_P Y = 0,   Δ₁ = 2∇ + 2ζ + C̄,   J_P = ∇² + (2ζ + C̄)∇ + K̄ + ⟨K⟩_P,
 //!
 //! where J_P is the Jacobian of the HB residual over P at the solution (the Hill operator at s = 0)
-//! and ∇ = d/dt̄ in the cos/sin basis (a_k ↦ kΩ b_k, b_k ↦ −kΩ a_k). The quadratic problem is
+//! and ∇ = d/dt̄ in the cos/sin basis (a_k ↦ kΩ b_k, b_k ↦ −kΩ a_k); C̄ acts on each block. The quadratic problem is
 //! linearised to the 2N × 2N companion form (N = n(2H + 1)) s Z = A Z, A = [0 I; −J_P −Δ₁],
 //! Z = (Y, sY), and solved by faer's real eigen-decomposition with left and right eigenvectors.
 //! For a solution with half-wave symmetry (odd harmonics only, odd strut law) K(t̄) has even
@@ -213,6 +214,7 @@ impl<L: ForceLaw> Hill<L> {
         hp.evaluate(&u, operating, None, Some(faer_view(&mut jp)));
         let omega = operating.omega;
         let zeta = |d: usize| operating.zeta.unwrap_or(hp.system().zeta[d]);
+        let coupled = hp.system().linear.as_ref().map(|l| &l.damping);
 
         // Companion matrix A = [0 I; −J_P −Δ₁], one per decoupled parity class of harmonics.
         let dim = 2 * big;
@@ -236,6 +238,11 @@ impl<L: ForceLaw> Hill<L> {
                 for d in 0..n {
                     let row = m + b * n + d;
                     a[(row, row)] -= 2.0 * zeta(d);
+                    if let Some(c) = coupled {
+                        for e in 0..n {
+                            a[(row, m + b * n + e)] -= c[(d, e)];
+                        }
+                    }
                     match coefficients[j] {
                         Coefficient::Constant => {}
                         // (Δ₁Y)_a = 2kΩ b + 2ζ a, b stored in the next block (same class).

@@ -1,6 +1,6 @@
 //! The one time integrator: fixed-step classical RK4 for second-order systems
 //! ü = a(t, u, u̇) of any size ([`Rk4`], no allocation per step), and its use for
-//! ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ (docs/model.md §5) with a whole number of steps per forcing
+//! ū'' + 2ζū' + K̄ū + C̄ū' + F̄_R(ū) = F̄_0 cos Ωt̄ (docs/model.md §5) with a whole number of steps per forcing
 //! period ([`Integrator`]). The time-domain sweeps, shooting, the time checks of HB orbits and the
 //! monodromy matrix all step with [`Rk4`].
 
@@ -9,22 +9,28 @@ use crate::system::SecondOrderSystem;
 use std::f64::consts::PI;
 
 /// The equations of motion in the flat form the integrator needs: J row-major, D Jᵀ row-major by
-/// element, 2ζ and F̄_0 per DOF, and the bound λ_max(D JᵀJ) used to choose the step.
+/// element, 2ζ and F̄_0 per DOF, K̄ and C̄ row-major, and the bounds λ_max(D JᵀJ), λ_max(K̄) used
+/// to choose the step.
 #[derive(Debug, Clone)]
 pub struct Dynamics<L> {
     /// Number of DOFs n.
     pub n: usize,
     /// J, m × n, row-major: element i's row at i·n.
     rows: Vec<f64>,
-    /// Entry (i, d) = d_d J_id: the share of element i's force on DOF d, m × n row-major.
+    /// Entry (i, d) = (D J_iᵀ)_d: the share of element i's force on DOF d, m × n row-major.
     projections: Vec<f64>,
     /// 2ζ_d.
     two_zeta: Vec<f64>,
+    /// K̄ and C̄, n × n row-major, when the system has a linear part.
+    linear: Option<(Vec<f64>, Vec<f64>)>,
     /// F̄_0,d = η · F̄_0,d per unit η.
     pub excitation: Vec<f64>,
     law: L,
-    /// Largest eigenvalue of D JᵀJ (the square of the linear counterpart's highest Ω).
+    /// Largest eigenvalue of D JᵀJ (the elements at unit slope).
     lambda_max: f64,
+    /// Largest eigenvalue of K̄ (0 without a linear part).
+    lambda_linear: f64,
+    /// max ζ_d, plus ½‖C̄‖_∞.
     zeta_max: f64,
     /// Whether the law depends on the elongation rate ([`ForceLaw::depends_on_rate`]).
     rate: bool,
@@ -33,30 +39,28 @@ pub struct Dynamics<L> {
 impl<L: ForceLaw> Dynamics<L> {
     /// Flattens a system (validated by the caller: consistent lengths, finite entries).
     pub fn new(system: &SecondOrderSystem<L>) -> Self {
-        let n = system.dofs();
-        let j = &system.elongation;
-        let rows: Vec<f64> = (0..system.elements())
-            .flat_map(|i| (0..n).map(move |d| j[(i, d)]))
-            .collect();
-        let projections = rows
-            .iter()
-            .enumerate()
-            .map(|(k, v)| system.scaling[k % n] * v)
-            .collect();
-        let highest = system
-            .linear_natural_frequencies()
-            .last()
-            .copied()
-            .unwrap_or(0.0);
+        let (lambda_max, lambda_linear) = system.largest_stiffness_eigenvalues();
+        let row_major = |m: &nalgebra::DMatrix<f64>| m.transpose().as_slice().to_vec();
+        let coupled = system.linear.as_ref().map_or(0.0, |l| {
+            l.damping
+                .row_iter()
+                .map(|r| r.iter().map(|c| c.abs()).sum::<f64>())
+                .fold(0.0, f64::max)
+        });
         Dynamics {
-            n,
-            rows,
-            projections,
+            n: system.dofs(),
+            rows: system.elongation_rows(),
+            projections: system.projections(),
             two_zeta: system.zeta.iter().map(|z| 2.0 * z).collect(),
+            linear: system
+                .linear
+                .as_ref()
+                .map(|l| (row_major(&l.stiffness), row_major(&l.damping))),
             excitation: system.excitation(),
             law: system.law.clone(),
-            lambda_max: highest * highest,
-            zeta_max: system.zeta.iter().copied().fold(0.0, f64::max),
+            lambda_max,
+            lambda_linear,
+            zeta_max: system.zeta.iter().copied().fold(0.0, f64::max) + 0.5 * coupled,
             rate: system.law.depends_on_rate(),
         }
     }
@@ -95,8 +99,8 @@ impl<L: ForceLaw> Dynamics<L> {
         largest
     }
 
-    /// Acceleration ū'' = F̄_0 cos Ωt̄ − 2ζū' − D Jᵀ f̄(J ū, J ū') into `accel` (Eq. 10); returns
-    /// max |δ̄_i|.
+    /// Acceleration ū'' = F̄_0 cos Ωt̄ − 2ζū' − K̄ū − C̄ū' − D Jᵀ f̄(J ū, J ū') into `accel`
+    /// (Eq. 10); returns max |δ̄_i|.
     fn acceleration(
         &self,
         forcing: f64,
@@ -118,12 +122,23 @@ impl<L: ForceLaw> Dynamics<L> {
                 *a -= p * f;
             }
         }
+        if let Some((stiffness, damping)) = &self.linear {
+            let rows = stiffness
+                .chunks_exact(self.n)
+                .zip(damping.chunks_exact(self.n));
+            for (a, (k, c)) in accel.iter_mut().zip(rows) {
+                let kc: f64 = k.iter().zip(u).map(|(k, u)| k * u).sum();
+                let cv: f64 = c.iter().zip(v).map(|(c, v)| c * v).sum();
+                *a -= kc + cv;
+            }
+        }
         largest
     }
 
     /// Bound on |λ| of the tangent first-order system when every element elongation stays within
-    /// ±`delta_max`: ω² ≤ max|f'| · λ_max(D JᵀJ) (since D^½Jᵀ diag(f') J D^½ ≼ max|f'| D^½JᵀJD^½),
-    /// and |λ| ≤ ζ + √(ζ² + ω²). max|f'| is sampled on 9 points of [0, 1.25 δ_max], both signs,
+    /// ±`delta_max`: ω² ≤ max|f'| · λ_max(D JᵀJ) + λ_max(K̄) (since LᵀJᵀ diag(f') J L ≼
+    /// max|f'| LᵀJᵀJL, D = LLᵀ, and Weyl's inequality for the sum), and |λ| ≤ ζ + √(ζ² + ω²),
+    /// ζ = max ζ_d + ½‖C̄‖_∞. max|f'| is sampled on 9 points of [0, 1.25 δ_max], both signs,
     /// over every element. A law that depends on the rate adds ½ max|∂f/∂δ̇| λ_max(D JᵀJ) to ζ,
     /// sampled on the same δ grid with δ̇ = ±max(ω, 1)·δ (a heuristic: the rate range of an
     /// orbit of that stroke near its resonance).
@@ -134,7 +149,7 @@ impl<L: ForceLaw> Dynamics<L> {
             .clone()
             .map(|x| self.law.stiffness_bound(self.elements(), x))
             .fold(0.0, f64::max);
-        let omega = (stiffness * self.lambda_max).sqrt();
+        let omega = (stiffness * self.lambda_max + self.lambda_linear).sqrt();
         let zeta = if self.rate {
             let speed = omega.max(1.0);
             let slope = grid

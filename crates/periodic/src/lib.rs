@@ -1,12 +1,14 @@
 //! Periodic orbits of any harmonically forced second-order system
 //!
-//! ū'' + 2ζū' + D Jᵀ f(δ(ū)) = F̄_0 cos Ωt̄,  δ = J ū or δ(ū),
+//! ū'' + 2ζū' + K̄ū + C̄ū' + D Jᵀ f(δ(ū)) = F̄_0 cos Ωt̄,  δ = J ū or δ(ū),
 //!
-//! (the mass-normalised form of M ü + C u̇ + Jᵀ f(J u) = F cos Ωt with diagonal M and C), with a
-//! user-supplied element force law. Nothing here knows the hexapod:
+//! (the mass-normalised form of M ü + C u̇ + K u + Jᵀ f(J u) = F cos Ωt: D = M⁻¹, full or
+//! diagonal, K̄ = M⁻¹K, C̄ = M⁻¹C), with a user-supplied element force law. Nothing here knows
+//! the hexapod:
 //!
 //! - [`law`]: the [`law::ForceLaw`] trait (value and slope per element, polynomial degree, γ).
-//! - [`system`]: the system [`system::SecondOrderSystem`], its linear counterpart.
+//! - [`system`]: the system [`system::SecondOrderSystem`], its scaling and linear part, its
+//!   linear counterpart.
 //! - [`elongation`]: small (δ = J u) or model-supplied ([`elongation::Elongation`]) kinematics.
 //! - [`layout`]: harmonic layouts of the balance unknowns.
 //! - [`aft`]: alternating frequency-time balance of one element, aliasing-free sample counts.

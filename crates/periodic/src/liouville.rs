@@ -1,10 +1,11 @@
 //! Liouville's formula, the check every Floquet result of a balance orbit passes.
 //!
-//! For z' = A(t̄) z, A = [0 I; −K(t̄) −(2ζ + C(t̄))] (C the damping of elements that depend on the
-//! elongation rate, C = Σ_i ∂f_i/∂δ̇_i D J_i J_iᵀ), det Φ(T) = exp ∫₀ᵀ tr A dt̄, so the 2n
-//! multipliers satisfy
+//! For z' = A(t̄) z, A = [0 I; −K(t̄) −(2ζ + C̄ + C(t̄))] (C̄ = M⁻¹C the linear part's damping, C
+//! the damping of elements that depend on the elongation rate, C = Σ_i ∂f_i/∂δ̇_i D J_i J_iᵀ),
+//! det Φ(T) = exp ∫₀ᵀ tr A dt̄, so the 2n multipliers satisfy
 //!
-//!   Π_i μ_i = exp(−∫₀ᵀ tr(2ζ + C(t̄)) dt̄) = exp(−T (Σ_d 2ζ_d + ⟨Σ_i ∂f_i/∂δ̇_i J_iᵀ D J_i⟩)),
+//!   Π_i μ_i = exp(−∫₀ᵀ tr(2ζ + C̄ + C(t̄)) dt̄)
+//!           = exp(−T (Σ_d 2ζ_d + tr C̄ + ⟨Σ_i ∂f_i/∂δ̇_i J_iᵀ D J_i⟩)),
 //!
 //! ⟨·⟩ the mean over the period. A selection of Hill's method that counts one multiplier twice,
 //! or a monodromy matrix integrated too coarsely, breaks it. The residual compares the complex
@@ -21,8 +22,8 @@ use std::f64::consts::TAU;
 const MIN_SAMPLES: usize = 64;
 
 /// ln Π_i μ_i = −∫₀ᵀ tr(M⁻¹C(t̄)) dt̄ for the HB solution `u` of `hb` at `operating` (module
-/// documentation): −T Σ_d 2ζ_d, plus the mean trace of the rate-dependent elements' damping
-/// for a law that depends on the rate.
+/// documentation): −T (Σ_d 2ζ_d + tr C̄), plus the mean trace of the rate-dependent elements'
+/// damping for a law that depends on the rate.
 pub fn log_product<L: ForceLaw>(hb: &HarmonicBalance<L>, u: &[f64], operating: &Operating) -> f64 {
     let system = hb.system();
     let zeta: f64 = match operating.zeta {
@@ -31,6 +32,9 @@ pub fn log_product<L: ForceLaw>(hb: &HarmonicBalance<L>, u: &[f64], operating: &
     };
     let period = TAU / operating.omega;
     let mut trace = 2.0 * zeta;
+    if let Some(linear) = &system.linear {
+        trace += linear.damping.trace();
+    }
     if hb.depends_on_rate() {
         trace += mean_rate_damping(hb, u, operating);
     }
@@ -47,12 +51,12 @@ fn mean_rate_damping<L: ForceLaw>(
     let system = hb.system();
     let j = &system.elongation;
     let law = system.law.with_gamma(operating.gamma);
-    let weights: Vec<f64> = (0..j.nrows())
-        .map(|i| {
-            (0..j.ncols())
-                .map(|d| j[(i, d)].powi(2) * system.scaling[d])
-                .sum()
-        })
+    let (rows, projections) = (system.elongation_rows(), system.projections());
+    let n = j.ncols().max(1);
+    let weights: Vec<f64> = rows
+        .chunks_exact(n)
+        .zip(projections.chunks_exact(n))
+        .map(|(row, projection)| row.iter().zip(projection).map(|(a, b)| a * b).sum())
         .collect();
     let samples = MIN_SAMPLES.max(8 * hb.layout().max_harmonic);
     let mut sum = 0.0;

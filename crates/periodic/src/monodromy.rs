@@ -2,10 +2,11 @@
 //! [`FloquetProvider`] ([`Monodromy`]), and an independent check of Hill's method.
 //!
 //! The periodic orbit ū_p(t̄) = Σ_j U_j e_j(Ωt̄) is rebuilt from its HB coefficients, and the
-//! variational equations z' = A(t̄) z, z = (y, y'), A = [0 I; −K(t̄) −2ζ], K = ∂F̄_R/∂ū(ū_p(t̄))
-//! (the balance's kinematics, small or exact), are integrated from Φ(0) = I with the fixed-step
-//! RK4 ([`Rk4`]) in their second-order form: with Φ = [Y; Y'], Y (n × 2n) obeys
-//! Y'' = −K(t̄) Y − 2ζ Y' from Y(0) = [I 0], Y'(0) = [0 I]. The 2n eigenvalues of Φ(T),
+//! variational equations z' = A(t̄) z, z = (y, y'), A = [0 I; −K(t̄) −(2ζ + C̄)],
+//! K = K̄ + ∂F̄_R/∂ū(ū_p(t̄)) (the balance's kinematics, small or exact; K̄, C̄ the linear part),
+//! are integrated from Φ(0) = I with the fixed-step RK4 ([`Rk4`]) in their second-order form:
+//! with Φ = [Y; Y'], Y (n × 2n) obeys Y'' = −K(t̄) Y − (2ζ + C̄) Y' from Y(0) = [I 0],
+//! Y'(0) = [0 I]. The 2n eigenvalues of Φ(T),
 //! T = 2π/Ω, are the Floquet multipliers. The RK4 nodes sit at the phases θ = Ωt̄ = πj/N
 //! (N steps per period, j half steps), whatever Ω.
 //!
@@ -20,9 +21,10 @@
 //! Accuracy ([`Monodromy::analyse`]): the RK4 error of ln|μ| is O(h⁴). N starts from an
 //! a-priori model of that error, e(N) ≈ C (ρT)⁵/N⁴ with ρ = ζ + √(ζ² + ω²), ω² = max ‖S(θ)‖_∞
 //! over 2H + 2 phases (the first H + 1 for an odd orbit whose slopes are even there: θ + π
-//! repeats θ), S = D^{-½} K D^{½} (similar to K, so ‖S‖_∞ bounds its eigenvalues; for
-//! K = D·(symmetric) S is symmetric, and its row sums are within ~1.2× of λ_max on the hexapod,
-//! where those of K itself are 2.4× above), the rate of the fastest linearised motion, and
+//! repeats θ), S = D^{-½} K D^{½} for a diagonal D, S = K for a full one (similar to K, so
+//! ‖S‖_∞ bounds its eigenvalues; for K = D·(symmetric) and a diagonal D S is symmetric, and its
+//! row sums are within ~1.2× of λ_max on the hexapod, where those of K itself are 2.4× above),
+//! the rate of the fastest linearised motion (C̄'s row sums join ζ as C's do), and
 //! C = [`RK4_CONSTANT`] (measured, docs/stability.md), and never below [`ASYMPTOTIC`]·ρT
 //! (hρ ≤ 1/4) or [`MIN_STEPS`]. The error of each multiplier is then estimated by Richardson
 //! from N and N/r steps (r = 2 at first; the N/2 map reads K from the N map's record of its
@@ -56,6 +58,7 @@ use crate::elongation::{restoring, ElementBuffers, Kinematics};
 use crate::integrate::{Acceleration, Node, Rk4};
 use crate::law::ForceLaw;
 use crate::layout::Coefficient;
+use crate::system::Scaling;
 use continuation::{Floquet, FloquetProvider};
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -477,31 +480,40 @@ fn eigenvalues_2x2(a: f64, b: f64, c: f64, d: f64) -> [(f64, f64); 2] {
 }
 
 /// What every orbit of one balance shares: the layout's coefficients, the index of each a_k in
-/// it (b_k follows), element i's stiffness pattern D J_i J_iᵀ (n × n, column-major) at i·n², and
-/// the factors √(d_c/d_r) (column-major) that turn K into D^{-½} K D^{½}.
+/// it (b_k follows), element i's stiffness pattern D J_i J_iᵀ (n × n, column-major) at i·n², the
+/// factors √(d_c/d_r) (column-major) that turn K into D^{-½} K D^{½} for a diagonal D (ones for
+/// a full D), and the linear part K̄, C̄ (column-major).
 #[derive(Debug, Clone)]
 struct Shared {
     coefficients: Vec<Coefficient>,
     pairs: Vec<usize>,
     patterns: Vec<f64>,
     similarity: Vec<f64>,
+    linear: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl Shared {
     fn new<L: ForceLaw>(hb: &HarmonicBalance<L>) -> Self {
         let system = hb.system();
         let (n, j) = (hb.dofs(), &system.elongation);
+        let projections = system.projections();
+        let projections = &projections;
         Shared {
             coefficients: hb.layout().coefficients(),
             pairs: hb.harmonic_pairs().map(|(j, _)| j).collect(),
             patterns: (0..system.elements())
-                .flat_map(|i| {
-                    (0..n * n).map(move |t| system.scaling[t % n] * j[(i, t % n)] * j[(i, t / n)])
-                })
+                .flat_map(|i| (0..n * n).map(move |t| projections[i * n + t % n] * j[(i, t / n)]))
                 .collect(),
-            similarity: (0..n * n)
-                .map(|t| (system.scaling[t / n] / system.scaling[t % n]).sqrt())
-                .collect(),
+            similarity: match &system.scaling {
+                Scaling::Diagonal(d) => (0..n * n).map(|t| (d[t / n] / d[t % n]).sqrt()).collect(),
+                Scaling::Full(_) => vec![1.0; n * n],
+            },
+            linear: system.linear.as_ref().map(|l| {
+                (
+                    l.stiffness.as_slice().to_vec(),
+                    l.damping.as_slice().to_vec(),
+                )
+            }),
         }
     }
 }
@@ -524,6 +536,8 @@ struct Orbit<'a, L> {
     elements: usize,
     pairs: &'a [usize],
     similarity: &'a [f64],
+    /// K̄ and C̄ (column-major), when the system has a linear part.
+    linear: Option<(&'a [f64], &'a [f64])>,
     /// The law depends on the elongation rate: C(θ) is evaluated with K(θ).
     rate: bool,
     /// Every even-order coefficient (the constant included) of every elongation is zero, to
@@ -563,6 +577,7 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
             patterns: &shared.patterns,
             elements: system.elements(),
             similarity: &shared.similarity,
+            linear: shared.linear.as_ref().map(|(k, c)| (&k[..], &c[..])),
             coefficients: &shared.coefficients,
             rate: law.depends_on_rate(),
             odd,
@@ -628,6 +643,15 @@ impl<'a, L: ForceLaw> Orbit<'a, L> {
             }
         }
         (k.node, k.check, k.symmetric) = (usize::MAX, false, true);
+        if let Some((_, coupled)) = self.linear {
+            damping += (0..n)
+                .map(|r| {
+                    (0..n)
+                        .map(|c| (coupled[c * n + r] * similarity[c * n + r]).abs())
+                        .sum::<f64>()
+                })
+                .fold(0.0, f64::max);
+        }
         let zeta = self.two_zeta.iter().fold(0.0, |m: f64, z| m.max(0.5 * z)) + 0.5 * damping;
         zeta + (zeta * zeta + omega2).sqrt()
     }
@@ -770,10 +794,18 @@ impl Stiffness {
                         *k = self.row_major[r * n + c];
                     }
                 }
+                if let Some((linear, _)) = orbit.linear {
+                    for (k, l) in self.k.iter_mut().zip(linear) {
+                        *k += l;
+                    }
+                }
             }
             Kinematics::Small => {
                 let k = &mut self.k[..n * n];
-                k.fill(0.0);
+                match orbit.linear {
+                    Some((linear, _)) => k.copy_from_slice(linear),
+                    None => k.fill(0.0),
+                }
                 let mut largest: f64 = 0.0;
                 let mut mismatch: f64 = 0.0;
                 let len = self.basis.len();
@@ -823,7 +855,7 @@ impl Stiffness {
     }
 }
 
-/// The RK4 run of Y'' = −K Y − 2ζ Y' over some steps of a period of N steps.
+/// The RK4 run of Y'' = −K Y − (2ζ + C̄ + C) Y' over some steps of a period of N steps.
 struct Propagation {
     rk4: Rk4,
     rhs: Nodes,
@@ -969,7 +1001,7 @@ impl Propagation {
     }
 }
 
-/// The right-hand side −K(θ) Y − 2ζ Y' for [`Rk4`].
+/// The right-hand side −K(θ) Y − (2ζ + C̄ + C(θ)) Y' for [`Rk4`].
 struct Variational<'r, 'o, 'a, L, W> {
     nodes: &'r mut Nodes,
     orbit: &'o Orbit<'a, L>,
@@ -1000,6 +1032,13 @@ impl<L: ForceLaw, W: Width> Acceleration for Variational<'_, '_, '_, L, W> {
             for (kj, yj) in k.chunks_exact(n).zip(yc) {
                 for i in 0..n {
                     ac[i] -= kj[i] * yj;
+                }
+            }
+            if let Some((_, coupled)) = self.orbit.linear {
+                for (cj, dyj) in coupled.chunks_exact(n).zip(dyc) {
+                    for i in 0..n {
+                        ac[i] -= cj[i] * dyj;
+                    }
                 }
             }
             if self.orbit.rate {

@@ -6,7 +6,8 @@
 //! ones matter by symmetry), which the balance drops. Each drives a correction of the orbit at
 //! that harmonic through the dynamic stiffness of the linearised motion,
 //!
-//!   (⟨K⟩ − k²Ω² I + i 2ζ kΩ) δU_k = −F_k,   ⟨K⟩ the mean of K(t̄) = ∂F̄_R/∂ū along the orbit,
+//!   (K̄ + ⟨K⟩ − k²Ω² I + ikΩ(2ζ + C̄)) δU_k = −F_k,   ⟨K⟩ the mean of K(t̄) = ∂F̄_R/∂ū along
+//!   the orbit,
 //!
 //! to first order (the coupling of δU_k to other harmonics through K's own harmonics is
 //! neglected). Near a superharmonic resonance at an order the layout lacks (kΩ at a natural
@@ -68,29 +69,37 @@ pub fn relative_correction<L: ForceLaw>(
                 fr[r] += j[(i, r)] * f;
             }
         }
+        let scaled = system.scaling.apply(&fr);
         for (o, &k) in orders.iter().enumerate() {
             let phase = phasor[k].conj() * (2.0 / samples as f64);
             for d in 0..n {
-                force[o * n + d] += phase * (system.scaling[d] * fr[d]);
+                force[o * n + d] += phase * scaled[d];
             }
         }
     }
-    // ⟨K⟩ = D Σ_i ⟨f_i'⟩ J_i J_iᵀ.
-    let mean_k = DMatrix::from_fn(n, n, |r, c| {
+    // K̄ + ⟨K⟩, ⟨K⟩ = D Σ_i ⟨f_i'⟩ J_i J_iᵀ.
+    let mut stiffness = system.scaling.left_multiply(DMatrix::from_fn(n, n, |r, c| {
         (0..m)
             .map(|i| j[(i, r)] * j[(i, c)] * mean_slope[i])
             .sum::<f64>()
             / samples as f64
+    }));
+    let coupled = system.linear.as_ref().map(|linear| {
+        stiffness += &linear.stiffness;
+        &linear.damping
     });
     let zeta = |d: usize| operating.zeta.unwrap_or(system.zeta[d]);
     let mut correction = 0.0;
     for (o, &k) in orders.iter().enumerate() {
         let w = k as f64 * operating.omega;
         let a = DMatrix::from_fn(n, n, |r, c| {
-            let mean = Complex::new(system.scaling[r] * mean_k[(r, c)], 0.0);
+            let mut entry = Complex::new(stiffness[(r, c)], 0.0);
+            if let Some(damping) = coupled {
+                entry += Complex::new(0.0, w * damping[(r, c)]);
+            }
             match r == c {
-                true => mean + Complex::new(-w * w, 2.0 * zeta(r) * w),
-                false => mean,
+                true => entry + Complex::new(-w * w, 2.0 * zeta(r) * w),
+                false => entry,
             }
         });
         let rhs = DVector::from_column_slice(&force[o * n..(o + 1) * n]);

@@ -4,7 +4,7 @@ use crate::hexapod::{Hexapod, N};
 use crate::params::Params;
 use crate::strut::StrutLaw;
 use nalgebra::DMatrix;
-use periodic::system::SecondOrderSystem;
+use periodic::system::{Scaling, SecondOrderSystem};
 
 /// Names of the six DOFs, in the order of ū and of the transmissibilities T (Eq. 16).
 pub const DOF_NAMES: [&str; N] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
@@ -16,7 +16,8 @@ pub fn platform(params: &Params) -> SecondOrderSystem<StrutLaw> {
     let [ix, iy, iz] = params.payload.inertia;
     SecondOrderSystem {
         elongation: DMatrix::from_fn(N, N, |i, j| hexapod.jacobian[(i, j)]),
-        scaling: vec![0.5, 0.5, 0.5, 0.5 / ix, 0.5 / iy, 0.5 / iz],
+        scaling: Scaling::Diagonal(vec![0.5, 0.5, 0.5, 0.5 / ix, 0.5 / iy, 0.5 / iz]),
+        linear: None,
         zeta: params.zeta.to_vec(),
         excitation_per_eta: params.excitation_per_eta().to_vec(),
         eta: params.excitation.eta,

@@ -87,7 +87,14 @@ fn modal_response(
     eta: f64,
     zeta: f64,
 ) -> Vec<Complex<f64>> {
-    let root: Vec<f64> = system.scaling.iter().map(|d| d.sqrt()).collect();
+    let root: Vec<f64> = system
+        .scaling
+        .root()
+        .unwrap()
+        .diagonal()
+        .iter()
+        .copied()
+        .collect();
     let j = &system.elongation;
     let s = DMatrix::from_fn(6, 6, |r, c| root[r] * (j.transpose() * j)[(r, c)] * root[c]);
     let eigen = SymmetricEigen::new(s);

@@ -1,8 +1,8 @@
 //! Model files (qzs_model::model_file): the balance of laws that depend on the rate (every element
-//! kind among them) against finite differences (∂R/∂U with the ∂f/∂ṡ blocks, ∂R/∂Ω with the rate
-//! term), the element laws and their slopes against their definitions and finite differences,
-//! the default samples by the elements, modal damping against its modal form, JSON input with
-//! string keys, and the one-line errors.
+//! kind among them) and of a coupled C with a full M against finite differences (∂R/∂U with the
+//! ∂f/∂ṡ and C̄ blocks, ∂R/∂Ω with the rate and C̄ terms), the element laws and their slopes
+//! against their definitions and finite differences, the default samples by the elements, modal damping against its modal form, a linear file with
+//! a full M against the complex solve, JSON input with string keys, and the one-line errors.
 
 mod common;
 
@@ -10,8 +10,7 @@ use common::{central_difference, relative_error, Lcg};
 use continuation::Problem;
 use nalgebra::DMatrix;
 use periodic::balance::{faer_view, HarmonicBalance, HbParameter, Operating};
-use periodic::law::ForceLaw;
-use periodic::layout::HarmonicLayout;
+use periodic::layout::{Coefficient, HarmonicLayout};
 use qzs_model::model_file::elements::{ElementLaw, MonotoneSpline};
 use qzs_model::model_file::ModelFile;
 use qzs_model::strut::{MagnetGeometry, MagnetStrut};
@@ -115,7 +114,11 @@ fn balance(text: &str, layout: HarmonicLayout) -> HarmonicBalance<qzs_model::str
 }
 
 #[test]
-fn balances_with_rate_terms_have_the_jacobians_of_finite_differences() {
+fn model_file_balances_have_the_jacobians_of_finite_differences() {
+    let full_mass = TWO_DOF.replace(
+        "mass = [[1.0, 0.0], [0.0, 1.0]]",
+        "mass = [[1.0, 0.3], [0.3, 2.0]]",
+    );
     let mut rng = Lcg(11);
     let cases = [
         (
@@ -150,10 +153,23 @@ fn balances_with_rate_terms_have_the_jacobians_of_finite_differences() {
             },
             0.4,
         ),
+        (
+            &full_mass,
+            HarmonicLayout {
+                max_harmonic: 2,
+                odd_only: false,
+            },
+            0.5,
+        ),
     ];
     for (text, layout, size) in cases {
         let hb = balance(text, layout);
-        assert!(hb.depends_on_rate());
+        // The coupled C of the two-mass chain is its linear part, no rate-dependent law.
+        assert_eq!(hb.depends_on_rate(), !text.contains("two-mass chain"));
+        if text.contains("two-mass chain") {
+            let linear = hb.system().linear.as_ref().unwrap();
+            assert!(linear.damping[(0, 1)] != 0.0);
+        }
         for omega in [0.7, 1.3] {
             let operating = hb.operating_at(omega);
             for _ in 0..3 {
@@ -345,17 +361,13 @@ fn modal_damping_gives_the_modal_ratios() {
         "modal_damping = [0.02, 0.05]",
     );
     let file = ModelFile::from_toml_str(&text, "test").unwrap();
-    // C rebuilt from the system (M = I): 2ζ_d on the diagonal plus Σ c w wᵀ over the dampers.
+    // C rebuilt from the system (M = I): 2ζ_d on the diagonal plus C̄ = C of the linear part.
     let system = file.system();
     let mut c = DMatrix::<f64>::from_diagonal(&nalgebra::DVector::from_iterator(
         2,
         system.zeta.iter().map(|z| 2.0 * z),
     ));
-    for i in 0..system.elements() {
-        let slope = system.law.force_rate(i, 0.3, -0.2).2;
-        let w = system.elongation.row(i).transpose();
-        c += slope * &w * w.transpose();
-    }
+    c += &system.linear.as_ref().unwrap().damping;
     // The modes of K = [[2, −1], [−1, 1]] (M = I), unit vectors: φᵀCφ = 2ζ_r ω_r, zero across.
     let k = DMatrix::from_row_slice(2, 2, &[2.0, -1.0, -1.0, 1.0]);
     let eigen = nalgebra::SymmetricEigen::new(k);
@@ -403,8 +415,8 @@ fn json_with_string_keys_reads_like_the_toml() {
 fn errors_name_the_key_and_the_allowed_range() {
     let cases = [
         ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.2], [0.1, 1.0]]", "mass: not symmetric (entry [0][1] = 0.2, [1][0] = 0.1); must equal its transpose"),
-        ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.0], [0.0, -1.0]]", "mass: singular or not positive definite (diagonal entry [1][1] = -1); must be > 0"),
-        ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.5], [0.5, 1.0]]", "mass: entry [0][1] = 0.5 off the diagonal; only a diagonal mass matrix is supported"),
+        ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.0], [0.0, -1.0]]", "mass: not positive definite"),
+        ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 2.0], [2.0, 1.0]]", "mass: not positive definite"),
         ("mass = [[1.0, 0.0], [0.0, 1.0]]", "mass = [[1.0, 0.0], [0.0, 1.0, 3.0]]", "mass[1]: 3 entries; must be 2 (square, one per DOF)"),
         ("direction = [1.0, -1.0]", "direction = [0.0, 0.0]", "nonlinear[0].direction: all zero; must be a nonzero vector"),
         ("cos = [0.1, 0.0]", "cos = [0.1]", "forcing.cos: 1 entries; must be 2, one per DOF"),
@@ -507,4 +519,60 @@ fn a_table_or_gap_model_needs_the_even_harmonics() {
         Err(qzs_model::response::error::ResponseError::NotOdd)
     ));
     assert!(request(true).validate().is_ok());
+}
+
+/// Three DOFs with a full M, a full C and K, and no element: a linear system, whose balance
+/// (through the file, H = 3 with the even harmonics) is (K − Ω²M + iΩC)⁻¹F on the first harmonic
+/// and zero elsewhere, to 1e-12.
+#[test]
+fn a_linear_file_with_a_full_mass_balances_to_the_complex_solve() {
+    let text = r#"
+name = "three coupled masses"
+dofs = ["x1", "x2", "x3"]
+mass = [[2.0, 0.5, 0.1], [0.5, 1.5, 0.3], [0.1, 0.3, 1.0]]
+damping = [[0.06, -0.02, 0.01], [-0.02, 0.05, -0.015], [0.01, -0.015, 0.04]]
+stiffness = [[3.0, -1.0, 0.2], [-1.0, 2.5, -0.8], [0.2, -0.8, 1.8]]
+[forcing]
+cos = [0.1, -0.05, 0.2]
+"#;
+    let matrix = |key: &str| {
+        let spec: toml::Value = toml::from_str(text).unwrap();
+        let rows = spec[key].as_array().unwrap();
+        DMatrix::from_fn(3, 3, |r, c| rows[r][c].as_float().unwrap())
+    };
+    let (m, c, k) = (matrix("mass"), matrix("damping"), matrix("stiffness"));
+    let force = [0.1, -0.05, 0.2];
+    let layout = HarmonicLayout {
+        max_harmonic: 3,
+        odd_only: false,
+    };
+    let hb = balance(text, layout);
+    assert_eq!(hb.system().elements(), 0);
+    for omega in [0.3, 1.0, 1.4, 2.2] {
+        let dynamic = DMatrix::from_fn(3, 3, |r, s| {
+            nalgebra::Complex::new(k[(r, s)] - omega * omega * m[(r, s)], omega * c[(r, s)])
+        });
+        let load =
+            nalgebra::DVector::from_iterator(3, force.map(|f| nalgebra::Complex::new(f, 0.0)));
+        let exact = dynamic.lu().solve(&load).unwrap();
+        let op = hb.operating_at(omega);
+        let (x, _) = hb.solve_at(vec![0.0; hb.dim()], &op).unwrap();
+        let scale = exact.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let cos = hb.block(&x, Coefficient::Cos(1)).unwrap();
+        let sin = hb.block(&x, Coefficient::Sin(1)).unwrap();
+        for d in 0..3 {
+            assert!((cos[d] - exact[d].re).abs() < 1e-12 * scale, "Ω = {omega}");
+            assert!((sin[d] + exact[d].im).abs() < 1e-12 * scale, "Ω = {omega}");
+        }
+        for coefficient in layout.coefficients() {
+            if !matches!(coefficient, Coefficient::Cos(1) | Coefficient::Sin(1)) {
+                let block = hb.block(&x, coefficient).unwrap();
+                let largest = block.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+                assert!(
+                    largest < 1e-12 * scale,
+                    "Ω = {omega}, {coefficient:?}: {largest}"
+                );
+            }
+        }
+    }
 }

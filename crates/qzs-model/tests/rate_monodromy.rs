@@ -1,7 +1,7 @@
-//! Floquet multipliers of laws that depend on the elongation rate (non-diagonal and nonlinear
-//! damping, from model files) by the monodromy matrix, checked two ways:
-//! - a linear 2-DOF chain whose damping matrix is not diagonal (so its off-diagonal part is a rate
-//!   element): the multipliers are exp(λT), λ the eigenvalues of [0 I; −M⁻¹K −M⁻¹C], closed form;
+//! Floquet multipliers of model files with coupled and nonlinear damping, checked two ways:
+//! - a linear 2-DOF chain whose damping matrix is not diagonal (the system's linear part, no rate
+//!   law: Hill's by the size rule, and the monodromy at a tight target): the multipliers are
+//!   exp(λT), λ the eigenvalues of [0 I; −M⁻¹K −M⁻¹C], closed form;
 //! - a Duffing oscillator with nonlinear damping c₃x²ẋ: the multipliers of sampled balance orbits
 //!   (H = 9, monodromy target 1e-10) equal those of the exact orbit to 1e-6, the eigenvalues of the
 //!   shooting period map's Jacobian by central differences (no variational equations), and the
@@ -49,7 +49,6 @@ terms = [{ s = 2, rate = 1, coefficient = 0.05 }]
 
 fn traced(text: &str, (from, to): (f64, f64), harmonics: usize) -> Traced {
     let model = ModelFile::from_toml_str(text, "test").unwrap();
-    assert!(model.depends_on_rate());
     let request = TraceRequest {
         model: Model::File {
             model,
@@ -82,10 +81,11 @@ fn moduli(values: impl IntoIterator<Item = (f64, f64)>) -> Vec<f64> {
 #[test]
 fn non_diagonal_damping_multipliers_are_the_closed_form() {
     let traced = traced(CHAIN, (0.2, 2.0), 1);
+    assert!(!traced.balance.depends_on_rate());
     assert_eq!(
         traced.document.provenance.floquet,
-        Some(FloquetMethod::Monodromy),
-        "the default for a rate law"
+        Some(FloquetMethod::Hill),
+        "a linear C is no rate law: the size rule picks Hill"
     );
     let a = Matrix4::new(
         0.0, 0.0, 1.0, 0.0, //
@@ -133,6 +133,7 @@ fn non_diagonal_damping_multipliers_are_the_closed_form() {
 fn nonlinear_damping_multipliers_equal_the_shooting_period_map() {
     let traced = traced(NONLINEAR_DAMPING, (0.5, 2.0), 9);
     let hb = &traced.balance;
+    assert!(hb.depends_on_rate());
     let branch = &traced.branch;
     let folds = branch
         .special_points

@@ -1,6 +1,6 @@
 //! The force laws of a model file's elements, f(s, ṡ) with s = w·u: one [`ElementLaw`] per
 //! element, together a [`periodic::law::ForceLaw`] ([`FileLaw`]). The linear stiffness and
-//! damping matrices are elements too ([`super::build`]): c s and c ṡ along e_i and e_i − e_j.
+//! damping matrices are the system's linear part, not elements ([`super::build`]).
 
 use crate::magnet::MagnetStrut;
 use periodic::law::ForceLaw;

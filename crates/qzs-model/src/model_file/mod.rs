@@ -6,7 +6,7 @@
 //! - [`elements`]: the element laws (polynomial in s and ṡ, magnet, table, gap, unilateral spring,
 //!   tanh friction) as one [`periodic::law::ForceLaw`].
 //! - [`validate`]: the checks of every key.
-//! - [`build`]: the system, the linear matrices as element networks.
+//! - [`build`]: the system, M, K and C as its linear part.
 //! - [`settings`]: `--set KEY=VALUE`, a numeric value replaced at its TOML path.
 
 pub mod build;

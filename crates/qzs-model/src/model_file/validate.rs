@@ -1,6 +1,6 @@
 //! Checks of a [`Spec`] with one-line errors naming the key, the problem and what is allowed:
-//! shapes against the DOFs, finite entries, symmetric matrices, a positive definite diagonal M,
-//! a positive semidefinite C, directions of the right length, the elements' parameters.
+//! shapes against the DOFs, finite entries, symmetric matrices, a positive definite M (by
+//! Cholesky), a positive semidefinite C, directions of the right length, the elements' parameters.
 
 use super::elements::{ElementLaw, MonotoneSpline};
 use super::spec::{ElementSpec, Spec};
@@ -88,29 +88,16 @@ pub fn symmetric(key: &str, rows: &[Vec<f64>], n: usize) -> Result<DMatrix<f64>,
     Ok(m)
 }
 
-/// The diagonal of a symmetric positive definite diagonal mass matrix.
-pub fn mass(rows: &[Vec<f64>], n: usize) -> Result<Vec<f64>, ModelFileError> {
+/// A symmetric positive definite mass matrix, full or diagonal, with its Cholesky factor L
+/// (M = L Lᵀ).
+pub fn mass(rows: &[Vec<f64>], n: usize) -> Result<(DMatrix<f64>, DMatrix<f64>), ModelFileError> {
     let m = symmetric("mass", rows, n)?;
-    if let Some(d) = (0..n).find(|d| m[(*d, *d)] <= 0.0) {
-        return Err(error(
-            "mass",
-            format!(
-                "singular or not positive definite (diagonal entry [{d}][{d}] = {}); must be > 0",
-                m[(d, d)]
-            ),
-        ));
-    }
-    for r in 0..n {
-        for c in 0..n {
-            if r != c && m[(r, c)] != 0.0 {
-                return Err(error(
-                    "mass",
-                    format!("entry [{r}][{c}] = {} off the diagonal; only a diagonal mass matrix is supported", m[(r, c)]),
-                ));
-            }
-        }
-    }
-    Ok((0..n).map(|d| m[(d, d)]).collect())
+    let root = m
+        .clone()
+        .cholesky()
+        .ok_or_else(|| error("mass", "not positive definite"))?
+        .unpack();
+    Ok((m, root))
 }
 
 /// A damping matrix: symmetric and positive semidefinite (eigenvalues ≥ −1e-12 of the largest
@@ -119,16 +106,14 @@ pub fn damping(rows: &[Vec<f64>], n: usize) -> Result<DMatrix<f64>, ModelFileErr
     semidefinite(symmetric("damping", rows, n)?)
 }
 
-/// Rayleigh's C = αM + βK for a diagonal M of `masses`, α and β finite and ≥ 0, positive
-/// semidefinite.
+/// Rayleigh's C = αM + βK, α and β finite and ≥ 0, positive semidefinite.
 pub fn rayleigh(
     [alpha, beta]: [f64; 2],
-    masses: &[f64],
+    mass: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
 ) -> Result<DMatrix<f64>, ModelFileError> {
     positive("damping.rayleigh[0]", alpha, true)?;
     positive("damping.rayleigh[1]", beta, true)?;
-    let mass = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(masses));
     semidefinite(mass * alpha + stiffness * beta)
 }
 
@@ -151,24 +136,22 @@ fn semidefinite(c: DMatrix<f64>) -> Result<DMatrix<f64>, ModelFileError> {
 }
 
 /// C = M Φ diag(2ζ_r ω_r) Φᵀ M from modal damping ratios (ascending modes of K φ = ω² M φ, Φ
-/// mass-normalised), for a diagonal M.
+/// mass-normalised), through the Cholesky factor `root` of M (M = L Lᵀ): the modes are
+/// φ = L⁻ᵀ v for the eigenvectors v of L⁻¹ K L⁻ᵀ, so C = L V diag(2ζ_r ω_r) Vᵀ Lᵀ.
 pub fn modal_damping(
     ratios: &[f64],
-    masses: &[f64],
+    root: &DMatrix<f64>,
     stiffness: &DMatrix<f64>,
 ) -> Result<DMatrix<f64>, ModelFileError> {
-    let n = masses.len();
+    let n = root.nrows();
     let ratios = vector("modal_damping", ratios, n)?;
     for (r, z) in ratios.iter().enumerate() {
         positive(&format!("modal_damping[{r}]"), *z, true)?;
     }
-    let root = DMatrix::from_fn(n, n, |r, c| if r == c { masses[r].sqrt() } else { 0.0 });
-    let inverse_root = DMatrix::from_fn(
-        n,
-        n,
-        |r, c| if r == c { 1.0 / masses[r].sqrt() } else { 0.0 },
-    );
-    let eigen = SymmetricEigen::new(&inverse_root * stiffness * &inverse_root);
+    let inverse_root = root
+        .solve_lower_triangular(&DMatrix::identity(n, n))
+        .expect("a Cholesky factor has a positive diagonal");
+    let eigen = SymmetricEigen::new(&inverse_root * stiffness * inverse_root.transpose());
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|a, b| eigen.eigenvalues[*a].total_cmp(&eigen.eigenvalues[*b]));
     let scale = stiffness.amax().max(f64::MIN_POSITIVE);
@@ -184,7 +167,7 @@ pub fn modal_damping(
         let v = eigen.eigenvectors.column(mode);
         modal += (2.0 * ratios[r] * lambda.max(0.0).sqrt()) * v * v.transpose();
     }
-    Ok(&root * modal * &root)
+    Ok(root * modal * root.transpose())
 }
 
 /// A direction of `n` finite entries, not all zero.

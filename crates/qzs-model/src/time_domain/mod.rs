@@ -45,6 +45,7 @@ pub use jumps::{
 };
 
 use crate::strut::StrutLaw;
+use nalgebra::DMatrix;
 use periodic::integrate::{Dynamics, Integrator, Moments};
 use periodic::system::SecondOrderSystem;
 use serde::{Deserialize, Serialize};
@@ -348,7 +349,6 @@ fn validate_system(system: &SecondOrderSystem<StrutLaw>) -> Result<(), SweepErro
         ));
     }
     let lengths = [
-        ("system.scaling", system.scaling.len()),
         ("system.zeta", system.zeta.len()),
         ("system.excitation_per_eta", system.excitation_per_eta.len()),
     ];
@@ -369,18 +369,16 @@ fn validate_system(system: &SecondOrderSystem<StrutLaw>) -> Result<(), SweepErro
             format!("{} is not allowed; must be finite and > 0", system.eta),
         ));
     }
+    let scaling = system.scaling.matrix();
+    let definite = |l: DMatrix<f64>| l.diagonal().iter().all(|v| v.is_finite() && *v > 0.0);
+    if scaling.shape() != (n, n) || !system.scaling.root().is_some_and(definite) {
+        return Err(invalid(
+            "system.scaling",
+            format!("must be {n} × {n} (one per DOF), finite and positive definite"),
+        ));
+    }
     for d in 0..n {
-        let (s, z, f) = (
-            system.scaling[d],
-            system.zeta[d],
-            system.excitation_per_eta[d],
-        );
-        if !(s.is_finite() && s > 0.0) {
-            return Err(invalid(
-                format!("system.scaling[{d}]"),
-                format!("{s} is not allowed; must be finite and > 0"),
-            ));
-        }
+        let (z, f) = (system.zeta[d], system.excitation_per_eta[d]);
         if !(z.is_finite() && z >= 0.0) {
             return Err(invalid(
                 format!("system.zeta[{d}]"),
