@@ -1,10 +1,10 @@
 //! The largest value of a scalar function g(x, λ) along a branch between two of its points (a
-//! peak of a response amplitude, say): golden-section search on the position σ along the
-//! secant from y_a = (x_a, λ_a) to y_b, each trial y(σ) the branch's point on the hyperplane
-//! W t·(y − y_a) = σ normal to the secant t (the bordered corrector, as a pseudo-arclength
-//! step). The search narrows the bracket [0, ‖y_b − y_a‖_W] by the golden ratio per trial to
-//! `event_tol`; since g is flat at its extremum, σ is resolved to about √ε of the bracket
-//! and g to round-off.
+//! peak of a response amplitude, say): Brent's method (parabolic interpolation safeguarded by
+//! golden-section steps) on the position σ along the secant from y_a = (x_a, λ_a) to y_b, each
+//! trial y(σ) the branch's point on the hyperplane W t·(y − y_a) = σ normal to the secant t (the
+//! bordered corrector, as a pseudo-arclength step). The bracket [0, ‖y_b − y_a‖_W] shrinks until
+//! it is within √ε·|σ| + `event_tol`/3 of the best trial; since g is flat at its extremum, σ is
+//! resolved to about √ε of the bracket and g to round-off.
 
 use crate::branch::Point;
 use crate::newton::{Corrector, NewtonOptions};
@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ExtremumStop {
-    /// The bracket is below `event_tol`.
+    /// The bracket is within the tolerance of the best trial.
     Converged,
     /// `locator_max_iter` trials were spent first.
     Budget,
@@ -72,38 +72,79 @@ pub fn maximise_between<P: Problem + ?Sized>(
                 (y, value)
             })
     };
-    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    // Brent's minimisation of −g(σ) on [0, length] (Brent 1973, `localmin`): parabolic steps
+    // through the three best trials, golden-section steps where a parabola would not shrink the
+    // bracket; x is the best trial, w the second best, v the previous w.
+    let golden = (3.0 - 5f64.sqrt()) / 2.0;
     let (mut lo, mut hi) = (0.0, length);
-    let (mut s1, mut s2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
-    let mut one = solve(s1)?;
-    let mut two = solve(s2)?;
+    let mut x = golden * length;
+    let mut best = solve(x)?;
+    let (mut w, mut v) = (x, x);
+    let (mut fx, mut fw, mut fv) = (-best.1, -best.1, -best.1);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
     let mut stop = ExtremumStop::Budget;
-    let mut trials = 2;
+    let mut trials = 1;
     while trials < settings.locator_max_iter {
-        if hi - lo <= settings.event_tol {
+        let middle = 0.5 * (lo + hi);
+        let tol = f64::EPSILON.sqrt() * x.abs() + settings.event_tol / 3.0;
+        if (x - middle).abs() <= 2.0 * tol - 0.5 * (hi - lo) {
             stop = ExtremumStop::Converged;
             break;
         }
-        // Keep the better trial and its side of the bracket; the new trial replaces the other.
-        let lower = one.1 > two.1;
-        if lower {
-            (hi, s2, two) = (s2, s1, one.clone());
-            s1 = hi - ratio * (hi - lo);
-        } else {
-            (lo, s1, one) = (s1, s2, two.clone());
-            s2 = lo + ratio * (hi - lo);
+        let mut golden_step = true;
+        if e.abs() > tol {
+            let r = (x - w) * (fx - fv);
+            let q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            let mut q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            if p.abs() < (0.5 * q * e).abs() && p > q * (lo - x) && p < q * (hi - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - lo < 2.0 * tol || hi - u < 2.0 * tol {
+                    d = if x < middle { tol } else { -tol };
+                }
+                golden_step = false;
+            }
         }
+        if golden_step {
+            e = if x < middle { hi - x } else { lo - x };
+            d = golden * e;
+        }
+        let u = x + if d.abs() >= tol { d } else { tol.copysign(d) };
         trials += 1;
-        match solve(if lower { s1 } else { s2 }) {
-            Some(trial) if lower => one = trial,
-            Some(trial) => two = trial,
-            None => {
-                stop = ExtremumStop::Corrector;
-                break;
+        let Some(trial) = solve(u) else {
+            stop = ExtremumStop::Corrector;
+            break;
+        };
+        let fu = -trial.1;
+        if fu <= fx {
+            if u < x {
+                hi = x;
+            } else {
+                lo = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+            best = trial;
+        } else {
+            if u < x {
+                lo = u;
+            } else {
+                hi = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
             }
         }
     }
-    let (y, value) = if one.1 > two.1 { one } else { two };
+    let (y, value) = best;
     Some(Extremum {
         lambda: y[n],
         x: y[..n].to_vec(),
@@ -156,7 +197,8 @@ mod tests {
         assert_eq!(top.stop, ExtremumStop::Converged);
         assert!((top.value - 1.0).abs() < 1e-15, "{}", top.value);
         assert!((top.lambda - 1.0).abs() < 1e-7, "{}", top.lambda);
-        assert!(top.trials < settings.locator_max_iter);
+        // Golden section alone would take about 45 trials to this tolerance.
+        assert!(top.trials < 20, "{} trials", top.trials);
     }
 
     #[test]
@@ -165,7 +207,9 @@ mod tests {
         let (a, b) = (point(0.4), point(1.0));
         let top = maximise_between(&Circle, (&[0.0], 0), (&a, &b), |x, _| x[0], &settings)
             .expect("located");
-        assert!((top.value - 1.0f64.sin()).abs() < 1e-9, "{}", top.value);
+        // Brent's trials stay inside the bracket: the end is reached to within its tolerance.
+        assert!((top.value - 1.0f64.sin()).abs() < 1e-7, "{}", top.value);
+        assert!(top.value <= 1.0f64.sin());
     }
 
     #[test]

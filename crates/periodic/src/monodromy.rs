@@ -80,6 +80,12 @@ pub const RELATIVE: f64 = 1e-2;
 /// Fewest RK4 steps per period.
 pub const MIN_STEPS: usize = 32;
 
+/// The most bytes the record of the first period map may take (K, and C for a rate law, at each
+/// of its 2N + 1 nodes): the cap on the a-priori RK4 steps per period N. An orbit that needs more
+/// (a stiff one, e.g. regularised friction with a tiny ε) is reported
+/// [`MonodromyResult::stiff`] instead of being integrated.
+pub const MAX_RECORD_BYTES: usize = 1 << 30;
+
 /// Fewest RK4 steps per period per unit of ρT: hρ ≤ 1/4 on the finer map, where the O(h⁴) term
 /// leads, and 1/2 on the coarser (at hρ ≈ 0.6 the error of the linear oscillator was seen to
 /// change sign between N/2 and N, and Richardson to underestimate it 15 times). A pair is
@@ -141,6 +147,9 @@ pub struct MonodromyResult {
     pub rounding: Vec<f64>,
     /// RK4 steps per period N.
     pub steps: usize,
+    /// The orbit needs more RK4 steps per period than [`MAX_RECORD_BYTES`] allows (N is that
+    /// number): no map was computed, the multipliers are NaN and their errors infinite.
+    pub stiff: bool,
     /// Whether Φ(T) = Φ(T/2)² was used (half-wave symmetry held at every node).
     pub half_wave: bool,
     /// Whether the moduli are Richardson-extrapolated (both maps at hρ ≤ 1/4), or the N-step
@@ -257,6 +266,21 @@ impl<L: ForceLaw> Monodromy<L> {
         let mut steps = (model.max(ASYMPTOTIC * rate * period).ceil() as usize)
             .max(MIN_STEPS)
             .next_multiple_of(4);
+        let node_bytes = std::mem::size_of::<f64>() * run.rhs.stride(orbit.rate);
+        if (2 * steps + 1).saturating_mul(node_bytes) > MAX_RECORD_BYTES {
+            let m = 2 * self.hb.dofs();
+            return MonodromyResult {
+                multipliers: vec![(f64::NAN, f64::NAN); m],
+                discretisation: vec![f64::INFINITY; m],
+                rounding: vec![f64::INFINITY; m],
+                steps,
+                stiff: true,
+                half_wave: false,
+                extrapolated: false,
+                period,
+                rate,
+            };
+        }
         // The first pair: N steps, recording K at their nodes, then N/2 steps, whose nodes are
         // every other one of those, from the record.
         let (mut fine, mut half_wave) = orbit.period_map(run, steps, true, Record::Write);
@@ -287,6 +311,7 @@ impl<L: ForceLaw> Monodromy<L> {
                     discretisation,
                     rounding,
                     steps,
+                    stiff: false,
                     half_wave,
                     extrapolated: asymptotic,
                     period,
@@ -349,6 +374,13 @@ impl<L: ForceLaw> Monodromy<L> {
         let mut floquet =
             Floquet::new(result.multipliers, tolerances).expect("one tolerance per multiplier");
         floquet.exponents = exponents;
+        if result.stiff {
+            floquet.unresolved = Some(format!(
+                "the orbit is too stiff for the monodromy: RK4 would need {} steps per period (more than {} MiB of record)",
+                result.steps,
+                MAX_RECORD_BYTES >> 20
+            ));
+        }
         floquet
     }
 }

@@ -275,6 +275,9 @@ impl<L: ForceLaw> Provider<L> {
             (floquet, residual <= allowed)
         };
         let (mut floquet, mut passed) = checked(self.monodromy.floquet(x, operating));
+        if let Some(why) = floquet.unresolved.take() {
+            return (floquet, Some(why));
+        }
         // First the target the miss asks for (the error ∝ the target), with half to spare, then
         // the formula's tolerance spread over the 2n multipliers.
         let residual = floquet.liouville.unwrap_or(f64::INFINITY);

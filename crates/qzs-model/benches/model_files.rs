@@ -17,8 +17,14 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
 
-/// The examples: reference file and NLvib's range (from, to).
-const EXAMPLES: [(&str, (f64, f64)); 2] = [("01", (0.5, 1.6)), ("02", (0.8, 1.4))];
+/// The examples: reference file, NLvib's range (from, to), and the first and largest arclength
+/// steps where Ω's scale asks for other ones than the defaults (`--ds`, `--ds-max`).
+type Steps = Option<(f64, f64)>;
+const EXAMPLES: [(&str, (f64, f64), Steps); 3] = [
+    ("01", (0.5, 1.6), None),
+    ("02", (0.8, 1.4), None),
+    ("08", (370.0, 110.0), Some((1.0, 5.0))),
+];
 
 fn reference(nn: &str) -> Value {
     let path =
@@ -28,7 +34,12 @@ fn reference(nn: &str) -> Value {
 }
 
 /// The trace request of example `nn` with `stability` and `landings`.
-fn request(nn: &str, range: (f64, f64), stability: bool, landings: Landings) -> TraceRequest {
+fn request(
+    nn: &str,
+    (range, steps): ((f64, f64), Option<(f64, f64)>),
+    stability: bool,
+    landings: Landings,
+) -> TraceRequest {
     let reference = reference(nn);
     let file = reference["model_file"].as_str().expect("model_file");
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -38,6 +49,10 @@ fn request(nn: &str, range: (f64, f64), stability: bool, landings: Landings) -> 
         model: ModelFile::from_path(&path).expect("the shipped model file reads"),
         source: file.into(),
     };
+    let mut settings = Settings::default();
+    if let Some((ds, ds_max)) = steps {
+        (settings.ds_initial, settings.ds_max) = (ds, ds_max);
+    }
     TraceRequest {
         model,
         overrides: Overrides::default(),
@@ -52,16 +67,16 @@ fn request(nn: &str, range: (f64, f64), stability: bool, landings: Landings) -> 
         linear_counterpart: false,
         time_domain_points: None,
         samples: reference["samples"].as_u64().map(|n| n as usize),
-        settings: Settings::default(),
+        settings,
     }
 }
 
 fn nlvib_examples(c: &mut Criterion) {
-    for (nn, range) in EXAMPLES {
+    for (nn, range, steps) in EXAMPLES {
         let octave = reference(nn)["continuation_seconds"]
             .as_f64()
             .expect("continuation_seconds");
-        let with = request(nn, range, true, Landings::None);
+        let with = request(nn, (range, steps), true, Landings::None);
         let clock = Instant::now();
         let traced = trace(&with, Hooks::default()).expect("the example traces");
         let seconds = clock.elapsed().as_secs_f64();
@@ -70,14 +85,14 @@ fn nlvib_examples(c: &mut Criterion) {
             traced.document.branches[0].points.len(),
             octave / seconds
         );
-        let without = request(nn, range, false, Landings::None);
+        let without = request(nn, (range, steps), false, Landings::None);
         for (name, request) in [("stability", &with), ("no stability", &without)] {
             c.bench_function(&format!("NLvib example {nn}, {name}"), |b| {
                 b.iter(|| black_box(trace(request, Hooks::default()).expect("traces")))
             });
         }
     }
-    let integrate = request("02", (0.8, 1.4), true, Landings::Integrate);
+    let integrate = request("02", ((0.8, 1.4), None), true, Landings::Integrate);
     let clock = Instant::now();
     let traced = trace(&integrate, Hooks::default()).expect("example 02 traces");
     println!(

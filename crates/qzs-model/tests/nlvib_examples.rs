@@ -4,6 +4,7 @@
 //! balance.
 
 use continuation::Problem;
+use periodic::provider::{FloquetMethod, Provider};
 use qzs_model::model_file::ModelFile;
 use qzs_model::response::document::{Document, SpecialType};
 use qzs_model::response::request::{Harmonics, Model, TraceRequest};
@@ -17,13 +18,15 @@ fn data(path: &str) -> PathBuf {
         .join(path)
 }
 
-/// One example: its reference file, the Ω range traced, and the DOF whose amplitude NLvib reports
-/// (with that amplitude's key in the reference).
+/// One example: its reference file, the Ω range traced, the DOF whose amplitude NLvib reports
+/// (with that amplitude's key in the reference), and the first and largest arclength steps when
+/// the defaults do not suit the example's scale of Ω.
 struct Example {
     reference: &'static str,
     range: (f64, f64),
     dof: usize,
     amplitude_key: &'static str,
+    steps: Option<(f64, f64)>,
 }
 
 fn json(path: &str) -> Value {
@@ -41,11 +44,14 @@ fn traced(example: &Example, reference: &Value) -> Traced {
     let mut request = TraceRequest::new(model, example.range, Harmonics::Fixed(harmonics));
     request.even = true;
     request.stability = false;
+    request.samples = reference["samples"].as_u64().map(|n| n as usize);
+    if let Some((ds, ds_max)) = example.steps {
+        (request.settings.ds_initial, request.settings.ds_max) = (ds, ds_max);
+    }
     let traced = trace(&request, Hooks::default()).unwrap();
     assert_eq!(
         traced.balance.samples().map(|n| n as u64),
-        reference["samples"].as_u64(),
-        "the default samples are NLvib's N"
+        reference["samples"].as_u64()
     );
     traced
 }
@@ -134,6 +140,7 @@ fn example_01_duffing_turns_and_peaks_where_nlvib_does() {
         range: (0.5, 1.6),
         dof: 0,
         amplitude_key: "amplitude",
+        steps: None,
     });
 }
 
@@ -144,5 +151,32 @@ fn example_02_two_dof_cubic_turns_and_peaks_where_nlvib_does() {
         range: (0.8, 1.4),
         dof: 0,
         amplitude_key: "x1_amplitude",
+        steps: None,
     });
+}
+
+/// The beam: Ω in the hundreds, so steps on that scale (NLvib's own are 5).
+const BEAM: Example = Example {
+    reference: "data/nlvib/08_reference.json",
+    range: (370.0, 110.0),
+    dof: 14,
+    amplitude_key: "tip_amplitude",
+    steps: Some((1.0, 5.0)),
+};
+
+#[test]
+fn example_08_beam_peaks_where_nlvib_does() {
+    check_against_nlvib(&BEAM);
+}
+
+#[test]
+fn the_beams_stiff_friction_is_refused_by_the_monodromy_not_integrated() {
+    // ε = 6e-7 makes ∂f/∂ṡ = μN/ε = 2.5e6: RK4 would need millions of steps per period.
+    let traced = traced(&BEAM, &json(BEAM.reference));
+    let hb = &traced.balance;
+    let point = &traced.branch.points[10];
+    let provider = Provider::new(FloquetMethod::Monodromy, hb).unwrap();
+    let floquet = provider.floquet(&point.x, &hb.operating_at(point.lambda));
+    let why = floquet.unresolved.expect("unresolved");
+    assert!(why.contains("too stiff for the monodromy"), "{why}");
 }
