@@ -2,15 +2,16 @@
 //! [`HarmonicLayout`].
 //!
 //! With ū = Σ_j U_j e_j(t̄) over the layout's coefficients, balancing each coefficient of
-//! ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ gives, for every harmonic k and DOF d (Eq. 14 for k = 1):
+//! ū'' + 2ζū' + F̄_R(ū) = f̄_ex(t̄) gives, for every harmonic k and DOF d (Eq. 14 for k = 1):
 //!
-//! R_cos = −(kΩ)² a_k + 2ζ_d kΩ b_k + Γ_cos,k − F̄_0 δ_k1,
-//! R_sin = −(kΩ)² b_k − 2ζ_d kΩ a_k + Γ_sin,k,   R_0 = Γ_0,
+//! R_cos = −(kΩ)² a_k + 2ζ_d kΩ b_k + Γ_cos,k − η Ω^p F̄_k^c,
+//! R_sin = −(kΩ)² b_k − 2ζ_d kΩ a_k + Γ_sin,k − η Ω^p F̄_k^s,   R_0 = Γ_0 − η Ω^p F̄_0,
 //!
 //! where Γ are the Fourier coefficients of F̄_R(ū(t̄)) = D Jᵀ f(J ū(t̄)). Per element i, the elongation
 //! coefficients are δ_i = J_i U_j and the element force coefficients come from an
 //! [`ElementBalance`]; hence ∂Γ/∂U = Σ_i D J_iᵀ (∂f_i/∂δ_i) J_i, block by block. More harmonics
 //! extend this through another element balance (alternating frequency-time), not another residual.
+//! The forcing terms ([`crate::forcing::Forcing`]) go into their own coefficient's rows.
 
 use crate::aft::Aft;
 use crate::elongation::{restoring, ElementBuffers, Kinematics};
@@ -37,6 +38,18 @@ pub enum HbError {
     /// The layout lacks the first harmonic, which carries the excitation.
     #[error("the harmonic layout must hold the first harmonic, which carries the excitation")]
     NoFundamental,
+    /// A forcing term drives a coefficient the layout does not hold.
+    #[error("the forcing drives harmonic {order} ({coefficient:?}), which the layout (H = {max_harmonic}{}) does not hold", if *odd_only { ", odd only" } else { "" })]
+    ForcingOutsideLayout {
+        /// The coefficient.
+        coefficient: Coefficient,
+        /// Its harmonic order (0 for the static load).
+        order: usize,
+        /// The layout's H.
+        max_harmonic: usize,
+        /// Whether the layout holds odd harmonics only.
+        odd_only: bool,
+    },
     /// Too few AFT samples for a polynomial law: its balance would alias.
     #[error("{field}: {samples} per period alias the degree-{degree} law; must be >= {minimum} ((degree + 1)H + 1)")]
     Aliasing {
@@ -78,7 +91,7 @@ pub enum HbParameter {
     Omega,
     /// Damping ratio ζ, the same for every DOF.
     Zeta,
-    /// Forcing scale η (F̄_0 = η · F̄_0 per unit η).
+    /// Forcing scale η (f̄_ex = η Ω^p Σ F̄ e(t̄)).
     Eta,
     /// The law's coefficient γ ([`ForceLaw::gamma`]; the cubic strut law's, Eq. 5).
     Gamma,
@@ -415,6 +428,8 @@ pub struct HarmonicBalance<L> {
     layout: HarmonicLayout,
     coefficients: Vec<Coefficient>,
     balance: ElementBalance<L>,
+    /// Per forcing term, the index of its coefficient block.
+    forcing_blocks: Vec<usize>,
     /// Rows J_i of the elongation matrix, element after element (m × n, row-major).
     rows: Vec<f64>,
     /// Rows of (D Jᵀ)ᵀ: entry (i, d) is d_d J_id, the share of element i's force on DOF d.
@@ -443,7 +458,8 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     /// Sets up the balance of `system` over `layout` with the given element balance.
     ///
     /// # Errors
-    /// [`HbError::NoFundamental`] when the layout lacks the first harmonic.
+    /// [`HbError::NoFundamental`] when the layout lacks the first harmonic;
+    /// [`HbError::ForcingOutsideLayout`] when a forcing term's coefficient is not in it.
     pub fn with_balance(
         system: SecondOrderSystem<L>,
         layout: HarmonicLayout,
@@ -453,6 +469,20 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         if !coefficients.contains(&Coefficient::Cos(1)) {
             return Err(HbError::NoFundamental);
         }
+        if let Some(coefficient) = system.forcing.missing_in(layout) {
+            return Err(HbError::ForcingOutsideLayout {
+                coefficient,
+                order: coefficient.order(),
+                max_harmonic: layout.max_harmonic,
+                odd_only: layout.odd_only,
+            });
+        }
+        let forcing_blocks = system
+            .forcing
+            .terms
+            .iter()
+            .filter_map(|t| layout.index_of(t.coefficient))
+            .collect();
         let n = system.dofs();
         let j = &system.elongation;
         let rows: Vec<f64> = (0..system.elements())
@@ -476,6 +506,7 @@ impl<L: ForceLaw> HarmonicBalance<L> {
             layout,
             coefficients,
             balance,
+            forcing_blocks,
             rows,
             projections,
             operating,
@@ -667,9 +698,6 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                     let (a, b) = (u[cos_row], u[sin_row]);
                     r[cos_row] += -w * w * a + damping * b;
                     r[sin_row] += -w * w * b - damping * a;
-                    if k == 1 {
-                        r[cos_row] -= operating.eta * self.system.excitation_per_eta[d];
-                    }
                 }
                 if let Some(jx) = jacobian.as_mut() {
                     jx[(cos_row, cos_row)] -= w * w;
@@ -677,6 +705,23 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                     jx[(cos_row, sin_row)] += damping;
                     jx[(sin_row, cos_row)] -= damping;
                 }
+            }
+        }
+        if let Some(r) = residual {
+            let scale = self.system.forcing.scale(operating.omega, operating.eta);
+            self.add_forcing_rows(-scale, r);
+        }
+    }
+
+    /// Adds `factor` times every forcing term's amplitudes to its coefficient's rows of `out`.
+    fn add_forcing_rows(&self, factor: f64, out: &mut [f64]) {
+        let n = self.dofs();
+        for (term, block) in self.system.forcing.terms.iter().zip(&self.forcing_blocks) {
+            for (o, f) in out[block * n..(block + 1) * n]
+                .iter_mut()
+                .zip(&term.per_eta)
+            {
+                *o += factor * f;
             }
         }
     }
@@ -939,10 +984,18 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                         out[cos_row] = 2.0 * w * b;
                         out[sin_row] = -2.0 * w * a;
                     }
-                    HbParameter::Eta if k == 1 => out[cos_row] = -self.system.excitation_per_eta[d],
                     HbParameter::Eta | HbParameter::Gamma => {}
                 }
             }
+        }
+        let forcing = &self.system.forcing;
+        match parameter {
+            HbParameter::Eta => self.add_forcing_rows(-forcing.scale(operating.omega, 1.0), out),
+            HbParameter::Omega if forcing.omega_power != 0 => {
+                let slope = forcing.scale_omega_derivative(operating.omega, operating.eta);
+                self.add_forcing_rows(-slope, out);
+            }
+            _ => {}
         }
         if self.rate && parameter == HbParameter::Omega {
             self.add_rate_omega_derivative(u, operating, out);
@@ -1007,12 +1060,9 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         if !j.is_square() {
             return u;
         }
-        let load = DVector::from_iterator(
-            n,
-            (0..n).map(|d| {
-                operating.eta * self.system.excitation_per_eta[d] / self.system.scaling[d]
-            }),
-        );
+        let excitation = self.excitation(operating);
+        let load =
+            DVector::from_iterator(n, (0..n).map(|d| excitation[d] / self.system.scaling[d]));
         let Some(forces) = j.transpose().lu().solve(&load) else {
             return u;
         };
@@ -1045,9 +1095,10 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     /// A start at `operating` by harmonic enrichment: the first approximation solved from
     /// [`Self::low_frequency_guess`], then the balance with each next harmonic order (H = 3, 5, …
     /// for an odd layout, 2, 3, … otherwise) solved by [`Self::solve_at`] from the previous
-    /// solution embedded (an order whose solve fails is skipped), the last on this balance itself.
-    /// None when that last solve fails. Serves starts where the low-frequency guess is too far for
-    /// Newton (light damping, many harmonics, a high harmonic near a resonance).
+    /// solution embedded (an order whose solve fails is skipped), the last on this balance itself;
+    /// a lower order keeps the forcing terms it holds. None when that last solve fails. Serves
+    /// starts where the low-frequency guess is too far for Newton (light damping, many harmonics,
+    /// a high harmonic near a resonance).
     pub fn enriched_start(&self, operating: &Operating) -> Option<Vec<f64>> {
         let odd_only = self.layout.odd_only;
         let mut previous: Option<(Vec<f64>, HarmonicLayout)> = None;
@@ -1057,12 +1108,12 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                 max_harmonic,
                 odd_only,
             };
-            let hb = HarmonicBalance::with_kinematics(
-                self.system.clone(),
-                layout,
-                self.kinematics.clone(),
-            )
-            .ok()?;
+            let system = SecondOrderSystem {
+                forcing: self.system.forcing.restricted_to(layout),
+                ..self.system.clone()
+            };
+            let hb =
+                HarmonicBalance::with_kinematics(system, layout, self.kinematics.clone()).ok()?;
             let guess = match &previous {
                 None => hb.low_frequency_guess(operating),
                 Some((x, from)) => hb.embed(x, *from),
@@ -1152,13 +1203,11 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         (x, v)
     }
 
-    /// Excitation amplitudes F̄_0 at `operating`.
+    /// The cos Ωt̄ amplitudes η Ω^p F̄_1^c of the forcing at `operating` (the paper's F̄_0).
     pub fn excitation(&self, operating: &Operating) -> Vec<f64> {
         self.system
-            .excitation_per_eta
-            .iter()
-            .map(|f| f * operating.eta)
-            .collect()
+            .forcing
+            .cosine_amplitudes(operating.omega, operating.eta, self.dofs())
     }
 }
 

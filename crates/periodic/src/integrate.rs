@@ -1,15 +1,16 @@
 //! The one time integrator: fixed-step classical RK4 for second-order systems
 //! ü = a(t, u, u̇) of any size ([`Rk4`], no allocation per step), and its use for
-//! ū'' + 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ (docs/model.md §5) with a whole number of steps per forcing
+//! ū'' + 2ζū' + F̄_R(ū) = f̄_ex(t̄) (docs/model.md §5) with a whole number of steps per forcing
 //! period ([`Integrator`]). The time-domain sweeps, shooting, the time checks of HB orbits and the
 //! monodromy matrix all step with [`Rk4`].
 
+use crate::forcing::Forcing;
 use crate::law::ForceLaw;
 use crate::system::SecondOrderSystem;
 use std::f64::consts::PI;
 
 /// The equations of motion in the flat form the integrator needs: J row-major, D Jᵀ row-major by
-/// element, 2ζ and F̄_0 per DOF, and the bound λ_max(D JᵀJ) used to choose the step.
+/// element, 2ζ per DOF, the forcing at η, and the bound λ_max(D JᵀJ) used to choose the step.
 #[derive(Debug, Clone)]
 pub struct Dynamics<L> {
     /// Number of DOFs n.
@@ -20,8 +21,9 @@ pub struct Dynamics<L> {
     projections: Vec<f64>,
     /// 2ζ_d.
     two_zeta: Vec<f64>,
-    /// F̄_0,d = η · F̄_0,d per unit η.
-    pub excitation: Vec<f64>,
+    forcing: Forcing,
+    /// Forcing scale η.
+    eta: f64,
     law: L,
     /// Largest eigenvalue of D JᵀJ (the square of the linear counterpart's highest Ω).
     lambda_max: f64,
@@ -53,7 +55,8 @@ impl<L: ForceLaw> Dynamics<L> {
             rows,
             projections,
             two_zeta: system.zeta.iter().map(|z| 2.0 * z).collect(),
-            excitation: system.excitation(),
+            forcing: system.forcing.clone(),
+            eta: system.eta,
             law: system.law.clone(),
             lambda_max: highest * highest,
             zeta_max: system.zeta.iter().copied().fold(0.0, f64::max),
@@ -64,6 +67,11 @@ impl<L: ForceLaw> Dynamics<L> {
     /// Number of elements m.
     pub fn elements(&self) -> usize {
         self.rows.len() / self.n.max(1)
+    }
+
+    /// The cos Ωt̄ amplitudes η Ω^p F̄_1^c per DOF at `omega` (the paper's F̄_0).
+    pub fn excitation(&self, omega: f64) -> Vec<f64> {
+        self.forcing.cosine_amplitudes(omega, self.eta, self.n)
     }
 
     /// Element forces f(J ū) into `forces` (m); returns max_i |δ̄_i|.
@@ -95,11 +103,11 @@ impl<L: ForceLaw> Dynamics<L> {
         largest
     }
 
-    /// Acceleration ū'' = F̄_0 cos Ωt̄ − 2ζū' − D Jᵀ f̄(J ū, J ū') into `accel` (Eq. 10); returns
-    /// max |δ̄_i|.
+    /// Acceleration ū'' = f̄_ex − 2ζū' − D Jᵀ f̄(J ū, J ū') into `accel` (Eq. 10), with the
+    /// forcing f̄_ex per DOF at this time in `forcing`; returns max |δ̄_i|.
     fn acceleration(
         &self,
-        forcing: f64,
+        forcing: &[f64],
         u: &[f64],
         v: &[f64],
         forces: &mut [f64],
@@ -111,7 +119,7 @@ impl<L: ForceLaw> Dynamics<L> {
             self.element_forces(u, forces)
         };
         for (d, a) in accel.iter_mut().enumerate() {
-            *a = self.excitation[d] * forcing - self.two_zeta[d] * v[d];
+            *a = forcing[d] - self.two_zeta[d] * v[d];
         }
         for (f, projection) in forces.iter().zip(self.projections.chunks_exact(self.n)) {
             for (a, p) in accel.iter_mut().zip(projection) {
@@ -150,7 +158,7 @@ impl<L: ForceLaw> Dynamics<L> {
     }
 }
 
-/// Per-period sums of the transmitted force F̄_T = 2ζū' + F̄_R(ū) = F̄_0 cos Ωt̄ − ū'' at the N step
+/// Per-period sums of the transmitted force F̄_T = 2ζū' + F̄_R(ū) = f̄_ex − ū'' at the N step
 /// points of a period: means of F̄_T², F̄_T cos Ωt̄ and F̄_T sin Ωt̄, added once per period. On a
 /// periodic signal sampled uniformly over whole periods this rectangle rule is the trapezoid rule,
 /// exact for harmonics below N/2.
@@ -292,6 +300,11 @@ pub struct Integrator {
     /// Mean of ū over the last period (at its N step starts).
     pub mean_u: Vec<f64>,
     forces: Vec<f64>,
+    /// The forcing f̄_ex per DOF at θ = πj/N, j = 0..=2N ((2N + 1) × n, row j at j·n), for
+    /// `load_steps` steps at frequency `load_omega`.
+    load: Vec<f64>,
+    load_steps: usize,
+    load_omega: f64,
     /// cos(π j / N), j = 0..=2N: the forcing phase at step starts, midpoints and ends.
     cos_half: Vec<f64>,
     /// sin(2π j / N), j = 0..N.
@@ -306,6 +319,9 @@ impl Integrator {
             rk4: Rk4::new(u, v),
             mean_u: vec![0.0; dynamics.n],
             forces: vec![0.0; dynamics.elements()],
+            load: Vec::new(),
+            load_steps: 0,
+            load_omega: f64::NAN,
             cos_half: Vec::new(),
             sin_full: Vec::new(),
             steps: 0,
@@ -347,6 +363,31 @@ impl Integrator {
             .extend((0..steps).map(|j| (2.0 * PI * j as f64 / n).sin()));
     }
 
+    /// Tabulates the forcing Σ_terms η Ω^p F̄ e(θ) at the half steps θ = πj/N for frequency
+    /// `omega` (only when N changes, or Ω does and p ≠ 0).
+    fn tabulate_load<L>(&mut self, dynamics: &Dynamics<L>, omega: f64) {
+        let forcing = &dynamics.forcing;
+        let same_omega = forcing.omega_power == 0 || omega == self.load_omega;
+        if self.load_steps == self.steps && same_omega {
+            return;
+        }
+        (self.load_steps, self.load_omega) = (self.steps, omega);
+        let (n, steps) = (dynamics.n, self.steps as f64);
+        let scale = forcing.scale(omega, dynamics.eta);
+        self.load.clear();
+        self.load.resize((2 * self.steps + 1) * n, 0.0);
+        for (j, row) in self.load.chunks_exact_mut(n).enumerate() {
+            let theta = PI * j as f64 / steps;
+            for (t, term) in forcing.terms.iter().enumerate() {
+                let e = Forcing::basis(term.coefficient, theta);
+                for (l, f) in row.iter_mut().zip(&term.per_eta) {
+                    let value = scale * f * e;
+                    *l = if t == 0 { value } else { *l + value };
+                }
+            }
+        }
+    }
+
     /// Integrates one forcing period 2π/Ω from phase 0 with the tabulated number of steps; adds the
     /// transmitted-force moments when `moments` is given, and the period mean of ū to `mean_u`.
     /// Returns max |δ̄_i| seen at step starts.
@@ -356,7 +397,6 @@ impl Integrator {
         omega: f64,
         mut moments: Option<&mut Moments>,
     ) -> f64 {
-        let h = 2.0 * PI / omega / self.steps as f64;
         let weight = 1.0 / self.steps as f64;
         let mut largest: f64 = 0.0;
         self.mean_u.fill(0.0);
@@ -364,12 +404,13 @@ impl Integrator {
             for (mean, u) in self.mean_u.iter_mut().zip(&self.rk4.u) {
                 *mean += weight * u;
             }
-            largest = largest.max(self.step(dynamics, h, step));
+            largest = largest.max(self.step(dynamics, omega, step));
             if let Some(m) = moments.as_deref_mut() {
                 let (c, s) = (self.cos_half[2 * step], self.sin_full[step]);
+                let load = &self.load[2 * step * dynamics.n..];
                 let a1 = self.rk4.start_acceleration();
                 for (d, a) in a1.iter().enumerate() {
-                    let transmitted = dynamics.excitation[d] * c - a;
+                    let transmitted = load[d] - a;
                     m.square[d] += weight * transmitted * transmitted;
                     m.cos[d] += weight * transmitted * c;
                     m.sin[d] += weight * transmitted * s;
@@ -382,12 +423,15 @@ impl Integrator {
         largest
     }
 
-    /// One RK4 step of length h from step index `step` of the period (0 ≤ step < the tabulated
-    /// steps), the forcing phase taken from the table. Returns max |δ̄_i| at the step start.
-    pub fn step<L: ForceLaw>(&mut self, dynamics: &Dynamics<L>, h: f64, step: usize) -> f64 {
+    /// One RK4 step of length h = 2π/(ΩN) from step index `step` of the period (0 ≤ step < the
+    /// tabulated N steps) at frequency Ω = `omega`, the forcing phase taken from the table.
+    /// Returns max |δ̄_i| at the step start.
+    pub fn step<L: ForceLaw>(&mut self, dynamics: &Dynamics<L>, omega: f64, step: usize) -> f64 {
+        self.tabulate_load(dynamics, omega);
+        let h = 2.0 * PI / omega / self.steps as f64;
         let mut forced = Forced {
             dynamics,
-            phase: &self.cos_half[2 * step..2 * step + 3],
+            load: &self.load,
             forces: &mut self.forces,
             largest: 0.0,
         };
@@ -400,22 +444,19 @@ impl Integrator {
 /// from the table; keeps max |δ̄_i| at the step start.
 struct Forced<'a, L> {
     dynamics: &'a Dynamics<L>,
-    /// cos Ωt̄ at the step's start, midpoint and end.
-    phase: &'a [f64],
+    /// The tabulated forcing ([`Integrator::tabulate_load`]).
+    load: &'a [f64],
     forces: &'a mut [f64],
     largest: f64,
 }
 
 impl<L: ForceLaw> Acceleration for Forced<'_, L> {
     fn acceleration(&mut self, node: Node, u: &[f64], v: &[f64], a: &mut [f64]) {
-        let at = match node.stage {
-            0 => 0,
-            3 => 2,
-            _ => 1,
-        };
-        let delta = self
-            .dynamics
-            .acceleration(self.phase[at], u, v, self.forces, a);
+        let n = self.dynamics.n;
+        let half = node.half_steps();
+        let delta =
+            self.dynamics
+                .acceleration(&self.load[half * n..(half + 1) * n], u, v, self.forces, a);
         if node.stage == 0 {
             self.largest = delta;
         }

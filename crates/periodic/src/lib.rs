@@ -1,11 +1,12 @@
 //! Periodic orbits of any harmonically forced second-order system
 //!
-//! ū'' + 2ζū' + D Jᵀ f(δ(ū)) = F̄_0 cos Ωt̄,  δ = J ū or δ(ū),
+//! ū'' + 2ζū' + D Jᵀ f(δ(ū)) = f̄_ex(t̄),  δ = J ū or δ(ū),
 //!
 //! (the mass-normalised form of M ü + C u̇ + Jᵀ f(J u) = F cos Ωt with diagonal M and C), with a
 //! user-supplied element force law. Nothing here knows the hexapod:
 //!
 //! - [`law`]: the [`law::ForceLaw`] trait (value and slope per element, polynomial degree, γ).
+//! - [`forcing`]: the forcing f̄_ex (static load, harmonics, a power of Ω).
 //! - [`system`]: the system [`system::SecondOrderSystem`], its linear counterpart.
 //! - [`elongation`]: small (δ = J u) or model-supplied ([`elongation::Elongation`]) kinematics.
 //! - [`layout`]: harmonic layouts of the balance unknowns.
@@ -25,6 +26,7 @@
 pub mod aft;
 pub mod balance;
 pub mod elongation;
+pub mod forcing;
 pub mod hill;
 pub mod integrate;
 pub mod law;

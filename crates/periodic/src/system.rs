@@ -1,13 +1,15 @@
 //! A harmonically forced second-order system whose restoring force comes from elements along
 //! directions, in mass-normalised form (docs/model.md §5):
 //!
-//! ū'' + 2ζ ū' + F̄_R(ū) = F̄_0 cos(Ω t̄),  F̄_R(ū) = D Jᵀ f(J ū),
+//! ū'' + 2ζ ū' + F̄_R(ū) = f̄_ex(t̄),  F̄_R(ū) = D Jᵀ f(J ū),
 //!
 //! with n DOFs, m elements, elongation matrix J (m × n), scaling D = diag(d_1..d_n) and the element
-//! force law f ([`ForceLaw`], element i's force f_i(δ_i)). M ü + C u̇ + Jᵀ f(J u) = F cos Ωt with
+//! force law f ([`ForceLaw`], element i's force f_i(δ_i)) and the forcing f̄_ex ([`Forcing`]: a
+//! static load and harmonics, scaled by η Ω^p). M ü + C u̇ + Jᵀ f(J u) = F cos Ωt with
 //! diagonal M and C is this form with D = M⁻¹, 2ζ = M⁻¹C and F̄_0 = M⁻¹F
 //! ([`SecondOrderSystem::from_physical`]); a linear spring is an element with f_i = k_i δ.
 
+use crate::forcing::Forcing;
 use crate::law::ForceLaw;
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 
@@ -30,8 +32,8 @@ pub struct SecondOrderSystem<L> {
     pub scaling: Vec<f64>,
     /// Damping ratios ζ_i, one per DOF (the damping term is 2ζ_i ū_i').
     pub zeta: Vec<f64>,
-    /// Excitation amplitudes per unit forcing scale η; F̄_0 = η · this.
-    pub excitation_per_eta: Vec<f64>,
+    /// The forcing f̄_ex per unit forcing scale η.
+    pub forcing: Forcing,
     /// Forcing scale η.
     pub eta: f64,
     /// Force law of the elements.
@@ -87,7 +89,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
                 .zip(masses)
                 .map(|(c, m)| c / (2.0 * m))
                 .collect(),
-            excitation_per_eta: forcing.iter().zip(masses).map(|(f, m)| f / m).collect(),
+            forcing: Forcing::cosine(forcing.iter().zip(masses).map(|(f, m)| f / m).collect()),
             eta: 1.0,
             law,
         })
@@ -99,7 +101,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             elongation: DMatrix::from_element(1, 1, 1.0),
             scaling: vec![1.0],
             zeta: vec![zeta],
-            excitation_per_eta: vec![force],
+            forcing: Forcing::cosine(vec![force]),
             eta: 1.0,
             law,
         }
@@ -111,7 +113,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             elongation: self.elongation,
             scaling: self.scaling,
             zeta: self.zeta,
-            excitation_per_eta: self.excitation_per_eta,
+            forcing: self.forcing,
             eta: self.eta,
             law,
         }
@@ -135,12 +137,9 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
         }
     }
 
-    /// Excitation amplitudes F̄_0 = η · (F̄_0 per unit η).
+    /// The cos Ωt̄ amplitudes η F̄_1^c at Ω^p = 1 (the paper's F̄_0 of F̄_0 cos Ωt̄).
     pub fn excitation(&self) -> Vec<f64> {
-        self.excitation_per_eta
-            .iter()
-            .map(|f| f * self.eta)
-            .collect()
+        self.forcing.cosine_amplitudes(1.0, self.eta, self.dofs())
     }
 
     /// Restoring force F̄_R(ū) = D Jᵀ f(J ū).
@@ -184,9 +183,9 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
         values
     }
 
-    /// Complex amplitudes Û of the linear counterpart (f_i = δ), ū = Re(Û e^{iΩt̄}):
-    /// (K̄ − Ω² I + 2iΩ diag ζ) Û = η F̄_0/η. `zeta`, when set, replaces every ζ_i; NaN entries
-    /// when the matrix is singular.
+    /// Complex amplitudes Û of the linear counterpart (f_i = δ) to the forcing's first harmonic,
+    /// ū = Re(Û e^{iΩt̄}): (K̄ − Ω² I + 2iΩ diag ζ) Û = F̂ ([`Forcing::first_harmonic_phasor`]).
+    /// `zeta`, when set, replaces every ζ_i; NaN entries when the matrix is singular.
     pub fn linear_response(&self, omega: f64, eta: f64, zeta: Option<f64>) -> Vec<Complex<f64>> {
         let n = self.dofs();
         let stiffness = self.linear_stiffness();
@@ -197,12 +196,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             }
             entry
         });
-        let load = DVector::from_iterator(
-            n,
-            self.excitation_per_eta
-                .iter()
-                .map(|f| Complex::new(f * eta, 0.0)),
-        );
+        let load = DVector::from_vec(self.forcing.first_harmonic_phasor(omega, eta, n));
         dynamic
             .lu()
             .solve(&load)

@@ -122,7 +122,13 @@ pub fn select_harmonics(
         HarmonicBalance::with_kinematics(system.clone(), layout_of(h), kinematics.clone())
     };
     let mut history = Vec::new();
-    let mut h = 1;
+    // The first H holds every forcing term.
+    let mut h = system
+        .forcing
+        .terms
+        .iter()
+        .map(|t| t.coefficient.order())
+        .fold(1, usize::max);
     let mut hb = build(h)?;
     let mut branch = trace(&hb)?;
     loop {

@@ -4,6 +4,7 @@ use crate::hexapod::{Hexapod, N};
 use crate::params::Params;
 use crate::strut::StrutLaw;
 use nalgebra::DMatrix;
+use periodic::forcing::Forcing;
 use periodic::system::SecondOrderSystem;
 
 /// Names of the six DOFs, in the order of ū and of the transmissibilities T (Eq. 16).
@@ -18,7 +19,7 @@ pub fn platform(params: &Params) -> SecondOrderSystem<StrutLaw> {
         elongation: DMatrix::from_fn(N, N, |i, j| hexapod.jacobian[(i, j)]),
         scaling: vec![0.5, 0.5, 0.5, 0.5 / ix, 0.5 / iy, 0.5 / iz],
         zeta: params.zeta.to_vec(),
-        excitation_per_eta: params.excitation_per_eta().to_vec(),
+        forcing: Forcing::cosine(params.excitation_per_eta().to_vec()),
         eta: params.excitation.eta,
         law: params.strut_law(),
     }

@@ -11,20 +11,32 @@ use periodic::system::SecondOrderSystem;
 /// F̄_0 + Ω² ū₁ whenever the balance holds, for any number of harmonics. A DOF without forcing
 /// (a model file's) is referred to the largest forcing amplitude instead ([`references`]).
 pub fn fundamental_db(cos: &[f64], sin: &[f64], omega: f64, excitation: &[f64]) -> Vec<f64> {
+    phased_db(cos, sin, omega, excitation, &vec![0.0; excitation.len()])
+}
+
+/// Eq. 16 for a first-harmonic forcing of any phase, (F̄_c, F̄_s) per DOF: T(i) =
+/// 20 log10(|(F̄_c + Ω² a₁, F̄_s + Ω² b₁)| / |(F̄_c, F̄_s)|), a DOF without forcing referred to the
+/// largest |(F̄_c, F̄_s)| ([`references`]).
+pub fn phased_db(cos: &[f64], sin: &[f64], omega: f64, fc: &[f64], fs: &[f64]) -> Vec<f64> {
     let w2 = omega * omega;
+    let magnitude: Vec<f64> = fc.iter().zip(fs).map(|(c, s)| c.hypot(*s)).collect();
     cos.iter()
         .zip(sin)
-        .zip(excitation)
-        .zip(references(excitation))
-        .map(|(((a, b), f0), reference)| 20.0 * ((f0 + w2 * a).hypot(w2 * b) / reference).log10())
+        .zip(fc.iter().zip(fs))
+        .zip(references(&magnitude))
+        .map(|(((a, b), (c, s)), reference)| {
+            20.0 * ((c + w2 * a).hypot(s + w2 * b) / reference).log10()
+        })
         .collect()
 }
 
 /// The force each DOF's transmitted force is referred to: its own forcing amplitude |F̄_0(i)| (of
 /// either sign of F̄_0(i)), or for a DOF without forcing the largest amplitude max_j |F̄_0(j)| (so
-/// that T stays finite).
+/// that T stays finite); 1 when no DOF has a first-harmonic forcing (a static or higher-harmonic
+/// load only: T is then the transmitted first harmonic itself).
 pub fn references(excitation: &[f64]) -> Vec<f64> {
     let largest = excitation.iter().fold(0.0_f64, |m, f| m.max(f.abs()));
+    let largest = if largest > 0.0 { largest } else { 1.0 };
     excitation
         .iter()
         .map(|f| if *f != 0.0 { f.abs() } else { largest })
@@ -41,7 +53,7 @@ pub fn linear_db<L: ForceLaw>(
     let response = system.linear_response(omega, eta, zeta);
     let cos: Vec<f64> = response.iter().map(|z| z.re).collect();
     let sin: Vec<f64> = response.iter().map(|z| -z.im).collect();
-    let excitation: Vec<f64> = system.excitation_per_eta.iter().map(|f| f * eta).collect();
+    let excitation = system.forcing.cosine_amplitudes(omega, eta, system.dofs());
     fundamental_db(&cos, &sin, omega, &excitation)
 }
 
@@ -62,7 +74,11 @@ impl<L: ForceLaw> Transmissibility for HarmonicBalance<L> {
     fn transmissibility(&self, u: &[f64], operating: &Operating) -> Vec<f64> {
         let cos = self.block(u, Coefficient::Cos(1)).unwrap_or(&[]);
         let sin = self.block(u, Coefficient::Sin(1)).unwrap_or(&[]);
-        fundamental_db(cos, sin, operating.omega, &self.excitation(operating))
+        let fs = self
+            .system()
+            .forcing
+            .sine_amplitudes(operating.omega, operating.eta, self.dofs());
+        phased_db(cos, sin, operating.omega, &self.excitation(operating), &fs)
     }
 
     fn transmissibility_rms(&self, u: &[f64], operating: &Operating) -> Vec<f64> {

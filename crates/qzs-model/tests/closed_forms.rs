@@ -95,7 +95,7 @@ fn modal_response(
     for mode in 0..6 {
         let v = eigen.eigenvectors.column(mode);
         let participation: f64 = (0..6)
-            .map(|d| v[d] * system.excitation_per_eta[d] * eta / root[d])
+            .map(|d| v[d] * system.forcing.terms[0].per_eta[d] * eta / root[d])
             .sum();
         let denominator = Complex::new(eigen.eigenvalues[mode] - omega * omega, 2.0 * zeta * omega);
         for d in 0..6 {
@@ -133,7 +133,7 @@ fn linear_transmissibility_equals_modal_closed_form_and_the_linear_hb_solution()
         let closed = qzs_model::transmissibility::linear_db(&system, omega, 0.01, None);
         let from_modal: Vec<f64> = modal
             .iter()
-            .zip_eq(&system.excitation_per_eta)
+            .zip_eq(&system.forcing.terms[0].per_eta)
             .map(|(z, f)| {
                 20.0 * ((Complex::new(f * 0.01, 0.0) + omega * omega * z).norm() / (f * 0.01))
                     .log10()

@@ -329,6 +329,7 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
             "--even",
             "the model file's elements are not all odd (a table, a gap, a unilateral spring or even powers): its orbits hold the mean and the even harmonics; add --even",
         ),
+        ResponseError::ForcingHarmonics(e) => CliError::arg("--model-file", e),
         ResponseError::Balance(e) => CliError::arg("--harmonics", e),
         // The balance names its key `samples`: the option is `--samples`.
         ResponseError::Samples(e) => CliError {

@@ -207,6 +207,14 @@ fn has_amplitudes(doc: &Document) -> bool {
             .all(|p| p.amplitude.is_some() && p.peak.is_some())
 }
 
+/// Whether the points carry the absolute motion of a base-excited model file.
+fn has_base(doc: &Document) -> bool {
+    doc.branches
+        .iter()
+        .flat_map(|b| &b.points)
+        .all(|p| p.base.is_some())
+}
+
 fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
     let p = &doc.provenance;
     if p.kinematics != "small" {
@@ -267,16 +275,23 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
     }
     let _ = writeln!(o);
     let amplitudes = has_amplitudes(doc);
+    let base = amplitudes && has_base(doc);
     let _ = writeln!(
         o,
-        "{}",
+        "{}{}",
         match amplitudes {
             true => "DOF   peak amplitude   at Ω        peak max|u|   at Ω",
             false => "DOF   peak T [dB]   at Ω        isolation onset: T < 0 dB for Ω above",
-        }
+        },
+        if base { "  peak |u_abs|/Y   at Ω" } else { "" }
     );
     let mut at_end = false;
-    for &d in dofs {
+    let outputs = (0..doc.outputs.len()).map(|i| doc.dofs.len() + i);
+    let channels: Vec<usize> = match amplitudes {
+        true => dofs.iter().copied().chain(outputs).collect(),
+        false => dofs.to_vec(),
+    };
+    for &d in &channels {
         let peak = |q: Quantity| {
             let (lo, hi) = (
                 p.continuation.from.min(p.continuation.to),
@@ -295,7 +310,7 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
                 };
                 let value = match q {
                     Quantity::Transmissibility => format!("{:.3}", pk.value),
-                    Quantity::Amplitude | Quantity::Displacement => sig(pk.value),
+                    _ => sig(pk.value),
                 };
                 (value, format!("{}{end}", sig(pk.omega)))
             })
@@ -303,12 +318,19 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
         if amplitudes {
             let (a, aw) = peak(Quantity::Amplitude);
             let (u, uw) = peak(Quantity::Displacement);
-            let _ = writeln!(
-                o,
-                "{:<5} {:>14}   {:<10}  {:>11}   {uw}",
-                doc.dofs[d], a, aw, u
-            );
+            let name = doc
+                .dofs
+                .get(d)
+                .unwrap_or_else(|| &doc.outputs[d - doc.dofs.len()]);
+            let line = format!("{name:<5} {a:>14}   {aw:<10}  {u:>11}   {uw}");
             at_end |= aw.ends_with('*') || uw.ends_with('*');
+            if base {
+                let (t, tw) = peak(Quantity::BaseTransmissibility);
+                let _ = writeln!(o, "{line:<53} {t:>14}   {tw}");
+                at_end |= tw.ends_with('*');
+            } else {
+                let _ = writeln!(o, "{line}");
+            }
             continue;
         }
         let (pt, pw) = peak(Quantity::Transmissibility);
@@ -324,7 +346,12 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
     if amplitudes {
         let _ = writeln!(
             o,
-            "(amplitude: of the first harmonic, √(cos1² + sin1²); max|u|: the largest |u| over the period)"
+            "(amplitude: of the first harmonic, √(cos1² + sin1²); max|u|: the largest |u| over the period{})",
+            if base {
+                "; |u_abs|/Y: the first harmonic of the absolute motion u + r y over the base's Y"
+            } else {
+                ""
+            }
         );
     }
     if at_end {

@@ -1,5 +1,6 @@
 //! A validated [`Spec`] as a [`SecondOrderSystem`]: M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇)
-//! = F cos Ωt in the mass-normalised form of [`SecondOrderSystem::from_physical`].
+//! = f_ex(t) in the mass-normalised form of [`SecondOrderSystem::from_physical`], f_ex of
+//! `[forcing]` or `[base]` ([`forcing::physical`]) divided by M.
 //!
 //! The linear matrices become elements too, so that one element balance carries everything: a
 //! symmetric A = K or C is the network Σ_{i<j} (−A_ij)(e_i − e_j)(e_i − e_j)ᵀ + Σ_i (Σ_j A_ij) e_i e_iᵀ,
@@ -9,6 +10,7 @@
 //! monodromy matrix apply).
 
 use super::elements::{ElementLaw, FileLaw};
+use super::forcing;
 use super::spec::{DampingSpec, Spec};
 use super::validate;
 use super::ModelFileError;
@@ -68,13 +70,8 @@ pub fn system(spec: &Spec) -> Result<SecondOrderSystem<FileLaw>, ModelFileError>
         (None, Some(ratios)) => validate::modal_damping(ratios, &masses, &stiffness)?,
         (None, None) => DMatrix::zeros(n, n),
     };
-    let forcing = validate::vector("forcing.cos", &spec.forcing.cos, n)?;
-    if forcing.iter().all(|f| *f == 0.0) {
-        return Err(ModelFileError {
-            key: "forcing.cos".into(),
-            message: "all zero; the response would be zero (give a nonzero amplitude)".into(),
-        });
-    }
+    let forcing = forcing::physical(spec.forcing.as_ref(), spec.base.as_ref(), &masses)?;
+    forcing::outputs(&spec.output, &spec.dofs)?;
     let mut elements = network(&stiffness, false);
     let diagonal_damping = if is_diagonal(&damping) {
         damping.diagonal().iter().copied().collect()
@@ -93,10 +90,13 @@ pub fn system(spec: &Spec) -> Result<SecondOrderSystem<FileLaw>, ModelFileError>
     }
     let elongation = DMatrix::from_fn(elements.len(), n, |i, d| elements[i].0[d]);
     let law = FileLaw::new(elements.into_iter().map(|(_, law)| law).collect());
-    SecondOrderSystem::from_physical(&masses, &diagonal_damping, elongation, &forcing, law).map_err(
-        |e| ModelFileError {
-            key: e.field,
-            message: e.message,
-        },
-    )
+    let cos = forcing.cosine_amplitudes(1.0, 1.0, n);
+    let mut system =
+        SecondOrderSystem::from_physical(&masses, &diagonal_damping, elongation, &cos, law)
+            .map_err(|e| ModelFileError {
+                key: e.field,
+                message: e.message,
+            })?;
+    system.forcing = forcing.divided_by(&masses);
+    Ok(system)
 }

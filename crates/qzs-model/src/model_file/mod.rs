@@ -1,22 +1,26 @@
 //! Model files: any N-DOF forced oscillator M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇) =
-//! F cos Ωt, written in TOML (or JSON with the same keys), validated with one-line errors and
+//! f_ex(t) (a force of any harmonics, or a moving base), written in TOML (or JSON with the same keys), validated with one-line errors and
 //! built into a [`SecondOrderSystem`] (docs/models.md):
 //!
 //! - [`spec`]: the serde form (`deny_unknown_fields`).
 //! - [`elements`]: the element laws (polynomial in s and ṡ, magnet, table, gap, unilateral spring,
 //!   tanh friction) as one [`periodic::law::ForceLaw`].
 //! - [`validate`]: the checks of every key.
+//! - [`forcing`]: `[forcing]`, `[base]` and `[[output]]`: the excitation and the reported
+//!   combinations.
 //! - [`build`]: the system, the linear matrices as element networks.
 //! - [`settings`]: `--set KEY=VALUE`, a numeric value replaced at its TOML path.
 
 pub mod build;
 pub mod elements;
+pub mod forcing;
 pub mod spec;
 pub mod validate;
 
 pub mod settings;
 
 use elements::FileLaw;
+use periodic::layout::HarmonicLayout;
 use periodic::system::SecondOrderSystem;
 pub use settings::Setting;
 use spec::Spec;
@@ -36,7 +40,7 @@ pub struct ModelFileError {
 /// A validated model file and its system.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelFile {
-    spec: Spec,
+    spec: Box<Spec>,
     system: SecondOrderSystem<FileLaw>,
     settings: Vec<Setting>,
 }
@@ -143,7 +147,7 @@ impl ModelFile {
     pub fn from_spec(spec: Spec) -> Result<ModelFile, ModelFileError> {
         let system = build::system(&spec)?;
         Ok(ModelFile {
-            spec,
+            spec: Box::new(spec),
             system,
             settings: Vec::new(),
         })
@@ -172,6 +176,45 @@ impl ModelFile {
     /// The equations of motion (mass-normalised, [`build`]).
     pub fn system(&self) -> &SecondOrderSystem<FileLaw> {
         &self.system
+    }
+
+    /// The base motion and its influence vector r, for a base-excited model.
+    pub fn base(&self) -> Option<(forcing::BaseMotion, &[f64])> {
+        let base = self.spec.base.as_ref()?;
+        base.motion().ok().map(|m| (m, base.influence.as_slice()))
+    }
+
+    /// The `[[output]]` combinations, in the order of the file.
+    pub fn outputs(&self) -> &[spec::OutputSpec] {
+        &self.spec.output
+    }
+
+    /// Checks that a balance over `layout` holds every forcing term: an even harmonic or the
+    /// static load needs the even harmonics, a harmonic above H a higher H.
+    ///
+    /// # Errors
+    /// The key of the first term outside the layout ([`forcing::key_of`]).
+    pub fn check_layout(&self, layout: HarmonicLayout) -> Result<(), ModelFileError> {
+        let Some(c) = self.system.forcing.missing_in(layout) else {
+            return Ok(());
+        };
+        let what = match c.order() {
+            0 => "the static load".to_string(),
+            k => format!("harmonic {k}"),
+        };
+        let message = if layout.odd_only && c.order() % 2 == 0 {
+            format!("{what} is even and the harmonics are odd only; use --even")
+        } else {
+            format!(
+                "{what} is above H = {}; use --harmonics {} or more",
+                layout.max_harmonic,
+                c.order()
+            )
+        };
+        Err(ModelFileError {
+            key: forcing::key_of(self.spec.forcing.as_ref(), c),
+            message,
+        })
     }
 
     /// Whether every element is odd, so that odd harmonics suffice

@@ -1,10 +1,11 @@
 //! The serde form of a model file (TOML, or JSON with the same keys): what is written, before
 //! validation ([`super::validate`]).
 
+pub use super::forcing::{BaseSpec, ForcingSpec, HarmonicSpec, OutputSpec};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// A model file as written: M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇) = F cos Ωt.
+/// A model file as written: M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇) = f_ex(t).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Spec {
@@ -25,8 +26,15 @@ pub struct Spec {
     /// Linear stiffness matrix K (n × n, symmetric); zero when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<Vec<Vec<f64>>>,
-    /// The harmonic forcing.
-    pub forcing: ForcingSpec,
+    /// The forcing f_ex (static load, harmonics, a power of Ω); or `base`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forcing: Option<ForcingSpec>,
+    /// A moving base (the coordinates relative to it); or `forcing`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<BaseSpec>,
+    /// Linear combinations of the DOFs reported like DOFs.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub output: Vec<OutputSpec>,
     /// Nonlinear elements, each along a direction w with force f(s, ṡ), s = w·u.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub nonlinear: Vec<ElementSpec>,
@@ -46,14 +54,6 @@ pub enum DampingSpec {
         /// [α, β], both finite and ≥ 0.
         rayleigh: [f64; 2],
     },
-}
-
-/// The forcing F cos Ωt.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ForcingSpec {
-    /// F, one amplitude per DOF.
-    pub cos: Vec<f64>,
 }
 
 /// One term c s^p ṡ^q of a polynomial element in the elongation s and its rate ṡ.

@@ -1,9 +1,13 @@
 //! The amplitudes of a model file's orbits, per DOF, from the balance coefficients of each point
 //! of a document: the first-harmonic amplitude A₁ = √(a₁² + b₁²) and the peak max_θ |u(θ)| of
 //! u(θ) = c₀ + Σ_k (a_k cos kθ + b_k sin kθ) over one period. Both are even in the state, so a
-//! forcing of the other sign (whose orbit is −u) gives the same values.
+//! forcing of the other sign (whose orbit is −u) gives the same values. The same for each
+//! `[[output]]` (a combination w·u of the DOFs) and, with a moving base, for the absolute motion
+//! u + r y with its displacement transmissibility.
 
-use super::document::Document;
+use super::document::{BaseResponseDoc, Document};
+use crate::model_file::forcing::BaseMotion;
+use crate::model_file::spec::Spec;
 use periodic::layout::Coefficient;
 
 /// Phases per period and per harmonic of the grid the peak is searched on before refinement.
@@ -91,17 +95,86 @@ pub fn peak(coefficients: &[Coefficient], state: &[Vec<f64>]) -> Vec<f64> {
         .collect()
 }
 
-/// Fills `amplitude` and `peak` of every point and special point of `doc` whose balance holds
-/// `coefficients` (the blocks of `doc.coefficients`).
+/// The channels of a model file's orbit: its DOFs, then each `[[output]]` Σ_d w_d u_d.
+struct Channels {
+    /// Per output, its weights w.
+    weights: Vec<Vec<f64>>,
+    /// Per channel, its influence r (w·r for an output) and the base motion, for a base.
+    base: Option<(Vec<f64>, BaseMotion)>,
+}
+
+impl Channels {
+    fn of(spec: &Spec) -> Self {
+        let weights: Vec<Vec<f64>> = spec.output.iter().map(|o| o.weights.clone()).collect();
+        let base = spec.base.as_ref().and_then(|b| {
+            let motion = b.motion().ok()?;
+            let dot = |w: &Vec<f64>| w.iter().zip(&b.influence).map(|(w, r)| w * r).sum();
+            let influence = b.influence.iter().copied().chain(weights.iter().map(dot));
+            Some((influence.collect(), motion))
+        });
+        Channels { weights, base }
+    }
+
+    /// The coefficient blocks of the channels from those of the DOFs.
+    fn state(&self, state: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        state
+            .iter()
+            .map(|block| {
+                let outputs = self
+                    .weights
+                    .iter()
+                    .map(|w| w.iter().zip(block).map(|(w, u)| w * u).sum::<f64>());
+                block.iter().copied().chain(outputs).collect()
+            })
+            .collect()
+    }
+
+    /// The absolute motion u + r y of the channels at Ω, y = y_c cos Ωt.
+    fn base_response(
+        &self,
+        coefficients: &[Coefficient],
+        channels: &[Vec<f64>],
+        omega: f64,
+    ) -> Option<BaseResponseDoc> {
+        let (influence, motion) = self.base.as_ref()?;
+        let y = motion.cos_at(omega);
+        let mut absolute = channels.to_vec();
+        let cos = coefficients
+            .iter()
+            .position(|c| *c == Coefficient::Cos(1))?;
+        for (u, r) in absolute[cos].iter_mut().zip(influence) {
+            *u += r * y;
+        }
+        let absolute_amplitude = first_harmonic(coefficients, &absolute);
+        Some(BaseResponseDoc {
+            transmissibility: absolute_amplitude.iter().map(|a| a / y.abs()).collect(),
+            absolute_peak: peak(coefficients, &absolute),
+            absolute_amplitude,
+        })
+    }
+}
+
+/// Fills `amplitude`, `peak` and, for a base-excited model, `base` of every point and special
+/// point of `doc` whose balance holds `coefficients` (the blocks of `doc.coefficients`), and the
+/// names of the model file's `[[output]]`s, which follow the DOFs.
 pub fn add_amplitudes(doc: &mut Document, coefficients: &[Coefficient]) {
+    let Some(spec) = doc.provenance.model_file.as_ref() else {
+        return;
+    };
+    let channels = Channels::of(spec);
+    doc.outputs = spec.output.iter().map(|o| o.name.clone()).collect();
     for b in &mut doc.branches {
         for p in &mut b.points {
-            p.amplitude = Some(first_harmonic(coefficients, &p.state));
-            p.peak = Some(peak(coefficients, &p.state));
+            let state = channels.state(&p.state);
+            p.amplitude = Some(first_harmonic(coefficients, &state));
+            p.peak = Some(peak(coefficients, &state));
+            p.base = channels.base_response(coefficients, &state, p.omega);
         }
         for s in &mut b.special_points {
-            s.amplitude = Some(first_harmonic(coefficients, &s.state));
-            s.peak = Some(peak(coefficients, &s.state));
+            let state = channels.state(&s.state);
+            s.amplitude = Some(first_harmonic(coefficients, &state));
+            s.peak = Some(peak(coefficients, &state));
+            s.base = channels.base_response(coefficients, &state, s.omega);
         }
     }
 }

@@ -44,6 +44,10 @@ pub struct Document {
     pub provenance: Provenance,
     /// DOF names, the order of every per-DOF array.
     pub dofs: Vec<String>,
+    /// With a model file's `[[output]]`s: their names, which follow the DOFs in `amplitude`,
+    /// `peak` and `base` of every point.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub outputs: Vec<String>,
     /// Names of the harmonic-balance coefficient blocks (`cos1`, `sin1`, …), the order of `state`.
     pub coefficients: Vec<String>,
     /// Traced branches.
@@ -668,6 +672,9 @@ pub struct PointDoc {
     /// With a model file: max over the period of |u| per DOF; absent for the built-in models.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub peak: Option<Vec<f64>>,
+    /// With a base-excited model file: the motion relative to the ground.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<BaseResponseDoc>,
     /// Stability label.
     pub stability: Stability,
     /// Floquet multipliers, when computed.
@@ -679,6 +686,20 @@ pub struct PointDoc {
     pub newton_iterations: usize,
     /// ∞-norm of the residual (null if not finite).
     pub residual_norm: Option<f64>,
+}
+
+/// The absolute motion u_abs = u + r y of a base-excited model file's orbit (y the base
+/// displacement, r the influence vector), per DOF and then per output (an output's r is w·r).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseResponseDoc {
+    /// The first-harmonic amplitude of u_abs.
+    pub absolute_amplitude: Vec<f64>,
+    /// max over the period of |u_abs|.
+    pub absolute_peak: Vec<f64>,
+    /// The displacement transmissibility |u_abs,1| / Y (first harmonic; Y = A/Ω² for an
+    /// acceleration base).
+    pub transmissibility: Vec<f64>,
 }
 
 /// Type of a special point.
@@ -735,6 +756,9 @@ pub struct SpecialDoc {
     /// With a model file: max over the period of |u| per DOF at the point.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub peak: Option<Vec<f64>>,
+    /// With a base-excited model file: the motion relative to the ground at the point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<BaseResponseDoc>,
     /// It lies between `points[after_point]` and `points[after_point + 1]`.
     pub after_point: usize,
     /// Error bound on Ω from the locator (null if not finite).
@@ -943,6 +967,7 @@ mod tests {
             t_db: vec![t, t - 1.0],
             amplitude: None,
             peak: None,
+            base: None,
             stability: Stability::Unknown,
             floquet: None,
             ds: 0.01,
@@ -990,6 +1015,7 @@ mod tests {
                 settings: Settings::default(),
             },
             dofs: vec!["Fx".into(), "Fy".into()],
+            outputs: Vec::new(),
             coefficients: vec!["cos1".into(), "sin1".into()],
             branches: vec![BranchDoc {
                 id: 0,
@@ -1011,6 +1037,7 @@ mod tests {
                     t_db: vec![0.0, -1.0],
                     amplitude: None,
                     peak: None,
+                    base: None,
                     after_point: 1,
                     accuracy: Some(1e-12),
                     converged: true,

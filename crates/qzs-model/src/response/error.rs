@@ -28,6 +28,9 @@ pub enum ResponseError {
     /// harmonics only: its orbits hold the mean and the even harmonics.
     #[error("even: the model file's elements are not all odd (a table, a gap, a unilateral spring or even powers), so its orbits hold the mean and the even harmonics; set `even`")]
     NotOdd,
+    /// A model file's forcing term that the harmonics asked for do not hold.
+    #[error("{0}")]
+    ForcingHarmonics(crate::model_file::ModelFileError),
     /// A request field that only the hexapod model has (`kinematics` exact, `linear_counterpart`).
     #[error("{field}: only for the hexapod model")]
     HexapodOnly {

@@ -238,7 +238,8 @@ impl TraceRequest {
     /// The first field outside its domain: [`ResponseError::Frequency`],
     /// [`ResponseError::EmptyRange`], [`ResponseError::ExactKinematicsOdd`],
     /// [`ResponseError::HexapodOnly`], [`ResponseError::NotOdd`] (a model file with elements that
-    /// are not odd and odd harmonics only).
+    /// are not odd and odd harmonics only), [`ResponseError::ForcingHarmonics`] (a model file's
+    /// forcing term outside the harmonics).
     pub fn validate(&self) -> Result<(), ResponseError> {
         check_range(self.from, self.to)?;
         let exact = self.kinematics == StrutKinematics::Exact;
@@ -246,6 +247,17 @@ impl TraceRequest {
             if !self.even && !model.is_odd() {
                 return Err(ResponseError::NotOdd);
             }
+            let max_harmonic = match self.harmonics {
+                Harmonics::Fixed(h) => h,
+                Harmonics::Auto { max, .. } => max,
+            };
+            let layout = HarmonicLayout {
+                max_harmonic,
+                odd_only: !self.even,
+            };
+            model
+                .check_layout(layout)
+                .map_err(ResponseError::ForcingHarmonics)?;
         }
         match self.model {
             Model::Hexapod { .. } if exact && !self.even => Err(ResponseError::ExactKinematicsOdd),

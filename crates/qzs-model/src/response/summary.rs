@@ -3,7 +3,7 @@
 //! the model's one rule ([`crate::stability::leaving()`]). The CLI prints them.
 
 use super::document::{
-    BranchDoc, BranchKind, Document, PointDoc, SpecialDoc, SpecialType, Stability,
+    BaseResponseDoc, BranchDoc, BranchKind, Document, PointDoc, SpecialDoc, SpecialType, Stability,
 };
 use crate::stability::{leaving, sweep_end, Leaving};
 use crate::time_domain::Direction;
@@ -17,6 +17,8 @@ pub enum Quantity {
     Amplitude,
     /// A model file's max over the period of |u|, `peak`.
     Displacement,
+    /// A base-excited model file's displacement transmissibility, `base.transmissibility`.
+    BaseTransmissibility,
 }
 
 impl Quantity {
@@ -26,20 +28,22 @@ impl Quantity {
         t_db: &'a [f64],
         amplitude: &'a Option<Vec<f64>>,
         peak: &'a Option<Vec<f64>>,
+        base: &'a Option<BaseResponseDoc>,
     ) -> &'a [f64] {
         match self {
             Quantity::Transmissibility => t_db,
             Quantity::Amplitude => amplitude.as_deref().unwrap_or_default(),
             Quantity::Displacement => peak.as_deref().unwrap_or_default(),
+            Quantity::BaseTransmissibility => base.as_ref().map_or(&[], |b| &b.transmissibility),
         }
     }
 
     fn point(self, p: &PointDoc) -> &[f64] {
-        self.of(&p.t_db, &p.amplitude, &p.peak)
+        self.of(&p.t_db, &p.amplitude, &p.peak, &p.base)
     }
 
     fn special(self, s: &SpecialDoc) -> &[f64] {
-        self.of(&s.t_db, &s.amplitude, &s.peak)
+        self.of(&s.t_db, &s.amplitude, &s.peak, &s.base)
     }
 }
 

@@ -174,6 +174,7 @@ impl SweepRequest {
                 Settings::default(),
             ),
             dofs: self.model.dof_names(),
+            outputs: Vec::new(),
             coefficients: Vec::new(),
             branches: Vec::new(),
             linear_counterpart: None,

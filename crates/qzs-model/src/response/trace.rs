@@ -224,6 +224,7 @@ fn special_doc<K>(
         t_db: hb.transmissibility(&at.x, &hb.operating_at(at.lambda)),
         amplitude: None,
         peak: None,
+        base: None,
         after_point: at.after_point.min(last),
         accuracy: finite(at.accuracy),
         converged: matches!(at.status, IterStatus::Converged | IterStatus::RoundOff),
@@ -248,6 +249,7 @@ pub(super) fn branch_doc(
             t_db: t(&p.x, p.lambda),
             amplitude: None,
             peak: None,
+            base: None,
             stability: p
                 .floquet
                 .as_ref()
@@ -652,6 +654,7 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         schema_version: SCHEMA_VERSION,
         provenance: model.provenance(&request.overrides, (from, to), layout, settings.clone()),
         dofs: names.clone(),
+        outputs: Vec::new(),
         coefficients: layout
             .coefficients()
             .into_iter()

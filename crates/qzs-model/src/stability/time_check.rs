@@ -66,11 +66,10 @@ pub fn integrate(
     let dynamics = Dynamics::new(system);
     let mut integrator = Integrator::new(&dynamics, u, v);
     integrator.set_steps(steps);
-    let h = TAU / omega / steps as f64;
     for p in 0..periods {
         for s in 0..steps {
             observe(p, s, integrator.u(), integrator.v());
-            integrator.step(&dynamics, h, s);
+            integrator.step(&dynamics, omega, s);
         }
     }
     observe(periods, 0, integrator.u(), integrator.v());

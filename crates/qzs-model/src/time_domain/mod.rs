@@ -350,7 +350,6 @@ fn validate_system(system: &SecondOrderSystem<StrutLaw>) -> Result<(), SweepErro
     let lengths = [
         ("system.scaling", system.scaling.len()),
         ("system.zeta", system.zeta.len()),
-        ("system.excitation_per_eta", system.excitation_per_eta.len()),
     ];
     for (field, len) in lengths {
         if len != n {
@@ -370,11 +369,7 @@ fn validate_system(system: &SecondOrderSystem<StrutLaw>) -> Result<(), SweepErro
         ));
     }
     for d in 0..n {
-        let (s, z, f) = (
-            system.scaling[d],
-            system.zeta[d],
-            system.excitation_per_eta[d],
-        );
+        let (s, z) = (system.scaling[d], system.zeta[d]);
         if !(s.is_finite() && s > 0.0) {
             return Err(invalid(
                 format!("system.scaling[{d}]"),
@@ -387,19 +382,30 @@ fn validate_system(system: &SecondOrderSystem<StrutLaw>) -> Result<(), SweepErro
                 format!("{z} is not allowed; must be finite and >= 0"),
             ));
         }
-        if !f.is_finite() {
+    }
+    for (t, term) in system.forcing.terms.iter().enumerate() {
+        if term.per_eta.len() != n {
             return Err(invalid(
-                format!("system.excitation_per_eta[{d}]"),
-                format!("{f} is not allowed; must be finite"),
+                format!("system.forcing.terms[{t}]"),
+                format!(
+                    "has {} entries; must have one per DOF ({n})",
+                    term.per_eta.len()
+                ),
+            ));
+        }
+        if let Some(d) = term.per_eta.iter().position(|f| !f.is_finite()) {
+            return Err(invalid(
+                format!("system.forcing.terms[{t}][{d}]"),
+                format!("{} is not allowed; must be finite", term.per_eta[d]),
             ));
         }
     }
-    // Eq. 17 divides by the forcing: an unforced DOF is referred to the largest
+    // Eq. 17 divides by the cos Ωt̄ forcing: an unforced DOF is referred to the largest
     // (transmissibility::references), so one DOF at least must be forced.
-    if system.excitation_per_eta.iter().all(|f| *f == 0.0) {
+    if system.excitation().iter().all(|f| *f == 0.0) {
         return Err(invalid(
-            "system.excitation_per_eta",
-            "all zero is not allowed; at least one DOF must be forced (Eq. 17 divides by it)",
+            "system.forcing",
+            "no cos Ωt forcing; at least one DOF must be forced by cos Ωt (Eq. 17 divides by it)",
         ));
     }
     Ok(())
@@ -708,7 +714,7 @@ impl<'a> Run<'a> {
         let m = &self.moments;
         let periods = m.periods as f64;
         // A DOF without forcing is referred to the largest forcing (as the balance's T).
-        let references = crate::transmissibility::references(&self.dynamics.excitation);
+        let references = crate::transmissibility::references(&self.dynamics.excitation(omega));
         let excitation = references.iter().map(|f| f.abs());
         let (t_ns_db, fundamental_db) = excitation
             .enumerate()
