@@ -1095,3 +1095,157 @@ fn nlvib_example_03_turns_where_nlvib_does_at_the_grazing_point() {
         "x2 amplitude {amplitude} vs NLvib's {want_amplitude}"
     );
 }
+
+/// x'' + 2ζx' + x = −ÿ for the motion x relative to a base y: the absolute motion's first
+/// harmonic over Y is |T| = √((1 + (2ζr)²) / ((1 − r²)² + (2ζr)²)) at r = Ω (exact at H = 1 for a
+/// linear system), whether the base is given by its displacement Y or its acceleration A (Y =
+/// A/Ω²); `t_db` is then 20 log10 |T| (the transmitted force is the absolute acceleration's).
+#[test]
+fn a_base_excited_linear_oscillator_has_the_closed_form_transmissibility() {
+    let dir = tempfile::tempdir().unwrap();
+    let zeta: f64 = 0.05;
+    for (name, motion) in [
+        ("y.toml", "displacement = 0.01"),
+        ("a.toml", "acceleration = 0.3"),
+    ] {
+        let text = format!(
+            "name = \"base SDOF\"\ndofs = [\"x\"]\nmass = [[2.0]]\ndamping = [[{}]]\nstiffness = [[2.0]]\n[base]\n{motion}\ninfluence = [1.0]\n",
+            2.0 * 2.0 * zeta
+        );
+        std::fs::write(dir.path().join(name), text).unwrap();
+        ok_in(
+            dir.path(),
+            &[
+                "trace",
+                "--model-file",
+                name,
+                "--from",
+                "0.2",
+                "--to",
+                "3",
+                "--out",
+                "o.json",
+            ],
+        );
+        let doc = json(&dir.path().join("o.json"));
+        let points = doc["branches"][0]["points"].as_array().unwrap();
+        assert!(points.len() > 30, "{}", points.len());
+        for p in points {
+            let r = f(&p["omega"]);
+            let q = (2.0 * zeta * r).powi(2);
+            let t = ((1.0 + q) / ((1.0 - r * r).powi(2) + q)).sqrt();
+            let got = f(&p["base"]["transmissibility"][0]);
+            assert!((got - t).abs() < 1e-12 * t, "{name} r = {r}: {got} vs {t}");
+            let db = f(&p["t_db"][0]);
+            assert!(
+                (db - 20.0 * t.log10()).abs() < 1e-10,
+                "{name} r = {r}: {db} dB"
+            );
+        }
+    }
+}
+
+/// An `[[output]]` x1 − x2 of the chain: its amplitude is √((a₁ − a₂)² + (b₁ − b₂)²) of the first
+/// harmonic of the DOFs, after the DOFs' in `amplitude`, and its peak is at least that.
+#[test]
+fn an_output_reports_the_amplitude_of_its_combination() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!("{GOOD}[[output]]\nname = \"stretch\"\nweights = [1.0, -1.0]\n");
+    std::fs::write(dir.path().join("o.toml"), text).unwrap();
+    let summary = ok_in(
+        dir.path(),
+        &[
+            "trace",
+            "--model-file",
+            "o.toml",
+            "--from",
+            "0.5",
+            "--to",
+            "2",
+            "--out",
+            "o.json",
+        ],
+    );
+    assert!(
+        summary.lines().any(|l| l.starts_with("stretch ")),
+        "{summary}"
+    );
+    let doc = json(&dir.path().join("o.json"));
+    assert_eq!(doc["outputs"], serde_json::json!(["stretch"]));
+    for p in doc["branches"][0]["points"].as_array().unwrap() {
+        let (a, b) = (&p["state"][0], &p["state"][1]);
+        let expected = (f(&a[0]) - f(&a[1])).hypot(f(&b[0]) - f(&b[1]));
+        let amplitude = f(&p["amplitude"][2]);
+        assert!(
+            (amplitude - expected).abs() <= 1e-15 * expected.max(1.0),
+            "{amplitude} vs {expected}"
+        );
+        assert!(f(&p["peak"][2]) >= amplitude * (1.0 - 1e-12));
+    }
+}
+
+#[test]
+fn bad_forcing_base_and_output_keys_get_one_line_errors_naming_the_key() {
+    let base = |body: &str| GOOD.replace("[forcing]\ncos = [0.1, 0.0]", &format!("[base]\n{body}"));
+    let forcing = |body: &str| GOOD.replace("cos = [0.1, 0.0]", body);
+    let cases = [
+        (
+            base("displacement = 0.1\ninfluence = [1.0]"),
+            "base.influence: 1 entries; must be 2",
+        ),
+        (
+            base("displacement = 0.1\nacceleration = 1.0\ninfluence = [1.0, 1.0]"),
+            "base.displacement, base.acceleration: both given",
+        ),
+        (
+            base("velocity = 0.1\ninfluence = [1.0, 1.0]"),
+            "unknown field `velocity`",
+        ),
+        (
+            base("acceleration = inf\ninfluence = [1.0, 1.0]"),
+            "base.acceleration: inf is not allowed; must be finite and nonzero",
+        ),
+        (
+            forcing("sin = [nan, 0.0]"),
+            "forcing.sin[0]: NaN is not allowed; must be finite",
+        ),
+        (
+            forcing("static = [0.1]"),
+            "forcing.static: 1 entries; must be 2",
+        ),
+        (
+            forcing("cos = [0.1, 0.0]\nomega_power = 9"),
+            "forcing.omega_power: 9 is not allowed; must be 0 to 4",
+        ),
+        (
+            forcing("cos = [0.1, 0.0]\n[[forcing.harmonic]]\nk = 2\nsin = [0.1, 0.0]"),
+            "forcing.harmonic[0].k: harmonic 2 is even and the harmonics are odd only; use --even",
+        ),
+        (
+            forcing("cos = [0.1, 0.0]\n[[forcing.harmonic]]\nk = 3\ncos = [0.1, 0.0]"),
+            "forcing.harmonic[0].k: harmonic 3 is above H = 1; use --harmonics 3 or more",
+        ),
+        (
+            forcing("cos = [0.1, 0.0]\n[[forcing.harmonic]]\nk = 3\ntan = [0.1, 0.0]"),
+            "unknown field `tan`",
+        ),
+        (
+            GOOD.replace(
+                "[forcing]\ncos = [0.1, 0.0]",
+                "[forcing]\ncos = [0.1, 0.0]\n[base]\ndisplacement = 0.1\ninfluence = [1.0, 1.0]",
+            ),
+            "forcing, base: both given",
+        ),
+        (
+            format!("{GOOD}[[output]]\nname = \"x1\"\nweights = [1.0, 0.0]\n"),
+            "output[0].name: `x1` is a DOF's name",
+        ),
+        (
+            format!("{GOOD}[[output]]\nname = \"tip\"\nweights = [1.0]\n"),
+            "output[0].weights: 1 entries; must be 2",
+        ),
+    ];
+    for (text, names) in &cases {
+        rejects(text, names);
+    }
+}

@@ -7,8 +7,9 @@ use continuation::Problem;
 use nalgebra::{DMatrix, DVector};
 use periodic::balance::faer_view;
 use periodic::balance::{HarmonicBalance, HbParameter, Operating};
+use periodic::forcing::{Forcing, ForcingTerm};
 use periodic::law::ForceLaw;
-use periodic::layout::HarmonicLayout;
+use periodic::layout::{Coefficient, HarmonicLayout};
 use qzs_model::params::Params;
 use qzs_model::platform::platform;
 use qzs_model::strut::{MagnetGeometry, MagnetStrut, StrutLaw};
@@ -198,4 +199,42 @@ fn problem_trait_jacobian_matches_the_active_parameter() {
     for i in 0..n {
         assert!((jl[i] - (rp[i] - rm[i]) / 2e-7).abs() < 1e-8);
     }
+}
+
+/// A static load, cos Ωt, sin 2Ωt and cos 3Ωt, all scaled by η Ω²: ∂R/∂Ω holds 2ηΩ F and ∂R/∂η
+/// Ω² F in every driven coefficient's rows, against central differences.
+#[test]
+fn hb_parameter_derivatives_hold_for_a_multi_harmonic_omega_power_forcing() {
+    let mut rng = Lcg(11);
+    let params = Params::paper();
+    let mut system = platform(&params);
+    let term = |coefficient, scale: f64| ForcingTerm {
+        coefficient,
+        per_eta: (0..6).map(|d| scale * (1.0 + d as f64)).collect(),
+    };
+    system.forcing = Forcing {
+        terms: vec![
+            term(Coefficient::Constant, 0.02),
+            term(Coefficient::Cos(1), 0.1),
+            term(Coefficient::Sin(2), -0.05),
+            term(Coefficient::Cos(3), 0.03),
+        ],
+        omega_power: 2,
+    };
+    let layout = HarmonicLayout {
+        max_harmonic: 3,
+        odd_only: false,
+    };
+    let hb = HarmonicBalance::new(system, layout).unwrap();
+    let u = rng.vector(hb.dim(), 0.1);
+    check_hb_jacobians(
+        &hb,
+        &u,
+        &Operating {
+            omega: 1.3,
+            zeta: None,
+            eta: 0.7,
+            gamma: params.gamma(),
+        },
+    );
 }
