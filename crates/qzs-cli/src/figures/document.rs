@@ -1,5 +1,6 @@
 //! A trace or sweep [`Document`] as a [`Figure`]: one panel per DOF with a log Ω axis and a dB
-//! axis, the branches split by stability (each branch in its colour: main, each isola, each
+//! axis (T of Eq. 16; a base-excited model file's displacement transmissibility; a model file's
+//! first-harmonic amplitude on a linear axis instead, [`Quantity`]), the branches split by stability (each branch in its colour: main, each isola, each
 //! connected branch), the linear counterpart, the time-domain sweeps (up: hollow circles, down:
 //! dots, points that are not period-1: squares), fold and bifurcation markers, one legend, and a
 //! detail panel per DOF over the fold band when the branches fold.
@@ -7,27 +8,80 @@
 use super::panels;
 use super::styles::{self, class_of, Vertex};
 use crate::plot::{Axis, Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
-use qzs_model::response::document::{BranchDoc, BranchKind, Document, SpecialType, Stability};
+use qzs_model::response::document::{
+    BaseResponseDoc, BranchDoc, BranchKind, Document, SpecialType, Stability,
+};
 use qzs_model::time_domain::{Direction, Status, SweepPoint};
 
 /// Cell of one panel, pixels.
 const CELL: (u32, u32) = (500, 360);
 
+/// What the panels plot of each point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Quantity {
+    /// T in dB (Eq. 16), `t_db`: the built-in models.
+    ForceDb,
+    /// A model file's first-harmonic amplitude, `amplitude`.
+    Amplitude,
+    /// A base-excited model file's displacement transmissibility in dB, 20 log10 of
+    /// `base.transmissibility`.
+    BaseDb,
+}
+
+impl Quantity {
+    /// The base transmissibility when every point has it, else the amplitude when every point
+    /// has it, else T.
+    fn of(doc: &Document) -> Self {
+        let points = || doc.branches.iter().flat_map(|b| &b.points);
+        if doc.branches.is_empty() {
+            Quantity::ForceDb
+        } else if points().all(|p| p.base.is_some()) {
+            Quantity::BaseDb
+        } else if points().all(|p| p.amplitude.is_some()) {
+            Quantity::Amplitude
+        } else {
+            Quantity::ForceDb
+        }
+    }
+
+    /// The value for DOF `d` from a point's or special point's fields.
+    fn value(
+        self,
+        d: usize,
+        t_db: &[f64],
+        amplitude: &Option<Vec<f64>>,
+        base: &Option<BaseResponseDoc>,
+    ) -> f64 {
+        let at = |v: Option<&Vec<f64>>| v.and_then(|v| v.get(d).copied()).unwrap_or(f64::NAN);
+        match self {
+            Quantity::ForceDb => t_db[d],
+            Quantity::Amplitude => at(amplitude.as_ref()),
+            Quantity::BaseDb => 20.0 * at(base.as_ref().map(|b| &b.transmissibility)).log10(),
+        }
+    }
+
+    /// Whether the axis is in dB (with the 0 dB line, and the time-domain T beside it).
+    fn is_db(self) -> bool {
+        self != Quantity::Amplitude
+    }
+}
+
 /// Vertices of branch `b` for DOF `d`: points, with located bifurcations in between.
 fn vertices(doc: &Document, b: usize, d: usize) -> Vec<Vertex> {
     let branch = &doc.branches[b];
+    let q = Quantity::of(doc);
     let mut out = Vec::with_capacity(branch.points.len() + branch.special_points.len());
     for (i, p) in branch.points.iter().enumerate() {
         out.push(Vertex {
             x: p.omega,
-            y: p.t_db[d],
+            y: q.value(d, &p.t_db, &p.amplitude, &p.base),
             class: Some(class_of(p.stability)),
         });
         for s in branch.special_points.iter().filter(|s| s.after_point == i) {
             if s.kind.is_bifurcation() {
                 out.push(Vertex {
                     x: s.omega,
-                    y: s.t_db[d],
+                    y: q.value(d, &s.t_db, &s.amplitude, &s.base),
                     class: None,
                 });
             }
@@ -81,17 +135,23 @@ pub(super) fn db_range(doc: &Document, d: usize, linear: bool) -> (f64, f64) {
             hi = hi.max(v);
         }
     };
+    let q = Quantity::of(doc);
     doc.branches
         .iter()
         .flat_map(|b| &b.points)
-        .for_each(|p| take(p.t_db[d]));
-    sweep_points(doc).for_each(|p| take(p.t_ns_db[d]));
+        .for_each(|p| take(q.value(d, &p.t_db, &p.amplitude, &p.base)));
+    if q.is_db() {
+        sweep_points(doc).for_each(|p| take(p.t_ns_db[d]));
+    }
     if linear {
         if let Some(l) = &doc.linear_counterpart {
             l.t_db.iter().for_each(|t| take(t[d]));
         }
     }
-    let pad = (0.06 * (hi - lo)).max(1.0);
+    let pad = match q.is_db() {
+        true => (0.06 * (hi - lo)).max(1.0),
+        false => 0.06 * (hi - lo).max(f64::MIN_POSITIVE),
+    };
     (lo - pad, hi + pad)
 }
 
@@ -204,7 +264,9 @@ fn panel(
         layers.extend(runs);
     }
     class_entries(drawn, computed, legend);
-    for sweep in doc.time_domain.iter().flat_map(|t| &t.sweeps) {
+    let q = Quantity::of(doc);
+    let sweeps = doc.time_domain.iter().filter(|_| q.is_db());
+    for sweep in sweeps.flat_map(|t| &t.sweeps) {
         let k = match sweep.direction {
             Direction::Up => 0,
             Direction::Down => 1,
@@ -233,15 +295,25 @@ fn panel(
             .branches
             .iter()
             .flat_map(|b| &b.special_points)
-            .filter(|s| s.kind == kind && s.t_db[d].is_finite())
-            .map(|s| (s.omega, s.t_db[d]))
+            .filter(|s| s.kind == kind)
+            .map(|s| (s.omega, q.value(d, &s.t_db, &s.amplitude, &s.base)))
+            .filter(|(_, y)| y.is_finite())
             .collect();
         panels::add_markers(&mut layers, legend, (marker, colour), points, text.into());
     }
+    let name = doc
+        .dofs
+        .get(d)
+        .unwrap_or_else(|| &doc.outputs[d - doc.dofs.len()]);
+    let (title, y_label) = match q {
+        Quantity::ForceDb => (format!("T({name})"), "T [dB]"),
+        Quantity::Amplitude => (format!("amplitude({name})"), "first-harmonic amplitude"),
+        Quantity::BaseDb => (format!("|u_abs|/Y({name})"), "|u_abs|/Y [dB]"),
+    };
     Panel {
-        title: format!("T({})", doc.dofs[d]),
+        title,
         x_label: "Ω".into(),
-        y_label: "T [dB]".into(),
+        y_label: y_label.into(),
         x: Axis {
             scale: Scale::Log,
             range: omega,
@@ -250,7 +322,7 @@ fn panel(
             scale: Scale::Linear,
             range: db_range(doc, d, linear),
         },
-        zero_line: true,
+        zero_line: q.is_db(),
         band: fold_band(doc),
         layers,
     }
@@ -260,10 +332,16 @@ fn panel(
 /// document holds harmonic-balance branches (a time-domain sweep involves no balance).
 pub(super) fn title(doc: &Document) -> String {
     let p = &doc.provenance;
-    let what = match (p.strut_model.is_some(), doc.branches.is_empty()) {
-        (true, _) => "Force transmissibility",
-        (false, false) => "Force/moment transmissibility",
-        (false, true) => "Force/moment transmissibility, time domain (Eq. 17)",
+    let what = match (
+        p.strut_model.is_some(),
+        doc.branches.is_empty(),
+        Quantity::of(doc),
+    ) {
+        (_, false, Quantity::Amplitude) => "First-harmonic amplitude",
+        (_, false, Quantity::BaseDb) => "Displacement transmissibility",
+        (true, _, _) => "Force transmissibility",
+        (false, false, _) => "Force/moment transmissibility",
+        (false, true, _) => "Force/moment transmissibility, time domain (Eq. 17)",
     };
     let model = crate::output::format::model_phrase(p);
     if doc.branches.is_empty() {
@@ -277,13 +355,19 @@ pub(super) fn title(doc: &Document) -> String {
 }
 
 impl Figure {
-    /// The plot of `dofs` (indices into `doc.dofs`) of a trace or sweep document; `linear` adds
-    /// the linear counterpart when the document holds it. Where the branches fold, a detail panel
-    /// per DOF zooms on the fold band ([`panels::with_details`]).
+    /// The plot of `dofs` (indices into `doc.dofs`) of a trace or sweep document, and of a model
+    /// file's outputs after them; `linear` adds the linear counterpart when the document holds
+    /// it. Where the branches fold, a detail panel per DOF zooms on the fold band
+    /// ([`panels::with_details`]).
     pub fn of_document(doc: &Document, dofs: &[usize], linear: bool) -> Figure {
         let omega = omega_range(doc, linear);
         let mut legend = Vec::new();
-        let panels = dofs
+        let outputs = match Quantity::of(doc) {
+            Quantity::ForceDb => 0..0,
+            _ => doc.dofs.len()..doc.dofs.len() + doc.outputs.len(),
+        };
+        let channels: Vec<usize> = dofs.iter().copied().chain(outputs).collect();
+        let panels = channels
             .iter()
             .map(|&d| panel(doc, d, omega, linear, &mut legend))
             .collect();
@@ -291,7 +375,7 @@ impl Figure {
             title: title(doc),
             cell: CELL,
             panels,
-            columns: panels::grid(dofs.len()).1,
+            columns: panels::grid(channels.len()).1,
             legend,
         })
     }
