@@ -1249,3 +1249,49 @@ fn bad_forcing_base_and_output_keys_get_one_line_errors_naming_the_key() {
         rejects(text, names);
     }
 }
+
+/// The plot of a base-excited model shows the displacement transmissibility, a panel per DOF and
+/// per output; without a base it shows the first-harmonic amplitude.
+#[test]
+fn plots_show_the_base_transmissibility_or_the_amplitude() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = "[[output]]\nname = \"twice\"\nweights = [2.0]\n";
+    let sdof =
+        "name = \"sdof\"\ndofs = [\"x\"]\nmass = [[1.0]]\ndamping = [[0.1]]\nstiffness = [[1.0]]\n";
+    for (name, excitation, title) in [
+        (
+            "b.toml",
+            "[base]\ndisplacement = 0.01\ninfluence = [1.0]\n",
+            "Displacement transmissibility",
+        ),
+        (
+            "f.toml",
+            "[forcing]\ncos = [0.01]\n",
+            "First-harmonic amplitude",
+        ),
+    ] {
+        std::fs::write(dir.path().join(name), format!("{sdof}{excitation}{output}")).unwrap();
+        ok_in(
+            dir.path(),
+            &[
+                "trace",
+                "--model-file",
+                name,
+                "--from",
+                "0.2",
+                "--to",
+                "3",
+                "--plot",
+                "p.svg",
+            ],
+        );
+        let svg = std::fs::read_to_string(dir.path().join("p.svg")).unwrap();
+        let plot = readable(&svg);
+        assert_eq!(plot.panels, (2, 0), "{name}");
+        assert!(
+            plot.texts.iter().any(|(t, _)| t.starts_with(title)),
+            "{name}: {:?}",
+            plot.texts.iter().map(|(t, _)| t).collect::<Vec<_>>()
+        );
+    }
+}

@@ -5,7 +5,8 @@
 //! a static load, any harmonics and a power p of Ω (p = 2 for an unbalance or a base
 //! displacement). Each term is one Fourier coefficient of the layout ([`Coefficient`]) with one
 //! amplitude per DOF per unit η. The harmonic balance puts a term into its coefficient's rows
-//! (∂/∂η = Ω^p F̄, ∂/∂Ω = η p Ω^{p−1} F̄); the integrator samples f̄_ex at any phase.
+//! (∂/∂η = Ω^p F̄, ∂/∂Ω = η p Ω^{p−1} F̄); the integrator tabulates f̄_ex at its step phases
+//! from [`Forcing::basis`].
 
 use crate::layout::{Coefficient, HarmonicLayout};
 use nalgebra::Complex;
@@ -144,18 +145,6 @@ impl Forcing {
             Coefficient::Sin(k) => (k as f64 * theta).sin(),
         }
     }
-
-    /// f̄_ex per DOF at phase θ = Ωt̄ into `out`.
-    pub fn at(&self, omega: f64, eta: f64, theta: f64, out: &mut [f64]) {
-        out.fill(0.0);
-        let scale = self.scale(omega, eta);
-        for term in &self.terms {
-            let e = Self::basis(term.coefficient, theta);
-            for (o, f) in out.iter_mut().zip(&term.per_eta) {
-                *o += scale * f * e;
-            }
-        }
-    }
 }
 
 #[cfg(test)]
@@ -178,17 +167,14 @@ mod tests {
         }
     }
 
-    /// η Ω² (0.5, 2 sin 3θ) at η = 0.1, Ω = 3, θ = 0.2.
+    /// η Ω² = 0.9 at η = 0.1, Ω = 3; sin 3θ at θ = 0.2 is sin 0.6; the largest term 0.9 · 2.
     #[test]
-    fn value_at_a_phase_is_the_sum_of_its_terms() {
-        let mut out = [0.0; 2];
-        two_term().at(3.0, 0.1, 0.2, &mut out);
-        let scale = 0.1 * 9.0;
-        assert!((out[0] - scale * 0.5).abs() < 1e-15, "{out:?}");
-        assert!(
-            (out[1] - scale * 2.0 * 0.6_f64.sin()).abs() < 1e-15,
-            "{out:?}"
-        );
+    fn scale_basis_and_size() {
+        let f = two_term();
+        assert!((f.scale(3.0, 0.1) - 0.9).abs() < 1e-15);
+        assert!((Forcing::basis(Coefficient::Sin(3), 0.2) - 0.6_f64.sin()).abs() < 1e-15);
+        assert_eq!(Forcing::basis(Coefficient::Constant, 0.2), 1.0);
+        assert!((f.largest(3.0, 0.1) - 1.8).abs() < 1e-15);
     }
 
     /// d(η Ω^p)/dΩ against the central difference at Ω = 1.7.

@@ -235,10 +235,8 @@ fn bordered_newton(
     tangent_l: f64,
 ) -> Option<(Vec<f64>, f64)> {
     let n = hb.dim();
-    let forcing = hb
-        .excitation(&hb.operating_at(lambda0))
-        .iter()
-        .fold(0.0_f64, |m, f| m.max(f.abs()));
+    let operating = hb.operating_at(lambda0);
+    let forcing = hb.system().forcing.largest(operating.omega, operating.eta);
     let mut corrector = Corrector::new(n, 1.0, hb.parameters(), HbParameter::Omega.index());
     let y0: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
     let tangent: Vec<f64> = tangent_x.iter().copied().chain([tangent_l]).collect();

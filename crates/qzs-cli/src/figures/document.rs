@@ -1,9 +1,10 @@
 //! A trace or sweep [`Document`] as a [`Figure`]: one panel per DOF with a log Ω axis and a dB
 //! axis (T of Eq. 16; a base-excited model file's displacement transmissibility; a model file's
-//! first-harmonic amplitude on a linear axis instead, [`Quantity`]), the branches split by stability (each branch in its colour: main, each isola, each
-//! connected branch), the linear counterpart, the time-domain sweeps (up: hollow circles, down:
-//! dots, points that are not period-1: squares), fold and bifurcation markers, one legend, and a
-//! detail panel per DOF over the fold band when the branches fold.
+//! first-harmonic amplitude on a linear axis instead), the branches split by stability (each
+//! branch in its colour: main, each isola, each connected branch), the linear counterpart, the
+//! time-domain sweeps (up: hollow circles, down: dots, points that are not period-1: squares),
+//! fold and bifurcation markers, one legend, and a detail panel per DOF over the fold band when
+//! the branches fold.
 
 use super::panels;
 use super::styles::{self, class_of, Vertex};

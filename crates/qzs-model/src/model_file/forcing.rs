@@ -136,7 +136,7 @@ fn error(key: impl Into<String>, message: impl Into<String>) -> ModelFileError {
 /// # Errors
 /// Both or neither given; a vector of the wrong length or with an entry not finite; a harmonic
 /// k = 0 or given twice, or with neither `cos` nor `sin`; `omega_power` above
-/// [`MAX_OMEGA_POWER`]; a forcing that is zero everywhere; a `[base]` as [`base`].
+/// [`MAX_OMEGA_POWER`]; a forcing that is zero everywhere; a `[base]` as [`BaseSpec::motion`].
 pub fn physical(
     forcing: Option<&ForcingSpec>,
     base: Option<&BaseSpec>,
