@@ -3,64 +3,11 @@
 //! f_ex = −M r ÿ), and `[[output]]` (a linear combination of the DOFs reported like one); their
 //! serde form, their checks with one-line errors, and the physical [`Forcing`] they give.
 
+use super::spec::{BaseSpec, ForcingSpec, OutputSpec};
 use super::validate::vector;
 use super::ModelFileError;
 use periodic::forcing::{Forcing, ForcingTerm};
 use periodic::layout::Coefficient;
-use serde::{Deserialize, Serialize};
-
-/// The highest power p of Ω in `omega_power`.
-pub const MAX_OMEGA_POWER: u32 = 4;
-
-/// `[forcing]` as written: any of the terms, each one amplitude per DOF.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ForcingSpec {
-    /// F_1^c of F_1^c cos Ωt.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cos: Option<Vec<f64>>,
-    /// F_1^s of F_1^s sin Ωt.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sin: Option<Vec<f64>>,
-    /// The static load F_0.
-    #[serde(default, rename = "static", skip_serializing_if = "Option::is_none")]
-    pub static_load: Option<Vec<f64>>,
-    /// Higher harmonics (`[[forcing.harmonic]]`).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub harmonic: Vec<HarmonicSpec>,
-    /// The power p of Ω that scales every term (0 when left out; 2 for an unbalance).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub omega_power: Option<u32>,
-}
-
-/// One `[[forcing.harmonic]]`: F_k^c cos kΩt + F_k^s sin kΩt.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HarmonicSpec {
-    /// The harmonic k ≥ 1.
-    pub k: usize,
-    /// F_k^c.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cos: Option<Vec<f64>>,
-    /// F_k^s.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sin: Option<Vec<f64>>,
-}
-
-/// `[base]` as written: y = Y cos Ωt (`displacement`) or ÿ = A cos Ωt (`acceleration`), moving
-/// the DOFs by r y (`influence`, one entry per DOF).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BaseSpec {
-    /// Y.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub displacement: Option<f64>,
-    /// A.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub acceleration: Option<f64>,
-    /// r.
-    pub influence: Vec<f64>,
-}
 
 /// A validated `[base]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -114,16 +61,6 @@ impl BaseSpec {
     }
 }
 
-/// One `[[output]]`: a linear combination Σ_d w_d u_d of the DOFs, reported like a DOF.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputSpec {
-    /// Its name (not one of the DOFs').
-    pub name: String,
-    /// w, one weight per DOF.
-    pub weights: Vec<f64>,
-}
-
 fn error(key: impl Into<String>, message: impl Into<String>) -> ModelFileError {
     ModelFileError {
         key: key.into(),
@@ -136,7 +73,7 @@ fn error(key: impl Into<String>, message: impl Into<String>) -> ModelFileError {
 /// # Errors
 /// Both or neither given; a vector of the wrong length or with an entry not finite; a harmonic
 /// k = 0 or given twice, or with neither `cos` nor `sin`; `omega_power` above
-/// [`MAX_OMEGA_POWER`]; a forcing that is zero everywhere; a `[base]` as [`BaseSpec::motion`].
+/// [`super::spec::MAX_OMEGA_POWER`]; a forcing that is zero everywhere; a `[base]` as [`BaseSpec::motion`].
 pub fn physical(
     forcing: Option<&ForcingSpec>,
     base: Option<&BaseSpec>,
@@ -221,10 +158,13 @@ fn written(spec: &ForcingSpec, n: usize) -> Result<Forcing, ModelFileError> {
         push(&format!("{key}.sin"), &h.sin, Coefficient::Sin(h.k))?;
     }
     let omega_power = spec.omega_power.unwrap_or(0);
-    if omega_power > MAX_OMEGA_POWER {
+    if omega_power > super::spec::MAX_OMEGA_POWER {
         return Err(error(
             "forcing.omega_power",
-            format!("{omega_power} is not allowed; must be 0 to {MAX_OMEGA_POWER}"),
+            format!(
+                "{omega_power} is not allowed; must be 0 to {}",
+                super::spec::MAX_OMEGA_POWER
+            ),
         ));
     }
     if terms.iter().all(|t| t.per_eta.iter().all(|f| *f == 0.0)) {

@@ -1,7 +1,6 @@
 //! The serde form of a model file (TOML, or JSON with the same keys): what is written, before
 //! validation ([`super::validate`]).
 
-pub use super::forcing::{BaseSpec, ForcingSpec, HarmonicSpec, OutputSpec};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -149,4 +148,67 @@ impl ElementSpec {
             | ElementSpec::TanhFriction { direction, .. } => direction,
         }
     }
+}
+
+/// The highest power p of Ω in `omega_power`.
+pub const MAX_OMEGA_POWER: u32 = 4;
+
+/// `[forcing]` as written: any of the terms, each one amplitude per DOF.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcingSpec {
+    /// F_1^c of F_1^c cos Ωt.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cos: Option<Vec<f64>>,
+    /// F_1^s of F_1^s sin Ωt.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sin: Option<Vec<f64>>,
+    /// The static load F_0.
+    #[serde(default, rename = "static", skip_serializing_if = "Option::is_none")]
+    pub static_load: Option<Vec<f64>>,
+    /// Higher harmonics (`[[forcing.harmonic]]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub harmonic: Vec<HarmonicSpec>,
+    /// The power p of Ω that scales every term (0 when left out; 2 for an unbalance).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega_power: Option<u32>,
+}
+
+/// One `[[forcing.harmonic]]`: F_k^c cos kΩt + F_k^s sin kΩt.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicSpec {
+    /// The harmonic k ≥ 1.
+    pub k: usize,
+    /// F_k^c.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cos: Option<Vec<f64>>,
+    /// F_k^s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sin: Option<Vec<f64>>,
+}
+
+/// `[base]` as written: y = Y cos Ωt (`displacement`) or ÿ = A cos Ωt (`acceleration`), moving
+/// the DOFs by r y (`influence`, one entry per DOF).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseSpec {
+    /// Y.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub displacement: Option<f64>,
+    /// A.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceleration: Option<f64>,
+    /// r.
+    pub influence: Vec<f64>,
+}
+
+/// One `[[output]]`: a linear combination Σ_d w_d u_d of the DOFs, reported like a DOF.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Its name (not one of the DOFs').
+    pub name: String,
+    /// w, one weight per DOF.
+    pub weights: Vec<f64>,
 }
