@@ -1,12 +1,13 @@
 //! Periodic orbits of any harmonically forced second-order system
 //!
-//! ū'' + 2ζū' + K̄ū + C̄ū' + D Jᵀ f(δ(ū)) = F̄_0 cos Ωt̄,  δ = J ū or δ(ū),
+//! ū'' + 2ζū' + K̄ū + C̄ū' + D Jᵀ f(δ(ū)) = D f_ex(t̄),  δ = J ū or δ(ū),
 //!
 //! (the mass-normalised form of M ü + C u̇ + K u + Jᵀ f(J u) = F cos Ωt: D = M⁻¹, full or
 //! diagonal, K̄ = M⁻¹K, C̄ = M⁻¹C), with a user-supplied element force law. Nothing here knows
 //! the hexapod:
 //!
 //! - [`law`]: the [`law::ForceLaw`] trait (value and slope per element, polynomial degree, γ).
+//! - [`forcing`]: the forcing f̄_ex (static load, harmonics, a power of Ω).
 //! - [`system`]: the system [`system::SecondOrderSystem`], its scaling and linear part, its
 //!   linear counterpart.
 //! - [`elongation`]: small (δ = J u) or model-supplied ([`elongation::Elongation`]) kinematics.
@@ -27,6 +28,7 @@
 pub mod aft;
 pub mod balance;
 pub mod elongation;
+pub mod forcing;
 pub mod hill;
 pub mod integrate;
 pub mod law;

@@ -1,15 +1,17 @@
 //! A harmonically forced second-order system whose restoring force comes from a linear part and
 //! elements along directions, in mass-normalised form (docs/model.md §5):
 //!
-//! ū'' + 2ζ ū' + K̄ū + C̄ū' + F̄_R(ū) = F̄_0 cos(Ω t̄),  F̄_R(ū) = D Jᵀ f(J ū),
+//! ū'' + 2ζ ū' + K̄ū + C̄ū' + F̄_R(ū) = f̄_ex(t̄),  F̄_R(ū) = D Jᵀ f(J ū),
 //!
 //! with n DOFs, m elements, elongation matrix J (m × n), scaling D = M⁻¹ (diagonal or full,
-//! [`Scaling`]), the linear part K̄ = M⁻¹K, C̄ = M⁻¹C ([`LinearPart`], absent for the hexapod) and
-//! the element force law f ([`ForceLaw`], element i's force f_i(δ_i)).
-//! M ü + C u̇ + K u + Jᵀ f(J u) = F cos Ωt is this form with F̄_0 = M⁻¹F
+//! [`Scaling`]), the linear part K̄ = M⁻¹K, C̄ = M⁻¹C ([`LinearPart`], absent for the hexapod),
+//! the element force law f ([`ForceLaw`], element i's force f_i(δ_i)) and the forcing f̄_ex
+//! ([`Forcing`]: a static load and harmonics, scaled by η Ω^p, mass-normalised).
+//! M ü + C u̇ + K u + Jᵀ f(J u) = F cos Ωt is this form with f̄_ex = M⁻¹F cos Ωt̄
 //! ([`SecondOrderSystem::from_matrices`]): a diagonal M and C give D = diag(1/m_d) and
 //! 2ζ_d = c_d/m_d ([`SecondOrderSystem::from_physical`]), a coupled C gives C̄.
 
+use crate::forcing::Forcing;
 use crate::law::ForceLaw;
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 
@@ -118,8 +120,8 @@ pub struct SecondOrderSystem<L> {
     pub linear: Option<Box<LinearPart>>,
     /// Damping ratios ζ_i, one per DOF (the damping term is 2ζ_i ū_i').
     pub zeta: Vec<f64>,
-    /// Excitation amplitudes per unit forcing scale η; F̄_0 = η · this.
-    pub excitation_per_eta: Vec<f64>,
+    /// The forcing f̄_ex per unit forcing scale η.
+    pub forcing: Forcing,
     /// Forcing scale η.
     pub eta: f64,
     /// Force law of the elements.
@@ -258,7 +260,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             scaling,
             linear,
             zeta,
-            excitation_per_eta,
+            forcing: Forcing::cosine(excitation_per_eta),
             eta: 1.0,
             law,
         })
@@ -271,7 +273,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             scaling: Scaling::Diagonal(vec![1.0]),
             linear: None,
             zeta: vec![zeta],
-            excitation_per_eta: vec![force],
+            forcing: Forcing::cosine(vec![force]),
             eta: 1.0,
             law,
         }
@@ -284,7 +286,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             scaling: self.scaling,
             linear: self.linear,
             zeta: self.zeta,
-            excitation_per_eta: self.excitation_per_eta,
+            forcing: self.forcing,
             eta: self.eta,
             law,
         }
@@ -331,12 +333,9 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
         }
     }
 
-    /// Excitation amplitudes F̄_0 = η · (F̄_0 per unit η).
+    /// The cos Ωt̄ amplitudes η F̄_1^c at Ω^p = 1 (the paper's F̄_0 of F̄_0 cos Ωt̄).
     pub fn excitation(&self) -> Vec<f64> {
-        self.excitation_per_eta
-            .iter()
-            .map(|f| f * self.eta)
-            .collect()
+        self.forcing.cosine_amplitudes(1.0, self.eta, self.dofs())
     }
 
     /// Restoring force of the elements F̄_R(ū) = D Jᵀ f(J ū) (the linear part K̄ū not included).
@@ -424,15 +423,16 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
         (elements, linear)
     }
 
-    /// Complex amplitudes Û of the linear counterpart (f_i = δ), ū = Re(Û e^{iΩt̄}):
-    /// (K̄ + D JᵀJ − Ω² I + iΩ(2 diag ζ + C̄)) Û = η F̄_0/η. `zeta`, when set, replaces every ζ_i;
-    /// NaN entries when the matrix is singular.
+    /// Complex amplitudes Û of the linear counterpart (f_i = δ) to the forcing's first harmonic,
+    /// ū = Re(Û e^{iΩt̄}): (K̄ + D JᵀJ − Ω² I + iΩ(2 diag ζ + C̄)) Û = F̂
+    /// ([`Forcing::first_harmonic_phasor`]). `zeta`, when set, replaces every ζ_i; NaN entries
+    /// when the matrix is singular.
     pub fn linear_response(&self, omega: f64, eta: f64, zeta: Option<f64>) -> Vec<Complex<f64>> {
         self.response_of(&self.linear_stiffness(), omega, eta, zeta)
     }
 
     /// As [`SecondOrderSystem::linear_response`] for the linear part alone (the elements left
-    /// out): (K̄ − Ω² I + iΩ(2 diag ζ + C̄)) Û = η F̄_0/η. Zeros without a linear part.
+    /// out): (K̄ − Ω² I + iΩ(2 diag ζ + C̄)) Û = F̂. Zeros without a linear part.
     pub fn linear_part_response(
         &self,
         omega: f64,
@@ -445,7 +445,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
         }
     }
 
-    /// (`stiffness` − Ω² I + iΩ(2 diag ζ + C̄)) Û = η F̄_0/η, NaN when singular.
+    /// (`stiffness` − Ω² I + iΩ(2 diag ζ + C̄)) Û = F̂, NaN when singular.
     fn response_of(
         &self,
         stiffness: &DMatrix<f64>,
@@ -464,12 +464,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             }
             entry
         });
-        let load = DVector::from_iterator(
-            n,
-            self.excitation_per_eta
-                .iter()
-                .map(|f| Complex::new(f * eta, 0.0)),
-        );
+        let load = DVector::from_vec(self.forcing.first_harmonic_phasor(omega, eta, n));
         dynamic
             .lu()
             .solve(&load)

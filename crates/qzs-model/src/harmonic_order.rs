@@ -122,7 +122,13 @@ pub fn select_harmonics(
         HarmonicBalance::with_kinematics(system.clone(), layout_of(h), kinematics.clone())
     };
     let mut history = Vec::new();
-    let mut h = 1;
+    // The first H holds every forcing term.
+    let mut h = system
+        .forcing
+        .terms
+        .iter()
+        .map(|t| t.coefficient.order())
+        .fold(1, usize::max);
     let mut hb = build(h)?;
     let mut branch = trace(&hb)?;
     loop {
@@ -229,10 +235,8 @@ fn bordered_newton(
     tangent_l: f64,
 ) -> Option<(Vec<f64>, f64)> {
     let n = hb.dim();
-    let forcing = hb
-        .excitation(&hb.operating_at(lambda0))
-        .iter()
-        .fold(0.0_f64, |m, f| m.max(f.abs()));
+    let operating = hb.operating_at(lambda0);
+    let forcing = hb.system().forcing.largest(operating.omega, operating.eta);
     let mut corrector = Corrector::new(n, 1.0, hb.parameters(), HbParameter::Omega.index());
     let y0: Vec<f64> = x0.iter().copied().chain([lambda0]).collect();
     let tangent: Vec<f64> = tangent_x.iter().copied().chain([tangent_l]).collect();

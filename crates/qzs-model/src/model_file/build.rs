@@ -1,9 +1,11 @@
 //! A validated [`Spec`] as a [`SecondOrderSystem`]: M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇)
-//! = F cos Ωt in the mass-normalised form of [`SecondOrderSystem::from_matrices`]: K and C (written,
+//! = f_ex(t) in the mass-normalised form of [`SecondOrderSystem::from_matrices`]: K and C (written,
 //! Rayleigh's or modal) are the linear part K̄ = M⁻¹K, C̄ = M⁻¹C (a diagonal C with a diagonal M
-//! the damping ratios ζ_d = C_dd/(2M_dd) instead), the nonlinear elements the rows of J.
+//! the damping ratios ζ_d = C_dd/(2M_dd) instead), the nonlinear elements the rows of J, and
+//! f_ex of `[forcing]` or `[base]` ([`forcing::physical`]) is M⁻¹f_ex.
 
 use super::elements::FileLaw;
+use super::forcing;
 use super::matrix_file;
 use super::spec::{DampingSpec, Spec};
 use super::validate;
@@ -43,13 +45,8 @@ pub fn system(spec: &Spec, dir: &Path) -> Result<SecondOrderSystem<FileLaw>, Mod
         (None, Some(ratios)) => validate::modal_damping(ratios, &root, &stiffness)?,
         (None, None) => DMatrix::zeros(n, n),
     };
-    let forcing = validate::vector("forcing.cos", &spec.forcing.cos, n)?;
-    if forcing.iter().all(|f| *f == 0.0) {
-        return Err(ModelFileError {
-            key: "forcing.cos".into(),
-            message: "all zero; the response would be zero (give a nonzero amplitude)".into(),
-        });
-    }
+    let forcing = forcing::physical(spec.forcing.as_ref(), spec.base.as_ref(), &mass)?;
+    forcing::outputs(&spec.output, &spec.dofs)?;
     let elements = spec
         .nonlinear
         .iter()
@@ -64,9 +61,13 @@ pub fn system(spec: &Spec, dir: &Path) -> Result<SecondOrderSystem<FileLaw>, Mod
     }
     let elongation = DMatrix::from_fn(elements.len(), n, |i, d| elements[i].0[d]);
     let law = FileLaw::new(elements.into_iter().map(|(_, law)| law).collect());
-    SecondOrderSystem::from_matrices(&mass, &damping, &stiffness, elongation, &forcing, law)
-        .map_err(|e| ModelFileError {
-            key: e.field,
-            message: e.message,
-        })
+    let cos = forcing.cosine_amplitudes(1.0, 1.0, n);
+    let mut system =
+        SecondOrderSystem::from_matrices(&mass, &damping, &stiffness, elongation, &cos, law)
+            .map_err(|e| ModelFileError {
+                key: e.field,
+                message: e.message,
+            })?;
+    system.forcing = forcing.mapped(|v| system.scaling.apply(v));
+    Ok(system)
 }

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// A model file as written: M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇) = F cos Ωt.
+/// A model file as written: M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇) = f_ex(t).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Spec {
@@ -25,8 +25,15 @@ pub struct Spec {
     /// Linear stiffness matrix K (n × n, symmetric), by rows or as a file; zero when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<MatrixSpec>,
-    /// The harmonic forcing.
-    pub forcing: ForcingSpec,
+    /// The forcing f_ex (static load, harmonics, a power of Ω); or `base`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub forcing: Option<ForcingSpec>,
+    /// A moving base (the coordinates relative to it); or `forcing`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<BaseSpec>,
+    /// Linear combinations of the DOFs reported like DOFs.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub output: Vec<OutputSpec>,
     /// Nonlinear elements, each along a direction w with force f(s, ṡ), s = w·u.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub nonlinear: Vec<ElementSpec>,
@@ -60,14 +67,6 @@ pub enum DampingSpec {
         /// [α, β], both finite and ≥ 0.
         rayleigh: [f64; 2],
     },
-}
-
-/// The forcing F cos Ωt.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ForcingSpec {
-    /// F, one amplitude per DOF.
-    pub cos: Vec<f64>,
 }
 
 /// One term c s^p ṡ^q of a polynomial element in the elongation s and its rate ṡ.
@@ -163,4 +162,67 @@ impl ElementSpec {
             | ElementSpec::TanhFriction { direction, .. } => direction,
         }
     }
+}
+
+/// The highest power p of Ω in `omega_power`.
+pub const MAX_OMEGA_POWER: u32 = 4;
+
+/// `[forcing]` as written: any of the terms, each one amplitude per DOF.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcingSpec {
+    /// F_1^c of F_1^c cos Ωt.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cos: Option<Vec<f64>>,
+    /// F_1^s of F_1^s sin Ωt.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sin: Option<Vec<f64>>,
+    /// The static load F_0.
+    #[serde(default, rename = "static", skip_serializing_if = "Option::is_none")]
+    pub static_load: Option<Vec<f64>>,
+    /// Higher harmonics (`[[forcing.harmonic]]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub harmonic: Vec<HarmonicSpec>,
+    /// The power p of Ω that scales every term (0 when left out; 2 for an unbalance).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega_power: Option<u32>,
+}
+
+/// One `[[forcing.harmonic]]`: F_k^c cos kΩt + F_k^s sin kΩt.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HarmonicSpec {
+    /// The harmonic k ≥ 1.
+    pub k: usize,
+    /// F_k^c.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cos: Option<Vec<f64>>,
+    /// F_k^s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sin: Option<Vec<f64>>,
+}
+
+/// `[base]` as written: y = Y cos Ωt (`displacement`) or ÿ = A cos Ωt (`acceleration`), moving
+/// the DOFs by r y (`influence`, one entry per DOF).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseSpec {
+    /// Y.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub displacement: Option<f64>,
+    /// A.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub acceleration: Option<f64>,
+    /// r.
+    pub influence: Vec<f64>,
+}
+
+/// One `[[output]]`: a linear combination Σ_d w_d u_d of the DOFs, reported like a DOF.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Its name (not one of the DOFs').
+    pub name: String,
+    /// w, one weight per DOF.
+    pub weights: Vec<f64>,
 }

@@ -225,6 +225,7 @@ fn special_doc<K>(
         t_db: hb.transmissibility(&at.x, &hb.operating_at(at.lambda)),
         amplitude: None,
         peak: None,
+        base: None,
         after_point: at.after_point.min(last),
         accuracy: finite(at.accuracy),
         converged: matches!(at.status, IterStatus::Converged | IterStatus::RoundOff),
@@ -249,6 +250,7 @@ pub(super) fn branch_doc(
             t_db: t(&p.x, p.lambda),
             amplitude: None,
             peak: None,
+            base: None,
             stability: p
                 .floquet
                 .as_ref()
@@ -654,6 +656,7 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         schema_version: SCHEMA_VERSION,
         provenance: model.provenance(&request.overrides, (from, to), layout, settings.clone()),
         dofs: names.clone(),
+        outputs: Vec::new(),
         coefficients: layout
             .coefficients()
             .into_iter()
