@@ -1067,31 +1067,100 @@ fn samples_default_by_the_elements_are_recorded_and_bad_ones_refused() {
 }
 
 #[test]
-fn nlvib_example_03_turns_where_nlvib_does_at_the_grazing_point() {
-    // NLvib's first turning point (data/nlvib/03_reference.json): x1 grazes the gap.
+fn nlvib_example_03_is_traced_through_its_grazing_points_with_nlvibs_turning_points() {
+    // NLvib's turning points (data/nlvib/03_reference.json): the peak fold, and the grazing
+    // point, where x1 reaches the gap; the sampled kink's corners in between are one turn per
+    // band (crates/qzs-model/tests/nlvib_unilateral.rs).
     let reference =
         json(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/nlvib/03_reference.json"));
-    let grazing = &reference["turning_points"][0];
     let dir = tempfile::tempdir().unwrap();
     ok_in(
         dir.path(),
         &strs(&nlvib_03_trace("0.5", &["--out", "t.json"])),
     );
     let doc = json(&dir.path().join("t.json"));
-    let points = doc["branches"][0]["points"].as_array().unwrap();
-    // The first turn of Ω along the branch: the last point of its first, downward pass.
-    let turn = points
-        .windows(2)
-        .find(|w| f(&w[1]["omega"]) >= f(&w[0]["omega"]))
-        .map_or(points.last().unwrap(), |w| &w[0]);
-    let (omega, amplitude) = (f(&turn["omega"]), f(&turn["amplitude"][1]));
-    let (want_omega, want_amplitude) = (f(&grazing["omega"]), f(&grazing["x2_amplitude"]));
+    let branch = &doc["branches"][0];
+    assert_eq!(branch["stop"]["reason"], "parameter_bound");
+    let mut folds: Vec<f64> = branch["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "fold")
+        .map(|s| f(&s["omega"]))
+        .collect();
+    folds.sort_by(f64::total_cmp);
+    let turns = reference["turning_points"].as_array().unwrap();
+    assert_eq!(folds.len(), turns.len(), "folds {folds:?}");
+    for (ours, turn) in folds.iter().zip(turns) {
+        let nlvib = f(&turn["omega"]);
+        assert!(
+            (ours - nlvib).abs() < 1e-6 * nlvib,
+            "fold at Ω = {ours}, NLvib's at {nlvib}"
+        );
+    }
+    let (omega, x2) = branch["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (f(&p["omega"]), f(&p["amplitude"][1])))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    let peak = &reference["peak"];
+    let (peak_omega, peak_x2) = (f(&peak["omega"]), f(&peak["x2_amplitude"]));
     assert!(
-        (omega - want_omega).abs() < 1e-6 * want_omega,
-        "Ω {omega} vs NLvib's {want_omega}"
+        (x2 - peak_x2).abs() < 5e-5 * peak_x2 && (omega - peak_omega).abs() < 1e-3,
+        "largest x2 amplitude {x2} at Ω = {omega}, NLvib's peak {peak_x2} at {peak_omega}"
     );
+    assert!(doc.get("warnings").is_none(), "{}", doc["warnings"]);
+}
+
+#[test]
+fn folds_crowded_where_a_sharp_gap_is_under_sampled_are_warned_about() {
+    // NLvib's example 03 with its kink smoothed into a `gap` over ε = 1e-3, at H = 7 and 16
+    // samples per period: x1 moves by 2π·1.8/16 ≈ 0.7 per sample, far more than 3ε, so the
+    // gap is sharp at that sampling, and the branch turns 8 times within 0.5 % of Ω ≈ 0.78.
+    let dir = tempfile::tempdir().unwrap();
+    let exact = std::fs::read_to_string(model("nlvib/03_unilateral_spring.toml")).unwrap();
+    let smoothed = exact
+        .replace("kind = \"unilateral_spring\"", "kind = \"gap\"")
+        .replace("gap = 1.0", "clearance = 1.0\nsmoothing = 0.001");
+    std::fs::write(dir.path().join("gap.toml"), smoothed).unwrap();
+    let args = [
+        "trace",
+        "--model-file",
+        "gap.toml",
+        "--from",
+        "0.5",
+        "--to",
+        "0.8",
+        "--harmonics",
+        "7",
+        "--even",
+        "--no-stability",
+        "--samples",
+        "16",
+        "--out",
+        "t.json",
+    ];
+    ok_in(dir.path(), &args);
+    let doc = json(&dir.path().join("t.json"));
+    let warnings = doc["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    let w = &warnings[0];
+    assert_eq!(w["kind"], "fold_cluster");
+    assert_eq!(f(&w["value"]), 8.0);
+    let [lo, hi] = [f(&w["range"][0]), f(&w["range"][1])];
     assert!(
-        (amplitude - want_amplitude).abs() < 1e-6 * want_amplitude,
-        "x2 amplitude {amplitude} vs NLvib's {want_amplitude}"
+        hi - lo <= 0.01 * lo && (0.77..0.79).contains(&lo),
+        "[{lo}, {hi}]"
     );
+    let folds_inside = doc["branches"][0]["special_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["type"] == "fold" && (lo..=hi).contains(&f(&s["omega"])))
+        .count();
+    assert_eq!(folds_inside, 8);
+    let message = w["message"].as_str().unwrap();
+    assert!(message.ends_with("raise --samples (now 16)"), "{message}");
 }

@@ -79,18 +79,27 @@ impl<P: Problem + ?Sized> NewtonSystem for MooreSpence<'_, P> {
 }
 
 /// Locates the fold on `arc` (whose end tangents have dλ/ds of opposite signs); returns its
-/// arclength along the arc and the special point.
+/// arclength along the arc, the special point, and whether Moore–Spence converged on it. On a
+/// `corner` step (`step.rs`) it counts only within the step's length of the bracketed point
+/// (∞-norm over (x, λ)): at a corner of a piecewise-smooth branch J_x is regular on both sides,
+/// Moore–Spence diverges or finds the fold of a smooth piece's continuation elsewhere, and the
+/// point is the bracketed sign change of dλ/ds, the corner.
 pub(crate) fn locate_fold<P: Problem + ?Sized>(
     problem: &P,
     corr: &mut Corrector,
     arc: &Arc,
     s: &Settings,
-) -> (f64, SpecialPoint) {
+    corner: bool,
+) -> (f64, SpecialPoint, bool) {
     let n = arc.y.len() - 1;
     let bracketed = locate_on_arc(problem, corr, arc, s, s.fold_tol, None, |tr| tr.tangent[n]);
     let at = bracketed.s;
     if bracketed.status != IterStatus::Converged {
-        return (at, bracketed.into_special(SpecialKind::Fold, arc.index));
+        return (
+            at,
+            bracketed.into_special(SpecialKind::Fold, arc.index),
+            false,
+        );
     }
     let lens = corr.lens();
     let Some(refined) = refine_fold(
@@ -101,15 +110,24 @@ pub(crate) fn locate_fold<P: Problem + ?Sized>(
         lens,
         s,
     )
-    .filter(|r| r.report.converged()) else {
-        return (at, bracketed.into_special(SpecialKind::Fold, arc.index));
+    .filter(|r| {
+        let far = (r.x.iter().chain([&r.lambda]))
+            .zip(&bracketed.y)
+            .any(|(a, b)| (a - b).abs() > arc.ds);
+        r.report.converged() && !(corner && far)
+    }) else {
+        return (
+            at,
+            bracketed.into_special(SpecialKind::Fold, arc.index),
+            false,
+        );
     };
     let mut point = bracketed.into_special(SpecialKind::Fold, arc.index);
     point.x.copy_from_slice(&refined.x);
     point.lambda = refined.lambda;
     point.accuracy = refined.report.last_step;
     point.iterations += refined.report.iterations;
-    (at, point)
+    (at, point, true)
 }
 
 /// A fold polished by [`refine_fold`].

@@ -55,6 +55,7 @@
 
 pub mod branch;
 mod branch_point;
+mod corner_turns;
 pub mod deflation;
 mod events;
 pub mod floquet;
@@ -91,4 +92,4 @@ pub use newton::{
 };
 pub use palc::{switch_branch, Continuation, ContinuationError, Direction, Event, Trace};
 pub use problem::Problem;
-pub use settings::{Settings, SettingsError};
+pub use settings::{Settings, SettingsError, CORNER_ANGLE};

@@ -19,6 +19,7 @@
 
 use crate::branch::{Branch, Point, SpecialPoint, StabilityChange, Stop, StopReason};
 use crate::branch_point::{locate_branch_point, second_tangent, Side};
+use crate::corner_turns::{CornerTurns, Turn};
 use crate::events::{locate_events, locate_on_arc, Arc};
 use crate::floquet::{locate_changes, Floquet};
 use crate::fold::locate_fold;
@@ -667,6 +668,11 @@ pub struct Trace<'c, 'a, P: Problem + ?Sized> {
     /// The excursion out of the window under way, its events held.
     excursion: Option<Excursion<Event>>,
     pending: VecDeque<Event>,
+    /// The events after the corner-turn filter, to yield.
+    released: VecDeque<Event>,
+    turns: CornerTurns,
+    /// The turn of each fold queued (its point index and λ's bits), for the filter.
+    fold_turns: Vec<(usize, u64, Turn)>,
     done: bool,
     path: Path,
     y: Vec<f64>,
@@ -681,6 +687,8 @@ pub struct Trace<'c, 'a, P: Problem + ?Sized> {
     g_new: Vec<f64>,
     ds: f64,
     steps: usize,
+    /// The last step from the current point rejected for turning the tangent: (length, turn).
+    probe: Option<(f64, f64)>,
     origin: (Vec<f64>, Vec<f64>, bool),
     /// The segments [path[k], path[k + 1]] traced so far, by the sign of the determinant at
     /// their end (index 0: negative, 1: positive). Running back over a segment reverses the
@@ -719,6 +727,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
         let mut segments: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
         segments[usize::from(det_sign > 0.0)].extend(checked);
         let ds = engine.settings.ds_initial;
+        let turns = CornerTurns::new(t[n], &engine.settings);
         let settings = Rc::new(engine.settings.clone());
         let mut trace = Trace {
             settings,
@@ -727,6 +736,9 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
             bounds,
             excursion: None,
             pending: first.into_iter().map(Event::Point).collect(),
+            released: VecDeque::new(),
+            turns,
+            fold_turns: Vec::new(),
             done: false,
             path,
             y,
@@ -741,6 +753,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
             g_new,
             ds,
             steps: 0,
+            probe: None,
             origin,
             segments,
         };
@@ -878,6 +891,7 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
             corr.set_arclength(y, t, h);
             let report = corr.correct(problem, &mut self.y_new, &opts);
             let mut angle = 0.0;
+            let mut corner = false;
             let det_new = report
                 .converged()
                 .then(|| corr.tangent(&mut self.t_new).ok())
@@ -889,7 +903,19 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                     .zip(&self.y_new)
                     .zip(y)
                     .for_each(|((v, a), b)| *v = a - b);
-                step::acceptable(angle, step::angle_w(t, &self.secant, w), &s)
+                let off = step::angle_w(t, &self.secant, w);
+                if angle > s.max_tangent_angle {
+                    let angles = step::StepAngles {
+                        turn: angle,
+                        off,
+                        back: step::angle_w(&self.secant, &self.t_new, w),
+                    };
+                    corner = step::corner(self.probe, h, &angles, &s);
+                    if !corner {
+                        self.probe = Some((h, angle));
+                    }
+                }
+                corner || step::acceptable(angle, off, &s)
             };
             // A fold pair inside the step (dλ/ds of one sign at both ends, two zeros between,
             // step.rs): retried to the pair's middle, unless that is below ds_min.
@@ -933,10 +959,19 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                 continue;
             };
             self.steps += 1;
+            self.probe = None;
             let mut found: Vec<(f64, SpecialPoint)> = Vec::new();
             let fold_on_arc = t[n] * self.t_new[n] < 0.0;
             if s.detect_folds && fold_on_arc {
-                found.push(locate_fold(problem, corr, &arc, &s));
+                let (at, fold, refined) = locate_fold(problem, corr, &arc, &s, corner);
+                let kind = t[n].signum();
+                let turn = match corner && !refined {
+                    true => Turn::Corner(kind),
+                    false => Turn::Smooth(kind),
+                };
+                self.fold_turns
+                    .push((fold.after_point, fold.lambda.to_bits(), turn));
+                found.push((at, fold));
             }
             if let Some(bp) = crossing {
                 found.push(bp);
@@ -1082,7 +1117,8 @@ impl<'c, 'a, P: Problem + ?Sized> Trace<'c, 'a, P> {
                 self.finish(StopReason::Observer, report.residual_norm);
                 return;
             }
-            self.ds = step::adapted(h, report.iterations, angle, &s);
+            let turned = if corner { 0.0 } else { angle };
+            self.ds = step::adapted(h, report.iterations, turned, &s);
             std::mem::swap(&mut self.y, &mut self.y_new);
             std::mem::swap(&mut self.t, &mut self.t_new);
             std::mem::swap(&mut self.g, &mut self.g_new);
@@ -1096,10 +1132,22 @@ impl<P: Problem + ?Sized> Iterator for Trace<'_, '_, P> {
     type Item = Event;
 
     fn next(&mut self) -> Option<Event> {
-        while self.pending.is_empty() && !self.done {
-            self.advance();
+        while self.released.is_empty() {
+            while self.pending.is_empty() && !self.done {
+                self.advance();
+            }
+            let event = self.pending.pop_front()?;
+            let turn = match &event {
+                Event::Special(p) if p.kind == SpecialKind::Fold => {
+                    let key = (p.after_point, p.lambda.to_bits());
+                    let k = self.fold_turns.iter().position(|f| (f.0, f.1) == key);
+                    k.map(|k| self.fold_turns.swap_remove(k).2)
+                }
+                _ => None,
+            };
+            self.turns.push(event, turn, &mut self.released);
         }
-        self.pending.pop_front()
+        self.released.pop_front()
     }
 }
 

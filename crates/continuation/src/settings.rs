@@ -15,7 +15,12 @@ use thiserror::Error;
 /// predictor is capped so the state and the parameter change by at most 20 % per step. A step
 /// with dλ/ds of one sign at both ends over which a cubic model of λ predicts two folds (a pair
 /// narrower than the step, over which the tangent barely turns) is retried to the pair's middle
-/// (`fold_pair_tol`). On a branch
+/// (`fold_pair_tol`). A step rejected for its tangent angle whose half step turns the tangent
+/// about as much meets a corner of a piecewise-smooth branch (a kink of the force law sampled by
+/// the balance) and is accepted at the reduced step (`corner_angle_ratio`, `max_corner_angle`);
+/// the turns of λ at such corners within a narrow band of λ are one turn (`corner_fold_band`);
+/// corners are off by default.
+/// On a branch
 /// that bends, the tangent-angle limit sets the step to about a tenth of the local radius of
 /// curvature, which keeps the predicted point well inside the basin of the right segment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -82,6 +87,28 @@ pub struct Settings {
     /// 1e-12. Absent in older files: 1e-12.
     #[serde(default = "default_fold_pair_tol")]
     pub fold_pair_tol: f64,
+    /// Corners (the step control, `step.rs`): a converged step rejected for turning the tangent
+    /// by θ > `max_tangent_angle` is retried at half the length; when the half step turns it by
+    /// θ' ≥ this fraction of θ (on a smooth branch θ' ≈ θ/2), the turn does not shrink with the
+    /// step: the branch has a corner there, and the half step is accepted when θ' ≤
+    /// `max_corner_angle` and its secant lies between the end tangents. Finite, in (0.5, 1].
+    /// Default 0.75. Absent in older files: 0.75.
+    #[serde(default = "default_corner_angle_ratio")]
+    pub corner_angle_ratio: f64,
+    /// Largest turn of the tangent (rad) at an accepted corner; at most `max_tangent_angle` (as
+    /// the default 0), no corner is accepted, and a smooth branch whose bend is concentrated
+    /// inside a step is not mistaken for one. In [0, π/2). Default 0 (off; the frequency
+    /// response of a law with a kink uses [`CORNER_ANGLE`]). Absent in older files: 0.
+    #[serde(default = "default_max_corner_angle")]
+    pub max_corner_angle: f64,
+    /// Turns of λ at corners (dλ/ds changing sign over a corner step, where Moore–Spence does
+    /// not converge: no fold of a smooth piece) are one fold per band: a turn is reported once λ
+    /// has moved back from it by more than this fraction of max(|λ|, `param_floor`), as the most
+    /// extreme turn of its kind since the last reported one; the turns it went back and forth
+    /// over in between (a sampled kink's small zigzag of λ) are dropped. Default 1e-3. Absent in
+    /// older files: 1e-3.
+    #[serde(default = "default_corner_fold_band")]
+    pub corner_fold_band: f64,
     /// Fold location: the Moore–Spence Newton stops when its update is below this (so |Δλ| too). Default 1e-10.
     pub fold_tol: f64,
     /// Branch-point location: arclength tolerance of the secant locator (bounds |Δλ|). Default 1e-10.
@@ -114,6 +141,22 @@ fn default_fold_pair_tol() -> f64 {
     1e-12
 }
 
+fn default_corner_angle_ratio() -> f64 {
+    0.75
+}
+
+fn default_max_corner_angle() -> f64 {
+    0.0
+}
+
+/// A `max_corner_angle` for branches with corners: above the 0.4 to 0.9 rad the tangent turns
+/// by at the corners of NLvib's example 03 (a sampled kink), below π/2.
+pub const CORNER_ANGLE: f64 = 1.2;
+
+fn default_corner_fold_band() -> f64 {
+    1e-3
+}
+
 impl Default for Settings {
     fn default() -> Self {
         Self {
@@ -140,6 +183,9 @@ impl Default for Settings {
             detect_events: true,
             detect_closed_loop: true,
             fold_pair_tol: default_fold_pair_tol(),
+            corner_angle_ratio: default_corner_angle_ratio(),
+            max_corner_angle: default_max_corner_angle(),
+            corner_fold_band: default_corner_fold_band(),
             fold_tol: 1e-10,
             branch_point_tol: 1e-10,
             event_tol: 1e-10,
@@ -182,6 +228,7 @@ impl Settings {
             ("max_rel_param_change", self.max_rel_param_change),
             ("param_floor", self.param_floor),
             ("fold_pair_tol", self.fold_pair_tol),
+            ("corner_fold_band", self.corner_fold_band),
             ("fold_tol", self.fold_tol),
             ("branch_point_tol", self.branch_point_tol),
             ("event_tol", self.event_tol),
@@ -210,6 +257,12 @@ impl Settings {
             || self.max_corrector_angle >= std::f64::consts::FRAC_PI_2
         {
             return err("max_tangent_angle", "angles must be below π/2");
+        }
+        if !(self.corner_angle_ratio > 0.5 && self.corner_angle_ratio <= 1.0) {
+            return err("corner_angle_ratio", "must be in (0.5, 1]");
+        }
+        if !(self.max_corner_angle >= 0.0 && self.max_corner_angle < std::f64::consts::FRAC_PI_2) {
+            return err("max_corner_angle", "must be in [0, π/2)");
         }
         if self.newton_max_iter == 0 || self.newton_target_iter == 0 || self.start_max_iter == 0 {
             return err("newton_max_iter", "iteration counts must be ≥ 1");

@@ -22,6 +22,14 @@
 //!   the arclength instead of σ, λ(s) is no longer near a cubic once λ itself moves over the step
 //!   (s mixes λ into the parameter): that model missed the pair of x³ − 3e-8·x = λ, 4e-12 wide,
 //!   on a step of 0.09 (`tests/fold_pairs.rs`), which the model over σ finds.
+//! * Corners: where the balance samples a kink of the force law, the branch is piecewise smooth
+//!   and its tangent jumps at each corner, however short the step (at NLvib's grazing point by
+//!   0.4 rad). A converged step rejected for turning the tangent by θ > `max_tangent_angle` is
+//!   halved; when the half step, from the same point, turns it by θ' ≥ `corner_angle_ratio`·θ
+//!   (a smooth branch's turn halves with the step) and θ' ≤ `max_corner_angle`, and its secant
+//!   lies between the end tangents (∠(t₀, δy) + ∠(δy, t₁) ≤ θ' + `max_corrector_angle`: one
+//!   turn inside the step, not a landing on another segment), the step is accepted as a corner
+//!   step. The next step is adapted as if the tangent had not turned.
 //! * Rejection halves the step; below `ds_min` the run stops.
 //! * After acceptance ds ← ds·min(growth, N_target/N, (θ_max/2)/θ): fewer corrector iterations
 //!   and a smaller turning angle θ lengthen the step, aiming at half the angle limit.
@@ -52,6 +60,26 @@ pub(crate) fn halved(ds: f64, s: &Settings) -> Option<f64> {
 /// Whether an attempted step passes the angle tests.
 pub(crate) fn acceptable(tangent_angle: f64, corrector_angle: f64, s: &Settings) -> bool {
     tangent_angle <= s.max_tangent_angle && corrector_angle <= s.max_corrector_angle
+}
+
+/// The angles of a converged step from y₀ (tangent t₀) to y₁ (tangent t₁), secant δy = y₁ − y₀.
+pub(crate) struct StepAngles {
+    /// ∠(t₀, t₁).
+    pub turn: f64,
+    /// ∠(t₀, δy), the corrector's deviation from the predictor.
+    pub off: f64,
+    /// ∠(δy, t₁).
+    pub back: f64,
+}
+
+/// Whether the converged step of length `h` with `angles`, rejected for its turn, crosses a
+/// corner (module doc): `probe` is the longer step (length, turn) from the same point that was
+/// rejected for its turn before it.
+pub(crate) fn corner(probe: Option<(f64, f64)>, h: f64, angles: &StepAngles, s: &Settings) -> bool {
+    let sharp =
+        probe.is_some_and(|(h0, turn0)| h < h0 && angles.turn >= s.corner_angle_ratio * turn0);
+    let between = angles.off + angles.back <= angles.turn + s.max_corrector_angle;
+    sharp && between && angles.turn <= s.max_corner_angle
 }
 
 /// The fold pair inside the step from `y0` (tangent `t0`) to `y1` (tangent `t1`), both (x, λ):

@@ -2,13 +2,18 @@
 //! unilateral spring, H = 21, N = 1024) against NLvib's own numbers (data/nlvib/03_reference.json,
 //! made by data/nlvib/ex03_reference.m under Octave): NLvib's solutions, peak and turning points
 //! solve our balance (and miss it at N = 1000), and Newton on our balance from near NLvib's
-//! solutions at fixed Ω returns them.
+//! solutions at fixed Ω returns them; traced through both grazing points, either way, the branch
+//! has NLvib's two turning points.
+
+mod common;
 
 use continuation::Problem;
 use periodic::balance::HarmonicBalance;
 use periodic::layout::HarmonicLayout;
 use qzs_model::model_file::ModelFile;
-use qzs_model::response::request::Model;
+use qzs_model::response::document::{Document, Overrides, SpecialType, StopKind};
+use qzs_model::response::request::{Harmonics, Model, TraceRequest};
+use qzs_model::response::trace::{trace, Hooks};
 use serde_json::Value;
 use std::path::Path;
 
@@ -117,5 +122,76 @@ fn newton_on_our_balance_from_nlvibs_solutions_stays_on_them() {
             (ours - amplitude).abs() < 1e-6 * amplitude,
             "Ω = {omega}: x2 amplitude {ours} vs NLvib's {amplitude}"
         );
+    }
+}
+
+/// The document of a trace of the shipped file from Ω = `from` to `to` at H = 21 with the mean
+/// and even harmonics, default samples, no stability.
+fn traced(from: f64, to: f64) -> Document {
+    let path = data("data/models/nlvib/03_unilateral_spring.toml");
+    // The paper's request with the file's model in it (its overrides, harmonics and parity).
+    let request = TraceRequest {
+        model: Model::File {
+            model: ModelFile::from_path(&path).unwrap(),
+            source: path.display().to_string(),
+        },
+        overrides: Overrides::default(),
+        harmonics: Harmonics::Fixed(H),
+        even: true,
+        ..common::paper_request((0.01, 0.01), H, (from, to), false)
+    };
+    trace(&request, Hooks::default()).unwrap().document
+}
+
+/// Through both grazing points, each way: the sampled kink turns Ω back and forth by up to
+/// 1e-4 relative at hundreds of corners, which are one turn per band
+/// (`Settings::corner_fold_band`): the two folds left are NLvib's turning points, the peak
+/// fold the highest Ω the branch reaches (NLvib's golden section stops on a corner 6.6e-7
+/// below it), the grazing fold the corner where x1 reaches the gap. The largest x2 amplitude of
+/// the points is NLvib's peak to the zigzag's scale: the amplitude zigzags too, and NLvib's
+/// peak is one of its corners.
+#[test]
+fn the_trace_goes_through_the_grazing_points_with_nlvibs_two_turning_points() {
+    let reference = reference();
+    let turns: Vec<f64> = reference["turning_points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["omega"].as_f64().unwrap())
+        .collect();
+    let (peak_omega, _, peak_x2) = entry(&reference["peak"]);
+    for (from, to) in [(0.5, 0.8), (0.8, 0.5)] {
+        let doc = traced(from, to);
+        let branch = &doc.branches[0];
+        assert_eq!(
+            branch.stop.reason,
+            StopKind::ParameterBound,
+            "{from} → {to}"
+        );
+        let mut folds: Vec<f64> = branch
+            .special_points
+            .iter()
+            .filter(|s| s.kind == SpecialType::Fold)
+            .map(|s| s.omega)
+            .collect();
+        folds.sort_by(f64::total_cmp);
+        assert_eq!(folds.len(), 2, "{from} → {to}: folds {folds:?}");
+        for (ours, nlvib) in folds.iter().zip(&turns) {
+            assert!(
+                (ours - nlvib).abs() < 1e-6 * nlvib,
+                "{from} → {to}: fold at Ω = {ours}, NLvib's at {nlvib}"
+            );
+        }
+        let (omega, x2) = branch
+            .points
+            .iter()
+            .map(|p| (p.omega, p.amplitude.as_ref().unwrap()[1]))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        assert!(
+            (x2 - peak_x2).abs() < 5e-5 * peak_x2 && (omega - peak_omega).abs() < 1e-3,
+            "{from} → {to}: largest x2 amplitude {x2} at Ω = {omega}, NLvib's peak {peak_x2} at {peak_omega}"
+        );
+        assert!(doc.warnings.is_empty(), "{:?}", doc.warnings);
     }
 }

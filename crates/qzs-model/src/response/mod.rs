@@ -11,6 +11,8 @@
 //! - [`document`]: the versioned serde document (docs/schema.md), its schema constants, and the
 //!   reading of version 1 and 2 files.
 //! - [`amplitude`]: a model file's amplitudes per point: first harmonic and peak of |u|.
+//! - [`fold_clusters`]: the `fold_cluster` warnings (folds crowded where a sharp element is
+//!   under-sampled).
 //! - [`summary`]: the summary numbers of a document: peaks, onsets, folds, jumps.
 //! - [`error`]: [`error::ResponseError`], naming the request field or the failing stage.
 //!
@@ -20,6 +22,7 @@ pub mod amplitude;
 pub mod carry;
 pub mod document;
 pub mod error;
+pub mod fold_clusters;
 pub mod isolas;
 pub mod map;
 pub mod monitors;

@@ -4,7 +4,7 @@
 //! the request's method (by default Hill's for a small eigenproblem, the monodromy above and for
 //! laws that depend on the rate: [`FloquetMethod::default_for`]); then its
 //! document: the branch with its special points, the predicted jumps of slow sweeps, the
-//! time-domain validation with the segment exits, fit-range warnings and the linear counterpart,
+//! time-domain validation with the segment exits, fit-range and fold-cluster warnings and the linear counterpart,
 //! and for a model file the amplitudes of every point ([`super::amplitude`]).
 
 use super::amplitude::add_amplitudes;
@@ -15,6 +15,7 @@ use super::document::{
     SEGMENT_MATCH_DB,
 };
 use super::error::ResponseError;
+use super::fold_clusters::fold_cluster_warnings;
 use super::monitors::{dof_of_monitor, OnsetMonitors};
 use super::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use super::resolution::stability_warnings;
@@ -30,9 +31,11 @@ use crate::transmissibility::{linear_db, Transmissibility};
 use continuation::{
     Branch, ChangeKind, Continuation, ContinuationError, Event, IterStatus, Located, Observer,
     Problem, Settings, SpecialKind, SpecialPoint, Stability as FloquetLabel, StopReason,
+    CORNER_ANGLE,
 };
 use periodic::balance::HarmonicBalance;
 use periodic::elongation::Kinematics;
+use periodic::law::ForceLaw;
 use periodic::layout::{Coefficient, HarmonicLayout};
 use periodic::provider::{FloquetMethod, Provider};
 
@@ -625,7 +628,11 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         Some(samples) => hb.with_samples(samples).map_err(ResponseError::Samples)?,
         None => hb,
     };
-    let settings = request.settings.clone();
+    let mut settings = request.settings.clone();
+    // A kink sampled by the balance makes the branch piecewise smooth: corners on.
+    if !hb.system().law.is_smooth() && settings.max_corner_angle == 0.0 {
+        settings.max_corner_angle = CORNER_ANGLE;
+    }
     let method = request.floquet.unwrap_or(FloquetMethod::default_for(&hb));
     let floquet = match request.stability {
         true => Some(Provider::new(method, &hb)?),
@@ -702,8 +709,12 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         doc.warnings
             .extend(fit_range_warning(&hb, params, &branch, 0));
     }
-    if let Model::File { .. } = model {
+    if let Model::File { model, .. } = model {
         add_amplitudes(&mut doc, &layout.coefficients());
+        if let Some(samples) = hb.samples() {
+            let clusters = fold_cluster_warnings(model, &doc.branches[0], 0, samples);
+            doc.warnings.extend(clusters);
+        }
     }
     Ok(Traced {
         document: doc,
