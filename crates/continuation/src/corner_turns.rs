@@ -17,7 +17,6 @@
 //!
 //! Without corners nothing is held, and the events pass unchanged.
 
-use crate::palc::Event;
 use crate::Settings;
 use std::collections::VecDeque;
 
@@ -30,18 +29,31 @@ pub(crate) enum Turn {
     Smooth(f64),
 }
 
-/// The filter's state (module doc).
-pub(crate) struct CornerTurns {
+/// What the filter sees of an event of the trace.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Seen {
+    /// An accepted point at λ.
+    Point(f64),
+    /// A fold at λ and its turn.
+    Fold(f64, Turn),
+    /// The stop, the last event.
+    Stop,
+    /// Anything else.
+    Other,
+}
+
+/// The filter's state (module doc), over the trace's events `E`.
+pub(crate) struct CornerTurns<E> {
     band: f64,
     floor: f64,
     /// +1 while λ rises, −1 while it falls.
     trend: f64,
     /// The candidate's λ and event, and the events after it.
-    candidate: Option<(f64, Event)>,
-    held: VecDeque<Event>,
+    candidate: Option<(f64, E)>,
+    held: VecDeque<E>,
 }
 
-impl CornerTurns {
+impl<E> CornerTurns<E> {
     /// The filter of a trace that starts with dλ/ds of the sign of `trend`.
     pub(crate) fn new(trend: f64, s: &Settings) -> Self {
         Self {
@@ -53,11 +65,10 @@ impl CornerTurns {
         }
     }
 
-    /// Takes the trace's next `event` (`turn` for a fold) and appends what it passes to `out`.
-    pub(crate) fn push(&mut self, event: Event, turn: Option<Turn>, out: &mut VecDeque<Event>) {
-        match (&event, turn) {
-            (Event::Special(p), Some(Turn::Corner(kind))) => {
-                let lambda = p.lambda;
+    /// Takes the trace's next `event`, seen as `seen`, and appends what it passes to `out`.
+    pub(crate) fn push(&mut self, event: E, seen: Seen, out: &mut VecDeque<E>) {
+        match seen {
+            Seen::Fold(lambda, Turn::Corner(kind)) => {
                 if kind != self.trend {
                     return;
                 }
@@ -69,14 +80,14 @@ impl CornerTurns {
                     }
                 }
             }
-            (Event::Special(_), Some(Turn::Smooth(kind))) => {
+            Seen::Fold(_, Turn::Smooth(kind)) => {
                 self.confirm(out);
                 self.trend = -kind;
                 out.push_back(event);
             }
-            (Event::Point(p), _) if self.candidate.is_some() => {
+            Seen::Point(lambda) if self.candidate.is_some() => {
                 let c = self.candidate.as_ref().map_or(0.0, |c| c.0);
-                let back = self.trend * (c - p.lambda);
+                let back = self.trend * (c - lambda);
                 if back < 0.0 {
                     self.drop_candidate(out);
                     out.push_back(event);
@@ -87,7 +98,7 @@ impl CornerTurns {
                     self.held.push_back(event);
                 }
             }
-            (Event::Stop(_), _) => {
+            Seen::Stop => {
                 self.confirm(out);
                 out.push_back(event);
             }
@@ -97,13 +108,13 @@ impl CornerTurns {
     }
 
     /// Drops the candidate, passing on what it held.
-    fn drop_candidate(&mut self, out: &mut VecDeque<Event>) {
+    fn drop_candidate(&mut self, out: &mut VecDeque<E>) {
         self.candidate = None;
         out.extend(self.held.drain(..));
     }
 
     /// Passes on the candidate and what it held; the trend reverses.
-    fn confirm(&mut self, out: &mut VecDeque<Event>) {
+    fn confirm(&mut self, out: &mut VecDeque<E>) {
         if let Some((_, event)) = self.candidate.take() {
             out.push_back(event);
             out.extend(self.held.drain(..));

@@ -19,7 +19,7 @@
 
 use crate::branch::{Branch, Point, SpecialPoint, StabilityChange, Stop, StopReason};
 use crate::branch_point::{locate_branch_point, second_tangent, Side};
-use crate::corner_turns::{CornerTurns, Turn};
+use crate::corner_turns::{CornerTurns, Seen, Turn};
 use crate::events::{locate_events, locate_on_arc, Arc};
 use crate::floquet::{locate_changes, Floquet};
 use crate::fold::locate_fold;
@@ -670,7 +670,7 @@ pub struct Trace<'c, 'a, P: Problem + ?Sized> {
     pending: VecDeque<Event>,
     /// The events after the corner-turn filter, to yield.
     released: VecDeque<Event>,
-    turns: CornerTurns,
+    turns: CornerTurns<Event>,
     /// The turn of each fold queued (its point index and λ's bits), for the filter.
     fold_turns: Vec<(usize, u64, Turn)>,
     done: bool,
@@ -1137,15 +1137,19 @@ impl<P: Problem + ?Sized> Iterator for Trace<'_, '_, P> {
                 self.advance();
             }
             let event = self.pending.pop_front()?;
-            let turn = match &event {
+            let seen = match &event {
                 Event::Special(p) if p.kind == SpecialKind::Fold => {
                     let key = (p.after_point, p.lambda.to_bits());
                     let k = self.fold_turns.iter().position(|f| (f.0, f.1) == key);
-                    k.map(|k| self.fold_turns.swap_remove(k).2)
+                    k.map_or(Seen::Other, |k| {
+                        Seen::Fold(p.lambda, self.fold_turns.swap_remove(k).2)
+                    })
                 }
-                _ => None,
+                Event::Point(p) => Seen::Point(p.lambda),
+                Event::Stop(_) => Seen::Stop,
+                _ => Seen::Other,
             };
-            self.turns.push(event, turn, &mut self.released);
+            self.turns.push(event, seen, &mut self.released);
         }
         self.released.pop_front()
     }
