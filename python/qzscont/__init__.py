@@ -23,7 +23,7 @@ import numpy as np
 
 from . import _native
 
-__all__ = ["Branch", "Response", "Sweep", "SweepResult", "trace", "isolas", "sweep", "BUILTIN_MODELS"]
+__all__ = ["Branch", "Response", "Sweep", "SweepResult", "trace", "isolas", "sweep", "study", "BUILTIN_MODELS"]
 
 __version__ = _native.TOOL_VERSION
 
@@ -45,6 +45,22 @@ def _model(model: Model) -> Tuple[str, str]:
         f"model: a {type(model).__name__} is not a model; give a model-file path, a dict, "
         f"or one of {', '.join(BUILTIN_MODELS)}"
     )
+
+
+def _settings(set: Optional[Mapping[str, float]]) -> List[Tuple[str, float]]:
+    """The (key, value) pairs of ``set``, in its order (applied in that order)."""
+    if set is None:
+        return []
+    if not isinstance(set, Mapping):
+        raise ValueError(f"set: {set!r} is not a mapping; give {{KEY: value}}, e.g. {{\"forcing.cos.0\": 0.1}}")
+    pairs = []
+    for key, value in set.items():
+        if not isinstance(key, str):
+            raise ValueError(f"set: the key {key!r} is not a string")
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise ValueError(f"set[{key!r}]: {value!r} is not a number")
+        pairs.append((key, float(value)))
+    return pairs
 
 
 def _omega(omega: Sequence[float]) -> Tuple[float, float]:
@@ -263,6 +279,7 @@ def trace(
     ds_max: Optional[float] = None,
     max_steps: Optional[int] = None,
     samples: Optional[int] = None,
+    set: Optional[Mapping[str, float]] = None,
 ) -> Branch:
     """The frequency response's main branch over Ω from ``omega[0]`` to ``omega[1]``
     (``qzs-cont trace``; downward when ``omega[0] > omega[1]``).
@@ -276,11 +293,17 @@ def trace(
     ``validate``: time-domain sweeps at this many frequencies. The engine settings default to the
     CLI's (``newton_tol`` 1e-10, ``ds`` 0.01, ``ds_min`` 1e-10, ``ds_max`` 0.1, ``max_steps``
     10000). ``samples``: AFT samples per period (2H + 1 to 65536, with a fixed ``harmonics``;
-    ``qzs-cont trace --samples``), by default chosen from H and the model's elements. Raises
-    ``ValueError`` with a one-line message naming the bad keyword or model key.
+    ``qzs-cont trace --samples``), by default chosen from H and the model's elements. ``set``:
+    numbers of the model replaced before it is checked, ``{KEY: value}`` in order: for a model
+    file (or dict) a TOML path (``{"forcing.cos.0": 0.1}``, ``qzs-cont --set KEY=VALUE``), for
+    ``"hexapod"`` ``zeta`` and ``eta``, for ``"strut"`` ``zeta``, ``k1``, ``k3`` and ``force`` (the
+    CLI's options); the document's ``provenance.overrides`` records them. Raises ``ValueError``
+    with a one-line message naming the bad keyword or model key.
     """
     keywords = dict(locals())
-    document = _native.trace(*_model(model), _omega(omega), _trace_options(keywords), validate)
+    document = _native.trace(
+        *_model(model), _settings(set), _omega(omega), _trace_options(keywords), validate
+    )
     return Branch(json.loads(document), document, 0)
 
 
@@ -309,6 +332,7 @@ def isolas(
     search_harmonics: Optional[int] = None,
     shoot: Optional[int] = None,
     check_harmonics: Optional[int] = None,
+    set: Optional[Mapping[str, float]] = None,
 ) -> Response:
     """The main branch as ``trace`` gives it, then the search for detached branches (isolas) over
     the same range (``qzs-cont isolas``).
@@ -317,11 +341,13 @@ def isolas(
     seeds per probe (64), ``seed`` of the random streams (1), the homotopy in ζ from
     ``homotopy_from`` (0.1; ``homotopy=False`` skips it), ``search_harmonics`` (the H searched
     first, 1), ``shoot`` points of each isola confirmed by shooting (8), ``check_harmonics`` N
-    (trace each isola at H + N too; 0: no check).
+    (trace each isola at H + N too; 0: no check). ``set`` as for ``trace``.
     """
     keywords = dict(locals())
     search = {key: keywords[key] for key in _SEARCH_KEYWORDS}
-    document = _native.isolas(*_model(model), _omega(omega), _trace_options(keywords), search)
+    document = _native.isolas(
+        *_model(model), _settings(set), _omega(omega), _trace_options(keywords), search
+    )
     return Response(document)
 
 
@@ -331,9 +357,14 @@ def sweep(
     points: Optional[int] = None,
     *,
     directions: str = "both",
+    set: Optional[Mapping[str, float]] = None,
 ) -> SweepResult:
     """Time-domain Runge-Kutta sweeps at ``points`` log-spaced frequencies (default 200) from
-    ``omega[0]`` to ``omega[1]`` and, with ``directions="both"``, back (``qzs-cont sweep``)."""
+    ``omega[0]`` to ``omega[1]`` and, with ``directions="both"``, back (``qzs-cont sweep``);
+    ``set`` as for ``trace``."""
     kind, text = _model(model)
-    document = _native.sweep(kind, text, _omega(omega), points, directions)
+    document = _native.sweep(kind, text, _settings(set), _omega(omega), points, directions)
     return SweepResult(document)
+
+
+from .study import study  # noqa: E402  (it uses the helpers above)

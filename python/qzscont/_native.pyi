@@ -3,15 +3,17 @@ JSON text and raises ValueError with a one-line message. ``options`` holds the k
 ``qzscont.trace`` shared with ``isolas`` (harmonics as H or None for auto, max_harmonics, tol,
 even, stability, floquet, landings, newton_tol, ds, ds_min, ds_max, max_steps); ``search_options`` those of
 the isola search (grid, seeds, seed, homotopy, homotopy_from, search_harmonics, shoot,
-check_harmonics); None: the CLI's default."""
+check_harmonics); None: the CLI's default. ``set`` holds the (key, value) settings of the model,
+in order (``qzscont.trace``'s ``set``)."""
 
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 TOOL_VERSION: str
 
 def trace(
     model_kind: str,
     model_text: str,
+    set: List[Tuple[str, float]],
     omega: Tuple[float, float],
     options: Dict[str, Any],
     validate: Optional[int],
@@ -19,6 +21,7 @@ def trace(
 def isolas(
     model_kind: str,
     model_text: str,
+    set: List[Tuple[str, float]],
     omega: Tuple[float, float],
     options: Dict[str, Any],
     search_options: Dict[str, Any],
@@ -26,7 +29,9 @@ def isolas(
 def sweep(
     model_kind: str,
     model_text: str,
+    set: List[Tuple[str, float]],
     omega: Tuple[float, float],
     points: Optional[int],
     directions: str,
 ) -> str: ...
+def check_model(model_kind: str, model_text: str, set: List[Tuple[str, float]]) -> None: ...

@@ -10,7 +10,7 @@ use continuation::Settings;
 use periodic::provider::FloquetMethod;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use qzs_model::model_file::ModelFile;
+use qzs_model::model_file::{ModelFile, Setting};
 use qzs_model::params::Params;
 use qzs_model::response::document::{Document, Overrides};
 use qzs_model::response::isolas::{
@@ -32,30 +32,138 @@ fn value_error(message: impl Display) -> PyErr {
     PyValueError::new_err(message.to_string())
 }
 
-/// The model the Python layer names: `kind` is `path` (a model file, `text` its path), `json` (a
-/// dict, `text` its JSON) or `builtin` (`text` = `hexapod` or `strut`).
-fn model(kind: &str, text: &str) -> PyResult<Model> {
+/// The numbers a built-in model takes in `set` (the CLI's options of the same names).
+const HEXAPOD_SETTINGS: [&str; 2] = ["zeta", "eta"];
+const STRUT_SETTINGS: [&str; 4] = ["zeta", "k1", "k3", "force"];
+
+/// The model the Python layer names, with `set` applied, and the overrides the document records:
+/// `kind` is `path` (a model file, `text` its path), `json` (a dict, `text` its JSON) or `builtin`
+/// (`text` = `hexapod` or `strut`). For a model file `set` holds TOML paths (`--set KEY=VALUE`);
+/// for a built-in model the names of [`HEXAPOD_SETTINGS`] or [`STRUT_SETTINGS`].
+fn model(kind: &str, text: &str, set: &[(String, f64)]) -> PyResult<(Model, Overrides)> {
     match (kind, text) {
-        ("path", path) => Ok(Model::File {
-            model: ModelFile::from_path(Path::new(path)).map_err(|e| value_error(format!("{path}: {e}")))?,
-            source: path.into(),
-        }),
-        ("json", json) => Ok(Model::File {
-            model: ModelFile::from_json_str(json, "dict").map_err(|e| value_error(format!("model: {e}")))?,
-            source: "dict".into(),
-        }),
-        ("builtin", "hexapod") => Ok(Model::Hexapod {
-            params: Params::paper(),
-            source: "paper".into(),
-        }),
-        ("builtin", "strut") => Ok(Model::Strut {
-            model: StrutModel::default(),
-            source: "default".into(),
-        }),
+        ("path" | "json", _) => {
+            let settings = set
+                .iter()
+                .map(|(key, value)| {
+                    format!("{key}={value}")
+                        .parse::<Setting>()
+                        .map_err(|e| value_error(format!("set[{key:?}]: {e}")))
+                })
+                .collect::<PyResult<Vec<_>>>()?;
+            let read = match kind {
+                "path" => ModelFile::from_path_with(Path::new(text), &settings),
+                _ => ModelFile::from_json_str_with(text, "dict", &settings),
+            };
+            let source = if kind == "path" { text } else { "dict" };
+            let model = read.map_err(|e| match e.key.strip_prefix("--set ") {
+                Some(key) => value_error(format!("set[{key:?}]: {}", e.message)),
+                // Errors about the whole file (unreadable, a syntax error) already name it.
+                None if kind == "path" && e.key == text => value_error(e),
+                None if kind == "path" => value_error(format!("{text}: {e}")),
+                None => value_error(format!("model: {e}")),
+            })?;
+            let overrides = Overrides {
+                set: settings.iter().map(ToString::to_string).collect(),
+                ..Overrides::default()
+            };
+            Ok((
+                Model::File {
+                    model,
+                    source: source.into(),
+                },
+                overrides,
+            ))
+        }
+        ("builtin", "hexapod") => hexapod(set),
+        ("builtin", "strut") => strut(set),
         _ => Err(value_error(format!(
             "model: {text:?} is not a model; give a model-file path, a dict, or \"hexapod\" or \"strut\""
         ))),
     }
+}
+
+/// The value of each of `set`'s keys, all of which must be among `names` (the built-in model
+/// `model`'s settings).
+fn builtin_settings<const K: usize>(
+    set: &[(String, f64)],
+    names: [&str; K],
+    model: &str,
+) -> PyResult<[Option<f64>; K]> {
+    let mut values = [None; K];
+    for (key, value) in set {
+        let Some(i) = names.iter().position(|n| n == key) else {
+            return Err(value_error(format!(
+                "set[{key:?}]: not a setting of the {model}; its settings are {}",
+                names.join(", ")
+            )));
+        };
+        if !value.is_finite() {
+            return Err(value_error(format!(
+                "set[{key:?}]: {value} is not allowed; must be finite"
+            )));
+        }
+        values[i] = Some(*value);
+    }
+    Ok(values)
+}
+
+/// The paper's hexapod with `set`'s `zeta` (every DOF, ≥ 0) and `eta` (> 0) applied.
+fn hexapod(set: &[(String, f64)]) -> PyResult<(Model, Overrides)> {
+    let [zeta, eta] = builtin_settings(set, HEXAPOD_SETTINGS, "hexapod")?;
+    let mut params = Params::paper();
+    if let Some(z) = zeta {
+        if z < 0.0 {
+            return Err(value_error(format!(
+                "set[\"zeta\"]: {z} is not allowed; damping ratio must be >= 0"
+            )));
+        }
+        params.zeta = [z; 6];
+    }
+    if let Some(eta) = eta {
+        if eta <= 0.0 {
+            return Err(value_error(format!(
+                "set[\"eta\"]: {eta} is not allowed; forcing level must be > 0"
+            )));
+        }
+        params.excitation.eta = eta;
+    }
+    params.validate().map_err(value_error)?;
+    let overrides = Overrides {
+        zeta,
+        eta,
+        ..Overrides::default()
+    };
+    let source = "paper".into();
+    Ok((Model::Hexapod { params, source }, overrides))
+}
+
+/// The default strut model with `set`'s `zeta`, `k1`, `k3` and `force` applied, validated.
+fn strut(set: &[(String, f64)]) -> PyResult<(Model, Overrides)> {
+    let [zeta, k1, k3, force] = builtin_settings(set, STRUT_SETTINGS, "strut model")?;
+    let mut model = StrutModel::default();
+    for (value, field) in [
+        (zeta, &mut model.zeta),
+        (k1, &mut model.k1),
+        (k3, &mut model.k3),
+        (force, &mut model.force),
+    ] {
+        if let Some(v) = value {
+            *field = v;
+        }
+    }
+    model
+        .validate()
+        .map_err(|e| value_error(format!("set[{:?}]: {}", e.field, e.message)))?;
+    let overrides = Overrides {
+        zeta,
+        k1,
+        k3,
+        force,
+        ..Overrides::default()
+    };
+    let source = "default".into();
+    Ok((Model::Strut { model, source }, overrides))
 }
 
 /// An integer keyword: `default` when not given, else within `min..=max`.
@@ -215,6 +323,7 @@ struct SearchOptions {
 fn trace_request(
     model_kind: &str,
     model_text: &str,
+    set: &[(String, f64)],
     omega: (f64, f64),
     options: &TraceOptions,
     validate: Option<i64>,
@@ -222,9 +331,10 @@ fn trace_request(
     let harmonics = harmonics(options.harmonics, options.max_harmonics, options.tol)?;
     let samples = check_samples(options.samples, &harmonics, "harmonics")
         .map_err(|e| value_error(format!("samples: {e}")))?;
+    let (model, overrides) = model(model_kind, model_text, set)?;
     let request = TraceRequest {
-        model: model(model_kind, model_text)?,
-        overrides: Overrides::default(),
+        model,
+        overrides,
         from: omega.0,
         to: omega.1,
         harmonics,
@@ -291,11 +401,12 @@ fn trace(
     py: Python<'_>,
     model_kind: &str,
     model_text: &str,
+    set: Vec<(String, f64)>,
     omega: (f64, f64),
     options: TraceOptions,
     validate: Option<i64>,
 ) -> PyResult<String> {
-    let request = trace_request(model_kind, model_text, omega, &options, validate)?;
+    let request = trace_request(model_kind, model_text, &set, omega, &options, validate)?;
     let traced = py
         .detach(|| trace_response(&request, Hooks::default()))
         .map_err(value_error)?;
@@ -309,11 +420,12 @@ fn isolas(
     py: Python<'_>,
     model_kind: &str,
     model_text: &str,
+    set: Vec<(String, f64)>,
     omega: (f64, f64),
     options: TraceOptions,
     search_options: SearchOptions,
 ) -> PyResult<String> {
-    let request = trace_request(model_kind, model_text, omega, &options, None)?;
+    let request = trace_request(model_kind, model_text, &set, omega, &options, None)?;
     let search_request = search_request(&search_options)?;
     let traced = py
         .detach(|| {
@@ -328,11 +440,12 @@ fn isolas(
 /// `qzs-cont sweep`: time-domain sweeps (Runge–Kutta) at `points` log-spaced frequencies from
 /// `omega.0` to `omega.1` (`directions`: `both`, `up` or `down`); the document as JSON.
 #[pyfunction]
-#[pyo3(signature = (model_kind, model_text, omega, points, directions))]
+#[pyo3(signature = (model_kind, model_text, set, omega, points, directions))]
 fn sweep(
     py: Python<'_>,
     model_kind: &str,
     model_text: &str,
+    set: Vec<(String, f64)>,
     omega: (f64, f64),
     points: Option<i64>,
     directions: &str,
@@ -348,9 +461,10 @@ fn sweep(
         }
     };
     let points = count("points", points, POINTS, 2, MAX_POINTS)?;
+    let (model, overrides) = model(model_kind, model_text, &set)?;
     let request = SweepRequest {
-        model: model(model_kind, model_text)?,
-        overrides: Overrides::default(),
+        model,
+        overrides,
         from: omega.0,
         to: omega.1,
         points,
@@ -360,12 +474,20 @@ fn sweep(
     json(&doc)
 }
 
+/// The model of `model_kind`/`model_text` with `set` applied, read and checked; nothing runs
+/// (`qzscont.study` checks every grid point before it runs one).
+#[pyfunction]
+fn check_model(model_kind: &str, model_text: &str, set: Vec<(String, f64)>) -> PyResult<()> {
+    model(model_kind, model_text, &set).map(|_| ())
+}
+
 /// The module `qzscont._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trace, m)?)?;
     m.add_function(wrap_pyfunction!(isolas, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(check_model, m)?)?;
     m.add("TOOL_VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

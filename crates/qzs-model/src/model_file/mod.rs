@@ -84,11 +84,41 @@ impl ModelFile {
             false => toml::from_str::<serde_json::Value>(&text).ok(),
         };
         // A text that does not parse: its reader says where.
-        let Some(mut value) = parsed else {
+        let Some(value) = parsed else {
             return read(&text);
         };
+        Self::from_value_with(value, settings, &source, dir)
+    }
+
+    /// Parses and validates JSON text (as [`ModelFile::from_json_str`]) with `settings` applied
+    /// before it is validated (as [`ModelFile::from_path_with`]).
+    ///
+    /// # Errors
+    /// As [`ModelFile::from_json_str`] and [`settings::apply`].
+    pub fn from_json_str_with(
+        text: &str,
+        source: &str,
+        settings: &[Setting],
+    ) -> Result<ModelFile, ModelFileError> {
+        match serde_json::from_str::<serde_json::Value>(text) {
+            Ok(value) if !settings.is_empty() => {
+                Self::from_value_with(value, settings, source, Path::new(""))
+            }
+            // No settings, or a text that does not parse: its reader says where.
+            _ => Self::from_json_str(text, source),
+        }
+    }
+
+    /// The model of the value tree `value` with `settings` applied, matrix files relative to
+    /// `dir`; the settings are recorded.
+    fn from_value_with(
+        mut value: serde_json::Value,
+        settings: &[Setting],
+        source: &str,
+        dir: &Path,
+    ) -> Result<ModelFile, ModelFileError> {
         settings::apply(&mut value, settings)?;
-        let mut model = Self::from_spec_in(json_spec(&value.to_string(), &source)?, dir)?;
+        let mut model = Self::from_spec_in(json_spec(&value.to_string(), source)?, dir)?;
         model.settings = settings.to_vec();
         Ok(model)
     }
