@@ -386,7 +386,7 @@ impl Width for Dynamic {
 }
 
 thread_local! {
-    static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+    static SCRATCH: RefCell<Vec<Vec<f64>>> = const { RefCell::new(Vec::new()) };
     static DOF_SAMPLES: RefCell<DofSamples> = RefCell::new(DofSamples::default());
 }
 
@@ -411,16 +411,19 @@ pub fn faer_view(m: &mut nalgebra::DMatrix<f64>) -> MatMut<'_, f64> {
     MatMut::from_column_major_slice_mut(m.as_mut_slice(), rows, cols)
 }
 
-/// Runs `f` on a thread-local buffer of `len` zeros; it grows once and is reused, so the
-/// corrector loop does not allocate.
-fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
-    SCRATCH.with(|cell| {
-        let mut buffer = cell.borrow_mut();
-        if buffer.len() < len {
-            buffer.resize(len, 0.0);
-        }
-        f(&mut buffer[..len])
-    })
+/// Runs `f` on a thread-local buffer of at least `len` values (zeros when first grown): each
+/// buffer grows once and is reused, so the corrector loop does not allocate. Calls nest (a
+/// problem built on the balance uses one around the balance's own).
+pub(crate) fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+    let mut buffer = SCRATCH
+        .with(|cell| cell.borrow_mut().pop())
+        .unwrap_or_default();
+    if buffer.len() < len {
+        buffer.resize(len, 0.0);
+    }
+    let result = f(&mut buffer[..len]);
+    SCRATCH.with(|cell| cell.borrow_mut().push(buffer));
+    result
 }
 
 /// The harmonic-balance equations of a system as a continuation [`Problem`] in one parameter.

@@ -15,6 +15,8 @@
 //! - [`aft`]: alternating frequency-time balance of one element, aliasing-free sample counts.
 //! - [`balance`]: the harmonic-balance residual and analytic Jacobian as a continuation problem.
 //! - [`hill`]: Floquet exponents by Hill's method.
+//! - [`modes`]: nonlinear modes by the extended periodic motion concept (EPMC), a continuation
+//!   problem in the modal amplitude.
 //! - [`monodromy`]: Floquet multipliers from the monodromy matrix of a balanced orbit (a
 //!   Floquet provider, and a check of Hill).
 //! - [`provider`]: Hill or the monodromy chosen at run time ([`provider::Provider`]), and the
@@ -34,6 +36,7 @@ pub mod integrate;
 pub mod law;
 pub mod layout;
 pub mod liouville;
+pub mod modes;
 pub mod monodromy;
 pub mod provider;
 pub mod shooting;
