@@ -142,10 +142,10 @@ impl<L: ForceLaw> ModalBalance<L> {
         order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
         let column = order[mode - 1];
         let mut phi = l_inv.transpose() * eigen.eigenvectors.column(column);
-        let largest =
-            phi.iter()
-                .copied()
-                .fold(0.0, |m: f64, v| if v.abs() > m.abs() { v } else { m });
+        let largest = phi
+            .iter()
+            .copied()
+            .fold(0.0, |m: f64, v| if v.abs() > m.abs() { v } else { m });
         if largest < 0.0 {
             phi.neg_mut();
         }
