@@ -585,34 +585,6 @@ fn built_in_model_options_are_refused_with_a_model_file() {
         assert!(stderr.contains("not with --model-file"), "{stderr}");
         assert!(!dir.path().join("o.json").exists());
     }
-    // A rate-dependent model (nonlinear damping) with Hill's method, which holds no rate terms:
-    // the one-line reason and the way out (the default, the monodromy, holds them:
-    // tests/rate_monodromy.rs).
-    let out = run_in(
-        dir.path(),
-        &[
-            "trace",
-            "--model-file",
-            &arg(&model("habib_isola.toml")),
-            "--from",
-            "0.5",
-            "--to",
-            "2",
-            "--floquet",
-            "hill",
-            "--out",
-            "o.json",
-        ],
-    );
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success());
-    assert!(
-        stderr.starts_with("error: --floquet: hill does not hold"),
-        "{stderr}"
-    );
-    assert!(stderr.contains("--floquet monodromy"), "{stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
-    assert!(!dir.path().join("o.json").exists());
 }
 
 /// two_dof.toml forces x1 only: its time-domain sweeps refer x2 to the largest forcing (as the

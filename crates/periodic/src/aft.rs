@@ -195,6 +195,32 @@ impl Aft {
         });
     }
 
+    /// The m × m matrix R (row-major) of ∂F/∂δ̇: the force coefficients' Jacobian with respect
+    /// to the coefficients of a rate perturbation, the matrix of the module documentation with
+    /// r = ∂f/∂δ̇(δ(θ), δ̇(θ)) in place of g, for a law that depends on the rate at Ω = `omega`.
+    pub fn rate_matrix<L: ForceLaw>(
+        &self,
+        law: &L,
+        element: usize,
+        delta: &[f64],
+        omega: f64,
+        out: &mut [f64],
+    ) {
+        let n = self.samples;
+        BUFFERS.with(|cell| {
+            let Buffers { rates, scratch, .. } = &mut *cell.borrow_mut();
+            rates.resize(n, Complex::default());
+            scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());
+            for (s, r) in rates.iter_mut().enumerate() {
+                let x = self.synthesize(delta, s);
+                let v = omega * self.synthesize_rate(delta, s);
+                *r = Complex::new(law.force_rate(element, x, v).2, 0.0);
+            }
+            self.fft.process_with_scratch(rates, scratch);
+            self.jacobian_from_spectrum(rates, out);
+        });
+    }
+
     /// Forward FFT in place of one or more sample records of N values each (`signals.len()` a
     /// multiple of N), reusing `scratch`.
     pub fn transform(&self, signals: &mut [Complex<f64>], scratch: &mut Vec<Complex<f64>>) {

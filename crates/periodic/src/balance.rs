@@ -79,9 +79,6 @@ pub enum HbError {
     /// A law that depends on the rate needs the element-level balance of small kinematics.
     #[error("a law that depends on the elongation rate is balanced element by element only (small kinematics, no DOF-level AFT)")]
     RateDependentDofLevel,
-    /// Hill's method does not hold the rate terms of a law yet (the monodromy matrix does).
-    #[error("Hill's method does not hold a law that depends on the elongation rate (nonlinear damping) yet; use the monodromy matrix (floquet monodromy, the default for such laws)")]
-    RateDependentFloquet,
 }
 
 /// A model parameter: an entry of the balance's parameter vector p = (Ω, ζ, η, γ), which the
@@ -334,6 +331,54 @@ impl<L: ForceLaw> ElementBalance<L> {
             _ => {
                 self.evaluate(gamma, element, delta, force, dforce);
                 domega.fill(0.0);
+            }
+        }
+    }
+
+    /// The matrix R = ∂force/∂δ̇ (m × m, row-major) of element `element` at frequency `omega`
+    /// ([`Aft::rate_matrix`]); zero for the closed forms, which hold no rate.
+    pub fn rate_matrix(
+        &self,
+        gamma: f64,
+        omega: f64,
+        element: usize,
+        delta: &[f64],
+        out: &mut [f64],
+    ) {
+        match self {
+            ElementBalance::Aft { law, aft } if law.gamma().is_some() => {
+                aft.rate_matrix(&law.with_gamma(gamma), element, delta, omega, out)
+            }
+            ElementBalance::Aft { law, aft } => aft.rate_matrix(law, element, delta, omega, out),
+            _ => out.fill(0.0),
+        }
+    }
+}
+
+/// Adds element i's blocks to `jx`: block (j, q) gains c_jq·P_i, c = `blocks` (m × m, row-major),
+/// P_i = (D J_i) J_iᵀ, whose column e is J_ie·D J_i (`row` = J_i, `projection` = D J_i).
+#[inline(always)]
+fn add_element_blocks<W: Width>(
+    width: W,
+    row: &[f64],
+    projection: &[f64],
+    blocks: &[f64],
+    m: usize,
+    mut jx: MatMut<'_, f64>,
+) {
+    let n = width.get();
+    for (jq, &c) in blocks.iter().enumerate().filter(|(_, c)| **c != 0.0) {
+        let (j, q) = (jq / m, jq % m);
+        for (e, row_e) in row.iter().enumerate() {
+            let column = &mut jx
+                .as_mut()
+                .col_mut(q * n + e)
+                .try_as_col_major_mut()
+                .expect("the Jacobian has contiguous columns")
+                .as_slice_mut()[j * n..(j + 1) * n];
+            let weight = c * row_e;
+            for d in 0..n {
+                column[d] += weight * projection[d];
             }
         }
     }
@@ -1000,24 +1045,30 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                 }
             }
             if let Some(jx) = jacobian.as_mut() {
-                // Block (j, q) gains c·P_i with P_i = (D J_i) J_iᵀ: column e of it is (c J_ie)·D J_i.
-                for (jq, &c) in dforce.iter().enumerate().filter(|(_, c)| **c != 0.0) {
-                    let (j, q) = (jq / m, jq % m);
-                    for (e, row_e) in row.iter().enumerate() {
-                        let column = &mut jx
-                            .as_mut()
-                            .col_mut(q * n + e)
-                            .try_as_col_major_mut()
-                            .expect("the Jacobian has contiguous columns")
-                            .as_slice_mut()[j * n..(j + 1) * n];
-                        let weight = c * row_e;
-                        for d in 0..n {
-                            column[d] += weight * projection[d];
-                        }
-                    }
-                }
+                add_element_blocks(width, row, projection, dforce, m, jx.as_mut());
             }
         }
+    }
+
+    /// Adds the elements' rate damping C_P = Σ_i D J_iᵀ R_i J_i to `out` (block (j, q) gains
+    /// R_i[j, q]·(D J_i) J_iᵀ, R_i = ∂force_i/∂δ̇_i of [`Aft::rate_matrix`]): the coefficients of
+    /// ∂Γ/∂Ẏ for a perturbation Y whose rate is not ∇Y (Hill's method). Nothing for a law
+    /// without rate.
+    pub fn add_rate_damping(&self, u: &[f64], operating: &Operating, mut out: MatMut<'_, f64>) {
+        if !self.rate {
+            return;
+        }
+        let n = self.dofs();
+        let m = self.coefficients.len();
+        with_scratch(m + m * m, |scratch| {
+            let (delta, block) = scratch.split_at_mut(m);
+            for i in 0..self.system.elements() {
+                let (row, projection) = self.element_elongations(Dynamic(n), i, u, delta);
+                self.balance
+                    .rate_matrix(operating.gamma, operating.omega, i, delta, block);
+                add_element_blocks(Dynamic(n), row, projection, block, m, out.as_mut());
+            }
+        });
     }
 
     /// ∂R/∂p for one model parameter p at (U, operating), written to `out`.
@@ -1106,8 +1157,8 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         });
     }
 
-    /// Whether the law depends on the elongation rate (then Hill's method and the monodromy
-    /// matrix do not apply; shooting does).
+    /// Whether the law depends on the elongation rate (then Hill's method carries the rate
+    /// damping ⟨C⟩_P, [`HarmonicBalance::add_rate_damping`]).
     pub fn depends_on_rate(&self) -> bool {
         self.rate
     }

@@ -2,21 +2,28 @@
 //!
 //! A perturbation y(t̄) = e^{st̄} Σ_j Y_j e_j(t̄) of the periodic solution ū_p, expanded over the
 //! perturbation layout P (all harmonics 0..=H, constant, even and odd, whatever the solution's own
-//! layout), satisfies the linearised equations ÿ + (2ζ + C̄)ẏ + (K̄ + K(t̄))y = 0, K = ∂F̄_R/∂ū
-//! along ū_p and K̄, C̄ the linear part (a linear C is no rate-dependent law), when
+//! layout), satisfies the linearised equations ÿ + (2ζ + C̄ + C(t̄))ẏ + (K̄ + K(t̄))y = 0,
+//! K = ∂F̄_R/∂ū and C = ∂F̄_R/∂ū̇ along ū_p (C = Σ_i ∂f_i/∂δ̇_i D J_iᵀ J_i, zero unless the law
+//! depends on the elongation rate) and K̄, C̄ the linear part. With ẏ = e^{st̄}(sp + ṗ) for
+//! y = e^{st̄}p, the rate term C(sp + ṗ) splits into C∇P, which the HB Jacobian already holds (its
+//! δ̇ is ∇δ), and s·C, so that
 //!
-//!   s² Y + s Δ₁ Y + J_P Y = 0,   Δ₁ = 2∇ + 2ζ + C̄,   J_P = ∇² + (2ζ + C̄)∇ + K̄ + ⟨K⟩_P,
+//!   s² Y + s Δ₁ Y + J_P Y = 0,   Δ₁ = 2∇ + 2ζ + C̄ + ⟨C⟩_P,
+//!   J_P = ∇² + (2ζ + C̄)∇ + K̄ + ⟨K⟩_P + ⟨C⟩_P∇,
 //!
-//! where J_P is the Jacobian of the HB residual over P at the solution (the Hill operator at s = 0)
-//! and ∇ = d/dt̄ in the cos/sin basis (a_k ↦ kΩ b_k, b_k ↦ −kΩ a_k); C̄ acts on each block. The quadratic problem is
-//! linearised to the 2N × 2N companion form (N = n(2H + 1)) s Z = A Z, A = [0 I; −J_P −Δ₁],
-//! Z = (Y, sY), and solved by faer's real eigen-decomposition with left and right eigenvectors.
+//! where J_P is the Jacobian of the HB residual over P at the solution (the Hill operator at s = 0),
+//! ⟨·⟩_P the Toeplitz (product-to-sum) matrix of a periodic coefficient over P
+//! ([`HarmonicBalance::add_rate_damping`] for ⟨C⟩_P, from the AFT's ∂f/∂δ̇ samples) and
+//! ∇ = d/dt̄ in the cos/sin basis (a_k ↦ kΩ b_k, b_k ↦ −kΩ a_k); C̄ acts on each block. The
+//! quadratic problem is linearised to the 2N × 2N companion form (N = n(2H + 1)) s Z = A Z,
+//! A = [0 I; −J_P −Δ₁], Z = (Y, sY), and solved by faer's real eigen-decomposition with left and
+//! right eigenvectors.
 //! For a solution with half-wave symmetry (odd harmonics only, odd strut law) K(t̄) has even
-//! harmonics only, so J_P couples even perturbation harmonics (with the constant) only among
-//! themselves, and odd ones among themselves: the two classes are solved as separate
+//! harmonics only, so J_P (and ⟨C⟩_P) couple even perturbation harmonics (with the constant) only
+//! among themselves, and odd ones among themselves: the two classes are solved as separate
 //! eigenproblems of about half the size (a quarter of the cost each). The even class holds the
 //! symmetry-breaking modes, the odd class the symmetric ones. The split is made only when every
-//! coupling entry between the classes is zero to round-off.
+//! coupling entry between the classes is zero to round-off in both matrices.
 //!
 //! Of the 2N Hill eigenvalues, 2n are Floquet exponents; the others approximate copies s + ikΩ.
 //! [`Selection::Eigenvector`] (Lazarus & Thomas 2010, the default) keeps the 2n eigenvalues whose
@@ -142,11 +149,8 @@ impl<L: ForceLaw> Hill<L> {
     ///
     /// # Errors
     /// [`HbError::NoFundamental`] when `layout` misses a coefficient of the solution's layout;
-    /// [`HbError::RateDependentFloquet`] for a law that depends on the rate; otherwise as [`HarmonicBalance::with_balance`].
+    /// otherwise as [`HarmonicBalance::with_balance`].
     pub fn with_layout(hb: &HarmonicBalance<L>, layout: HarmonicLayout) -> Result<Self, HbError> {
-        if hb.depends_on_rate() {
-            return Err(HbError::RateDependentFloquet);
-        }
         let system = hb.system().clone();
         let balance = ElementBalance::for_law(&system.law, layout)?;
         let perturbation = HarmonicBalance::with_balance(system, layout, balance)?;
@@ -212,6 +216,11 @@ impl<L: ForceLaw> Hill<L> {
         let u = self.embed(x);
         let mut jp = DMatrix::zeros(big, big);
         hp.evaluate(&u, operating, None, Some(faer_view(&mut jp)));
+        let rate = hp.depends_on_rate().then(|| {
+            let mut c = DMatrix::zeros(big, big);
+            hp.add_rate_damping(&u, operating, faer_view(&mut c));
+            c
+        });
         let omega = operating.omega;
         let zeta = |d: usize| operating.zeta.unwrap_or(hp.system().zeta[d]);
         let coupled = hp.system().linear.as_ref().map(|l| &l.damping);
@@ -223,7 +232,8 @@ impl<L: ForceLaw> Hill<L> {
         let mut mean_harmonic = Vec::with_capacity(dim);
         let mut edge_share = Vec::with_capacity(dim);
         let mut errors = Vec::with_capacity(dim);
-        for class in parity_classes(&jp, &coefficients, n) {
+        let matrices: Vec<&DMatrix<f64>> = std::iter::once(&jp).chain(&rate).collect();
+        for class in parity_classes(&matrices, &coefficients, n) {
             let m = class.len() * n;
             // Local row/column i of the class's displacement part is global row `global(i)`.
             let global = |i: usize| class[i / n] * n + i % n;
@@ -232,6 +242,11 @@ impl<L: ForceLaw> Hill<L> {
                 a[(i, m + i)] = 1.0;
                 for j in 0..m {
                     a[(m + i, j)] = -jp[(global(i), global(j))];
+                }
+                if let Some(c) = &rate {
+                    for j in 0..m {
+                        a[(m + i, m + j)] = -c[(global(i), global(j))];
+                    }
                 }
             }
             for (b, &j) in class.iter().enumerate() {
@@ -451,24 +466,32 @@ fn harmonic_content(r: &[(f64, f64)], coefficients: &[Coefficient], n: usize) ->
 /// holds for a solution with half-wave symmetry (odd harmonics only) of an odd strut law, since
 /// K(t̄) then has even harmonics only. Otherwise one class with every coefficient. Each class's
 /// eigenproblem is solved on its own: two of half the size cost a quarter as much.
-fn parity_classes(jp: &DMatrix<f64>, coefficients: &[Coefficient], n: usize) -> Vec<Vec<usize>> {
+fn parity_classes(
+    matrices: &[&DMatrix<f64>],
+    coefficients: &[Coefficient],
+    n: usize,
+) -> Vec<Vec<usize>> {
     let parity = |c: &Coefficient| match *c {
         Coefficient::Constant => 0,
         Coefficient::Cos(k) | Coefficient::Sin(k) => k % 2,
     };
-    let (mut cross, mut top) = (0.0f64, 0.0f64);
-    for (bi, ci) in coefficients.iter().enumerate() {
-        for (bj, cj) in coefficients.iter().enumerate() {
-            for i in bi * n..(bi + 1) * n {
-                for j in bj * n..(bj + 1) * n {
-                    let v = jp[(i, j)].abs();
-                    top = top.max(v);
-                    if parity(ci) != parity(cj) {
-                        cross = cross.max(v);
+    let mut decoupled = true;
+    for jp in matrices {
+        let (mut cross, mut top) = (0.0f64, 0.0f64);
+        for (bi, ci) in coefficients.iter().enumerate() {
+            for (bj, cj) in coefficients.iter().enumerate() {
+                for i in bi * n..(bi + 1) * n {
+                    for j in bj * n..(bj + 1) * n {
+                        let v = jp[(i, j)].abs();
+                        top = top.max(v);
+                        if parity(ci) != parity(cj) {
+                            cross = cross.max(v);
+                        }
                     }
                 }
             }
         }
+        decoupled &= cross <= DECOUPLED * top;
     }
     let classes: Vec<Vec<usize>> = (0..2)
         .map(|p| {
@@ -478,7 +501,7 @@ fn parity_classes(jp: &DMatrix<f64>, coefficients: &[Coefficient], n: usize) -> 
         })
         .filter(|c: &Vec<usize>| !c.is_empty())
         .collect();
-    if classes.len() == 2 && cross <= DECOUPLED * top {
+    if classes.len() == 2 && decoupled {
         classes
     } else {
         vec![(0..coefficients.len()).collect()]
@@ -721,7 +744,7 @@ mod tests {
             let big = hp.dofs() * hp.layout().coefficients().len();
             let mut jp = DMatrix::zeros(big, big);
             hp.evaluate(&hill.embed(&x), &op, None, Some(faer_view(&mut jp)));
-            let classes = parity_classes(&jp, &hp.layout().coefficients(), hp.dofs());
+            let classes = parity_classes(&[&jp], &hp.layout().coefficients(), hp.dofs());
             assert_eq!(classes.len(), 2, "H = {h}: the odd solution decouples");
             let split = hill.analyse(&x, &op).eigenvalues;
             let full = full_spectrum(&hill, &x, &op);
@@ -754,9 +777,12 @@ mod tests {
         }
         .coefficients();
         let mut jp = DMatrix::<f64>::identity(3, 3);
-        assert_eq!(parity_classes(&jp, &coefficients, 1).len(), 2);
+        assert_eq!(parity_classes(&[&jp], &coefficients, 1).len(), 2);
         jp[(0, 1)] = 1e-6;
-        assert_eq!(parity_classes(&jp, &coefficients, 1), vec![vec![0, 1, 2]]);
+        assert_eq!(
+            parity_classes(&[&jp], &coefficients, 1),
+            vec![vec![0, 1, 2]]
+        );
     }
 
     /// Left and right eigenvectors follow l^H A = s l^H and A r = s r.

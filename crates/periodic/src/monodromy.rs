@@ -92,6 +92,26 @@ pub const MAX_RECORD_BYTES: usize = 1 << 30;
 /// extrapolated only when the coarser map, too, keeps hρ ≤ 1/4 (module documentation).
 pub const ASYMPTOTIC: f64 = 4.0;
 
+/// The rate ρ of `orbit`, its a-priori RK4 steps per period N (the error model at `target`, at
+/// least [`ASYMPTOTIC`]·ρT and [`MIN_STEPS`]) and whether their record would pass
+/// [`MAX_RECORD_BYTES`].
+fn a_priori<L: ForceLaw>(
+    orbit: &Orbit<'_, L>,
+    run: &mut Propagation,
+    operating: &Operating,
+    target: f64,
+) -> (f64, usize, bool) {
+    let rate = orbit.rate(&mut run.rhs.k);
+    let period = TAU / operating.omega;
+    let model = (RK4_CONSTANT * (rate * period).powi(5) / target).powf(0.25);
+    let steps = (model.max(ASYMPTOTIC * rate * period).ceil() as usize)
+        .max(MIN_STEPS)
+        .next_multiple_of(4);
+    let node_bytes = std::mem::size_of::<f64>() * run.rhs.stride(orbit.rate);
+    let stiff = (2 * steps + 1).saturating_mul(node_bytes) > MAX_RECORD_BYTES;
+    (rate, steps, stiff)
+}
+
 /// Floquet multipliers of the orbits of one harmonic balance by the monodromy matrix.
 #[derive(Debug, Clone)]
 pub struct Monodromy<L> {
@@ -252,6 +272,16 @@ impl<L: ForceLaw> Monodromy<L> {
         result
     }
 
+    /// Whether the orbit at rest (ū = 0) at `operating` is too stiff to integrate: its a-priori
+    /// N (module documentation, from the linear part and the elements' slopes at rest) would make
+    /// the record pass [`MAX_RECORD_BYTES`]. Known before any orbit is solved.
+    pub fn stiff_at_rest(&self, operating: &Operating) -> bool {
+        let rest = vec![0.0; self.hb.dofs() * self.hb.layout().len()];
+        let orbit = Orbit::new(&self.hb, &self.shared, &rest, operating);
+        let mut run = Propagation::new(&orbit, MIN_STEPS);
+        a_priori(&orbit, &mut run, operating, self.target).2
+    }
+
     /// [`Monodromy::analyse_to`] of `orbit` with the buffers of `run`.
     fn analyse_with(
         &self,
@@ -260,14 +290,9 @@ impl<L: ForceLaw> Monodromy<L> {
         operating: &Operating,
         target: f64,
     ) -> MonodromyResult {
-        let rate = orbit.rate(&mut run.rhs.k);
+        let (rate, mut steps, stiff) = a_priori(orbit, run, operating, target);
         let period = TAU / operating.omega;
-        let model = (RK4_CONSTANT * (rate * period).powi(5) / target).powf(0.25);
-        let mut steps = (model.max(ASYMPTOTIC * rate * period).ceil() as usize)
-            .max(MIN_STEPS)
-            .next_multiple_of(4);
-        let node_bytes = std::mem::size_of::<f64>() * run.rhs.stride(orbit.rate);
-        if (2 * steps + 1).saturating_mul(node_bytes) > MAX_RECORD_BYTES {
+        if stiff {
             let m = 2 * self.hb.dofs();
             return MonodromyResult {
                 multipliers: vec![(f64::NAN, f64::NAN); m],

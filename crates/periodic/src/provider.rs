@@ -9,7 +9,9 @@
 //! test's, and a jump's landing is labelled consistently with the branch it left); the
 //! monodromy above, where Hill's cost grows as N³ (7 ms a point at H = 7 and 38 ms at H = 17 on
 //! the hexapod, against 0.4–1 ms) and its truncation error shows (2e-2 in ln|μ| at H = 17 below
-//! Ω = 0.06).
+//! Ω = 0.06). Before the size, the stiffness: where the orbit at rest is too stiff for the
+//! monodromy at the range's highest Ω ([`too_stiff_for_the_monodromy`]), Hill's method is chosen
+//! up front, for any law (NLvib's beam).
 
 use crate::balance::{HarmonicBalance, HbError, Operating};
 use crate::hill::Hill;
@@ -45,10 +47,14 @@ impl FloquetMethod {
         }
     }
 
-    /// The default for the orbits of `hb`: [`FloquetMethod::Monodromy`] for a law that depends on
-    /// the rate (which Hill's method does not hold), else [`FloquetMethod::for_balance`].
-    pub fn default_for<L: ForceLaw>(hb: &HarmonicBalance<L>) -> Self {
-        if hb.depends_on_rate() {
+    /// The default for the orbits of `hb` up to Ω = `highest`: [`FloquetMethod::Hill`] where the
+    /// monodromy would refuse every orbit as stiff ([`too_stiff_for_the_monodromy`]), chosen up
+    /// front; else [`FloquetMethod::Monodromy`] for a law that depends on the rate and
+    /// [`FloquetMethod::for_balance`] for any other.
+    pub fn default_for<L: ForceLaw>(hb: &HarmonicBalance<L>, highest: f64) -> Self {
+        if too_stiff_for_the_monodromy(hb, highest) {
+            FloquetMethod::Hill
+        } else if hb.depends_on_rate() {
             FloquetMethod::Monodromy
         } else {
             FloquetMethod::for_balance(hb.dofs(), hb.layout().max_harmonic)
@@ -62,6 +68,14 @@ impl FloquetMethod {
             FloquetMethod::Monodromy => "monodromy",
         }
     }
+}
+
+/// Whether the monodromy would refuse the orbits of `hb` up to Ω = `highest` as stiff, judged
+/// before any orbit from the orbit at rest at `highest` ([`Monodromy::stiff_at_rest`]: the rate
+/// of the linear part and of the elements' slopes at rest; N grows with T, so a refusal at the
+/// highest Ω holds lower down for an orbit as stiff). NLvib's beam is (its linear part alone).
+pub fn too_stiff_for_the_monodromy<L: ForceLaw>(hb: &HarmonicBalance<L>, highest: f64) -> bool {
+    Monodromy::new(hb).stiff_at_rest(&hb.operating_at(highest))
 }
 
 /// The Floquet data of an HB solution at an operating point, by whichever method: what a caller
@@ -152,9 +166,7 @@ impl<L: ForceLaw> Provider<L> {
     /// applies.
     ///
     /// # Errors
-    /// [`Hill::new`]'s, when `method` is Hill's and its perturbation problem cannot be set up
-    /// (among them [`HbError::RateDependentFloquet`] for a law that depends on the rate: the
-    /// monodromy matrix holds those terms, Hill's method not yet).
+    /// [`Hill::new`]'s, when `method` is Hill's and its perturbation problem cannot be set up.
     pub fn new(method: FloquetMethod, hb: &HarmonicBalance<L>) -> Result<Self, HbError> {
         let hill = match method {
             FloquetMethod::Hill => Some(Hill::new(hb)?),
@@ -203,7 +215,15 @@ impl<L: ForceLaw> Provider<L> {
             }
         };
         let first_approximation = self.monodromy.balance().layout().max_harmonic < EDGE_FROM;
-        let agree = |a: &Floquet, b: &Floquet| a.unstable == b.unstable && a.marginal == b.marginal;
+        // Multipliers that are not finite (an orbit too stiff for the monodromy) agree with none.
+        let finite = |f: &Floquet| {
+            f.multipliers
+                .iter()
+                .all(|(re, im)| re.is_finite() && im.is_finite())
+        };
+        let agree = |a: &Floquet, b: &Floquet| {
+            a.unstable == b.unstable && a.marginal == b.marginal && finite(a) && finite(b)
+        };
         match second {
             // Below H = 3 the monodromy of the balance orbit does not see the balance's folds
             // where they are (docs/stability.md): a disagreement leaves Hill's counts, undecided.
@@ -216,7 +236,10 @@ impl<L: ForceLaw> Provider<L> {
             (second, None) => second,
             (second, Some(other)) => {
                 let agree = agree(&first, &second);
-                let residual = |f: &Floquet| f.liouville.unwrap_or(f64::INFINITY);
+                let residual = |f: &Floquet| match f.liouville {
+                    Some(r) if !r.is_nan() => r,
+                    _ => f64::INFINITY,
+                };
                 let best = if residual(&second) < residual(&first) {
                     second
                 } else {

@@ -4,7 +4,9 @@
 //! balance.
 
 use continuation::Problem;
-use periodic::provider::{FloquetMethod, Provider};
+use periodic::hill::Hill;
+use periodic::monodromy::Monodromy;
+use periodic::provider::{too_stiff_for_the_monodromy, FloquetMethod, Provider};
 use qzs_model::model_file::ModelFile;
 use qzs_model::response::document::{Document, SpecialType};
 use qzs_model::response::request::{Harmonics, Model, TraceRequest};
@@ -174,9 +176,26 @@ fn the_beams_stiff_friction_is_refused_by_the_monodromy_not_integrated() {
     // ε = 6e-7 makes ∂f/∂ṡ = μN/ε = 2.5e6: RK4 would need millions of steps per period.
     let traced = traced(&BEAM, &json(BEAM.reference));
     let hb = &traced.balance;
+    // Known before any orbit, from the beam at rest: Hill's method is the default.
+    assert!(too_stiff_for_the_monodromy(hb, 370.0));
+    assert_eq!(FloquetMethod::default_for(hb, 370.0), FloquetMethod::Hill);
     let point = &traced.branch.points[10];
+    let refused = Monodromy::new(hb).analyse(&point.x, &hb.operating_at(point.lambda));
+    assert!(
+        refused.stiff && refused.steps > 1_000_000,
+        "{} steps",
+        refused.steps
+    );
     let provider = Provider::new(FloquetMethod::Monodromy, hb).unwrap();
     let floquet = provider.floquet(&point.x, &hb.operating_at(point.lambda));
     let why = floquet.unresolved.expect("unresolved");
     assert!(why.contains("too stiff for the monodromy"), "{why}");
+    // Hill's method, the second opinion, holds the rate terms but not at H = 7 and 128 samples:
+    // ∂f/∂ṡ is a pulse of height 2.5e6 and width ~ε/|s̈| at each reversal of ṡ, far narrower
+    // than a sample, so its eigenvectors spread onto the highest harmonics and its check fails.
+    assert!(why.contains("Hill's"), "{why}");
+    let hill = Hill::new(hb)
+        .unwrap()
+        .analyse(&point.x, &hb.operating_at(point.lambda));
+    assert!(hill.edge() > 1e-2, "edge share {:e}", hill.edge());
 }

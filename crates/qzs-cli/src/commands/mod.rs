@@ -14,7 +14,6 @@ use crate::output::format::number;
 use crate::{Cli, Command, ModelArgs, ModelKind};
 use clap::error::ErrorKind;
 use clap::Parser;
-use periodic::balance::HbError;
 use qzs_model::model_file::ModelFile;
 use qzs_model::params::{LawKind, ParamError, Params};
 use qzs_model::response::document::{file_kind, Document, Overrides};
@@ -320,10 +319,6 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
         ResponseError::NonUniformZeta => CliError::arg(
             "--homotopy-from",
             "the homotopy in ζ needs the same ζ in every DOF; set --zeta or add --no-homotopy",
-        ),
-        ResponseError::Balance(HbError::RateDependentFloquet) => CliError::arg(
-            "--floquet",
-            "hill does not hold a law that depends on the elongation rate (nonlinear or non-diagonal damping) yet; use --floquet monodromy (the default for such laws) or --no-stability",
         ),
         ResponseError::NotOdd => CliError::arg(
             "--even",

@@ -173,7 +173,8 @@ pub struct TraceRequest {
     pub stability: bool,
     /// The Floquet method of the stability; `None`: the rule by the size n(2H + 1) of Hill's
     /// eigenproblem (Hill up to 30, the hexapod at H = 1; the monodromy above, and for laws that
-    /// depend on the rate: [`periodic::provider::FloquetMethod::default_for`]), applied after
+    /// depend on the rate unless the monodromy is stiff at rest:
+    /// [`periodic::provider::FloquetMethod::default_for`]), applied after
     /// `--harmonics auto` has chosen H.
     pub floquet: Option<periodic::provider::FloquetMethod>,
     /// Whether the landings of the predicted jumps are integrated (the CLI's and Python's

@@ -2,7 +2,7 @@
 //! of H when asked for), traced in Ω from the better of two start guesses (falling back to the
 //! other, then to harmonic enrichment), with the 0 dB onset monitors and the Floquet stability of
 //! the request's method (by default Hill's for a small eigenproblem, the monodromy above and for
-//! laws that depend on the rate: [`FloquetMethod::default_for`]); then its
+//! laws that depend on the rate unless they are too stiff for it: [`FloquetMethod::default_for`]); then its
 //! document: the branch with its special points, the predicted jumps of slow sweeps, the
 //! time-domain validation with the segment exits, fit-range and fold-cluster warnings and the linear counterpart,
 //! and for a model file the amplitudes of every point ([`super::amplitude`]).
@@ -637,7 +637,9 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
     if !hb.system().law.is_smooth() && settings.max_corner_angle == 0.0 {
         settings.max_corner_angle = CORNER_ANGLE;
     }
-    let method = request.floquet.unwrap_or(FloquetMethod::default_for(&hb));
+    let method = request
+        .floquet
+        .unwrap_or(FloquetMethod::default_for(&hb, from.max(to)));
     let floquet = match request.stability {
         true => Some(Provider::new(method, &hb)?),
         false => None,
