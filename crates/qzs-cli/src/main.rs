@@ -128,7 +128,8 @@ pub enum LawArg {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum FloquetArg {
     /// Hill's method when n(2H + 1) ≤ 30 (the hexapod at H = 1, the strut model up to H = 14),
-    /// else the monodromy matrix.
+    /// else the monodromy matrix (also for a law that depends on the rate); Hill whatever the
+    /// size where the monodromy would be too stiff for the orbit at rest.
     Auto,
     /// Hill's method over all perturbation harmonics 0..H.
     Hill,
@@ -250,7 +251,9 @@ pub struct TraceArgs {
     /// Floquet method of the stability: auto is Hill's method while its eigenproblem is small,
     /// n(2H + 1) ≤ 30 for n DOFs (the hexapod at H = 1, the strut model up to H = 14: the
     /// balance's own labels), else the monodromy matrix (cheaper and more accurate at large H:
-    /// docs/stability.md).
+    /// docs/stability.md), which also takes a law that depends on the elongation rate; Hill
+    /// whatever the size where the monodromy would be too stiff for the orbit at rest at the
+    /// range's highest Ω.
     #[arg(long, value_enum, default_value_t = FloquetArg::Auto)]
     pub floquet: FloquetArg,
     /// Landings of the predicted jumps (default none): `none` predicts where each slow sweep
