@@ -1,9 +1,12 @@
 """Turns the text outputs of an exNN_reference.m run into data/nlvib/NN_reference.json.
 
 Usage: python3 to_json.py NN  (in the folder holding exNN_reference.txt and exNN_points.txt)
+       python3 to_json.py NN solutions  (exNN_solutions.txt of exNN_solutions.m into
+       NN_solutions.json: the solutions alone)
 
 The fixed text of each example (its source, how the numbers were made, the model file, H, N, the
-state order and the DOF whose first-harmonic amplitude NLvib reports) is in EXAMPLES below; the
+state order and the DOF whose first-harmonic amplitude NLvib reports, or a list of DOFs: then a
+peak each, `peaks`, and every entry lists their amplitudes) is in EXAMPLES below; the
 numbers are copied as they are (Python's float repr round-trips the 17 digits Octave wrote).
 """
 import json
@@ -34,6 +37,14 @@ EXAMPLES = {
                model="data/models/nlvib/02_two_dof_cubic.toml", H=7, N=29,
                order="[Q0 (x1, x2), Qc1, Qs1, ..., Qc7, Qs7], u = Q0 + sum_k Qc_k cos k Om t + "
                      "Qs_k sin k Om t"),
+    "07": dict(folder="07_multiDOFoscillator_multipleNonlinearities", dofs=3, dof=[0, 1, 2],
+               key="amplitudes", source="EXAMPLES/07_multiDOFoscillator_multipleNonlinearities",
+               what="the example's harmonic balance continuation as written (H = 7, N = 1024, "
+                    "Om 0.5 -> 2), " + REFINED.format(residual="NLvib's own HB_residual",
+                                                     amplitude="fundamental amplitude of each DOF"),
+               model="data/models/nlvib/07_multi_nonlinear_chain.toml", H=7, N=1024,
+               order="[Q0 (x1, x2, x3), Qc1, Qs1, ..., Qc7, Qs7], u = Q0 + sum_k Qc_k cos k Om t + "
+                     "Qs_k sin k Om t"),
     "08": dict(folder="08_beam_tanhDryFriction", dofs=16, dof=14, key="tip_amplitude",
                source="EXAMPLES/08_beam_tanhDryFriction, beam_tanhDryFriction_simple.m and beam.mat",
                what="the example's harmonic balance run as written (H = 7, N = 128, Om 370 -> 110 "
@@ -56,13 +67,16 @@ def main(nn):
         summary.setdefault(key, []).append([float(v) for v in values])
     rows = [[float(v) for v in line.split()] for line in open(f"ex{nn}_points.txt") if line.strip()]
     n, d = ex["dofs"], ex["dof"]
+    dofs = d if isinstance(d, list) else [d]
 
     def entry(row):
         state = row[1:]
-        return {"omega": row[0], ex["key"]: (state[n + d] ** 2 + state[2 * n + d] ** 2) ** 0.5,
+        amplitudes = [(state[n + j] ** 2 + state[2 * n + j] ** 2) ** 0.5 for j in dofs]
+        return {"omega": row[0], ex["key"]: amplitudes if isinstance(d, list) else amplitudes[0],
                 "state": state}
 
     folds = len(summary.get("fold", []))
+    peaks = len(dofs)
     doc = {
         "source": f"NLvib example {nn} ({ex['source']}, M. Krack and J. Gross, GPL-3) at commit {COMMIT}",
         "how": HOW.format(nn=nn, folder=ex["folder"], what=ex["what"]),
@@ -70,15 +84,40 @@ def main(nn):
         "state_order": "NLvib's X without Om: " + ex["order"],
         "continuation_points": int(summary["points"][0][0]),
         "continuation_seconds": round(summary["seconds"][0][0], 1),
-        "peak": entry(rows[0]),
-        "turning_points": [entry(r) for r in rows[1:1 + folds]],
-        "solutions": [entry(r) for r in rows[1 + folds:]],
     }
-    assert abs(doc["peak"][ex["key"]] / summary["peak"][0][0] - 1) < 1e-12
+    if isinstance(d, list):
+        doc["peaks"] = [dict(entry(r), dof=j) for j, r in zip(dofs, rows)]
+        for j, peak in enumerate(doc["peaks"]):
+            assert abs(peak[ex["key"]][j] / summary["peak"][j][0] - 1) < 1e-12
+    else:
+        doc["peak"] = entry(rows[0])
+        assert abs(doc["peak"][ex["key"]] / summary["peak"][0][0] - 1) < 1e-12
+    doc["turning_points"] = [entry(r) for r in rows[peaks:peaks + folds]]
+    doc["solutions"] = [entry(r) for r in rows[peaks + folds:]]
     with open(f"{nn}_reference.json", "w") as out:
         json.dump(doc, out, indent=1)
         out.write("\n")
 
 
+def solutions(nn):
+    ex = EXAMPLES[nn]
+    n = ex["dofs"]
+    rows = [[float(v) for v in line.split()] for line in open(f"ex{nn}_solutions.txt") if line.strip()]
+    doc = {
+        "source": f"NLvib example {nn} ({ex['source']}, M. Krack and J. Gross, GPL-3) at commit {COMMIT}",
+        "how": (f"data/nlvib/ex{nn}_solutions.m under GNU Octave 7.3 (octave --no-gui --eval "
+                f"\"addpath('<repo>/data/nlvib'); ex{nn}_solutions\" in NLvib's EXAMPLES/{ex['folder']} "
+                "folder): Newton on NLvib's own HB_residual at fixed Om from the example's linear "
+                "start; the text output turned into this file by data/nlvib/to_json.py"),
+        "model_file": ex["model"], "harmonics": ex["H"], "samples": ex["N"],
+        "state_order": "NLvib's X without Om: " + ex["order"],
+        "solutions": [{"omega": r[0], ex["key"]: [(r[1 + n + j] ** 2 + r[1 + 2 * n + j] ** 2) ** 0.5
+                                                  for j in range(n)], "state": r[1:]} for r in rows],
+    }
+    with open(f"{nn}_solutions.json", "w") as out:
+        json.dump(doc, out, indent=1)
+        out.write("\n")
+
+
 if __name__ == "__main__":
-    main(sys.argv[1])
+    (solutions if sys.argv[2:] == ["solutions"] else main)(sys.argv[1])

@@ -19,6 +19,9 @@
 //! g, a_q moves δ̇ by −qΩ sin qθ and b_q by qΩ cos qθ, so the Jacobian gains −qΩ R[·, b_q] in
 //! column a_q and qΩ R[·, a_q] in column b_q, and ∂F/∂Ω = Σ_q q (b_q R[·, a_q] − a_q R[·, b_q]).
 //! The polynomial degree that sets N is then the total degree in δ and δ̇.
+//!
+//! A hysteretic element ([`ForceLaw::hysteresis`]) is not sampled pointwise: both evaluations
+//! hand it to its march ([`crate::hysteresis::Jenkins::balance`]; no rate terms, ∂F/∂Ω = 0).
 
 use crate::law::ForceLaw;
 use crate::layout::{Coefficient, HarmonicLayout};
@@ -101,6 +104,11 @@ impl Aft {
         self.samples
     }
 
+    /// The layout's coefficients, in order.
+    pub fn coefficients(&self) -> &[Coefficient] {
+        &self.coefficients
+    }
+
     /// Force coefficients `force` (layout order) of element `element` and their Jacobian `dforce`
     /// (row-major, m × m) for elongation coefficients `delta` under `law`.
     pub fn evaluate<L: ForceLaw>(
@@ -111,6 +119,9 @@ impl Aft {
         force: &mut [f64],
         dforce: &mut [f64],
     ) {
+        if let Some(element) = law.hysteresis(element) {
+            return element.balance(self, delta, force, dforce);
+        }
         let n = self.samples;
         BUFFERS.with(|cell| {
             let Buffers {
@@ -148,6 +159,10 @@ impl Aft {
         dforce: &mut [f64],
         domega: &mut [f64],
     ) {
+        if let Some(element) = law.hysteresis(element) {
+            domega.fill(0.0);
+            return element.balance(self, delta, force, dforce);
+        }
         let n = self.samples;
         let m = self.coefficients.len();
         BUFFERS.with(|cell| {

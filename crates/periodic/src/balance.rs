@@ -79,6 +79,9 @@ pub enum HbError {
     /// A law that depends on the rate needs the element-level balance of small kinematics.
     #[error("a law that depends on the elongation rate is balanced element by element only (small kinematics, no DOF-level AFT)")]
     RateDependentDofLevel,
+    /// A hysteretic element is marched over the elongation samples, element by element only.
+    #[error("a hysteretic element (elastic dry friction) is balanced element by element only (small kinematics, no DOF-level AFT)")]
+    HystereticDofLevel,
     /// Hill's method does not hold the rate terms of a law yet (the monodromy matrix does).
     #[error("Hill's method does not hold a law that depends on the elongation rate (nonlinear damping) yet; use the monodromy matrix (floquet monodromy, the default for such laws)")]
     RateDependentFloquet,
@@ -557,6 +560,9 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     pub fn with_dof_level_aft(mut self, samples: usize) -> Result<Self, HbError> {
         if self.system.law.depends_on_rate() {
             return Err(HbError::RateDependentDofLevel);
+        }
+        if self.is_hysteretic() {
+            return Err(HbError::HystereticDofLevel);
         }
         if let Kinematics::Small = self.kinematics {
             check_aliasing(&self.system.law, self.layout, samples)?;
@@ -1110,6 +1116,12 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     /// matrix do not apply; shooting does).
     pub fn depends_on_rate(&self) -> bool {
         self.rate
+    }
+
+    /// Whether an element is hysteretic ([`ForceLaw::hysteresis`]): then no Floquet method and
+    /// no time integration applies ([`crate::hysteresis::refusal`]).
+    pub fn is_hysteretic(&self) -> bool {
+        self.system.law.is_hysteretic(self.system.elements())
     }
 
     /// A starting guess at Ω → 0, where inertia and damping vanish and each strut carries a static

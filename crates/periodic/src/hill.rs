@@ -332,8 +332,12 @@ impl<L: ForceLaw> Hill<L> {
         self.floquet_of(&self.analyse(x, operating))
     }
 
-    /// The engine's Floquet data of an analysed solution ([`Hill::floquet`]).
+    /// The engine's Floquet data of an analysed solution ([`Hill::floquet`]); refused for a
+    /// hysteretic element ([`crate::hysteresis::refusal`]).
     pub fn floquet_of(&self, result: &HillResult) -> Floquet {
+        if self.perturbation.is_hysteretic() {
+            return crate::hysteresis::refusal(self.perturbation.dofs());
+        }
         let tolerances = result
             .selected
             .iter()

@@ -12,7 +12,13 @@
 //! (and ∂R/∂Ω, since δ̇ scales with Ω), and the integrator (so shooting) passes J u̇; Hill's method
 //! and the monodromy matrix refuse such laws. A law without rate dependence pays nothing: every
 //! rate term sits behind `depends_on_rate()`.
+//!
+//! An element may be hysteretic ([`ForceLaw::hysteresis`], NLvib's elastic dry friction): its
+//! force depends on the whole sampled elongation history, not on δ_i. The AFT balance marches it
+//! ([`crate::hysteresis`]); the monodromy matrix, shooting and the integrator cannot hold its
+//! slider state and refuse it. A law without hysteretic elements pays nothing.
 
+use crate::hysteresis::Jenkins;
 use std::fmt::Debug;
 
 /// Laws whose balance has a closed form the balance uses instead of sampling.
@@ -84,6 +90,18 @@ pub trait ForceLaw: Debug + Clone + Send + Sync {
             self.stiffness(element, delta),
             0.0,
         )
+    }
+
+    /// The hysteretic element that element `element` is, if it is one (its balance is then
+    /// [`crate::hysteresis`]'s march, and `force`/`stiffness` are not used by the balance);
+    /// `None` unless overridden.
+    fn hysteresis(&self, _element: usize) -> Option<Jenkins> {
+        None
+    }
+
+    /// Whether any of the `elements` elements is hysteretic ([`ForceLaw::hysteresis`]).
+    fn is_hysteretic(&self, elements: usize) -> bool {
+        (0..elements).any(|i| self.hysteresis(i).is_some())
     }
 
     /// Whether a closed-form balance applies ([`LawShape`]); `General` unless overridden.

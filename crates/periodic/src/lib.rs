@@ -13,6 +13,7 @@
 //! - [`elongation`]: small (δ = J u) or model-supplied ([`elongation::Elongation`]) kinematics.
 //! - [`layout`]: harmonic layouts of the balance unknowns.
 //! - [`aft`]: alternating frequency-time balance of one element, aliasing-free sample counts.
+//! - [`hysteresis`]: hysteretic elements (elastic dry friction), marched over the samples.
 //! - [`balance`]: the harmonic-balance residual and analytic Jacobian as a continuation problem.
 //! - [`hill`]: Floquet exponents by Hill's method.
 //! - [`monodromy`]: Floquet multipliers from the monodromy matrix of a balanced orbit (a
@@ -30,6 +31,7 @@ pub mod balance;
 pub mod elongation;
 pub mod forcing;
 pub mod hill;
+pub mod hysteresis;
 pub mod integrate;
 pub mod law;
 pub mod layout;

@@ -352,8 +352,12 @@ impl<L: ForceLaw> Monodromy<L> {
         self.floquet_to(x, operating, self.target)
     }
 
-    /// [`Monodromy::floquet`] with another target on the error of ln|μ|.
+    /// [`Monodromy::floquet`] with another target on the error of ln|μ|; refused for a
+    /// hysteretic element ([`crate::hysteresis::refusal`]).
     pub fn floquet_to(&self, x: &[f64], operating: &Operating, target: f64) -> Floquet {
+        if self.hb.is_hysteretic() {
+            return crate::hysteresis::refusal(self.hb.dofs());
+        }
         let result = self.analyse_to(x, operating, target);
         let tolerances = result
             .discretisation

@@ -13,6 +13,7 @@
 
 use crate::balance::{HarmonicBalance, HbError, Operating};
 use crate::hill::Hill;
+use crate::hysteresis;
 use crate::law::ForceLaw;
 use crate::liouville;
 use crate::monodromy::Monodromy;
@@ -122,7 +123,8 @@ impl Default for Checks {
 }
 
 /// The Floquet provider of one balance: the chosen method, every result checked
-/// ([`Checks`]), and the other method consulted where a check fails.
+/// ([`Checks`]), and the other method consulted where a check fails; for a balance with a
+/// hysteretic element, neither ([`hysteresis::refusal`]).
 ///
 /// A result that fails its checks is replaced by the other method's where that one passes its
 /// own (below H = [`EDGE_FROM`], where Hill's labels are the balance's first approximation's,
@@ -187,6 +189,10 @@ impl<L: ForceLaw> Provider<L> {
     /// The engine's Floquet data of the HB solution `x` at `operating`: the chosen method's,
     /// checked, or the other's where the check fails (type documentation).
     pub fn floquet(&self, x: &[f64], operating: &Operating) -> Floquet {
+        let hb = self.monodromy.balance();
+        if hb.is_hysteretic() {
+            return hysteresis::refusal(hb.dofs());
+        }
         let log = liouville::log_product(self.monodromy.balance(), x, operating);
         let (first, why) = match (self.method, &self.hill) {
             (FloquetMethod::Hill, Some(hill)) => self.by_hill(hill, x, operating, log),

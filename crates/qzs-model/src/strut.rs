@@ -87,6 +87,13 @@ impl ForceLaw for StrutLaw {
         matches!(self, StrutLaw::File(law) if law.depends_on_rate())
     }
 
+    fn hysteresis(&self, element: usize) -> Option<periodic::hysteresis::Jenkins> {
+        match self {
+            StrutLaw::File(law) => law.hysteresis(element),
+            _ => None,
+        }
+    }
+
     fn is_smooth(&self) -> bool {
         match self {
             StrutLaw::File(law) => law.is_smooth(),

@@ -1,5 +1,5 @@
 //! Model files (qzs_model::model_file): the balance of laws that depend on the rate (every element
-//! kind among them) and of a coupled C with a full M against finite differences (∂R/∂U with the
+//! kind among them), of elastic dry friction (NLvib's example 07) and of a coupled C with a full M against finite differences (∂R/∂U with the
 //! ∂f/∂ṡ and C̄ blocks, ∂R/∂Ω with the rate and C̄ terms), the element laws and their slopes
 //! against their definitions and finite differences, the default samples by the elements, modal damping against its modal form, a linear file with
 //! a full M against the complex solve, JSON input with string keys, and the one-line errors.
@@ -17,6 +17,7 @@ use qzs_model::strut::{MagnetGeometry, MagnetStrut};
 
 const HABIB: &str = include_str!("../../../data/models/habib_isola.toml");
 const TWO_DOF: &str = include_str!("../../../data/models/two_dof.toml");
+const NLVIB_07: &str = include_str!("../../../data/models/nlvib/07_multi_nonlinear_chain.toml");
 
 /// Two DOFs with every element kind: a cubic spring, a rate term s ṡ² and tanh friction between the
 /// masses, a magnet strut and a unilateral spring at x1, a table and a gap at x2, coupled
@@ -174,6 +175,33 @@ fn model_file_balances_have_the_jacobians_of_finite_differences() {
             let operating = hb.operating_at(omega);
             for _ in 0..3 {
                 let u = rng.vector(hb.dim(), size);
+                check_balance_derivatives(&hb, &u, &operating);
+            }
+        }
+    }
+}
+
+/// NLvib's example 07 (two elastic dry friction elements, hysteretic, among cubic and unilateral
+/// springs), and the same with tanh friction added (the rate-dependent balance, through which the
+/// friction elements pass too): ∂R/∂U and ∂R/∂p are central differences at states where both
+/// friction elements stick and slip.
+#[test]
+fn the_elastic_dry_friction_balance_has_the_jacobian_of_finite_differences() {
+    let tanh = "[[nonlinear]]\nkind = \"tanh_friction\"\ndirection = [0.0, 1.0, -1.0]\nfriction_limit_force = 0.2\neps = 0.5\n";
+    let with_rate = format!("{NLVIB_07}\n{tanh}");
+    let layout = HarmonicLayout {
+        max_harmonic: 3,
+        odd_only: false,
+    };
+    let mut rng = Lcg(7);
+    for (text, rate) in [(NLVIB_07, false), (with_rate.as_str(), true)] {
+        let hb = balance(text, layout);
+        assert!(hb.is_hysteretic());
+        assert_eq!(hb.depends_on_rate(), rate);
+        for omega in [0.8, 1.6] {
+            let operating = hb.operating_at(omega);
+            for _ in 0..3 {
+                let u = rng.vector(hb.dim(), 0.3);
                 check_balance_derivatives(&hb, &u, &operating);
             }
         }
@@ -426,7 +454,20 @@ fn errors_name_the_key_and_the_allowed_range() {
     ];
     let spring = "[[nonlinear]]\nkind = \"unilateral_spring\"\ndirection = [1.0, 0.0]\nstiffness = 100.0\ngap = 1.0\n";
     let friction = "[[nonlinear]]\nkind = \"tanh_friction\"\ndirection = [1.0, -1.0]\nfriction_limit_force = 0.1\neps = 0.01\n";
+    let jenkins = "[[nonlinear]]\nkind = \"elastic_dry_friction\"\ndirection = [1.0, 0.0]\nstiffness = 20.0\nfriction_limit_force = 1.0\n";
     let elements = [
+        (
+            jenkins,
+            "stiffness = 20.0",
+            "stiffness = -20.0",
+            "nonlinear[0].stiffness: -20; must be > 0",
+        ),
+        (
+            jenkins,
+            "friction_limit_force = 1.0",
+            "friction_limit_force = 0.0",
+            "nonlinear[0].friction_limit_force: 0; must be > 0",
+        ),
         (
             spring,
             "stiffness = 100.0",

@@ -1,7 +1,8 @@
 //! NLvib's shipped examples (data/models/nlvib/) against NLvib's own numbers at the same H and N
 //! (data/nlvib/NN_reference.json, made by data/nlvib/exNN_reference.m under Octave): the traced
 //! branch has NLvib's turning points and peak to 1e-6 relative, and NLvib's solutions solve our
-//! balance.
+//! balance. Example 07 (elastic dry friction) has NLvib's solutions at fixed Ω only
+//! (data/nlvib/07_solutions.json): they solve our balance, and its stability is refused.
 
 use continuation::Problem;
 use periodic::provider::{FloquetMethod, Provider};
@@ -179,4 +180,96 @@ fn the_beams_stiff_friction_is_refused_by_the_monodromy_not_integrated() {
     let floquet = provider.floquet(&point.x, &hb.operating_at(point.lambda));
     let why = floquet.unresolved.expect("unresolved");
     assert!(why.contains("too stiff for the monodromy"), "{why}");
+}
+
+/// The state of a reference entry.
+fn state(entry: &Value) -> Vec<f64> {
+    entry["state"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+/// NLvib's example 07 at its H = 7 (all harmonics) and N = 1024: two elastic dry friction
+/// elements among cubic and unilateral springs.
+fn example_07() -> periodic::balance::HarmonicBalance<qzs_model::strut::StrutLaw> {
+    let file = "data/models/nlvib/07_multi_nonlinear_chain.toml";
+    let model = Model::File {
+        model: ModelFile::from_path(&data(file)).unwrap(),
+        source: file.into(),
+    };
+    let layout = periodic::layout::HarmonicLayout {
+        max_harmonic: 7,
+        odd_only: false,
+    };
+    periodic::balance::HarmonicBalance::new(model.system(), layout)
+        .unwrap()
+        .with_samples(1024)
+        .unwrap()
+}
+
+/// NLvib's own solutions of example 07 (Newton on its HB_residual at fixed Ω,
+/// data/nlvib/07_solutions.json) solve our balance: the friction elements' march is NLvib's.
+#[test]
+fn example_07_nlvibs_solutions_solve_our_balance() {
+    let reference = json("data/nlvib/07_solutions.json");
+    assert_eq!(reference["harmonics"].as_u64(), Some(7));
+    assert_eq!(reference["samples"].as_u64(), Some(1024));
+    let hb = example_07();
+    assert!(hb.is_hysteretic());
+    let solutions = reference["solutions"].as_array().unwrap();
+    assert_eq!(solutions.len(), 4);
+    for entry in solutions {
+        let omega = entry["omega"].as_f64().unwrap();
+        let state = state(entry);
+        let p = hb.parameters_of(&hb.operating_at(omega));
+        let mut r = vec![0.0; state.len()];
+        hb.residual(&state, &p, &mut r);
+        let norm = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // NLvib solved its residual to 5e-16; the force is 1.
+        assert!(
+            norm < 1e-12,
+            "Ω = {omega}: residual {norm:e} at NLvib's solution"
+        );
+    }
+    // At Ω = 0.8 the friction element on x1 slips (k times half its elongation's range exceeds
+    // μN = 1: 1.09), so the march's slip branch is in the check, not only the stuck spring.
+    let last = solutions.last().unwrap();
+    let state = state(last);
+    let omega = last["omega"].as_f64().unwrap();
+    let x1: Vec<f64> = (0..1024)
+        .map(|s| {
+            hb.state_at(&state, omega, std::f64::consts::TAU * s as f64 / 1024.0)
+                .0[0]
+        })
+        .collect();
+    let range = x1.iter().fold(f64::NEG_INFINITY, |m, v| m.max(*v))
+        - x1.iter().fold(f64::INFINITY, |m, v| m.min(*v));
+    assert!(
+        20.0 * range / 2.0 > 1.05,
+        "half range of x1 {}",
+        range / 2.0
+    );
+}
+
+/// The slider state of elastic dry friction is held by no Floquet method: every label of an
+/// example-07 orbit is `unknown` with the reason, whichever method is asked for.
+#[test]
+fn example_07_stability_is_refused_with_its_reason() {
+    let reference = json("data/nlvib/07_solutions.json");
+    let hb = example_07();
+    let entry = &reference["solutions"][0];
+    let omega = entry["omega"].as_f64().unwrap();
+    let state = state(entry);
+    for method in [FloquetMethod::Hill, FloquetMethod::Monodromy] {
+        let provider = Provider::new(method, &hb).unwrap();
+        let floquet = provider.floquet(&state, &hb.operating_at(omega));
+        assert_eq!(
+            floquet.unresolved.as_deref(),
+            Some(periodic::hysteresis::REFUSAL)
+        );
+        assert_eq!(floquet.label(), continuation::Stability::Unresolved);
+    }
 }

@@ -325,6 +325,15 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
             "--floquet",
             "hill does not hold a law that depends on the elongation rate (nonlinear or non-diagonal damping) yet; use --floquet monodromy (the default for such laws) or --no-stability",
         ),
+        ResponseError::Hysteretic { field } => CliError::arg(
+            match field {
+                "landings" => "--landings",
+                "time_domain_points" => "--validate",
+                "shoot_points" => "--shoot",
+                _ => "sweep",
+            },
+            "not available for a model with elastic dry friction: the time integration holds no slider state (for --shoot: give 0)",
+        ),
         ResponseError::NotOdd => CliError::arg(
             "--even",
             "the model file's elements are not all odd (a table, a gap, a unilateral spring or even powers): its orbits hold the mean and the even harmonics; add --even",

@@ -3,6 +3,7 @@
 //! damping matrices are the system's linear part, not elements ([`super::build`]).
 
 use crate::magnet::MagnetStrut;
+use periodic::hysteresis::Jenkins;
 use periodic::law::ForceLaw;
 use std::sync::Arc;
 
@@ -39,6 +40,10 @@ pub enum ElementLaw {
         /// Regularising velocity ε.
         eps: f64,
     },
+    /// Elastic dry friction: hysteretic, balanced by its march ([`Jenkins`]); as a function of
+    /// s alone it is the loading curve from rest, k s clipped to ±μN (slope k inside), which
+    /// nothing that needs the true force uses (the integrator refuses the element).
+    ElasticDryFriction(Jenkins),
 }
 
 /// ln(1 + eᶻ) without overflow.
@@ -109,6 +114,12 @@ impl ElementLaw {
                 let t = (rate / eps).tanh();
                 (limit * t, 0.0, limit / eps * (1.0 - t * t))
             }
+            ElementLaw::ElasticDryFriction(Jenkins { stiffness, limit }) => {
+                match (stiffness * s).abs() < *limit {
+                    true => (stiffness * s, *stiffness, 0.0),
+                    false => (limit.copysign(s), 0.0, 0.0),
+                }
+            }
         }
     }
 
@@ -121,9 +132,13 @@ impl ElementLaw {
         }
     }
 
-    /// Whether f is continuously differentiable; the unilateral spring has a kink.
+    /// Whether f is continuously differentiable; the unilateral spring and the stick–slip
+    /// transitions of elastic dry friction are kinks.
     pub fn is_smooth(&self) -> bool {
-        !matches!(self, ElementLaw::UnilateralSpring { .. })
+        !matches!(
+            self,
+            ElementLaw::UnilateralSpring { .. } | ElementLaw::ElasticDryFriction(_)
+        )
     }
 
     /// The total degree in (s, ṡ) of a polynomial; `None` for the other laws.
@@ -141,11 +156,14 @@ impl ElementLaw {
     }
 
     /// Whether f(−s, −ṡ) = −f(s, ṡ): then the orbits of a symmetric forcing hold odd harmonics
-    /// only. The table and the contact elements are not taken as odd.
+    /// only (for elastic dry friction, its steady loop under −s is the negated loop). The table
+    /// and the contact elements are not taken as odd.
     pub fn is_odd(&self) -> bool {
         match self {
             ElementLaw::Polynomial(terms) => terms.iter().all(|t| (t.0 + t.1) % 2 == 1),
-            ElementLaw::Magnet(_) | ElementLaw::TanhFriction { .. } => true,
+            ElementLaw::Magnet(_)
+            | ElementLaw::TanhFriction { .. }
+            | ElementLaw::ElasticDryFriction(_) => true,
             ElementLaw::Table(_) | ElementLaw::Gap { .. } | ElementLaw::UnilateralSpring { .. } => {
                 false
             }
@@ -217,6 +235,13 @@ impl ForceLaw for FileLaw {
 
     fn force_rate(&self, element: usize, delta: f64, rate: f64) -> (f64, f64, f64) {
         self.elements[element].evaluate(delta, rate)
+    }
+
+    fn hysteresis(&self, element: usize) -> Option<Jenkins> {
+        match self.elements[element] {
+            ElementLaw::ElasticDryFriction(jenkins) => Some(jenkins),
+            _ => None,
+        }
     }
 }
 

@@ -208,6 +208,11 @@ impl ModelFile {
     pub fn depends_on_rate(&self) -> bool {
         periodic::law::ForceLaw::depends_on_rate(&self.system.law)
     }
+
+    /// Whether an element is hysteretic (elastic dry friction): no time integration holds it.
+    pub fn is_hysteretic(&self) -> bool {
+        periodic::law::ForceLaw::is_hysteretic(&self.system.law, self.system.elements())
+    }
 }
 
 /// A TOML error as `source: line L: message` on one line.

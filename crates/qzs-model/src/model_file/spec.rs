@@ -148,6 +148,16 @@ pub enum ElementSpec {
         /// The regularising velocity ε.
         eps: f64,
     },
+    /// Elastic dry friction (NLvib's `elasticDryFriction`, a Jenkins element): a spring k in
+    /// series with a Coulomb slider of limit μN, hysteretic ([`periodic::hysteresis`]).
+    ElasticDryFriction {
+        /// Direction w.
+        direction: Vec<f64>,
+        /// The spring stiffness k.
+        stiffness: f64,
+        /// The friction limit force μN.
+        friction_limit_force: f64,
+    },
 }
 
 impl ElementSpec {
@@ -159,7 +169,8 @@ impl ElementSpec {
             | ElementSpec::Table { direction, .. }
             | ElementSpec::Gap { direction, .. }
             | ElementSpec::UnilateralSpring { direction, .. }
-            | ElementSpec::TanhFriction { direction, .. } => direction,
+            | ElementSpec::TanhFriction { direction, .. }
+            | ElementSpec::ElasticDryFriction { direction, .. } => direction,
         }
     }
 }

@@ -7,6 +7,7 @@ use super::spec::{ElementSpec, Spec};
 use super::ModelFileError;
 use crate::magnet::{MagnetGeometry, MagnetStrut};
 use nalgebra::{DMatrix, SymmetricEigen};
+use periodic::hysteresis::Jenkins;
 
 /// The highest power of s or ṡ in a polynomial element (and of their sum in a term).
 pub const MAX_POWER: u32 = 9;
@@ -298,6 +299,14 @@ pub fn element(
             limit: positive(&key("friction_limit_force"), *friction_limit_force, false)?,
             eps: positive(&key("eps"), *eps, false)?,
         },
+        ElementSpec::ElasticDryFriction {
+            stiffness,
+            friction_limit_force,
+            ..
+        } => ElementLaw::ElasticDryFriction(Jenkins {
+            stiffness: positive(&key("stiffness"), *stiffness, false)?,
+            limit: positive(&key("friction_limit_force"), *friction_limit_force, false)?,
+        }),
     };
     Ok((w, law))
 }

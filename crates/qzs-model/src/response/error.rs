@@ -31,6 +31,13 @@ pub enum ResponseError {
     /// A model file's forcing term that the harmonics asked for do not hold.
     #[error("{0}")]
     ForcingHarmonics(crate::model_file::ModelFileError),
+    /// A time-integration stage asked of a model file with a hysteretic element (elastic dry
+    /// friction), whose slider state the integrator does not hold.
+    #[error("{field}: not available for a model with elastic dry friction (the time integration holds no slider state)")]
+    Hysteretic {
+        /// The field that asks for the integration.
+        field: &'static str,
+    },
     /// A request field that only the hexapod model has (`kinematics` exact, `linear_counterpart`).
     #[error("{field}: only for the hexapod model")]
     HexapodOnly {

@@ -471,6 +471,11 @@ fn check_curves(
     if request.shoot_points == 0 && request.higher_check.is_none() {
         return Ok(Vec::new());
     }
+    if request.shoot_points > 0 && hb.is_hysteretic() {
+        return Err(ResponseError::Hysteretic {
+            field: "shoot_points",
+        });
+    }
     let higher = request
         .higher_check
         .map(|extra| {

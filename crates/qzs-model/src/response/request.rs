@@ -270,7 +270,8 @@ impl TraceRequest {
     /// [`ResponseError::EmptyRange`], [`ResponseError::ExactKinematicsOdd`],
     /// [`ResponseError::HexapodOnly`], [`ResponseError::NotOdd`] (a model file with elements that
     /// are not odd and odd harmonics only), [`ResponseError::ForcingHarmonics`] (a model file's
-    /// forcing term outside the harmonics).
+    /// forcing term outside the harmonics), [`ResponseError::Hysteretic`] (landings or
+    /// time-domain sweeps of a model file with elastic dry friction).
     pub fn validate(&self) -> Result<(), ResponseError> {
         check_range(self.from, self.to)?;
         let exact = self.kinematics == StrutKinematics::Exact;
@@ -289,6 +290,15 @@ impl TraceRequest {
             model
                 .check_layout(layout)
                 .map_err(ResponseError::ForcingHarmonics)?;
+            let integrated = [
+                ("landings", self.landings == Landings::Integrate),
+                ("time_domain_points", self.time_domain_points.is_some()),
+            ];
+            if let Some(&(field, _)) = integrated.iter().find(|(_, given)| *given) {
+                if model.is_hysteretic() {
+                    return Err(ResponseError::Hysteretic { field });
+                }
+            }
         }
         match self.model {
             Model::Hexapod { .. } if exact && !self.even => Err(ResponseError::ExactKinematicsOdd),
