@@ -21,8 +21,9 @@
 //! The polynomial degree that sets N is then the total degree in δ and δ̇.
 //!
 //! A hysteretic element ([`ForceLaw::hysteresis`]) is not sampled pointwise: both evaluations
-//! hand it to its march ([`crate::hysteresis::Jenkins::balance`]; no rate terms, ∂F/∂Ω = 0).
+//! hand it to its march ([`Jenkins::balance`]; no rate terms, ∂F/∂Ω = 0).
 
+use crate::hysteresis::Jenkins;
 use crate::law::ForceLaw;
 use crate::layout::{Coefficient, HarmonicLayout};
 use rustfft::num_complex::Complex;
@@ -120,7 +121,7 @@ impl Aft {
         dforce: &mut [f64],
     ) {
         if let Some(element) = law.hysteresis(element) {
-            return element.balance(self, delta, force, dforce);
+            return self.march(element, delta, force, dforce);
         }
         let n = self.samples;
         BUFFERS.with(|cell| {
@@ -161,7 +162,7 @@ impl Aft {
     ) {
         if let Some(element) = law.hysteresis(element) {
             domega.fill(0.0);
-            return element.balance(self, delta, force, dforce);
+            return self.march(element, delta, force, dforce);
         }
         let n = self.samples;
         let m = self.coefficients.len();
@@ -208,6 +209,17 @@ impl Aft {
                 }
             }
         });
+    }
+
+    /// The balance of a hysteretic element over these samples ([`Jenkins::balance`]).
+    fn march(&self, element: Jenkins, delta: &[f64], force: &mut [f64], dforce: &mut [f64]) {
+        let n = self.samples;
+        let basis = |c: &Coefficient, s: usize| match *c {
+            Coefficient::Constant => 1.0,
+            Coefficient::Cos(k) => self.cos[k * n + s],
+            Coefficient::Sin(k) => self.sin[k * n + s],
+        };
+        element.balance((n, &self.coefficients), basis, delta, force, dforce);
     }
 
     /// Forward FFT in place of one or more sample records of N values each (`signals.len()` a

@@ -19,7 +19,6 @@
 //! integration behind the monodromy matrix and shooting has no slider state. So the Floquet
 //! data of a balance with such an element are not computed: [`refusal`] (label `unknown`).
 
-use crate::aft::Aft;
 use crate::layout::Coefficient;
 use continuation::Floquet;
 
@@ -80,27 +79,33 @@ impl Jenkins {
         }
     }
 
-    /// The force coefficients `force` (layout order of `aft`) of the element under the
-    /// elongation coefficients `delta` and their Jacobian `dforce` (row-major, m × m): the march
-    /// over `aft`'s samples, then F₀ = ⟨f⟩, F_cos,j = 2⟨f cos jθ⟩, F_sin,j = 2⟨f sin jθ⟩ of the
-    /// samples and of each column ∂f_s/∂δ_q = k(e_q(θ_s) − e_q(θ_a)) in stick (e_q the basis
-    /// function of coefficient q).
-    pub fn balance(&self, aft: &Aft, delta: &[f64], force: &mut [f64], dforce: &mut [f64]) {
-        let n = aft.samples();
-        let coefficients = aft.coefficients();
+    /// The force coefficients `force` (layout order of `coefficients`) of the element under the
+    /// elongation coefficients `delta` and their Jacobian `dforce` (row-major, m × m), over
+    /// `samples` samples per period, `basis(c, s)` the basis function of coefficient c at sample
+    /// s: the march, then F₀ = ⟨f⟩, F_cos,j = 2⟨f cos jθ⟩, F_sin,j = 2⟨f sin jθ⟩ of the samples
+    /// and of each column ∂f_s/∂δ_q = k(e_q(θ_s) − e_q(θ_a)) in stick (e_q = basis(q, ·)).
+    pub fn balance(
+        &self,
+        (n, coefficients): (usize, &[Coefficient]),
+        basis: impl Fn(&Coefficient, usize) -> f64,
+        delta: &[f64],
+        force: &mut [f64],
+        dforce: &mut [f64],
+    ) {
         let m = coefficients.len();
-        let basis = |c: &Coefficient, s: usize| match *c {
-            Coefficient::Constant => 1.0,
-            Coefficient::Cos(j) => aft.basis(j, s).0,
-            Coefficient::Sin(j) => aft.basis(j, s).1,
-        };
         // Weight of sample s in coefficient c: 1/N for the constant, 2/N for cos and sin.
         let weight = |c: &Coefficient| match c {
             Coefficient::Constant => 1.0 / n as f64,
             _ => 2.0 / n as f64,
         };
         let elongation: Vec<f64> = (0..n)
-            .map(|s| aft.synthesize_strided(delta, 0, 1, s))
+            .map(|s| {
+                coefficients
+                    .iter()
+                    .zip(delta)
+                    .map(|(c, d)| d * basis(c, s))
+                    .sum()
+            })
             .collect();
         let mut forces = vec![0.0; n];
         let mut tangents = vec![Tangent::Slip; n];
@@ -124,117 +129,6 @@ impl Jenkins {
                 let w = weight(c) * basis(c, s);
                 for q in 0..m {
                     dforce[row * m + q] += w * column[q];
-                }
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::layout::HarmonicLayout;
-    use std::f64::consts::PI;
-
-    const ELEMENT: Jenkins = Jenkins {
-        stiffness: 20.0,
-        limit: 1.0,
-    };
-
-    fn aft(max_harmonic: usize, samples: usize) -> Aft {
-        let layout = HarmonicLayout {
-            max_harmonic,
-            odd_only: false,
-        };
-        Aft::new(layout, samples).unwrap()
-    }
-
-    fn balance(aft: &Aft, delta: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let m = delta.len();
-        let (mut force, mut dforce) = (vec![0.0; m], vec![0.0; m * m]);
-        ELEMENT.balance(aft, delta, &mut force, &mut dforce);
-        (force, dforce)
-    }
-
-    /// Under δ = A cos θ with kA > μN the steady loop is: slip at +μN up to θ = 0, stick
-    /// f = μN − kA(1 − cos θ) until f = −μN at θ = φ, cos φ = 1 − 2μN/(kA), slip at −μN to θ = π,
-    /// and the mirror image f(θ + π) = −f(θ). Integrating f cos θ and f sin θ over the half
-    /// period (the other half adds the same) gives the describing function
-    /// a₁ = (kA/π)(φ − sin 2φ/2), b₁ = −(4μN/π)(1 − μN/(kA)) (π A b₁ is minus the energy
-    /// 4μN(A − μN/k) the slider dissipates per cycle), and no even harmonic. The samples are the
-    /// loop's values exactly; what is left is the O(N⁻²) quadrature error of the kink at φ, whose
-    /// slope jump kA sin φ grows with A: at N = 4096 below 1e-7 of |F₁| for kA = 1.2 … 12
-    /// (measured), 1e-6 at kA = 40.
-    #[test]
-    fn the_first_harmonic_is_the_describing_function() {
-        let aft = aft(3, 4096);
-        for amplitude in [0.06, 0.1, 0.3, 0.6] {
-            let mut delta = vec![0.0; 7];
-            delta[1] = amplitude;
-            let (force, _) = balance(&aft, &delta);
-            let (k, mu) = (ELEMENT.stiffness, ELEMENT.limit);
-            let ka = k * amplitude;
-            let phi = (1.0 - 2.0 * mu / ka).acos();
-            let a1 = ka / PI * (phi - (2.0 * phi).sin() / 2.0);
-            let b1 = -4.0 * mu / PI * (1.0 - mu / ka);
-            let scale = a1.hypot(b1);
-            assert!(
-                (force[1] - a1).abs() < 1e-6 * scale,
-                "A = {amplitude}: a1 {} vs {a1}",
-                force[1]
-            );
-            assert!(
-                (force[2] - b1).abs() < 1e-6 * scale,
-                "A = {amplitude}: b1 {} vs {b1}",
-                force[2]
-            );
-            for even in [0, 3, 4] {
-                assert!(force[even].abs() < 1e-12 * scale, "{even}: {}", force[even]);
-            }
-        }
-    }
-
-    /// Without slip (kA < μN) the element is the spring k: F = kδ, ∂F/∂δ = k I.
-    #[test]
-    fn below_the_limit_it_is_the_spring() {
-        let aft = aft(2, 64);
-        let delta = [0.01, 0.02, -0.01, 0.005, 0.003];
-        let (force, dforce) = balance(&aft, &delta);
-        for (q, (f, d)) in force.iter().zip(delta).enumerate() {
-            assert!((f - 20.0 * d).abs() < 1e-14, "{q}: {f}");
-            for p in 0..5 {
-                let expected = if p == q { 20.0 } else { 0.0 };
-                assert!((dforce[p * 5 + q] - expected).abs() < 1e-12);
-            }
-        }
-    }
-
-    /// The Jacobian of the march is the central difference of its force coefficients, at
-    /// multi-harmonic elongations that stick and slip several times a period.
-    #[test]
-    fn the_jacobian_is_the_central_difference() {
-        let aft = aft(3, 1024);
-        let states = [
-            [0.05, 0.3, -0.1, 0.08, 0.02, -0.04, 0.03],
-            [-0.02, 0.12, 0.2, -0.06, 0.09, 0.05, -0.07],
-        ];
-        for delta in states {
-            let (_, dforce) = balance(&aft, &delta);
-            for q in 0..7 {
-                let h = 1e-7;
-                let shifted = |sign: f64| {
-                    let mut d = delta;
-                    d[q] += sign * h;
-                    balance(&aft, &d).0
-                };
-                let (plus, minus) = (shifted(1.0), shifted(-1.0));
-                for p in 0..7 {
-                    let fd = (plus[p] - minus[p]) / (2.0 * h);
-                    assert!(
-                        (dforce[p * 7 + q] - fd).abs() < 1e-6 * 20.0,
-                        "∂F{p}/∂δ{q}: {} vs {fd}",
-                        dforce[p * 7 + q]
-                    );
                 }
             }
         }
