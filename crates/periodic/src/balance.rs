@@ -79,6 +79,9 @@ pub enum HbError {
     /// A law that depends on the rate needs the element-level balance of small kinematics.
     #[error("a law that depends on the elongation rate is balanced element by element only (small kinematics, no DOF-level AFT)")]
     RateDependentDofLevel,
+    /// A hysteretic element is marched over the elongation samples, element by element only.
+    #[error("a hysteretic element (elastic dry friction) is balanced element by element only (small kinematics, no DOF-level AFT)")]
+    HystereticDofLevel,
 }
 
 /// A model parameter: an entry of the balance's parameter vector p = (Ω, ζ, η, γ), which the
@@ -605,6 +608,9 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     pub fn with_dof_level_aft(mut self, samples: usize) -> Result<Self, HbError> {
         if self.system.law.depends_on_rate() {
             return Err(HbError::RateDependentDofLevel);
+        }
+        if self.is_hysteretic() {
+            return Err(HbError::HystereticDofLevel);
         }
         if let Kinematics::Small = self.kinematics {
             check_aliasing(&self.system.law, self.layout, samples)?;
@@ -1164,6 +1170,12 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     /// damping ⟨C⟩_P, [`HarmonicBalance::add_rate_damping`]).
     pub fn depends_on_rate(&self) -> bool {
         self.rate
+    }
+
+    /// Whether an element is hysteretic ([`ForceLaw::hysteresis`]): then no Floquet method and
+    /// no time integration applies ([`crate::hysteresis::refusal`]).
+    pub fn is_hysteretic(&self) -> bool {
+        self.system.law.is_hysteretic(self.system.elements())
     }
 
     /// A starting guess at Ω → 0, where inertia and damping vanish and each strut carries a static
