@@ -240,7 +240,7 @@ impl<L: ForceLaw> ElementBalance<L> {
     /// [`HbError::TooFewSamples`] below 2H + 1; [`HbError::Aliasing`] for a polynomial law of
     /// degree p below (p + 1)H + 1.
     pub fn aft(law: &L, layout: HarmonicLayout, samples: usize) -> Result<Self, HbError> {
-        check_aliasing(law, layout, samples)?;
+        check_aliasing(law.degree(), layout, samples)?;
         let aft = Aft::new(layout, samples).ok_or(HbError::TooFewSamples {
             samples,
             minimum: 2 * layout.max_harmonic + 1,
@@ -339,14 +339,14 @@ impl<L: ForceLaw> ElementBalance<L> {
     }
 }
 
-/// [`HbError::Aliasing`] (naming `field` "samples") when `law` is a polynomial of degree p and
-/// `samples` < (p + 1)H + 1.
-fn check_aliasing<L: ForceLaw>(
-    law: &L,
+/// [`HbError::Aliasing`] (naming `field` "samples") when a force is a polynomial of degree p
+/// (`degree`) and `samples` < (p + 1)H + 1.
+fn check_aliasing(
+    degree: Option<usize>,
     layout: HarmonicLayout,
     samples: usize,
 ) -> Result<(), HbError> {
-    match law.degree() {
+    match degree {
         Some(degree) if samples < Aft::exact_samples(layout, degree) => Err(HbError::Aliasing {
             field: "samples",
             samples,
@@ -457,11 +457,15 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         Self::with_balance(system, layout, balance)
     }
 
-    /// Sets up the balance of `system` over `layout` with the given element balance.
+    /// Sets up the balance of `system` over `layout` with the given element balance; a system
+    /// with a polynomial DOF force ([`SecondOrderSystem::with_polynomial_stiffness`]) goes through
+    /// the DOF-level AFT, with the exact samples of the larger degree of it and the law (or the
+    /// law's default samples when those are more).
     ///
     /// # Errors
     /// [`HbError::NoFundamental`] when the layout lacks the first harmonic;
-    /// [`HbError::ForcingOutsideLayout`] when a forcing term's coefficient is not in it.
+    /// [`HbError::ForcingOutsideLayout`] when a forcing term's coefficient is not in it; with a
+    /// polynomial DOF force, as [`HarmonicBalance::with_dof_level_aft`].
     pub fn with_balance(
         system: SecondOrderSystem<L>,
         layout: HarmonicLayout,
@@ -495,7 +499,7 @@ impl<L: ForceLaw> HarmonicBalance<L> {
             eta: system.eta,
             gamma,
         };
-        Ok(HarmonicBalance {
+        let hb = HarmonicBalance {
             system,
             layout,
             coefficients,
@@ -507,7 +511,15 @@ impl<L: ForceLaw> HarmonicBalance<L> {
             kinematics: Kinematics::Small,
             dof_aft: None,
             rate,
-        })
+        };
+        match &hb.system.polynomial {
+            Some(polynomial) => {
+                let samples = ElementBalance::default_samples(&hb.system.law, layout)
+                    .max(Aft::exact_samples(layout, polynomial.degree()));
+                hb.with_dof_level_aft(samples)
+            }
+            None => Ok(hb),
+        }
     }
 
     /// Sets up the balance of `system` over `layout` with the given kinematics. Small kinematics
@@ -553,13 +565,16 @@ impl<L: ForceLaw> HarmonicBalance<L> {
     ///
     /// # Errors
     /// [`HbError::TooFewSamples`] below 2H + 1; [`HbError::Aliasing`] for a polynomial law with
-    /// small kinematics below (p + 1)H + 1.
+    /// small kinematics, or a polynomial DOF force, of degree p below (p + 1)H + 1.
     pub fn with_dof_level_aft(mut self, samples: usize) -> Result<Self, HbError> {
         if self.system.law.depends_on_rate() {
             return Err(HbError::RateDependentDofLevel);
         }
         if let Kinematics::Small = self.kinematics {
-            check_aliasing(&self.system.law, self.layout, samples)?;
+            check_aliasing(self.system.law.degree(), self.layout, samples)?;
+        }
+        if let Some(polynomial) = &self.system.polynomial {
+            check_aliasing(Some(polynomial.degree()), self.layout, samples)?;
         }
         let aft = Aft::new(self.layout, samples).ok_or(HbError::TooFewSamples {
             samples,
@@ -825,7 +840,8 @@ impl<L: ForceLaw> HarmonicBalance<L> {
         }
     }
 
-    /// F̄_R(ū) and ∂F̄_R/∂ū (n × n row-major) at one state ū, for the balance's kinematics.
+    /// F̄_R(ū) and ∂F̄_R/∂ū (n × n row-major) at one state ū, for the balance's kinematics, with
+    /// the polynomial DOF force when the system has one.
     fn restoring_at(
         &self,
         law: &L,
@@ -861,6 +877,10 @@ impl<L: ForceLaw> HarmonicBalance<L> {
                     }
                 }
             }
+        }
+        if let Some(polynomial) = &self.system.polynomial {
+            polynomial.add_force(u, 1.0, force);
+            polynomial.add_jacobian(u, jacobian);
         }
     }
 

@@ -6,6 +6,7 @@
 
 use crate::forcing::Forcing;
 use crate::law::ForceLaw;
+use crate::polynomial_stiffness::PolynomialStiffness;
 use crate::system::SecondOrderSystem;
 use std::f64::consts::PI;
 
@@ -36,6 +37,8 @@ pub struct Dynamics<L> {
     zeta_max: f64,
     /// Whether the law depends on the elongation rate ([`ForceLaw::depends_on_rate`]).
     rate: bool,
+    /// The polynomial DOF force D f_P(ū), when the system has one.
+    polynomial: Option<PolynomialStiffness>,
 }
 
 impl<L: ForceLaw> Dynamics<L> {
@@ -65,6 +68,7 @@ impl<L: ForceLaw> Dynamics<L> {
             lambda_linear,
             zeta_max: system.zeta.iter().copied().fold(0.0, f64::max) + 0.5 * coupled,
             rate: system.law.depends_on_rate(),
+            polynomial: system.polynomial.as_deref().cloned(),
         }
     }
 
@@ -107,7 +111,8 @@ impl<L: ForceLaw> Dynamics<L> {
         largest
     }
 
-    /// Acceleration ū'' = f̄_ex − 2ζū' − K̄ū − C̄ū' − D Jᵀ f̄(J ū, J ū') into `accel` (Eq. 10),
+    /// Acceleration ū'' = f̄_ex − 2ζū' − K̄ū − C̄ū' − D Jᵀ f̄(J ū, J ū') − D f_P(ū) into `accel`
+    /// (Eq. 10, with the polynomial DOF force when the system has one),
     /// with the forcing f̄_ex per DOF at this time in `forcing`; returns max |δ̄_i|.
     fn acceleration(
         &self,
@@ -139,6 +144,9 @@ impl<L: ForceLaw> Dynamics<L> {
                 let cv: f64 = c.iter().zip(v).map(|(c, v)| c * v).sum();
                 *a -= kc + cv;
             }
+        }
+        if let Some(polynomial) = &self.polynomial {
+            polynomial.add_force(u, -1.0, accel);
         }
         largest
     }

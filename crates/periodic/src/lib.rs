@@ -11,6 +11,9 @@
 //! - [`system`]: the system [`system::SecondOrderSystem`], its scaling and linear part, its
 //!   linear counterpart.
 //! - [`elongation`]: small (δ = J u) or model-supplied ([`elongation::Elongation`]) kinematics.
+//! - [`polynomial_stiffness`]: a polynomial force of all DOFs at once
+//!   ([`polynomial_stiffness::PolynomialStiffness`], NLvib's polynomial stiffness), beside the
+//!   elements.
 //! - [`layout`]: harmonic layouts of the balance unknowns.
 //! - [`aft`]: alternating frequency-time balance of one element, aliasing-free sample counts.
 //! - [`balance`]: the harmonic-balance residual and analytic Jacobian as a continuation problem.
@@ -35,6 +38,7 @@ pub mod law;
 pub mod layout;
 pub mod liouville;
 pub mod monodromy;
+pub mod polynomial_stiffness;
 pub mod provider;
 pub mod shooting;
 pub mod system;

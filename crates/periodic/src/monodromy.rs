@@ -3,7 +3,8 @@
 //!
 //! The periodic orbit ū_p(t̄) = Σ_j U_j e_j(Ωt̄) is rebuilt from its HB coefficients, and the
 //! variational equations z' = A(t̄) z, z = (y, y'), A = [0 I; −K(t̄) −(2ζ + C̄)],
-//! K = K̄ + ∂F̄_R/∂ū(ū_p(t̄)) (the balance's kinematics, small or exact; K̄, C̄ the linear part),
+//! K = K̄ + ∂F̄_R/∂ū(ū_p(t̄)) (the balance's kinematics, small or exact, and the polynomial DOF
+//! force; K̄, C̄ the linear part),
 //! are integrated from Φ(0) = I with the fixed-step RK4 ([`Rk4`]) in their second-order form:
 //! with Φ = [Y; Y'], Y (n × 2n) obeys Y'' = −K(t̄) Y − (2ζ + C̄) Y' from Y(0) = [I 0],
 //! Y'(0) = [0 I]. The 2n eigenvalues of Φ(T),
@@ -805,13 +806,7 @@ impl Stiffness {
         let n = width.get();
         match orbit.hb.kinematics() {
             Kinematics::Exact(exact) => {
-                // ū_p(θ) = Σ_j X_j e_j(θ).
-                self.u.fill(0.0);
-                for (xj, b) in orbit.x.chunks_exact(n).zip(&self.basis) {
-                    for (u, x) in self.u.iter_mut().zip(xj) {
-                        *u += b * x;
-                    }
-                }
+                self.synthesize(orbit.x, n);
                 restoring(
                     exact.as_ref(),
                     &orbit.law,
@@ -882,6 +877,28 @@ impl Stiffness {
                 if mismatch > EVEN * largest {
                     self.symmetric = false;
                 }
+            }
+        }
+        if let Some(polynomial) = &orbit.hb.system().polynomial {
+            self.synthesize(orbit.x, n);
+            self.row_major.fill(0.0);
+            polynomial.add_jacobian(&self.u, &mut self.row_major);
+            for (c, column) in self.k.chunks_exact_mut(n).enumerate() {
+                for (r, k) in column.iter_mut().enumerate() {
+                    *k += self.row_major[r * n + c];
+                }
+            }
+            // No half-wave shortcut: the check above covers the elements only.
+            self.symmetric = false;
+        }
+    }
+
+    /// ū_p(θ) = Σ_j X_j e_j(θ) into `u`, at the phase of `basis`.
+    fn synthesize(&mut self, x: &[f64], n: usize) {
+        self.u.fill(0.0);
+        for (xj, b) in x.chunks_exact(n).zip(&self.basis) {
+            for (u, x) in self.u.iter_mut().zip(xj) {
+                *u += b * x;
             }
         }
     }

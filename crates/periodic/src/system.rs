@@ -13,6 +13,7 @@
 
 use crate::forcing::Forcing;
 use crate::law::ForceLaw;
+use crate::polynomial_stiffness::PolynomialStiffness;
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 
 /// The scaling D = M⁻¹ of the element forces: diagonal (a diagonal M, the hexapod's) or full.
@@ -126,6 +127,10 @@ pub struct SecondOrderSystem<L> {
     pub eta: f64,
     /// Force law of the elements.
     pub law: L,
+    /// A polynomial force of all DOFs beside the elements, held mass-normalised as D f(ū)
+    /// ([`SecondOrderSystem::with_polynomial_stiffness`]); boxed, so that a system without one
+    /// stays small.
+    pub polynomial: Option<Box<PolynomialStiffness>>,
 }
 
 impl<L: ForceLaw> SecondOrderSystem<L> {
@@ -263,7 +268,31 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             forcing: Forcing::cosine(excitation_per_eta),
             eta: 1.0,
             law,
+            polynomial: None,
         })
+    }
+
+    /// The same system with the polynomial force f(u) = Eᵀ z(u) of `polynomial` (physical, as
+    /// M ü + … + f(u)) added to the elements, held as D f(ū) ([`PolynomialStiffness::scaled`]).
+    ///
+    /// # Errors
+    /// A [`SystemError`] on `polynomial` when its DOFs differ from the system's.
+    pub fn with_polynomial_stiffness(
+        mut self,
+        polynomial: &PolynomialStiffness,
+    ) -> Result<Self, SystemError> {
+        if polynomial.dofs() != self.dofs() {
+            return Err(error(
+                "polynomial",
+                &format!(
+                    "{} DOFs; must be {}, one per DOF of the system",
+                    polynomial.dofs(),
+                    self.dofs()
+                ),
+            ));
+        }
+        self.polynomial = Some(Box::new(polynomial.scaled(&self.scaling.matrix())));
+        Ok(self)
     }
 
     /// A single-DOF oscillator x'' + 2ζx' + f(x) = F cos Ωt (J = D = 1, η = 1).
@@ -276,6 +305,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             forcing: Forcing::cosine(vec![force]),
             eta: 1.0,
             law,
+            polynomial: None,
         }
     }
 
@@ -289,6 +319,7 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
             forcing: self.forcing,
             eta: self.eta,
             law,
+            polynomial: self.polynomial,
         }
     }
 
@@ -338,27 +369,41 @@ impl<L: ForceLaw> SecondOrderSystem<L> {
         self.forcing.cosine_amplitudes(1.0, self.eta, self.dofs())
     }
 
-    /// Restoring force of the elements F̄_R(ū) = D Jᵀ f(J ū) (the linear part K̄ū not included).
+    /// Restoring force of the elements and the polynomial force F̄_R(ū) = D Jᵀ f(J ū) + D f_P(ū)
+    /// (the linear part K̄ū not included).
     pub fn restoring_force(&self, u: &DVector<f64>) -> DVector<f64> {
         let mut forces = &self.elongation * u;
         for (i, f) in forces.iter_mut().enumerate() {
             *f = self.law.force(i, *f);
         }
-        DVector::from_vec(
-            self.scaling
-                .apply((self.elongation.transpose() * forces).as_slice()),
-        )
+        let mut force = self
+            .scaling
+            .apply((self.elongation.transpose() * forces).as_slice());
+        if let Some(polynomial) = &self.polynomial {
+            polynomial.add_force(u.as_slice(), 1.0, &mut force);
+        }
+        DVector::from_vec(force)
     }
 
-    /// Jacobian ∂F̄_R/∂ū = D Jᵀ diag(f'(J ū)) J.
+    /// Jacobian ∂F̄_R/∂ū = D Jᵀ diag(f'(J ū)) J + D ∂f_P/∂ū.
     pub fn restoring_jacobian(&self, u: &DVector<f64>) -> DMatrix<f64> {
         let mut stiffness = &self.elongation * u;
         for (i, k) in stiffness.iter_mut().enumerate() {
             *k = self.law.stiffness(i, *k);
         }
         let j = &self.elongation;
-        self.scaling
-            .left_multiply(j.transpose() * DMatrix::from_diagonal(&stiffness) * j)
+        let elements = self
+            .scaling
+            .left_multiply(j.transpose() * DMatrix::from_diagonal(&stiffness) * j);
+        match &self.polynomial {
+            Some(polynomial) => {
+                let n = self.dofs();
+                let mut row_major = elements.transpose().as_slice().to_vec();
+                polynomial.add_jacobian(u.as_slice(), &mut row_major);
+                DMatrix::from_row_slice(n, n, &row_major)
+            }
+            None => elements,
+        }
     }
 
     /// Stiffness of the linear counterpart (f_i = δ for every element) K̄ + D JᵀJ.

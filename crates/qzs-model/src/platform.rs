@@ -23,6 +23,7 @@ pub fn platform(params: &Params) -> SecondOrderSystem<StrutLaw> {
         forcing: Forcing::cosine(params.excitation_per_eta().to_vec()),
         eta: params.excitation.eta,
         law: params.strut_law(),
+        polynomial: None,
     }
 }
 
