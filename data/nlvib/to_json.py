@@ -34,6 +34,19 @@ EXAMPLES = {
                model="data/models/nlvib/02_two_dof_cubic.toml", H=7, N=29,
                order="[Q0 (x1, x2), Qc1, Qs1, ..., Qc7, Qs7], u = Q0 + sum_k Qc_k cos k Om t + "
                      "Qs_k sin k Om t"),
+    "06": dict(folder="06_twoSprings_geometricNonlinearity", dofs=2, dof=0, key="q1_amplitude",
+               source="EXAMPLES/06_twoSprings_geometricNonlinearity",
+               what="the example's frequency response continuation at the excitation level 1e-3 "
+                    "(Fex1 = [1; 1] x 1e-3, of its levels 3e-4 5e-4 1e-3 3e-3) as its FRF loop "
+                    "runs it (H = 7, N = 29, Om 1.6 -> 0.8, ds = 0.005), "
+                    + REFINED.format(residual="NLvib's own HB_residual",
+                                     amplitude="q1 fundamental amplitude")
+                    + "; the peak of the q2 fundamental amplitude refined likewise",
+               model="data/models/nlvib/06_two_springs_geometric.toml", H=7, N=29,
+               order="[Q0 (q1, q2), Qc1, Qs1, ..., Qc7, Qs7], u = Q0 + sum_k Qc_k cos k Om t + "
+                     "Qs_k sin k Om t",
+               second=dict(file="ex06_q2_peak.txt", dof=1, key="q2_amplitude",
+                           name="q2_peak")),
     "08": dict(folder="08_beam_tanhDryFriction", dofs=16, dof=14, key="tip_amplitude",
                source="EXAMPLES/08_beam_tanhDryFriction, beam_tanhDryFriction_simple.m and beam.mat",
                what="the example's harmonic balance run as written (H = 7, N = 128, Om 370 -> 110 "
@@ -74,6 +87,13 @@ def main(nn):
         "turning_points": [entry(r) for r in rows[1:1 + folds]],
         "solutions": [entry(r) for r in rows[1 + folds:]],
     }
+    if "second" in ex:
+        second = ex["second"]
+        row = [float(v) for v in open(second["file"]).read().split()]
+        state = row[1:]
+        doc[second["name"]] = {"omega": row[0], second["key"]: (
+            state[n + second["dof"]] ** 2 + state[2 * n + second["dof"]] ** 2) ** 0.5,
+            "state": state}
     assert abs(doc["peak"][ex["key"]] / summary["peak"][0][0] - 1) < 1e-12
     with open(f"{nn}_reference.json", "w") as out:
         json.dump(doc, out, indent=1)

@@ -20,9 +20,10 @@ use std::time::Instant;
 /// The examples: reference file, NLvib's range (from, to), and the first and largest arclength
 /// steps where Ω's scale asks for other ones than the defaults (`--ds`, `--ds-max`).
 type Steps = Option<(f64, f64)>;
-const EXAMPLES: [(&str, (f64, f64), Steps); 3] = [
+const EXAMPLES: [(&str, (f64, f64), Steps); 4] = [
     ("01", (0.5, 1.6), None),
     ("02", (0.8, 1.4), None),
+    ("06", (1.6, 0.8), None),
     ("08", (370.0, 110.0), Some((1.0, 5.0))),
 ];
 

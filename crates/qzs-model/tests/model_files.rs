@@ -576,3 +576,130 @@ cos = [0.1, -0.05, 0.2]
         }
     }
 }
+
+const TWO_SPRINGS: &str = include_str!("../../../data/models/nlvib/06_two_springs_geometric.toml");
+
+/// A full M for the two-DOF files.
+fn with_full_mass(text: &str) -> String {
+    let full = text.replace(
+        "mass = [[1.0, 0.0], [0.0, 1.0]]",
+        "mass = [[1.0, 0.3], [0.3, 2.0]]",
+    );
+    assert_ne!(full, text);
+    full
+}
+
+/// Every harmonic 0..=H.
+fn all_harmonics(max_harmonic: usize) -> HarmonicLayout {
+    HarmonicLayout {
+        max_harmonic,
+        odd_only: false,
+    }
+}
+
+#[test]
+fn a_polynomial_stiffness_balances_with_the_jacobians_of_finite_differences() {
+    // Example 06 as shipped, with a full M, and with a cubic spring along (1, −1) beside it.
+    let spring = "[[nonlinear]]\nkind = \"polynomial\"\ndirection = [1.0, -1.0]\ncoefficients = { 3 = 0.7 }\n\n";
+    let first = TWO_SPRINGS.find("[[nonlinear]]").unwrap();
+    let beside = format!("{}{spring}{}", &TWO_SPRINGS[..first], &TWO_SPRINGS[first..]);
+    let mut rng = Lcg(23);
+    for text in [TWO_SPRINGS.to_string(), with_full_mass(TWO_SPRINGS), beside] {
+        let hb = balance(&text, all_harmonics(3));
+        assert!(hb.system().polynomial.is_some());
+        // Degree 3 (of both): (3 + 1)H + 1.
+        assert_eq!(hb.samples(), Some(13));
+        for omega in [0.9, 1.2] {
+            let operating = hb.operating_at(omega);
+            for _ in 0..3 {
+                let u = rng.vector(hb.dim(), 0.4);
+                check_balance_derivatives(&hb, &u, &operating);
+            }
+        }
+    }
+}
+
+/// c s³ along w = (1, −1) is the polynomial stiffness c w (u₁ − u₂)³: terms u₁³, u₁²u₂, u₁u₂², u₂³
+/// with E rows c(1, −1)·(1, −3, 3, −1).
+#[test]
+fn a_polynomial_stiffness_of_a_cubic_spring_balances_as_the_polynomial_element() {
+    let element =
+        "[[nonlinear]]\nkind = \"polynomial\"\ndirection = [1.0, -1.0]\ncoefficients = { 3 = 0.5 }";
+    let stiffness = "[[nonlinear]]\nkind = \"polynomial_stiffness\"\nexponents = [[3, 0], [2, 1], [1, 2], [0, 3]]\ncoefficients = [[0.5, -0.5], [-1.5, 1.5], [1.5, -1.5], [-0.5, 0.5]]";
+    let mut rng = Lcg(5);
+    for text in [TWO_DOF.to_string(), with_full_mass(TWO_DOF)] {
+        assert!(text.contains(element));
+        let ours = balance(&text.replace(element, stiffness), all_harmonics(5));
+        let theirs = balance(&text, all_harmonics(5));
+        assert!(ours.system().polynomial.is_some() && ours.system().elements() == 0);
+        let n = ours.dim();
+        for omega in [0.6, 1.4] {
+            let operating = ours.operating_at(omega);
+            for _ in 0..3 {
+                let u = rng.vector(n, 0.8);
+                let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+                let (mut ja, mut jb) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
+                ours.evaluate(&u, &operating, Some(&mut a), Some(faer_view(&mut ja)));
+                theirs.evaluate(&u, &operating, Some(&mut b), Some(faer_view(&mut jb)));
+                let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let error = a
+                    .iter()
+                    .zip(&b)
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                assert!(error < 1e-13 * scale, "residual {error:e} of {scale}");
+                let jscale = jb.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let jerror = (&ja - &jb).abs().max();
+                assert!(jerror < 1e-13 * jscale, "Jacobian {jerror:e} of {jscale}");
+            }
+        }
+    }
+}
+
+#[test]
+fn polynomial_stiffness_keys_are_checked() {
+    let model = ModelFile::from_toml_str(TWO_SPRINGS, "06.toml").unwrap();
+    assert!(!model.is_odd());
+    let cases = [
+        (
+            "[[2, 0], [1, 1]",
+            "[[2, 0, 1], [1, 1]",
+            "nonlinear[0].exponents[0]: 3 entries; must be 2, one per DOF",
+        ),
+        (
+            "[[2, 0], [1, 1]",
+            "[[2, -1], [1, 1]",
+            "nonlinear[0].exponents[0][1]: -1 is not allowed; must be a whole number 0..=9",
+        ),
+        (
+            "[[2, 0], [1, 1]",
+            "[[2, 0.5], [1, 1]",
+            "nonlinear[0].exponents[0][1]: 0.5 is not allowed; must be a whole number 0..=9",
+        ),
+        (
+            "[[2, 0], [1, 1]",
+            "[[0, 0], [1, 1]",
+            "nonlinear[0].exponents[0]: total degree 0; must be 1..=9",
+        ),
+        (
+            "[[2, 0], [1, 1]",
+            "[[2, 0], [1, 1], [1, 0]",
+            "nonlinear[0].coefficients: 7 rows; must be 8, one per row of exponents",
+        ),
+        (
+            "[1.91535, 2.0]",
+            "[1.91535, nan]",
+            "nonlinear[0].coefficients[0][1]: NaN is not allowed; must be finite",
+        ),
+        (
+            "[1.91535, 2.0]",
+            "[1.91535]",
+            "nonlinear[0].coefficients[0]: 1 entries; must be 2, one per DOF",
+        ),
+    ];
+    for (from, to, message) in cases {
+        let text = TWO_SPRINGS.replacen(from, to, 1);
+        assert_ne!(text, TWO_SPRINGS, "{from}");
+        let e = ModelFile::from_toml_str(&text, "06.toml").unwrap_err();
+        assert_eq!(e.to_string(), message);
+    }
+}

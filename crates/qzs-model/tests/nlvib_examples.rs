@@ -180,3 +180,47 @@ fn the_beams_stiff_friction_is_refused_by_the_monodromy_not_integrated() {
     let why = floquet.unresolved.expect("unresolved");
     assert!(why.contains("too stiff for the monodromy"), "{why}");
 }
+
+const TWO_SPRINGS: Example = Example {
+    reference: "data/nlvib/06_reference.json",
+    range: (1.6, 0.8),
+    dof: 0,
+    amplitude_key: "q1_amplitude",
+    steps: None,
+};
+
+#[test]
+fn example_06_two_springs_turn_and_peak_where_nlvib_does() {
+    check_against_nlvib(&TWO_SPRINGS);
+    let reference = json(TWO_SPRINGS.reference);
+    let traced = traced(&TWO_SPRINGS, &reference);
+    let peak = &traced.document.branches[0].peaks.as_ref().unwrap()[1];
+    let q2 = &reference["q2_peak"];
+    assert_close("q2 peak Ω", peak.omega, q2["omega"].as_f64().unwrap());
+    assert_close(
+        "q2 peak amplitude",
+        peak.amplitude,
+        q2["q2_amplitude"].as_f64().unwrap(),
+    );
+}
+
+#[test]
+fn example_06_stability_by_hill_is_the_monodromys_at_every_point() {
+    let traced = traced(&TWO_SPRINGS, &json(TWO_SPRINGS.reference));
+    let hb = &traced.balance;
+    let hill = Provider::new(FloquetMethod::Hill, hb).unwrap();
+    let monodromy = Provider::new(FloquetMethod::Monodromy, hb).unwrap();
+    let (mut unstable, mut differ) = (0, Vec::new());
+    for point in &traced.branch.points {
+        let operating = hb.operating_at(point.lambda);
+        let by_hill = hill.floquet(&point.x, &operating);
+        let by_monodromy = monodromy.floquet(&point.x, &operating);
+        unstable += usize::from(by_monodromy.stable() == Some(false));
+        if by_hill.label() != by_monodromy.label() {
+            differ.push((point.lambda, by_hill.label(), by_monodromy.label()));
+        }
+    }
+    // The branch between its two folds is unstable.
+    assert!(unstable > 0);
+    assert!(differ.is_empty(), "{differ:?}");
+}

@@ -1,16 +1,18 @@
 //! A validated [`Spec`] as a [`SecondOrderSystem`]: M ü + C u̇ + K u + Σ_e w_e f_e(w_e·u, w_e·u̇)
 //! = f_ex(t) in the mass-normalised form of [`SecondOrderSystem::from_matrices`]: K and C (written,
 //! Rayleigh's or modal) are the linear part K̄ = M⁻¹K, C̄ = M⁻¹C (a diagonal C with a diagonal M
-//! the damping ratios ζ_d = C_dd/(2M_dd) instead), the nonlinear elements the rows of J, and
+//! the damping ratios ζ_d = C_dd/(2M_dd) instead), the nonlinear elements the rows of J (every
+//! `polynomial_stiffness` one DOF force f(u) = Eᵀ z, their terms summed, held as D f), and
 //! f_ex of `[forcing]` or `[base]` ([`forcing::physical`]) is M⁻¹f_ex.
 
 use super::elements::FileLaw;
 use super::forcing;
 use super::matrix_file;
 use super::spec::{DampingSpec, Spec};
-use super::validate;
+use super::validate::{self, Element};
 use super::ModelFileError;
 use nalgebra::DMatrix;
+use periodic::polynomial_stiffness::PolynomialStiffness;
 use periodic::system::SecondOrderSystem;
 use std::path::Path;
 
@@ -47,13 +49,17 @@ pub fn system(spec: &Spec, dir: &Path) -> Result<SecondOrderSystem<FileLaw>, Mod
     };
     let forcing = forcing::physical(spec.forcing.as_ref(), spec.base.as_ref(), &mass)?;
     forcing::outputs(&spec.output, &spec.dofs)?;
-    let elements = spec
-        .nonlinear
-        .iter()
-        .enumerate()
-        .map(|(i, element)| validate::element(i, element, n))
-        .collect::<Result<Vec<_>, _>>()?;
-    if elements.is_empty() && stiffness.iter().all(|k| *k == 0.0) {
+    let (mut elements, mut exponents, mut coefficients) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, element) in spec.nonlinear.iter().enumerate() {
+        match validate::element(i, element, n)? {
+            Element::Direction(w, law) => elements.push((w, law)),
+            Element::Polynomial(p, e) => {
+                exponents.extend(p);
+                coefficients.extend(e);
+            }
+        }
+    }
+    if elements.is_empty() && exponents.is_empty() && stiffness.iter().all(|k| *k == 0.0) {
         return Err(ModelFileError {
             key: "stiffness, nonlinear".into(),
             message: "no stiffness and no element; the system needs a restoring force".into(),
@@ -69,5 +75,15 @@ pub fn system(spec: &Spec, dir: &Path) -> Result<SecondOrderSystem<FileLaw>, Mod
                 message: e.message,
             })?;
     system.forcing = forcing.mapped(|v| system.scaling.apply(v));
-    Ok(system)
+    if exponents.is_empty() {
+        return Ok(system);
+    }
+    let polynomial = PolynomialStiffness::new(n, &exponents, &coefficients)
+        .expect("validate::element checks the rows against the DOFs");
+    system
+        .with_polynomial_stiffness(&polynomial)
+        .map_err(|e| ModelFileError {
+            key: e.field,
+            message: e.message,
+        })
 }

@@ -4,7 +4,8 @@
 //!
 //! - [`spec`]: the serde form (`deny_unknown_fields`).
 //! - [`elements`]: the element laws (polynomial in s and ṡ, magnet, table, gap, unilateral spring,
-//!   tanh friction) as one [`periodic::law::ForceLaw`].
+//!   tanh friction) as one [`periodic::law::ForceLaw`]; a `polynomial_stiffness` is a force of
+//!   all DOFs instead ([`PolynomialStiffness`]).
 //! - [`validate`]: the checks of every key.
 //! - [`forcing`]: `[forcing]`, `[base]` and `[[output]]`: the excitation and the reported
 //!   combinations.
@@ -23,6 +24,7 @@ pub mod settings;
 
 use elements::FileLaw;
 use periodic::layout::HarmonicLayout;
+use periodic::polynomial_stiffness::PolynomialStiffness;
 use periodic::system::SecondOrderSystem;
 pub use settings::Setting;
 use spec::Spec;
@@ -198,9 +200,10 @@ impl ModelFile {
     }
 
     /// Whether every element is odd, so that odd harmonics suffice
-    /// ([`elements::ElementLaw::is_odd`]).
+    /// ([`elements::ElementLaw::is_odd`], [`PolynomialStiffness::is_odd`]).
     pub fn is_odd(&self) -> bool {
-        self.system.law.is_odd()
+        let polynomial = self.system.polynomial.as_deref();
+        self.system.law.is_odd() && polynomial.is_none_or(PolynomialStiffness::is_odd)
     }
 
     /// Whether an element depends on the rate (nonlinear or non-diagonal damping): then stability

@@ -148,18 +148,27 @@ pub enum ElementSpec {
         /// The regularising velocity ε.
         eps: f64,
     },
+    /// A polynomial force of all DOFs, no direction (NLvib's
+    /// `System_with_PolynomialStiffnessNonlinearity`): f(u) = Eᵀ z, z_j = Π_i u_i^{p_ji}.
+    PolynomialStiffness {
+        /// p, one row of n whole numbers ≥ 0 per term.
+        exponents: Vec<Vec<f64>>,
+        /// E, one row of n coefficients per term.
+        coefficients: Vec<Vec<f64>>,
+    },
 }
 
 impl ElementSpec {
-    /// The element's direction w.
-    pub fn direction(&self) -> &[f64] {
+    /// The element's direction w; none for a `polynomial_stiffness`.
+    pub fn direction(&self) -> Option<&[f64]> {
         match self {
             ElementSpec::Polynomial { direction, .. }
             | ElementSpec::Magnet { direction, .. }
             | ElementSpec::Table { direction, .. }
             | ElementSpec::Gap { direction, .. }
             | ElementSpec::UnilateralSpring { direction, .. }
-            | ElementSpec::TanhFriction { direction, .. } => direction,
+            | ElementSpec::TanhFriction { direction, .. } => Some(direction),
+            ElementSpec::PolynomialStiffness { .. } => None,
         }
     }
 }

@@ -7,6 +7,8 @@ use super::spec::{ElementSpec, Spec};
 use super::ModelFileError;
 use crate::magnet::{MagnetGeometry, MagnetStrut};
 use nalgebra::{DMatrix, SymmetricEigen};
+#[cfg(doc)]
+use periodic::polynomial_stiffness::PolynomialStiffness;
 
 /// The highest power of s or ṡ in a polynomial element (and of their sum in a term).
 pub const MAX_POWER: u32 = 9;
@@ -190,15 +192,86 @@ fn power_key(key: &str, text: &str) -> Result<u32, ModelFileError> {
     }
 }
 
-/// The law of element `index` (key `nonlinear[index]`) and its direction.
-pub fn element(
-    index: usize,
-    spec: &ElementSpec,
+/// A validated element: a law along a direction, or a polynomial force of all DOFs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Element {
+    /// The direction w and the law f(w·u, w·u̇).
+    Direction(Vec<f64>, ElementLaw),
+    /// The exponents p and coefficients E of f(u) = Eᵀ z ([`PolynomialStiffness`]).
+    Polynomial(Vec<Vec<u32>>, Vec<Vec<f64>>),
+}
+
+/// A `polynomial_stiffness` (keys `key("exponents")`, `key("coefficients")`): as many rows of
+/// coefficients as of exponents, each of n entries; exponents whole numbers 0..=[`MAX_POWER`],
+/// each term's total degree 1..=[`MAX_POWER`]; coefficients finite, one of them nonzero.
+fn polynomial_stiffness(
+    key: &dyn Fn(&str) -> String,
+    exponents: &[Vec<f64>],
+    coefficients: &[Vec<f64>],
     n: usize,
-) -> Result<(Vec<f64>, ElementLaw), ModelFileError> {
+) -> Result<Element, ModelFileError> {
+    if exponents.is_empty() {
+        return Err(error(key("exponents"), "no terms; give at least one row"));
+    }
+    if coefficients.len() != exponents.len() {
+        return Err(error(
+            key("coefficients"),
+            format!(
+                "{} rows; must be {}, one per row of exponents",
+                coefficients.len(),
+                exponents.len()
+            ),
+        ));
+    }
+    let mut powers = Vec::with_capacity(exponents.len());
+    for (j, (p, e)) in exponents.iter().zip(coefficients).enumerate() {
+        vector(&key(&format!("coefficients[{j}]")), e, n)?;
+        if p.len() != n {
+            return Err(error(
+                key(&format!("exponents[{j}]")),
+                format!("{} entries; must be {n}, one per DOF", p.len()),
+            ));
+        }
+        let row = p
+            .iter()
+            .enumerate()
+            .map(
+                |(i, &x)| match x.fract() == 0.0 && (0.0..=MAX_POWER as f64).contains(&x) {
+                    true => Ok(x as u32),
+                    false => Err(error(
+                        key(&format!("exponents[{j}][{i}]")),
+                        format!("{x} is not allowed; must be a whole number 0..={MAX_POWER}"),
+                    )),
+                },
+            )
+            .collect::<Result<Vec<u32>, _>>()?;
+        let total: u32 = row.iter().sum();
+        if !(1..=MAX_POWER).contains(&total) {
+            return Err(error(
+                key(&format!("exponents[{j}]")),
+                format!("total degree {total}; must be 1..={MAX_POWER}"),
+            ));
+        }
+        powers.push(row);
+    }
+    if coefficients.iter().flatten().all(|c| *c == 0.0) {
+        return Err(error(
+            key("coefficients"),
+            "all zero; give at least one nonzero coefficient",
+        ));
+    }
+    Ok(Element::Polynomial(powers, coefficients.to_vec()))
+}
+
+/// Element `index` (key `nonlinear[index]`): its law and direction, or a polynomial force of all
+/// DOFs.
+pub fn element(index: usize, spec: &ElementSpec, n: usize) -> Result<Element, ModelFileError> {
     let key = |field: &str| format!("nonlinear[{index}].{field}");
-    let w = direction(&key("direction"), spec.direction(), n)?;
     let law = match spec {
+        ElementSpec::PolynomialStiffness {
+            exponents,
+            coefficients,
+        } => return polynomial_stiffness(&key, exponents, coefficients, n),
         ElementSpec::Polynomial {
             coefficients,
             terms,
@@ -299,7 +372,8 @@ pub fn element(
             eps: positive(&key("eps"), *eps, false)?,
         },
     };
-    Ok((w, law))
+    let w = direction(&key("direction"), spec.direction().unwrap_or_default(), n)?;
+    Ok(Element::Direction(w, law))
 }
 
 /// The DOF names: at least one, none empty, no two alike.
