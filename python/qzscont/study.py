@@ -111,7 +111,8 @@ def study(
     each DOF's first-harmonic amplitude, model files only) or ``"isolas"`` (the isola search:
     ``isolas``, ``isola_omega`` (each isola's Ω range), and the main branch's folds). Every row
     ends with ``error``: None, or why the run failed. ``options``: the keywords of ``trace``
-    (``harmonics``, ``even``, ``stability``, ...) and for ``"isolas"`` those of ``isolas``.
+    (``harmonics``, ``even``, ``stability``, ...) and for ``"isolas"`` those of ``isolas`` but its
+    probe count ``grid`` (the CLI's default; ``grid`` here is the parameter grid).
 
     Runs locally on ``workers`` threads (default: the CPU count), or, given ``client`` (a
     ``dask.distributed.Client``), as one task per grid point on its cluster: the same DataFrame,
@@ -128,7 +129,9 @@ def study(
 
     if what not in WHAT:
         raise ValueError(f"what: {what!r} is not allowed; must be one of {', '.join(map(repr, WHAT))}")
-    allowed = _TRACE_KEYWORDS + (_SEARCH_KEYWORDS if what == "isolas" else ())
+    # The search's own probe count `grid` is not an option here: `grid` is the parameter grid.
+    search_keywords = tuple(k for k in _SEARCH_KEYWORDS if k != "grid")
+    allowed = _TRACE_KEYWORDS + (search_keywords if what == "isolas" else ())
     unknown = sorted(set(options) - set(allowed))
     if unknown:
         raise ValueError(
@@ -145,7 +148,7 @@ def study(
     keywords = {key: options.get(key, trace_defaults.get(key)) for key in allowed}
     trace_options = {key: keywords[key] for key in _TRACE_KEYWORDS}
     trace_options["harmonics"] = _harmonics(options.get("harmonics", 1))
-    search_options = {key: keywords[key] for key in _SEARCH_KEYWORDS} if what == "isolas" else {}
+    search_options = {key: keywords.get(key) for key in _SEARCH_KEYWORDS} if what == "isolas" else {}
     span = _omega(omega)
     points = _grid_points(grid)
     for point in points:

@@ -87,6 +87,7 @@ def test_a_local_cluster_gives_the_local_dataframe_bit_for_bit():
     branch = qzscont.trace(TWO_DOF, omega=(0.5, 2.5), harmonics=3, stability=False,
                            set={"forcing.cos.1": 0.2, "damping.1.1": 0.08})
     peaks = {p["dof"]: p for p in branch.document["branches"][0]["peaks"]}
+    assert sorted(peaks) == ["x1", "x2"]  # one located peak per DOF
     last = local.iloc[-1]
     for dof, peak in peaks.items():
         assert last[f"peak_omega.{dof}"] == peak["omega"]

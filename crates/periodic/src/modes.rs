@@ -36,12 +36,19 @@ pub enum ModeError {
         modes: usize,
     },
     /// The phase DOF is not one of the system's.
-    #[error("phase DOF {dof} does not exist; the system has DOFs 0 to {}", .dofs - 1)]
+    #[error("phase DOF {dof} does not exist; the system has {dofs} DOFs, numbered from 0")]
     NoSuchDof {
         /// The DOF asked for (from 0).
         dof: usize,
         /// The number of DOFs.
         dofs: usize,
+    },
+    /// The linearised mode has no stiffness (ω = 0: a rigid-body mode, or elements with no slope
+    /// at rest), so there is no linear mode to start from.
+    #[error("mode {mode} has no stiffness at rest (ω = 0); the modes start from a linearised frequency > 0")]
+    NoStiffness {
+        /// The mode asked for (from 1).
+        mode: usize,
     },
     /// The layout has no first harmonic to carry the mode.
     #[error("the harmonic layout has no first harmonic")]
@@ -111,7 +118,8 @@ impl<L: ForceLaw> ModalBalance<L> {
     /// φ positive, ω its frequency and ξ = φᵀ C φ / (2ω) its linear damping ratio. Returns y and ω.
     ///
     /// # Errors
-    /// [`ModeError::NoSuchMode`], [`ModeError::Mass`].
+    /// [`ModeError::NoSuchMode`], [`ModeError::Mass`], [`ModeError::NoStiffness`] when ω is not
+    /// positive.
     pub fn linear_mode(&self, mode: usize) -> Result<(Vec<f64>, f64), ModeError> {
         let system = self.balance.system();
         let n = system.dofs();
@@ -150,6 +158,9 @@ impl<L: ForceLaw> ModalBalance<L> {
             phi.neg_mut();
         }
         let omega = eigen.eigenvalues[column].max(0.0).sqrt();
+        if omega <= 0.0 {
+            return Err(ModeError::NoStiffness { mode });
+        }
         let xi = (phi.transpose() * c * &phi)[(0, 0)] / (2.0 * omega);
         let cos1 = self
             .balance

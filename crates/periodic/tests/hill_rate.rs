@@ -100,6 +100,7 @@ fn a_linear_oscillator_as_a_rate_law_has_the_closed_form_exponents() {
         let mut exponents = Hill::new(&hb).unwrap().analyse(&x, &op).exponents();
         exponents.sort_by(|a, b| a.1.total_cmp(&b.1));
         let im = (1.0 - zeta * zeta).sqrt();
+        assert_eq!(exponents.len(), 2, "one DOF, H = 1: one pair of exponents");
         for ((re, got_im), want_im) in exponents.iter().zip([-im, im]) {
             assert!((re + zeta).abs() < 1e-10, "ζ = {zeta}: Re s = {re}");
             assert!(

@@ -215,4 +215,14 @@ fn bad_modes_and_phase_dofs_are_refused() {
         modal.linear_mode(2).unwrap_err().to_string(),
         "mode 2 does not exist; the system has modes 1 to 1"
     );
+    // A pure cubic spring has no slope at rest: no linear mode to start from.
+    let cubic = SecondOrderSystem::single_dof(0.0, 0.0, Duffing { k1: 0.0, k3: 1.0 });
+    let balance = HarmonicBalance::new(cubic, layout(3, true)).unwrap();
+    assert_eq!(
+        ModalBalance::new(balance, 0)
+            .unwrap()
+            .linear_mode(1)
+            .unwrap_err(),
+        ModeError::NoStiffness { mode: 1 }
+    );
 }
