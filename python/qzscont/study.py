@@ -125,7 +125,7 @@ def study(
     except ImportError:
         raise ImportError("qzscont.study returns a pandas DataFrame: pip install pandas (or qzscont[study])") from None
 
-    from . import _SEARCH_KEYWORDS, _TRACE_KEYWORDS, _harmonics, _model, _omega
+    from . import _SEARCH_KEYWORDS, _TRACE_KEYWORDS, _model, _omega, _trace_options
 
     if what not in WHAT:
         raise ValueError(f"what: {what!r} is not allowed; must be one of {', '.join(map(repr, WHAT))}")
@@ -144,10 +144,9 @@ def study(
         text = os.path.abspath(text)
     if what == "peaks" and kind == "builtin":
         raise ValueError(f"what: 'peaks' are located for model files; the {text} reports folds or isolas")
-    trace_defaults = {"even": False, "stability": True, "homotopy": True}
+    trace_defaults = {"harmonics": 1, "even": False, "stability": True, "homotopy": True}
     keywords = {key: options.get(key, trace_defaults.get(key)) for key in allowed}
-    trace_options = {key: keywords[key] for key in _TRACE_KEYWORDS}
-    trace_options["harmonics"] = _harmonics(options.get("harmonics", 1))
+    trace_options = _trace_options(keywords)
     search_options = {key: keywords.get(key) for key in _SEARCH_KEYWORDS} if what == "isolas" else {}
     span = _omega(omega)
     points = _grid_points(grid)

@@ -188,14 +188,14 @@ impl<L: ForceLaw> ModalBalance<L> {
     fn normalisation(&self, psi: &[f64], out: &mut [f64]) {
         let n = self.balance.dofs();
         let len = psi.len();
-        out[len] = psi
-            .chunks(n)
-            .map(|block| {
-                let v = DVector::from_column_slice(block);
-                (v.transpose() * &self.mass * &v)[(0, 0)]
-            })
-            .sum::<f64>()
-            - 1.0;
+        // ψ_jᵀ M ψ_j summed over the blocks, by index: this runs in the corrector loop.
+        let mut mass = 0.0;
+        for block in psi.chunks(n) {
+            for (e, v) in block.iter().enumerate() {
+                mass += v * (0..n).map(|d| self.mass[(e, d)] * block[d]).sum::<f64>();
+            }
+        }
+        out[len] = mass - 1.0;
         out[len + 1] = self
             .balance
             .harmonic_pairs()
