@@ -27,6 +27,9 @@ pub struct Cli {
 pub enum Command {
     /// Trace the frequency response in Ω from --from to --to; print a summary, write JSON/CSV/plots.
     Trace(TraceArgs),
+    /// Backbone of a nonlinear mode (extended periodic motion concept): modal frequency, damping
+    /// ratio and amplitudes from modal amplitude --from to --to; print a summary, write JSON/plots.
+    Nma(NmaArgs),
     /// Redraw the plot of a JSON file written by `trace --out`, without recomputing.
     Plot(PlotArgs),
     /// Print the summary of a JSON file written by `trace --out`, without recomputing.
@@ -279,6 +282,68 @@ pub struct TraceArgs {
     /// comma-separated or repeated).
     #[arg(long, value_name = "DOF", value_delimiter = ',')]
     pub dof: Vec<String>,
+    #[command(flatten)]
+    pub engine: EngineArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct NmaArgs {
+    /// The mode, from 1 (the lowest natural frequency of the system linearised at rest; at most
+    /// the number of DOFs).
+    #[arg(
+        long,
+        value_name = "R",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
+    pub mode: i64,
+    /// Modal amplitude a where the backbone starts from the linearised mode (finite, > 0; small
+    /// enough for the mode to be nearly linear there). a² is the modal mass of the orbit: the
+    /// sum over its harmonics of ψᵀMψ with the shape Ψ normalised to 1.
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub from: f64,
+    /// Modal amplitude a where it ends (finite, > 0, different from --from).
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub to: f64,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Highest harmonic H of the balance (1 to 25).
+    #[arg(
+        long,
+        value_name = "H",
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
+    pub harmonics: i64,
+    /// Include the mean and the even harmonics (needed by elements that are not odd).
+    #[arg(long)]
+    pub even: bool,
+    /// AFT samples per period of the balance (2H + 1 to 65536). Default: by the elements
+    /// (docs/models.md, "Samples").
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub samples: Option<i64>,
+    /// The DOF whose velocity is zero at t = 0 (the phase of the orbit). Default: the largest
+    /// component of the linearised mode.
+    #[arg(long, value_name = "DOF")]
+    pub phase_dof: Option<String>,
+    /// Write the backbone as JSON (schema: docs/schema.md, "Nonlinear modes").
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Write a plot of ω and of the modal damping ratio against the modal amplitude; the
+    /// format follows the extension (.svg or .png).
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
+    pub plot: Option<PathBuf>,
+    /// DOFs whose first-harmonic amplitude the summary shows (default: all; comma-separated or
+    /// repeated).
+    #[arg(long, value_name = "DOF", value_delimiter = ',')]
+    pub dof: Vec<String>,
+    #[command(flatten)]
+    pub engine: EngineArgs,
+}
+
+/// The continuation engine's tolerance and step bounds, shared by `trace` and `nma`.
+#[derive(Debug, Args)]
+pub struct EngineArgs {
     /// Corrector tolerance: residual and Newton-update ∞-norms (engine: residual_tol, step_tol).
     #[arg(
         long,

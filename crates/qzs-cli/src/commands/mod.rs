@@ -4,6 +4,7 @@ pub mod figure;
 pub mod isolas;
 pub mod map;
 pub mod merge;
+pub mod nma;
 pub mod plot;
 pub mod summary;
 pub mod sweep;
@@ -18,6 +19,7 @@ use qzs_model::model_file::ModelFile;
 use qzs_model::params::{LawKind, ParamError, Params};
 use qzs_model::response::document::{file_kind, Document, Overrides};
 use qzs_model::response::error::ResponseError;
+use qzs_model::response::nonlinear_modes::ModesDocument;
 use qzs_model::response::request::{check_range, Model};
 use qzs_model::strut_model::StrutModel;
 use qzs_model::time_domain::SweepError;
@@ -44,6 +46,7 @@ pub fn main(args: impl IntoIterator<Item = OsString>) -> i32 {
     };
     let result = match cli.command {
         Command::Trace(args) => trace::run(args),
+        Command::Nma(args) => nma::run(args),
         Command::Plot(args) => plot::run(args),
         Command::Summary(args) => summary::run(args),
         Command::Sweep(args) => sweep::run(args),
@@ -312,6 +315,21 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
                 ),
             )
         }
+        ResponseError::Amplitude { end, value } => CliError::arg(
+            if end == "from" { "--from" } else { "--to" },
+            format!(
+                "{} is not allowed; the modal amplitude must be finite and > 0",
+                number(value)
+            ),
+        ),
+        ResponseError::EmptyAmplitudeRange(at) => CliError::arg(
+            "--from/--to",
+            format!(
+                "empty range: --from equals --to ({}); give two different modal amplitudes",
+                number(at)
+            ),
+        ),
+        ResponseError::Mode(e) => nma::mode_error(e),
         ResponseError::HomotopyFrom(v) => CliError::arg(
             "--homotopy-from",
             format!("must be finite and > 0, got {}", number(v)),
@@ -328,6 +346,10 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
                 _ => "sweep",
             },
             "not available for a model with elastic dry friction: the time integration holds no slider state (for --shoot: give 0)",
+        ),
+        ResponseError::Unforced { stage } => CliError::arg(
+            "--model-file",
+            format!("the model file has no [forcing] and no [base]; `{stage}` computes a forced response and needs one (its nonlinear modes: `qzs-cont nma`)"),
         ),
         ResponseError::NotOdd => CliError::arg(
             "--even",
@@ -350,11 +372,25 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
     }
 }
 
-/// Reads and parses the document file `path`; errors name the argument `arg`.
-pub fn read_document(arg: &str, path: &Path) -> Result<Document, CliError> {
+/// A document file of either family: a trace, sweep or isola document, or a backbone.
+pub enum AnyDocument {
+    /// Written by `trace`, `sweep` or `isolas`.
+    Response(Box<Document>),
+    /// Written by `nma`.
+    Modes(Box<ModesDocument>),
+}
+
+/// Reads and parses the document file `path` of either family (by its schema); errors name the
+/// argument `arg`.
+pub fn read_any_document(arg: &str, path: &Path) -> Result<AnyDocument, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::arg(arg, format!("cannot read: {e}")))?;
-    parse_document(arg, &text)
+    match file_kind(&text) {
+        Some("nonlinear-modes file") => ModesDocument::from_json(&text)
+            .map(|doc| AnyDocument::Modes(Box::new(doc)))
+            .map_err(|e| CliError::arg(arg, e)),
+        _ => parse_document(arg, &text).map(|doc| AnyDocument::Response(Box::new(doc))),
+    }
 }
 
 /// Parses a document text; errors name the argument `arg` and the JSON field.

@@ -1,8 +1,11 @@
 //! `qzs-cont plot FILE.json [MORE.json …] --out FIG.svg|FIG.png|FIG.html`: redraw from JSON without
-//! recomputing; branches and time-domain sweeps of all files together.
+//! recomputing; branches and time-domain sweeps of all files together, or the backbone of one
+//! `nma --out` file.
 
+use super::AnyDocument;
 use crate::atomic::Staged;
 use crate::error::CliError;
+use crate::plot::Figure;
 use crate::PlotArgs;
 use qzs_model::response::document::{Document, TimeDomain};
 
@@ -13,14 +16,25 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
     let inputs: Vec<(&str, &std::path::Path)> =
         args.inputs.iter().map(|p| ("FILE", p.as_path())).collect();
     crate::atomic::refuse_overlaps(&[("--out", &args.out)], &inputs)?;
-    let docs = args
-        .inputs
-        .iter()
-        .map(|path| {
-            let doc = super::read_document(&format!("FILE {}", path.display()), path)?;
-            Ok((path.display().to_string(), doc))
-        })
-        .collect::<Result<Vec<_>, CliError>>()?;
+    let mut docs = Vec::new();
+    for path in &args.inputs {
+        let arg = format!("FILE {}", path.display());
+        match super::read_any_document(&arg, path)? {
+            AnyDocument::Response(doc) => docs.push((path.display().to_string(), *doc)),
+            AnyDocument::Modes(doc) if args.inputs.len() == 1 => {
+                let bytes = Figure::of_modes(&doc).render(format)?;
+                let mut staged = Staged::default();
+                staged.stage("--out", &args.out, &bytes)?;
+                return staged.commit();
+            }
+            AnyDocument::Modes(_) => {
+                return Err(CliError::arg(
+                    &arg,
+                    "a backbone (`nma --out`) is drawn on its own; give it as the only FILE",
+                ))
+            }
+        }
+    }
     let doc = merge("FILE", docs)?;
     let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
     let bytes = crate::figures::render_document(&doc, &dofs, !args.no_linear, format)?;

@@ -8,7 +8,7 @@ use crate::atomic::Staged;
 use crate::error::CliError;
 use crate::output::format::number;
 use crate::progress::Progress;
-use crate::{FloquetArg, KinematicsArg, LandingsArg, LawArg, TraceArgs};
+use crate::{EngineArgs, FloquetArg, KinematicsArg, LandingsArg, LawArg, TraceArgs};
 use continuation::{ContinuationError, Settings};
 use periodic::provider::FloquetMethod;
 use qzs_model::params::LawKind;
@@ -32,7 +32,7 @@ fn positive(arg: &str, v: f64) -> Result<(), CliError> {
 }
 
 /// Engine settings from the options, validated; errors name the option.
-fn settings(args: &TraceArgs) -> Result<Settings, CliError> {
+pub(crate) fn settings(args: &EngineArgs) -> Result<Settings, CliError> {
     positive("--newton-tol", args.newton_tol)?;
     positive("--ds", args.ds)?;
     positive("--ds-min", args.ds_min)?;
@@ -247,7 +247,7 @@ pub(crate) fn request(
     args: &TraceArgs,
 ) -> Result<(TraceRequest, Vec<usize>, Option<crate::figures::Format>), CliError> {
     super::frequency_range(args.from, args.to)?;
-    let settings = settings(args)?;
+    let settings = settings(&args.engine)?;
     let harmonics = harmonics(args)?;
     let samples = samples(args, &harmonics)?;
     let time_domain_points = args

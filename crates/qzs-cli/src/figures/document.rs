@@ -15,7 +15,7 @@ use qzs_model::response::document::{
 use qzs_model::time_domain::{Direction, Status, SweepPoint};
 
 /// Cell of one panel, pixels.
-const CELL: (u32, u32) = (500, 360);
+pub(super) const CELL: (u32, u32) = (500, 360);
 
 /// What the panels plot of each point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -344,7 +344,7 @@ pub(super) fn title(doc: &Document) -> String {
         (false, false, _) => "Force/moment transmissibility",
         (false, true, _) => "Force/moment transmissibility, time domain (Eq. 17)",
     };
-    let model = crate::output::format::model_phrase(p);
+    let model = crate::plot::text::literal(&crate::output::format::model_phrase(p));
     if doc.branches.is_empty() {
         format!("{what} · {model}")
     } else {

@@ -1,5 +1,6 @@
 //! What each figure shows: a trace or sweep document ([`document`]), a figure file of
-//! `qzs-cont figure N` ([`figure_doc`], its schema in [`schema`]) or a design map ([`map`]) made a
+//! `qzs-cont figure N` ([`figure_doc`], its schema in [`schema`]), a design map ([`map`]) or a
+//! backbone of `qzs-cont nma` ([`modes`]) made a
 //! [`Figure`] of the drawing layer (`crate::plot`), with the tool's colours, line classes by
 //! stability and markers ([`styles`]) and detail panels over fold bands ([`panels`]); and the
 //! interactive HTML page of a trace or sweep document ([`html`]), with every number a hover
@@ -9,6 +10,7 @@ pub mod document;
 pub mod figure_doc;
 pub mod html;
 pub mod map;
+pub mod modes;
 pub mod panels;
 pub mod schema;
 pub mod styles;

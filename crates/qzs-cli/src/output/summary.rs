@@ -408,7 +408,7 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
 }
 
 /// Why a trace stopped early, and what to try.
-fn stop_advice(reason: StopKind) -> (&'static str, &'static str) {
+pub(crate) fn stop_advice(reason: StopKind) -> (&'static str, &'static str) {
     match reason {
         StopKind::MaxSteps => ("step limit, --max-steps", "raise --max-steps"),
         StopKind::MinStep => (

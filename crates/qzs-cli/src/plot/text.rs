@@ -33,7 +33,13 @@ pub fn register() {
     });
 }
 
-/// `markup` as spans (text, is a subscript); an `_` with nothing to subscript stays literal.
+/// `text` as markup that [`spans`] reads back as `text` itself: a backslash before every `_`.
+pub fn literal(text: &str) -> String {
+    text.replace('_', "\\_")
+}
+
+/// `markup` as spans (text, is a subscript); an `_` after a backslash or with nothing to
+/// subscript is a literal `_`.
 pub fn spans(markup: &str) -> Vec<(String, bool)> {
     let mut out: Vec<(String, bool)> = Vec::new();
     let mut push = |text: &str, sub: bool| match out.last_mut() {
@@ -43,6 +49,12 @@ pub fn spans(markup: &str) -> Vec<(String, bool)> {
     };
     let mut rest = markup;
     while let Some(i) = rest.find('_') {
+        if let Some(text) = rest[..i].strip_suffix('\\') {
+            push(text, false);
+            push("_", false);
+            rest = &rest[i + 1..];
+            continue;
+        }
         push(&rest[..i], false);
         let after = &rest[i + 1..];
         if let Some((inner, tail)) = after.strip_prefix('{').and_then(|a| a.split_once('}')) {
@@ -196,6 +208,10 @@ mod tests {
             [s("T", false), s("F z", true), s("!", false)]
         );
         assert_eq!(spans("a_ b"), [s("a_ b", false)]);
+        assert_eq!(
+            spans(&literal("data/04_two_dof.toml")),
+            [s("data/04_two_dof.toml", false)]
+        );
     }
 
     #[test]

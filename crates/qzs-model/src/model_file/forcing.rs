@@ -69,10 +69,11 @@ fn error(key: impl Into<String>, message: impl Into<String>) -> ModelFileError {
     }
 }
 
-/// The physical forcing of `[forcing]` or `[base]` (one of them) for the mass matrix `mass`.
+/// The physical forcing of `[forcing]` or `[base]` (at most one of them) for the mass matrix
+/// `mass`; zero without either (an unforced model: its nonlinear modes only).
 ///
 /// # Errors
-/// Both or neither given; a vector of the wrong length or with an entry not finite; a harmonic
+/// Both given; a vector of the wrong length or with an entry not finite; a harmonic
 /// k = 0 or given twice, or with neither `cos` nor `sin`; `omega_power` above
 /// [`super::spec::MAX_OMEGA_POWER`]; a forcing that is zero everywhere; a `[base]` as [`BaseSpec::motion`].
 pub fn physical(
@@ -85,10 +86,7 @@ pub fn physical(
             "forcing, base",
             "both given; give one (a base-excited model's forcing is −M r ÿ)",
         )),
-        (None, None) => Err(error(
-            "forcing",
-            "missing; give [forcing] (a force) or [base] (a moving base)",
-        )),
+        (None, None) => Ok(Forcing::cosine(vec![0.0; mass.nrows()])),
         (Some(spec), None) => written(spec, mass.nrows()),
         (None, Some(spec)) => base_forcing(spec, mass),
     }

@@ -196,6 +196,12 @@ impl ModelFile {
         base.motion().ok().map(|m| (m, base.influence.as_slice()))
     }
 
+    /// Whether the file has a `[forcing]` or a `[base]`: a forced response needs one, its
+    /// nonlinear modes do not.
+    pub fn is_forced(&self) -> bool {
+        self.spec.forcing.is_some() || self.spec.base.is_some()
+    }
+
     /// The `[[output]]` combinations, in the order of the file.
     pub fn outputs(&self) -> &[spec::OutputSpec] {
         &self.spec.output

@@ -95,8 +95,12 @@ pub fn peak(coefficients: &[Coefficient], state: &[Vec<f64>]) -> Vec<f64> {
         .collect()
 }
 
-/// The channels of a model file's orbit: its DOFs, then each `[[output]]` Σ_d w_d u_d.
-struct Channels {
+/// The channels of a model file's orbit: its DOFs, then each `[[output]]` Σ_d w_d u_d (the
+/// default: the DOFs only).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Channels {
+    /// Per output, its name.
+    names: Vec<String>,
     /// Per output, its weights w.
     weights: Vec<Vec<f64>>,
     /// Per channel, its influence r (w·r for an output) and the base motion, for a base.
@@ -104,7 +108,8 @@ struct Channels {
 }
 
 impl Channels {
-    fn of(spec: &Spec) -> Self {
+    pub(crate) fn of(spec: &Spec) -> Self {
+        let names = spec.output.iter().map(|o| o.name.clone()).collect();
         let weights: Vec<Vec<f64>> = spec.output.iter().map(|o| o.weights.clone()).collect();
         let base = spec.base.as_ref().and_then(|b| {
             let motion = b.motion().ok()?;
@@ -112,11 +117,20 @@ impl Channels {
             let influence = b.influence.iter().copied().chain(weights.iter().map(dot));
             Some((influence.collect(), motion))
         });
-        Channels { weights, base }
+        Channels {
+            names,
+            weights,
+            base,
+        }
+    }
+
+    /// The outputs' names.
+    pub(crate) fn names(&self) -> Vec<String> {
+        self.names.clone()
     }
 
     /// The coefficient blocks of the channels from those of the DOFs.
-    fn state(&self, state: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    pub(crate) fn state(&self, state: &[Vec<f64>]) -> Vec<Vec<f64>> {
         state
             .iter()
             .map(|block| {
@@ -162,7 +176,7 @@ pub fn add_amplitudes(doc: &mut Document, coefficients: &[Coefficient]) {
         return;
     };
     let channels = Channels::of(spec);
-    doc.outputs = spec.output.iter().map(|o| o.name.clone()).collect();
+    doc.outputs = channels.names();
     for b in &mut doc.branches {
         for p in &mut b.points {
             let state = channels.state(&p.state);

@@ -832,6 +832,7 @@ pub fn file_kind(text: &str) -> Option<&'static str> {
     match object.get("schema").and_then(|s| s.as_str()) {
         Some(SCHEMA) => return Some("trace file"),
         Some(FIGURE_SCHEMA) => return Some("figure file"),
+        Some(super::nonlinear_modes::MODES_SCHEMA) => return Some("nonlinear-modes file"),
         _ => {}
     }
     let has = |keys: &[&str]| keys.iter().any(|k| object.contains_key(*k));

@@ -28,6 +28,13 @@ pub enum ResponseError {
     /// harmonics only: its orbits hold the mean and the even harmonics.
     #[error("even: the model file's elements are not all odd (a table, a gap, a unilateral spring or even powers), so its orbits hold the mean and the even harmonics; set `even`")]
     NotOdd,
+    /// A forced response (`stage`: a trace or a sweep) of a model file with neither `[forcing]`
+    /// nor `[base]`.
+    #[error("{stage}: the model file has no [forcing] and no [base]; a forced response needs one (its nonlinear modes do not)")]
+    Unforced {
+        /// `trace` or `sweep`.
+        stage: &'static str,
+    },
     /// A model file's forcing term that the harmonics asked for do not hold.
     #[error("{0}")]
     ForcingHarmonics(crate::model_file::ModelFileError),
@@ -54,6 +61,20 @@ pub enum ResponseError {
         /// Where it ends.
         end: f64,
     },
+    /// An end of a backbone's amplitude range (`from` or `to`) is not finite and > 0.
+    #[error("{end}: modal amplitude {value} is not allowed; must be finite and > 0")]
+    Amplitude {
+        /// `from` or `to`.
+        end: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A backbone's `from` equals its `to`.
+    #[error("from, to: empty range (both are {0}); give two different modal amplitudes")]
+    EmptyAmplitudeRange(f64),
+    /// The nonlinear mode cannot be set up (the mode, the phase DOF, the mass, no stiffness).
+    #[error("mode: {0}")]
+    Mode(periodic::modes::ModeError),
     /// The ζ of the isola search's homotopy start is not finite and > 0.
     #[error("homotopy_from: {0} is not allowed; must be finite and > 0")]
     HomotopyFrom(f64),

@@ -5,6 +5,7 @@
 //! - [`trace`]: the main branch (start guesses, harmonic enrichment, the onset monitors, Hill)
 //!   and its document: special points, predicted jumps, segment exits, warnings.
 //! - [`isolas`]: the search for detached branches over a traced range, and their fold curves.
+//! - [`nonlinear_modes`]: the backbone of a nonlinear mode (EPMC) and its document.
 //! - [`map`]: design maps over (ζ, η): cusp, isola-birth and merger curves from fold curves.
 //! - [`sweep`]: time-domain sweeps (Eq. 17) as a document; the runner `trace` validates with.
 //! - [`monitors`]: the 0 dB transmissibility monitors (the isolation onsets).
@@ -26,6 +27,7 @@ pub mod fold_clusters;
 pub mod isolas;
 pub mod map;
 pub mod monitors;
+pub mod nonlinear_modes;
 pub mod peaks;
 pub mod request;
 pub mod resolution;

@@ -269,7 +269,8 @@ impl TraceRequest {
     /// # Errors
     /// The first field outside its domain: [`ResponseError::Frequency`],
     /// [`ResponseError::EmptyRange`], [`ResponseError::ExactKinematicsOdd`],
-    /// [`ResponseError::HexapodOnly`], [`ResponseError::NotOdd`] (a model file with elements that
+    /// [`ResponseError::HexapodOnly`], [`ResponseError::Unforced`] (a model file without
+    /// forcing), [`ResponseError::NotOdd`] (a model file with elements that
     /// are not odd and odd harmonics only), [`ResponseError::ForcingHarmonics`] (a model file's
     /// forcing term outside the harmonics), [`ResponseError::Hysteretic`] (landings or
     /// time-domain sweeps of a model file with elastic dry friction).
@@ -277,6 +278,9 @@ impl TraceRequest {
         check_range(self.from, self.to)?;
         let exact = self.kinematics == StrutKinematics::Exact;
         if let Model::File { model, .. } = &self.model {
+            if !model.is_forced() {
+                return Err(ResponseError::Unforced { stage: "trace" });
+            }
             if !self.even && !model.is_odd() {
                 return Err(ResponseError::NotOdd);
             }

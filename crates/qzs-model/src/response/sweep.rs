@@ -141,14 +141,20 @@ pub struct SweepRequest {
 
 impl SweepRequest {
     /// Checks the range ([`check_range`]) and the directions against it ([`first_direction`]),
-    /// and that the model holds no hysteretic element (the integrator does not).
+    /// and that a model file has forcing and holds no hysteretic element (the integrator does not).
     ///
     /// # Errors
-    /// Those of [`check_range`] and [`first_direction`]; [`ResponseError::Hysteretic`].
+    /// Those of [`check_range`] and [`first_direction`]; [`ResponseError::Unforced`],
+    /// [`ResponseError::Hysteretic`].
     pub fn validate(&self) -> Result<(), ResponseError> {
         check_range(self.from, self.to)?;
-        if matches!(&self.model, Model::File { model, .. } if model.is_hysteretic()) {
-            return Err(ResponseError::Hysteretic { field: "sweep" });
+        if let Model::File { model, .. } = &self.model {
+            if !model.is_forced() {
+                return Err(ResponseError::Unforced { stage: "sweep" });
+            }
+            if model.is_hysteretic() {
+                return Err(ResponseError::Hysteretic { field: "sweep" });
+            }
         }
         first_direction((self.from, self.to), self.directions).map(|_| ())
     }

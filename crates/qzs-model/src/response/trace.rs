@@ -43,7 +43,7 @@ use periodic::provider::{FloquetMethod, Provider};
 /// Points of the linear-counterpart overlay (log-spaced).
 const LINEAR_SAMPLES: usize = 400;
 
-fn coefficient_name(c: Coefficient) -> String {
+pub(crate) fn coefficient_name(c: Coefficient) -> String {
     match c {
         Coefficient::Constant => "const".into(),
         Coefficient::Cos(k) => format!("cos{k}"),
@@ -396,7 +396,7 @@ fn direction_name(direction: Direction) -> &'static str {
 }
 
 /// The document's stop kind of a branch stop reason.
-fn stop_kind(reason: StopReason) -> StopKind {
+pub(crate) fn stop_kind(reason: StopReason) -> StopKind {
     match reason {
         StopReason::ParameterBound(_) => StopKind::ParameterBound,
         StopReason::MaxSteps => StopKind::MaxSteps,
