@@ -214,3 +214,72 @@ fn a_forced_response_of_an_unforced_model_file_is_refused() {
         "error: --model-file: the model file has no [forcing] and no [base]; `trace` computes a forced response and needs one (its nonlinear modes: `qzs-cont nma`)",
     );
 }
+
+#[test]
+fn a_backbone_is_drawn_over_the_responses_of_its_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/models/duffing.toml"
+    );
+    // x'' + 0.02x' + x + x³ = 0.05 cos Ωt and its backbone.
+    let linear = ["--set", "stiffness.0.0=1"];
+    let trace = [
+        "trace",
+        "--model-file",
+        file,
+        "--from",
+        "0.5",
+        "--to",
+        "2",
+        "--harmonics",
+        "3",
+    ];
+    ok_in(
+        dir.path(),
+        &[&trace[..], &linear, &["--out", "frc.json"]].concat(),
+    );
+    let nma = [
+        "nma",
+        "--model-file",
+        file,
+        "--from",
+        "0.01",
+        "--to",
+        "1",
+        "--harmonics",
+        "3",
+    ];
+    ok_in(
+        dir.path(),
+        &[&nma[..], &linear, &["--out", "b.json"]].concat(),
+    );
+    ok_in(
+        dir.path(),
+        &["plot", "frc.json", "b.json", "--out", "both.svg"],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("both.svg")).unwrap();
+    assert!(
+        svg.contains("backbone of mode 1 (nma)"),
+        "no backbone in the legend"
+    );
+    let two_dof = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/models/nlvib/04_two_dof_cubic_nm.toml"
+    );
+    let other = ["nma", "--model-file", two_dof, "--from", "0.1", "--to", "1"];
+    ok_in(dir.path(), &[&other[..], &["--out", "q.json"]].concat());
+    let out = run_in(
+        dir.path(),
+        &["plot", "frc.json", "q.json", "--out", "x.svg"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("the backbone's DOFs (q1, q2) are not the branches' (x)"));
+    let out = run_in(
+        dir.path(),
+        &["plot", "frc.json", "b.json", "b.json", "--out", "x.svg"],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!dir.path().join("x.svg").exists());
+}

@@ -35,15 +35,6 @@ fprintf(fid, '  "continuation_points": %d,\n  "continuation_seconds": %.3f,\n', 
 rise = find(diff(X_HB(end,:)) < 0, 1);
 printf('first turn of log10 a at %.9g (om %.9g)\n', X_HB(end,rise), X_HB(end-2,rise));
 fprintf(fid, '  "first_turn": {"log10_amplitude": %.17g, "omega": %.17g},\n', X_HB(end,rise), X_HB(end-2,rise));
-fprintf(fid, '  "modes": [\n');
 targets = [-0.5 0 0.5 1 1.5];
-for k = 1:numel(targets)
-  [~, i0] = min(abs(X_HB(end,1:rise) - targets(k)));
-  [Y, R, it] = newton_at(res, X_HB(1:end-1,i0), targets(k));
-  printf('log10 a %g: residual %.2e after %d, om %.15g del %.3g\n', targets(k), norm(R), it, Y(end-1), Y(end));
-  fprintf(fid, '    {"log10_amplitude": %.17g, "omega": %.17g, "damping_ratio": %.17g, "shape": [', targets(k), Y(end-1), Y(end));
-  fprintf(fid, '%s', strjoin(arrayfun(@(v) sprintf('%.17g', v), Y(1:end-2)', 'UniformOutput', false), ', '));
-  if k < numel(targets), fprintf(fid, ']},\n'); else, fprintf(fid, ']}\n'); end
-end
-fprintf(fid, '  ]\n}\n');
+write_modes(fid, res, X_HB, rise, targets);
 fclose(fid);

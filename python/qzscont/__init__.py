@@ -23,7 +23,19 @@ import numpy as np
 
 from . import _native
 
-__all__ = ["Branch", "Response", "Sweep", "SweepResult", "trace", "isolas", "sweep", "study", "BUILTIN_MODELS"]
+__all__ = [
+    "Backbone",
+    "Branch",
+    "Response",
+    "Sweep",
+    "SweepResult",
+    "trace",
+    "isolas",
+    "sweep",
+    "nma",
+    "study",
+    "BUILTIN_MODELS",
+]
 
 __version__ = _native.TOOL_VERSION
 
@@ -259,6 +271,98 @@ class SweepResult:
 
     def __repr__(self) -> str:
         return f"SweepResult(sweeps={self.sweeps!r})"
+
+
+class Backbone:
+    """The backbone of one nonlinear mode (``nma``), as numpy arrays over its points:
+    ``amplitude`` (the modal amplitude a), ``omega`` (the modal frequency), ``damping_ratio`` (the
+    modal damping ratio D), ``first_harmonic`` and ``peak`` (points × channels: the DOFs, then a
+    model file's outputs), ``state`` (points × coefficient blocks × DOFs: the orbit a Ψ); and
+    ``turning_points`` (where it turns back in a), ``linear`` (the linearised mode: omega,
+    damping_ratio, shape), ``mode``, ``phase_dof``, ``dofs``, ``outputs``, ``coefficients``,
+    ``stop``, ``document`` and ``to_json()``."""
+
+    def __init__(self, text: str) -> None:
+        self.document: Dict[str, Any] = json.loads(text)
+        self._text = text
+        doc = self.document
+        points = doc["points"]
+        self.mode: int = doc["mode"]
+        self.phase_dof: str = doc["phase_dof"]
+        self.dofs: List[str] = list(doc["dofs"])
+        self.outputs: List[str] = list(doc["outputs"])
+        self.coefficients: List[str] = list(doc["coefficients"])
+        self.linear: Dict[str, Any] = doc["linear"]
+        self.turning_points: List[Dict[str, Any]] = doc["turning_points"]
+        self.stop: Dict[str, Any] = doc["stop"]
+        self.amplitude = np.array([p["amplitude"] for p in points])
+        self.omega = np.array([p["omega"] for p in points])
+        self.damping_ratio = np.array([p["damping_ratio"] for p in points])
+        self.first_harmonic = np.array([p["first_harmonic"] for p in points])
+        self.peak = np.array([p["peak"] for p in points])
+        self.state = np.array([p["state"] for p in points])
+
+    def to_json(self) -> str:
+        """The document as ``qzs-cont nma ... --out FILE.json`` writes it."""
+        return self._text
+
+    def __len__(self) -> int:
+        return len(self.amplitude)
+
+    def __repr__(self) -> str:
+        return (
+            f"Backbone(mode={self.mode}, points={len(self)}, "
+            f"amplitude={self.amplitude[0]:g}..{self.amplitude[-1]:g}, "
+            f"omega={self.omega.min():g}..{self.omega.max():g})"
+        )
+
+
+def nma(
+    model: Model,
+    amplitude: Sequence[float],
+    mode: int = 1,
+    harmonics: int = 1,
+    *,
+    even: bool = False,
+    samples: Optional[int] = None,
+    phase_dof: Optional[str] = None,
+    newton_tol: Optional[float] = None,
+    ds: Optional[float] = None,
+    ds_min: Optional[float] = None,
+    ds_max: Optional[float] = None,
+    max_steps: Optional[int] = None,
+    set: Optional[Mapping[str, float]] = None,
+) -> Backbone:
+    """The backbone of nonlinear mode ``mode`` (from 1) by the extended periodic motion concept,
+    from modal amplitude ``amplitude[0]`` to ``amplitude[1]`` (``qzs-cont nma``): the unforced
+    orbits with the artificial damping −2ωD M u̇ that keeps them periodic, continued in log₁₀ a
+    from the mode linearised at rest; the model's forcing is ignored (a model file needs none).
+
+    ``harmonics``: H (1 to 25); ``even``: include the mean and even harmonics; ``samples``: AFT
+    samples per period; ``phase_dof``: the DOF whose velocity is zero at t = 0 (default: the
+    linearised mode's largest component); the engine settings as in ``trace`` (steps in log₁₀ a);
+    ``set`` as in ``trace``. Raises ``ValueError`` with a one-line message naming the bad keyword.
+    """
+    if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)):
+        raise ValueError(f"harmonics: {harmonics!r} is not allowed; must be an integer from 1 to 25")
+    try:
+        start, end = amplitude
+        amplitudes = (float(start), float(end))
+    except (TypeError, ValueError):
+        raise ValueError(f"amplitude: {amplitude!r} is not a range; give (from, to)") from None
+    options = {
+        "harmonics": int(harmonics),
+        "even": even,
+        "samples": samples,
+        "phase_dof": phase_dof,
+        "newton_tol": newton_tol,
+        "ds": ds,
+        "ds_min": ds_min,
+        "ds_max": ds_max,
+        "max_steps": max_steps,
+    }
+    document = _native.nma(*_model(model), _settings(set), int(mode), amplitudes, options)
+    return Backbone(document)
 
 
 def trace(

@@ -13,6 +13,7 @@ use pyo3::prelude::*;
 use qzs_model::model_file::{ModelFile, Setting};
 use qzs_model::params::Params;
 use qzs_model::response::document::{Document, Overrides};
+use qzs_model::response::nonlinear_modes::{nonlinear_modes, ModesRequest};
 use qzs_model::response::isolas::{
     search, IsolaRequest, GRID, GRID_RANGE, HOMOTOPY_FROM, MAX_COUNT, MAX_RANDOM_SEEDS,
     RANDOM_SEEDS, SEED, SHOOT_POINTS,
@@ -474,6 +475,73 @@ fn sweep(
     json(&doc)
 }
 
+/// The keywords of `nma` (a dict; absent or `None`: the CLI's default).
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+struct ModeOptions {
+    harmonics: Option<i64>,
+    even: bool,
+    samples: Option<i64>,
+    phase_dof: Option<String>,
+    newton_tol: Option<f64>,
+    ds: Option<f64>,
+    ds_min: Option<f64>,
+    ds_max: Option<f64>,
+    max_steps: Option<i64>,
+}
+
+/// `qzs-cont nma`: the backbone of mode `mode` from modal amplitude `amplitude.0` to
+/// `amplitude.1`; its document as JSON.
+#[pyfunction]
+fn nma(
+    py: Python<'_>,
+    model_kind: &str,
+    model_text: &str,
+    set: Vec<(String, f64)>,
+    mode: i64,
+    amplitude: (f64, f64),
+    options: ModeOptions,
+) -> PyResult<String> {
+    let (model, overrides) = model(model_kind, model_text, &set)?;
+    let harmonics = count("harmonics", options.harmonics, 1, 1, 25)?;
+    let samples = check_samples(options.samples, &Harmonics::Fixed(harmonics), "harmonics")
+        .map_err(|e| value_error(format!("samples: {e}")))?;
+    let mode = usize::try_from(mode)
+        .ok()
+        .filter(|&m| m >= 1)
+        .ok_or_else(|| value_error(format!("mode: {mode} is not allowed; must be an integer >= 1")))?;
+    let names = model.dof_names();
+    let phase_dof = options
+        .phase_dof
+        .map(|name| {
+            names.iter().position(|n| n.eq_ignore_ascii_case(&name)).ok_or_else(|| {
+                value_error(format!(
+                    "phase_dof: unknown DOF {name:?}; allowed: {}",
+                    names.join(", ")
+                ))
+            })
+        })
+        .transpose()?;
+    let request = ModesRequest {
+        overrides,
+        phase_dof,
+        even: options.even,
+        samples,
+        settings: settings(
+            options.newton_tol,
+            options.ds,
+            options.ds_min,
+            options.ds_max,
+            options.max_steps,
+        )?,
+        ..ModesRequest::new(model, mode, amplitude, harmonics)
+    };
+    let modes = py
+        .detach(|| nonlinear_modes(&request, None))
+        .map_err(value_error)?;
+    modes.document.to_json().map_err(value_error)
+}
+
 /// The model of `model_kind`/`model_text` with `set` applied, read and checked; nothing runs
 /// (`qzscont.study` checks every grid point before it runs one).
 #[pyfunction]
@@ -487,6 +555,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trace, m)?)?;
     m.add_function(wrap_pyfunction!(isolas, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(nma, m)?)?;
     m.add_function(wrap_pyfunction!(check_model, m)?)?;
     m.add("TOOL_VERSION", env!("CARGO_PKG_VERSION"))?;
     Ok(())

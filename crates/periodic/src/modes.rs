@@ -7,8 +7,12 @@
 //! are the mode shape Ψ (every harmonic of every DOF, n·len values), the modal frequency ω and the
 //! modal damping ratio ξ (NLvib's `del`), continued in λ = log₁₀ a:
 //!
-//! - R_HB(aΨ; Ω = ω, η = 0)/a − ξω Z(Ψ) = 0 (n·len equations), Z = ∂R_HB/∂ζ the coefficients of
-//!   2ū' (linear in Ψ and in ω);
+//! - S [R_HB(aΨ; Ω = ω, η = 0)/a − ξω Z(Ψ)] = 0 (n·len equations), Z = ∂R_HB/∂ζ the coefficients
+//!   of 2ū' (linear in Ψ and in ω), S = M/k̄ on each coefficient block: the balance's rows, which
+//!   are forces per mass, as physical forces (M⁻¹ of a consistent mass matrix amplifies the
+//!   stiffness rows of rotational DOFs by orders of magnitude) per the mean stiffness at rest
+//!   k̄ = mean_d |K₀,dd| (1 without stiffness), so that the corrector's absolute tolerance means
+//!   the same for every model (NLvib scales its rows likewise, by mean |Kφ|);
 //! - Σ_j ψ_jᵀ M ψ_j = 1 over the coefficient blocks j: the modal mass of all harmonics is one, so
 //!   a is the modal amplitude;
 //! - Σ_k k b_k\[p] = 0: the velocity of DOF p is zero at t = 0 (the phase).
@@ -64,6 +68,8 @@ pub struct ModalBalance<L> {
     balance: HarmonicBalance<L>,
     /// The physical mass matrix M = D⁻¹ (n × n).
     mass: DMatrix<f64>,
+    /// The row scale S = M/k̄ of the balance's rows (n × n, module documentation).
+    row_scale: DMatrix<f64>,
     /// The DOF whose velocity is zero at t = 0.
     phase_dof: usize,
     /// The law's γ, kept as the balance was built.
@@ -94,12 +100,31 @@ impl<L: ForceLaw> ModalBalance<L> {
             Scaling::Full(d) => (**d).clone().try_inverse().ok_or(ModeError::Mass)?,
         };
         let gamma = balance.operating().gamma;
+        let stiffness = &mass * Self::stiffness_at_rest(&balance);
+        let mean = stiffness.diagonal().iter().map(|k| k.abs()).sum::<f64>() / n as f64;
+        let scale = if mean > 0.0 && mean.is_finite() {
+            mean
+        } else {
+            1.0
+        };
         Ok(ModalBalance {
+            row_scale: &mass / scale,
             balance,
             mass,
             phase_dof,
             gamma,
         })
+    }
+
+    /// K̄₀ = M⁻¹K₀ of the system linearised at u = 0: the linear part and the elements' slopes
+    /// f_i'(0).
+    fn stiffness_at_rest(balance: &HarmonicBalance<L>) -> DMatrix<f64> {
+        let system = balance.system();
+        let mut stiffness = system.restoring_jacobian(&DVector::zeros(system.dofs()));
+        if let Some(linear) = &system.linear {
+            stiffness += &linear.stiffness;
+        }
+        stiffness
     }
 
     /// The harmonic balance it is built on.
@@ -126,16 +151,14 @@ impl<L: ForceLaw> ModalBalance<L> {
         if mode == 0 || mode > n {
             return Err(ModeError::NoSuchMode { mode, modes: n });
         }
-        let mut stiffness = system.restoring_jacobian(&DVector::zeros(n));
         let mut damping = DMatrix::from_diagonal(&DVector::from_iterator(
             n,
             system.zeta.iter().map(|z| 2.0 * z),
         ));
         if let Some(linear) = &system.linear {
-            stiffness += &linear.stiffness;
             damping += &linear.damping;
         }
-        let k = &self.mass * stiffness;
+        let k = &self.mass * Self::stiffness_at_rest(&self.balance);
         let c = &self.mass * damping;
         let l = self
             .mass
@@ -248,14 +271,40 @@ impl<L: ForceLaw> ModalBalance<L> {
                         jx[(r, len)] = d_omega[r] / a - 2.0 * xi * z[r];
                         jx[(r, len + 1)] = -omega * z[r];
                     }
-                    self.add_shape_jacobian(psi, omega, xi, jx);
+                    self.add_shape_jacobian(psi, omega, xi, jx.as_mut());
+                    with_scratch(len, |column| {
+                        for c in 0..len + 2 {
+                            for (r, v) in column.iter_mut().enumerate() {
+                                *v = jx[(r, c)];
+                            }
+                            self.scale_rows(column);
+                            for (r, v) in column.iter().enumerate() {
+                                jx[(r, c)] = *v;
+                            }
+                        }
+                    });
+                    self.scale_rows(&mut jp[..len]);
                 }
             }
             for (r, z) in out[..len].iter_mut().zip(z.iter()) {
                 *r = *r / a - xi * omega * z;
             }
+            self.scale_rows(&mut out[..len]);
         });
         self.normalisation(psi, out);
+    }
+
+    /// Applies S = M/k̄ to each coefficient block (n rows) of `rows`.
+    fn scale_rows(&self, rows: &mut [f64]) {
+        let n = self.balance.dofs();
+        with_scratch(n, |block| {
+            for rows in rows.chunks_mut(n) {
+                block.copy_from_slice(rows);
+                for (e, row) in rows.iter_mut().enumerate() {
+                    *row = (0..n).map(|d| self.row_scale[(e, d)] * block[d]).sum();
+                }
+            }
+        });
     }
 
     /// Adds −ξω ∂Z/∂Ψ (∂Z_cos,k/∂b_k = 2kω, ∂Z_sin,k/∂a_k = −2kω) to the shape block of `jx`, and

@@ -523,7 +523,8 @@ pub struct MergeArgs {
 #[derive(Debug, Args)]
 pub struct PlotArgs {
     /// JSON files written by `qzs-cont trace --out` or `sweep --out`; their branches and sweeps
-    /// are drawn together (e.g. `plot branch.json sweep.json`).
+    /// are drawn together (e.g. `plot branch.json sweep.json`). At most one backbone of
+    /// `nma --out` among them is drawn over a model file's amplitudes (or alone).
     #[arg(required = true, num_args = 1..)]
     pub inputs: Vec<PathBuf>,
     /// Output figure; the format follows the extension (.svg, .png, or .html: an interactive page).

@@ -9,7 +9,7 @@ use crate::error::CliError;
 use crate::output::format::number;
 use crate::progress::Progress;
 use crate::NmaArgs;
-use continuation::ContinuationError;
+use continuation::{ContinuationError, Control, Point};
 use periodic::modes::ModeError;
 use qzs_model::response::error::ResponseError;
 use qzs_model::response::nonlinear_modes::{nonlinear_modes, ModesRequest};
@@ -120,7 +120,12 @@ fn request(args: &NmaArgs) -> Result<(ModesRequest, Vec<usize>), CliError> {
 pub fn run(args: NmaArgs) -> Result<(), CliError> {
     let (request, dofs) = request(&args)?;
     let progress = Progress::counter("backbone", "points")?;
-    let modes = nonlinear_modes(&request, Some(&progress));
+    let observer = |index: usize, point: &Point| {
+        let a = 10f64.powf(point.lambda);
+        progress.update(index + 1, None, || format!("modal amplitude {a:.5e}"));
+        Control::Continue
+    };
+    let modes = nonlinear_modes(&request, Some(&observer));
     progress.finish();
     let doc = modes.map_err(engine_error)?.document;
     let mut staged = Staged::default();

@@ -1,6 +1,6 @@
 //! `qzs-cont plot FILE.json [MORE.json …] --out FIG.svg|FIG.png|FIG.html`: redraw from JSON without
-//! recomputing; branches and time-domain sweeps of all files together, or the backbone of one
-//! `nma --out` file.
+//! recomputing; branches and time-domain sweeps of all files together, with the backbone of one
+//! `nma --out` file over a model file's amplitudes (or that backbone alone).
 
 use super::AnyDocument;
 use crate::atomic::Staged;
@@ -16,28 +16,44 @@ pub fn run(args: PlotArgs) -> Result<(), CliError> {
     let inputs: Vec<(&str, &std::path::Path)> =
         args.inputs.iter().map(|p| ("FILE", p.as_path())).collect();
     crate::atomic::refuse_overlaps(&[("--out", &args.out)], &inputs)?;
-    let mut docs = Vec::new();
+    let (mut docs, mut backbones) = (Vec::new(), Vec::new());
     for path in &args.inputs {
         let arg = format!("FILE {}", path.display());
         match super::read_any_document(&arg, path)? {
             AnyDocument::Response(doc) => docs.push((path.display().to_string(), *doc)),
-            AnyDocument::Modes(doc) if args.inputs.len() == 1 => {
-                let bytes = Figure::of_modes(&doc).render(format)?;
-                let mut staged = Staged::default();
-                staged.stage("--out", &args.out, &bytes)?;
-                return staged.commit();
-            }
-            AnyDocument::Modes(_) => {
-                return Err(CliError::arg(
-                    &arg,
-                    "a backbone (`nma --out`) is drawn on its own; give it as the only FILE",
-                ))
-            }
+            AnyDocument::Modes(doc) => backbones.push((arg, *doc)),
         }
     }
+    if backbones.len() > 1 {
+        return Err(CliError::arg(
+            &backbones[1].0,
+            "one backbone (`nma --out`) per plot; give the others in plots of their own",
+        ));
+    }
+    let backbone = backbones.pop();
+    if docs.is_empty() {
+        let (_, backbone) = backbone.expect("FILE is required");
+        let bytes = Figure::of_modes(&backbone).render(format)?;
+        let mut staged = Staged::default();
+        staged.stage("--out", &args.out, &bytes)?;
+        return staged.commit();
+    }
     let doc = merge("FILE", docs)?;
+    if let Some((arg, backbone)) = &backbone {
+        if backbone.dofs != doc.dofs || backbone.outputs != doc.outputs {
+            return Err(CliError::arg(
+                arg,
+                format!(
+                    "the backbone's DOFs ({}) are not the branches' ({}); draw a backbone over the responses of its own model",
+                    backbone.dofs.join(", "),
+                    doc.dofs.join(", ")
+                ),
+            ));
+        }
+    }
     let dofs = super::parse_dofs(&args.dof, &doc.dofs)?;
-    let bytes = crate::figures::render_document(&doc, &dofs, !args.no_linear, format)?;
+    let backbone = backbone.as_ref().map(|(_, b)| b);
+    let bytes = crate::figures::render_document(&doc, &dofs, !args.no_linear, backbone, format)?;
     let mut staged = Staged::default();
     staged.stage("--out", &args.out, &bytes)?;
     staged.commit()

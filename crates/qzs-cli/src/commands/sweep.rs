@@ -76,7 +76,7 @@ pub fn run(args: SweepArgs) -> Result<(), CliError> {
         staged.stage(
             "--plot",
             p,
-            &crate::figures::render_document(&doc, &dofs, false, format)?,
+            &crate::figures::render_document(&doc, &dofs, false, None, format)?,
         )?;
     }
     staged.commit()?;

@@ -358,7 +358,7 @@ pub(crate) fn write(computed: &Computed, args: &TraceArgs) -> Result<(), CliErro
         staged.stage("--csv", p, crate::output::csv::render(doc, dofs).as_bytes())?;
     }
     if let (Some(p), Some(format)) = (&args.plot, computed.plot_format) {
-        let bytes = crate::figures::render_document(doc, dofs, args.compare_linear, format)?;
+        let bytes = crate::figures::render_document(doc, dofs, args.compare_linear, None, format)?;
         staged.stage("--plot", p, &bytes)?;
     }
     staged.commit()

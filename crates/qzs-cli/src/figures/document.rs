@@ -3,8 +3,8 @@
 //! first-harmonic amplitude on a linear axis instead), the branches split by stability (each
 //! branch in its colour: main, each isola, each connected branch), the linear counterpart, the
 //! time-domain sweeps (up: hollow circles, down: dots, points that are not period-1: squares),
-//! fold and bifurcation markers, one legend, and a detail panel per DOF over the fold band when
-//! the branches fold.
+//! fold and bifurcation markers, a backbone of `nma` over a model file's amplitudes, one legend,
+//! and a detail panel per DOF over the fold band when the branches fold.
 
 use super::panels;
 use super::styles::{self, class_of, Vertex};
@@ -12,6 +12,7 @@ use crate::plot::{Axis, Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rg
 use qzs_model::response::document::{
     BaseResponseDoc, BranchDoc, BranchKind, Document, SpecialType, Stability,
 };
+use qzs_model::response::nonlinear_modes::ModesDocument;
 use qzs_model::time_domain::{Direction, Status, SweepPoint};
 
 /// Cell of one panel, pixels.
@@ -211,12 +212,40 @@ fn periodic(p: &SweepPoint) -> bool {
     p.status == Status::Periodic
 }
 
-/// The panel of DOF `d`, its legend entries added to `legend`.
+/// Colour of a backbone drawn over the branches.
+const BACKBONE_COLOUR: Rgb = Rgb(0x00, 0x00, 0x00);
+
+/// The backbone's first-harmonic amplitude of channel `d` against its ω, as a line over the
+/// branches of an amplitude panel, and its legend entry.
+fn add_backbone(
+    layers: &mut Vec<Layer>,
+    legend: &mut Vec<Entry>,
+    backbone: &ModesDocument,
+    d: usize,
+) {
+    let look = Look::Line {
+        class: LineClass::Solid,
+        colour: BACKBONE_COLOUR,
+        width: 1,
+    };
+    let points = backbone
+        .points
+        .iter()
+        .filter_map(|p| Some((p.omega, *p.first_harmonic.get(d)?)))
+        .filter(|(w, a)| w.is_finite() && a.is_finite())
+        .collect();
+    layers.push(Layer { look, points });
+    let label = format!("backbone of mode {} (nma)", backbone.mode);
+    panels::add_entry(legend, Entry { label, look });
+}
+
+/// The panel of DOF `d`, its legend entries added to `legend`; a model file's amplitude panel
+/// also shows `backbone`.
 fn panel(
     doc: &Document,
     d: usize,
-    omega: (f64, f64),
-    linear: bool,
+    (omega, linear): ((f64, f64), bool),
+    backbone: Option<&ModesDocument>,
     legend: &mut Vec<Entry>,
 ) -> Panel {
     let mut layers = Vec::new();
@@ -266,6 +295,9 @@ fn panel(
     }
     class_entries(drawn, computed, legend);
     let q = Quantity::of(doc);
+    if let (Quantity::Amplitude, Some(backbone)) = (q, backbone) {
+        add_backbone(&mut layers, legend, backbone, d);
+    }
     let sweeps = doc.time_domain.iter().filter(|_| q.is_db());
     for sweep in sweeps.flat_map(|t| &t.sweeps) {
         let k = match sweep.direction {
@@ -359,8 +391,14 @@ impl Figure {
     /// The plot of `dofs` (indices into `doc.dofs`) of a trace or sweep document, and of a model
     /// file's outputs after them; `linear` adds the linear counterpart when the document holds
     /// it. Where the branches fold, a detail panel per DOF zooms on the fold band
-    /// ([`panels::with_details`]).
-    pub fn of_document(doc: &Document, dofs: &[usize], linear: bool) -> Figure {
+    /// ([`panels::with_details`]). With a model file's amplitudes, `backbone` (of the same
+    /// model) is drawn over the branches: its first-harmonic amplitude against its ω.
+    pub fn of_document(
+        doc: &Document,
+        dofs: &[usize],
+        linear: bool,
+        backbone: Option<&ModesDocument>,
+    ) -> Figure {
         let omega = omega_range(doc, linear);
         let mut legend = Vec::new();
         let outputs = match Quantity::of(doc) {
@@ -370,7 +408,7 @@ impl Figure {
         let channels: Vec<usize> = dofs.iter().copied().chain(outputs).collect();
         let panels = channels
             .iter()
-            .map(|&d| panel(doc, d, omega, linear, &mut legend))
+            .map(|&d| panel(doc, d, (omega, linear), backbone, &mut legend))
             .collect();
         panels::with_details(Figure {
             title: title(doc),

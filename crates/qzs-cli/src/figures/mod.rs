@@ -60,18 +60,24 @@ impl Figure {
 }
 
 /// The bytes of the plot of `dofs` of a trace or sweep document in `format`; `linear` adds the
-/// linear counterpart when the document holds it.
+/// linear counterpart when the document holds it, `backbone` a backbone of `nma` over a model
+/// file's amplitudes (not in HTML).
 ///
 /// # Errors
-/// When rasterising fails.
+/// When rasterising fails; a backbone asked of an HTML page.
 pub fn render_document(
     doc: &qzs_model::response::document::Document,
     dofs: &[usize],
     linear: bool,
+    backbone: Option<&qzs_model::response::nonlinear_modes::ModesDocument>,
     format: Format,
 ) -> Result<Vec<u8>, CliError> {
-    match format {
-        Format::Html => Ok(html::page(doc, dofs, linear).into_bytes()),
-        _ => Figure::of_document(doc, dofs, linear).render(format),
+    match (format, backbone) {
+        (Format::Html, None) => Ok(html::page(doc, dofs, linear).into_bytes()),
+        (Format::Html, Some(_)) => Err(CliError::arg(
+            "--out",
+            "a backbone is drawn over the branches in SVG or PNG, not in an HTML page",
+        )),
+        _ => Figure::of_document(doc, dofs, linear, backbone).render(format),
     }
 }

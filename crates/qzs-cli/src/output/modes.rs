@@ -43,8 +43,8 @@ fn row(p: &ModePointDoc, dofs: &[usize]) -> String {
     line
 }
 
-/// The summary of `doc`, the amplitudes of `dofs` (indices into its DOFs and outputs) in the
-/// table.
+/// The summary of `doc`: the linear shape and the amplitudes of `dofs` (indices into its DOFs
+/// and outputs; the shape has no outputs).
 pub fn render(doc: &ModesDocument, dofs: &[usize]) -> String {
     let p = &doc.provenance;
     let mut o = String::new();
@@ -59,11 +59,9 @@ pub fn render(doc: &ModesDocument, dofs: &[usize]) -> String {
         harmonics_text(p.harmonics),
         doc.phase_dof
     );
-    let shape: Vec<String> = doc
-        .dofs
+    let shape: Vec<String> = dofs
         .iter()
-        .zip(&doc.linear.shape)
-        .map(|(name, v)| format!("{name} {}", sig(*v)))
+        .filter_map(|&d| Some(format!("{} {}", doc.dofs.get(d)?, sig(doc.linear.shape[d]))))
         .collect();
     let _ = writeln!(
         o,

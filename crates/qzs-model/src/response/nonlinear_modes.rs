@@ -8,7 +8,9 @@
 //! orbit periodic; ζ/ω for a linear mode of damping 2ζu̇), the orbit's coefficients a Ψ, and per
 //! DOF (and per `[[output]]` of a model file) the first-harmonic amplitude and the peak of |u|.
 //! Where the backbone turns back in a (an internal resonance), the turn is located as a fold in
-//! λ. The forcing of the model is ignored. Stability is not computed: the EPMC orbit is one of the
+//! λ. The arclength measures the state relative to the linear start y₀ = (φ, ω₀, ξ₀): the
+//! engine's state weight is the request's over ‖y₀‖², so that a step means the same whether ω₀ is
+//! 1 or 150 rad/s (the provenance records the weight used). The forcing of the model is ignored. Stability is not computed: the EPMC orbit is one of the
 //! artificially damped system, not of the forced one.
 
 use super::amplitude::{first_harmonic, peak, Channels};
@@ -253,8 +255,11 @@ pub fn nonlinear_modes(
         .unwrap_or_else(|| largest_component(&linear_y, cos1, n));
     let modal = ModalBalance::new(balance, phase_dof).map_err(ResponseError::Mode)?;
     let (from, to) = (request.from.log10(), request.to.log10());
-    let engine =
-        Continuation::new(&modal, request.settings.clone()).map_err(ResponseError::Trace)?;
+    let settings = Settings {
+        state_weight: request.settings.state_weight / linear_y.iter().map(|v| v * v).sum::<f64>(),
+        ..request.settings.clone()
+    };
+    let engine = Continuation::new(&modal, settings.clone()).map_err(ResponseError::Trace)?;
     let mut engine = match observer {
         Some(observer) => engine.with_observer(observer),
         None => engine,
@@ -268,12 +273,9 @@ pub fn nonlinear_modes(
         Model::File { model, .. } => Channels::of(model.spec()),
         _ => Channels::default(),
     };
-    let mut provenance = request.model.provenance(
-        &request.overrides,
-        (from, to),
-        layout,
-        request.settings.clone(),
-    );
+    let mut provenance = request
+        .model
+        .provenance(&request.overrides, (from, to), layout, settings);
     provenance.continuation.parameter = MODES_PARAMETER.into();
     provenance.samples = modal.balance().samples();
     let doc_of = |y: &[f64], lambda: f64| point_doc(y, lambda, n, &coefficients, &channels);
