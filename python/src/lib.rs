@@ -355,6 +355,7 @@ fn trace_request(
             options.ds_max,
             options.max_steps,
         )?,
+        vary: None,
     };
     request.validate().map_err(value_error)?;
     Ok(request)

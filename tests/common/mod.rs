@@ -49,12 +49,18 @@ pub fn json(path: &Path) -> serde_json::Value {
 
 /// The Ω of every fold of branch 0 of a trace document, in the document's order.
 pub fn fold_omegas(doc: &serde_json::Value) -> Vec<f64> {
+    fold_values(doc, "omega")
+}
+
+/// The field `key` (`omega`; `parameter` for `trace --vary`) of every fold of branch 0 of a trace
+/// document, in the document's order.
+pub fn fold_values(doc: &serde_json::Value, key: &str) -> Vec<f64> {
     doc["branches"][0]["special_points"]
         .as_array()
         .expect("special points")
         .iter()
         .filter(|s| s["type"] == "fold")
-        .map(|s| f(&s["omega"]))
+        .map(|s| f(&s[key]))
         .collect()
 }
 

@@ -243,6 +243,11 @@ impl<'a, P: Problem + ?Sized> Continuation<'a, P> {
         self
     }
 
+    /// The index of the parameter continued in ([`Continuation::with_lens`]).
+    pub fn lens(&self) -> usize {
+        self.lens
+    }
+
     /// The settings in use.
     pub fn settings(&self) -> &Settings {
         &self.settings

@@ -209,6 +209,13 @@ pub struct TraceArgs {
     /// End frequency Ω (nondimensional, > 0, different from --from).
     #[arg(long, value_name = "OMEGA", allow_negative_numbers = true)]
     pub to: f64,
+    /// Continue in this parameter from --from to --to at the fixed Ω of --omega instead of in Ω:
+    /// forcing.scale (η; F for --model strut), zeta or gamma (docs/guide.md).
+    #[arg(long, value_name = "KEY")]
+    pub vary: Option<String>,
+    /// With --vary: the fixed excitation frequency Ω (nondimensional, > 0).
+    #[arg(long, value_name = "OMEGA", allow_negative_numbers = true)]
+    pub omega: Option<f64>,
     #[command(flatten)]
     pub model: ModelArgs,
     /// Harmonics of the balance: H (1 to 25; 1 is the paper's first approximation, Eq. 11), or

@@ -69,6 +69,7 @@ fn request(
         time_domain_points: None,
         samples: reference["samples"].as_u64().map(|n| n as usize),
         settings,
+        vary: None,
     }
 }
 

@@ -181,6 +181,7 @@ fn whole_trace(c: &mut Criterion) {
                 max_steps: 100_000,
                 ..Settings::default()
             },
+            vary: None,
         }
     };
     let mut group = c.benchmark_group("whole trace, hexapod zeta = 0.01, H = 17");

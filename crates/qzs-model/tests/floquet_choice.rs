@@ -42,6 +42,7 @@ fn request(h: usize, stability: bool, floquet: Option<FloquetMethod>) -> TraceRe
         time_domain_points: None,
         samples: None,
         settings: Settings::default(),
+        vary: None,
     }
 }
 

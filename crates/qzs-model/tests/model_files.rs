@@ -554,6 +554,7 @@ fn a_table_or_gap_model_needs_the_even_harmonics() {
         time_domain_points: None,
         samples: None,
         settings: continuation::Settings::default(),
+        vary: None,
     };
     assert!(matches!(
         request(false).validate(),

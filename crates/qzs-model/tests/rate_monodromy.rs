@@ -67,6 +67,7 @@ fn traced(text: &str, (from, to): (f64, f64), harmonics: usize) -> Traced {
         time_domain_points: None,
         samples: None,
         settings: continuation::Settings::default(),
+        vary: None,
     };
     trace(&request, Hooks::default()).unwrap()
 }

@@ -29,6 +29,12 @@ pub fn run(args: IsolasArgs) -> Result<(), CliError> {
 
 /// The search request of `args`, checked.
 pub(crate) fn request(args: &IsolasArgs) -> Result<IsolaRequest, CliError> {
+    if args.trace.vary.is_some() {
+        return Err(CliError::arg(
+            "--vary",
+            "only for trace: the isola search probes frequencies over an Ω range",
+        ));
+    }
     let grid = usize::try_from(args.grid)
         .ok()
         .filter(|g| GRID_RANGE.contains(g))

@@ -289,6 +289,35 @@ pub fn response_error(e: ResponseError, (from, to): (f64, f64)) -> CliError {
                 number(at)
             ),
         ),
+        ResponseError::VaryOmega(value) => CliError::arg(
+            "--omega",
+            format!("{} is not allowed; Ω must be finite and > 0", number(value)),
+        ),
+        ResponseError::VaryRange {
+            end,
+            key,
+            value,
+            domain,
+        } => CliError::arg(
+            if end == "from" { "--from" } else { "--to" },
+            format!(
+                "{key} = {} is not allowed; with --vary {key} it must be {domain}",
+                number(value)
+            ),
+        ),
+        ResponseError::NoGamma => CliError::arg(
+            "--vary",
+            "gamma only for a law with a γ: --model hexapod with --law cubic",
+        ),
+        ResponseError::OmegaOnly { field, reason } => CliError::arg(
+            match field {
+                "harmonics" => "--harmonics auto",
+                "landings" => "--landings integrate",
+                "linear_counterpart" => "--compare-linear",
+                _ => "--validate",
+            },
+            format!("only for a trace in Ω ({reason}); drop it or --vary"),
+        ),
         ResponseError::ExactKinematicsOdd => CliError::arg(
             "--kinematics",
             "exact kinematics are not odd: they excite the mean and the even harmonics; add --even",

@@ -17,6 +17,7 @@ use qzs_model::response::request::{
     check_samples, Harmonics, Model, StrutKinematics, TraceRequest, AUTO_MAX_HARMONICS, AUTO_TOL_DB,
 };
 use qzs_model::response::trace::{trace, Hooks, Traced};
+use qzs_model::response::vary::{vary_key, Vary, VARY_KEYS};
 use qzs_model::stability::Landings;
 use std::sync::OnceLock;
 
@@ -241,12 +242,43 @@ fn landings(args: &TraceArgs) -> Result<Landings, CliError> {
     }
 }
 
+/// The trace in another parameter of `--vary KEY --omega W`, or none without `--vary`; the key
+/// from [`VARY_KEYS`], `--omega` given with `--vary` and only with it.
+fn vary(args: &TraceArgs) -> Result<Option<Vary>, CliError> {
+    match (&args.vary, args.omega) {
+        (None, None) => Ok(None),
+        (None, Some(_)) => Err(CliError::arg(
+            "--omega",
+            "acts only with --vary (a trace in Ω runs from --from to --to)",
+        )),
+        (Some(_), None) => Err(CliError::arg(
+            "--vary",
+            "needs --omega, the fixed Ω of a trace in another parameter",
+        )),
+        (Some(name), Some(omega)) => {
+            let key = vary_key(name).ok_or_else(|| {
+                CliError::arg(
+                    "--vary",
+                    format!(
+                        "unknown key {name:?}; must be one of {}",
+                        VARY_KEYS.map(|k| k.name).join(", ")
+                    ),
+                )
+            })?;
+            Ok(Some(Vary { key, omega }))
+        }
+    }
+}
+
 /// The typed request of `args` with the DOFs of `--dof` and the format of `--plot`, after every
 /// option and output is checked.
 pub(crate) fn request(
     args: &TraceArgs,
 ) -> Result<(TraceRequest, Vec<usize>, Option<crate::figures::Format>), CliError> {
-    super::frequency_range(args.from, args.to)?;
+    let vary = vary(args)?;
+    if vary.is_none() {
+        super::frequency_range(args.from, args.to)?;
+    }
     let settings = settings(args)?;
     let harmonics = harmonics(args)?;
     let samples = samples(args, &harmonics)?;
@@ -261,6 +293,12 @@ pub(crate) fn request(
         super::check_output("--csv", p, &["csv"])?;
     }
     let plot_format = super::plot_output(args.plot.as_deref())?;
+    if let (Some(_), Some(crate::figures::Format::Html)) = (&vary, plot_format) {
+        return Err(CliError::arg(
+            "--plot",
+            "an .html page plots over Ω only; with --vary write .svg or .png",
+        ));
+    }
     let landings = landings(args)?;
     super::refuse_overlaps(
         &[
@@ -326,6 +364,7 @@ pub(crate) fn request(
         time_domain_points,
         samples,
         settings,
+        vary,
     };
     request
         .validate()

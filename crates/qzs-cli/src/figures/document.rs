@@ -10,7 +10,7 @@ use super::panels;
 use super::styles::{self, class_of, Vertex};
 use crate::plot::{Axis, Entry, Figure, Layer, LineClass, Look, Marker, Panel, Rgb, Scale};
 use qzs_model::response::document::{
-    BaseResponseDoc, BranchDoc, BranchKind, Document, SpecialType, Stability,
+    BaseResponseDoc, BranchDoc, BranchKind, Document, Provenance, SpecialType, Stability,
 };
 use qzs_model::time_domain::{Direction, Status, SweepPoint};
 
@@ -74,14 +74,14 @@ fn vertices(doc: &Document, b: usize, d: usize) -> Vec<Vertex> {
     let mut out = Vec::with_capacity(branch.points.len() + branch.special_points.len());
     for (i, p) in branch.points.iter().enumerate() {
         out.push(Vertex {
-            x: p.omega,
+            x: p.lambda(),
             y: q.value(d, &p.t_db, &p.amplitude, &p.base),
             class: Some(class_of(p.stability)),
         });
         for s in branch.special_points.iter().filter(|s| s.after_point == i) {
             if s.kind.is_bifurcation() {
                 out.push(Vertex {
-                    x: s.omega,
+                    x: s.lambda(),
                     y: q.value(d, &s.t_db, &s.amplitude, &s.base),
                     class: None,
                 });
@@ -92,12 +92,17 @@ fn vertices(doc: &Document, b: usize, d: usize) -> Vec<Vertex> {
     out
 }
 
-/// Ω range of the figure (shared by all panels).
+/// Range of the figure's continued parameter, Ω or that of `trace --vary` (shared by all
+/// panels).
 pub(super) fn omega_range(doc: &Document, linear: bool) -> (f64, f64) {
     let c = &doc.provenance.continuation;
     let mut lo = c.from.min(c.to);
     let mut hi = c.from.max(c.to);
-    let branch_omegas = doc.branches.iter().flat_map(|b| &b.points).map(|p| p.omega);
+    let branch_omegas = doc
+        .branches
+        .iter()
+        .flat_map(|b| &b.points)
+        .map(|p| p.lambda());
     for w in branch_omegas.chain(sweep_points(doc).map(|p| p.omega)) {
         lo = lo.min(w);
         hi = hi.max(w);
@@ -187,7 +192,7 @@ fn class_entries(drawn: [bool; 3], computed: bool, legend: &mut Vec<Entry>) {
     panels::add_class_entries(legend, shown, styles::BRANCH_WIDTH);
 }
 
-/// The Ω band from the lowest to the highest fold of the main branches (of every branch if no
+/// The band of the continued parameter from the lowest to the highest fold of the main branches (of every branch if no
 /// main one folds); `None` without folds.
 fn fold_band(doc: &Document) -> Option<(f64, f64)> {
     let folds = |main: bool| {
@@ -195,8 +200,9 @@ fn fold_band(doc: &Document) -> Option<(f64, f64)> {
             .iter()
             .filter(move |b| !main || b.kind == BranchKind::Main)
             .flat_map(|b| &b.special_points)
-            .filter(|s| s.kind == SpecialType::Fold && s.omega.is_finite() && s.omega > 0.0)
-            .map(|s| s.omega)
+            .map(|s| (s.kind, s.lambda()))
+            .filter(|&(kind, l)| kind == SpecialType::Fold && l.is_finite() && l > 0.0)
+            .map(|(_, l)| l)
     };
     let band = |it: &mut dyn Iterator<Item = f64>| {
         it.fold(None, |b: Option<(f64, f64)>, w| {
@@ -297,7 +303,7 @@ fn panel(
             .iter()
             .flat_map(|b| &b.special_points)
             .filter(|s| s.kind == kind)
-            .map(|s| (s.omega, q.value(d, &s.t_db, &s.amplitude, &s.base)))
+            .map(|s| (s.lambda(), q.value(d, &s.t_db, &s.amplitude, &s.base)))
             .filter(|(_, y)| y.is_finite())
             .collect();
         panels::add_markers(&mut layers, legend, (marker, colour), points, text.into());
@@ -313,7 +319,7 @@ fn panel(
     };
     Panel {
         title,
-        x_label: "Ω".into(),
+        x_label: x_label(&doc.provenance),
         y_label: y_label.into(),
         x: Axis {
             scale: Scale::Log,
@@ -326,6 +332,15 @@ fn panel(
         zero_line: q.is_db(),
         band: fold_band(doc),
         layers,
+    }
+}
+
+/// The x axis's label: Ω, or the key of `trace --vary` at its Ω.
+fn x_label(p: &Provenance) -> String {
+    let name = crate::output::format::continued_name(p);
+    match p.continuation.omega {
+        Some(w) => format!("{name} (Ω = {})", crate::output::format::sig(w)),
+        None => name.into(),
     }
 }
 

@@ -49,6 +49,14 @@ pub fn number(v: f64) -> String {
     }
 }
 
+/// The name of a document's continued parameter: Ω, or the key of `trace --vary`.
+pub fn continued_name(p: &Provenance) -> &str {
+    match p.continuation.omega {
+        Some(_) => &p.continuation.parameter,
+        None => "Ω",
+    }
+}
+
 /// The model in one phrase, for headers and titles: "cubic law (γ = 0.067100), ζ = 0.01,
 /// η = 1 %" or "strut model k₁ = 0, k₃ = 1, F = 0.05, ζ = 0.01".
 pub fn model_phrase(p: &Provenance) -> String {

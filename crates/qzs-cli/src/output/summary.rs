@@ -3,7 +3,7 @@
 //! jump frequencies of slow sweeps (the numbers: qzs_model::response::summary), and the stop
 //! reason of each branch.
 
-use crate::output::format::{model_phrase, short, sig};
+use crate::output::format::{continued_name, model_phrase, short, sig};
 use periodic::layout::HarmonicLayout;
 use periodic::provider::FloquetMethod;
 use qzs_model::response::document::{
@@ -53,8 +53,8 @@ fn stability_line(doc: &Document) -> Option<String> {
             .iter()
             .filter(|s| s.kind == kind)
             .map(|s| match s.multiplicity {
-                1 => sig(s.omega),
-                m => format!("{} (×{m})", sig(s.omega)),
+                1 => sig(s.lambda()),
+                m => format!("{} (×{m})", sig(s.lambda())),
             })
             .collect()
     };
@@ -100,33 +100,37 @@ fn stability_line(doc: &Document) -> Option<String> {
     ] {
         let at = list(kind);
         if !at.is_empty() {
-            text += &format!("\n  {name} at Ω = {}", at.join(", "));
+            text += &format!(
+                "\n  {name} at {} = {}",
+                continued_name(&doc.provenance),
+                at.join(", ")
+            );
         }
     }
     Some(text)
 }
 
 /// Why a branch stopped; for a main branch that stopped before the end of the range (`to`), where
-/// and what to try.
-fn stop_text(b: &BranchDoc, to: f64) -> String {
-    let at = sig(b.stop.omega);
+/// and what to try; `name` is the continued parameter's.
+fn stop_text(b: &BranchDoc, to: f64, name: &str) -> String {
+    let at = sig(b.stop.lambda());
     let early = if b.kind == BranchKind::Main {
-        format!(", before the end of the range (Ω = {})", short(to))
+        format!(", before the end of the range ({name} = {})", short(to))
     } else {
         String::new()
     };
     let (_, advice) = stop_advice(b.stop.reason);
     match b.stop.reason {
-        StopKind::ParameterBound => format!("reached the end of the range, Ω = {}", short(b.stop.bound.unwrap_or(b.stop.omega))),
-        StopKind::MaxSteps => format!("step limit (--max-steps) reached at Ω = {at}{early}; {advice}"),
+        StopKind::ParameterBound => format!("reached the end of the range, {name} = {}", short(b.stop.bound.unwrap_or(b.stop.lambda()))),
+        StopKind::MaxSteps => format!("step limit (--max-steps) reached at {name} = {at}{early}; {advice}"),
         StopKind::MinStep => format!(
-            "step fell below --ds-min at Ω = {at}{early}: the branch could not be followed ({advice})"
+            "step fell below --ds-min at {name} = {at}{early}: the branch could not be followed ({advice})"
         ),
-        StopKind::ClosedLoop => format!("closed loop: back at its start, Ω = {at}"),
+        StopKind::ClosedLoop => format!("closed loop: back at its start, {name} = {at}"),
         StopKind::Retraced => format!(
-            "retraced at Ω = {at}{early}: the path turned back over states it had already passed ({advice})"
+            "retraced at {name} = {at}{early}: the path turned back over states it had already passed ({advice})"
         ),
-        StopKind::Observer => format!("stopped by an observer at Ω = {at}{early}"),
+        StopKind::Observer => format!("stopped by an observer at {name} = {at}{early}"),
     }
 }
 
@@ -153,10 +157,15 @@ fn header(doc: &Document) -> String {
         (false, true) => " (up)",
         (false, false) => " (down)",
     };
+    let at = p
+        .continuation
+        .omega
+        .map_or_else(String::new, |w| format!(" at Ω = {}", sig(w)));
     let _ = writeln!(
         o,
-        "qzs-cont {} · Ω from {} to {}{dir} · {}, {}",
+        "qzs-cont {} · {} from {} to {}{dir}{at} · {}, {}",
         p.tool_version,
+        continued_name(&doc.provenance),
         short(p.continuation.from),
         short(p.continuation.to),
         model_phrase(p),
@@ -270,10 +279,17 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
             b.id,
             kind_text(b),
             b.points.len(),
-            stop_text(b, p.continuation.to)
+            stop_text(b, p.continuation.to, continued_name(&doc.provenance))
         );
     }
     let _ = writeln!(o);
+    if p.continuation.omega.is_some() {
+        render_folds(o, doc, dofs, has_amplitudes(doc));
+        if let Some(line) = stability_line(doc) {
+            let _ = writeln!(o, "{line}");
+        }
+        return;
+    }
     let amplitudes = has_amplitudes(doc);
     let base = amplitudes && has_base(doc);
     let _ = writeln!(
@@ -361,23 +377,41 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
         );
     }
     let _ = writeln!(o);
+    render_folds(o, doc, dofs, amplitudes);
+    if let Some(line) = stability_line(doc) {
+        let _ = writeln!(o, "{line}");
+    }
+    let rule = match doc.branches.first().is_some_and(labelled) {
+        true => STABLE_JUMP_RULE,
+        false => JUMP_RULE,
+    };
+    let _ = writeln!(o, "slow-sweep jumps (rule: {rule}):");
+    render_predicted(o, doc, dofs);
+}
+
+/// The folds: where (the continued parameter), its turn there, T or (`amplitudes`) the
+/// amplitude per DOF.
+fn render_folds(o: &mut String, doc: &Document, dofs: &[usize], amplitudes: bool) {
+    let name = continued_name(&doc.provenance);
     let folds = folds(doc);
     if folds.is_empty() {
-        let _ = writeln!(
-            o,
-            "folds: none (single-valued response: slow sweeps do not jump)"
-        );
+        let why = match name {
+            "Ω" => " (single-valued response: slow sweeps do not jump)",
+            _ => "",
+        };
+        let _ = writeln!(o, "folds: none{why}");
     } else {
         let _ = writeln!(
             o,
-            "folds (Ω, turn of Ω along the branch, {} per DOF):",
+            "folds ({name}, turn of {name} along the branch, {} per DOF):",
             if amplitudes { "amplitude" } else { "T [dB]" }
         );
+        let width = name.chars().count() + " maximum".len();
         for (k, f) in folds.iter().enumerate() {
             let turn = match f.turn {
-                Turn::MaxOmega => "Ω maximum",
-                Turn::MinOmega => "Ω minimum",
-                Turn::Unclear => "unclear  ",
+                Turn::Maximum => format!("{name} maximum"),
+                Turn::Minimum => format!("{name} minimum"),
+                Turn::Unclear => format!("{:<width$}", "unclear"),
             };
             let ts: Vec<String> = dofs
                 .iter()
@@ -388,23 +422,14 @@ fn render_branches(o: &mut String, doc: &Document, dofs: &[usize]) {
                 .collect();
             let _ = writeln!(
                 o,
-                "  #{} branch {}  Ω = {:<10} {turn}   {}",
+                "  #{} branch {}  {name} = {:<10} {turn}   {}",
                 k + 1,
                 f.branch,
-                sig(f.omega),
+                sig(f.lambda),
                 ts.join("  ")
             );
         }
     }
-    if let Some(line) = stability_line(doc) {
-        let _ = writeln!(o, "{line}");
-    }
-    let rule = match doc.branches.first().is_some_and(labelled) {
-        true => STABLE_JUMP_RULE,
-        false => JUMP_RULE,
-    };
-    let _ = writeln!(o, "slow-sweep jumps (rule: {rule}):");
-    render_predicted(o, doc, dofs);
 }
 
 /// Why a trace stopped early, and what to try.

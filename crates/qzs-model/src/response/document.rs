@@ -537,12 +537,15 @@ pub struct Derived {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContinuationInfo {
-    /// Always `omega` for `trace`.
+    /// `omega`, or for `trace --vary` its key (`forcing.scale`, `zeta`, `gamma`).
     pub parameter: String,
     /// `--from`.
     pub from: f64,
     /// `--to`.
     pub to: f64,
+    /// For `trace --vary`: the fixed Ω (`--omega`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub omega: Option<f64>,
 }
 
 /// Kind of a branch.
@@ -620,8 +623,18 @@ pub struct StopDoc {
     pub bound: Option<f64>,
     /// Ω of the last point.
     pub omega: f64,
+    /// For `trace --vary`: the continued parameter's value at the last point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameter: Option<f64>,
     /// Residual norm of the last corrector solve (null if not finite).
     pub residual_norm: Option<f64>,
+}
+
+impl StopDoc {
+    /// The continued parameter λ at the last point: `parameter` for `trace --vary`, else Ω.
+    pub fn lambda(&self) -> f64 {
+        self.parameter.unwrap_or(self.omega)
+    }
 }
 
 /// Stop reasons.
@@ -695,6 +708,9 @@ pub struct Floquet {
 pub struct PointDoc {
     /// Excitation frequency Ω.
     pub omega: f64,
+    /// For `trace --vary`: the value of the continued parameter (`continuation.parameter`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameter: Option<f64>,
     /// HB coefficients: one array per block of `coefficients`, each with one value per DOF of `dofs`.
     pub state: Vec<Vec<f64>>,
     /// Transmissibility per DOF in dB (Eq. 16).
@@ -720,6 +736,13 @@ pub struct PointDoc {
     pub newton_iterations: usize,
     /// ∞-norm of the residual (null if not finite).
     pub residual_norm: Option<f64>,
+}
+
+impl PointDoc {
+    /// The continued parameter λ here: `parameter` for `trace --vary`, else Ω.
+    pub fn lambda(&self) -> f64 {
+        self.parameter.unwrap_or(self.omega)
+    }
 }
 
 /// The absolute motion u_abs = u + r y of a base-excited model file's orbit (y the base
@@ -780,6 +803,9 @@ pub struct SpecialDoc {
     pub name: Option<String>,
     /// Ω at the point.
     pub omega: f64,
+    /// For `trace --vary`: the value of the continued parameter there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parameter: Option<f64>,
     /// HB coefficients, as in points.
     pub state: Vec<Vec<f64>>,
     /// Transmissibility per DOF in dB.
@@ -803,6 +829,13 @@ pub struct SpecialDoc {
     /// two real multipliers through +1 at once. Written only when above 1.
     #[serde(default = "one", skip_serializing_if = "is_one")]
     pub multiplicity: usize,
+}
+
+impl SpecialDoc {
+    /// The continued parameter λ here: `parameter` for `trace --vary`, else Ω.
+    pub fn lambda(&self) -> f64 {
+        self.parameter.unwrap_or(self.omega)
+    }
 }
 
 fn one() -> usize {
@@ -997,6 +1030,7 @@ mod tests {
     fn sample() -> Document {
         let point = |omega: f64, t: f64| PointDoc {
             omega,
+            parameter: None,
             state: vec![vec![0.1, 0.2], vec![-0.3, 1e-17]],
             t_db: vec![t, t - 1.0],
             amplitude: None,
@@ -1039,6 +1073,7 @@ mod tests {
                     parameter: "omega".into(),
                     from: 0.01,
                     to: 10.0,
+                    omega: None,
                 },
                 harmonics: HarmonicLayout::FIRST,
                 samples: None,
@@ -1059,6 +1094,7 @@ mod tests {
                     reason: StopKind::ParameterBound,
                     bound: Some(10.0),
                     omega: 10.0,
+                    parameter: None,
                     residual_norm: None,
                 },
                 points: vec![point(0.01, 0.3), point(0.1 + 0.2, 3.0), point(10.0, -34.0)],
@@ -1067,6 +1103,7 @@ mod tests {
                     dof: Some("Fx".into()),
                     name: None,
                     omega: 1.25,
+                    parameter: None,
                     state: vec![vec![0.0, 0.0], vec![0.0, 0.0]],
                     t_db: vec![0.0, -1.0],
                     amplitude: None,

@@ -17,6 +17,32 @@ pub enum ResponseError {
         /// The value given.
         value: f64,
     },
+    /// The fixed Ω of a trace in another parameter is not finite and > 0.
+    #[error("vary: Ω = {0} is not allowed; must be finite and > 0")]
+    VaryOmega(f64),
+    /// An end of a trace in another parameter lies outside the parameter's domain.
+    #[error("{end}: {key} = {value} is not allowed; must be {domain}")]
+    VaryRange {
+        /// `from` or `to`.
+        end: &'static str,
+        /// The key continued in.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+        /// The key's domain.
+        domain: &'static str,
+    },
+    /// `gamma` continued in with a law that has no γ.
+    #[error("vary: gamma only for a law with a γ (the hexapod's cubic law)")]
+    NoGamma,
+    /// A stage that sweeps Ω asked of a trace in another parameter.
+    #[error("{field}: only for a trace in Ω ({reason}), not with vary")]
+    OmegaOnly {
+        /// The field.
+        field: &'static str,
+        /// Why it needs Ω continued.
+        reason: &'static str,
+    },
     /// `from` equals `to`.
     #[error("from, to: empty range (both are {0}); give two different frequencies")]
     EmptyRange(f64),

@@ -33,6 +33,7 @@ use super::document::{
 };
 use super::error::ResponseError;
 use super::trace::{branch_doc, run_from_guesses, start_guesses, Traced};
+use super::vary::Continued;
 use crate::stability::confirm::{shoot, ShootingSettings};
 use crate::strut::StrutLaw;
 use continuation::{
@@ -171,7 +172,7 @@ fn run_search(
             .collect(),
         false => Vec::new(),
     };
-    let seeds = |omega: f64| start_guesses(hb, omega);
+    let seeds = |omega: f64| start_guesses(hb, &hb.operating_at(omega));
     let full = SearchSettings {
         grid_points: request.grid,
         random_seeds: request.random_seeds,
@@ -413,7 +414,7 @@ pub fn search(
     let mut detached: Vec<(usize, &Branch)> = Vec::new();
     for found in &report.branches {
         for piece in &found.pieces {
-            let mut b = branch_doc(hb, piece, &doc.dofs);
+            let mut b = branch_doc((hb, &Continued::omega(hb)), piece, &doc.dofs);
             b.id = doc.branches.len();
             b.kind = kind(found);
             b.closed = found.closed;

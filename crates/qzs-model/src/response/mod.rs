@@ -4,6 +4,8 @@
 //!   stability, linear counterpart, time-domain validation, settings) and its validation.
 //! - [`trace`]: the main branch (start guesses, harmonic enrichment, the onset monitors, Hill)
 //!   and its document: special points, predicted jumps, segment exits, warnings.
+//! - [`vary`]: the keys a trace may continue in at fixed Ω (`--vary`), and the operating point
+//!   of a value of the continued parameter.
 //! - [`isolas`]: the search for detached branches over a traced range, and their fold curves.
 //! - [`map`]: design maps over (ζ, η): cusp, isola-birth and merger curves from fold curves.
 //! - [`sweep`]: time-domain sweeps (Eq. 17) as a document; the runner `trace` validates with.
@@ -32,3 +34,4 @@ pub mod resolution;
 pub mod summary;
 pub mod sweep;
 pub mod trace;
+pub mod vary;

@@ -4,6 +4,7 @@
 
 use super::document::{law_name, ContinuationInfo, Derived, Overrides, Provenance};
 use super::error::ResponseError;
+use super::vary::Vary;
 use crate::model_file::ModelFile;
 use crate::params::Params;
 use crate::platform::{platform, DOF_NAMES};
@@ -109,6 +110,7 @@ impl Model {
                 parameter: HbParameter::Omega.name().into(),
                 from,
                 to,
+                omega: None,
             },
             harmonics,
             samples: None,
@@ -189,6 +191,9 @@ pub struct TraceRequest {
     pub samples: Option<usize>,
     /// The continuation engine's settings.
     pub settings: Settings,
+    /// When set, the trace runs in this parameter from `from` to `to` at its fixed Ω instead of in
+    /// Ω ([`super::vary`]).
+    pub vary: Option<Vary>,
 }
 
 /// The most AFT samples per period a request takes.
@@ -259,10 +264,77 @@ impl TraceRequest {
             time_domain_points: None,
             samples: None,
             settings: Settings::default(),
+            vary: None,
         }
     }
 
-    /// Checks the request: the range ([`check_range`]), then the kinematics and the linear
+    /// The continuation of the document's provenance: Ω from `from` to `to`, or the key of
+    /// `vary` at its Ω.
+    pub fn continuation_info(&self) -> ContinuationInfo {
+        ContinuationInfo {
+            parameter: match &self.vary {
+                Some(vary) => vary.key.name.into(),
+                None => HbParameter::Omega.name().into(),
+            },
+            from: self.from,
+            to: self.to,
+            omega: self.vary.map(|v| v.omega),
+        }
+    }
+
+    /// Checks a trace in `vary`'s parameter: Ω finite and > 0; `from` and `to` in the key's
+    /// domain and different; a γ only for a law with one; none of the stages that sweep Ω.
+    fn check_vary(&self, vary: &Vary) -> Result<(), ResponseError> {
+        if !(vary.omega.is_finite() && vary.omega > 0.0) {
+            return Err(ResponseError::VaryOmega(vary.omega));
+        }
+        for (end, value) in [("from", self.from), ("to", self.to)] {
+            if !vary.key.domain.contains(value) {
+                return Err(ResponseError::VaryRange {
+                    end,
+                    key: vary.key.name,
+                    value,
+                    domain: vary.key.domain.text(),
+                });
+            }
+        }
+        if self.from == self.to {
+            return Err(ResponseError::EmptyRange(self.from));
+        }
+        if vary.key.parameter == HbParameter::Gamma
+            && periodic::law::ForceLaw::gamma(&self.model.system().law).is_none()
+        {
+            return Err(ResponseError::NoGamma);
+        }
+        let omega_only = [
+            (
+                "harmonics",
+                matches!(self.harmonics, Harmonics::Auto { .. }),
+                "the automatic choice compares traces in Ω",
+            ),
+            (
+                "landings",
+                self.landings == Landings::Integrate,
+                "the jumps are those of slow sweeps in Ω",
+            ),
+            (
+                "linear_counterpart",
+                self.linear_counterpart,
+                "the linear counterpart is a curve over Ω",
+            ),
+            (
+                "time_domain_points",
+                self.time_domain_points.is_some(),
+                "the time-domain validation sweeps Ω",
+            ),
+        ];
+        match omega_only.iter().find(|(_, given, _)| *given) {
+            Some(&(field, _, reason)) => Err(ResponseError::OmegaOnly { field, reason }),
+            None => Ok(()),
+        }
+    }
+
+    /// Checks the request: the range ([`check_range`]; with `vary`, the key's domain), then the kinematics and the linear
     /// counterpart against the model. The settings are checked by the engine, the harmonics by
     /// the balance.
     ///
@@ -274,7 +346,10 @@ impl TraceRequest {
     /// forcing term outside the harmonics), [`ResponseError::Hysteretic`] (landings or
     /// time-domain sweeps of a model file with elastic dry friction).
     pub fn validate(&self) -> Result<(), ResponseError> {
-        check_range(self.from, self.to)?;
+        match &self.vary {
+            Some(vary) => self.check_vary(vary)?,
+            None => check_range(self.from, self.to)?,
+        }
         let exact = self.kinematics == StrutKinematics::Exact;
         if let Model::File { model, .. } = &self.model {
             if !self.even && !model.is_odd() {

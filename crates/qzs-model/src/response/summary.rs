@@ -67,13 +67,14 @@ pub enum Onset {
     NotReached,
 }
 
-/// Which way Ω turns at a fold, along the branch.
+/// Which way the continued parameter λ (Ω, or with `trace --vary` its parameter) turns at a
+/// fold, along the branch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Turn {
-    /// Ω has a local maximum: an up-sweep jumps here.
-    MaxOmega,
-    /// Ω has a local minimum: a down-sweep jumps here.
-    MinOmega,
+    /// λ has a local maximum: an up-sweep jumps here.
+    Maximum,
+    /// λ has a local minimum: a down-sweep jumps here.
+    Minimum,
     /// Neighbouring points do not tell.
     Unclear,
 }
@@ -83,13 +84,13 @@ pub enum Turn {
 pub struct Fold {
     /// Branch id.
     pub branch: usize,
-    /// Ω at the fold.
-    pub omega: f64,
+    /// The continued parameter λ at the fold ([`SpecialDoc::lambda`]).
+    pub lambda: f64,
     /// T per DOF at the fold.
     pub t_db: Vec<f64>,
     /// With a model file: the first-harmonic amplitude per DOF at the fold.
     pub amplitude: Option<Vec<f64>>,
-    /// Turn of Ω.
+    /// Turn of λ.
     pub turn: Turn,
 }
 
@@ -225,27 +226,27 @@ pub fn onset(doc: &Document, d: usize) -> Option<Onset> {
     Some(highest.map_or(Onset::WholeRange, Onset::At))
 }
 
-/// The turn of Ω at a fold from the nearest points before and after it that differ in Ω.
-fn turn(b: &BranchDoc, after: usize, omega: f64) -> Turn {
-    let tol = 1e-12 * omega.abs().max(1e-300);
+/// The turn of λ at a fold from the nearest points before and after it that differ in λ.
+fn turn(b: &BranchDoc, after: usize, lambda: f64) -> Turn {
+    let tol = 1e-12 * lambda.abs().max(1e-300);
     let before = b
         .points
         .get(..=after)
         .unwrap_or_default()
         .iter()
         .rev()
-        .map(|p| p.omega - omega)
+        .map(|p| p.lambda() - lambda)
         .find(|v| v.abs() > tol);
     let after = b
         .points
         .get(after + 1..)
         .unwrap_or_default()
         .iter()
-        .map(|p| p.omega - omega)
+        .map(|p| p.lambda() - lambda)
         .find(|v| v.abs() > tol);
     match (before, after) {
-        (Some(a), Some(c)) if a < 0.0 && c < 0.0 => Turn::MaxOmega,
-        (Some(a), Some(c)) if a > 0.0 && c > 0.0 => Turn::MinOmega,
+        (Some(a), Some(c)) if a < 0.0 && c < 0.0 => Turn::Maximum,
+        (Some(a), Some(c)) if a > 0.0 && c > 0.0 => Turn::Minimum,
         _ => Turn::Unclear,
     }
 }
@@ -261,10 +262,10 @@ pub fn folds(doc: &Document) -> Vec<Fold> {
         {
             out.push(Fold {
                 branch: b.id,
-                omega: s.omega,
+                lambda: s.lambda(),
                 t_db: s.t_db.clone(),
                 amplitude: s.amplitude.clone(),
-                turn: turn(b, s.after_point, s.omega),
+                turn: turn(b, s.after_point, s.lambda()),
             });
         }
     }

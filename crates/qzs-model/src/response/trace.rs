@@ -21,6 +21,7 @@ use super::peaks::located_peaks;
 use super::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use super::resolution::stability_warnings;
 use super::sweep::{run_sweeps, Directions, SweepTick};
+use super::vary::Continued;
 use crate::harmonic_order::{select_harmonics, OrderSettings};
 use crate::kinematics::ExactKinematics;
 use crate::params::{LawKind, Params};
@@ -34,7 +35,7 @@ use continuation::{
     Problem, Settings, SpecialKind, SpecialPoint, Stability as FloquetLabel, StopReason,
     CORNER_ANGLE,
 };
-use periodic::balance::HarmonicBalance;
+use periodic::balance::{HarmonicBalance, HbParameter, Operating};
 use periodic::elongation::Kinematics;
 use periodic::law::ForceLaw;
 use periodic::layout::{Coefficient, HarmonicLayout};
@@ -51,10 +52,10 @@ fn coefficient_name(c: Coefficient) -> String {
     }
 }
 
-/// ∞-norm of the residual of `x` at Ω.
-fn residual_norm(hb: &HarmonicBalance<StrutLaw>, x: &[f64], omega: f64) -> f64 {
+/// ∞-norm of the residual of `x` at `op`.
+fn residual_norm(hb: &HarmonicBalance<StrutLaw>, x: &[f64], op: &Operating) -> f64 {
     let mut r = vec![0.0; hb.dim()];
-    hb.evaluate(x, &hb.operating_at(omega), Some(&mut r), None);
+    hb.evaluate(x, op, Some(&mut r), None);
     r.iter().fold(0.0_f64, |m, v| {
         if v.is_finite() {
             m.max(v.abs())
@@ -64,10 +65,11 @@ fn residual_norm(hb: &HarmonicBalance<StrutLaw>, x: &[f64], omega: f64) -> f64 {
     })
 }
 
-/// Start guesses at Ω₀, the better first: the model's low-frequency guess, and the mass-dominated
-/// high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high (`from` > `to`).
-pub(super) fn start_guesses(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Vec<Vec<f64>> {
-    let op = hb.operating_at(omega);
+/// Start guesses at `op`, the better first: the model's low-frequency guess, and the
+/// mass-dominated high-frequency response Ū₁ = −F̄₀/Ω², which serves traces that start high
+/// (`from` > `to`).
+pub(super) fn start_guesses(hb: &HarmonicBalance<StrutLaw>, op: &Operating) -> Vec<Vec<f64>> {
+    let (op, omega) = (*op, op.omega);
     let low = hb.low_frequency_guess(&op);
     let mut high = vec![0.0; hb.dim()];
     let n = hb.dofs();
@@ -77,7 +79,7 @@ pub(super) fn start_guesses(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Vec<V
         }
     }
     let mut guesses = vec![low, high];
-    guesses.sort_by(|a, b| residual_norm(hb, a, omega).total_cmp(&residual_norm(hb, b, omega)));
+    guesses.sort_by(|a, b| residual_norm(hb, a, &op).total_cmp(&residual_norm(hb, b, &op)));
     guesses
 }
 
@@ -85,24 +87,41 @@ pub(super) fn start_guesses(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Vec<V
 /// `from`·2^j downward, j = 1 … `ENTRY_DOUBLINGS`.
 pub const ENTRY_DOUBLINGS: u32 = 4;
 
-/// The start by harmonic enrichment at Ω (H = 1, 3, … solved in turn, which serves many harmonics
-/// at light damping), for H > 1.
-fn enriched(hb: &HarmonicBalance<StrutLaw>, omega: f64) -> Option<Vec<f64>> {
+/// The start by harmonic enrichment at `op` (H = 1, 3, … solved in turn, which serves many
+/// harmonics at light damping), for H > 1.
+fn enriched(hb: &HarmonicBalance<StrutLaw>, op: &Operating) -> Option<Vec<f64>> {
     (hb.layout().max_harmonic > 1)
-        .then(|| hb.enriched_start(&hb.operating_at(omega)))
+        .then(|| hb.enriched_start(op))
         .flatten()
 }
 
-/// The candidate starts at the frequencies `omegas`, cheapest first: [`start_guesses`] at each,
-/// then the enriched start at each (made only when reached).
+/// Where the start guesses of the runs of `engine` are made at λ: the balance's own parameter
+/// values, at the engine's Ω, with λ in the engine's lens entry (for a run in Ω, the balance's
+/// own values at Ω = λ, whatever other values the engine runs at).
+fn operating_of(
+    hb: &HarmonicBalance<StrutLaw>,
+    engine: &Continuation<'_, HarmonicBalance<StrutLaw>>,
+) -> impl Fn(f64) -> Operating + Copy {
+    let (omega, parameter) = (
+        engine.parameters_at(0.0)[0],
+        HbParameter::ALL[engine.lens()],
+    );
+    let own = hb.operating();
+    move |lambda| own.with(HbParameter::Omega, omega).with(parameter, lambda)
+}
+
+/// The candidate starts at the values `lambdas` of the continued parameter (operating points
+/// `at`), cheapest first: [`start_guesses`] at each, then the enriched start at each (made only
+/// when reached).
 fn candidates<'h>(
     hb: &'h HarmonicBalance<StrutLaw>,
-    omegas: impl Iterator<Item = f64> + Clone + 'h,
+    at: impl Fn(f64) -> Operating + Copy + 'h,
+    lambdas: impl Iterator<Item = f64> + Clone + 'h,
 ) -> impl Iterator<Item = (f64, Vec<f64>)> + 'h {
-    let plain = omegas
+    let plain = lambdas
         .clone()
-        .flat_map(|w| start_guesses(hb, w).into_iter().map(move |g| (w, g)));
-    plain.chain(omegas.filter_map(|w| enriched(hb, w).map(|g| (w, g))))
+        .flat_map(move |l| start_guesses(hb, &at(l)).into_iter().map(move |g| (l, g)));
+    plain.chain(lambdas.filter_map(move |l| enriched(hb, &at(l)).map(|g| (l, g))))
 }
 
 /// Largest difference max|x − x_entry| (relative to max(max|x_entry|, 1e-3)) at which a direct
@@ -121,7 +140,8 @@ fn from_entry<'a>(
 ) -> Result<Branch, ContinuationError> {
     let (direction, window) = continuation::Direction::towards(from, to);
     let scale = entry.iter().fold(1e-3_f64, |m, v| m.max(v.abs()));
-    for guess in start_guesses(hb, from) {
+    let at = operating_of(hb, &engine()?);
+    for guess in start_guesses(hb, &at(from)) {
         let mut direct = engine()?;
         let mut trace = match direct.trace_window(&guess, from, direction, window) {
             Ok(trace) => trace,
@@ -182,11 +202,15 @@ pub fn run_from_guesses<'a>(
     };
     let (mut entry_error, mut direct_error) = (None, None);
     let factor: f64 = if to > from { 0.5 } else { 2.0 };
-    let entries = (1..=ENTRY_DOUBLINGS).map(|j| from * factor.powi(j as i32));
-    for (omega0, guess) in candidates(hb, entries) {
+    let entries = (1..=ENTRY_DOUBLINGS)
+        .map(move |j| from * factor.powi(j as i32))
+        .filter(move |&entry| entry != from);
+    let at = operating_of(hb, &engine()?);
+    for (omega0, guess) in candidates(hb, at, entries) {
         let full = engine()?;
         let mut approach = Continuation::new(hb, full.settings().clone())?
-            .with_parameters(&full.parameters_at(omega0));
+            .with_parameters(&full.parameters_at(omega0))
+            .with_lens(full.lens());
         match approach.run(&guess, omega0, from) {
             Ok(entry) if entry.stop.reason == StopReason::ParameterBound(from) => {
                 match from_entry(hb, &engine, &entry.stop.x, (from, to)) {
@@ -198,7 +222,7 @@ pub fn run_from_guesses<'a>(
             Err(e) => note(&mut entry_error, e)?,
         }
     }
-    for (_, guess) in candidates(hb, std::iter::once(from)) {
+    for (_, guess) in candidates(hb, at, std::iter::once(from)) {
         match engine()?.run_window(&guess, from, to) {
             Ok(branch) => return Ok(branch),
             Err(e) => note(&mut direct_error, e)?,
@@ -211,10 +235,11 @@ fn blocks(x: &[f64], n: usize) -> Vec<Vec<f64>> {
     x.chunks(n).map(<[f64]>::to_vec).collect()
 }
 
-/// The document of a located point: what it is (type, DOF, event name), where, of how many
-/// coinciding crossings, and T there; `last` is the index of the branch's last point.
+/// The document of a located point: what it is (type, DOF, event name), where (λ of
+/// `continued`), of how many coinciding crossings, and T there; `last` is the index of the
+/// branch's last point.
 fn special_doc<K>(
-    hb: &HarmonicBalance<StrutLaw>,
+    (hb, continued): (&HarmonicBalance<StrutLaw>, &Continued),
     at: &Located<K>,
     (kind, dof, name): (SpecialType, Option<String>, Option<String>),
     (multiplicity, last): (usize, usize),
@@ -223,9 +248,10 @@ fn special_doc<K>(
         kind,
         dof,
         name,
-        omega: at.lambda,
+        omega: continued.at(at.lambda).omega,
+        parameter: continued.value(at.lambda),
         state: blocks(&at.x, hb.dofs()),
-        t_db: hb.transmissibility(&at.x, &hb.operating_at(at.lambda)),
+        t_db: hb.transmissibility(&at.x, &continued.at(at.lambda)),
         amplitude: None,
         peak: None,
         base: None,
@@ -236,21 +262,22 @@ fn special_doc<K>(
     }
 }
 
-/// The document of `branch`; `names` are the DOF names (for the 0 dB crossings).
+/// The document of `branch`, continued in the parameter of `continued`; `names` are the DOF
+/// names (for the 0 dB crossings).
 pub(super) fn branch_doc(
-    hb: &HarmonicBalance<StrutLaw>,
+    (hb, continued): (&HarmonicBalance<StrutLaw>, &Continued),
     branch: &Branch,
     names: &[String],
 ) -> BranchDoc {
     let n = hb.dofs();
-    let t = |x: &[f64], w: f64| hb.transmissibility(x, &hb.operating_at(w));
     let points = branch
         .points
         .iter()
         .map(|p| PointDoc {
-            omega: p.lambda,
+            omega: continued.at(p.lambda).omega,
+            parameter: continued.value(p.lambda),
             state: blocks(&p.x, n),
-            t_db: t(&p.x, p.lambda),
+            t_db: hb.transmissibility(&p.x, &continued.at(p.lambda)),
             amplitude: None,
             peak: None,
             base: None,
@@ -297,7 +324,7 @@ pub(super) fn branch_doc(
                     None => (SpecialType::Event, None, Some(name.clone())),
                 },
             };
-            special_doc(hb, s, what, (1, last))
+            special_doc((hb, continued), s, what, (1, last))
         })
         .collect();
     // Stability changes other than folds (which the tangent test already located).
@@ -309,7 +336,7 @@ pub(super) fn branch_doc(
             ChangeKind::NeimarkSacker => SpecialType::NeimarkSacker,
         };
         Some(special_doc(
-            hb,
+            (hb, continued),
             &c.at,
             (kind, None, None),
             (c.multiplicity, last),
@@ -328,7 +355,8 @@ pub(super) fn branch_doc(
         stop: StopDoc {
             reason,
             bound,
-            omega: branch.stop.lambda,
+            omega: continued.at(branch.stop.lambda).omega,
+            parameter: continued.value(branch.stop.lambda),
             residual_norm: finite(branch.stop.residual_norm),
         },
         points,
@@ -510,7 +538,7 @@ const STROKE_SAMPLES: usize = 64;
 /// was fitted over (Eq. 5, `strut.gamma_fit_range`), where γx̄³ no longer stands for the magnet
 /// law; it names the worst elongation and where it occurs.
 fn fit_range_warning(
-    hb: &HarmonicBalance<StrutLaw>,
+    (hb, continued): (&HarmonicBalance<StrutLaw>, &Continued),
     params: &Params,
     branch: &Branch,
     id: usize,
@@ -523,12 +551,13 @@ fn fit_range_warning(
         .points
         .iter()
         .map(|p| {
-            let (min, max) = hb.strut_stroke(&p.x, p.lambda, STROKE_SAMPLES);
+            let omega = continued.at(p.lambda).omega;
+            let (min, max) = hb.strut_stroke(&p.x, omega, STROKE_SAMPLES);
             let (below, above) = (lo - min, max - hi);
             if above >= below {
-                (above, max, p.lambda)
+                (above, max, omega)
             } else {
-                (below, min, p.lambda)
+                (below, min, omega)
             }
         })
         .max_by(|a, b| a.0.total_cmp(&b.0))?;
@@ -625,7 +654,10 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         }
         _ => Kinematics::Small,
     };
-    let system = model.system();
+    let system = match &request.vary {
+        Some(vary) => vary.system(model),
+        None => model.system(),
+    };
     let (layout, selection) = layout(request, &system, &kinematics)?;
     let hb = HarmonicBalance::with_kinematics(system, layout, kinematics)?;
     let hb = match request.samples {
@@ -637,16 +669,27 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
     if !hb.system().law.is_smooth() && settings.max_corner_angle == 0.0 {
         settings.max_corner_angle = CORNER_ANGLE;
     }
+    let continued = match &request.vary {
+        Some(vary) => Continued::vary(&hb, vary),
+        None => Continued::omega(&hb),
+    };
+    let highest_omega = match &request.vary {
+        Some(vary) => vary.omega,
+        None => from.max(to),
+    };
     let method = request
         .floquet
-        .unwrap_or(FloquetMethod::default_for(&hb, from.max(to)));
+        .unwrap_or(FloquetMethod::default_for(&hb, highest_omega));
     let floquet = match request.stability {
         true => Some(Provider::new(method, &hb)?),
         false => None,
     };
     let monitors = OnsetMonitors { hb: &hb };
     let engine = || {
-        let engine = Continuation::new(&hb, settings.clone())?.with_monitors(&monitors);
+        let engine = Continuation::new(&hb, settings.clone())?
+            .with_parameters(&hb.parameters_of(&continued.base))
+            .with_lens(continued.parameter.index())
+            .with_monitors(&monitors);
         let engine = match hooks.observer {
             Some(observer) => engine.with_observer(observer),
             None => engine,
@@ -671,7 +714,7 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
             .into_iter()
             .map(coefficient_name)
             .collect(),
-        branches: vec![branch_doc(&hb, &branch, &names)],
+        branches: vec![branch_doc((&hb, &continued), &branch, &names)],
         linear_counterpart: match model {
             Model::Hexapod { params, .. } if request.linear_counterpart => {
                 Some(linear_curve(params, from, to))
@@ -701,10 +744,14 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         .as_ref()
         .map(|td| segment_exits(&hb, method, &branch, td))
         .transpose()?;
+    doc.provenance.continuation = request.continuation_info();
     doc.provenance.kinematics = hb.kinematics().name().into();
     doc.provenance.samples = hb.samples();
     doc.provenance.floquet = floquet.as_ref().map(Provider::method);
-    if floquet.is_some() {
+    // The jumps of slow sweeps, the spot checks of the labels at 2H + 1 and the located peaks
+    // follow Ω along the branch: a trace in another parameter has none of them.
+    let in_omega = request.vary.is_none();
+    if floquet.is_some() && in_omega {
         doc.warnings.extend(stability_warnings(&hb, &branch, 0));
         doc.provenance.landings = Some(request.landings);
         let (jumps, ends) = predicted_jumps(&hb, (method, request.landings), &branch, (from, to));
@@ -714,12 +761,14 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
     doc.provenance.harmonic_selection = selection;
     if let Model::Hexapod { params, .. } = model {
         doc.warnings
-            .extend(fit_range_warning(&hb, params, &branch, 0));
+            .extend(fit_range_warning((&hb, &continued), params, &branch, 0));
     }
     if let Model::File { model, .. } = model {
         add_amplitudes(&mut doc, &layout.coefficients());
-        doc.branches[0].peaks = Some(located_peaks(&hb, &branch, &names, &settings));
-        if let Some(samples) = hb.samples() {
+        if in_omega {
+            doc.branches[0].peaks = Some(located_peaks(&hb, &branch, &names, &settings));
+        }
+        if let (Some(samples), true) = (hb.samples(), in_omega) {
             let clusters = fold_cluster_warnings(model, &doc.branches[0], 0, samples);
             doc.warnings.extend(clusters);
         }

@@ -122,6 +122,7 @@ pub fn paper_request(
         time_domain_points: None,
         samples: None,
         settings: continuation::Settings::default(),
+        vary: None,
     }
 }
 

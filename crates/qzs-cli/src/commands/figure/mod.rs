@@ -181,6 +181,7 @@ impl RunOptions {
             time_domain_points: self.validate,
             samples: None,
             settings: Settings::default(),
+            vary: None,
         })
     }
 
