@@ -72,6 +72,28 @@ def _omega(omega: Sequence[float]) -> Tuple[float, float]:
         raise ValueError(f"omega: {omega!r} is not a range; give (from, to)") from None
 
 
+def _span(
+    omega: Union[float, Sequence[float]], vary: Optional[str], over: Optional[Sequence[float]]
+) -> Tuple[Tuple[float, float], Optional[Tuple[str, float]]]:
+    """The range of a trace and, with ``vary``, its key and fixed Ω: ``omega`` is the (from, to)
+    range of Ω without ``vary``, the fixed Ω (a number) with it, when ``range`` is the key's."""
+    if vary is None:
+        if over is not None:
+            raise ValueError("range: acts only with vary (a trace in Ω runs over omega = (from, to))")
+        return _omega(omega), None
+    if over is None:
+        raise ValueError(f"range: vary={vary!r} needs range = (from, to) of {vary}")
+    try:
+        fixed = float(omega)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ValueError(f"omega: {omega!r} is not a number; with vary it is the fixed Ω") from None
+    try:
+        start, end = over
+        return (float(start), float(end)), (str(vary), fixed)
+    except (TypeError, ValueError):
+        raise ValueError(f"range: {over!r} is not a range; give (from, to)") from None
+
+
 def _harmonics(harmonics: Union[int, str]) -> Optional[int]:
     """A fixed H, or None for ``"auto"``."""
     if isinstance(harmonics, str):
@@ -136,6 +158,8 @@ class Branch:
     - ``kind``: ``"main"``, ``"isola"`` or ``"connected"``.
     - ``dofs``: DOF names, the order of every per-DOF column.
     - ``omega``: Ω, shape (points,).
+    - ``parameter``: for ``trace(..., vary=KEY)`` the value of KEY per point, shape (points,);
+      else None.
     - ``state``: harmonic-balance coefficients, shape (points, coefficients, DOFs), named by
       ``coefficients`` (``"const"``, ``"cos1"``, ``"sin1"``, ...).
     - ``amplitude``: max over a period of |u_d(t)| per DOF, shape (points, DOFs).
@@ -160,6 +184,11 @@ class Branch:
         self.dofs: List[str] = list(document["dofs"])
         self.coefficients: List[str] = list(document["coefficients"])
         self.omega = np.array([p["omega"] for p in points], dtype=float)
+        self.parameter = (
+            np.array([p["parameter"] for p in points], dtype=float)
+            if points and "parameter" in points[0]
+            else None
+        )
         self.state = np.array([p["state"] for p in points], dtype=float).reshape(
             len(points), len(self.coefficients), len(self.dofs)
         )
@@ -263,9 +292,11 @@ class SweepResult:
 
 def trace(
     model: Model,
-    omega: Sequence[float],
+    omega: Union[float, Sequence[float]],
     harmonics: Union[int, str] = 1,
     *,
+    vary: Optional[str] = None,
+    range: Optional[Sequence[float]] = None,
     even: bool = False,
     stability: bool = True,
     floquet: str = "auto",
@@ -299,11 +330,14 @@ def trace(
     ``"hexapod"`` ``zeta`` and ``eta``, for ``"strut"`` ``zeta``, ``k1``, ``k3`` and ``force`` (the
     CLI's options); the document's ``provenance.overrides`` records them. Raises ``ValueError``
     with a one-line message naming the bad keyword or model key.
+
+    ``vary``: a key of ``qzs-cont trace --vary`` (``"forcing.scale"``: η, for ``"strut"`` the force
+    F; ``"zeta"``; ``"gamma"``): the response at the fixed Ω ``omega`` (then a number) continued in
+    that parameter over ``range`` = (from, to); ``Branch.parameter`` holds its value per point.
     """
     keywords = dict(locals())
-    document = _native.trace(
-        *_model(model), _settings(set), _omega(omega), _trace_options(keywords), validate
-    )
+    span = _span(omega, vary, range)
+    document = _native.trace(*_model(model), _settings(set), span, _trace_options(keywords), validate)
     return Branch(json.loads(document), document, 0)
 
 

@@ -14,7 +14,7 @@ def trace(
     model_kind: str,
     model_text: str,
     set: List[Tuple[str, float]],
-    omega: Tuple[float, float],
+    range: Tuple[Tuple[float, float], Optional[Tuple[str, float]]],
     options: Dict[str, Any],
     validate: Optional[int],
 ) -> str: ...

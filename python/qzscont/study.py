@@ -85,7 +85,7 @@ def task(
         if what == "isolas":
             text_out = _native.isolas(kind, text, settings, omega, options, search_options)
         else:
-            text_out = _native.trace(kind, text, settings, omega, options, None)
+            text_out = _native.trace(kind, text, settings, (omega, None), options, None)
     except ValueError as e:
         return _row(point, what, None, str(e))
     return _row(point, what, json.loads(text_out), None)

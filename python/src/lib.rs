@@ -22,6 +22,7 @@ use qzs_model::response::request::{
 };
 use qzs_model::response::sweep::{Directions, SweepRequest, MAX_POINTS, POINTS};
 use qzs_model::response::trace::{trace as trace_response, Hooks};
+use qzs_model::response::vary::{vary_key, Vary, VARY_KEYS};
 use qzs_model::stability::Landings;
 use qzs_model::strut_model::StrutModel;
 use std::fmt::Display;
@@ -318,13 +319,27 @@ struct SearchOptions {
     check_harmonics: Option<i64>,
 }
 
+/// The trace in another parameter of `vary` = (key, fixed Ω), the key from [`VARY_KEYS`].
+fn vary(vary: Option<(String, f64)>) -> PyResult<Option<Vary>> {
+    vary.map(|(name, omega)| {
+        let key = vary_key(&name).ok_or_else(|| {
+            value_error(format!(
+                "vary: unknown key {name:?}; must be one of {}",
+                VARY_KEYS.map(|k| k.name).join(", ")
+            ))
+        })?;
+        Ok(Vary { key, omega })
+    })
+    .transpose()
+}
+
 /// The trace request of the keywords, validated (`validate`: time-domain sweeps at this many
-/// frequencies).
+/// frequencies; `varied`: the key and fixed Ω of a trace in another parameter over `omega`).
 fn trace_request(
     model_kind: &str,
     model_text: &str,
     set: &[(String, f64)],
-    omega: (f64, f64),
+    (omega, varied): ((f64, f64), Option<(String, f64)>),
     options: &TraceOptions,
     validate: Option<i64>,
 ) -> PyResult<TraceRequest> {
@@ -355,7 +370,7 @@ fn trace_request(
             options.ds_max,
             options.max_steps,
         )?,
-        vary: None,
+        vary: vary(varied)?,
     };
     request.validate().map_err(value_error)?;
     Ok(request)
@@ -396,18 +411,20 @@ fn search_request(options: &SearchOptions) -> PyResult<IsolaRequest> {
     Ok(request)
 }
 
-/// `qzs-cont trace`: the main branch over Ω from `omega.0` to `omega.1`; its document as JSON.
+/// `qzs-cont trace`: the main branch over Ω from `range.0.0` to `range.0.1`; with `range.1` =
+/// (key, Ω), in that parameter over the same range at the fixed Ω (`qzs-cont trace --vary`); its
+/// document as JSON.
 #[pyfunction]
 fn trace(
     py: Python<'_>,
     model_kind: &str,
     model_text: &str,
     set: Vec<(String, f64)>,
-    omega: (f64, f64),
+    range: ((f64, f64), Option<(String, f64)>),
     options: TraceOptions,
     validate: Option<i64>,
 ) -> PyResult<String> {
-    let request = trace_request(model_kind, model_text, &set, omega, &options, validate)?;
+    let request = trace_request(model_kind, model_text, &set, range, &options, validate)?;
     let traced = py
         .detach(|| trace_response(&request, Hooks::default()))
         .map_err(value_error)?;
@@ -426,7 +443,7 @@ fn isolas(
     options: TraceOptions,
     search_options: SearchOptions,
 ) -> PyResult<String> {
-    let request = trace_request(model_kind, model_text, &set, omega, &options, None)?;
+    let request = trace_request(model_kind, model_text, &set, (omega, None), &options, None)?;
     let search_request = search_request(&search_options)?;
     let traced = py
         .detach(|| {

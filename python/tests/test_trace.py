@@ -123,3 +123,29 @@ def test_landings_equal_the_cli_to_the_last_digit(cli, tmp_path, landings):
         assert len(down) == 1
     else:
         assert any(j["omega"] == pytest.approx(0.28044, abs=5e-6) for j in down[1:])
+
+
+def test_vary_equals_the_cli_and_the_closed_form_turning_points_in_f(cli, tmp_path):
+    """``trace(model, omega=W, vary="forcing.scale", range=(a, b))`` is ``qzs-cont trace --vary
+    forcing.scale --omega W --from a --to b`` to the byte; for the H = 1 Duffing oscillator (k1 =
+    1) at Ω = 1.5 its folds in F are the turning points of F² = y[(d + qy)² + c²] (y = A², d = k1 −
+    Ω², q = ¾k3, c = 2ζΩ): dF²/dy = 3q²y² + 4dqy + d² + c² = 0."""
+    out = tmp_path / "vary.json"
+    run = cli(
+        "trace", "--model", "strut", "--k1", "1", "--vary", "forcing.scale", "--omega", "1.5",
+        "--from", "0.01", "--to", "1", "--out", str(out),
+    )
+    assert run.returncode == 0, run.stderr
+    branch = qzscont.trace(
+        "strut", omega=1.5, vary="forcing.scale", range=(0.01, 1.0), set={"k1": 1.0}
+    )
+    assert branch.to_json() == out.read_text()
+    assert (branch.omega == 1.5).all() and branch.parameter[0] == 0.01
+    d, q, c = 1.0 - 1.5**2, 0.75 * K3, 2 * ZETA * 1.5
+    root = np.sqrt(d * d - 3 * c * c)
+    turning = [np.sqrt(y * ((d + q * y) ** 2 + c * c)) for y in ((-2 * d - root) / (3 * q), (-2 * d + root) / (3 * q))]
+    assert [f["parameter"] for f in branch.folds] == pytest.approx(turning, rel=1e-10)
+    with pytest.raises(ValueError, match=r"^vary: unknown key \"eta\"; must be one of forcing.scale, zeta, gamma$"):
+        qzscont.trace("strut", omega=1.5, vary="eta", range=(0.01, 1.0))
+    with pytest.raises(ValueError, match=r"^range: acts only with vary"):
+        qzscont.trace("strut", omega=(0.2, 3.0), range=(0.01, 1.0))

@@ -160,9 +160,9 @@ pub struct TraceRequest {
     pub model: Model,
     /// The overrides applied to the model's parameter source, as the document records them.
     pub overrides: Overrides,
-    /// Start frequency Ω₀ (finite, > 0).
+    /// Start frequency Ω₀ (finite, > 0); with `vary`, the start value of its parameter.
     pub from: f64,
-    /// End frequency Ω₁ (finite, > 0, ≠ `from`).
+    /// End frequency Ω₁ (finite, > 0, ≠ `from`); with `vary`, the end value of its parameter.
     pub to: f64,
     /// The harmonics of the balance.
     pub harmonics: Harmonics,

@@ -1,9 +1,10 @@
 //! The main-branch workflow: the harmonic balance of a [`TraceRequest`] (with the automatic choice
-//! of H when asked for), traced in Ω from the better of two start guesses (falling back to the
-//! other, then to harmonic enrichment), with the 0 dB onset monitors and the Floquet stability of
+//! of H when asked for), traced in Ω (or, with [`TraceRequest::vary`], in another parameter at a
+//! fixed Ω) from the better of two start guesses (falling back to the other, then to harmonic
+//! enrichment), with the 0 dB onset monitors and the Floquet stability of
 //! the request's method (by default Hill's for a small eigenproblem, the monodromy above and for
 //! laws that depend on the rate unless they are too stiff for it: [`FloquetMethod::default_for`]); then its
-//! document: the branch with its special points, the predicted jumps of slow sweeps, the
+//! document: the branch with its special points, the predicted jumps of slow sweeps (in Ω only), the
 //! time-domain validation with the segment exits, fit-range and fold-cluster warnings and the linear counterpart,
 //! and for a model file the amplitudes of every point ([`super::amplitude`]).
 
