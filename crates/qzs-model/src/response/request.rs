@@ -334,13 +334,15 @@ impl TraceRequest {
         }
     }
 
-    /// Checks the request: the range ([`check_range`]; with `vary`, the key's domain), then the kinematics and the linear
-    /// counterpart against the model. The settings are checked by the engine, the harmonics by
-    /// the balance.
+    /// Checks the request: the range ([`check_range`]; with `vary`, its Ω and the key's domain),
+    /// then the kinematics and the linear counterpart against the model. The settings are checked
+    /// by the engine, the harmonics by the balance.
     ///
     /// # Errors
     /// The first field outside its domain: [`ResponseError::Frequency`],
-    /// [`ResponseError::EmptyRange`], [`ResponseError::ExactKinematicsOdd`],
+    /// [`ResponseError::EmptyRange`], with `vary` [`ResponseError::VaryOmega`],
+    /// [`ResponseError::VaryRange`], [`ResponseError::NoGamma`] and [`ResponseError::OmegaOnly`]
+    /// (a stage that sweeps Ω), [`ResponseError::ExactKinematicsOdd`],
     /// [`ResponseError::HexapodOnly`], [`ResponseError::NotOdd`] (a model file with elements that
     /// are not odd and odd harmonics only), [`ResponseError::ForcingHarmonics`] (a model file's
     /// forcing term outside the harmonics), [`ResponseError::Hysteretic`] (landings or
