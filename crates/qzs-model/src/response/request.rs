@@ -59,6 +59,18 @@ impl Model {
         }
     }
 
+    /// The equations of motion of a trace continued in `parameter`: [`Model::system`], except
+    /// that for η the strut model's forcing is the unit vector with η = F (the same equation),
+    /// so that `forcing.scale` is F itself.
+    pub fn system_in(&self, parameter: HbParameter) -> SecondOrderSystem<StrutLaw> {
+        let mut system = self.system();
+        if let (Model::Strut { model, .. }, HbParameter::Eta) = (self, parameter) {
+            system.forcing = periodic::forcing::Forcing::cosine(vec![1.0]);
+            system.eta = model.force;
+        }
+        system
+    }
+
     /// The DOF names, in the order of the state.
     pub fn dof_names(&self) -> Vec<String> {
         match self {

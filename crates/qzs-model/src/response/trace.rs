@@ -656,7 +656,7 @@ pub fn trace(request: &TraceRequest, hooks: Hooks) -> Result<Traced, ResponseErr
         _ => Kinematics::Small,
     };
     let system = match &request.vary {
-        Some(vary) => vary.system(model),
+        Some(vary) => model.system_in(vary.key.parameter),
         None => model.system(),
     };
     let (layout, selection) = layout(request, &system, &kinematics)?;

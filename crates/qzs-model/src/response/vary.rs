@@ -3,11 +3,8 @@
 //! the balance's parameter vector p = (Ω, ζ, η, γ)), and the operating point of a value of the
 //! continued parameter ([`Continued`]).
 
-use super::request::Model;
 use crate::strut::StrutLaw;
 use periodic::balance::{HarmonicBalance, HbParameter, Operating};
-use periodic::forcing::Forcing;
-use periodic::system::SecondOrderSystem;
 
 /// The values a continued parameter may take.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -84,20 +81,6 @@ pub struct Vary {
     pub key: &'static VaryKey,
     /// The fixed Ω (finite, > 0).
     pub omega: f64,
-}
-
-impl Vary {
-    /// The equations of motion of `model` for this trace: the model's own, except that the
-    /// strut model's forcing is the unit vector with η = F (the same equation), so that
-    /// `forcing.scale` is F itself.
-    pub fn system(&self, model: &Model) -> SecondOrderSystem<StrutLaw> {
-        let mut system = model.system();
-        if let (Model::Strut { model, .. }, HbParameter::Eta) = (model, self.key.parameter) {
-            system.forcing = Forcing::cosine(vec![1.0]);
-            system.eta = model.force;
-        }
-        system
-    }
 }
 
 /// The parameter a branch is continued in, and the values of the others: the operating point of
