@@ -4,6 +4,8 @@
 //!   stability, linear counterpart, time-domain validation, settings) and its validation.
 //! - [`trace`]: the main branch (start guesses, harmonic enrichment, the onset monitors, Hill)
 //!   and its document: special points, predicted jumps, segment exits, warnings.
+//! - [`vary`]: the keys a trace may continue in at fixed Ω (`--vary`), and the operating point
+//!   of a value of the continued parameter.
 //! - [`isolas`]: the search for detached branches over a traced range, and their fold curves.
 //! - [`nonlinear_modes`]: the backbone of a nonlinear mode (EPMC) and its document.
 //! - [`map`]: design maps over (ζ, η): cusp, isola-birth and merger curves from fold curves.
@@ -34,3 +36,4 @@ pub mod resolution;
 pub mod summary;
 pub mod sweep;
 pub mod trace;
+pub mod vary;

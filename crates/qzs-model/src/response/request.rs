@@ -4,6 +4,7 @@
 
 use super::document::{law_name, ContinuationInfo, Derived, Overrides, Provenance};
 use super::error::ResponseError;
+use super::vary::Vary;
 use crate::model_file::ModelFile;
 use crate::params::Params;
 use crate::platform::{platform, DOF_NAMES};
@@ -58,6 +59,18 @@ impl Model {
         }
     }
 
+    /// The equations of motion of a trace continued in `parameter`: [`Model::system`], except
+    /// that for η the strut model's forcing is the unit vector with η = F (the same equation),
+    /// so that `forcing.scale` is F itself.
+    pub fn system_in(&self, parameter: HbParameter) -> SecondOrderSystem<StrutLaw> {
+        let mut system = self.system();
+        if let (Model::Strut { model, .. }, HbParameter::Eta) = (self, parameter) {
+            system.forcing = periodic::forcing::Forcing::cosine(vec![1.0]);
+            system.eta = model.force;
+        }
+        system
+    }
+
     /// The DOF names, in the order of the state.
     pub fn dof_names(&self) -> Vec<String> {
         match self {
@@ -109,6 +122,7 @@ impl Model {
                 parameter: HbParameter::Omega.name().into(),
                 from,
                 to,
+                omega: None,
             },
             harmonics,
             samples: None,
@@ -158,9 +172,9 @@ pub struct TraceRequest {
     pub model: Model,
     /// The overrides applied to the model's parameter source, as the document records them.
     pub overrides: Overrides,
-    /// Start frequency Ω₀ (finite, > 0).
+    /// Start frequency Ω₀ (finite, > 0); with `vary`, the start value of its parameter.
     pub from: f64,
-    /// End frequency Ω₁ (finite, > 0, ≠ `from`).
+    /// End frequency Ω₁ (finite, > 0, ≠ `from`); with `vary`, the end value of its parameter.
     pub to: f64,
     /// The harmonics of the balance.
     pub harmonics: Harmonics,
@@ -189,6 +203,9 @@ pub struct TraceRequest {
     pub samples: Option<usize>,
     /// The continuation engine's settings.
     pub settings: Settings,
+    /// When set, the trace runs in this parameter from `from` to `to` at its fixed Ω instead of in
+    /// Ω ([`super::vary`]).
+    pub vary: Option<Vary>,
 }
 
 /// The most AFT samples per period a request takes.
@@ -259,23 +276,95 @@ impl TraceRequest {
             time_domain_points: None,
             samples: None,
             settings: Settings::default(),
+            vary: None,
         }
     }
 
-    /// Checks the request: the range ([`check_range`]), then the kinematics and the linear
-    /// counterpart against the model. The settings are checked by the engine, the harmonics by
-    /// the balance.
+    /// The continuation of the document's provenance: Ω from `from` to `to`, or the key of
+    /// `vary` at its Ω.
+    pub fn continuation_info(&self) -> ContinuationInfo {
+        ContinuationInfo {
+            parameter: match &self.vary {
+                Some(vary) => vary.key.name.into(),
+                None => HbParameter::Omega.name().into(),
+            },
+            from: self.from,
+            to: self.to,
+            omega: self.vary.map(|v| v.omega),
+        }
+    }
+
+    /// Checks a trace in `vary`'s parameter: Ω finite and > 0; `from` and `to` in the key's
+    /// domain and different; a γ only for a law with one; none of the stages that sweep Ω.
+    fn check_vary(&self, vary: &Vary) -> Result<(), ResponseError> {
+        if !(vary.omega.is_finite() && vary.omega > 0.0) {
+            return Err(ResponseError::VaryOmega(vary.omega));
+        }
+        for (end, value) in [("from", self.from), ("to", self.to)] {
+            if !vary.key.domain.contains(value) {
+                return Err(ResponseError::VaryRange {
+                    end,
+                    key: vary.key.name,
+                    value,
+                    domain: vary.key.domain.text(),
+                });
+            }
+        }
+        if self.from == self.to {
+            return Err(ResponseError::EmptyRange(self.from));
+        }
+        if vary.key.parameter == HbParameter::Gamma
+            && periodic::law::ForceLaw::gamma(&self.model.system().law).is_none()
+        {
+            return Err(ResponseError::NoGamma);
+        }
+        let omega_only = [
+            (
+                "harmonics",
+                matches!(self.harmonics, Harmonics::Auto { .. }),
+                "the automatic choice compares traces in Ω",
+            ),
+            (
+                "landings",
+                self.landings == Landings::Integrate,
+                "the jumps are those of slow sweeps in Ω",
+            ),
+            (
+                "linear_counterpart",
+                self.linear_counterpart,
+                "the linear counterpart is a curve over Ω",
+            ),
+            (
+                "time_domain_points",
+                self.time_domain_points.is_some(),
+                "the time-domain validation sweeps Ω",
+            ),
+        ];
+        match omega_only.iter().find(|(_, given, _)| *given) {
+            Some(&(field, _, reason)) => Err(ResponseError::OmegaOnly { field, reason }),
+            None => Ok(()),
+        }
+    }
+
+    /// Checks the request: the range ([`check_range`]; with `vary`, its Ω and the key's domain),
+    /// then the kinematics and the linear counterpart against the model. The settings are checked
+    /// by the engine, the harmonics by the balance.
     ///
     /// # Errors
     /// The first field outside its domain: [`ResponseError::Frequency`],
-    /// [`ResponseError::EmptyRange`], [`ResponseError::ExactKinematicsOdd`],
+    /// [`ResponseError::EmptyRange`], with `vary` [`ResponseError::VaryOmega`],
+    /// [`ResponseError::VaryRange`], [`ResponseError::NoGamma`] and [`ResponseError::OmegaOnly`]
+    /// (a stage that sweeps Ω), [`ResponseError::ExactKinematicsOdd`],
     /// [`ResponseError::HexapodOnly`], [`ResponseError::Unforced`] (a model file without
     /// forcing), [`ResponseError::NotOdd`] (a model file with elements that
     /// are not odd and odd harmonics only), [`ResponseError::ForcingHarmonics`] (a model file's
     /// forcing term outside the harmonics), [`ResponseError::Hysteretic`] (landings or
     /// time-domain sweeps of a model file with elastic dry friction).
     pub fn validate(&self) -> Result<(), ResponseError> {
-        check_range(self.from, self.to)?;
+        match &self.vary {
+            Some(vary) => self.check_vary(vary)?,
+            None => check_range(self.from, self.to)?,
+        }
         let exact = self.kinematics == StrutKinematics::Exact;
         if let Model::File { model, .. } = &self.model {
             if !model.is_forced() {
