@@ -31,6 +31,9 @@ pub const READABLE_VERSIONS: [u32; 2] = [1, 2];
 pub const FIGURE_SCHEMA: &str = "qzs-cont/figure";
 /// Version of the figure schema; bumped on any incompatible change.
 pub const FIGURE_SCHEMA_VERSION: u32 = 1;
+/// Identifier of the nonlinear-modes document type (`nma` writes it,
+/// [`super::nonlinear_modes`]); here so that [`file_kind`] tells the documents apart.
+pub const MODES_SCHEMA: &str = "qzs-cont/nonlinear-modes";
 
 /// The whole file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -865,7 +868,7 @@ pub fn file_kind(text: &str) -> Option<&'static str> {
     match object.get("schema").and_then(|s| s.as_str()) {
         Some(SCHEMA) => return Some("trace file"),
         Some(FIGURE_SCHEMA) => return Some("figure file"),
-        Some(super::nonlinear_modes::MODES_SCHEMA) => return Some("nonlinear-modes file"),
+        Some(MODES_SCHEMA) => return Some("nonlinear-modes file"),
         _ => {}
     }
     let has = |keys: &[&str]| keys.iter().any(|k| object.contains_key(*k));

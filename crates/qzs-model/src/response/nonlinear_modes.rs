@@ -24,8 +24,7 @@ use periodic::layout::{Coefficient, HarmonicLayout};
 use periodic::modes::{ModalBalance, ModeError};
 use serde::{Deserialize, Serialize};
 
-/// Schema name of a nonlinear-modes document.
-pub const MODES_SCHEMA: &str = "qzs-cont/nonlinear-modes";
+pub use super::document::MODES_SCHEMA;
 /// Its version.
 pub const MODES_SCHEMA_VERSION: u32 = 1;
 /// The name of the continuation parameter λ = log₁₀ a in the provenance.
