@@ -136,6 +136,56 @@ damping = { rayleigh = [0.02, 0.01] }
 }
 
 #[test]
+fn a_friction_mode_starts_from_the_mode_with_the_sticking_dof_fixed() {
+    // NLvib's example 05: masses [0.02, 1], springs [0, 40, 600], 5 tanh(q̇1/0.05) on q1. With q1
+    // fixed the mode is q2 alone on k₁ + k₂ = 640: ω₀ = √640, φ = (0, 1). At small amplitude the
+    // friction sticks and the backbone stays there.
+    let dir = tempfile::tempdir().unwrap();
+    let summary = ok_in(
+        dir.path(),
+        &[
+            "nma",
+            "--model-file",
+            concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../data/models/nlvib/05_two_dof_tanh_friction_nm.toml"
+            ),
+            "--harmonics",
+            "3",
+            "--even",
+            "--phase-dof",
+            "q2",
+            "--start-fixed",
+            "q1",
+            "--from",
+            "0.01",
+            "--to",
+            "0.03",
+            "--out",
+            "b.json",
+        ],
+    );
+    assert!(
+        summary.contains(
+            "linearised mode with q1 fixed: ω₀ = 25.298, damping ratio 0, shape q1 0, q2 1.0000"
+        ),
+        "{summary}"
+    );
+    let doc = json(&dir.path().join("b.json"));
+    assert_eq!(doc["linear"]["fixed"], serde_json::json!(["q1"]));
+    assert!((f(&doc["linear"]["omega"]) - 640f64.sqrt()).abs() < 1e-12);
+    assert_eq!(doc["linear"]["shape"], serde_json::json!([0.0, 1.0]));
+    for p in points(&doc) {
+        let omega = f(&p["omega"]);
+        assert!(
+            (omega / 640f64.sqrt() - 1.0).abs() < 1e-4,
+            "a = {}: ω = {omega}, the stuck mode's √640",
+            p["amplitude"]
+        );
+    }
+}
+
+#[test]
 fn the_plot_and_the_summary_come_back_from_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let args = [
@@ -184,6 +234,14 @@ fn bad_input_is_refused_naming_the_option() {
     refused(
         &duffing(&["--phase-dof", "y"]),
         "error: --phase-dof: unknown DOF 'y'; allowed: x",
+    );
+    refused(
+        &duffing(&["--start-fixed", "y"]),
+        "error: --start-fixed: unknown DOF 'y'; allowed: x",
+    );
+    refused(
+        &duffing(&["--start-fixed", "x"]),
+        "error: --start-fixed: every DOF is fixed; leave at least one free",
     );
     refused(
         &duffing(&["--harmonics", "26"]),

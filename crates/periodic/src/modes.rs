@@ -50,6 +50,17 @@ pub enum ModeError {
         /// The mode asked for (from 1).
         mode: usize,
     },
+    /// A DOF to fix for the start is not one of the system's.
+    #[error("DOF {dof} to fix does not exist; the system has {dofs} DOFs, numbered from 0")]
+    NoSuchFixedDof {
+        /// The DOF asked for (from 0).
+        dof: usize,
+        /// The number of DOFs.
+        dofs: usize,
+    },
+    /// Every DOF is fixed for the start: no mode is left.
+    #[error("every DOF is fixed; leave at least one free")]
+    AllFixed,
     /// The layout has no first harmonic to carry the mode.
     #[error("the harmonic layout has no first harmonic")]
     NoFirstHarmonic,
@@ -118,13 +129,37 @@ impl<L: ForceLaw> ModalBalance<L> {
     /// φ positive, ω its frequency and ξ = φᵀ C φ / (2ω) its linear damping ratio. Returns y and ω.
     ///
     /// # Errors
-    /// [`ModeError::NoSuchMode`], [`ModeError::Mass`], [`ModeError::NoStiffness`] when ω is not
-    /// positive.
+    /// As [`ModalBalance::linear_mode_fixed`]'s.
     pub fn linear_mode(&self, mode: usize) -> Result<(Vec<f64>, f64), ModeError> {
+        self.linear_mode_fixed(mode, &[])
+    }
+
+    /// [`ModalBalance::linear_mode`] with the DOFs `fixed` clamped (NLvib's start of a friction
+    /// mode that sticks at small amplitude): the eigenproblem Bᵀ K B φ_r = ω² Bᵀ M B φ_r of the
+    /// free DOFs (B the identity without the fixed columns), φ = B φ_r zero at the fixed DOFs.
+    ///
+    /// # Errors
+    /// [`ModeError::NoSuchFixedDof`], [`ModeError::AllFixed`], [`ModeError::NoSuchMode`] (of the
+    /// free DOFs' modes), [`ModeError::Mass`], [`ModeError::NoStiffness`] when ω is not positive.
+    pub fn linear_mode_fixed(
+        &self,
+        mode: usize,
+        fixed: &[usize],
+    ) -> Result<(Vec<f64>, f64), ModeError> {
         let system = self.balance.system();
         let n = system.dofs();
-        if mode == 0 || mode > n {
-            return Err(ModeError::NoSuchMode { mode, modes: n });
+        if let Some(&dof) = fixed.iter().find(|&&d| d >= n) {
+            return Err(ModeError::NoSuchFixedDof { dof, dofs: n });
+        }
+        let free: Vec<usize> = (0..n).filter(|d| !fixed.contains(d)).collect();
+        if free.is_empty() {
+            return Err(ModeError::AllFixed);
+        }
+        if mode == 0 || mode > free.len() {
+            return Err(ModeError::NoSuchMode {
+                mode,
+                modes: free.len(),
+            });
         }
         let mut stiffness = system.restoring_jacobian(&DVector::zeros(n));
         let mut damping = DMatrix::from_diagonal(&DVector::from_iterator(
@@ -135,18 +170,15 @@ impl<L: ForceLaw> ModalBalance<L> {
             stiffness += &linear.stiffness;
             damping += &linear.damping;
         }
-        let k = &self.mass * stiffness;
-        let c = &self.mass * damping;
-        let l = self
-            .mass
-            .clone()
-            .cholesky()
-            .ok_or(ModeError::Mass)?
-            .unpack();
+        let reduce = |m: DMatrix<f64>| m.select_rows(&free).select_columns(&free);
+        let k = reduce(&self.mass * stiffness);
+        let c = reduce(&self.mass * damping);
+        let mass = reduce(self.mass.clone());
+        let l = mass.cholesky().ok_or(ModeError::Mass)?.unpack();
         let l_inv = l.clone().try_inverse().ok_or(ModeError::Mass)?;
         let a = &l_inv * (0.5 * (&k + k.transpose())) * l_inv.transpose();
         let eigen = SymmetricEigen::new(a);
-        let mut order: Vec<usize> = (0..n).collect();
+        let mut order: Vec<usize> = (0..free.len()).collect();
         order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
         let column = order[mode - 1];
         let mut phi = l_inv.transpose() * eigen.eigenvectors.column(column);
@@ -162,13 +194,17 @@ impl<L: ForceLaw> ModalBalance<L> {
             return Err(ModeError::NoStiffness { mode });
         }
         let xi = (phi.transpose() * c * &phi)[(0, 0)] / (2.0 * omega);
+        let mut shape = vec![0.0; n];
+        for (&d, v) in free.iter().zip(phi.iter()) {
+            shape[d] = *v;
+        }
         let cos1 = self
             .balance
             .layout()
             .index_of(Coefficient::Cos(1))
             .expect("checked in new");
         let mut y = vec![0.0; self.shape_len() + 2];
-        y[cos1 * n..(cos1 + 1) * n].copy_from_slice(phi.as_slice());
+        y[cos1 * n..(cos1 + 1) * n].copy_from_slice(&shape);
         y[self.shape_len()] = omega;
         y[self.shape_len() + 1] = xi;
         Ok((y, omega))

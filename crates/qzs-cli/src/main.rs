@@ -326,6 +326,11 @@ pub struct NmaArgs {
     /// component of the linearised mode.
     #[arg(long, value_name = "DOF")]
     pub phase_dof: Option<String>,
+    /// DOFs clamped in the linearised mode the backbone starts from (comma-separated or
+    /// repeated; at least one DOF stays free). For dry friction that sticks at small amplitude,
+    /// as NLvib starts its friction modes. Default: none.
+    #[arg(long, value_name = "DOF", value_delimiter = ',')]
+    pub start_fixed: Vec<String>,
     /// Write the backbone as JSON (schema: docs/schema.md, "Nonlinear modes").
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,

@@ -20,6 +20,7 @@ pub fn mode_error(e: ModeError) -> CliError {
     match e {
         ModeError::NoSuchMode { .. } | ModeError::NoStiffness { .. } => CliError::arg("--mode", e),
         ModeError::NoSuchDof { .. } => CliError::arg("--phase-dof", e),
+        ModeError::NoSuchFixedDof { .. } | ModeError::AllFixed => CliError::arg("--start-fixed", e),
         ModeError::NoFirstHarmonic => CliError::arg("--harmonics", e),
         ModeError::Mass => CliError::arg("--model-file", e),
     }
@@ -45,6 +46,14 @@ fn engine_error(e: ResponseError) -> CliError {
         }
         other => super::response_error(other, (f64::NAN, f64::NAN)),
     }
+}
+
+/// The DOFs of the names `list` ([`super::parse_dofs`]), its errors naming `option`.
+fn named_dofs(option: &str, list: &[String], names: &[String]) -> Result<Vec<usize>, CliError> {
+    super::parse_dofs(list, names).map_err(|e| CliError {
+        message: e.message.replacen("--dof", option, 1),
+        code: e.code,
+    })
 }
 
 /// The typed request of `args` and the DOFs of `--dof`, after every option and output is checked.
@@ -93,18 +102,19 @@ fn request(args: &NmaArgs) -> Result<(ModesRequest, Vec<usize>), CliError> {
     let phase_dof = args
         .phase_dof
         .as_ref()
-        .map(|name| {
-            super::parse_dofs(std::slice::from_ref(name), &names)
-                .map(|d| d[0])
-                .map_err(|e| CliError {
-                    message: e.message.replacen("--dof", "--phase-dof", 1),
-                    code: e.code,
-                })
-        })
+        .map(|name| named_dofs("--phase-dof", std::slice::from_ref(name), &names).map(|d| d[0]))
         .transpose()?;
+    let start_fixed = match args.start_fixed.as_slice() {
+        [] => Vec::new(),
+        list => named_dofs("--start-fixed", list, &names)?,
+    };
+    if start_fixed.len() == names.len() {
+        return Err(mode_error(ModeError::AllFixed));
+    }
     let request = ModesRequest {
         overrides: super::overrides(&args.model),
         phase_dof,
+        start_fixed,
         even: args.even,
         samples,
         settings,

@@ -65,9 +65,13 @@ pub fn render(doc: &ModesDocument, dofs: &[usize]) -> String {
         .zip(&doc.linear.shape)
         .map(|(name, v)| format!("{name} {}", sig(*v)))
         .collect();
+    let fixed = match doc.linear.fixed.as_slice() {
+        [] => String::new(),
+        names => format!(" with {} fixed", names.join(", ")),
+    };
     let _ = writeln!(
         o,
-        "linearised mode: ω₀ = {}, damping ratio {}, shape {}",
+        "linearised mode{fixed}: ω₀ = {}, damping ratio {}, shape {}",
         sig(doc.linear.omega),
         damping(doc.linear.damping_ratio),
         shape.join(", ")

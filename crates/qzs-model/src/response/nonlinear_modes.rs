@@ -3,7 +3,8 @@
 //!
 //! The backbone of mode r is continued by the extended periodic motion concept
 //! ([`periodic::modes::ModalBalance`]: Krack 2015, NLvib's `'NMA'`) in λ = log₁₀ a of the modal
-//! amplitude a from the linearised mode at `from`. Each point holds the modal frequency ω, the
+//! amplitude a from the linearised mode at `from` (with the DOFs `start_fixed` clamped, as NLvib
+//! starts a friction mode that sticks at small amplitude). Each point holds the modal frequency ω, the
 //! modal damping ratio ξ (NLvib's D: the artificial damping −2ωξ M u̇ that makes the unforced
 //! orbit periodic; ζ/ω for a linear mode of damping 2ζu̇), the orbit's coefficients a Ψ, and per
 //! DOF (and per `[[output]]` of a model file) the first-harmonic amplitude and the peak of |u|.
@@ -40,6 +41,8 @@ pub struct ModesRequest {
     pub mode: usize,
     /// The DOF whose velocity is zero at t = 0; `None`: the largest component of the linear mode.
     pub phase_dof: Option<usize>,
+    /// The DOFs clamped in the linearised mode the backbone starts from (empty: none).
+    pub start_fixed: Vec<usize>,
     /// Modal amplitude a at the start (finite, > 0).
     pub from: f64,
     /// Modal amplitude a at the end (finite, > 0, not `from`).
@@ -56,7 +59,8 @@ pub struct ModesRequest {
 
 impl ModesRequest {
     /// The request of mode `mode` of `model` from amplitude `from` to `to` at H = `harmonics`:
-    /// no overrides, odd harmonics, the phase on the largest component, the balance's default
+    /// no overrides, odd harmonics, the phase on the largest component, no DOF fixed for the
+    /// start, the balance's default
     /// samples, the engine's default settings with steps of at most 0.05 in log₁₀ a.
     pub fn new(model: Model, mode: usize, (from, to): (f64, f64), harmonics: usize) -> Self {
         ModesRequest {
@@ -64,6 +68,7 @@ impl ModesRequest {
             overrides: Overrides::default(),
             mode,
             phase_dof: None,
+            start_fixed: Vec::new(),
             from,
             to,
             harmonics,
@@ -141,6 +146,9 @@ pub struct LinearModeDoc {
     pub damping_ratio: f64,
     /// Its shape φ per DOF, the largest component positive.
     pub shape: Vec<f64>,
+    /// The DOFs clamped in it (zero in `shape`); absent when none is.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fixed: Vec<String>,
 }
 
 /// One point of a backbone.
@@ -246,7 +254,7 @@ pub fn nonlinear_modes(
         .ok_or(ResponseError::Mode(ModeError::NoFirstHarmonic))?;
     let modal = ModalBalance::new(balance.clone(), 0).map_err(ResponseError::Mode)?;
     let (linear_y, linear_omega) = modal
-        .linear_mode(request.mode)
+        .linear_mode_fixed(request.mode, &request.start_fixed)
         .map_err(ResponseError::Mode)?;
     let phase_dof = request
         .phase_dof
@@ -264,6 +272,11 @@ pub fn nonlinear_modes(
         .map_err(ResponseError::Trace)?;
 
     let names = request.model.dof_names();
+    let fixed = request
+        .start_fixed
+        .iter()
+        .map(|&d| names[d].clone())
+        .collect();
     let channels = match &request.model {
         Model::File { model, .. } => Channels::of(model.spec()),
         _ => Channels::default(),
@@ -290,6 +303,7 @@ pub fn nonlinear_modes(
             omega: linear_omega,
             damping_ratio: linear_y[modal.shape_len() + 1],
             shape: linear_y[cos1 * n..(cos1 + 1) * n].to_vec(),
+            fixed,
         },
         points: branch
             .points
