@@ -134,10 +134,11 @@ impl Aft {
             values.resize(n, Complex::default());
             slopes.resize(n, Complex::default());
             scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());
-            for s in 0..n {
-                let x = self.synthesize(delta, s);
-                values[s] = Complex::new(law.force(element, x), 0.0);
-                slopes[s] = Complex::new(law.stiffness(element, x), 0.0);
+            self.synthesize(delta, false, values);
+            for (value, slope) in values.iter_mut().zip(slopes.iter_mut()) {
+                let x = value.re;
+                *value = Complex::new(law.force(element, x), 0.0);
+                *slope = Complex::new(law.stiffness(element, x), 0.0);
             }
             self.fft.process_with_scratch(values, scratch);
             self.fft.process_with_scratch(slopes, scratch);
@@ -179,10 +180,10 @@ impl Aft {
             rates.resize(n, Complex::default());
             rate_matrix.resize(m * m, 0.0);
             scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());
+            self.synthesize(delta, false, values);
+            self.synthesize(delta, true, rates);
             for s in 0..n {
-                let x = self.synthesize(delta, s);
-                let v = omega * self.synthesize_rate(delta, s);
-                let (f, g, r) = law.force_rate(element, x, v);
+                let (f, g, r) = law.force_rate(element, values[s].re, omega * rates[s].re);
                 values[s] = Complex::new(f, 0.0);
                 slopes[s] = Complex::new(g, 0.0);
                 rates[s] = Complex::new(r, 0.0);
@@ -224,13 +225,19 @@ impl Aft {
     ) {
         let n = self.samples;
         BUFFERS.with(|cell| {
-            let Buffers { rates, scratch, .. } = &mut *cell.borrow_mut();
+            let Buffers {
+                values,
+                rates,
+                scratch,
+                ..
+            } = &mut *cell.borrow_mut();
+            values.resize(n, Complex::default());
             rates.resize(n, Complex::default());
             scratch.resize(self.fft.get_inplace_scratch_len(), Complex::default());
-            for (s, r) in rates.iter_mut().enumerate() {
-                let x = self.synthesize(delta, s);
-                let v = omega * self.synthesize_rate(delta, s);
-                *r = Complex::new(law.force_rate(element, x, v).2, 0.0);
+            self.synthesize(delta, false, values);
+            self.synthesize(delta, true, rates);
+            for (x, r) in values.iter().zip(rates.iter_mut()) {
+                *r = Complex::new(law.force_rate(element, x.re, omega * r.re).2, 0.0);
             }
             self.fft.process_with_scratch(rates, scratch);
             self.jacobian_from_spectrum(rates, out);
@@ -331,31 +338,28 @@ impl Aft {
         )
     }
 
-    /// δ̇(θ_s)/Ω from the coefficients of δ: Σ_k k (b_k cos kθ_s − a_k sin kθ_s).
-    fn synthesize_rate(&self, delta: &[f64], s: usize) -> f64 {
+    /// δ(θ_s), or with `rate` δ̇(θ_s)/Ω = Σ_k k (b_k cos kθ_s − a_k sin kθ_s), at every sample
+    /// into the real parts of `out` (length N), one coefficient's table row at a time.
+    fn synthesize(&self, delta: &[f64], rate: bool, out: &mut [Complex<f64>]) {
         let n = self.samples;
-        self.coefficients
-            .iter()
-            .zip(delta)
-            .map(|(c, value)| match *c {
-                Coefficient::Constant => 0.0,
-                Coefficient::Cos(k) => -(k as f64) * value * self.sin[k * n + s],
-                Coefficient::Sin(k) => k as f64 * value * self.cos[k * n + s],
-            })
-            .sum()
-    }
-
-    /// δ(θ_s) from its coefficients.
-    fn synthesize(&self, delta: &[f64], s: usize) -> f64 {
-        let n = self.samples;
-        self.coefficients
-            .iter()
-            .zip(delta)
-            .map(|(c, value)| match *c {
-                Coefficient::Constant => *value,
-                Coefficient::Cos(k) => value * self.cos[k * n + s],
-                Coefficient::Sin(k) => value * self.sin[k * n + s],
-            })
-            .sum()
+        let (cos, sin) = (
+            |k: usize| &self.cos[k * n..(k + 1) * n],
+            |k: usize| &self.sin[k * n..(k + 1) * n],
+        );
+        out.fill(Complex::new(-0.0, 0.0));
+        for (c, &value) in self.coefficients.iter().zip(delta) {
+            // The mean's row is cos 0 = 1.
+            let (weight, row) = match (*c, rate) {
+                (Coefficient::Constant, false) => (value, cos(0)),
+                (Coefficient::Constant, true) => (0.0, cos(0)),
+                (Coefficient::Cos(k), false) => (value, cos(k)),
+                (Coefficient::Sin(k), false) => (value, sin(k)),
+                (Coefficient::Cos(k), true) => (-(k as f64) * value, sin(k)),
+                (Coefficient::Sin(k), true) => (k as f64 * value, cos(k)),
+            };
+            for (o, t) in out.iter_mut().zip(row) {
+                o.re += weight * t;
+            }
+        }
     }
 }

@@ -3,12 +3,15 @@
 //! (data/nlvib/NN_reference.json): with stability (default landings `none`) and without. Each
 //! example is run once first and its time printed beside NLvib's own continuation under Octave
 //! (`continuation_seconds`, which computes no stability). Example 02 is also run once with
-//! `--landings integrate`.
+//! `--landings integrate`. Example 05's nonlinear mode is run as `qzs-cont nma --model-file FILE
+//! --harmonics 21 --even --samples 1024 --phase-dof q2 --start-fixed q1` does, over NLvib's
+//! log10 a from -1.5 to 1.
 
 use continuation::Settings;
 use criterion::{criterion_group, criterion_main, Criterion};
 use qzs_model::model_file::ModelFile;
 use qzs_model::response::document::Overrides;
+use qzs_model::response::nonlinear_modes::{nonlinear_modes, ModesRequest};
 use qzs_model::response::request::{Harmonics, Model, StrutKinematics, TraceRequest};
 use qzs_model::response::trace::{trace, Hooks};
 use qzs_model::stability::Landings;
@@ -34,6 +37,18 @@ fn reference(nn: &str) -> Value {
         .expect("the reference is JSON")
 }
 
+/// The model file of the reference of example `nn`.
+fn model(reference: &Value) -> Model {
+    let file = reference["model_file"].as_str().expect("model_file");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(file);
+    Model::File {
+        model: ModelFile::from_path(&path).expect("the shipped model file reads"),
+        source: file.into(),
+    }
+}
+
 /// The trace request of example `nn` with `stability` and `landings`.
 fn request(
     nn: &str,
@@ -42,14 +57,7 @@ fn request(
     landings: Landings,
 ) -> TraceRequest {
     let reference = reference(nn);
-    let file = reference["model_file"].as_str().expect("model_file");
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(file);
-    let model = Model::File {
-        model: ModelFile::from_path(&path).expect("the shipped model file reads"),
-        source: file.into(),
-    };
+    let model = model(&reference);
     let mut settings = Settings::default();
     if let Some((ds, ds_max)) = steps {
         (settings.ds_initial, settings.ds_max) = (ds, ds_max);
@@ -103,9 +111,36 @@ fn nlvib_examples(c: &mut Criterion) {
     );
 }
 
+/// Example 05's first nonlinear mode over NLvib's range, started with q1 fixed.
+fn nlvib_friction_mode(c: &mut Criterion) {
+    let reference = reference("05");
+    let octave = reference["continuation_seconds"]
+        .as_f64()
+        .expect("continuation_seconds");
+    let request = ModesRequest {
+        phase_dof: Some(1),
+        start_fixed: vec![0],
+        even: true,
+        samples: Some(1024),
+        settings: Settings::default(),
+        ..ModesRequest::new(model(&reference), 1, (10f64.powf(-1.5), 10.0), 21)
+    };
+    let clock = Instant::now();
+    let modes = nonlinear_modes(&request, None).expect("the mode continues");
+    let seconds = clock.elapsed().as_secs_f64();
+    println!(
+        "NLvib example 05, nonlinear mode: {} points, one run {seconds:.3} s; NLvib under Octave {octave} s ({:.0}x)",
+        modes.document.points.len(),
+        octave / seconds
+    );
+    c.bench_function("NLvib example 05, nonlinear mode", |b| {
+        b.iter(|| black_box(nonlinear_modes(&request, None).expect("continues")))
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = nlvib_examples
+    targets = nlvib_examples, nlvib_friction_mode
 }
 criterion_main!(benches);
