@@ -63,9 +63,13 @@ pub fn render(doc: &ModesDocument, dofs: &[usize]) -> String {
         .iter()
         .filter_map(|&d| Some(format!("{} {}", doc.dofs.get(d)?, sig(doc.linear.shape[d]))))
         .collect();
+    let fixed = match doc.linear.fixed.as_slice() {
+        [] => String::new(),
+        names => format!(" with {} fixed", names.join(", ")),
+    };
     let _ = writeln!(
         o,
-        "linearised mode: ω₀ = {}, damping ratio {}, shape {}",
+        "linearised mode{fixed}: ω₀ = {}, damping ratio {}, shape {}",
         sig(doc.linear.omega),
         damping(doc.linear.damping_ratio),
         shape.join(", ")
