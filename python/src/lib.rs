@@ -13,11 +13,11 @@ use pyo3::prelude::*;
 use qzs_model::model_file::{ModelFile, Setting};
 use qzs_model::params::Params;
 use qzs_model::response::document::{Document, Overrides};
-use qzs_model::response::nonlinear_modes::{nonlinear_modes, ModesRequest};
 use qzs_model::response::isolas::{
     search, IsolaRequest, GRID, GRID_RANGE, HOMOTOPY_FROM, MAX_COUNT, MAX_RANDOM_SEEDS,
     RANDOM_SEEDS, SEED, SHOOT_POINTS,
 };
+use qzs_model::response::nonlinear_modes::{nonlinear_modes, ModesRequest};
 use qzs_model::response::request::{
     check_samples, Harmonics, Model, StrutKinematics, TraceRequest,
 };
@@ -527,17 +527,24 @@ fn nma(
     let mode = usize::try_from(mode)
         .ok()
         .filter(|&m| m >= 1)
-        .ok_or_else(|| value_error(format!("mode: {mode} is not allowed; must be an integer >= 1")))?;
+        .ok_or_else(|| {
+            value_error(format!(
+                "mode: {mode} is not allowed; must be an integer >= 1"
+            ))
+        })?;
     let names = model.dof_names();
     let phase_dof = options
         .phase_dof
         .map(|name| {
-            names.iter().position(|n| n.eq_ignore_ascii_case(&name)).ok_or_else(|| {
-                value_error(format!(
-                    "phase_dof: unknown DOF {name:?}; allowed: {}",
-                    names.join(", ")
-                ))
-            })
+            names
+                .iter()
+                .position(|n| n.eq_ignore_ascii_case(&name))
+                .ok_or_else(|| {
+                    value_error(format!(
+                        "phase_dof: unknown DOF {name:?}; allowed: {}",
+                        names.join(", ")
+                    ))
+                })
         })
         .transpose()?;
     let request = ModesRequest {
