@@ -123,7 +123,6 @@ fn nlvib_friction_mode(c: &mut Criterion) {
         start_fixed: vec![0],
         even: true,
         samples: Some(1024),
-        settings: Settings::default(),
         ..ModesRequest::new(model(&reference), 1, (10f64.powf(-1.5), 10.0), 21)
     };
     let clock = Instant::now();

@@ -59,10 +59,9 @@ pub struct ModesRequest {
 }
 
 impl ModesRequest {
-    /// The request of mode `mode` of `model` from amplitude `from` to `to` at H = `harmonics`:
-    /// no overrides, odd harmonics, the phase on the largest component, no DOF fixed for the
-    /// start, the balance's default
-    /// samples, the engine's default settings with steps of at most 0.05 in log₁₀ a.
+    /// The request of mode `mode` of `model` from amplitude `from` to `to` at H = `harmonics`,
+    /// with the CLI's defaults: no overrides, odd harmonics, the phase on the largest component,
+    /// no DOF fixed for the start, the balance's default samples, the engine's default settings.
     pub fn new(model: Model, mode: usize, (from, to): (f64, f64), harmonics: usize) -> Self {
         ModesRequest {
             model,
@@ -75,10 +74,7 @@ impl ModesRequest {
             harmonics,
             even: false,
             samples: None,
-            settings: Settings {
-                ds_max: 0.05,
-                ..Settings::default()
-            },
+            settings: Settings::default(),
         }
     }
 
