@@ -440,6 +440,15 @@ pub fn plot_output(path: Option<&Path>) -> Result<Option<crate::figures::Format>
 /// Resolves `--dof` names against `names` (case-insensitive, comma-separated or repeated, duplicates
 /// dropped); empty means all.
 pub fn parse_dofs(list: &[String], names: &[String]) -> Result<Vec<usize>, CliError> {
+    parse_dofs_of("--dof", list, names)
+}
+
+/// [`parse_dofs`] for the option `option`, which its errors name.
+pub fn parse_dofs_of(
+    option: &str,
+    list: &[String],
+    names: &[String],
+) -> Result<Vec<usize>, CliError> {
     if list.is_empty() {
         return Ok((0..names.len()).collect());
     }
@@ -448,7 +457,7 @@ pub fn parse_dofs(list: &[String], names: &[String]) -> Result<Vec<usize>, CliEr
         let name = raw.trim();
         let Some(d) = names.iter().position(|n| n.eq_ignore_ascii_case(name)) else {
             return Err(CliError::arg(
-                "--dof",
+                option,
                 format!("unknown DOF '{name}'; allowed: {}", names.join(", ")),
             ));
         };

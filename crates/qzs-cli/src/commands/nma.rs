@@ -48,14 +48,6 @@ fn engine_error(e: ResponseError) -> CliError {
     }
 }
 
-/// The DOFs of the names `list` ([`super::parse_dofs`]), its errors naming `option`.
-fn named_dofs(option: &str, list: &[String], names: &[String]) -> Result<Vec<usize>, CliError> {
-    super::parse_dofs(list, names).map_err(|e| CliError {
-        message: e.message.replacen("--dof", option, 1),
-        code: e.code,
-    })
-}
-
 /// The typed request of `args` and the DOFs of `--dof`, after every option and output is checked.
 fn request(args: &NmaArgs) -> Result<(ModesRequest, Vec<usize>), CliError> {
     let settings = super::trace::settings(&args.engine)?;
@@ -102,11 +94,13 @@ fn request(args: &NmaArgs) -> Result<(ModesRequest, Vec<usize>), CliError> {
     let phase_dof = args
         .phase_dof
         .as_ref()
-        .map(|name| named_dofs("--phase-dof", std::slice::from_ref(name), &names).map(|d| d[0]))
+        .map(|name| {
+            super::parse_dofs_of("--phase-dof", std::slice::from_ref(name), &names).map(|d| d[0])
+        })
         .transpose()?;
     let start_fixed = match args.start_fixed.as_slice() {
         [] => Vec::new(),
-        list => named_dofs("--start-fixed", list, &names)?,
+        list => super::parse_dofs_of("--start-fixed", list, &names)?,
     };
     if start_fixed.len() == names.len() {
         return Err(mode_error(ModeError::AllFixed));
